@@ -1,0 +1,143 @@
+"""Plotting helpers with one textbook look. Each takes ``ax=`` and returns its artists.
+
+Computing lives elsewhere (:mod:`beamlab.beam`, :mod:`beamlab.plant`); these functions only
+draw what they are given, so interactive views can update the returned artists in place.
+"""
+from __future__ import annotations
+
+from contextlib import contextmanager
+
+import matplotlib as mpl
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from .beam import HubInertiaSweep, Modes
+
+__all__ = ["STYLE", "use_style", "style", "new_figure", "plot_mode_shapes",
+           "plot_mode_shape_grid", "plot_frequency_sweep", "MODE_COLOURS"]
+
+#: The workbook's matplotlib settings (serif text like a textbook, light grid, no top/right
+#: spines, fixed DPI so saved figures are the same size everywhere).
+STYLE = {
+    "figure.dpi": 100,
+    "savefig.dpi": 100,
+    "font.family": "serif",
+    "font.size": 10,
+    "axes.titlesize": 11,
+    "axes.labelsize": 10,
+    "axes.grid": True,
+    "grid.alpha": 0.3,
+    "axes.spines.top": False,
+    "axes.spines.right": False,
+    "legend.fontsize": 9,
+    "legend.frameon": False,
+    "lines.linewidth": 1.6,
+    "figure.constrained_layout.use": True,
+    "svg.hashsalt": "beamlab",
+}
+
+#: One colour per mode number, the same in every chapter (mode 0 = rigid body).
+MODE_COLOURS = ("#222222", "#1f5fa8", "#c0392b", "#2e8b57", "#8e44ad", "#d68910",
+                "#17a2b8", "#7f8c8d", "#a0522d", "#2c3e50")
+
+
+def use_style() -> None:
+    """Apply :data:`STYLE` for the rest of the session (call once at a notebook's top)."""
+    mpl.rcParams.update(STYLE)
+
+
+@contextmanager
+def style():
+    """Apply :data:`STYLE` within a ``with`` block only."""
+    with mpl.rc_context(STYLE):
+        yield
+
+
+def new_figure(nrows: int = 1, ncols: int = 1, *, figsize=(6.4, 3.6), **kwargs):
+    """A figure not registered with pyplot (no global state), and its axes."""
+    with mpl.rc_context(STYLE):
+        fig = Figure(figsize=figsize, layout="constrained")
+        axes = fig.subplots(nrows, ncols, **kwargs)
+    return fig, axes
+
+
+def _mode_label(i: int, m: Modes) -> str:
+    if i == 0:
+        return "rigid body (0)"
+    return f"mode {i}: {m.freq_hz[i]:.2f} Hz"
+
+
+def plot_mode_shapes(m: Modes, ax: Axes, modes=(0, 1, 2, 3), n_points: int = 301,
+                     derivative: int = 0, **line_kw) -> list:
+    """Draw mode shapes φ_i(x) (or a derivative) along the beam; returns the Line2D list.
+
+    Parameters
+    ----------
+    m : Modes
+        From :func:`beamlab.modes`.
+    ax : matplotlib Axes
+    modes : sequence of int
+        Mode numbers (0 = rigid body).
+    derivative : int
+        0 shapes, 1 slopes, 2 curvatures.
+    """
+    x = np.linspace(0.0, m.params.length, n_points)
+    phi = m.shape(x, derivative)
+    lines = []
+    for i in modes:
+        kw = {"color": MODE_COLOURS[i % len(MODE_COLOURS)], "label": _mode_label(i, m)}
+        kw.update(line_kw)
+        lines += ax.plot(x, phi[i], **kw)
+    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
+    ax.set_xlabel("distance from the hub $x$ (m)")
+    ylabel = {0: r"$\phi_i(x)$", 1: r"$\phi_i'(x)$", 2: r"$\phi_i''(x)$"}.get(derivative, "")
+    ax.set_ylabel(ylabel + " (unit modal mass)")
+    ax.set_xlim(0.0, m.params.length)
+    return lines
+
+
+def plot_mode_shape_grid(m: Modes, axes, modes=(0, 1, 2, 3)) -> list:
+    """Fig. 3.3 of the thesis: one panel per mode, scaled so that a_i = 1."""
+    lines = []
+    for ax, i in zip(np.ravel(axes), modes):
+        lines += plot_mode_shapes(m, ax, modes=(i,))
+        ax.set_title("rigid-body mode" if i == 0 else
+                     f"flexible mode {i} ({m.freq_hz[i]:.2f} Hz)")
+    return lines
+
+
+def plot_frequency_sweep(sweep: HubInertiaSweep, ax: Axes, modes=(1, 2, 3, 4),
+                         marker_inertia: float | None = None) -> dict:
+    """Frequencies against hub inertia (log x) with the pinned and clamped limits dashed.
+
+    Returns a dict of artists: ``lines`` (one per mode), ``limits`` and ``marker`` (the
+    current hub inertia, a vertical line) for in-place updates.
+    """
+    artists = {"lines": [], "limits": [], "marker": None}
+    for i in modes:
+        colour = MODE_COLOURS[i % len(MODE_COLOURS)]
+        artists["lines"] += ax.plot(sweep.hub_inertia, sweep.freq_hz[:, i - 1], color=colour,
+                                    label=f"mode {i}")
+        artists["limits"].append(ax.axhline(sweep.pinned_hz[i - 1], color=colour, ls=":",
+                                            lw=1.0))
+        artists["limits"].append(ax.axhline(sweep.clamped_hz[i - 1], color=colour, ls="--",
+                                            lw=1.0))
+    ax.plot([], [], color="0.4", ls=":", lw=1.0, label="pinned-free limit ($I_h = 0$)")
+    ax.plot([], [], color="0.4", ls="--", lw=1.0, label=r"clamped-free limit ($I_h\to\infty$)")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlim(sweep.hub_inertia[0], sweep.hub_inertia[-1])
+    ax.set_xlabel(r"hub inertia $I_h$ (kg m$^2$)")
+    ax.set_ylabel("natural frequency (Hz)")
+    if marker_inertia is not None:
+        artists["marker"] = ax.axvline(marker_inertia, color="0.2", lw=1.0)
+    return artists
+
+
+def figure_to_png(fig: Figure) -> bytes:
+    """PNG bytes of a figure (for tests and static displays)."""
+    from io import BytesIO
+    buf = BytesIO()
+    fig.savefig(buf, format="png")
+    return buf.getvalue()

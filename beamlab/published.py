@@ -1,0 +1,93 @@
+"""Published results as the documents print them (``data/published/*.csv``).
+
+Each file starts with ``#`` lines that give its source (seed file, table or equation), then a
+CSV header and rows. The first column is the row key and a ``note`` column may hold text;
+every other cell is a number or blank (not printed). Values are kept as the printed strings as well as floats, so a check can
+derive its tolerance from the printed precision (:func:`half_unit`).
+"""
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from .params import DATA_DIR, DataFileError
+
+__all__ = ["PublishedTable", "load", "half_unit"]
+
+PUBLISHED_DIR = DATA_DIR / "published"
+
+
+@dataclass(frozen=True)
+class PublishedTable:
+    """One published table: its provenance comment, header and rows of printed strings."""
+
+    name: str
+    comment: str
+    columns: tuple[str, ...]
+    rows: tuple[dict[str, str], ...]
+
+    def row(self, key_column: str, key: str) -> dict[str, str]:
+        for r in self.rows:
+            if r[key_column] == str(key):
+                return r
+        raise KeyError(f"{self.name}: no row with {key_column} = {key!r}")
+
+    def value(self, key_column: str, key, column: str) -> float | None:
+        """The float in ``column`` of the row whose ``key_column`` is ``key`` (None if blank)."""
+        text = self.text(key_column, key, column)
+        return None if text == "" else float(text)
+
+    def text(self, key_column: str, key, column: str) -> str:
+        if column not in self.columns:
+            raise KeyError(f"{self.name}: no column {column!r} (columns: {self.columns})")
+        return self.row(key_column, key)[column].strip()
+
+
+def half_unit(printed: str) -> float:
+    """Half a unit in the last printed digit: the rounding uncertainty of a printed number.
+
+    >>> half_unit("2.83"), half_unit("0.0097"), half_unit("5.041e3")
+    (0.005, 5e-05, 0.5)
+    """
+    text = printed.strip().lower()
+    mantissa, _, exponent = text.partition("e")
+    decimals = len(mantissa.split(".")[1]) if "." in mantissa else 0
+    return 0.5 * 10.0 ** (-decimals + (int(exponent) if exponent else 0))
+
+
+@lru_cache(maxsize=None)
+def load(name: str) -> PublishedTable:
+    """Read ``data/published/<name>.csv``; :class:`DataFileError` names the file and problem."""
+    path = PUBLISHED_DIR / f"{name}.csv"
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except FileNotFoundError:
+        raise DataFileError(f"{path}: no such published-results file") from None
+    comment = "\n".join(l[1:].strip() for l in lines if l.startswith("#"))
+    if "seed" not in comment and ".txt" not in comment:
+        raise DataFileError(f"{path.name}: its '#' header must name the source (seed file, "
+                            "table/equation)")
+    body = [l for l in lines if l.strip() and not l.startswith("#")]
+    if not body:
+        raise DataFileError(f"{path.name}: no header row")
+    reader = csv.reader(body)
+    columns = tuple(c.strip() for c in next(reader))
+    rows = []
+    for lineno, cells in enumerate(reader, 2):
+        if len(cells) != len(columns):
+            raise DataFileError(f"{path.name}: data row {lineno - 1} has {len(cells)} fields, "
+                                f"the header has {len(columns)}")
+        for col, cell in zip(columns, cells):
+            cell = cell.strip()
+            if cell and col != columns[0] and col != "note":   # keys and notes may be text
+                try:
+                    if not math.isfinite(float(cell)):
+                        raise ValueError
+                except ValueError:
+                    raise DataFileError(f"{path.name}: data row {lineno - 1}, column {col!r}: "
+                                        f"{cell!r} is not a number") from None
+        rows.append({c: v.strip() for c, v in zip(columns, cells)})
+    return PublishedTable(name=name, comment=comment, columns=columns, rows=tuple(rows))
