@@ -37,7 +37,11 @@ class Table:
     def __str__(self) -> str:
         cells = self._cells()
         widths = [max([len(c)] + [len(r[j]) for r in cells]) for j, c in enumerate(self.columns)]
-        line = lambda items: "  ".join(s.rjust(w) for s, w in zip(items, widths))  # noqa: E731
+        left = [f == "s" for f in (self.formats or ["g"] * len(self.columns))]
+
+        def line(items):   # text left-aligned, numbers right-aligned
+            return "  ".join(s.ljust(w) if lf else s.rjust(w)
+                             for s, w, lf in zip(items, widths, left)).rstrip()
         out = [self.caption] if self.caption else []
         out += [line(self.columns), line(["-" * w for w in widths])]
         out += [line(r) for r in cells]
@@ -52,3 +56,32 @@ class Table:
         cap = f"<caption>{html.escape(self.caption)}</caption>" if self.caption else ""
         return (f'<table class="beamlab-table">{cap}<thead><tr>{head}</tr></thead>'
                 f"<tbody>{body}</tbody></table>")
+
+
+def parameter_table(params, fields: Sequence[str] | None = None, caption: str = "") -> Table:
+    """The parameter set as a table: field, value, unit, source (and how, if inferred).
+
+    Parameters
+    ----------
+    params : beamlab.Testbed
+    fields : sequence of str, optional
+        Field names to show, in order; default every field the testbed's file gives.
+    """
+    from .params import SCHEMA
+
+    names = list(fields) if fields is not None else [n for n in SCHEMA
+                                                     if getattr(params, n) is not None]
+    rows = []
+    for name in names:
+        if name not in SCHEMA:
+            raise ValueError(f"{name!r} is not a testbed field; known: {', '.join(SCHEMA)}")
+        value = getattr(params, name)
+        text = ", ".join(f"{v:.6g}" for v in value) if isinstance(value, tuple) else (
+            "—" if value is None else f"{value:.6g}")
+        unit = SCHEMA[name].unit
+        source = params.source(name)
+        if name in params.inferred:
+            source = "inferred: " + params.inferred[name]
+        rows.append((name, text, "" if unit == "1" else unit, source))
+    return Table(("field", "value", "unit", "source"), rows, ("s", "s", "s", "s"),
+                 caption or f"Parameters of {params.name}")
