@@ -85,3 +85,36 @@ def parameter_table(params, fields: Sequence[str] | None = None, caption: str = 
         rows.append((name, text, "" if unit == "1" else unit, source))
     return Table(("field", "value", "unit", "source"), rows, ("s", "s", "s", "s"),
                  caption or f"Parameters of {params.name}")
+
+
+def mode_table(m, published_name: str | None = "hughes1992_table3_1") -> Table:
+    """Table 3.1 recomputed: calculated frequency and b_i beside the printed ones.
+
+    Parameters
+    ----------
+    m : beamlab.Modes
+        Computed modes (unit modal mass, as Table 3.1).
+    published_name : str or None
+        The published table to set beside (``data/published/<name>.csv``), or None.
+    """
+    from . import published
+
+    t = published.load(published_name) if published_name else None
+    measured = m.params.measured_freq_hz or ()
+    rows = []
+    for i in range(m.n_flex + 1):
+        f_meas = 0.0 if i == 0 else (measured[i - 1] if i <= len(measured) else None)
+        row = [i, float(m.freq_hz[i])]
+        if t is not None:
+            row.append(t.value("mode", i, "f_calc_hz"))
+        row += [f_meas, float(m.input_gain[i])]
+        if t is not None:
+            row.append(t.value("mode", i, "b"))
+        rows.append(row)
+    if t is None:
+        cols, fmts = ("mode", "f calc (Hz)", "f meas (Hz)", "b_i"), ("d", ".2f", ".2f", ".4g")
+    else:
+        cols = ("mode", "f calc (Hz)", "thesis f calc", "f meas (Hz)", "b_i", "thesis b_i")
+        fmts = ("d", ".2f", ".2f", ".2f", ".4g", ".4g")
+    return Table(cols, rows, fmts, caption=f"Normal modes of {m.params.name} (cf. thesis "
+                 "Table 3.1; b_i in the a_i = 1 normalisation)")
