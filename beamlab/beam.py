@@ -150,6 +150,7 @@ class Modes:
     rigid_scale: float        # φ_0(x) = rigid_scale · x
     modal_mass: np.ndarray
     normalisation: str
+    hub_slope: np.ndarray     # φ_i'(0), computed to full relative precision (see modes())
 
     @property
     def n_flex(self) -> int:
@@ -198,8 +199,12 @@ class Modes:
         return out
 
     def slope_at_hub(self) -> np.ndarray:
-        """φ_i'(0) for every mode: the hub-angle row of eq. 3.22 [rad per unit amplitude]."""
-        return self.shape([0.0], 1)[:, 0]
+        """φ_i'(0) for every mode: the hub-angle row of eq. 3.22 [rad per unit amplitude].
+
+        Taken from the hub condition where the hub is heavy (see :func:`modes`), so it keeps
+        its relative precision even where it is tiny; ``shape(0, 1)`` agrees in absolute terms.
+        """
+        return self.hub_slope
 
     @property
     def input_gain(self) -> np.ndarray:
@@ -233,8 +238,8 @@ def modes(params: Testbed, n: int, normalisation: str = "unit_modal_mass") -> Mo
     n : int
         Number of flexible modes, ≥ 1 (50 and more are fine).
     normalisation : {"unit_modal_mass", "unit_tip"}
-        ``"unit_modal_mass"`` (a_i = 1, as Fig. 3.3 and Table 3.1) or ``"unit_tip"``
-        (φ_i(L) = 1). Signs: φ_i'(0) > 0 (so b_i > 0), or φ_i(L) > 0 where φ_i'(0) vanishes.
+        ``"unit_modal_mass"`` (a_i = 1, as Fig. 3.3 and Table 3.1, signed so that
+        φ_i'(0) > 0 and hence b_i > 0) or ``"unit_tip"`` (φ_i(L) = 1).
 
     Examples
     --------
@@ -265,27 +270,34 @@ def modes(params: Testbed, n: int, normalisation: str = "unit_modal_mass") -> Mo
     nodes, weights = np.polynomial.legendre.leggauss(int(2 * kl_flex[-1]) + 64)
     xi = 0.5 * (nodes + 1.0)
     phi = np.einsum("nj,jnx->nx", coeffs, _basis(kl_flex, xi, 0))
-    slope = np.einsum("nj,jn->n", coeffs, _basis(kl_flex, np.zeros(1), 1)[:, :, 0]) * kl_flex / L
+    at_hub = lambda m: np.einsum("nj,jn->n", coeffs, _basis(kl_flex, np.zeros(1), m)[:, :, 0])
+    slope_direct, curvature = at_hub(1), at_hub(2)           # φ_ξ/λ and φ_ξξ/λ² at ξ = 0
+    # A heavy hub makes φ'(0) a tiny difference of order-one numbers; the hub condition
+    # φ_ξξ/λ² + β φ_ξ/λ = 0 gives it from the curvature to full relative precision.
+    beta = mu * kl_flex**3
+    with np.errstate(divide="ignore", invalid="ignore"):
+        slope_hub = np.where(beta > 1.0, -curvature / beta, slope_direct)
+    slope = slope_hub * kl_flex / L                           # φ'(0) [1/m per unit amplitude]
     tip = np.einsum("nj,jn->n", coeffs, _basis(kl_flex, np.ones(1), 0)[:, :, 0])
     norm2 = (phi**2) @ (0.5 * L * weights) + hub * slope**2
 
     rigid_norm2 = L**3 / 3 + hub                              # φ_0 = x
     if normalisation == "unit_modal_mass":
-        scale = 1.0 / np.sqrt(norm2)
+        # Sign: φ'(0) > 0 (so b_i > 0); only an infinite hub makes it vanish, then φ(L) > 0.
+        ref = np.where(slope != 0.0, slope, tip)
+        scale = np.sign(ref) / np.sqrt(norm2)
         rigid_scale = 1.0 / np.sqrt(rigid_norm2)
     else:
-        scale = 1.0 / np.abs(tip)
+        scale = 1.0 / tip
         rigid_scale = 1.0 / L
-    # Sign: φ'(0) > 0, or φ(L) > 0 where the slope at the hub vanishes (clamped limit).
-    ref = np.where(np.abs(slope) * L > 1e-9 * np.abs(tip), slope, tip)
-    scale = scale * np.sign(ref)
     coeffs = coeffs * scale[:, None]
     modal_mass = np.concatenate([[rigid_norm2 * rigid_scale**2], norm2 * scale**2])
+    hub_slope = np.concatenate([[rigid_scale], slope * scale])
     kl = np.concatenate([[0.0], kl_flex])
-    for arr in (kl, coeffs, modal_mass):
+    for arr in (kl, coeffs, modal_mass, hub_slope):
         arr.setflags(write=False)
     return Modes(params=params, kl=kl, coefficients=coeffs, rigid_scale=float(rigid_scale),
-                 modal_mass=modal_mass, normalisation=normalisation)
+                 modal_mass=modal_mass, normalisation=normalisation, hub_slope=hub_slope)
 
 
 @dataclass(frozen=True, eq=False)

@@ -166,7 +166,7 @@ class Testbed:
             value = getattr(self, name)
             if value is None:
                 if spec.required:
-                    raise ValueError(f"{name} is required ({spec.unit})")
+                    raise ValueError(f"{name} = None {spec.unit}: a value is required")
                 continue
             object.__setattr__(self, name, _check_value(name, value, spec.kind, spec.unit))
         if self.measured_freq_hz is not None and self.measured_damping_ratio is not None:
@@ -273,6 +273,8 @@ def load_testbed_file(path: str | Path) -> Testbed:
         doc = tomllib.loads(path.read_text(encoding="utf-8"))
     except FileNotFoundError:
         raise DataFileError(f"{path}: no such data file") from None
+    except UnicodeDecodeError as exc:
+        raise DataFileError(f"{path.name}: not UTF-8 text, as TOML must be ({exc})") from None
     except tomllib.TOMLDecodeError as exc:
         raise DataFileError(f"{path.name}: not valid TOML ({exc})") from None
     unknown = set(doc) - _SECTIONS
@@ -280,6 +282,9 @@ def load_testbed_file(path: str | Path) -> Testbed:
         raise DataFileError(f"{path.name}: unknown sections {sorted(unknown)}; "
                             f"expected some of {sorted(_SECTIONS)}")
     meta = doc.get("testbed", {})
+    if not isinstance(meta, dict):
+        raise DataFileError(f"{path.name}: testbed must be a table [testbed] with a name, "
+                            f"got {meta!r}")
     if "name" not in meta:
         raise DataFileError(f"{path.name}: [testbed] name is missing")
     by_place = {(s.section, s.key): name for name, s in SCHEMA.items()}

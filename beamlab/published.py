@@ -66,6 +66,8 @@ def load(name: str) -> PublishedTable:
         lines = path.read_text(encoding="utf-8").splitlines()
     except FileNotFoundError:
         raise DataFileError(f"{path}: no such published-results file") from None
+    except UnicodeDecodeError as exc:
+        raise DataFileError(f"{path.name}: not UTF-8 text ({exc})") from None
     comment = "\n".join(l[1:].strip() for l in lines if l.startswith("#"))
     if "seed" not in comment and ".txt" not in comment:
         raise DataFileError(f"{path.name}: its '#' header must name the source (seed file, "

@@ -138,6 +138,10 @@ def build(source_dir: Path | str = ROOT / "notebooks", dest_dir: Path | str = RO
                     report.refused.append(src.name)
                     continue
                 bak = target.with_name(f"{target.name}.bak-{stamp}")
+                n = 1
+                while bak.exists():     # never replace an earlier backup
+                    n += 1
+                    bak = target.with_name(f"{target.name}.bak-{stamp}-{n}")
                 target.rename(bak)
                 report.backed_up.append((src.name, bak.name))
         target.write_text(text, encoding="utf-8")

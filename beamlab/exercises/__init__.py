@@ -97,6 +97,9 @@ def check_number(exercise: str, answer, expected: float, *, unit: str = "", rtol
         return CheckResult(exercise, None, "not done yet: replace the `...` with your answer.",
                            hint)
     u = f" {unit}" if unit else ""
+    if isinstance(answer, (str, bytes, bool)):
+        return CheckResult(exercise, False, f"the answer should be one number, not "
+                           f"{type(answer).__name__} {answer!r}.", hint)
     try:
         value = float(np.asarray(answer, dtype=float).squeeze())
     except (TypeError, ValueError):

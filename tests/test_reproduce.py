@@ -1,0 +1,167 @@
+"""Fidelity to the thesis and the reproduction ledger (``python -m beamlab.reproduce``).
+
+Published numbers are read from data/published/*.csv through beamlab.published; none is
+typed into a test.
+"""
+from __future__ import annotations
+
+import json
+import re
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+from beamlab import modes, published, reproduce
+from beamlab.params import DataFileError
+
+ID_PATTERN = re.compile(r"^[a-z][a-z0-9_]*(\.[a-z0-9_]+)+$")
+
+
+# --- Table 3.1 from the parameters ----------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def table3_1():
+    return published.load("hughes1992_table3_1")
+
+
+def test_table_3_1_calculated_frequencies(hughes, table3_1):
+    """All nine calculated f_i of Table 3.1 follow from the parameters to ±0.01 Hz."""
+    printed = np.array([table3_1.value("mode", i, "f_calc_hz") for i in range(1, 10)])
+    np.testing.assert_allclose(modes(hughes, 9).freq_hz[1:], printed, rtol=0, atol=0.01)
+
+
+def test_table_3_1_input_gains(hughes, table3_1):
+    """Table 3.1's b_i (modes 0–9, a_i = 1) follow from the parameters to ±0.5 %."""
+    printed = np.array([table3_1.value("mode", i, "b") for i in range(10)])
+    np.testing.assert_allclose(modes(hughes, 9).input_gain, printed, rtol=5e-3, atol=0)
+
+
+# --- the ledger -----------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def rows():
+    return reproduce.ledger()
+
+
+def test_every_verdict_is_as_declared(rows):
+    """Each row reproduces (ok) exactly when it is declared 'match'; mismatches carry a note."""
+    unexpected = [(r.id, r.published, r.computed) for r in rows
+                  if r.ok != (r.expected == "match")]
+    assert unexpected == []
+    for r in rows:
+        assert r.expected in ("match", "mismatch")
+        assert r.tolerance_kind in ("abs", "rel") and r.tolerance > 0
+        if r.expected == "mismatch":
+            assert r.note, r.id
+
+
+def test_ids_are_unique_and_dotted_lower_case(rows):
+    """Row ids are unique, dotted and lower case (stable handles for the notebooks)."""
+    ids = [r.id for r in rows]
+    assert len(ids) == len(set(ids))
+    bad = [i for i in ids if not ID_PATTERN.match(i)]
+    assert bad == []
+
+
+def test_ledger_covers_table_3_1(rows):
+    """The ledger has a row for each of Table 3.1's nine frequencies and ten b_i."""
+    ids = {r.id for r in rows}
+    assert {f"hughes1992.table3_1.f_calc_hz.{i}" for i in range(1, 10)} <= ids
+    assert {f"hughes1992.table3_1.b.{i}" for i in range(10)} <= ids
+
+
+def test_rows_name_their_source(rows):
+    """Every row's source names the seed file it comes from."""
+    assert all(".txt" in r.source for r in rows)
+
+
+def test_json_output(rows, root_dir):
+    """`python -m beamlab.reproduce --json` prints a list of rows with the documented keys."""
+    out = subprocess.run([sys.executable, "-m", "beamlab.reproduce", "--json"], cwd=root_dir,
+                         capture_output=True, text=True, timeout=60, check=True).stdout
+    data = json.loads(out)
+    assert isinstance(data, list) and len(data) == len(rows)
+    for obj in data:
+        assert {"id", "source", "published", "computed", "tolerance", "ok"} <= set(obj)
+        assert isinstance(obj["ok"], bool)
+    assert [obj["id"] for obj in data] == [r.id for r in rows]
+
+
+def test_text_output_lists_every_id(rows, capsys):
+    """The text form of the ledger contains every row id and no 'unexpected' verdict."""
+    assert reproduce.main([]) == 0
+    text = capsys.readouterr().out
+    for r in rows:
+        assert r.id in text
+    assert "(unexpected!)" not in text
+    assert "0 unexpected" in text
+
+
+def test_only_filter(capsys):
+    """--only keeps the rows whose id starts with the prefix."""
+    reproduce.main(["--json", "--only", "hughes1992.table1_1."])
+    data = json.loads(capsys.readouterr().out)
+    assert data and all(d["id"].startswith("hughes1992.table1_1.") for d in data)
+
+
+def test_row_verdict_arithmetic():
+    """Row.ok applies an absolute or a relative tolerance as declared."""
+    r = reproduce.Row("x.a", "s.txt", "q", "Hz", 2.0, 2.009, 0.01)
+    assert r.ok and r.deviation == pytest.approx(0.009)
+    assert not reproduce.Row("x.b", "s.txt", "q", "Hz", 2.0, 2.02, 0.01).ok
+    assert reproduce.Row("x.c", "s.txt", "q", "1", 200.0, 200.9, 0.005, "rel").ok
+    assert not reproduce.Row("x.d", "s.txt", "q", "1", 200.0, 202.0, 0.005, "rel").ok
+    assert reproduce.Row("x.e", "s.txt", "q", "1", 1.0, 2.0, 0.1, expected="mismatch").as_expected
+
+
+# --- published tables: loader and malformed files -------------------------------------------
+
+def test_published_values_and_half_unit(table3_1):
+    """Values come back as printed strings and floats; blanks are None; half_unit is rounding."""
+    assert table3_1.text("mode", 3, "f_meas_hz") == "17.8"
+    assert table3_1.value("mode", 7, "zeta") is None
+    assert published.half_unit("2.83") == pytest.approx(0.005)
+    assert published.half_unit("5.041e3") == pytest.approx(0.5)
+    with pytest.raises(KeyError):
+        table3_1.value("mode", 3, "no_such_column")
+    with pytest.raises(KeyError):
+        table3_1.value("mode", 42, "b")
+
+
+HEADER = "# Test table (seed 000_test.txt, Table 9.9).\n"
+MALFORMED_CSV = {
+    "no_source_comment": ("mode,f\n1,2.5\n", "source"),
+    "no_header_row": (HEADER, "header"),
+    "ragged_row": (HEADER + "mode,f,g\n1,2.5\n", "row 1"),
+    "non_numeric_cell": (HEADER + "mode,f\n1,2.5\n2,fast\n", "'f'"),
+    "infinite_cell": (HEADER + "mode,f\n1,inf\n", "'f'"),
+    "nan_cell": (HEADER + "mode,f\n1,nan\n", "'f'"),
+}
+
+
+@pytest.mark.parametrize("case", list(MALFORMED_CSV))
+def test_malformed_published_csv(published_dir, case):
+    """A malformed published-results CSV raises DataFileError naming the file and problem."""
+    text, word = MALFORMED_CSV[case]
+    (published_dir / f"bad_{case}.csv").write_text(text, encoding="utf-8")
+    with pytest.raises(DataFileError) as info:
+        published.load(f"bad_{case}")
+    assert f"bad_{case}.csv" in str(info.value) and word in str(info.value)
+
+
+def test_missing_published_csv(published_dir):
+    """A missing published-results file is a DataFileError naming it."""
+    with pytest.raises(DataFileError, match="absent_table.csv"):
+        published.load("absent_table")
+
+
+def test_valid_published_csv_with_text_key_and_note(published_dir):
+    """Text keys and a 'note' column are allowed; blanks read as None."""
+    (published_dir / "good.csv").write_text(
+        HEADER + "material,e,note\nsteel,1.9e11,a note\nbrass,,\n", encoding="utf-8")
+    t = published.load("good")
+    assert t.value("material", "steel", "e") == pytest.approx(1.9e11)
+    assert t.value("material", "brass", "e") is None
+    assert "000_test.txt" in t.comment
