@@ -14,9 +14,9 @@ from . import widget_figure
 __all__ = ["HUB_INERTIA_RANGE", "HubInertiaView", "hub_inertia_view_data", "HubInertiaExplorer"]
 
 
-#: The hub-inertia slider's range [kg·m²]: 1e-5 behaves as pinned-free (I_h = 0) and 1e3 as
+#: The hub-inertia slider's range [kg·m²]: 1e-6 behaves as pinned-free (I_h = 0) and 1e3 as
 #: clamped-free (I_h → ∞) for the thesis beam to better than 0.1 % in the first four modes.
-HUB_INERTIA_RANGE = (1e-5, 1e3)
+HUB_INERTIA_RANGE = (1e-6, 1e3)
 
 
 @dataclass(frozen=True)
@@ -69,7 +69,7 @@ class HubInertiaExplorer:
 
         self.params, self.n_modes = params, n_modes
         lo, hi = HUB_INERTIA_RANGE
-        self.sweep = hub_inertia_sweep(params, np.logspace(np.log10(lo), np.log10(hi), 161),
+        self.sweep = hub_inertia_sweep(params, np.logspace(np.log10(lo), np.log10(hi), 181),
                                        n_modes)
         self.fig, (self.ax_shape, self.ax_freq) = widget_figure((8.6, 3.5), ncols=2)
         ax = self.ax_shape

@@ -1,0 +1,84 @@
+"""Chapter 2: its self-checks and the hub-inertia explorer's callbacks.
+
+nbval cannot see into widget outputs, so the explorer is driven here directly: set a
+control's value, then assert on the data of the lines in its figure.
+"""
+import numpy as np
+import pytest
+from scipy.integrate import quad
+from scipy.optimize import brentq
+
+import beamlab
+from beamlab.exercises import ch02
+from beamlab.interactive.modes import HUB_INERTIA_RANGE, HubInertiaExplorer, hub_inertia_view_data
+
+P = beamlab.testbed("hughes1992")
+
+
+def test_check_clamped_root():
+    """The clamped root passes; the pinned one gets its own message; ... is not done."""
+    root = brentq(lambda z: 1 + np.cos(z) * np.cosh(z), 1, 3)
+    pinned = brentq(lambda z: np.tan(z) - np.tanh(z), 3.5, 4.5)
+    assert ch02.check_clamped_root(root).ok is True
+    wrong = ch02.check_clamped_root(pinned)
+    assert wrong.ok is False and "pinned-free" in wrong.message
+    assert ch02.check_clamped_root(...).ok is None
+
+
+def test_check_heavier_hub():
+    """Doubling the hub lowers mode 1; the unchanged frequency is named as a slip."""
+    f = beamlab.modes(P.replace(hub_inertia=2 * P.hub_inertia), 1).freq_hz[1]
+    assert ch02.check_heavier_hub(f).ok is True
+    assert "rad/s" in ch02.check_heavier_hub(2 * np.pi * f).message
+    same = ch02.check_heavier_hub(beamlab.modes(P, 1).freq_hz[1])
+    assert same.ok is False and "forget" in same.message
+
+
+def test_check_node_and_inner_product():
+    """The node of mode 1 and the plain L2 product, computed independently."""
+    m = beamlab.modes(P, 2)
+    xs = np.linspace(0.05, P.length, 500)
+    i = np.nonzero(np.diff(np.sign(m.shape(xs)[1])))[0][0]
+    node = brentq(lambda s: m.shape([s])[1, 0], xs[i], xs[i + 1])
+    assert ch02.check_node_position(node).ok is True
+    assert ch02.check_node_position(node * 1e3).ok is False
+    inner, _ = quad(lambda x: m.shape([x])[1, 0] * m.shape([x])[2, 0], 0, P.length)
+    assert ch02.check_plain_inner_product(inner).ok is True
+    zero = ch02.check_plain_inner_product(0.0)
+    assert zero.ok is False and "hub term" in zero.message
+
+
+def test_view_data_limits():
+    """At the slider's ends the view's frequency is the limit's to 0.1 % (modes 1-4)."""
+    lo, hi = HUB_INERTIA_RANGE
+    for mode in range(1, 5):
+        assert hub_inertia_view_data(P, lo, mode).freq_hz == pytest.approx(
+            hub_inertia_view_data(P, lo, mode).pinned_hz, rel=1e-3)
+        assert hub_inertia_view_data(P, hi, mode).freq_hz == pytest.approx(
+            hub_inertia_view_data(P, hi, mode).clamped_hz, rel=1e-3)
+    with pytest.raises(ValueError, match="mode"):
+        hub_inertia_view_data(P, 0.025, 7)
+
+
+def test_explorer_slider_updates_the_figure():
+    """Moving the slider changes the plotted shape and the frequency marker."""
+    e = HubInertiaExplorer(P)
+    y0 = e.line_shape.get_ydata().copy()
+    e.slider.value = 10.0
+    expected = beamlab.modes(P.replace(hub_inertia=10.0), 4, "unit_tip")
+    np.testing.assert_allclose(e.line_shape.get_ydata(), expected.shape(e.view.x)[1],
+                               rtol=1e-12, atol=1e-12)
+    assert not np.allclose(e.line_shape.get_ydata(), y0)
+    assert e.point.get_ydata()[0] == pytest.approx(expected.freq_hz[1], rel=1e-12)
+    assert list(e.freq_artists["marker"].get_xdata()) == [10.0, 10.0]
+    assert f"{expected.freq_hz[1]:.3f} Hz" in e.readout.value
+
+
+def test_explorer_mode_selector():
+    """Choosing mode 3 plots mode 3 and its limits."""
+    e = HubInertiaExplorer(P)
+    e.mode_buttons.value = 3
+    assert e.view.mode == 3
+    m = beamlab.modes(P, 4, "unit_tip")
+    np.testing.assert_allclose(e.line_shape.get_ydata(), m.shape(e.view.x)[3], atol=1e-12)
+    assert "mode 3" in e.ax_shape.get_title()
