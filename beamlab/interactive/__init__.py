@@ -27,8 +27,15 @@ def widget_figure(figsize=(8.0, 3.4), **subplot_kw):
     with figures.style():
         fig = Figure(figsize=figsize, layout="constrained")
         axes = fig.subplots(**subplot_kw) if subplot_kw else fig.subplots()
+    import matplotlib
+
+    backend = matplotlib.get_backend()
     try:
+        # Importing ipympl switches pyplot's backend to the widget one (ipympl#623); switch
+        # it back so that static figures made afterwards stay inline PNGs.
         from ipympl.backend_nbagg import Canvas, FigureManager
+        if matplotlib.get_backend() != backend:
+            matplotlib.use(backend)
     except ImportError:  # pragma: no cover - ipympl is in environment.txt
         from matplotlib.backends.backend_agg import FigureCanvasAgg
         FigureCanvasAgg(fig)

@@ -1,0 +1,347 @@
+#!/usr/bin/env python3
+"""Set up, open and test the beamlab workbook.
+
+Needs only Python 3.11 or newer; everything else is installed into a virtual
+environment, ``.venv/`` beside this file, the first time a command needs it.
+
+    python3 workbook.py open [--no-browser] [--port N]
+        Create or update .venv, then start JupyterLab on notebooks/00_index.ipynb.
+        The server listens on 127.0.0.1 only and asks for a random token, which
+        is part of the URL printed (and opened in the browser unless --no-browser).
+        Stop it with Ctrl-C.
+
+    python3 workbook.py test [pytest arguments...]
+        Create or update .venv, then run pytest on tests/ and, under nbval
+        (--nbval-lax), on every notebook in notebooks/. Jupyter, IPython and
+        matplotlib use a temporary home. Exits with pytest's exit code; collecting
+        no test at all (pytest's code 5) is a failure.
+
+    python3 workbook.py student [--backup]
+        Create or update .venv, then make the student edition (solutions removed)
+        in student/ with `python -m beamlab.student`. A notebook you edited there is
+        never overwritten: it is refused, or with --backup kept as a .bak file.
+
+The environment is reinstalled only when environment.txt or pyproject.toml have
+changed since the last successful install (a hash is kept in .venv).
+"""
+import sys
+
+MIN_PYTHON = (3, 11)
+
+if sys.version_info < MIN_PYTHON:
+    sys.exit(
+        "workbook.py needs Python %d.%d or newer; this is Python %s (%s).\n"
+        "Install a newer Python and run it as, e.g., python3.11 workbook.py ..."
+        % (MIN_PYTHON + (sys.version.split()[0], sys.executable))
+    )
+
+import argparse
+import hashlib
+import json
+import os
+import secrets
+import shutil
+import socket
+import subprocess
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent
+VENV = ROOT / ".venv"
+REQUIREMENTS = ROOT / "environment.txt"
+PYPROJECT = ROOT / "pyproject.toml"
+NOTEBOOKS = ROOT / "notebooks"
+INDEX_NOTEBOOK = "00_index.ipynb"
+SANITIZE_CFG = ROOT / "tests" / "nbval_sanitize.cfg"
+STAMP = VENV / "beamlab-install.sha256"
+
+# JupyterLab settings: no "be notified about news?" prompt, no update check.
+LAB_OVERRIDES = {
+    "@jupyterlab/apputils-extension:notification": {
+        "fetchNews": "false",
+        "checkForUpdates": False,
+    }
+}
+
+# Backend of the notebook kernels under test: the one JupyterLab uses, so that
+# static figures are inline PNGs. The pytest process itself uses Agg.
+KERNEL_MPLBACKEND = "module://matplotlib_inline.backend_inline"
+PYTEST_NO_TESTS_COLLECTED = 5
+
+
+# ----------------------------------------------------------------- helpers
+
+
+def say(message):
+    """Print a progress message of this script (not of the tools it runs)."""
+    print("[workbook] " + message, flush=True)
+
+
+def venv_bin(name):
+    """Path of an executable inside .venv."""
+    if os.name == "nt":
+        return VENV / "Scripts" / (name + ".exe")
+    return VENV / "bin" / name
+
+
+def run(cmd, **kwargs):
+    """Run a command, stopping this script with a clear message if it fails."""
+    result = subprocess.run([str(c) for c in cmd], **kwargs)
+    if result.returncode != 0:
+        sys.exit("[workbook] failed (exit code %d): %s" % (result.returncode, " ".join(map(str, cmd))))
+    return result
+
+
+def is_root():
+    """True when running as root (JupyterLab then needs --allow-root)."""
+    return hasattr(os, "geteuid") and os.geteuid() == 0
+
+
+# ------------------------------------------------------------- environment
+
+
+def install_hash():
+    """Hash of the files that define the environment (and of this Python's version)."""
+    digest = hashlib.sha256()
+    digest.update(("python %d.%d\n" % sys.version_info[:2]).encode())
+    for path in (REQUIREMENTS, PYPROJECT):
+        digest.update(path.name.encode() + b"\n" + path.read_bytes())
+    return digest.hexdigest()
+
+
+def venv_works():
+    """True when .venv has a Python that runs."""
+    python = venv_bin("python")
+    if not python.exists():
+        return False
+    return subprocess.run([str(python), "-c", "pass"]).returncode == 0
+
+
+def create_venv():
+    """Create .venv from scratch (a broken one is replaced)."""
+    if VENV.exists():
+        say("replacing the broken environment in %s" % VENV)
+        shutil.rmtree(VENV)
+    say("creating the Python environment in %s" % VENV)
+    result = subprocess.run([sys.executable, "-m", "venv", str(VENV)])
+    if result.returncode != 0 or not venv_works():
+        shutil.rmtree(VENV, ignore_errors=True)
+        sys.exit(
+            "[workbook] could not create %s with %s -m venv.\n"
+            "On Debian or Ubuntu, `apt-get install python3-venv` provides what is missing."
+            % (VENV, sys.executable)
+        )
+
+
+def install_packages():
+    """pip install environment.txt and the beamlab package (editable) into .venv."""
+    say("installing packages from %s and beamlab (editable); the first time takes a minute or two"
+        % REQUIREMENTS.name)
+    run([venv_bin("python"), "-m", "pip", "install", "--disable-pip-version-check",
+         "-r", REQUIREMENTS, "-e", ROOT], cwd=ROOT)
+
+
+def write_lab_overrides():
+    """Turn off JupyterLab's news and update notifications for this environment."""
+    settings = VENV / "share" / "jupyter" / "lab" / "settings"
+    settings.mkdir(parents=True, exist_ok=True)
+    path = settings / "overrides.json"
+    overrides = {}
+    if path.exists():
+        try:
+            overrides = json.loads(path.read_text(encoding="utf-8"))
+        except ValueError:
+            overrides = {}
+    overrides.update(LAB_OVERRIDES)
+    path.write_text(json.dumps(overrides, indent=2) + "\n", encoding="utf-8")
+
+
+def ensure_environment():
+    """Create .venv if needed and (re)install packages if their definition changed."""
+    if not venv_works():
+        create_venv()
+    wanted = install_hash()
+    installed = STAMP.read_text().strip() if STAMP.exists() else None
+    if installed == wanted:
+        say("environment up to date (%s)" % VENV)
+    else:
+        STAMP.unlink(missing_ok=True)
+        install_packages()
+        STAMP.write_text(wanted + "\n")
+    write_lab_overrides()
+
+
+# -------------------------------------------------------------------- open
+
+
+def free_port(first, tries=50):
+    """The first port from `first` on that can be bound on 127.0.0.1."""
+    for port in range(first, first + tries):
+        with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as sock:
+            try:
+                sock.bind(("127.0.0.1", port))
+            except OSError:
+                continue
+            return port
+    sys.exit("[workbook] no free port in %d-%d on 127.0.0.1; try --port" % (first, first + tries - 1))
+
+
+def lab_command(port, no_browser):
+    """The JupyterLab command line (the token is passed in the environment)."""
+    cmd = [
+        str(venv_bin("jupyter")), "lab",
+        "--ServerApp.ip=127.0.0.1",
+        "--ServerApp.port=%d" % port,
+        "--ServerApp.port_retries=0",
+        "--ServerApp.root_dir=%s" % NOTEBOOKS,
+        "--LabApp.default_url=/lab/tree/%s" % INDEX_NOTEBOOK,
+    ]
+    if no_browser:
+        cmd.append("--no-browser")
+    if is_root():
+        cmd.append("--allow-root")
+    return cmd
+
+
+def cmd_open(args):
+    """Start JupyterLab on the index notebook, on 127.0.0.1 with a token."""
+    ensure_environment()
+    if not (NOTEBOOKS / INDEX_NOTEBOOK).exists():
+        say("warning: %s does not exist yet" % (NOTEBOOKS / INDEX_NOTEBOOK))
+    port = free_port(args.port)
+    token = secrets.token_urlsafe(32)
+    env = dict(os.environ, JUPYTER_TOKEN=token, JUPYTER_PLATFORM_DIRS="1")
+    url = "http://127.0.0.1:%d/lab/tree/%s?token=%s" % (port, INDEX_NOTEBOOK, token)
+    say("starting JupyterLab on 127.0.0.1:%d (stop it with Ctrl-C). Open:" % port)
+    print("\n    %s\n" % url, flush=True)
+    cmd = lab_command(port, args.no_browser)
+    if os.name == "nt":
+        sys.exit(subprocess.run(cmd, env=env, cwd=NOTEBOOKS).returncode)
+    os.chdir(NOTEBOOKS)
+    os.execve(cmd[0], cmd, env)
+
+
+# -------------------------------------------------------------------- test
+
+
+def write_test_kernelspec(jupyter_path):
+    """A `python3` kernel of .venv's Python with the inline matplotlib backend.
+
+    It goes into JUPYTER_PATH, which Jupyter searches before the venv's own
+    share/jupyter (a kernelspec in JUPYTER_DATA_DIR would come after it).
+    """
+    kernel_dir = Path(jupyter_path) / "kernels" / "python3"
+    kernel_dir.mkdir(parents=True)
+    spec = {
+        "argv": [str(venv_bin("python")), "-Xfrozen_modules=off", "-m", "ipykernel_launcher",
+                 "-f", "{connection_file}"],
+        "display_name": "Python 3 (beamlab tests)",
+        "language": "python",
+        "env": {"MPLBACKEND": KERNEL_MPLBACKEND},
+    }
+    (kernel_dir / "kernel.json").write_text(json.dumps(spec, indent=2), encoding="utf-8")
+
+
+def test_environment(home):
+    """Environment variables for pytest: a throwaway home for Jupyter, IPython, matplotlib."""
+    home = Path(home)
+    env = dict(os.environ)
+    env.update(
+        HOME=str(home),
+        JUPYTER_CONFIG_DIR=str(home / "jupyter-config"),
+        JUPYTER_DATA_DIR=str(home / "jupyter-data"),
+        JUPYTER_PATH=str(home / "jupyter-path"),
+        JUPYTER_RUNTIME_DIR=str(home / "jupyter-runtime"),
+        JUPYTER_PLATFORM_DIRS="1",
+        IPYTHONDIR=str(home / "ipython"),
+        MPLCONFIGDIR=str(home / "matplotlib"),
+        MPLBACKEND="Agg",
+        PYTHONDONTWRITEBYTECODE="1",
+    )
+    write_test_kernelspec(env["JUPYTER_PATH"])
+    return env
+
+
+def pytest_command(extra_args):
+    """pytest on testpaths (tests/, notebooks/) with the notebooks under nbval."""
+    return [
+        str(venv_bin("python")), "-m", "pytest",
+        "--nbval-lax",
+        "--nbval-kernel-name=python3",
+        "--nbval-sanitize-with", str(SANITIZE_CFG),
+        *extra_args,
+    ]
+
+
+def cmd_test(pytest_args):
+    """Run the unit tests and the notebooks; exit with pytest's exit code."""
+    ensure_environment()
+    if not any(NOTEBOOKS.glob("*.ipynb")):
+        say("warning: no notebooks in %s" % NOTEBOOKS)
+    with tempfile.TemporaryDirectory(prefix="beamlab-test-home-") as home:
+        env = test_environment(home)
+        cmd = pytest_command(pytest_args)
+        say("running: " + " ".join(cmd))
+        code = subprocess.run(cmd, env=env, cwd=ROOT).returncode
+    if code == PYTEST_NO_TESTS_COLLECTED:
+        say("FAILED: pytest ran no tests (exit code 5: none collected, or all deselected)")
+    elif code != 0:
+        say("FAILED: pytest exit code %d" % code)
+    sys.exit(code)
+
+
+# ----------------------------------------------------------------- student
+
+
+def cmd_student(args):
+    """Make the student edition with beamlab.student, inside .venv."""
+    ensure_environment()
+    cmd = [str(venv_bin("python")), "-m", "beamlab.student"]
+    if args.backup:
+        cmd.append("--backup")
+    say("running: " + " ".join(cmd))
+    sys.exit(subprocess.run(cmd, cwd=ROOT).returncode)
+
+
+# -------------------------------------------------------------------- main
+
+
+def parse_args(argv):
+    """Parse the command line (see the module docstring)."""
+    parser = argparse.ArgumentParser(
+        prog="python3 workbook.py",
+        description="Set up, open and test the beamlab workbook.",
+    )
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    open_ = commands.add_parser("open", help="start JupyterLab on the workbook")
+    open_.add_argument("--no-browser", action="store_true", help="do not open a browser")
+    open_.add_argument("--port", type=int, default=8888,
+                       help="first port to try on 127.0.0.1 (default 8888)")
+    open_.set_defaults(func=cmd_open)
+
+    # Listed for the help text only: main() passes everything after `test` to pytest.
+    commands.add_parser("test", help="run the tests and the notebooks (nbval); "
+                        "further arguments go to pytest")
+
+    student = commands.add_parser("student", help="make the student edition")
+    student.add_argument("--backup", action="store_true",
+                         help="keep an edited student notebook as a .bak file, then rebuild it")
+    student.set_defaults(func=cmd_student)
+    return parser.parse_args(argv)
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        if argv[:1] == ["test"]:
+            cmd_test(argv[1:])  # pytest's own options must not meet argparse
+        else:
+            args = parse_args(argv)
+            args.func(args)
+    except KeyboardInterrupt:
+        sys.exit(130)
+
+
+if __name__ == "__main__":
+    main()
