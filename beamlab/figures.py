@@ -35,6 +35,7 @@ STYLE = {
     "lines.linewidth": 1.6,
     "figure.constrained_layout.use": True,
     "svg.hashsalt": "beamlab",
+    "mathtext.fontset": "dejavuserif",   # maths in the same serif as the text
 }
 
 #: One colour per mode number, the same in every chapter (mode 0 = rigid body).

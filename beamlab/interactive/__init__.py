@@ -6,7 +6,7 @@ position shows; the constructor builds the figure once (static artists, empty li
 :meth:`update`, and tests call it (or set a control's value) directly to check the figure's
 data, since nbval cannot see into widget outputs.
 
-One module per chapter: :mod:`.modes` (chapter 2), … Figures use the ipympl canvas (``%matplotlib widget`` is not needed: the canvas is made
+One module per chapter: :mod:`.testbed` (chapter 1), :mod:`.modes` (chapter 2), … Figures use the ipympl canvas (``%matplotlib widget`` is not needed: the canvas is made
 directly, so static figures in the same notebook stay inline PNGs).
 """
 from __future__ import annotations

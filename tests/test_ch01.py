@@ -1,0 +1,293 @@
+"""Chapter 1: material comparison (beamlab.materials), the explorer and the self-checks."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import beamlab
+from beamlab import materials as mat
+from beamlab import published
+from beamlab.exercises import ch01
+from beamlab.interactive.testbed import (FREQ_AXIS_HZ, LENGTH_RANGE_M, THICKNESS_RANGE_M,
+                                         MaterialExplorer, draw_testbed_diagram,
+                                         material_view_data)
+
+AL = "aluminium_6061"
+
+
+# --- materials ------------------------------------------------------------------------------
+
+def test_table_1_1_is_read_from_the_published_file():
+    t = published.load("hughes1992_table1_1")
+    rows = mat.table_1_1()
+    assert [m.key for m in rows] == [r["material"] for r in t.rows]
+    assert mat.material_keys() == ("aluminium_6061", "steel_302", "brass_ca230", "plexiglas")
+    for m, r in zip(rows, t.rows):
+        assert m.density == float(r["density"])
+        assert m.youngs_modulus == float(r["youngs_modulus"])
+        assert m.printed_wave_speed_m_s == float(r["sqrt_e_over_rho"])
+
+
+def test_wave_speed_reproduces_table_1_1_to_its_printed_rounding():
+    t = published.load("hughes1992_table1_1")
+    for m in mat.table_1_1():
+        printed = t.text("material", m.key, "sqrt_e_over_rho")
+        assert abs(m.wave_speed_m_s - float(printed)) <= published.half_unit(printed)
+        assert m.wave_speed_m_s == pytest.approx(math.sqrt(m.youngs_modulus / m.density))
+
+
+def test_thesis_material_matches_the_testbed(hughes):
+    al = mat.material(AL)
+    assert al.density == hughes.density and al.youngs_modulus == hughes.youngs_modulus
+    assert al.wave_speed_m_s == pytest.approx(hughes.wave_speed)
+
+
+def test_limit_roots_are_the_textbook_ones(clamped_free_kl, pinned_free_kl):
+    pinned, clamped = mat.limit_kl(6)
+    np.testing.assert_allclose(pinned, pinned_free_kl[:6], rtol=1e-10)
+    np.testing.assert_allclose(clamped, clamped_free_kl[:6], rtol=1e-10)
+    with pytest.raises(ValueError):
+        pinned[0] = 1.0          # read-only, shared through the cache
+
+
+def test_eq_1_1_is_eq_3_8_in_the_two_limits(hughes):
+    band = mat.frequency_band_hz(AL, hughes.thickness, hughes.length, 4)
+    sweep = beamlab.hub_inertia_sweep(hughes, [hughes.hub_inertia], 4)
+    np.testing.assert_allclose(band.pinned_hz, sweep.pinned_hz, rtol=1e-12)
+    np.testing.assert_allclose(band.clamped_hz, sweep.clamped_hz, rtol=1e-12)
+    # The real hub lies between the limits, and reproduces Table 3.1's calculated column.
+    hub = mat.hub_frequencies_hz(AL, hughes.thickness, hughes.length)
+    assert np.all(band.clamped_hz < hub) and np.all(hub < band.pinned_hz)
+    t = published.load("hughes1992_table3_1")
+    for i in range(1, 5):
+        assert hub[i - 1] == pytest.approx(t.value("mode", i, "f_calc_hz"), abs=0.01)
+
+
+def test_eq_1_1_scales_with_thickness_wave_speed_and_length():
+    base = mat.frequency_band_hz(AL, 1e-3, 1.0)
+    assert mat.frequency_band_hz(AL, 3e-3, 1.0).pinned_hz == pytest.approx(3 * base.pinned_hz)
+    assert mat.frequency_band_hz(AL, 1e-3, 2.0).clamped_hz == pytest.approx(
+        base.clamped_hz / 4)
+    steel = mat.frequency_band_hz("steel_302", 1e-3, 1.0)
+    ratio = mat.material("steel_302").wave_speed_m_s / mat.material(AL).wave_speed_m_s
+    assert steel.pinned_hz == pytest.approx(ratio * base.pinned_hz)
+
+
+def test_depth_does_not_change_the_limits_but_the_hub_frequencies(hughes):
+    deeper = hughes.replace(depth=2 * hughes.depth)
+    a = mat.hub_frequencies_hz(AL, hughes.thickness, hughes.length, base=hughes)
+    b = mat.hub_frequencies_hz(AL, hughes.thickness, hughes.length, base=deeper)
+    assert np.all(b > a)          # a heavier beam: the same hub is relatively lighter
+    assert mat.hub_frequencies_hz(AL, hughes.thickness, hughes.length,
+                                  hub_inertia=0.0) == pytest.approx(
+        mat.frequency_band_hz(AL, hughes.thickness, hughes.length).pinned_hz, rel=1e-9)
+
+
+def test_thickness_for_frequency_inverts_eq_1_1(hughes):
+    for limit in ("clamped", "pinned"):
+        w = mat.thickness_for_frequency_m(AL, hughes.length, 4, 50.0, limit)
+        band = mat.frequency_band_hz(AL, w, hughes.length)
+        assert getattr(band, f"{limit}_hz")[3] == pytest.approx(50.0, rel=1e-12)
+
+
+def test_mass_sag_and_the_lightest_material(hughes):
+    assert mat.beam_mass_kg(AL, hughes.thickness, hughes.length, hughes.depth) == \
+        pytest.approx(hughes.mass_per_length * hughes.length)
+    # Cantilever under its own weight about the stiff axis: q L^4 / (8 E I_z).
+    q = hughes.density * mat.STANDARD_GRAVITY * hughes.thickness * hughes.depth
+    iz = hughes.thickness * hughes.depth**3 / 12
+    assert mat.self_weight_sag_m(AL, hughes.length, hughes.depth) == pytest.approx(
+        q * hughes.length**4 / (8 * hughes.youngs_modulus * iz))
+    masses = {k: mat.mass_for_frequency_kg(k, 1.0, 0.1, 4, 50.0) for k in mat.material_keys()}
+    assert min(masses, key=masses.get) == AL
+
+
+@pytest.mark.parametrize("call, words", [
+    (lambda: mat.frequency_band_hz(AL, -1e-3, 1.0), ["thickness_m", "-0.001", "m"]),
+    (lambda: mat.frequency_band_hz(AL, 1e-3, 0.0), ["length_m", "0.0", "m"]),
+    (lambda: mat.frequency_band_hz(AL, 1e-3, float("nan")), ["length_m", "nan"]),
+    (lambda: mat.frequency_band_hz("wood", 1e-3, 1.0), ["material", "wood", "steel_302"]),
+    (lambda: mat.frequency_band_hz(AL, 1e-3, 1.0, n_modes=0), ["n_modes", "0"]),
+    (lambda: mat.wave_speed_m_s(-1.0, 1.0), ["youngs_modulus", "Pa"]),
+    (lambda: mat.self_weight_sag_m(AL, 1.0, "deep"), ["depth_m", "'deep'", "m"]),
+    (lambda: mat.thickness_for_frequency_m(AL, 1.0, 4, 50.0, "free"), ["limit", "free"]),
+    (lambda: mat.thickness_for_frequency_m(AL, 1.0, 0, 50.0), ["mode", "0"]),
+    (lambda: mat.thickness_for_frequency_m(AL, 1.0, 4, -5.0), ["freq_hz", "-5.0", "Hz"]),
+    (lambda: mat.hub_frequencies_hz(AL, 1e-3, 1.0, hub_inertia=-1.0),
+     ["hub_inertia", "-1.0", "kg m^2"]),
+])
+def test_bad_input_names_the_parameter_value_and_unit(call, words):
+    with pytest.raises(ValueError) as info:
+        call()
+    for word in words:
+        assert word in str(info.value)
+
+
+# --- explorer -------------------------------------------------------------------------------
+
+@pytest.fixture
+def explorer(hughes):
+    return MaterialExplorer(hughes)
+
+
+def _band_heights(ex):
+    return np.array([(b.get_y(), b.get_y() + b.get_height()) for b in ex.bands])
+
+
+def test_view_data_is_the_materials_computation(hughes):
+    v = material_view_data(hughes, "brass_ca230", 2e-3, 1.2)
+    band = mat.frequency_band_hz("brass_ca230", 2e-3, 1.2)
+    np.testing.assert_allclose(v.pinned_hz, band.pinned_hz)
+    np.testing.assert_allclose(v.hub_hz, mat.hub_frequencies_hz("brass_ca230", 2e-3, 1.2))
+    assert v.depth_m == hughes.depth and v.hub_inertia == hughes.hub_inertia
+
+
+def test_explorer_starts_on_the_thesis_beam(explorer, hughes):
+    m = beamlab.modes(hughes, 4)
+    np.testing.assert_allclose(explorer.line_hub.get_ydata(), m.freq_hz[1:])
+    band = mat.frequency_band_hz(AL, hughes.thickness, hughes.length)
+    np.testing.assert_allclose(_band_heights(explorer),
+                               np.column_stack([band.clamped_hz, band.pinned_hz]))
+    assert explorer.material_menu.value == AL
+    assert explorer.thickness_slider.value == pytest.approx(hughes.thickness * 1e3)
+    assert explorer.length_slider.value == pytest.approx(hughes.length)
+    assert "37.0 Hz" in explorer.readout.value
+    assert explorer.target_line.get_ydata()[0] == 50.0
+    assert explorer.nyquist_line.get_ydata()[0] == hughes.sample_rate_hz / 2
+
+
+def test_thickness_slider_scales_the_limits_in_proportion(explorer, hughes):
+    before = _band_heights(explorer)
+    pinned0 = explorer.line_pinned.get_ydata().copy()
+    explorer.thickness_slider.value = 2 * hughes.thickness * 1e3     # what a student does
+    np.testing.assert_allclose(_band_heights(explorer), 2 * before, rtol=1e-9)
+    np.testing.assert_allclose(explorer.line_pinned.get_ydata(), 2 * pinned0, rtol=1e-9)
+    # The hub frequencies rise too, by less than double: the thicker beam makes the hub
+    # relatively lighter, so the modes move towards the pinned-free end.
+    hub = explorer.line_hub.get_ydata()
+    assert np.all(hub > 1.9 * beamlab.modes(hughes, 4).freq_hz[1:])
+    assert explorer.view.thickness_m == pytest.approx(2 * hughes.thickness)
+
+
+def test_length_and_material_controls(explorer, hughes):
+    explorer.length_slider.value = 2 * 0.75
+    np.testing.assert_allclose(explorer.line_clamped.get_ydata(),
+                               mat.frequency_band_hz(AL, hughes.thickness, 1.5).clamped_hz)
+    explorer.material_menu.value = "plexiglas"
+    expected = mat.frequency_band_hz("plexiglas", hughes.thickness, 1.5)
+    np.testing.assert_allclose(explorer.line_pinned.get_ydata(), expected.pinned_hz)
+    assert "Plexiglas" in explorer.ax.get_title()
+    # Mass and sag, relative to the thesis beam.
+    mass_ratio = explorer.bar_lines[0].get_xdata()[1]
+    assert mass_ratio == pytest.approx(explorer.view.mass_kg / explorer.reference.mass_kg)
+    sag_ratio = explorer.bar_lines[1].get_xdata()[1]
+    assert sag_ratio == pytest.approx(
+        (1.5 / hughes.length) ** 4 * mat.material(AL).wave_speed_m_s ** 2
+        / mat.material("plexiglas").wave_speed_m_s ** 2)
+
+
+def test_reset_button_returns_to_the_thesis_beam(explorer, hughes):
+    explorer.material_menu.value = "steel_302"
+    explorer.thickness_slider.value = 5.0
+    explorer.length_slider.value = 0.8
+    explorer.reset_button.click()
+    np.testing.assert_allclose(explorer.line_hub.get_ydata(), beamlab.modes(hughes, 4).freq_hz[1:])
+
+
+def test_slider_ranges_stay_on_the_frequency_axis(explorer):
+    s = explorer.thickness_slider
+    assert 10 ** s.min == pytest.approx(THICKNESS_RANGE_M[0] * 1e3, rel=0.03)
+    assert 10 ** s.max == pytest.approx(THICKNESS_RANGE_M[1] * 1e3, rel=0.03)
+    for key, w, length in (("plexiglas", 10 ** s.min * 1e-3, LENGTH_RANGE_M[1]),
+                           (AL, 10 ** s.max * 1e-3, LENGTH_RANGE_M[0])):
+        v = explorer.update(key, w, length)
+        assert FREQ_AXIS_HZ[0] < v.clamped_hz[0] and v.pinned_hz[-1] < FREQ_AXIS_HZ[1]
+
+
+def test_invalid_position_shows_in_the_figure_and_does_not_raise(explorer):
+    assert explorer.update(AL, -1e-3, 1.0) is None
+    assert explorer.error_text.get_visible()
+    assert "thickness_m" in explorer.error_text.get_text()
+    assert not any(b.get_visible() for b in explorer.bands)
+    assert not explorer.line_hub.get_visible()
+    assert "cannot show" in explorer.readout.value
+    view = explorer.update(AL, 1e-3, 1.0)            # and it recovers
+    assert view is not None and not explorer.error_text.get_visible()
+    assert all(b.get_visible() for b in explorer.bands) and explorer.line_hub.get_visible()
+
+
+def test_block_diagram_draws_the_gain_chain(hughes):
+    from beamlab import figures
+    fig, ax = figures.new_figure(figsize=(9, 4))
+    draw_testbed_diagram(ax, hughes)
+    texts = " ".join(t.get_text() for t in ax.texts)
+    for word in ("12-bit D/A", "potentiometer", "signal conditioner", "1333", "204.8",
+                 "3.183", "500 Hz"):
+        assert word in texts
+    figures.figure_to_png(fig)
+
+
+# --- self-checks ----------------------------------------------------------------------------
+
+def _solutions(hughes):
+    chain = beamlab.gain_chain(hughes)
+    from scipy.optimize import brentq
+    w50 = brentq(lambda w: mat.hub_frequencies_hz(AL, w, hughes.length)[3] - 50.0, 1e-3, 3e-3,
+                 xtol=1e-14)
+    return {
+        ch01.check_corner_frequency: 1 / (2 * math.pi * hughes.electrical_time_constant_s),
+        ch01.check_strain_resolution: 1e6 * hughes.gauge_half_depth / abs(chain.curvature_to_ad),
+        ch01.check_mass_ratio: (8028 / 2713) * (5041.3 / 4937.3),
+        ch01.check_lightest_material: "aluminium_6061",
+        ch01.check_fourth_frequency: beamlab.modes(hughes, 4).freq_hz[4],
+        ch01.check_thickness_for_50hz: 1e3 * w50,
+    }
+
+
+def test_right_answers_pass_and_placeholders_are_not_done(hughes):
+    for check, answer in _solutions(hughes).items():
+        assert check(answer).ok is True, check.__name__
+        res = check(...)
+        assert res.ok is None and "not done yet" in res.message
+        assert check(None).ok is None
+
+
+def test_the_checks_reproduce_the_thesis_numbers():
+    # sec. 1.4.1's published resolutions follow from the same gain chain the checks use.
+    p = beamlab.testbed("hughes1992")
+    t = published.load("hughes1992_text")
+    res_deg = math.degrees(1 / beamlab.gain_chain(p).angle_to_ad)
+    assert abs(res_deg - t.value("quantity", "hub_angle_resolution_deg", "value")) <= \
+        published.half_unit(t.text("quantity", "hub_angle_resolution_deg", "value"))
+
+
+@pytest.mark.parametrize("check, answer, words", [
+    (ch01.check_corner_frequency, 500.0, ["rad/s", "500 Hz bandwidth", "2π"]),
+    (ch01.check_corner_frequency, 40.0, ["too small"]),
+    (ch01.check_strain_resolution, 3.5223e-7, ["microstrain", "10⁶"]),
+    (ch01.check_strain_resolution, 0.3522 * 1333, ["conditioner", "1333"]),
+    (ch01.check_strain_resolution, 1e6 / 2395.3, ["curvature", "d/2"]),
+    (ch01.check_strain_resolution, 0.3522 * 0.79375 / 0.8438, ["surface", "eq. 3.30"]),
+    (ch01.check_mass_ratio, 8028 / 2713, ["density ratio alone"]),
+    (ch01.check_mass_ratio, 1 / 3.0214, ["aluminium over steel"]),
+    (ch01.check_lightest_material, "plexiglas", ["least dense", "heavier"]),
+    (ch01.check_lightest_material, "wood", ["not one of"]),
+    (ch01.check_fourth_frequency, 36.8735, ["clamped-free limit"]),
+    (ch01.check_fourth_frequency, 54.370, ["pinned-free limit"]),
+    (ch01.check_fourth_frequency, 35.4, ["measured", "Table 3.1"]),
+    (ch01.check_fourth_frequency, 19.0566, ["mode 3", "freq_hz[4]"]),
+    (ch01.check_fourth_frequency, 2 * math.pi * 36.9936, ["rad/s"]),
+    (ch01.check_fourth_frequency, "37 Hz", ["one number"]),
+    (ch01.check_thickness_for_50hz, 2.15263, ["clamped-free estimate"]),
+    (ch01.check_thickness_for_50hz, 1.45991, ["pinned-free estimate"]),
+    (ch01.check_thickness_for_50hz, 2.14316e-3, ["metres where millimetres"]),
+])
+def test_typical_slips_get_specific_messages(check, answer, words):
+    res = check(answer)
+    assert res.ok is False
+    text = res.message
+    for word in words:
+        assert word in text, (word, text)
+    assert res.hint
