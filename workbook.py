@@ -195,6 +195,10 @@ def lab_command(port, no_browser):
         "--ServerApp.port_retries=0",
         "--ServerApp.root_dir=%s" % NOTEBOOKS,
         "--LabApp.default_url=/lab/tree/%s" % INDEX_NOTEBOOK,
+        # TCP_NODELAY on kernel websockets: ~35 ms less per widget round trip
+        # (see beamlab/labserver.py).
+        "--ServerApp.kernel_websocket_connection_class="
+        "beamlab.labserver.NoDelayConnection",
     ]
     if no_browser:
         cmd.append("--no-browser")

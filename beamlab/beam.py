@@ -104,6 +104,15 @@ def _bc_matrix(kl: float, inertia_ratio: float) -> np.ndarray:
     ])
 
 
+@lru_cache(maxsize=64)
+def _gauss_legendre(n_points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss–Legendre nodes and weights on [−1, 1] (cached: building them is O(n³))."""
+    nodes, weights = np.polynomial.legendre.leggauss(n_points)
+    nodes.setflags(write=False)
+    weights.setflags(write=False)
+    return nodes, weights
+
+
 def _basis(kl: np.ndarray, xi: np.ndarray, derivative: int) -> np.ndarray:
     """d^m/dξ^m of [sin λξ, cos λξ, e^{−λξ}, e^{−λ(1−ξ)}] divided by λ^m; shape (4, n, nx)."""
     lam = kl[:, None]
@@ -215,7 +224,7 @@ class Modes:
         quadrature: diagonal (= a_i) by orthogonality, identity for ``unit_modal_mass``."""
         L = self.params.length
         n_points = n_points or int(2 * self.kl[-1]) + 64
-        nodes, weights = np.polynomial.legendre.leggauss(n_points)
+        nodes, weights = _gauss_legendre(n_points)
         x = 0.5 * L * (nodes + 1.0)
         phi = self.shape(x)
         slope = self.slope_at_hub()
@@ -267,7 +276,7 @@ def modes(params: Testbed, n: int, normalisation: str = "unit_modal_mass") -> Mo
         coeffs[i] = np.linalg.svd(_bc_matrix(lam, mu))[2][-1]
 
     # Normalise with the weighted norm of eq. 3.11 (Gauss–Legendre on [0, L]).
-    nodes, weights = np.polynomial.legendre.leggauss(int(2 * kl_flex[-1]) + 64)
+    nodes, weights = _gauss_legendre(int(2 * kl_flex[-1]) + 64)
     xi = 0.5 * (nodes + 1.0)
     phi = np.einsum("nj,jnx->nx", coeffs, _basis(kl_flex, xi, 0))
     at_hub = lambda m: np.einsum("nj,jn->n", coeffs, _basis(kl_flex, np.zeros(1), m)[:, :, 0])

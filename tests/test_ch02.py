@@ -63,22 +63,34 @@ def test_view_data_limits():
 def test_explorer_slider_updates_the_figure():
     """Moving the slider changes the plotted shape and the frequency marker."""
     e = HubInertiaExplorer(P)
-    y0 = e.line_shape.get_ydata().copy()
-    e.slider.value = 10.0
+    fig = e.widget
+    y0 = list(fig.series["shape"]["y"])
+    fig.set_value("hub_inertia", 10.0)
+    assert fig.last_error is None
     expected = beamlab.modes(P.replace(hub_inertia=10.0), 4, "unit_tip")
-    np.testing.assert_allclose(e.line_shape.get_ydata(), expected.shape(e.view.x)[1],
-                               rtol=1e-12, atol=1e-12)
-    assert not np.allclose(e.line_shape.get_ydata(), y0)
-    assert e.point.get_ydata()[0] == pytest.approx(expected.freq_hz[1], rel=1e-12)
-    assert list(e.freq_artists["marker"].get_xdata()) == [10.0, 10.0]
-    assert f"{expected.freq_hz[1]:.3f} Hz" in e.readout.value
+    np.testing.assert_allclose(fig.series["shape"]["y"], expected.shape(e.view.x)[1],
+                               rtol=0, atol=1e-5)   # sent rounded to 6 digits of the largest
+    assert not np.allclose(fig.series["shape"]["y"], y0)
+    assert fig.series["point"]["y"][0] == pytest.approx(expected.freq_hz[1], rel=1e-5)
+    assert fig.series["marker"]["x"] == [10.0]
+    assert f"{expected.freq_hz[1]:.3f} Hz" in fig.text
+    assert fig.values["hub_inertia"] == 10.0 and fig.seq == 1
 
 
 def test_explorer_mode_selector():
-    """Choosing mode 3 plots mode 3 and its limits."""
+    """Choosing mode 3 plots mode 3 and its limits; an unknown mode is refused."""
     e = HubInertiaExplorer(P)
-    e.mode_buttons.value = 3
+    e.widget.set_value("mode", 3)
     assert e.view.mode == 3
     m = beamlab.modes(P, 4, "unit_tip")
-    np.testing.assert_allclose(e.line_shape.get_ydata(), m.shape(e.view.x)[3], atol=1e-12)
-    assert "mode 3" in e.ax_shape.get_title()
+    np.testing.assert_allclose(e.widget.series["shape"]["y"], m.shape(e.view.x)[3], atol=1e-5)
+    assert "mode 3" in e.widget.titles["0"]
+    with pytest.raises(ValueError, match="mode"):
+        e.widget.set_value("mode", 9)
+
+
+def test_slider_values_are_clamped_to_its_range():
+    """A value beyond the slider's end is clamped, not an error."""
+    e = HubInertiaExplorer(P)
+    e.widget.set_value("hub_inertia", 1e9)
+    assert e.widget.values["hub_inertia"] == HUB_INERTIA_RANGE[1]

@@ -6,10 +6,9 @@ from functools import lru_cache
 
 import numpy as np
 
-from .. import figures
+from .. import figures, live
 from ..beam import hub_inertia_sweep, modes
 from ..params import Testbed
-from . import widget_figure
 
 __all__ = ["HUB_INERTIA_RANGE", "HubInertiaView", "hub_inertia_view_data", "HubInertiaExplorer"]
 
@@ -65,65 +64,60 @@ class HubInertiaExplorer:
     """
 
     def __init__(self, params: Testbed, n_modes: int = 4):
-        import ipywidgets as w
-
         self.params, self.n_modes = params, n_modes
         lo, hi = HUB_INERTIA_RANGE
         self.sweep = hub_inertia_sweep(params, np.logspace(np.log10(lo), np.log10(hi), 181),
                                        n_modes)
-        self.fig, (self.ax_shape, self.ax_freq) = widget_figure((8.6, 3.5), ncols=2)
-        ax = self.ax_shape
-        (self.line_pinned,) = ax.plot([], [], ls=":", color="0.35", label="pinned-free limit")
-        (self.line_clamped,) = ax.plot([], [], ls="--", color="0.35", label="clamped-free limit")
-        (self.line_shape,) = ax.plot([], [], lw=2.2, label="this hub inertia")
-        ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
-        ax.set_xlim(0.0, params.length)
-        ax.set_ylim(-1.6, 1.6)
-        ax.set_xlabel("distance from the hub $x$ (m)")
-        ax.set_ylabel(r"$\phi_i(x)/\phi_i(L)$")
-        ax.legend(loc="lower left")
-        self.freq_artists = figures.plot_frequency_sweep(self.sweep, self.ax_freq,
-                                                         modes=range(1, n_modes + 1),
-                                                         marker_inertia=params.hub_inertia)
-        (self.point,) = self.ax_freq.plot([], [], "o", color="0.1", ms=6, zorder=5)
-        self.ax_freq.set_title("frequencies between the two limits")
-        self.ax_freq.legend(loc="upper right", fontsize=7)
+        base = {"zero": live.hline(0.0, panel=0, color="#999999", width=0.8)}
+        for i in range(1, n_modes + 1):
+            colour = figures.MODE_COLOURS[i]
+            base[f"f{i}"] = live.line(self.sweep.hub_inertia, self.sweep.freq_hz[:, i - 1],
+                                      panel=1, color=colour, label=f"mode {i}")
+            base[f"pinned{i}"] = live.hline(self.sweep.pinned_hz[i - 1], panel=1, color=colour,
+                                            dash=live.DOTTED, nolimits=False)
+            base[f"clamped{i}"] = live.hline(self.sweep.clamped_hz[i - 1], panel=1,
+                                             color=colour, dash=live.DASHED, nolimits=False)
+        panels = [
+            live.panel((0.0, 0.0, 0.5, 1.0), xlabel="distance from the hub x (m)",
+                       ylabel="φᵢ(x) / φᵢ(L)", xlim=(0.0, params.length), ylim=(-1.6, 1.6),
+                       legend="lower left"),
+            live.panel((0.5, 0.0, 1.0, 1.0), title="frequencies between the two limits",
+                       xlabel="hub inertia Iₕ (kg m²)", ylabel="natural frequency (Hz)",
+                       xscale="log", yscale="log", xlim=(lo, hi), legend="none"),
+        ]
+        controls = [
+            live.logslider("hub_inertia", "hub inertia", lo, hi, params.hub_inertia,
+                           unit="kg m²"),
+            live.toggle("mode", "mode", [(str(i), i) for i in range(1, n_modes + 1)], 1),
+        ]
+        self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
+                                      width=860, height=340)
 
-        self.slider = w.FloatLogSlider(value=params.hub_inertia, base=10, min=np.log10(lo),
-                                       max=np.log10(hi), step=0.02,
-                                       description="hub inertia",
-                                       readout_format=".2e", continuous_update=True,
-                                       layout=w.Layout(width="480px"))
-        self.mode_buttons = w.ToggleButtons(options=[(str(i), i) for i in range(1, n_modes + 1)],
-                                            value=1, description="mode",
-                                            style={"button_width": "40px"})
-        self.readout = w.HTML()
-        self.slider.observe(self._on_change, names="value")
-        self.mode_buttons.observe(self._on_change, names="value")
-        self.widget = w.VBox([w.HBox([self.slider, w.HTML("kg m²")]), self.mode_buttons,
-                              self.readout, self.fig.canvas])
-        self.update(params.hub_inertia, 1)
+    def _on_change(self, values: dict) -> dict:
+        return self.update(values["hub_inertia"], values["mode"])
 
-    def _on_change(self, _change=None) -> None:
-        self.update(self.slider.value, self.mode_buttons.value)
-
-    def update(self, hub_inertia: float, mode: int) -> HubInertiaView:
-        """Show ``mode`` at ``hub_inertia`` [kg·m²]; returns the data shown."""
+    def update(self, hub_inertia: float, mode: int) -> dict:
+        """Show ``mode`` at ``hub_inertia`` [kg·m²]; returns the figure's changes."""
         view = hub_inertia_view_data(self.params, hub_inertia, mode, self.n_modes)
-        colour = figures.MODE_COLOURS[mode]
-        self.line_shape.set_data(view.x, view.shape)
-        self.line_shape.set_color(colour)
-        self.line_pinned.set_data(view.x, view.pinned_shape)
-        self.line_clamped.set_data(view.x, view.clamped_shape)
-        self.ax_shape.set_title(f"mode {mode}: {view.freq_hz:.2f} Hz "
-                                f"(pinned {view.pinned_hz:.2f}, clamped {view.clamped_hz:.2f})")
-        self.freq_artists["marker"].set_xdata([hub_inertia, hub_inertia])
-        self.point.set_data([hub_inertia], [view.freq_hz])
-        where = (view.freq_hz - view.clamped_hz) / (view.pinned_hz - view.clamped_hz)
-        self.readout.value = (f"I<sub>h</sub> = {hub_inertia:.3g} kg m², I<sub>h</sub>/(ρL³/3) "
-                              f"= {hub_inertia / self.params.beam_inertia:.3g}: mode {mode} "
-                              f"at {view.freq_hz:.3f} Hz, {where:.0%} of the way from the "
-                              "clamped-free to the pinned-free frequency")
-        self.fig.canvas.draw_idle()
         self.view = view
-        return view
+        colour = figures.MODE_COLOURS[mode]
+        where = (view.freq_hz - view.clamped_hz) / (view.pinned_hz - view.clamped_hz)
+        return {
+            "series": {
+                "pinned": live.line(view.x, view.pinned_shape, color="#595959",
+                                    dash=live.DOTTED, label="pinned-free limit"),
+                "clamped": live.line(view.x, view.clamped_shape, color="#595959",
+                                     dash=live.DASHED, label="clamped-free limit"),
+                "shape": live.line(view.x, view.shape, color=colour, width=2.4,
+                                   label="this hub inertia"),
+                "marker": live.vline(hub_inertia, panel=1, color="#333333"),
+                "point": live.scatter([hub_inertia], [view.freq_hz], panel=1, color="#1a1a1a",
+                                      size=5, z=5),
+            },
+            "titles": {0: f"mode {mode}: {view.freq_hz:.2f} Hz (pinned {view.pinned_hz:.2f}, "
+                          f"clamped {view.clamped_hz:.2f})"},
+            "text": (f"I<sub>h</sub> = {hub_inertia:.3g} kg m², I<sub>h</sub>/(ρL³/3) = "
+                     f"{hub_inertia / self.params.beam_inertia:.3g}: mode {mode} at "
+                     f"{view.freq_hz:.3f} Hz, {where:.0%} of the way from the clamped-free to "
+                     "the pinned-free frequency (dotted: pinned-free, dashed: clamped-free)"),
+        }

@@ -1,0 +1,310 @@
+"""LiveFigure: interactive figures drawn in the browser, computed in the kernel.
+
+Why: an ipympl figure re-rendered as a PNG on every slider move takes 125–170 ms from key
+press to pixels on this kind of machine; drawing in the browser from a few arrays of numbers
+takes a small fraction of that. The kernel keeps all the computing (the model, the design, the
+simulation); the browser only draws lines, markers, bands and text on a canvas with the same
+look as the workbook's static matplotlib figures (serif text, light grid, left and bottom
+spines, the mode colours of :data:`beamlab.figures.MODE_COLOURS`).
+
+How: a :class:`LiveFigure` is one widget holding its controls (sliders, log sliders, toggle
+buttons, dropdowns, check boxes, buttons) and its figure. Moving a control sends the value
+to the kernel; the widget calls its ``on_change(values)`` function, which returns what
+changed (series, panel titles, a text line, a status banner), and sends that back in one
+message. At most one request is in flight: values that arrive meanwhile replace each other,
+so dragging never queues up stale work. Static parts of the figure (``base_series``) are
+sent once.
+
+Explorers are written as: a pure ``*_data`` function; a constructor that builds the
+LiveFigure with its static series; an ``update(**values)`` that turns data into series.
+Tests call :meth:`LiveFigure.set_value` and read :attr:`LiveFigure.series`.
+"""
+from __future__ import annotations
+
+import math
+import time
+import traceback
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+import anywidget
+import numpy as np
+import traitlets
+
+__all__ = ["LiveFigure", "panel", "line", "scatter", "vline", "hline", "band", "hspan",
+           "rect", "text", "slider", "logslider", "toggle", "dropdown", "checkbox", "button",
+           "DASHED", "DOTTED", "DASHDOT"]
+
+_HERE = Path(__file__).resolve().parent
+DASHED, DOTTED, DASHDOT = [6, 4], [1.5, 3], [7, 3, 1.5, 3]
+
+
+def _numbers(values, digits: int = 6) -> list:
+    """A JSON-safe list of floats to ``digits`` significant digits (far finer than a pixel;
+    short numbers keep the messages small): NaN and ±inf become None (JSON has neither)."""
+    arr = np.asarray(values, dtype=float).ravel()
+    finite = np.isfinite(arr)
+    if finite.any():
+        scale = np.max(np.abs(arr[finite]))
+        if scale > 0:
+            arr = np.round(arr, int(digits - 1 - np.floor(np.log10(scale))))
+    out = arr.tolist()
+    if not np.isfinite(arr).all():
+        out = [v if math.isfinite(v) else None for v in out]
+    return out
+
+
+def _series(kind: str, panel: int, **kw) -> dict:
+    out = {"kind": kind, "panel": int(panel)}
+    for key, value in kw.items():
+        if value is None:
+            continue
+        if key in ("x", "y", "x2", "y2"):
+            value = _numbers(value)
+        out[key] = value
+    return out
+
+
+# --- series ---------------------------------------------------------------------------------
+
+def line(x, y, panel: int = 0, color: str = "#222222", width: float = 1.6, dash=None,
+         label: str | None = None, marker: str | None = None, size: float | None = None,
+         alpha: float | None = None, z: float | None = None, nolimits: bool | None = None) -> dict:
+    """A polyline (NaN breaks it); ``dash`` e.g. :data:`DASHED`."""
+    return _series("line", panel, x=x, y=y, color=color, width=width, dash=dash, label=label,
+                   marker=marker, size=size, alpha=alpha, z=z, nolimits=nolimits)
+
+
+def scatter(x, y, panel: int = 0, color: str = "#222222", marker: str = "o", size: float = 4,
+            label: str | None = None, markerfill: str | None = None, edge: str | None = None,
+            z: float | None = None) -> dict:
+    """Markers: ``"o"`` circle, ``"D"`` diamond, ``"s"`` square, ``"x"`` cross."""
+    return _series("scatter", panel, x=x, y=y, color=color, marker=marker, size=size,
+                   label=label, markerfill=markerfill, edge=edge, z=z)
+
+
+def vline(x, panel: int = 0, color: str = "#333333", width: float = 1.0, dash=None,
+          label: str | None = None, z: float | None = None) -> dict:
+    """Vertical lines at each x (they do not set the axis limits)."""
+    return _series("vline", panel, x=np.atleast_1d(x), color=color, width=width, dash=dash,
+                   label=label, z=z)
+
+
+def hline(y, panel: int = 0, color: str = "#333333", width: float = 1.0, dash=None,
+          label: str | None = None, z: float | None = None, nolimits: bool = True) -> dict:
+    """Horizontal lines at each y."""
+    return _series("hline", panel, y=np.atleast_1d(y), color=color, width=width, dash=dash,
+                   label=label, z=z, nolimits=nolimits)
+
+
+def band(x, y_low, y_high, panel: int = 0, color: str = "#1f5fa8", alpha: float = 0.2,
+         label: str | None = None, z: float | None = -1) -> dict:
+    """A filled band between two curves."""
+    return _series("band", panel, x=x, y=y_low, y2=y_high, fill=color, color=color,
+                   alpha=alpha, label=label, z=z)
+
+
+def hspan(y_low, y_high, panel: int = 0, color: str = "#1f5fa8", alpha: float = 0.12,
+          label: str | None = None, z: float | None = -2) -> dict:
+    """Horizontal stripes across the panel, e.g. the ±90° band of a phase plot."""
+    return _series("hspan", panel, y=np.atleast_1d(y_low), y2=np.atleast_1d(y_high),
+                   fill=color, color=color, alpha=alpha, label=label, z=z, nolimits=True)
+
+
+def rect(x0, x1, y0, y1, panel: int = 0, color: str = "#1f5fa8", colors=None,
+         alpha: float = 0.3, edge: str | None = None, label: str | None = None,
+         z: float | None = -1) -> dict:
+    """Boxes [x0[i], x1[i]] × [y0[i], y1[i]]; ``colors`` one fill per box."""
+    return _series("rect", panel, x=x0, x2=x1, y=y0, y2=y1, fill=color, color=color,
+                   colors=list(colors) if colors is not None else None, alpha=alpha,
+                   edge=edge, label=label, z=z)
+
+
+def text(x, y, strings, panel: int = 0, color: str = "#222222", size: float = 11,
+         align: str = "left", dx: float = 0, dy: float = 0, z: float | None = 5) -> dict:
+    """Text at data coordinates."""
+    return _series("text", panel, x=np.atleast_1d(x), y=np.atleast_1d(y),
+                   text=[str(s) for s in np.atleast_1d(strings)], color=color, size=size,
+                   align=align, dx=dx, dy=dy, z=z)
+
+
+def panel(rect=(0.0, 0.0, 1.0, 1.0), title: str = "", xlabel: str = "", ylabel: str = "",
+          xscale: str = "linear", yscale: str = "linear", xlim=None, ylim=None,
+          xticks=None, yticks=None, legend: str = "upper right", margin: Mapping | None = None,
+          grid: bool = True) -> dict:
+    """One axes: ``rect`` = (x0, y0, x1, y1) as fractions of the figure, top-left origin.
+
+    ``xticks``/``yticks``: explicit ``[(value, label), …]``; ``legend``: ``"upper right"``,
+    ``"upper left"``, ``"lower left"``, ``"lower right"`` or ``"none"``.
+    """
+    for name, scale in (("xscale", xscale), ("yscale", yscale)):
+        if scale not in ("linear", "log"):
+            raise ValueError(f"{name} = {scale!r}: choose 'linear' or 'log'")
+    axis = lambda label, scale, lim, ticks: {  # noqa: E731
+        k: v for k, v in (("label", label), ("scale", scale),
+                          ("lim", None if lim is None else [float(lim[0]), float(lim[1])]),
+                          ("ticks", None if ticks is None else [[float(v), str(t)]
+                                                                for v, t in ticks]))
+        if v is not None}
+    out = {"rect": [float(v) for v in rect], "title": title, "legend": legend, "grid": grid,
+           "x": axis(xlabel, xscale, xlim, xticks), "y": axis(ylabel, yscale, ylim, yticks)}
+    if margin:
+        out["margin"] = dict(margin)
+    return out
+
+
+# --- controls -------------------------------------------------------------------------------
+
+def slider(name: str, label: str, min: float, max: float, value: float, step: float | None = None,
+           unit: str = "", digits: int = 3) -> dict:
+    """A linear slider (arrow keys move it by ``step``)."""
+    if not min < max or not min <= value <= max:
+        raise ValueError(f"slider {name!r}: need min < max and min ≤ value ≤ max, got "
+                         f"{min!r}, {max!r}, {value!r}")
+    return {"name": name, "kind": "slider", "label": label, "min": float(min), "max": float(max),
+            "value": float(value), "step": "any" if step is None else float(step), "unit": unit,
+            "digits": digits}
+
+
+def logslider(name: str, label: str, min: float, max: float, value: float,
+              step_decades: float = 0.02, unit: str = "") -> dict:
+    """A slider on a log scale (``step_decades`` per arrow key)."""
+    if not 0 < min < max or not min <= value <= max:
+        raise ValueError(f"logslider {name!r}: need 0 < min < max and min ≤ value ≤ max, got "
+                         f"{min!r}, {max!r}, {value!r}")
+    return {"name": name, "kind": "logslider", "label": label, "min": float(min),
+            "max": float(max), "value": float(value), "step": float(step_decades), "unit": unit}
+
+
+def toggle(name: str, label: str, options, value) -> dict:
+    """Toggle buttons, one pressed: ``options`` = [(label, value), …]."""
+    options = [[str(lbl), v] for lbl, v in options]
+    if value not in [v for _, v in options]:
+        raise ValueError(f"toggle {name!r}: value {value!r} is not among the options")
+    return {"name": name, "kind": "toggle", "label": label, "options": options, "value": value}
+
+
+def dropdown(name: str, label: str, options, value) -> dict:
+    """A dropdown: ``options`` = [(label, value), …]."""
+    spec = toggle(name, label, options, value)
+    spec["kind"] = "dropdown"
+    return spec
+
+
+def checkbox(name: str, label: str, value: bool = False) -> dict:
+    return {"name": name, "kind": "checkbox", "label": label, "value": bool(value)}
+
+
+def button(name: str, text: str) -> dict:
+    """A push button: its value counts the clicks."""
+    return {"name": name, "kind": "button", "label": "", "text": text, "value": 0}
+
+
+class LiveFigure(anywidget.AnyWidget):
+    """Controls plus a browser-drawn figure; the kernel computes, the browser draws.
+
+    Parameters
+    ----------
+    panels : list of dict
+        From :func:`panel`.
+    controls : list of dict
+        From :func:`slider`, :func:`logslider`, :func:`toggle`, :func:`dropdown`,
+        :func:`checkbox`, :func:`button`.
+    on_change : callable
+        ``on_change(values) -> dict`` with any of ``series`` (id → series dict), ``titles``
+        (panel index → str), ``text`` (an HTML line under the controls) and ``status`` (a red
+        banner over the figure; ``""`` for none). Called once at construction.
+    base_series : dict, optional
+        Static series (id → series dict), sent once.
+    width, height : int
+        Figure size in CSS pixels.
+    """
+
+    _esm = _HERE / "live.js"
+    _css = _HERE / "live.css"
+    figure = traitlets.Dict().tag(sync=True)
+    controls = traitlets.List().tag(sync=True)
+    values = traitlets.Dict().tag(sync=True)
+    base_series = traitlets.Dict().tag(sync=True)
+    series = traitlets.Dict().tag(sync=True)
+    titles = traitlets.Dict().tag(sync=True)
+    text = traitlets.Unicode("").tag(sync=True)
+    status = traitlets.Unicode("").tag(sync=True)
+    seq = traitlets.Int(0).tag(sync=True)
+    kernel_ms = traitlets.Float(0.0).tag(sync=True)
+
+    def __init__(self, panels: list, controls: list,
+                 on_change: Callable[[dict], Mapping[str, Any]],
+                 base_series: Mapping[str, dict] | None = None, width: int = 760,
+                 height: int = 320, **kwargs):
+        names = [c["name"] for c in controls]
+        if len(set(names)) != len(names):
+            raise ValueError(f"control names must be unique, got {names}")
+        super().__init__(figure={"panels": list(panels), "width": int(width),
+                                 "height": int(height)},
+                         controls=list(controls), values={c["name"]: c["value"] for c in controls},
+                         base_series=dict(base_series or {}), **kwargs)
+        self._on_change = on_change
+        self._specs = {c["name"]: c for c in controls}
+        self.last_error: str | None = None
+        self.n_updates = 0
+        self.on_msg(self._handle_message)
+        self._apply(dict(self.values), seq=0)
+
+    # --- kernel side of the protocol -------------------------------------------------------
+    def _handle_message(self, _widget, content, _buffers) -> None:
+        if isinstance(content, dict) and content.get("type") == "control":
+            self.set_value(content.get("name"), content.get("value"), seq=content.get("seq"))
+
+    def _coerce(self, name: str, value):
+        spec = self._specs.get(name)
+        if spec is None:
+            raise ValueError(f"no control named {name!r}; controls: {', '.join(self._specs)}")
+        kind = spec["kind"]
+        if kind in ("slider", "logslider"):
+            value = float(value)
+            if not math.isfinite(value):
+                raise ValueError(f"{name} = {value!r}: not a finite number")
+            return min(max(value, spec["min"]), spec["max"])
+        if kind in ("toggle", "dropdown"):
+            options = [v for _, v in spec["options"]]
+            if value not in options:
+                raise ValueError(f"{name} = {value!r}: not one of {options}")
+            return value
+        if kind == "checkbox":
+            return bool(value)
+        return int(value)   # button click count
+
+    def set_value(self, name: str, value, seq: int | None = None) -> None:
+        """Set one control (as the browser does) and update the figure."""
+        values = dict(self.values)
+        values[name] = self._coerce(name, value)
+        self._apply(values, seq=self.seq + 1 if seq is None else int(seq))
+
+    def set_values(self, **changes) -> None:
+        """Set several controls at once and update the figure once."""
+        values = dict(self.values)
+        for name, value in changes.items():
+            values[name] = self._coerce(name, value)
+        self._apply(values, seq=self.seq + 1)
+
+    def _apply(self, values: dict, seq: int) -> None:
+        t0 = time.perf_counter()
+        try:
+            result = dict(self._on_change(values) or {})
+            self.last_error = None
+        except Exception as exc:  # noqa: BLE001 - a control must never break the figure
+            self.last_error = traceback.format_exc()
+            result = {"status": f"cannot show this setting: {exc}"}
+        with self.hold_sync():
+            self.values = values
+            if "series" in result:
+                self.series = {**self.series, **result["series"]}
+            if "titles" in result:
+                self.titles = {str(k): v for k, v in result["titles"].items()}
+            if "text" in result:
+                self.text = result["text"]
+            self.status = result.get("status", "")
+            self.kernel_ms = round((time.perf_counter() - t0) * 1e3, 3)
+            self.seq = seq
+        self.n_updates += 1

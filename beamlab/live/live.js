@@ -1,0 +1,391 @@
+// beamlab LiveFigure: controls and a canvas figure drawn in the browser.
+//
+// The kernel computes; this file only draws. A control sends its new value to the kernel
+// and at most one request is in flight: values arriving meanwhile replace each other, so
+// rapid dragging never queues up stale work (the latest value is sent when the kernel
+// acknowledges the previous one by bumping `seq`). Every redraw is coalesced into one
+// animation frame; after drawing, the root element's data-frame attribute is incremented
+// (tests and the benchmark watch it).
+
+const FONT = '"DejaVu Serif", "Bitstream Vera Serif", Georgia, "Times New Roman", serif';
+const SUPERSCRIPT = { "-": "\u207b", "0": "\u2070", "1": "\u00b9", "2": "\u00b2", "3": "\u00b3",
+  "4": "\u2074", "5": "\u2075", "6": "\u2076", "7": "\u2077", "8": "\u2078", "9": "\u2079" };
+
+function niceStep(range, target) {
+  const raw = range / Math.max(target, 1);
+  const mag = Math.pow(10, Math.floor(Math.log10(raw)));
+  const f = raw / mag;
+  return (f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10) * mag;
+}
+
+function fmtTick(v, step) {
+  if (Math.abs(v) < step * 1e-6) return "0";
+  const decimals = Math.max(0, -Math.floor(Math.log10(step) + 1e-9));
+  const a = Math.abs(v);
+  if (a >= 1e5 || a < 1e-4) return v.toExponential(1).replace("e+", "e");
+  return v.toFixed(Math.min(decimals, 6)).replace("-", "\u2212");
+}
+
+function ticksFor(axis, lo, hi, px) {
+  if (axis.ticks) return axis.ticks.map(([v, label]) => ({ v, label }));
+  if (axis.scale === "log") {
+    const out = [];
+    const a = Math.floor(Math.log10(lo)), b = Math.ceil(Math.log10(hi));
+    const decades = Math.log10(hi / lo);
+    const every = Math.max(1, Math.ceil((b - a) / Math.max(2, px / 55)));
+    // Few decades: label 1, 2 and 5 of each decade too (else a panel may show one tick).
+    const mantissas = decades < 1.2 ? [1, 2, 3, 5, 7] : decades < 2.5 ? [1, 2, 5] : [1];
+    for (let e = a; e <= b; e += every) {
+      for (const mnt of mantissas) {
+        const v = mnt * Math.pow(10, e);
+        if (v < lo * 0.999 || v > hi * 1.001) continue;
+        const label = mnt === 1 && (e < -2 || e > 3)
+          ? "10" + String(e).split("").map(c => SUPERSCRIPT[c]).join("")
+          : fmtTick(v, Math.pow(10, Math.min(e, 0)));
+        out.push({ v, label });
+      }
+    }
+    return out;
+  }
+  const step = niceStep(hi - lo, Math.max(2, Math.floor(px / 70)));
+  const out = [];
+  for (let v = Math.ceil(lo / step - 1e-9) * step; v <= hi + step * 1e-9; v += step) {
+    out.push({ v, label: fmtTick(v, step) });
+  }
+  return out;
+}
+
+function scaler(axis, lo, hi, p0, p1) {
+  if (axis.scale === "log") {
+    const l0 = Math.log10(lo), l1 = Math.log10(hi);
+    return v => p0 + (Math.log10(v) - l0) / (l1 - l0) * (p1 - p0);
+  }
+  return v => p0 + (v - lo) / (hi - lo) * (p1 - p0);
+}
+
+function dataRange(series, key, scale) {
+  let lo = Infinity, hi = -Infinity;
+  for (const s of series) {
+    for (const k of (key === "x" ? ["x"] : ["y", "y2"])) {
+      const arr = s[k];
+      if (!arr) continue;
+      for (const v of arr) {
+        if (v === null || !isFinite(v) || (scale === "log" && v <= 0)) continue;
+        if (v < lo) lo = v;
+        if (v > hi) hi = v;
+      }
+    }
+  }
+  if (!isFinite(lo)) return scale === "log" ? [1, 10] : [0, 1];
+  if (lo === hi) { lo = scale === "log" ? lo / 2 : lo - 1; hi = scale === "log" ? hi * 2 : hi + 1; }
+  if (scale !== "log") { const pad = 0.05 * (hi - lo); lo -= pad; hi += pad; }
+  return [lo, hi];
+}
+
+function drawMarker(ctx, marker, x, y, size) {
+  ctx.beginPath();
+  if (marker === "D") {
+    ctx.moveTo(x, y - size); ctx.lineTo(x + size, y); ctx.lineTo(x, y + size); ctx.lineTo(x - size, y);
+    ctx.closePath();
+  } else if (marker === "s") {
+    ctx.rect(x - size, y - size, 2 * size, 2 * size);
+  } else if (marker === "x") {
+    ctx.moveTo(x - size, y - size); ctx.lineTo(x + size, y + size);
+    ctx.moveTo(x - size, y + size); ctx.lineTo(x + size, y - size);
+    ctx.stroke(); return;
+  } else {
+    ctx.arc(x, y, size, 0, 2 * Math.PI);
+  }
+  ctx.fill(); ctx.stroke();
+}
+
+function drawSeries(ctx, s, sx, sy, box, axes) {
+  const xs = s.x || [], ys = s.y || [];
+  ctx.save();
+  ctx.globalAlpha = s.alpha ?? 1;
+  ctx.strokeStyle = s.color || "#222";
+  ctx.fillStyle = s.fill || s.color || "#222";
+  ctx.lineWidth = s.width ?? 1.6;
+  ctx.setLineDash(s.dash || []);
+  const kind = s.kind || "line";
+  if (kind === "line") {
+    ctx.beginPath();
+    let pen = false;
+    for (let i = 0; i < xs.length; i++) {
+      const ok = xs[i] !== null && ys[i] !== null && isFinite(xs[i]) && isFinite(ys[i]) &&
+        !(axes.x.scale === "log" && xs[i] <= 0) && !(axes.y.scale === "log" && ys[i] <= 0);
+      if (!ok) { pen = false; continue; }
+      const X = sx(xs[i]), Y = sy(ys[i]);
+      if (pen) ctx.lineTo(X, Y); else { ctx.moveTo(X, Y); pen = true; }
+    }
+    ctx.stroke();
+    if (s.marker) {
+      ctx.setLineDash([]);
+      ctx.fillStyle = s.markerfill || s.color || "#222";
+      for (let i = 0; i < xs.length; i++) {
+        if (isFinite(xs[i]) && isFinite(ys[i])) drawMarker(ctx, s.marker, sx(xs[i]), sy(ys[i]), s.size ?? 4);
+      }
+    }
+  } else if (kind === "scatter") {
+    ctx.setLineDash([]);
+    ctx.fillStyle = s.markerfill || s.color || "#222";
+    ctx.strokeStyle = s.edge || s.color || "#222";
+    for (let i = 0; i < xs.length; i++) {
+      if (isFinite(xs[i]) && isFinite(ys[i])) drawMarker(ctx, s.marker || "o", sx(xs[i]), sy(ys[i]), s.size ?? 4);
+    }
+  } else if (kind === "vline") {
+    for (const v of xs) { if (!isFinite(v)) continue; ctx.beginPath(); ctx.moveTo(sx(v), box.y0); ctx.lineTo(sx(v), box.y1); ctx.stroke(); }
+  } else if (kind === "hline") {
+    for (const v of ys) { if (!isFinite(v)) continue; ctx.beginPath(); ctx.moveTo(box.x0, sy(v)); ctx.lineTo(box.x1, sy(v)); ctx.stroke(); }
+  } else if (kind === "band") {           // fill between y and y2 along x
+    const y2 = s.y2 || [];
+    ctx.beginPath();
+    for (let i = 0; i < xs.length; i++) { const X = sx(xs[i]), Y = sy(ys[i]); i ? ctx.lineTo(X, Y) : ctx.moveTo(X, Y); }
+    for (let i = xs.length - 1; i >= 0; i--) ctx.lineTo(sx(xs[i]), sy(y2[i]));
+    ctx.closePath(); ctx.fill();
+  } else if (kind === "hspan") {          // horizontal stripes y[i]..y2[i] across the panel
+    for (let i = 0; i < ys.length; i++) {
+      const a = sy(ys[i]), b = sy(s.y2[i]);
+      ctx.fillRect(box.x0, Math.min(a, b), box.x1 - box.x0, Math.abs(b - a));
+    }
+  } else if (kind === "rect") {           // boxes x[i]..x2[i] by y[i]..y2[i]
+    for (let i = 0; i < xs.length; i++) {
+      const a = sx(xs[i]), b = sx(s.x2[i]), c = sy(ys[i]), d = sy(s.y2[i]);
+      if (![a, b, c, d].every(isFinite)) continue;
+      const colour = Array.isArray(s.colors) ? s.colors[i] : null;
+      if (colour) { ctx.fillStyle = colour; }
+      ctx.globalAlpha = s.alpha ?? 1;
+      if (s.fill !== "none") ctx.fillRect(Math.min(a, b), Math.min(c, d), Math.abs(b - a), Math.abs(d - c));
+      if (s.edge) { ctx.globalAlpha = 1; ctx.strokeStyle = s.edge; ctx.strokeRect(Math.min(a, b), Math.min(c, d), Math.abs(b - a), Math.abs(d - c)); }
+    }
+  } else if (kind === "text") {
+    ctx.globalAlpha = 1;
+    ctx.font = `${s.size ?? 11}px ${FONT}`;
+    ctx.textAlign = s.align || "left";
+    ctx.textBaseline = s.baseline || "middle";
+    const texts = s.text || [];
+    for (let i = 0; i < xs.length; i++) {
+      if (isFinite(xs[i]) && isFinite(ys[i])) ctx.fillText(texts[i] ?? "", sx(xs[i]) + (s.dx ?? 0), sy(ys[i]) + (s.dy ?? 0));
+    }
+  }
+  ctx.restore();
+}
+
+function drawPanel(ctx, panel, series, W, H) {
+  const [fx0, fy0, fx1, fy1] = panel.rect || [0, 0, 1, 1];
+  const m = Object.assign({ left: 62, right: 14, top: 30, bottom: 44 }, panel.margin || {});
+  const box = { x0: fx0 * W + m.left, x1: fx1 * W - m.right, y0: fy0 * H + m.top, y1: fy1 * H - m.bottom };
+  const axes = { x: panel.x || {}, y: panel.y || {} };
+  const own = series.filter(s => (s.panel ?? 0) === panel.index);
+  const scaled = own.filter(s => s.kind !== "vline" && s.kind !== "text" && s.kind !== "hspan" && !s.nolimits);
+  const [xlo, xhi] = axes.x.lim || dataRange(scaled.filter(s => s.kind !== "hline"), "x", axes.x.scale);
+  const [ylo, yhi] = axes.y.lim || dataRange(scaled, "y", axes.y.scale);
+  const sx = scaler(axes.x, xlo, xhi, box.x0, box.x1);
+  const sy = scaler(axes.y, ylo, yhi, box.y1, box.y0);
+  ctx.font = `11px ${FONT}`;
+  ctx.fillStyle = "#222"; ctx.strokeStyle = "#222"; ctx.lineWidth = 1;
+  // grid and ticks
+  const xt = ticksFor(axes.x, xlo, xhi, box.x1 - box.x0);
+  const yt = ticksFor(axes.y, ylo, yhi, box.y1 - box.y0);
+  ctx.save(); ctx.strokeStyle = "rgba(0,0,0,0.12)";
+  for (const t of xt) { const X = sx(t.v); if (X < box.x0 - 0.5 || X > box.x1 + 0.5) continue; if (panel.grid !== false) { ctx.beginPath(); ctx.moveTo(X, box.y0); ctx.lineTo(X, box.y1); ctx.stroke(); } }
+  for (const t of yt) { const Y = sy(t.v); if (Y < box.y0 - 0.5 || Y > box.y1 + 0.5) continue; if (panel.grid !== false) { ctx.beginPath(); ctx.moveTo(box.x0, Y); ctx.lineTo(box.x1, Y); ctx.stroke(); } }
+  ctx.restore();
+  ctx.textAlign = "center"; ctx.textBaseline = "top";
+  for (const t of xt) { const X = sx(t.v); if (X < box.x0 - 0.5 || X > box.x1 + 0.5) continue; ctx.beginPath(); ctx.moveTo(X, box.y1); ctx.lineTo(X, box.y1 + 4); ctx.stroke(); ctx.fillText(t.label, X, box.y1 + 6); }
+  ctx.textAlign = "right"; ctx.textBaseline = "middle";
+  for (const t of yt) { const Y = sy(t.v); if (Y < box.y0 - 0.5 || Y > box.y1 + 0.5) continue; ctx.beginPath(); ctx.moveTo(box.x0 - 4, Y); ctx.lineTo(box.x0, Y); ctx.stroke(); ctx.fillText(t.label, box.x0 - 6, Y); }
+  // spines: left and bottom only, like the static figures
+  ctx.beginPath(); ctx.moveTo(box.x0, box.y0); ctx.lineTo(box.x0, box.y1); ctx.lineTo(box.x1, box.y1); ctx.stroke();
+  // labels and title
+  ctx.font = `12px ${FONT}`; ctx.textAlign = "center"; ctx.textBaseline = "bottom";
+  if (axes.x.label) ctx.fillText(axes.x.label, (box.x0 + box.x1) / 2, fy1 * H - 4);
+  if (axes.y.label) { ctx.save(); ctx.translate(fx0 * W + 14, (box.y0 + box.y1) / 2); ctx.rotate(-Math.PI / 2); ctx.textBaseline = "middle"; ctx.fillText(axes.y.label, 0, 0); ctx.restore(); }
+  if (panel.title) { ctx.font = `13px ${FONT}`; ctx.textBaseline = "bottom"; ctx.fillText(panel.title, (box.x0 + box.x1) / 2, box.y0 - 8); }
+  // data, clipped to the axes
+  ctx.save(); ctx.beginPath(); ctx.rect(box.x0, box.y0 - 1, box.x1 - box.x0 + 1, box.y1 - box.y0 + 2); ctx.clip();
+  for (const s of own.slice().sort((a, b) => (a.z ?? 0) - (b.z ?? 0))) drawSeries(ctx, s, sx, sy, box, axes);
+  ctx.restore();
+  // legend
+  const labelled = own.filter(s => s.label);
+  if (labelled.length && panel.legend !== "none") {
+    ctx.font = `11px ${FONT}`;
+    const w = Math.max(...labelled.map(s => ctx.measureText(s.label).width)) + 34, h = 16 * labelled.length + 6;
+    const where = panel.legend || "upper right";
+    const lx = where.includes("left") ? box.x0 + 8 : box.x1 - w - 6;
+    const ly = where.includes("lower") ? box.y1 - h - 6 : box.y0 + 4;
+    ctx.fillStyle = "rgba(255,255,255,0.85)"; ctx.fillRect(lx, ly, w, h);
+    labelled.forEach((s, i) => {
+      const y = ly + 11 + 16 * i;
+      ctx.save(); ctx.strokeStyle = s.color || "#222"; ctx.fillStyle = s.markerfill || s.fill || s.color || "#222";
+      ctx.lineWidth = s.width ?? 1.6; ctx.setLineDash(s.dash || []);
+      if (s.kind === "scatter") { ctx.setLineDash([]); drawMarker(ctx, s.marker || "o", lx + 14, y, Math.min(s.size ?? 4, 5)); }
+      else if (s.kind === "band" || s.kind === "hspan" || s.kind === "rect") { ctx.globalAlpha = s.alpha ?? 1; ctx.fillRect(lx + 5, y - 5, 18, 10); }
+      else { ctx.beginPath(); ctx.moveTo(lx + 5, y); ctx.lineTo(lx + 23, y); ctx.stroke(); if (s.marker) { ctx.setLineDash([]); drawMarker(ctx, s.marker, lx + 14, y, 3.5); } }
+      ctx.restore();
+      ctx.fillStyle = "#222"; ctx.textAlign = "left"; ctx.textBaseline = "middle"; ctx.fillText(s.label, lx + 29, y);
+    });
+  }
+}
+
+function makeControl(spec, onValue) {
+  const wrap = document.createElement("label");
+  wrap.className = "beamlab-control";
+  wrap.dataset.control = spec.name;
+  const name = document.createElement("span");
+  name.className = "beamlab-control-label";
+  name.textContent = spec.label ?? spec.name;
+  wrap.appendChild(name);
+  let input, readout = null;
+  const fmt = v => {
+    if (spec.kind === "logslider") return Number(v).toPrecision(3);
+    return spec.format === "int" ? String(Math.round(v)) : Number(v).toPrecision(spec.digits ?? 3);
+  };
+  if (spec.kind === "slider" || spec.kind === "logslider") {
+    input = document.createElement("input");
+    input.type = "range";
+    const log = spec.kind === "logslider";
+    const toPos = v => log ? Math.log10(v) : v;
+    const fromPos = p => log ? Math.pow(10, p) : p;
+    input.min = toPos(spec.min); input.max = toPos(spec.max); input.step = spec.step ?? "any";
+    input.value = toPos(spec.value);
+    readout = document.createElement("span");
+    readout.className = "beamlab-readout";
+    readout.textContent = fmt(spec.value) + (spec.unit ? " " + spec.unit : "");
+    input.addEventListener("input", () => {
+      const v = fromPos(Number(input.value));
+      readout.textContent = fmt(v) + (spec.unit ? " " + spec.unit : "");
+      onValue(spec.name, v);
+    });
+    input._set = v => { input.value = toPos(v); readout.textContent = fmt(v) + (spec.unit ? " " + spec.unit : ""); };
+  } else if (spec.kind === "dropdown") {
+    input = document.createElement("select");
+    for (const [label, value] of spec.options) {
+      const o = document.createElement("option");
+      o.value = JSON.stringify(value); o.textContent = label; input.appendChild(o);
+    }
+    input.value = JSON.stringify(spec.value);
+    input.addEventListener("change", () => onValue(spec.name, JSON.parse(input.value)));
+    input._set = v => { input.value = JSON.stringify(v); };
+  } else if (spec.kind === "toggle") {      // one button per option, one pressed
+    input = document.createElement("span");
+    input.className = "beamlab-toggle";
+    const buttons = spec.options.map(([label, value]) => {
+      const b = document.createElement("button");
+      b.type = "button"; b.textContent = label; b.dataset.value = JSON.stringify(value);
+      b.addEventListener("click", () => { setPressed(value); onValue(spec.name, value); });
+      input.appendChild(b);
+      return b;
+    });
+    const setPressed = v => buttons.forEach(b => b.classList.toggle("pressed", b.dataset.value === JSON.stringify(v)));
+    setPressed(spec.value);
+    input._set = setPressed;
+  } else if (spec.kind === "checkbox") {
+    input = document.createElement("input");
+    input.type = "checkbox"; input.checked = !!spec.value;
+    input.addEventListener("change", () => onValue(spec.name, input.checked));
+    input._set = v => { input.checked = !!v; };
+  } else if (spec.kind === "button") {
+    input = document.createElement("button");
+    input.type = "button"; input.textContent = spec.text ?? spec.label ?? spec.name;
+    name.textContent = "";
+    input.addEventListener("click", () => onValue(spec.name, (spec._clicks = (spec._clicks || 0) + 1)));
+    input._set = () => {};
+  }
+  input.classList.add("beamlab-input");
+  wrap.appendChild(input);
+  if (readout) wrap.appendChild(readout);
+  return { wrap, input };
+}
+
+function render({ model, el }) {
+  el.classList.add("beamlab-live");
+  const controlsBox = document.createElement("div");
+  controlsBox.className = "beamlab-controls";
+  const readout = document.createElement("div");
+  readout.className = "beamlab-text";
+  const canvas = document.createElement("canvas");
+  canvas.className = "beamlab-canvas";
+  el.append(controlsBox, readout, canvas);
+  // Keys pressed on a control belong to the control, not to JupyterLab's shortcuts
+  // (arrow keys would otherwise move between cells instead of moving the slider).
+  el.dataset.lmSuppressShortcuts = "true";
+  controlsBox.addEventListener("keydown", e => e.stopPropagation());
+  const ctx = canvas.getContext("2d");
+
+  let frame = 0, scheduled = false;
+  let inFlight = false, pending = null, sentAt = 0, seqSent = 0;
+
+  function send(name, value) {
+    seqSent += 1;
+    inFlight = true; sentAt = performance.now();
+    model.send({ type: "control", name, value, seq: seqSent });
+  }
+  function onValue(name, value) {
+    if (inFlight && performance.now() - sentAt < 3000) { pending = { name, value }; return; }
+    send(name, value);
+  }
+  const inputs = {};
+  function buildControls() {
+    controlsBox.replaceChildren();
+    for (const spec of model.get("controls")) {
+      const { wrap, input } = makeControl(spec, onValue);
+      inputs[spec.name] = input;
+      controlsBox.appendChild(wrap);
+    }
+  }
+
+  function draw() {
+    scheduled = false;
+    const t0 = performance.now();
+    const spec = model.get("figure");
+    const W = spec.width || 760, H = spec.height || 320;
+    const dpr = window.devicePixelRatio || 1;
+    if (canvas.width !== Math.round(W * dpr) || canvas.height !== Math.round(H * dpr)) {
+      canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr);
+      canvas.style.width = W + "px"; canvas.style.height = H + "px";
+    }
+    ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
+    const base = model.get("base_series"), live = model.get("series");
+    const all = Object.values(base).concat(Object.values(live));
+    const titles = model.get("titles") || {};
+    (spec.panels || []).forEach((panel, index) => {
+      drawPanel(ctx, Object.assign({}, panel, { index, title: titles[index] ?? panel.title }), all, W, H);
+    });
+    const status = model.get("status");
+    if (status) {
+      ctx.font = `bold 13px ${FONT}`;
+      const w = ctx.measureText(status).width + 24;
+      ctx.fillStyle = "rgba(179, 38, 30, 0.92)";
+      ctx.fillRect((W - w) / 2, 6, w, 24);
+      ctx.fillStyle = "#fff"; ctx.textAlign = "center"; ctx.textBaseline = "middle";
+      ctx.fillText(status, W / 2, 18);
+    }
+    readout.innerHTML = model.get("text");
+    frame += 1;
+    el.dataset.drawMs = (performance.now() - t0).toFixed(2);
+    el.dataset.frame = String(frame);
+    el.dataset.seq = String(model.get("seq"));
+    el.dataset.kernelMs = String(model.get("kernel_ms"));
+  }
+  // All trait changes of one kernel message arrive in one task: draw once, right after them
+  // (a microtask, not the next animation frame, which would add up to a frame of latency).
+  function schedule() { if (!scheduled) { scheduled = true; queueMicrotask(draw); } }
+
+  model.on("change:seq", () => {
+    el.dataset.roundTripMs = (performance.now() - sentAt).toFixed(1);
+    inFlight = false;
+    if (pending) { const p = pending; pending = null; send(p.name, p.value); }
+  });
+  model.on("change:values", () => {
+    const values = model.get("values");
+    for (const [k, v] of Object.entries(values)) if (inputs[k] && document.activeElement !== inputs[k]) inputs[k]._set(v);
+  });
+  model.on("change:controls", buildControls);
+  for (const key of ["series", "base_series", "figure", "titles", "status", "text", "seq"]) model.on("change:" + key, schedule);
+  buildControls();
+  draw();
+}
+
+export default { render };

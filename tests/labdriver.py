@@ -1,0 +1,200 @@
+"""Drive the workbook in a real JupyterLab with headless Chromium (Playwright).
+
+Used by the browser test (``tests/test_browser.py``) and the slider benchmark
+(``benchmarks/sliders.py``). JupyterLab runs on 127.0.0.1 with a random token, in a throwaway
+home, with ``window.jupyterapp`` exposed so that cells can be run by command. Chromium is
+Debian's (``/usr/bin/chromium``); Playwright's own browser download does not work here.
+"""
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import secrets
+import shutil
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+from dataclasses import dataclass, field
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+NOTEBOOKS = ROOT / "notebooks"
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
+                 "--no-first-run", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync"]
+LAB_OVERRIDES = {"@jupyterlab/apputils-extension:notification":
+                 {"fetchNews": "false", "checkForUpdates": False}}
+
+
+def find_chromium() -> str | None:
+    """Path of a usable Chromium, or None."""
+    for candidate in (CHROMIUM, shutil.which("chromium"), shutil.which("chromium-browser")):
+        if candidate and Path(candidate).exists():
+            return candidate
+    return None
+
+
+def install_chromium() -> str | None:
+    """Install Debian's chromium with apt-get (as root); return its path or None."""
+    if find_chromium():
+        return find_chromium()
+    if os.geteuid() != 0 or not shutil.which("apt-get"):
+        return None
+    env = dict(os.environ, DEBIAN_FRONTEND="noninteractive")
+    subprocess.run(["apt-get", "update", "-qq"], env=env, check=False,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(["apt-get", "install", "-y", "-qq", "chromium"], env=env, check=False,
+                   stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return find_chromium()
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@dataclass
+class Lab:
+    """A running JupyterLab server."""
+
+    url: str
+    token: str
+    process: subprocess.Popen
+    home: Path
+    log: Path
+
+    def notebook_url(self, name: str) -> str:
+        # ?reset: a fresh workspace, so no restored tabs hold hidden copies of cells
+        return f"{self.url}lab/tree/{name}?reset&token={self.token}"
+
+
+@contextlib.contextmanager
+def running_lab(notebook_dir: Path = NOTEBOOKS, python: str = sys.executable,
+                timeout_s: float = 60.0, extra_args=(), extra_env=None):
+    """Start JupyterLab on 127.0.0.1 with a token; stop it (and its kernels) on exit."""
+    home = Path(tempfile.mkdtemp(prefix="beamlab-lab-"))
+    env = dict(os.environ)
+    env.update(HOME=str(home), JUPYTER_CONFIG_DIR=str(home / "config"),
+               JUPYTER_DATA_DIR=str(home / "data"), JUPYTER_RUNTIME_DIR=str(home / "runtime"),
+               IPYTHONDIR=str(home / "ipython"), MPLCONFIGDIR=str(home / "mpl"),
+               JUPYTER_PLATFORM_DIRS="1")
+    settings = home / "lab-settings"
+    settings.mkdir()
+    (settings / "overrides.json").write_text(json.dumps(LAB_OVERRIDES))
+    env["JUPYTERLAB_SETTINGS_DIR"] = str(home / "user-settings")
+    token, port = secrets.token_urlsafe(24), _free_port()
+    cmd = [python, "-m", "jupyter", "lab", "--no-browser", "--ip=127.0.0.1", f"--port={port}",
+           "--ServerApp.port_retries=0", f"--IdentityProvider.token={token}",
+           "--LabApp.expose_app_in_browser=True", f"--ServerApp.root_dir={notebook_dir}",
+           f"--LabServerApp.app_settings_dir={settings}",
+           # TCP_NODELAY on kernel websockets, as `workbook.py open` (beamlab/labserver.py)
+           "--ServerApp.kernel_websocket_connection_class=beamlab.labserver.NoDelayConnection"]
+    if os.geteuid() == 0:
+        cmd.append("--allow-root")
+    cmd += list(extra_args)
+    env.update(extra_env or {})
+    log = home / "lab.log"
+    with open(log, "wb") as out:
+        proc = subprocess.Popen(cmd, env=env, stdout=out, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+    lab = Lab(url=f"http://127.0.0.1:{port}/", token=token, process=proc, home=home, log=log)
+    try:
+        deadline = time.monotonic() + timeout_s
+        while True:
+            if proc.poll() is not None:
+                raise RuntimeError(f"JupyterLab exited ({proc.returncode}):\n{log.read_text()}")
+            try:
+                with urllib.request.urlopen(f"{lab.url}api/status?token={token}", timeout=2):
+                    break
+            except (urllib.error.URLError, ConnectionError, OSError):
+                if time.monotonic() > deadline:
+                    raise RuntimeError(f"JupyterLab did not start:\n{log.read_text()}")
+                time.sleep(0.3)
+        yield lab
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGTERM)
+        try:
+            proc.wait(10)
+        except subprocess.TimeoutExpired:
+            with contextlib.suppress(ProcessLookupError):
+                os.killpg(proc.pid, signal.SIGKILL)
+            proc.wait(5)
+        shutil.rmtree(home, ignore_errors=True)
+
+
+@contextlib.contextmanager
+def browser(chromium: str | None = None, width: int = 1280, height: int = 1600):
+    """A headless Chromium page (Playwright persistent context); closed on exit."""
+    from playwright.sync_api import sync_playwright
+
+    profile = tempfile.mkdtemp(prefix="beamlab-chromium-")
+    with sync_playwright() as p:
+        ctx = p.chromium.launch_persistent_context(
+            profile, executable_path=chromium or find_chromium(), headless=True,
+            args=CHROMIUM_ARGS, viewport={"width": width, "height": height})
+        try:
+            yield ctx
+        finally:
+            ctx.close()
+            shutil.rmtree(profile, ignore_errors=True)
+
+
+@dataclass
+class NotebookRun:
+    """What opening a notebook and running all its cells showed."""
+
+    name: str
+    errors: list[str] = field(default_factory=list)        # error outputs, widget failures
+    console_errors: list[str] = field(default_factory=list)
+    n_widgets: int = 0
+    seconds: float = 0.0
+
+
+_KERNEL_IDLE_JS = """() => {
+  const app = window.jupyterapp; if (!app) return false;
+  const w = app.shell.currentWidget;
+  if (!w || !w.sessionContext || !w.sessionContext.session) return false;
+  const k = w.sessionContext.session.kernel;
+  return !!k && k.status === 'idle' && !w.sessionContext.pendingInput;
+}"""
+
+_ALL_DONE_JS = """() => {
+  const w = window.jupyterapp.shell.currentWidget;
+  const cells = w.content.widgets.filter(c => c.model.type === 'code');
+  const busy = cells.some(c => { const p = c.node.querySelector('.jp-InputPrompt');
+                                 return p && p.textContent.includes('*'); });
+  const k = w.sessionContext.session.kernel;
+  return !busy && k.status === 'idle' && cells.every(c => c.model.executionCount !== null);
+}"""
+
+
+def open_and_run(page, lab: Lab, name: str, timeout_s: float = 180.0) -> NotebookRun:
+    """Open ``name`` in a fresh workspace, run all cells, wait until done; report problems."""
+    run = NotebookRun(name)
+    t0 = time.monotonic()
+    page.goto(lab.notebook_url(name))
+    page.wait_for_function(_KERNEL_IDLE_JS, timeout=timeout_s * 1000, polling=200)
+    page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
+    page.wait_for_timeout(500)
+    page.wait_for_function(_ALL_DONE_JS, timeout=timeout_s * 1000, polling=250)
+    page.wait_for_timeout(1500)        # widget views render after the kernel goes idle
+    run.seconds = time.monotonic() - t0
+    run.errors += page.eval_on_selector_all(
+        ".jp-OutputArea-output[data-mime-type='application/vnd.jupyter.stderr']",
+        "els => els.map(e => e.innerText).filter(t => /Error|Traceback/.test(t))")
+    run.errors += page.eval_on_selector_all(
+        ".jp-OutputArea-output", "els => els.map(e => e.innerText)"
+        ".filter(t => t.includes('Error displaying widget') || t.includes('Traceback'))")
+    run.n_widgets = page.eval_on_selector_all(
+        ".jp-OutputArea-output .widget-vbox, .jp-OutputArea-output .beamlab-live",
+        "els => els.length")
+    return run
