@@ -198,3 +198,114 @@ def open_and_run(page, lab: Lab, name: str, timeout_s: float = 180.0) -> Noteboo
         ".jp-OutputArea-output .widget-vbox, .jp-OutputArea-output .beamlab-live",
         "els => els.length")
     return run
+
+
+# --- driving LiveFigure controls -------------------------------------------------------------
+
+_ARM_JS = """() => {
+  if (window.__beamlabArmed) return;
+  window.__beamlabArmed = true;
+  window.__t0 = null;
+  // The first input event after arming starts the clock (capture phase: before any handler).
+  for (const type of ['keydown', 'pointerdown', 'mousedown', 'input', 'change']) {
+    document.addEventListener(type, () => { if (window.__t0 === null) window.__t0 = performance.now(); }, true);
+  }
+}"""
+
+_WATCH_JS = """(el) => {
+  window.__t0 = null; window.__t1 = null;
+  const start = Number(el.dataset.frame);
+  const obs = new MutationObserver(() => {
+    if (Number(el.dataset.frame) > start) {
+      obs.disconnect();
+      requestAnimationFrame(() => { window.__t1 = performance.now(); });   // the next paint
+    }
+  });
+  obs.observe(el, {attributes: true, attributeFilter: ['data-frame']});
+}"""
+
+
+def live_widgets(page):
+    """The LiveFigure views on the page, in document order."""
+    loc = page.locator(".jp-OutputArea-output .beamlab-live")
+    return [loc.nth(i) for i in range(loc.count())]
+
+
+def controls(widget) -> list[dict]:
+    """[{name, kind}] of a LiveFigure view's controls."""
+    return widget.evaluate("el => Array.from(el.querySelectorAll('[data-control]'))"
+                           ".map(c => ({name: c.dataset.control, kind: c.dataset.kind}))")
+
+
+def move(widget, control: dict, i: int = 0) -> None:
+    """Move one control once (the i-th move: sliders go right 10 times, then left)."""
+    c = widget.locator(f"[data-control='{control['name']}']")
+    kind = control["kind"]
+    if kind in ("slider", "logslider"):
+        c.locator("input").focus()
+        c.page.keyboard.press("ArrowRight" if (i // 10) % 2 == 0 else "ArrowLeft")
+    elif kind == "toggle":
+        buttons = c.locator("button")
+        n = buttons.count()
+        pressed = [j for j in range(n) if "pressed" in (buttons.nth(j).get_attribute("class") or "")]
+        nxt = ((pressed[0] if pressed else 0) + 1) % n
+        buttons.nth(nxt).click()
+    elif kind == "dropdown":
+        sel = c.locator("select")
+        n = sel.locator("option").count()
+        current = sel.evaluate("s => s.selectedIndex")
+        sel.select_option(index=(current + 1) % n)
+    elif kind in ("checkbox", "button"):
+        c.locator("input, button").first.click()
+    else:
+        raise ValueError(f"unknown control kind {kind!r}")
+
+
+def timed_move(widget, control: dict, i: int = 0, timeout_ms: float = 10000) -> dict:
+    """Move a control once and time input event → the updated figure's next paint."""
+    page = widget.page
+    page.evaluate(_ARM_JS)
+    seq0 = int(widget.get_attribute("data-seq") or 0)
+    handle = widget.element_handle()
+    page.evaluate(_WATCH_JS, handle)
+    move(widget, control, i)
+    page.wait_for_function("() => window.__t1 !== null", timeout=timeout_ms, polling="raf")
+    out = page.evaluate("() => ({latency_ms: window.__t1 - window.__t0})")
+    out.update(kernel_ms=float(widget.get_attribute("data-kernel-ms") or "nan"),
+               round_trip_ms=float(widget.get_attribute("data-round-trip-ms") or "nan"),
+               draw_ms=float(widget.get_attribute("data-draw-ms") or "nan"),
+               seq_before=seq0, seq_after=int(widget.get_attribute("data-seq") or 0),
+               status=widget.get_attribute("data-status") or "")
+    return out
+
+
+def wait_settled(widget, quiet_ms: int = 400, timeout_ms: int = 10000) -> None:
+    """Wait until the view's seq has not changed for ``quiet_ms``."""
+    page = widget.page
+    last, still, waited = widget.get_attribute("data-seq"), 0, 0
+    while still < quiet_ms and waited < timeout_ms:
+        page.wait_for_timeout(50)
+        waited += 50
+        now = widget.get_attribute("data-seq")
+        still = still + 50 if now == last else 0
+        last = now
+
+
+def drag(widget, name: str, n: int = 20) -> dict:
+    """Send ``n`` slider input events in one burst (a fast drag); report what the kernel did."""
+    seq0 = int(widget.get_attribute("data-seq") or 0)
+    last = widget.evaluate("""(el, args) => {
+      const input = el.querySelector(`[data-control='${args.name}'] input`);
+      const lo = Number(input.min), hi = Number(input.max);
+      let v = lo;
+      for (let k = 1; k <= args.n; k++) {
+        v = lo + (hi - lo) * k / (args.n + 1);
+        input.value = String(v);
+        input.dispatchEvent(new Event('input', {bubbles: true}));
+      }
+      return Number(input.value);
+    }""", {"name": name, "n": n})
+    wait_settled(widget)
+    values = json.loads(widget.get_attribute("data-values") or "{}")
+    return {"events": n, "updates": int(widget.get_attribute("data-seq") or 0) - seq0,
+            "last_position": last, "kernel_value": values.get(name)}

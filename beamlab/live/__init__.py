@@ -40,18 +40,12 @@ DASHED, DOTTED, DASHDOT = [6, 4], [1.5, 3], [7, 3, 1.5, 3]
 
 
 def _numbers(values, digits: int = 6) -> list:
-    """A JSON-safe list of floats to ``digits`` significant digits (far finer than a pixel;
-    short numbers keep the messages small): NaN and ±inf become None (JSON has neither)."""
+    """A JSON-safe list of floats, each to ``digits`` significant digits (far finer than a
+    pixel, on linear and log axes alike; short numbers keep the messages small). NaN and ±inf
+    become None: JSON has neither."""
     arr = np.asarray(values, dtype=float).ravel()
-    finite = np.isfinite(arr)
-    if finite.any():
-        scale = np.max(np.abs(arr[finite]))
-        if scale > 0:
-            arr = np.round(arr, int(digits - 1 - np.floor(np.log10(scale))))
-    out = arr.tolist()
-    if not np.isfinite(arr).all():
-        out = [v if math.isfinite(v) else None for v in out]
-    return out
+    fmt = f"{{:.{digits}g}}".format
+    return [float(fmt(v)) if math.isfinite(v) else None for v in arr.tolist()]
 
 
 def _series(kind: str, panel: int, **kw) -> dict:
@@ -212,8 +206,10 @@ class LiveFigure(anywidget.AnyWidget):
         :func:`checkbox`, :func:`button`.
     on_change : callable
         ``on_change(values) -> dict`` with any of ``series`` (id → series dict), ``titles``
-        (panel index → str), ``text`` (an HTML line under the controls) and ``status`` (a red
-        banner over the figure; ``""`` for none). Called once at construction.
+        (panel index → str), ``text`` (an HTML line under the controls), ``status`` (a red
+        banner over the figure; ``""`` for none) and ``values`` (control name → new value, for
+        a callback that moves controls itself, e.g. a reset button; the browser's controls
+        follow). Called once at construction.
     base_series : dict, optional
         Static series (id → series dict), sent once.
     width, height : int
@@ -292,6 +288,9 @@ class LiveFigure(anywidget.AnyWidget):
         t0 = time.perf_counter()
         try:
             result = dict(self._on_change(values) or {})
+            if "values" in result:      # the callback moves controls itself (e.g. a reset)
+                values = {**values, **{name: self._coerce(name, value)
+                                       for name, value in result["values"].items()}}
             self.last_error = None
         except Exception as exc:  # noqa: BLE001 - a control must never break the figure
             self.last_error = traceback.format_exc()

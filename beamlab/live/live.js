@@ -232,6 +232,7 @@ function makeControl(spec, onValue) {
   const wrap = document.createElement("label");
   wrap.className = "beamlab-control";
   wrap.dataset.control = spec.name;
+  wrap.dataset.kind = spec.kind;
   const name = document.createElement("span");
   name.className = "beamlab-control-label";
   name.textContent = spec.label ?? spec.name;
@@ -367,6 +368,8 @@ function render({ model, el }) {
     el.dataset.drawMs = (performance.now() - t0).toFixed(2);
     el.dataset.frame = String(frame);
     el.dataset.seq = String(model.get("seq"));
+    el.dataset.status = status || "";
+    el.dataset.values = JSON.stringify(model.get("values"));
     el.dataset.kernelMs = String(model.get("kernel_ms"));
   }
   // All trait changes of one kernel message arrive in one task: draw once, right after them

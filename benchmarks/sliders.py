@@ -1,0 +1,241 @@
+"""Slider latency of every interactive control in the workbook, in a real JupyterLab.
+
+    .venv/bin/python benchmarks/sliders.py [--json] [--moves 20] [--quick] [--skip-scaling]
+
+Starts JupyterLab on 127.0.0.1 with a token (as ``workbook.py open`` does, TCP_NODELAY
+included), opens each chapter in headless Chromium through Playwright (Debian's
+``/usr/bin/chromium``), runs all cells, and moves each control of each live figure ``--moves``
+times, timing each move from the input event (captured on the document before any handler) to
+the first paint after the figure has redrawn. For each figure it also builds, in a scratch
+folder, the usual ``ipywidgets.interact`` + inline-matplotlib version of the same figure (the
+same explorer computing the same view, drawn by :func:`beamlab.live.static.to_matplotlib`) and
+times its first slider the same way in the same run: the baseline ratio.
+
+Then the kernel-side cost against model size and the kernel's memory after running every
+chapter (``benchmarks/scaling.py``). Prints tables, or one JSON object with ``--json``.
+Nothing here is asserted: timings are measured, never tested.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shutil
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parent
+sys.path.insert(0, str(ROOT / "tests"))
+sys.path.insert(0, str(HERE))
+
+import labdriver as ld  # noqa: E402
+import scaling  # noqa: E402
+
+#: The live figures of each chapter and how to build the same explorer for the baseline.
+FIGURES = {
+    "01_testbed.ipynb": ["beamlab.interactive.testbed:MaterialExplorer"],
+    "02_mode_shapes.ipynb": ["beamlab.interactive.modes:HubInertiaExplorer"],
+}
+
+BASELINE_CELL = '''\
+%matplotlib inline
+import importlib, json
+import ipywidgets as w
+from IPython.display import display
+import beamlab
+from beamlab.live.static import to_matplotlib
+module, name = {target!r}.split(":")
+explorer = getattr(importlib.import_module(module), name)(beamlab.testbed("hughes1992"))
+fig = explorer.widget
+
+def ipy_control(spec):
+    """The ipywidgets control an interact user would write for a LiveFigure control."""
+    kind = spec["kind"]
+    if kind == "slider":
+        step = None if spec["step"] == "any" else spec["step"]
+        return w.FloatSlider(value=spec["value"], min=spec["min"], max=spec["max"],
+                             step=step or (spec["max"] - spec["min"]) / 200,
+                             description=spec["label"])
+    if kind == "logslider":
+        import math
+        return w.FloatLogSlider(value=spec["value"], base=10, min=math.log10(spec["min"]),
+                                max=math.log10(spec["max"]), step=spec["step"],
+                                description=spec["label"])
+    if kind in ("toggle", "dropdown"):
+        cls = w.ToggleButtons if kind == "toggle" else w.Dropdown
+        return cls(options=[(l, v) for l, v in spec["options"]], value=spec["value"],
+                   description=spec["label"])
+    if kind == "checkbox":
+        return w.Checkbox(value=spec["value"], description=spec["label"])
+    return w.fixed(spec["value"])
+
+def show(**values):
+    fig.set_values(**values)
+    display(to_matplotlib(fig))
+
+w.interact(show, **{{c["name"]: ipy_control(c) for c in fig.controls}})
+'''
+
+# Baseline timing: the first paint after a new figure image has loaded into the output.
+_WATCH_IMG_JS = """(out) => {
+  window.__t0 = null; window.__t1 = null;
+  const old = out.querySelector('img');
+  const obs = new MutationObserver(() => {
+    const img = out.querySelector('img');
+    if (img && img !== old) {
+      obs.disconnect();
+      (img.decode ? img.decode() : Promise.resolve()).catch(() => {}).then(() =>
+        requestAnimationFrame(() => { window.__t1 = performance.now(); }));
+    }
+  });
+  obs.observe(out, {childList: true, subtree: true});
+}"""
+
+
+def _summary(values: list[float]) -> dict:
+    values = sorted(values)
+    p95 = values[min(len(values) - 1, round(0.95 * (len(values) - 1)))]
+    return {"median": statistics.median(values), "p95": p95, "min": values[0],
+            "max": values[-1], "n": len(values)}
+
+
+def measure_live(page, lab, name: str, moves: int) -> list[dict]:
+    """Time every control of every live figure in one notebook."""
+    ld.open_and_run(page, lab, name)
+    rows = []
+    for k, widget in enumerate(ld.live_widgets(page)):
+        widget.scroll_into_view_if_needed()
+        page.wait_for_timeout(300)
+        for control in ld.controls(widget):
+            ld.timed_move(widget, control, 0)          # warm-up, not counted
+            samples = [ld.timed_move(widget, control, i + 1) for i in range(moves)]
+            rows.append({
+                "chapter": name, "figure": k, "control": control["name"],
+                "kind": control["kind"],
+                "latency_ms": _summary([s["latency_ms"] for s in samples]),
+                "kernel_ms": _summary([s["kernel_ms"] for s in samples]),
+                "round_trip_ms": _summary([s["round_trip_ms"] for s in samples]),
+                "draw_ms": _summary([s["draw_ms"] for s in samples]),
+            })
+    return rows
+
+
+def measure_baseline(page, lab, target: str, moves: int) -> dict:
+    """Time the first slider of the interact + inline-matplotlib version of a figure."""
+    import nbformat
+
+    nb = nbformat.v4.new_notebook()
+    nb.cells = [nbformat.v4.new_code_cell(BASELINE_CELL.format(target=target))]
+    nb.metadata["kernelspec"] = {"name": "python3", "display_name": "Python 3",
+                                 "language": "python"}
+    name = f"baseline_{target.split(':')[1]}.ipynb"
+    nbformat.write(nb, str(Path(lab.root) / name))
+    ld.open_and_run(page, lab, name)
+    handle = page.locator(".jp-OutputArea-output .widget-slider .noUi-handle,"
+                          ".jp-OutputArea-output .widget-slider input").first
+    out = page.locator(".jp-OutputArea-output .widget-output").first
+    out.scroll_into_view_if_needed()
+    page.evaluate(ld._ARM_JS)
+    samples = []
+    for i in range(moves + 1):
+        page.evaluate(_WATCH_IMG_JS, out.element_handle())
+        handle.focus()
+        page.keyboard.press("ArrowRight" if (i // 10) % 2 == 0 else "ArrowLeft")
+        page.wait_for_function("() => window.__t1 !== null", timeout=20000, polling="raf")
+        if i:                                              # the first move is a warm-up
+            samples.append(page.evaluate("() => window.__t1 - window.__t0"))
+    return {"target": target, "latency_ms": _summary(samples)}
+
+
+def run(moves: int = 20, only: str = "") -> dict:
+    """Every chapter's controls and each figure's baseline, in one JupyterLab session."""
+    scratch = Path(tempfile.mkdtemp(prefix="beamlab-bench-"))
+    for nb in ld.NOTEBOOKS.glob("*.ipynb"):
+        shutil.copy(nb, scratch / nb.name)     # never touch the real notebooks
+    chromium = ld.find_chromium() or ld.install_chromium()
+    if not chromium:
+        raise SystemExit("no Chromium: install Debian's chromium package (apt-get install "
+                         "chromium)")
+    result = {"controls": [], "baselines": []}
+    try:
+        with ld.running_lab(scratch) as lab, ld.browser(chromium) as ctx:
+            lab.root = scratch
+            page = ctx.new_page()
+            for name in sorted(n for n in FIGURES if n.startswith(only)):
+                result["controls"] += measure_live(page, lab, name, moves)
+                for target in FIGURES[name]:
+                    result["baselines"].append({"chapter": name,
+                                                **measure_baseline(page, lab, target, moves)})
+    finally:
+        shutil.rmtree(scratch, ignore_errors=True)
+    for b in result["baselines"]:
+        live_rows = [r for r in result["controls"] if r["chapter"] == b["chapter"]
+                     and r["kind"] in ("slider", "logslider")]
+        if live_rows:
+            live = live_rows[0]
+            b["live_control"] = live["control"]
+            b["ratio"] = b["latency_ms"]["median"] / live["latency_ms"]["median"]
+    return result
+
+
+def format_controls(result: dict) -> str:
+    head = ("chapter", "control", "kind", "median ms", "p95 ms", "kernel ms", "round trip ms",
+            "target")
+    rows = [head]
+    for r in result["controls"]:
+        ok = r["latency_ms"]["median"] <= 60 and r["latency_ms"]["p95"] <= 100 \
+            and r["kernel_ms"]["median"] <= 15
+        rows.append((r["chapter"], r["control"], r["kind"], f"{r['latency_ms']['median']:.1f}",
+                     f"{r['latency_ms']['p95']:.1f}", f"{r['kernel_ms']['median']:.2f}",
+                     f"{r['round_trip_ms']['median']:.1f}", "met" if ok else "MISSED"))
+    widths = [max(len(str(row[j])) for row in rows) for j in range(len(head))]
+    lines = ["| " + " | ".join(str(c).ljust(w) for c, w in zip(row, widths)) + " |"
+             for row in rows]
+    lines.insert(1, "|" + "|".join("-" * (w + 2) for w in widths) + "|")
+    lines.append("")
+    lines.append("Baseline (ipywidgets.interact + inline matplotlib, same figure, same run):")
+    for b in result["baselines"]:
+        lines.append(f"  {b['chapter']}: median {b['latency_ms']['median']:.0f} ms, p95 "
+                     f"{b['latency_ms']['p95']:.0f} ms; live '{b.get('live_control')}' is "
+                     f"{b.get('ratio', float('nan')):.1f}x faster")
+    return "\n".join(lines)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--moves", type=int, default=20, help="moves per control (20)")
+    parser.add_argument("--quick", action="store_true", help="fewer repeats in the scaling")
+    parser.add_argument("--only", default="", help="only chapters whose file starts so")
+    parser.add_argument("--skip-scaling", action="store_true",
+                        help="only the slider latencies")
+    args = parser.parse_args(argv)
+    t0 = time.monotonic()
+    out = {"date": time.strftime("%Y-%m-%d"), "machine": scaling.machine_info()}
+    out["sliders"] = run(args.moves, args.only)
+    if not args.skip_scaling:
+        out["scaling"] = scaling.run_scaling(repeats=3 if args.quick else 7)
+        out["memory"] = scaling.chapter_memory()
+    out["seconds"] = time.monotonic() - t0
+    if args.json:
+        json.dump(out, sys.stdout, indent=1, default=float)
+        print()
+        return 0
+    print(scaling.format_machine(out["machine"]))
+    print()
+    print(format_controls(out["sliders"]))
+    if "scaling" in out:
+        print()
+        print(scaling.format_scaling(out["scaling"]))
+        print()
+        print(scaling.format_memory(out["memory"]))
+    print(f"\n(benchmark took {out['seconds']:.0f} s)")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,95 @@
+"""Every notebook in a real JupyterLab, in headless Chromium: runs clean, widgets render,
+and every control updates its figure when moved.
+
+It starts JupyterLab on 127.0.0.1 with a token in a throwaway home, opens each notebook in a
+fresh workspace, runs all cells, and fails on any error output, any "Error displaying
+widget", any uncaught page error or console error from the workbook's own code, or a control
+that does not update its figure when moved once. One screenshot per notebook (and per live
+figure) goes to ``test-output/browser/``.
+
+Chromium is Debian's package; under ``CI=true`` the test installs it with apt-get when it is
+missing and must run. Elsewhere (a student's laptop without Chromium) it skips, saying why.
+"""
+import math
+import os
+from pathlib import Path
+
+import pytest
+
+import labdriver as ld
+
+OUT = ld.ROOT / "test-output" / "browser"
+NOTEBOOKS = sorted(p.name for p in ld.NOTEBOOKS.glob("*.ipynb"))
+ON_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
+
+
+def _chromium():
+    path = ld.find_chromium() or (ld.install_chromium() if ON_CI or os.geteuid() == 0 else None)
+    if path:
+        return path
+    reason = ("no Chromium found and it could not be installed (Debian's `chromium` package; "
+              "as root: apt-get install chromium)")
+    if ON_CI:
+        pytest.fail("the browser test must run under CI: " + reason)
+    pytest.skip(reason)
+
+
+@pytest.fixture(scope="module")
+def page():
+    chromium = _chromium()
+    try:
+        import playwright  # noqa: F401
+    except ImportError:
+        if ON_CI:
+            pytest.fail("playwright is not installed (it is in environment.txt)")
+        pytest.skip("playwright is not installed")
+    OUT.mkdir(parents=True, exist_ok=True)
+    with ld.running_lab() as lab, ld.browser(chromium) as ctx:
+        pg = ctx.new_page()
+        pg.lab = lab
+        pg.problems = []
+        # Our own code's failures: uncaught exceptions, and console errors that are not
+        # JupyterLab's own start-up noise (e.g. the offline news/extension manager fetches).
+        pg.on("pageerror", lambda exc: pg.problems.append(f"page error: {exc}"))
+        pg.on("console", lambda m: pg.problems.append(f"console: {m.text}")
+              if m.type == "error" and _ours(m) else None)
+        yield pg
+
+
+def _ours(message) -> bool:
+    where = (message.location or {}).get("url", "") + " " + message.text
+    return any(k in where for k in ("beamlab", "anywidget", "live.js", "Error displaying",
+                                    "widget"))
+
+
+@pytest.mark.parametrize("name", NOTEBOOKS)
+def test_notebook_in_jupyterlab(page, name):
+    """The notebook runs clean in JupyterLab and each live control updates its figure."""
+    before = len(page.problems)
+    run = ld.open_and_run(page, page.lab, name)
+    stem = Path(name).stem
+    page.screenshot(path=str(OUT / f"{stem}.png"))
+    assert not run.errors, f"{name}: error outputs in JupyterLab:\n" + "\n".join(run.errors)
+    widgets = ld.live_widgets(page)
+    for k, widget in enumerate(widgets):
+        widget.scroll_into_view_if_needed()
+        page.wait_for_timeout(300)
+        assert int(widget.get_attribute("data-frame") or 0) >= 1, f"{name}: figure {k} not drawn"
+        for i, control in enumerate(ld.controls(widget)):
+            result = ld.timed_move(widget, control, i)
+            assert result["seq_after"] > result["seq_before"], (
+                f"{name}: moving {control['name']} did not reach the kernel")
+            assert not result["status"].startswith("cannot show"), (
+                f"{name}: moving {control['name']} failed: {result['status']}")
+        widget.screenshot(path=str(OUT / f"{stem}-figure{k}.png"))
+    assert page.problems[before:] == [], "\n".join(page.problems[before:])
+
+
+def test_dragging_coalesces_to_the_latest_value(page):
+    """A burst of 20 slider events makes fewer kernel updates, and the last value wins."""
+    ld.open_and_run(page, page.lab, "02_mode_shapes.ipynb")
+    widget = ld.live_widgets(page)[0]
+    widget.scroll_into_view_if_needed()
+    result = ld.drag(widget, "hub_inertia", n=20)
+    assert 1 <= result["updates"] < result["events"], result
+    assert math.isclose(result["kernel_value"], 10 ** result["last_position"], rel_tol=1e-9)
