@@ -1,4 +1,8 @@
-"""Chapter 1: material comparison (beamlab.materials), the explorer and the self-checks."""
+"""Chapter 1: material comparison (beamlab.materials), the explorer and the self-checks.
+
+nbval cannot see into widget outputs, so the explorer is driven here directly: set a
+control's value (as the browser does), then assert on the data of the series in its figure.
+"""
 from __future__ import annotations
 
 import math
@@ -10,9 +14,9 @@ import beamlab
 from beamlab import materials as mat
 from beamlab import published
 from beamlab.exercises import ch01
+from beamlab.figures import MODE_COLOURS, draw_testbed_diagram
 from beamlab.interactive.testbed import (FREQ_AXIS_HZ, LENGTH_RANGE_M, THICKNESS_RANGE_M,
-                                         MaterialExplorer, draw_testbed_diagram,
-                                         material_view_data)
+                                         MaterialExplorer, material_view_data)
 
 AL = "aluminium_6061"
 
@@ -132,8 +136,15 @@ def explorer(hughes):
     return MaterialExplorer(hughes)
 
 
-def _band_heights(ex):
-    return np.array([(b.get_y(), b.get_y() + b.get_height()) for b in ex.bands])
+def _close(sent, expected):
+    """Series numbers are sent rounded to 6 significant digits."""
+    expected = np.asarray(expected, dtype=float)
+    np.testing.assert_allclose(sent, expected, rtol=1e-5, atol=1e-5 * np.max(np.abs(expected)))
+
+
+def _bands(fig):
+    """The plotted bands as rows (clamped-free bottom, pinned-free top), modes 1..n."""
+    return np.column_stack([fig.series["bands"]["y"], fig.series["bands"]["y2"]])
 
 
 def test_view_data_is_the_materials_computation(hughes):
@@ -145,77 +156,126 @@ def test_view_data_is_the_materials_computation(hughes):
 
 
 def test_explorer_starts_on_the_thesis_beam(explorer, hughes):
+    fig = explorer.widget
+    assert fig.last_error is None and fig.status == ""
+    assert fig.values == {"material": AL, "reset": 0, "thickness": hughes.thickness * 1e3,
+                          "length": hughes.length}
     m = beamlab.modes(hughes, 4)
-    np.testing.assert_allclose(explorer.line_hub.get_ydata(), m.freq_hz[1:])
+    _close(fig.series["hub"]["y"], m.freq_hz[1:])
     band = mat.frequency_band_hz(AL, hughes.thickness, hughes.length)
-    np.testing.assert_allclose(_band_heights(explorer),
-                               np.column_stack([band.clamped_hz, band.pinned_hz]))
-    assert explorer.material_menu.value == AL
-    assert explorer.thickness_slider.value == pytest.approx(hughes.thickness * 1e3)
-    assert explorer.length_slider.value == pytest.approx(hughes.length)
-    assert "37.0 Hz" in explorer.readout.value
-    assert explorer.target_line.get_ydata()[0] == 50.0
-    assert explorer.nyquist_line.get_ydata()[0] == hughes.sample_rate_hz / 2
+    expected = np.column_stack([band.clamped_hz, band.pinned_hz])
+    _close(_bands(fig), expected)
+    # The thesis beam's outlines (static) coincide with the bands at the start.
+    outline = fig.base_series["thesis_bands"]
+    _close(np.column_stack([outline["y"], outline["y2"]]), expected)
+    assert fig.series["bands"]["colors"] == list(MODE_COLOURS[1:5])
+    assert fig.series["hub_labels"]["text"][3] == "37.0 Hz"
+    assert "37.0 Hz" in fig.text and "Aluminium" in fig.titles["0"]
+    assert fig.base_series["target"]["y"] == [50.0]
+    assert fig.base_series["nyquist"]["y"] == [hughes.sample_rate_hz / 2]
+    _close(fig.series["ratios"]["x2"], [1.0, 1.0])        # the thesis beam relative to itself
 
 
 def test_thickness_slider_scales_the_limits_in_proportion(explorer, hughes):
-    before = _band_heights(explorer)
-    pinned0 = explorer.line_pinned.get_ydata().copy()
-    explorer.thickness_slider.value = 2 * hughes.thickness * 1e3     # what a student does
-    np.testing.assert_allclose(_band_heights(explorer), 2 * before, rtol=1e-9)
-    np.testing.assert_allclose(explorer.line_pinned.get_ydata(), 2 * pinned0, rtol=1e-9)
-    # The hub frequencies rise too, by less than double: the thicker beam makes the hub
-    # relatively lighter, so the modes move towards the pinned-free end.
-    hub = explorer.line_hub.get_ydata()
-    assert np.all(hub > 1.9 * beamlab.modes(hughes, 4).freq_hz[1:])
+    fig = explorer.widget
+    before = _bands(fig)
+    fig.set_value("thickness", 2 * hughes.thickness * 1e3)     # mm, as the slider shows
+    assert fig.last_error is None
+    _close(_bands(fig), 2 * before)
+    # The hub frequencies rise by more than double: the thicker beam makes the hub
+    # relatively lighter, so the modes move towards the top (pinned-free) of their bands.
+    hub = np.array(fig.series["hub"]["y"])
+    base = beamlab.modes(hughes, 4).freq_hz[1:]
+    assert np.all(hub > 2 * base) and np.all(hub < _bands(fig)[:, 1])
     assert explorer.view.thickness_m == pytest.approx(2 * hughes.thickness)
+    assert f"w = {2 * hughes.thickness * 1e3:.3g} mm" in fig.titles["0"]
 
 
-def test_length_and_material_controls(explorer, hughes):
-    explorer.length_slider.value = 2 * 0.75
-    np.testing.assert_allclose(explorer.line_clamped.get_ydata(),
-                               mat.frequency_band_hz(AL, hughes.thickness, 1.5).clamped_hz)
-    explorer.material_menu.value = "plexiglas"
-    expected = mat.frequency_band_hz("plexiglas", hughes.thickness, 1.5)
-    np.testing.assert_allclose(explorer.line_pinned.get_ydata(), expected.pinned_hz)
-    assert "Plexiglas" in explorer.ax.get_title()
-    # Mass and sag, relative to the thesis beam.
-    mass_ratio = explorer.bar_lines[0].get_xdata()[1]
-    assert mass_ratio == pytest.approx(explorer.view.mass_kg / explorer.reference.mass_kg)
-    sag_ratio = explorer.bar_lines[1].get_xdata()[1]
-    assert sag_ratio == pytest.approx(
+def test_material_changes_the_bands_as_the_wave_speed(explorer, hughes):
+    fig = explorer.widget
+    before = _bands(fig)
+    for key in ("steel_302", "plexiglas"):
+        fig.set_value("material", key)
+        ratio = mat.material(key).wave_speed_m_s / mat.material(AL).wave_speed_m_s
+        _close(_bands(fig), ratio * before)                    # eq. 1.1: f ∝ √(E/ρ)
+        assert mat.material(key).name in fig.titles["0"]
+    with pytest.raises(ValueError, match="wood"):
+        fig.set_value("material", "wood")                      # not an option of the menu
+
+
+def test_length_slider_and_the_mass_and_sag_bars(explorer, hughes):
+    fig = explorer.widget
+    fig.set_values(length=1.5, material="plexiglas")
+    band = mat.frequency_band_hz("plexiglas", hughes.thickness, 1.5)
+    _close(fig.series["bands"]["y"], band.clamped_hz)
+    # Mass and sag, relative to the thesis beam: the bars run from 1 to the ratio.
+    mass_ratio, sag_ratio = fig.series["ratios"]["x"]
+    assert mass_ratio == pytest.approx(explorer.view.mass_kg / explorer.reference.mass_kg,
+                                       rel=1e-5)
+    assert mass_ratio < 1 and fig.series["ratios"]["x2"][0] == 1.0
+    assert fig.series["ratios"]["x2"][1] == pytest.approx(
         (1.5 / hughes.length) ** 4 * mat.material(AL).wave_speed_m_s ** 2
-        / mat.material("plexiglas").wave_speed_m_s ** 2)
+        / mat.material("plexiglas").wave_speed_m_s ** 2, rel=1e-5)
+    assert sag_ratio == 1.0
 
 
 def test_reset_button_returns_to_the_thesis_beam(explorer, hughes):
-    explorer.material_menu.value = "steel_302"
-    explorer.thickness_slider.value = 5.0
-    explorer.length_slider.value = 0.8
-    explorer.reset_button.click()
-    np.testing.assert_allclose(explorer.line_hub.get_ydata(), beamlab.modes(hughes, 4).freq_hz[1:])
+    fig = explorer.widget
+    start = {k: list(v["y"]) for k, v in fig.series.items()}
+    fig.set_values(material="steel_302", thickness=5.0, length=0.8)
+    assert not np.allclose(fig.series["hub"]["y"], start["hub"])
+    for click in (1, 2):           # the browser counts clicks; every count is a click
+        fig.set_value("reset", click)
+        assert fig.last_error is None
+        assert fig.values == {"material": AL, "reset": 0, "thickness": hughes.thickness * 1e3,
+                              "length": hughes.length}
+        for key, y in start.items():
+            assert fig.series[key]["y"] == y, key
+        fig.set_value("length", 0.8)
+    # The other controls act from the reset state, not from the state before it.
+    fig.set_value("reset", 1)
+    fig.set_value("length", 1.5)
+    assert explorer.view.material.key == AL
+    assert explorer.view.thickness_m == pytest.approx(hughes.thickness)
 
 
 def test_slider_ranges_stay_on_the_frequency_axis(explorer):
-    s = explorer.thickness_slider
-    assert 10 ** s.min == pytest.approx(THICKNESS_RANGE_M[0] * 1e3, rel=0.03)
-    assert 10 ** s.max == pytest.approx(THICKNESS_RANGE_M[1] * 1e3, rel=0.03)
-    for key, w, length in (("plexiglas", 10 ** s.min * 1e-3, LENGTH_RANGE_M[1]),
-                           (AL, 10 ** s.max * 1e-3, LENGTH_RANGE_M[0])):
-        v = explorer.update(key, w, length)
-        assert FREQ_AXIS_HZ[0] < v.clamped_hz[0] and v.pinned_hz[-1] < FREQ_AXIS_HZ[1]
+    fig = explorer.widget
+    spec = {c["name"]: c for c in fig.controls}["thickness"]
+    assert spec["min"] == pytest.approx(THICKNESS_RANGE_M[0] * 1e3, rel=0.03)
+    assert spec["max"] == pytest.approx(THICKNESS_RANGE_M[1] * 1e3, rel=0.03)
+    for key, w, length in (("plexiglas", spec["min"], LENGTH_RANGE_M[1]),
+                           (AL, spec["max"], LENGTH_RANGE_M[0])):
+        fig.set_values(material=key, thickness=w, length=length)
+        assert fig.last_error is None and fig.status == ""
+        y, y2 = fig.series["bands"]["y"], fig.series["bands"]["y2"]
+        assert FREQ_AXIS_HZ[0] < min(y) and max(y2) < FREQ_AXIS_HZ[1]
+        ratios = fig.series["ratios"]["x"] + fig.series["ratios"]["x2"]
+        xlim = fig.figure["panels"][1]["x"]["lim"]
+        assert xlim[0] < min(ratios) and max(ratios) < xlim[1]
+    fig.set_value("thickness", 1e3)                  # beyond the slider: clamped to its end
+    assert fig.values["thickness"] == spec["max"] and fig.status == ""
 
 
-def test_invalid_position_shows_in_the_figure_and_does_not_raise(explorer):
-    assert explorer.update(AL, -1e-3, 1.0) is None
-    assert explorer.error_text.get_visible()
-    assert "thickness_m" in explorer.error_text.get_text()
-    assert not any(b.get_visible() for b in explorer.bands)
-    assert not explorer.line_hub.get_visible()
-    assert "cannot show" in explorer.readout.value
-    view = explorer.update(AL, 1e-3, 1.0)            # and it recovers
-    assert view is not None and not explorer.error_text.get_visible()
-    assert all(b.get_visible() for b in explorer.bands) and explorer.line_hub.get_visible()
+def test_invalid_position_shows_a_status_and_does_not_raise(explorer):
+    """The sliders cannot leave their ranges, but update itself refuses bad input plainly."""
+    fig = explorer.widget
+    changes = explorer.update(AL, -1e-3, 1.0)
+    assert explorer.view is None
+    assert "thickness_m" in changes["status"] and "cannot show" in changes["text"]
+    assert all(len(s.get("y", [])) == 0 for s in changes["series"].values())  # all hidden
+    # The same path from the controls: the figure shows the status, not an exception.
+    fig._on_change = lambda values: explorer.update(values["material"], -1e-3,
+                                                    values["length"])
+    fig.set_value("length", 1.2)
+    assert fig.last_error is None
+    assert fig.status.startswith("cannot show this beam: thickness_m = -0.001 m")
+    assert fig.series["bands"]["y"] == [] and fig.series["hub"]["y"] == []
+    assert fig.titles["0"] == "no beam to show"
+    fig._on_change = explorer._on_change            # and it recovers
+    fig.set_value("length", 1.0)
+    assert fig.status == "" and len(fig.series["bands"]["y"]) == 4
+    assert explorer.view is not None
 
 
 def test_block_diagram_draws_the_gain_chain(hughes):

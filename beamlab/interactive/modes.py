@@ -91,7 +91,7 @@ class HubInertiaExplorer:
             live.toggle("mode", "mode", [(str(i), i) for i in range(1, n_modes + 1)], 1),
         ]
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
-                                      width=860, height=340)
+                                      width=840, height=340)
 
     def _on_change(self, values: dict) -> dict:
         return self.update(values["hub_inertia"], values["mode"])

@@ -3,10 +3,11 @@
 :func:`material_view_data` computes, for one material of Table 1.1 and one beam geometry, the
 eq. 1.1 frequency bands of modes 1–4 (pinned-free to clamped-free), the frequencies with the
 thesis's hub, the beam's mass and a gravity-sag proxy; :class:`MaterialExplorer` shows them
-with a material dropdown and thickness/length sliders, updating one figure in place.
+with a material dropdown, thickness/length sliders and a reset button, in a
+:class:`beamlab.live.LiveFigure` drawn in the browser.
 
-:func:`draw_testbed_diagram` draws the chapter's static block diagram of the testbed (after
-the thesis's Fig. 3.2).
+(The chapter's static block diagram of the testbed is
+:func:`beamlab.figures.draw_testbed_diagram`.)
 """
 from __future__ import annotations
 
@@ -14,16 +15,13 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from matplotlib.patches import FancyArrowPatch, FancyBboxPatch, Rectangle
 
-from .. import figures
+from .. import figures, live
 from .. import materials as mat
 from ..params import Testbed
-from ..plant import gain_chain
-from . import widget_figure
 
 __all__ = ["TARGET_FREQ_HZ", "THICKNESS_RANGE_M", "LENGTH_RANGE_M", "FREQ_AXIS_HZ",
-           "MaterialView", "material_view_data", "MaterialExplorer", "draw_testbed_diagram"]
+           "MaterialView", "material_view_data", "MaterialExplorer"]
 
 #: The thesis's target for the fourth frequency, "close to 50 Hz" (§1.2) [Hz].
 TARGET_FREQ_HZ = 50.0
@@ -85,288 +83,243 @@ def material_view_data(params: Testbed, material_key, thickness_m: float, length
         sag_m=mat.self_weight_sag_m(material_key, length_m, beam.depth))
 
 
+#: The thesis beam's material (Table 1.1's first row).
+THESIS_MATERIAL = "aluminium_6061"
+
+_HALF = 0.26                # half-width of a band on the mode axis
+_OUTLINE = 0.045            # the thesis beam's outline stands this much proud of a band
+_RATIO_AXIS = (0.01, 300.0)  # the side panel's (log) axis: every slider position fits
+_GRID = "#0000001f"         # live.js's grid colour, rgba(0,0,0,0.12) (drawn here as lines)
+_INK = "#222222"
+_THESIS_EDGE = "#404040"
+_THESIS_DASH = [3, 2]
+_TARGET_COLOUR = "#b3261e"
+_NYQUIST_COLOUR = "#666666"
+_BAR_COLOURS = ("#1f5fa8", "#d68910")        # mass, sag
+_LABEL_PX = 10.5            # the size of the value labels [CSS px]
+_CHAR_PX = 0.6 * _LABEL_PX  # a generous average width of one of their characters
+_FREQ_TICKS = [(v, f"{v:g}") for v in (0.1, 1.0, 10.0, 100.0, 1000.0)]
+
+
 class MaterialExplorer:
-    """Chapter 1: a material dropdown and log-thickness / length sliders.
+    """Chapter 1: a material dropdown, log-thickness / length sliders and a reset button.
 
     Left: for modes 1–4 the band between the clamped-free (bottom) and pinned-free (top)
     frequencies of eq. 1.1, with a diamond at the frequency the thesis hub gives, the thesis
     beam's bands outlined for comparison, the 50 Hz target of §1.2 and the Nyquist frequency
     of the 500 Hz loop. Right: the beam's mass and sag proxy relative to the thesis beam.
-    Use ``display(explorer.widget)``; :meth:`update` is what the controls call.
+    Use ``display(explorer.widget)`` (a :class:`beamlab.live.LiveFigure`); :meth:`update` is
+    what the controls call.
     """
 
     def __init__(self, params: Testbed, n_modes: int = 4):
-        import ipywidgets as w
-
         self.params, self.n_modes = params, n_modes
-        self.reference = material_view_data(params, "aluminium_6061", params.thickness,
+        self.reference = material_view_data(params, THESIS_MATERIAL, params.thickness,
                                             params.length, n_modes)
-        self.fig, (self.ax, self.ax_bar) = widget_figure(
-            (8.8, 4.6), ncols=2, gridspec_kw={"width_ratios": [2.4, 1.0]})
-        self._build_bands()
-        self._build_bars()
+        self.nyquist_hz = (params.sample_rate_hz or 500.0) / 2
+        self.view: MaterialView | None = None
+        ref, modes_ = self.reference, np.arange(1, n_modes + 1)
 
-        keys = mat.material_keys()
-        self.material_menu = w.Dropdown(options=[(mat.material(k).name, k) for k in keys],
-                                        value="aluminium_6061", description="material")
+        # The mode axis has no grid (a vertical line would run through each band), so the
+        # horizontal grid lines are drawn as series; the side panel likewise.
+        base = {
+            "grid": live.hline([v for v, _ in _FREQ_TICKS], color=_GRID, width=1.0, z=-5),
+            "thesis_bands": _outline(live.rect(
+                modes_ - _HALF - _OUTLINE, modes_ + _HALF + _OUTLINE, ref.clamped_hz,
+                ref.pinned_hz, color="none", edge=_THESIS_EDGE, z=2)),
+            "target": live.hline(TARGET_FREQ_HZ, color=_TARGET_COLOUR, width=1.2,
+                                 dash=live.DASHED, z=0),
+            "nyquist": live.hline(self.nyquist_hz, color=_NYQUIST_COLOUR, width=1.3,
+                                  dash=live.DOTTED, z=0),
+            "ratio_grid": live.vline([0.01, 0.1, 10.0, 100.0], panel=1, color=_GRID, width=1.0,
+                                     z=-5),
+            "thesis_ratio": live.vline(1.0, panel=1, color=_THESIS_EDGE, width=1.0,
+                                       dash=_THESIS_DASH, z=0),
+        }
+        # The legend, for both panels, in a panel of its own with no axes (an empty box).
+        legend = [
+            live.rect([], [], [], [], panel=2, color="#8c8c8c", alpha=0.45,
+                      label="eq. 1.1: clamped-free to pinned-free"),
+            live.scatter([], [], panel=2, color=_INK, marker="D", size=4.5, markerfill="white",
+                         label="with the thesis hub (eqs 3.7–3.8)"),
+            live.line([], [], panel=2, color=_THESIS_EDGE, width=1.0, dash=_THESIS_DASH,
+                      label=f"thesis beam: Al 6061, {params.thickness * 1e3:.2f} mm, "
+                            f"{params.length:.3f} m"),
+            live.line([], [], panel=2, color=_TARGET_COLOUR, width=1.2, dash=live.DASHED,
+                      label=f"{TARGET_FREQ_HZ:.0f} Hz: §1.2's target for mode 4"),
+            live.line([], [], panel=2, color=_NYQUIST_COLOUR, width=1.3, dash=live.DOTTED,
+                      label=f"{self.nyquist_hz:.0f} Hz: Nyquist frequency of the "
+                            f"{2 * self.nyquist_hz:.0f} Hz loop"),
+        ]
+        base.update({f"legend{i}": s for i, s in enumerate(legend)})
+
+        width, height = 840, 420
+        split = 0.6
+        legend_top = 0.6
+        ratio_margin = {"left": 82, "right": 16}
+        #: pixels per decade on the side panel (to keep the value labels inside it)
+        self._decade_px = (((1.0 - split) * width - ratio_margin["left"] - ratio_margin["right"])
+                           / math.log10(_RATIO_AXIS[1] / _RATIO_AXIS[0]))
+        panels = [
+            live.panel((0.0, 0.0, split, 1.0), ylabel="natural frequency (Hz)",
+                       yscale="log", ylim=FREQ_AXIS_HZ, yticks=_FREQ_TICKS,
+                       xlim=(0.45, n_modes + 0.85),
+                       xticks=[(i, f"mode {i}") for i in modes_], legend="none", grid=False,
+                       margin={"bottom": 30}),
+            live.panel((split, 0.0, 1.0, legend_top), title="mass and gravity sag",
+                       xlabel="relative to the thesis beam", xscale="log", xlim=_RATIO_AXIS,
+                       xticks=[(v, f"×{v:g}") for v in (0.01, 0.1, 1.0, 10.0, 100.0)],
+                       ylim=(-0.6, 1.6), yticks=[(1.0, "beam mass"), (0.0, "sag proxy")],
+                       legend="none", grid=False, margin=ratio_margin),
+            # No axes: a box of zero size at the top left of its area, holding the legend.
+            live.panel((split, legend_top, 1.0, 1.0), xlim=(0.0, 1.0), ylim=(0.0, 1.0),
+                       xticks=[], yticks=[], legend="upper left", grid=False,
+                       margin={"left": 22, "top": 4, "right": (1.0 - split) * width - 22,
+                               "bottom": (1.0 - legend_top) * height - 4}),
+        ]
+
         e0 = math.log10(params.thickness * 1e3)
         lo = e0 - _THICKNESS_STEP * round((e0 - math.log10(THICKNESS_RANGE_M[0] * 1e3))
                                           / _THICKNESS_STEP)
         hi = e0 + _THICKNESS_STEP * round((math.log10(THICKNESS_RANGE_M[1] * 1e3) - e0)
                                           / _THICKNESS_STEP)
-        self.thickness_slider = w.FloatLogSlider(
-            value=params.thickness * 1e3, base=10, min=lo, max=hi, step=_THICKNESS_STEP,
-            description="thickness", readout_format=".3g", continuous_update=True,
-            layout=w.Layout(width="420px"))
-        self.length_slider = w.FloatSlider(
-            value=params.length, min=LENGTH_RANGE_M[0], max=LENGTH_RANGE_M[1],
-            step=_LENGTH_STEP, description="length", readout_format=".3f",
-            continuous_update=True, layout=w.Layout(width="420px"))
-        self.reset_button = w.Button(description="thesis beam", icon="undo",
-                                     tooltip="back to the thesis's aluminium beam")
-        self.readout = w.HTML()
-        for control in (self.material_menu, self.thickness_slider, self.length_slider):
-            control.observe(self._on_change, names="value")
-        self.reset_button.on_click(self._on_reset)
-        self.widget = w.VBox([
-            w.HBox([self.material_menu, self.reset_button]),
-            w.HBox([self.thickness_slider, w.HTML("mm (log scale)")]),
-            w.HBox([self.length_slider, w.HTML("m")]),
-            self.readout, self.fig.canvas])
-        self.update("aluminium_6061", params.thickness, params.length)
-
-    # --- figure ------------------------------------------------------------------------
-    def _build_bands(self) -> None:
-        ax, ref, n = self.ax, self.reference, self.n_modes
-        half = 0.28
-        self.bands, self.ref_bands = [], []
-        for i in range(1, n + 1):
-            colour = figures.MODE_COLOURS[i % len(figures.MODE_COLOURS)]
-            band = Rectangle((i - half, 1.0), 2 * half, 1.0, facecolor=colour, alpha=0.28,
-                             edgecolor=colour, lw=1.2, zorder=2)
-            ax.add_patch(band)
-            self.bands.append(band)
-            outline = Rectangle((i - half - 0.04, ref.clamped_hz[i - 1]), 2 * half + 0.08,
-                                ref.pinned_hz[i - 1] - ref.clamped_hz[i - 1], fill=False,
-                                edgecolor="0.25", lw=0.9, ls=(0, (3, 2)), zorder=3)
-            ax.add_patch(outline)
-            self.ref_bands.append(outline)
-        x = np.arange(1, n + 1)
-        (self.line_pinned,) = ax.plot(x, np.ones(n), ls="none", marker="_", ms=22, mew=1.6,
-                                      color="0.15", zorder=4)
-        (self.line_clamped,) = ax.plot(x, np.ones(n), ls="none", marker="_", ms=22, mew=1.6,
-                                       color="0.15", zorder=4)
-        (self.line_hub,) = ax.plot(x, np.ones(n), ls="none", marker="D", ms=6.5, color="0.1",
-                                   mfc="white", mew=1.5, zorder=5)
-        self.hub_labels = [ax.text(i + half + 0.1, 1.0, "", va="center", ha="left",
-                                   fontsize=8, color="0.1", zorder=6) for i in x]
-        self.target_line = ax.axhline(TARGET_FREQ_HZ, color="#b3261e", ls="--", lw=1.1,
-                                      zorder=1)
-        nyquist = (self.params.sample_rate_hz or 500.0) / 2
-        self.nyquist_line = ax.axhline(nyquist, color="0.45", ls=":", lw=1.1, zorder=1)
-        ax.set_yscale("log")
-        ax.set_ylim(*FREQ_AXIS_HZ)
-        ax.set_xlim(0.4, n + 0.9)
-        ax.set_xticks(x, [f"mode {i}" for i in x])
-        ax.grid(axis="x", visible=False)
-        ax.set_ylabel("natural frequency (Hz)")
-        handles = [
-            Rectangle((0, 0), 1, 1, facecolor="0.6", alpha=0.4, edgecolor="0.4"),
-            self.line_hub,
-            Rectangle((0, 0), 1, 1, fill=False, edgecolor="0.25", ls=(0, (3, 2))),
-            self.target_line, self.nyquist_line]
-        labels = ["clamped-free to pinned-free (eq. 1.1)", "with the thesis hub (eq. 3.7)",
-                  "thesis beam (Al, 1.59 mm, 1.098 m)",
-                  f"{TARGET_FREQ_HZ:.0f} Hz: §1.2's target for mode 4",
-                  f"{nyquist:.0f} Hz: Nyquist of the {2 * nyquist:.0f} Hz loop"]
-        self.fig.legend(handles, labels, loc="outside lower center", ncols=3, fontsize=8)
-        self.error_text = ax.text(0.5, 0.5, "", transform=ax.transAxes, ha="center",
-                                  va="center", fontsize=9, color="#b3261e", wrap=True,
-                                  bbox={"boxstyle": "round", "fc": "#fdecea", "ec": "#b3261e"},
-                                  visible=False, zorder=10)
-
-    def _build_bars(self) -> None:
-        ax = self.ax_bar
-        ref = self.reference
-        self.bar_names = ("beam mass", "sag proxy")
-        self.bar_refs = (ref.mass_kg, ref.sag_m)
-        self.bar_lines, self.bar_labels = [], []
-        for y, colour in ((1, "#1f5fa8"), (0, "#d68910")):
-            (line,) = ax.plot([1.0, 1.0], [y, y], color=colour, lw=5, solid_capstyle="butt",
-                              marker="o", markevery=[1], ms=9, zorder=3)
-            self.bar_lines.append(line)
-            self.bar_labels.append(ax.text(1.0, y + 0.3, "", va="center", ha="center",
-                                           fontsize=8))
-        ax.axvline(1.0, color="0.25", ls=(0, (3, 2)), lw=0.9)
-        ax.set_xscale("log")
-        ax.set_xlim(0.01, 100.0)
-        ax.set_xticks([0.01, 0.1, 1, 10, 100], ["×0.01", "×0.1", "×1", "×10", "×100"])
-        ax.set_ylim(-0.6, 1.7)
-        ax.set_yticks([1, 0], list(self.bar_names))
-        ax.grid(axis="y", visible=False)
-        ax.set_xlabel("relative to the thesis beam")
-        ax.set_title("mass and gravity sag")
+        controls = [
+            live.dropdown("material", "material",
+                          [(mat.material(k).name, k) for k in mat.material_keys()],
+                          THESIS_MATERIAL),
+            live.logslider("thickness", "thickness", 10 ** lo, 10 ** hi,
+                           params.thickness * 1e3, step_decades=_THICKNESS_STEP, unit="mm"),
+            live.slider("length", "length", LENGTH_RANGE_M[0], LENGTH_RANGE_M[1],
+                        params.length, step=_LENGTH_STEP, unit="m", digits=4),
+            live.button("reset", "back to the thesis beam"),
+        ]
+        self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
+                                      width=width, height=height)
 
     # --- controls ----------------------------------------------------------------------
-    def _on_change(self, _change=None) -> None:
-        self.update(self.material_menu.value, self.thickness_slider.value * 1e-3,
-                    self.length_slider.value)
+    def _on_change(self, values: dict) -> dict:
+        if values.get("reset"):
+            # The reset button counts clicks: any count is a click. Show the thesis beam and
+            # move the controls there; the count goes back to 0 so that the next click (the
+            # browser counts on, from 1 in a fresh view) is a change again.
+            changes = self.update(THESIS_MATERIAL, self.params.thickness, self.params.length)
+            changes["values"] = {"material": THESIS_MATERIAL,
+                                 "thickness": self.params.thickness * 1e3,
+                                 "length": self.params.length, "reset": 0}
+            return changes
+        return self.update(values["material"], values["thickness"] * 1e-3, values["length"])
 
-    def _on_reset(self, _button=None) -> None:
-        # Setting the three controls fires _on_change for each; the last one shows the beam.
-        self.material_menu.value = "aluminium_6061"
-        self.thickness_slider.value = self.params.thickness * 1e3
-        self.length_slider.value = self.params.length
-        self._on_change()
+    def update(self, material_key, thickness_m: float, length_m: float) -> dict:
+        """Show ``material_key`` at ``thickness_m`` and ``length_m`` [m]; returns the changes.
 
-    def update(self, material_key, thickness_m: float, length_m: float) -> MaterialView | None:
-        """Show ``material_key`` at ``thickness_m`` and ``length_m`` [m]; returns the data shown.
-
-        An invalid position does not raise: the figure says what is wrong and hides the bands
-        (the return value is then ``None``).
+        The data shown is kept in :attr:`view`. An invalid position does not raise: the
+        changes hide the bands and bars and carry a ``status`` message saying what is wrong
+        (and :attr:`view` is ``None``).
         """
         try:
             view = material_view_data(self.params, material_key, thickness_m, length_m,
                                       self.n_modes)
         except ValueError as exc:
-            self._show_error(str(exc))
-            return None
-        self.error_text.set_visible(False)
-        for i, band in enumerate(self.bands):
-            band.set_visible(True)
-            band.set_y(view.clamped_hz[i])
-            band.set_height(view.pinned_hz[i] - view.clamped_hz[i])
-        x = np.arange(1, self.n_modes + 1)
-        for line, y in ((self.line_pinned, view.pinned_hz), (self.line_clamped, view.clamped_hz),
-                        (self.line_hub, view.hub_hz)):
-            line.set_data(x, y)
-            line.set_visible(True)
-        for i, label in enumerate(self.hub_labels):
-            label.set_position((label.get_position()[0], view.hub_hz[i]))
-            label.set_text(_hz(view.hub_hz[i]))
-        self.ax.set_title(f"{view.material.name}: w = {view.thickness_m * 1e3:.3g} mm, "
-                          f"L = {view.length_m:.3f} m")
-        for line, label, value, ref, text in zip(
-                self.bar_lines, self.bar_labels, (view.mass_kg, view.sag_m), self.bar_refs,
-                (f"{view.mass_kg:.3g} kg", _length_text(view.sag_m))):
-            ratio = value / ref
-            y = line.get_ydata()[0]
-            line.set_data([1.0, ratio], [y, y])
-            line.set_visible(True)
-            label.set_position((min(max(ratio, 0.03), 30.0), y + 0.3))
-            label.set_text(f"{text} (×{ratio:.2g})")
-        f4 = view.hub_hz[min(3, view.n_modes - 1)]
-        n4 = min(4, view.n_modes)
-        self.readout.value = (
-            f"mode {n4} with the thesis hub: <b>{f4:.1f} Hz</b> (band "
-            f"{view.clamped_hz[n4 - 1]:.1f}–{view.pinned_hz[n4 - 1]:.1f} Hz; target "
-            f"{TARGET_FREQ_HZ:.0f} Hz) · mode 1: {view.hub_hz[0]:.2f} Hz · mass "
-            f"{view.mass_kg:.3g} kg · hub/beam inertia I<sub>h</sub>/(ρL³/3) = "
-            f"{view.hub_inertia / view.beam_inertia:.3g} · sag proxy {view.sag_m * 1e6:.3g} µm")
-        self.fig.canvas.draw_idle()
+            self.view = None
+            return {
+                "series": _hidden(),
+                "titles": {0: "no beam to show"},
+                "status": f"cannot show this beam: {exc}",
+                "text": f'<span style="color:#b3261e">cannot show this beam: {exc}</span>',
+            }
         self.view = view
-        return view
+        n, ref = view.n_modes, self.reference
+        x = np.arange(1, n + 1, dtype=float)
+        gap = np.full(n, np.nan)
+        # The limits as short bars across each band, one polyline broken by NaN.
+        limit_x = np.column_stack([x - _HALF, x + _HALF, gap]).ravel()
+        limit_x = np.concatenate([limit_x, limit_x])
+        limit_y = np.concatenate([np.column_stack([f, f, gap]).ravel()
+                                  for f in (view.clamped_hz, view.pinned_hz)])
+        ratios = np.array([view.mass_kg / ref.mass_kg, view.sag_m / ref.sag_m])
+        rows = np.array([1.0, 0.0])
+        ratio_texts = [f"{_num(view.mass_kg)} kg (×{_ratio(ratios[0])})",
+                       f"{_length_text(view.sag_m)} (×{_ratio(ratios[1])})"]
+        series = {
+            "bands": live.rect(x - _HALF, x + _HALF, view.clamped_hz, view.pinned_hz,
+                               colors=[figures.MODE_COLOURS[i % len(figures.MODE_COLOURS)]
+                                       for i in range(1, n + 1)], alpha=0.3, z=1),
+            "limits": live.line(limit_x, limit_y, color=_INK, width=1.6, z=3),
+            "hub": live.scatter(x, view.hub_hz, color=_INK, marker="D", size=4.5,
+                                markerfill="white", z=4),
+            "hub_labels": live.text(x + _HALF + _OUTLINE + 0.04, view.hub_hz,
+                                    [_hz(f) for f in view.hub_hz], size=10.5, z=5),
+            "ratios": live.rect(np.minimum(ratios, 1.0), np.maximum(ratios, 1.0), rows - 0.17,
+                                rows + 0.17, panel=1, colors=_BAR_COLOURS, alpha=0.8, z=1),
+            "ratio_ends": live.scatter(ratios, rows, panel=1, color=_INK, size=3, z=3),
+            **self._bar_labels(ratios, rows, ratio_texts),
+        }
+        f4 = view.hub_hz[min(3, n - 1)]
+        n4 = min(4, n)
+        return {
+            "series": series,
+            "titles": {0: f"{view.material.name}: w = {view.thickness_m * 1e3:.3g} mm, "
+                          f"L = {view.length_m:.3f} m"},
+            "status": "",
+            "text": (
+                f"with the thesis hub: mode {n4} at <b>{_hz(f4)}</b> (its band "
+                f"{_num(view.clamped_hz[n4 - 1])}–{_hz(view.pinned_hz[n4 - 1])}), mode 1 at "
+                f"{_hz(view.hub_hz[0])} · hub/beam inertia I<sub>h</sub>/(ρL³/3) = "
+                f"{view.hub_inertia / view.beam_inertia:.3g}"),
+        }
 
-    def _show_error(self, message: str) -> None:
-        for artist in (*self.bands, self.line_pinned, self.line_clamped, self.line_hub,
-                       *self.bar_lines):
-            artist.set_visible(False)
-        for label in (*self.hub_labels, *self.bar_labels):
-            label.set_text("")
-        self.ax.set_title("no beam to show")
-        self.error_text.set_text("cannot show this beam:\n" + message)
-        self.error_text.set_visible(True)
-        self.readout.value = f'<span style="color:#b3261e">cannot show this beam: {message}</span>'
-        self.fig.canvas.draw_idle()
-        self.view = None
+    def _bar_labels(self, ratios, rows, texts) -> dict:
+        """The side panel's value labels, beside each bar (after its end if there is room on
+        the axis, else before its start, else centred above it): never over a bar."""
+        lo, hi = np.log10(np.minimum(ratios, 1.0)), np.log10(np.maximum(ratios, 1.0))
+        gap = 7                                               # px between bar and label
+        span = np.array([(len(t) * _CHAR_PX + gap) / self._decade_px for t in texts])
+        after = hi + span <= math.log10(_RATIO_AXIS[1])
+        before = ~after & (lo - span >= math.log10(_RATIO_AXIS[0]))
+        above = ~after & ~before
+        out = {}
+        for key, which, x, y, align, dx in (
+                ("after", after, 10 ** hi, rows, "left", gap),
+                ("before", before, 10 ** lo, rows, "right", -gap),
+                ("above", above, 10 ** ((lo + hi) / 2), rows + 0.36, "center", 0)):
+            out[f"ratio_labels_{key}"] = live.text(
+                x[which], y[which], [t for t, keep in zip(texts, which) if keep], panel=1,
+                size=_LABEL_PX, align=align, dx=dx)
+        return out
+
+
+def _outline(series: dict) -> dict:
+    """A rect series drawn as dashed outlines (live.rect has no dash or width parameter;
+    live.js strokes a rect's edge with the series' dash and width)."""
+    return {**series, "dash": _THESIS_DASH, "width": 1.0}
+
+
+def _hidden() -> dict:
+    """The explorer's dynamic series, empty: nothing drawn."""
+    return {
+        "bands": live.rect([], [], [], []),
+        "limits": live.line([], []),
+        "hub": live.scatter([], []),
+        "hub_labels": live.text([], [], []),
+        "ratios": live.rect([], [], [], [], panel=1),
+        "ratio_ends": live.scatter([], [], panel=1),
+        **{f"ratio_labels_{key}": live.text([], [], [], panel=1)
+           for key in ("after", "before", "above")},
+    }
+
+
+def _num(f: float) -> str:
+    """Three significant digits, or the whole number from 100 up."""
+    return f"{f:#.3g}" if f < 100 else f"{f:.0f}"
 
 
 def _hz(f: float) -> str:
-    return f"{f:#.3g} Hz" if f < 100 else f"{f:.0f} Hz"
+    return f"{_num(f)} Hz"
+
+
+def _ratio(r: float) -> str:
+    return f"{r:.0f}" if r >= 10 else f"{r:.2g}"
 
 
 def _length_text(x_m: float) -> str:
-    return f"{x_m * 1e6:.3g} µm" if x_m < 1e-3 else f"{x_m * 1e3:.3g} mm"
-
-
-# --- static block diagram (thesis Fig. 3.2) -------------------------------------------------
-
-def _box(ax, x, y, w, h, title, detail="", colour="#eef3fa", edge="#1f5fa8", gap=0.06):
-    ax.add_patch(FancyBboxPatch((x, y), w, h, boxstyle="round,pad=0.02,rounding_size=0.08",
-                                fc=colour, ec=edge, lw=1.2, zorder=2))
-    ax.text(x + w / 2, y + h / 2 + (gap if detail else 0), title, ha="center",
-            va="bottom" if detail else "center", fontsize=9, weight="bold", zorder=3)
-    if detail:
-        ax.text(x + w / 2, y + h / 2 - gap, detail, ha="center", va="top", fontsize=8,
-                zorder=3)
-
-
-def _arrow(ax, start, end, label="", where="above", **kw):
-    ax.add_patch(FancyArrowPatch(start, end, arrowstyle="-|>", mutation_scale=11, lw=1.1,
-                                 color="0.15", zorder=1, shrinkA=0, shrinkB=0, **kw))
-    if label:
-        mx, my = (start[0] + end[0]) / 2, (start[1] + end[1]) / 2
-        dy = {"above": 0.14, "below": -0.14}.get(where, 0.0)
-        dx = {"right": 0.08, "left": -0.08}.get(where, 0.0)
-        ha = {"right": "left", "left": "right"}.get(where, "center")
-        ax.text(mx + dx, my + dy, label, ha=ha, va="center", fontsize=7.5, color="0.15")
-
-
-def draw_testbed_diagram(ax, params: Testbed) -> None:
-    """Block diagram of the testbed's signal loop (after thesis Fig. 3.2) on ``ax``.
-
-    The gains written in the blocks are read from ``params`` (eqs 3.19, 3.24, 3.59–3.64).
-    """
-    chain = gain_chain(params)
-    rate = params.sample_rate_hz
-    ax.set_xlim(0, 10.9)
-    ax.set_ylim(-0.35, 4.75)
-    ax.set_axis_off()
-    # The computer side: real-time computer with the D/A and A/D cards (dashed frame).
-    ax.add_patch(FancyBboxPatch((0.05, 0.05), 4.15, 4.5, boxstyle="round,pad=0.02",
-                                fc="none", ec="0.55", lw=1.0, ls=(0, (4, 3)), zorder=0))
-    ax.text(0.15, 4.4, "computer with D/A and A/D cards (VMEbus)", fontsize=7.5, color="0.35",
-            va="center")
-    _box(ax, 0.2, 0.35, 1.55, 3.75, "control\nalgorithm",
-         f"Transputers,\n{rate:.0f} Hz loop,\nsignals in\nAD units", colour="#f4f4f4",
-         edge="0.3", gap=0.12)
-    row = {"cmd": 3.45, "hub": 2.1, "gauge": 0.75}
-    h = 0.8
-    x_mid, w_mid = 4.75, 2.2
-    x_beam, w_beam = 7.85, 2.95
-    _box(ax, 2.35, row["cmd"] - h / 2, 1.6, h, "12-bit D/A",
-         f"$k_{{da}}$ = {chain.da_gain_v * 1e3:.2f} mV/AD")
-    _box(ax, 2.35, row["hub"] - h / 2, 1.6, h, "12-bit A/D",
-         f"$k_{{ad}}$ = {chain.ad_gain_per_v:.1f} AD/V")
-    _box(ax, 2.35, row["gauge"] - h / 2, 1.6, h, "12-bit A/D",
-         f"$k_{{ad}}$ = {chain.ad_gain_per_v:.1f} AD/V")
-    _box(ax, x_mid, row["cmd"] - h / 2, w_mid, h, "amplifier + DC motor",
-         f"$k_ak_m$ ≈ {chain.amp_motor_gain_nm_per_v:.3f} N m/V", colour="#fdf3e6",
-         edge="#d68910")
-    _box(ax, x_mid, row["hub"] - h / 2, w_mid, h, "potentiometer",
-         f"$k_p$ = {chain.pot_gain_v_per_rad:.3f} V/rad", colour="#fdf3e6", edge="#d68910")
-    _box(ax, x_mid, row["gauge"] - h / 2, w_mid, h, "signal conditioner",
-         f"$k_{{ssc}}$ = {chain.conditioner_gain:.0f}", colour="#fdf3e6", edge="#d68910")
-    _box(ax, x_beam, 1.65, w_beam, 2.2, "flexible beam\n& hub",
-         f"{params.thickness * 1e3:.2f} mm × {params.depth * 1e3:.0f} mm × "
-         f"{params.length:.3f} m\n$I_h$ = {params.hub_inertia:.3g} kg m²",
-         colour="#eaf5ee", edge="#2e8b57")
-    _box(ax, x_beam, row["gauge"] - h / 2, w_beam, h, "strain-gauge bridges",
-         f"$|k_s|$ = {abs(chain.strain_gauge_gain_v_m) * 1e3:.3f} mV m", colour="#fdf3e6",
-         edge="#d68910")
-    # Signals.
-    right = x_mid + w_mid
-    _arrow(ax, (1.75, row["cmd"]), (2.35, row["cmd"]), "$u$", "above")
-    _arrow(ax, (3.95, row["cmd"]), (x_mid, row["cmd"]), "$V_m$", "above")
-    _arrow(ax, (right, row["cmd"]), (x_beam, row["cmd"]), r"torque $\tau$", "above")
-    _arrow(ax, (x_beam, row["hub"]), (right, row["hub"]), r"angle $\psi$", "above")
-    _arrow(ax, (x_mid, row["hub"]), (3.95, row["hub"]), r"$V_\psi$", "above")
-    _arrow(ax, (2.35, row["hub"]), (1.75, row["hub"]), "$y_h$", "above")
-    _arrow(ax, (x_beam + w_beam / 2, 1.65), (x_beam + w_beam / 2, row["gauge"] + h / 2),
-           "curvature $w''(x_j)$", "right")
-    _arrow(ax, (x_beam, row["gauge"]), (right, row["gauge"]), "$V_{sg}$", "above")
-    _arrow(ax, (x_mid, row["gauge"]), (3.95, row["gauge"]), "", "above")
-    _arrow(ax, (2.35, row["gauge"]), (1.75, row["gauge"]), "$y_{sg}$", "above")
-    ax.text(5.45, -0.2, "linear model: quantisation $f_Q(x) = x$; at low frequency the amplifier "
-            "lag $T_{am}(s) \\approx 1$ and the conditioner $T_{ssc}(s) \\approx k_{ssc}$",
-            ha="center", va="center", fontsize=7.5, color="0.3", style="italic")
+    return f"{_num(x_m * 1e6)} µm" if x_m < 1e-3 else f"{_num(x_m * 1e3)} mm"

@@ -70,13 +70,13 @@ function dataRange(series, key, scale) {
       const arr = s[k];
       if (!arr) continue;
       for (const v of arr) {
-        if (v === null || !isFinite(v) || (scale === "log" && v <= 0)) continue;
+        if (v === null || !Number.isFinite(v) || (scale === "log" && v <= 0)) continue;
         if (v < lo) lo = v;
         if (v > hi) hi = v;
       }
     }
   }
-  if (!isFinite(lo)) return scale === "log" ? [1, 10] : [0, 1];
+  if (!Number.isFinite(lo)) return scale === "log" ? [1, 10] : [0, 1];
   if (lo === hi) { lo = scale === "log" ? lo / 2 : lo - 1; hi = scale === "log" ? hi * 2 : hi + 1; }
   if (scale !== "log") { const pad = 0.05 * (hi - lo); lo -= pad; hi += pad; }
   return [lo, hi];
@@ -112,7 +112,7 @@ function drawSeries(ctx, s, sx, sy, box, axes) {
     ctx.beginPath();
     let pen = false;
     for (let i = 0; i < xs.length; i++) {
-      const ok = xs[i] !== null && ys[i] !== null && isFinite(xs[i]) && isFinite(ys[i]) &&
+      const ok = xs[i] !== null && ys[i] !== null && Number.isFinite(xs[i]) && Number.isFinite(ys[i]) &&
         !(axes.x.scale === "log" && xs[i] <= 0) && !(axes.y.scale === "log" && ys[i] <= 0);
       if (!ok) { pen = false; continue; }
       const X = sx(xs[i]), Y = sy(ys[i]);
@@ -123,7 +123,7 @@ function drawSeries(ctx, s, sx, sy, box, axes) {
       ctx.setLineDash([]);
       ctx.fillStyle = s.markerfill || s.color || "#222";
       for (let i = 0; i < xs.length; i++) {
-        if (isFinite(xs[i]) && isFinite(ys[i])) drawMarker(ctx, s.marker, sx(xs[i]), sy(ys[i]), s.size ?? 4);
+        if (Number.isFinite(xs[i]) && Number.isFinite(ys[i])) drawMarker(ctx, s.marker, sx(xs[i]), sy(ys[i]), s.size ?? 4);
       }
     }
   } else if (kind === "scatter") {
@@ -131,12 +131,12 @@ function drawSeries(ctx, s, sx, sy, box, axes) {
     ctx.fillStyle = s.markerfill || s.color || "#222";
     ctx.strokeStyle = s.edge || s.color || "#222";
     for (let i = 0; i < xs.length; i++) {
-      if (isFinite(xs[i]) && isFinite(ys[i])) drawMarker(ctx, s.marker || "o", sx(xs[i]), sy(ys[i]), s.size ?? 4);
+      if (Number.isFinite(xs[i]) && Number.isFinite(ys[i])) drawMarker(ctx, s.marker || "o", sx(xs[i]), sy(ys[i]), s.size ?? 4);
     }
   } else if (kind === "vline") {
-    for (const v of xs) { if (!isFinite(v)) continue; ctx.beginPath(); ctx.moveTo(sx(v), box.y0); ctx.lineTo(sx(v), box.y1); ctx.stroke(); }
+    for (const v of xs) { if (!Number.isFinite(v)) continue; ctx.beginPath(); ctx.moveTo(sx(v), box.y0); ctx.lineTo(sx(v), box.y1); ctx.stroke(); }
   } else if (kind === "hline") {
-    for (const v of ys) { if (!isFinite(v)) continue; ctx.beginPath(); ctx.moveTo(box.x0, sy(v)); ctx.lineTo(box.x1, sy(v)); ctx.stroke(); }
+    for (const v of ys) { if (!Number.isFinite(v)) continue; ctx.beginPath(); ctx.moveTo(box.x0, sy(v)); ctx.lineTo(box.x1, sy(v)); ctx.stroke(); }
   } else if (kind === "band") {           // fill between y and y2 along x
     const y2 = s.y2 || [];
     ctx.beginPath();
@@ -165,7 +165,7 @@ function drawSeries(ctx, s, sx, sy, box, axes) {
     ctx.textBaseline = s.baseline || "middle";
     const texts = s.text || [];
     for (let i = 0; i < xs.length; i++) {
-      if (isFinite(xs[i]) && isFinite(ys[i])) ctx.fillText(texts[i] ?? "", sx(xs[i]) + (s.dx ?? 0), sy(ys[i]) + (s.dy ?? 0));
+      if (Number.isFinite(xs[i]) && Number.isFinite(ys[i])) ctx.fillText(texts[i] ?? "", sx(xs[i]) + (s.dx ?? 0), sy(ys[i]) + (s.dy ?? 0));
     }
   }
   ctx.restore();
