@@ -66,8 +66,7 @@ _EXPECTED = {
     "modes_cached": (
         "modes() roots cached", "O(n^2)", 2,
         "as above without the root search: n 4x4 SVDs O(n) + the O(n^2) quadrature "
-        "(its m = O(n) Gauss-Legendre nodes come from numpy leggauss, a dense m x m "
-        "eigensolve O(n^3), redone on every call)"),
+        "(its m = O(n) Gauss-Legendre nodes are cached per m by beamlab.beam)"),
     "plant": (
         "plant()", "O(n^2)", 2,
         "modes() (roots cached) + filling dense A, B, C of size 2(n+1): O(n^2)"),
