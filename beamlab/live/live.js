@@ -79,6 +79,7 @@ function dataRange(series, key, scale) {
   if (!Number.isFinite(lo)) return scale === "log" ? [1, 10] : [0, 1];
   if (lo === hi) { lo = scale === "log" ? lo / 2 : lo - 1; hi = scale === "log" ? hi * 2 : hi + 1; }
   if (scale !== "log") { const pad = 0.05 * (hi - lo); lo -= pad; hi += pad; }
+  else { const pad = Math.pow(hi / lo, 0.04); lo /= pad; hi *= pad; }
   return [lo, hi];
 }
 
