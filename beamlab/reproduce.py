@@ -9,7 +9,8 @@ A row's ``expected`` says whether the number is expected to follow from the para
 number that does not follow from the printed equations keeps its row, with what they do give.
 Tests check every verdict against its expectation.
 
-Later chapters register their rows with :func:`ledger_rows` providers (see ``_PROVIDERS``).
+Later chapters add their rows as modules of :mod:`beamlab.fidelity` (see
+:func:`_fidelity_providers`).
 """
 from __future__ import annotations
 
@@ -178,13 +179,28 @@ def _table_a2() -> list[Row]:
     return rows
 
 
-#: Row providers, in ledger order. Chapters add theirs here.
+#: Row providers of this module, in ledger order.
 _PROVIDERS: list[Callable[[], Iterable[Row]]] = [_table3_1, _table1_1, _text_numbers, _table_a2]
+
+
+def _fidelity_providers() -> list[Callable[[], Iterable[Row]]]:
+    """``rows()`` of every module in :mod:`beamlab.fidelity`, in file-name order.
+
+    A chapter adds its ledger rows by adding a module there with a ``rows()`` function
+    returning :class:`Row` objects, so chapters never edit each other's rows.
+    """
+    import importlib
+    import pkgutil
+
+    from . import fidelity
+
+    names = sorted(m.name for m in pkgutil.iter_modules(fidelity.__path__))
+    return [importlib.import_module(f"{fidelity.__name__}.{n}").rows for n in names]
 
 
 def ledger() -> list[Row]:
     """Every ledger row, computed now from the parameter files."""
-    return [row for provider in _PROVIDERS for row in provider()]
+    return [row for provider in _PROVIDERS + _fidelity_providers() for row in provider()]
 
 
 def _format(rows: list[Row]) -> str:
