@@ -1,0 +1,156 @@
+"""Self-checks for chapter 5, the hub PD design by root locus. Every expected value is computed
+here from the parameters (the thesis testbed, the 5-mode plant in AD units)."""
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+from scipy.optimize import minimize_scalar
+
+from ..params import testbed
+from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pole_table, rigid_body_design,
+                  rigid_body_plant, table4_1_gains)
+from ..plant import plant
+from . import CheckResult, check_number
+
+__all__ = ["check_minimum_omega_r", "check_design_omega_r", "check_slowest_time_constant",
+           "check_mode2_peak_damping", "check_mode1_real_axis"]
+
+N_FLEX = 5
+#: The ω_r range searched [rad/s]: the family's start (eq. 4.23) to 4 Hz.
+_OMEGA_MAX_RAD_S = 2 * np.pi * 4.0
+
+
+@lru_cache(maxsize=1)
+def _setup():
+    sys = plant(testbed("hughes1992"), N_FLEX, units="ad", normalisation="hub_angle")
+    return sys, rigid_body_plant(sys)
+
+
+def _poles_at(omega_r_rad_s: float):
+    sys, rigid = _setup()
+    fam = pd_family(rigid, [omega_r_rad_s])
+    return pole_table(pd_closed_loop(sys, float(fam.p[0]), float(fam.d[0])), N_FLEX)
+
+
+def _mode(poles, label):
+    return next((mp for mp in poles if mp.mode == label), None)
+
+
+def _near(answer, value: float, rtol: float = 2e-3) -> bool:
+    try:
+        return abs(float(answer) - value) <= rtol * abs(value)
+    except (TypeError, ValueError):
+        return False
+
+
+def check_minimum_omega_r(omega_rad_s) -> CheckResult:
+    """Exercise 5.1: the smallest useful ω_r of the design family [rad/s] (eq. 4.23, ζ_r = 1)."""
+    _, rigid = _setup()
+    expected = minimum_omega_r(rigid, 1.0)
+    res = check_number("Exercise 5.1", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
+                       hint="d_i = (2 ζ_r ω_r − b)/a must not be negative (eq. 4.20); b is the "
+                            "rigid-body pole 1/τ_0, rigid_body_plant(sys).b.")
+    if res.ok is False and _near(omega_rad_s, rigid.b):
+        return CheckResult(res.exercise, False, "that is b = 1/τ_0 itself: d = 0 where "
+                           "2 ζ_r ω_r = b, so divide by 2 ζ_r.", res.hint)
+    return res
+
+
+def check_design_omega_r(omega_rad_s) -> CheckResult:
+    """Exercise 5.2: the rigid-body design ω_r [rad/s] behind Table 4.1's gains (eq. 4.16)."""
+    _, rigid = _setup()
+    p, d = table4_1_gains()
+    expected = rigid_body_design(rigid, p, d).omega_r_rad_s
+    res = check_number("Exercise 5.2", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
+                       hint="eq. 4.16 says ω_r² = a p; a is rigid_body_plant(sys).a and p is "
+                            "Table 4.1's (table4_1_gains()).")
+    if res.ok is False and _near(omega_rad_s, np.sqrt(p / rigid.a)):
+        return CheckResult(res.exercise, False, "that is √(p/a): eq. 4.16 is ω_r² = a·p.",
+                           res.hint)
+    return res
+
+
+def check_slowest_time_constant(tau_s) -> CheckResult:
+    """Exercise 5.3: the time constant [s] of the slowest real closed-loop pole with Table 4.1's
+    gains on the full (5-mode) plant."""
+    sys, rigid = _setup()
+    p, d = table4_1_gains()
+    poles = pole_table(pd_closed_loop(sys, p, d), N_FLEX)
+    expected = _mode(poles, "0").time_constant_s
+    res = check_number("Exercise 5.3", tau_s, expected, unit="s", rtol=2e-3,
+                       hint="build pd_closed_loop(sys, p, d), take the eigenvalues of its A, and "
+                            "among the real ones the one nearest the origin: τ = −1/Re s.")
+    if res.ok is not False:
+        return res
+    design = rigid_body_design(rigid, p, d)
+    slips = [
+        (1.0 / rigid.b, "that is the open-loop τ_0 of the hub friction (Table 3.1), not the "
+                        "closed loop's"),
+        (_mode(poles, "1").time_constant_s, "that is mode 1's pair (τ = 1/(ζω)), not a real "
+                                            "pole"),
+        (1.0 / design.omega_r_rad_s, "that is 1/ω_r, the rigid-body-only double pole: with "
+                                     "the flexible modes the pair splits"),
+        (1.0 / minimum_omega_r(rigid, 1.0), "that is 1/ω_r1 = 2τ_0, the double pole at the "
+                                            "start of the family (eq. 4.23), not at Table "
+                                            "4.1's gains"),
+    ]
+    for value, meaning in slips:
+        if _near(tau_s, value):
+            return CheckResult(res.exercise, False, f"{float(tau_s):.4g} s: {meaning}.",
+                               res.hint)
+    return res
+
+
+def _zeta2(omega_r_rad_s: float) -> float:
+    mp = _mode(_poles_at(omega_r_rad_s), "2")
+    return mp.damping_ratio if mp is not None else np.nan
+
+
+@lru_cache(maxsize=1)
+def _mode2_peak() -> tuple[float, float]:
+    """(ω_r [rad/s], ζ_2) where mode 2's damping ratio peaks along the family."""
+    _, rigid = _setup()
+    grid = np.linspace(minimum_omega_r(rigid, 1.0), _OMEGA_MAX_RAD_S, 400)
+    zeta = np.array([_zeta2(w) for w in grid])
+    k = int(np.nanargmax(zeta))
+    lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
+    best = minimize_scalar(lambda w: -_zeta2(w), bounds=(lo, hi), method="bounded",
+                           options={"xatol": 1e-7})
+    return float(best.x), float(-best.fun)
+
+
+def check_mode2_peak_damping(omega_rad_s) -> CheckResult:
+    """Exercise 5.4: the ω_r [rad/s] along the family at which mode 2's damping ratio peaks."""
+    w_peak, _ = _mode2_peak()
+    # The peak is flat: 1 % in ω_r changes ζ_2 by far less than 1 %.
+    return check_number("Exercise 5.4", omega_rad_s, w_peak, unit="rad/s", rtol=1e-2,
+                        hint="scan ω_r from minimum_omega_r(rigid) to 2π·4 rad/s, take the "
+                             "pole labelled '2' from pole_table at each, and refine the "
+                             "largest damping_ratio (scipy.optimize.minimize_scalar).")
+
+
+@lru_cache(maxsize=1)
+def _mode1_break_in() -> float:
+    """The smallest ω_r [rad/s] at which mode 1's pair has reached the real axis."""
+    _, rigid = _setup()
+
+    def on_axis(w: float) -> bool:           # fewer complex pairs than flexible modes
+        return sum(1 for mp in _poles_at(w) if not mp.is_real) < N_FLEX
+
+    grid = np.linspace(minimum_omega_r(rigid, 1.0), _OMEGA_MAX_RAD_S, 800)
+    k = next(i for i, w in enumerate(grid) if on_axis(w))
+    lo, hi = grid[k - 1], grid[k]
+    for _ in range(60):                      # bisection on the event itself
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if on_axis(mid) else (mid, hi)
+    return 0.5 * (lo + hi)
+
+
+def check_mode1_real_axis(omega_rad_s) -> CheckResult:
+    """Exercise 5.5: the smallest ω_r [rad/s] at which mode 1's poles meet on the real axis."""
+    expected = _mode1_break_in()
+    return check_number("Exercise 5.5", omega_rad_s, expected, unit="rad/s", rtol=2e-3,
+                        hint="along the family, count the complex pairs of pole_table(...): "
+                             "the first ω_r with only four flexible pairs is where mode 1 has "
+                             "reached the real axis; refine it by bisection.")

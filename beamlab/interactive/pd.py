@@ -1,0 +1,458 @@
+"""Chapter 5's exploration: the hub PD design moved along its root locus (thesis §4.4, Fig. 4.4).
+
+:func:`pd_view_data` computes, for one rigid-body pole frequency ω_r and damping ratio ζ_r,
+the PD gains of eqs 4.19–4.20, the closed-loop poles of the full plant labelled as in
+Table 4.2, and the hub angle's response to a 45° step; :class:`HubPDExplorer` shows them on the
+precomputed root locus with an ω_r slider, a ζ_r slider and a button back to the Table 4.1
+design, in a :class:`beamlab.live.LiveFigure`. :func:`plot_root_locus` draws a locus on a
+matplotlib axes for the chapter's static figures.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+from matplotlib.axes import Axes
+
+from .. import figures, live
+from ..params import Testbed
+from ..pd import (ModePole, PDRootLocus, _pd_matrices, minimum_omega_r, pd_family,
+                  pd_root_locus, pd_step_response, pole_table, rigid_body_design,
+                  rigid_body_plant, table4_1_gains)
+from ..plant import gain_chain, plant
+
+__all__ = ["DESIGN_BAND_HZ", "OMEGA_R_MAX_HZ", "MARKER_STEP_HZ", "STEP_DEG", "CLOSE_UP",
+           "WIDE_VIEW", "PDView", "pd_view_data", "design_locus", "plot_root_locus",
+           "HubPDExplorer"]
+
+#: The thesis's range of interest for ω_r, "0.5 → 4 Hz" (§4.4.2) [Hz].
+DESIGN_BAND_HZ = (0.5, 4.0)
+#: The explorer's and the figures' largest ω_r [Hz].
+OMEGA_R_MAX_HZ = 4.0
+#: The locus's dots: one per this step of ω_r [Hz] (their spacing shows the sensitivity).
+MARKER_STEP_HZ = 0.02
+#: The reference step of the simulations (§5.1) [deg].
+STEP_DEG = 45.0
+#: Axis limits (real, imaginary) [1/s] of Fig. 4.4's close-up and wider view.
+CLOSE_UP = ((-10.0, 0.5), (-10.0, 10.0))
+WIDE_VIEW = ((-40.0, 1.0), (-50.0, 50.0))
+#: The step response's time grid [s]: 0–6 s as Fig. 5.2, 601 points.
+T_S = np.linspace(0.0, 6.0, 601)
+#: The locus's smoothness: largest relative pole move between drawn points.
+LOCUS_MAX_STEP = 0.05
+
+_ZETA_RANGE = (0.1, 2.0, 0.1)       # min, max, step of the ζ_r slider
+_OMEGA_STEP_DECADES = 0.004          # log10 step of the ω_r slider
+
+
+@lru_cache(maxsize=8)
+def _plant(params: Testbed, n_flex: int):
+    return plant(params, n_flex, units="ad", normalisation="hub_angle")
+
+
+def design_locus(params: Testbed, n_flex: int = 5, zeta_r: float = 1.0,
+                 omega_max_hz: float = OMEGA_R_MAX_HZ, marker_step_hz: float = MARKER_STEP_HZ,
+                 max_step: float | None = LOCUS_MAX_STEP) -> tuple[PDRootLocus, np.ndarray]:
+    """The root locus of the design family and the ω_r of its dots [rad/s].
+
+    The family runs from the smallest useful ω_r = b/(2ζ_r) (eq. 4.23) to ``omega_max_hz``
+    in equal steps of ``marker_step_hz`` (the dots), refined between them where the poles
+    move fast (``max_step``, see :func:`beamlab.pd.pd_root_locus`) for smooth lines.
+    """
+    return _design_locus(params, int(n_flex), float(zeta_r), float(omega_max_hz),
+                         float(marker_step_hz), max_step)
+
+
+@lru_cache(maxsize=32)
+def _design_locus(params, n_flex, zeta_r, omega_max_hz, marker_step_hz, max_step):
+    sys = _plant(params, n_flex)
+    rigid = rigid_body_plant(sys)
+    w0 = minimum_omega_r(rigid, zeta_r)
+    dots = w0 + 2 * np.pi * marker_step_hz * np.arange(
+        int(np.floor((2 * np.pi * omega_max_hz - w0) / (2 * np.pi * marker_step_hz))) + 1)
+    locus = pd_root_locus(sys, pd_family(rigid, dots, zeta_r), max_step=max_step)
+    dots.setflags(write=False)
+    return locus, dots
+
+
+@dataclass(frozen=True)
+class PDView:
+    """What the chapter-5 explorer shows for one ω_r and ζ_r.
+
+    ``valid`` is False when d < 0 (ω_r below b/(2ζ_r), eq. 4.23); ``stable`` says whether
+    every closed-loop pole is in the open left half-plane. ``hub_deg`` is the hub angle's
+    response to a :data:`STEP_DEG` step of the reference [deg] at ``t_s`` [s].
+    """
+
+    omega_r_rad_s: float
+    zeta_r: float
+    p: float
+    d: float
+    poles: tuple[ModePole, ...]
+    eigenvalues: np.ndarray
+    valid: bool
+    stable: bool
+    t_s: np.ndarray
+    hub_deg: np.ndarray
+    message: str
+
+    @property
+    def omega_r_hz(self) -> float:
+        return self.omega_r_rad_s / (2 * np.pi)
+
+    def mode(self, label: str) -> ModePole | None:
+        """The labelled pole of ``label`` ("0", "1", …, "0b"), or None if absent."""
+        return next((mp for mp in self.poles if mp.mode == label), None)
+
+
+def pd_view_data(params: Testbed, omega_r_hz: float, zeta_r: float = 1.0, n_flex: int = 5,
+                 t_s=T_S) -> PDView:
+    """Compute the chapter-5 view: gains (eqs 4.19–4.20), poles (4.29) and the 45° step.
+
+    Gains below the family's start (d < 0) are computed and shown, not refused: the view says
+    so in ``message`` and ``valid``; an unstable loop is reported in ``stable``.
+
+    Raises
+    ------
+    ValueError
+        If ``omega_r_hz`` or ``zeta_r`` is not positive and finite.
+    """
+    if not (math.isfinite(omega_r_hz) and omega_r_hz > 0):
+        raise ValueError(f"omega_r_hz = {omega_r_hz!r} Hz: the rigid-body pole frequency must "
+                         "be positive and finite")
+    if not (math.isfinite(zeta_r) and zeta_r > 0):
+        raise ValueError(f"zeta_r = {zeta_r!r}: the rigid-body damping ratio must be positive")
+    sys = _plant(params, n_flex)
+    rigid = rigid_body_plant(sys)
+    w = 2 * np.pi * omega_r_hz
+    p = w**2 / rigid.a                              # eq. 4.19
+    d = (2 * zeta_r * w - rigid.b) / rigid.a        # eq. 4.20, even if negative
+    A = _pd_matrices(sys, [p], [d])[0]             # the same A_pd as the locus (4.29)
+    ev = np.linalg.eigvals(A)
+    poles = tuple(pole_table(A, n_flex))
+    stable = bool(np.all(ev.real < 0))
+    valid = d >= 0
+    t = np.asarray(t_s, dtype=float)
+    deg_to_ad = gain_chain(params).angle_to_ad * np.pi / 180.0
+    hub = pd_step_response(sys, p, d, t, STEP_DEG * deg_to_ad) / deg_to_ad
+    notes = []
+    if not stable:
+        worst = max(poles, key=lambda mp: mp.pole.real)
+        notes.append(f"UNSTABLE: mode {worst.mode} has a pole at Re s = "
+                     f"{worst.pole.real:+.3g} 1/s")
+    if not valid:
+        lowest_hz = minimum_omega_r(rigid, zeta_r) / (2 * np.pi)
+        notes.append(f"d = {d:.3g} < 0: ω_r is below b/(2ζ_r) = {lowest_hz:.3g} Hz (eq. 4.23)"
+                     if stable else f"d = {d:.3g} < 0, below the family (eq. 4.23)")
+    return PDView(omega_r_rad_s=float(w), zeta_r=float(zeta_r), p=float(p), d=float(d),
+                  poles=poles, eigenvalues=ev, valid=bool(valid), stable=stable, t_s=t,
+                  hub_deg=hub, message="; ".join(notes))
+
+
+# --- static figure --------------------------------------------------------------------------
+
+def plot_root_locus(locus: PDRootLocus, ax: Axes, modes=None, xlim=None, ylim=None,
+                    markers=None, open_loop: bool = True, marker_size: float = 2.2,
+                    **line_kw) -> dict:
+    """Draw a PD root locus (Fig. 4.4): one colour per mode, × at the open-loop poles.
+
+    Parameters
+    ----------
+    locus : PDRootLocus
+        From :func:`beamlab.pd.pd_root_locus` (or :func:`design_locus`).
+    ax : matplotlib Axes
+    modes : sequence of int, optional
+        The modes to draw (default all). A pole's colour is its Table 4.2 label
+        (``locus.modes``): a complex pair by frequency order, a real pole by its branch.
+    xlim, ylim : (float, float), optional
+        Real and imaginary axis limits [1/s].
+    markers : array_like, optional
+        ω_r values [rad/s] of locus rows to mark with dots (e.g. equal steps of ω_r): their
+        spacing shows how fast the poles move, the thesis's measure of sensitivity.
+    open_loop : bool
+        Mark the open-loop poles with ×.
+
+    Returns
+    -------
+    dict
+        ``{"lines": [...], "dots": [...], "open_loop": Line2D or None}``.
+    """
+    modes = range(locus.n_flex + 1) if modes is None else modes
+    out = {"lines": [], "dots": [], "open_loop": None}
+    rows = None
+    if markers is not None:
+        rows = np.isin(locus.omega_r_rad_s, np.asarray(markers, dtype=float))
+    for m in modes:
+        colour = figures.MODE_COLOURS[m % len(figures.MODE_COLOURS)]
+        x, y = _mode_polyline(locus, m)
+        kw = {"color": colour, "lw": 1.2, "label": "rigid body (0)" if m == 0 else f"mode {m}"}
+        kw.update(line_kw)
+        out["lines"] += ax.plot(x, y, **kw)
+        if rows is not None:
+            sel = (locus.modes == m) & rows[:, None]
+            out["dots"] += ax.plot(locus.poles.real[sel], locus.poles.imag[sel], "o",
+                                   color=colour, ms=marker_size, mew=0)
+    if open_loop:
+        ol = locus.open_loop_poles
+        out["open_loop"] = ax.plot(ol.real, ol.imag, "x", color="0.1", ms=6, mew=1.3,
+                                   label="open-loop poles")[0]
+    ax.axhline(0.0, color="0.6", lw=0.7, zorder=0)
+    ax.axvline(0.0, color="0.6", lw=0.7, zorder=0)
+    if xlim is not None:
+        ax.set_xlim(*xlim)
+    if ylim is not None:
+        ax.set_ylim(*ylim)
+    ax.set_xlabel("real part (1/s)")
+    ax.set_ylabel("imaginary part (rad/s)")
+    return out
+
+
+def _mode_polyline(locus: PDRootLocus, mode: int) -> tuple[np.ndarray, np.ndarray]:
+    """Every branch's stretches labelled ``mode``, as one polyline broken by NaN.
+
+    A stretch keeps the next pole after it, so a branch that changes label (a pole leaving
+    the real axis in a new pair) stays joined."""
+    xs, ys = [], []
+    nan = np.array([np.nan])
+    for j in range(locus.poles.shape[1]):
+        sel = locus.modes[:, j] == mode
+        if not sel.any():
+            continue
+        keep = sel | np.concatenate([[False], sel[:-1]])       # plus the following pole
+        z = np.where(keep, locus.poles[:, j], np.nan)
+        xs += [z.real, nan]
+        ys += [z.imag, nan]
+    if not xs:
+        return np.array([]), np.array([])
+    return np.concatenate(xs), np.concatenate(ys)
+
+
+# --- the explorer ---------------------------------------------------------------------------
+
+_INK = "#222222"
+_DESIGN = "#595959"
+_GRID = "#00000030"
+
+
+class HubPDExplorer:
+    """Chapter 5: move the rigid-body design ω_r (and ζ_r) along the PD root locus.
+
+    Top: the root locus of the design family (the close-up and the wider view of Fig. 4.4),
+    one colour per mode, dots at equal steps of ω_r, × at the open-loop poles, hollow
+    diamonds at the Table 4.1 design and filled ones at the slider's design. Bottom: the hub
+    angle's response to a 45° step. The text line is the live pole table. Use
+    ``display(explorer.widget)``; :meth:`update` is what the controls call.
+    """
+
+    def __init__(self, params: Testbed, n_flex: int = 5):
+        self.params, self.n_flex = params, int(n_flex)
+        sys = _plant(params, self.n_flex)
+        self.rigid = rigid_body_plant(sys)
+        p, d = table4_1_gains()
+        self.design = rigid_body_design(self.rigid, p, d)
+        self.design_view = pd_view_data(params, self.design.omega_r_hz, 1.0, self.n_flex)
+        self._zeta_shown: float | None = None
+        self.view: PDView | None = None
+        # Every ζ_r position's locus, computed now (about 15 ms each, 0.3 s in all), so that
+        # moving the ζ_r slider costs only the view.
+        zmin, zmax, zstep = _ZETA_RANGE
+        self.zeta_grid = tuple(round(zmin + i * zstep, 9)
+                               for i in range(int(round((zmax - zmin) / zstep)) + 1))
+        for z in self.zeta_grid:
+            _locus_series(params, self.n_flex, z)
+
+        # The ω_r slider: log scale with the Table 4.1 design on its grid, from the family's
+        # start at ζ_r = 1 (d = 0) to 4 Hz.
+        e0 = math.log10(self.design.omega_r_hz)
+        step = _OMEGA_STEP_DECADES
+        lo_hz = minimum_omega_r(self.rigid, 1.0) / (2 * np.pi)
+        lo = e0 - step * math.floor((e0 - math.log10(lo_hz)) / step)
+        hi = e0 + step * math.floor((math.log10(OMEGA_R_MAX_HZ) - e0) / step)
+        self.omega_range_hz = (10 ** lo, 10 ** hi)
+
+        dv = self.design_view
+        design_poles = dv.eigenvalues
+        base = {}
+        for k in (0, 1):
+            base[f"axes{k}"] = live.hline(0.0, panel=k, color="#999999", width=0.8, z=-3)
+            base[f"imag{k}"] = live.vline(0.0, panel=k, color="#999999", width=0.8, z=-3)
+            base[f"open_loop{k}"] = live.scatter(
+                self._ol.real, self._ol.imag, panel=k, color=_INK, marker="x", size=4.5,
+                z=4, label="open-loop poles" if k == 1 else None)
+            base[f"design{k}"] = live.scatter(
+                design_poles.real, design_poles.imag, panel=k, color=_DESIGN, marker="D",
+                size=5.5, markerfill="white", edge=_DESIGN, z=5,
+                label="Table 4.1 design" if k == 1 else None)
+        base["target"] = live.hline(STEP_DEG, panel=2, color="#999999", width=0.9,
+                                    dash=live.DASHED, nolimits=False)
+        base["design_step"] = live.line(T_S, dv.hub_deg, panel=2, color=_DESIGN, width=1.2,
+                                        dash=live.DOTTED, label="Table 4.1 design")
+        # The locus (thousands of points) is part of the static figure, sent once, and again
+        # only when ζ_r changes: the per-move messages then carry only the markers and the
+        # step response.
+        self._static = dict(base)
+        base.update(_locus_series(params, self.n_flex, 1.0))
+        self._zeta_shown = 1.0
+        (cx, cy), (wx, wy) = CLOSE_UP, WIDE_VIEW
+        panels = [
+            live.panel((0.0, 0.0, 0.44, 0.62), title="close-up near the origin",
+                       xlabel="real part (1/s)", ylabel="imaginary part (rad/s)", xlim=cx,
+                       ylim=cy, legend="none"),
+            live.panel((0.44, 0.0, 1.0, 0.62), title="wider view",
+                       xlabel="real part (1/s)", xlim=wx, ylim=wy, legend="lower left",
+                       margin={"left": 44}),
+            live.panel((0.0, 0.62, 1.0, 1.0), xlabel="time (s)",
+                       ylabel="hub angle (deg)", xlim=(0.0, float(T_S[-1])),
+                       ylim=(-5.0, 60.0), legend="lower right", margin={"top": 26}),
+        ]
+        controls = [
+            live.logslider("omega_r", "ω_r", self.omega_range_hz[0], self.omega_range_hz[1],
+                           self.design.omega_r_hz, step_decades=step, unit="Hz"),
+            live.slider("zeta_r", "ζ_r", zmin, zmax, 1.0, step=zstep, digits=3),
+            live.button("reset", "back to Table 4.1"),
+        ]
+        self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
+                                      width=840, height=600)
+
+    @property
+    def _ol(self) -> np.ndarray:
+        return design_locus(self.params, self.n_flex, 1.0)[0].open_loop_poles
+
+    # --- controls ------------------------------------------------------------------------
+    def _on_change(self, values: dict) -> dict:
+        if values.get("reset"):
+            changes = self.update(self.design.omega_r_hz, 1.0)
+            changes["values"] = {"omega_r": self.design.omega_r_hz, "zeta_r": 1.0, "reset": 0}
+            return changes
+        return self.update(values["omega_r"], values["zeta_r"])
+
+    def update(self, omega_r_hz: float, zeta_r: float = 1.0) -> dict:
+        """Show the design ω_r = ``omega_r_hz`` [Hz], ζ_r = ``zeta_r``; returns the changes.
+
+        The locus is static (``widget.base_series``) and is replaced only when ζ_r changes
+        (cached per value); the view is kept in :attr:`view`. An invalid or unstable design
+        is drawn and named in ``status``.
+        """
+        view = pd_view_data(self.params, omega_r_hz, zeta_r, self.n_flex)
+        self.view = view
+        series = {}
+        if self._zeta_shown != round(zeta_r, 9) and hasattr(self, "widget"):
+            # A new family: replace the static locus (one message of its own).
+            self.widget.base_series = {**self._static, **_locus_series(
+                self.params, self.n_flex, round(float(zeta_r), 9))}
+            self._zeta_shown = round(zeta_r, 9)
+        for k in (0, 1):
+            for m in range(self.n_flex + 1):
+                mine = [mp for mp in view.poles if _colour_mode(mp) == m]
+                z = np.array([mp.pole for mp in mine], dtype=complex)
+                z = np.concatenate([z, np.conj(z[z.imag != 0])])
+                series[f"now{k}_{m}"] = live.scatter(
+                    z.real, z.imag, panel=k, color=figures.MODE_COLOURS[m], marker="D",
+                    size=5.5, edge=_INK, z=6)
+        series["step"] = live.line(view.t_s, np.clip(view.hub_deg, -1e4, 1e4), panel=2,
+                                   color=figures.MODE_COLOURS[1], width=2.0,
+                                   label="this design")
+        rise = _rise_time(view)
+        over = (np.max(view.hub_deg) / STEP_DEG - 1) * 100 if view.stable else np.nan
+        title = (f"hub angle, {STEP_DEG:.0f}° step: " + (
+            f"90 % rise {rise:.2f} s, overshoot {max(over, 0):.1f} %" if view.stable and
+            np.isfinite(rise) else ("no 90 % rise within 6 s" if view.stable else "unstable")))
+        return {
+            "series": series,
+            "titles": {2: title},
+            "status": view.message,
+            "text": _pole_html(view),
+        }
+
+@lru_cache(maxsize=64)
+def _locus_series(params: Testbed, n_flex: int, zeta_r: float) -> dict:
+    """The locus's lines and dots for both panels, clipped to each panel's view (what lies
+    far outside is not sent)."""
+    locus, dots = design_locus(params, n_flex, zeta_r)
+    rows = np.isin(locus.omega_r_rad_s, dots)
+    out = {}
+    for k, (xlim, ylim) in enumerate((CLOSE_UP, WIDE_VIEW)):
+        for m in range(n_flex + 1):
+            colour = figures.MODE_COLOURS[m]
+            x, y = _clip_polyline(*_mode_polyline(locus, m), xlim, ylim)
+            # Label in the wider view only, and only the modes that show there.
+            shown = k == 1 and bool(np.isfinite(x).any())
+            label = None if not shown else ("rigid body (0)" if m == 0 else f"mode {m}")
+            out[f"locus{k}_{m}"] = live.line(x, y, panel=k, color=colour, width=1.2,
+                                             label=label, nolimits=True)
+            sel = (locus.modes == m) & rows[:, None]
+            z = locus.poles[sel]
+            z = z[_inside(z.real, z.imag, xlim, ylim)]
+            qx, qy = _quantum(xlim), _quantum(ylim)
+            z = np.round(z.real / qx) * qx + 1j * (np.round(z.imag / qy) * qy)
+            out[f"dots{k}_{m}"] = live.scatter(z.real, z.imag, panel=k, color=colour,
+                                               size=1.1, z=1)
+    return out
+
+
+def _inside(x, y, xlim, ylim, pad: float = 0.0) -> np.ndarray:
+    wx, wy = pad * (xlim[1] - xlim[0]), pad * (ylim[1] - ylim[0])
+    return ((x >= xlim[0] - wx) & (x <= xlim[1] + wx) & (y >= ylim[0] - wy)
+            & (y <= ylim[1] + wy))
+
+
+def _clip_polyline(x, y, xlim, ylim):
+    """Make a NaN-broken polyline small to send: drop the points far outside the axes (a
+    point is kept if it or a neighbour is inside, so lines still leave at the edge), keep
+    only the ends of straight runs along the real axis, and round to a decimal step below a
+    fifth of a pixel (:func:`_quantum`), which shortens the numbers sent."""
+    if x.size == 0:
+        return x, y
+    inside = _inside(x, y, xlim, ylim, pad=0.02)
+    keep = inside.copy()
+    keep[1:] |= inside[:-1]
+    keep[:-1] |= inside[1:]
+    # Interior points of a run on the real axis (imag exactly 0 between two such points).
+    on_axis = y == 0.0
+    interior = on_axis.copy()
+    interior[0] = interior[-1] = False
+    interior[1:-1] &= on_axis[:-2] & on_axis[2:]
+    keep &= ~interior
+    x, y = np.where(keep, x, np.nan), np.where(keep, y, np.nan)
+    gap = np.isnan(x)
+    first = ~gap | np.concatenate([[True], ~gap[:-1]])        # one NaN per gap
+    x, y = x[first], y[first]
+    qx, qy = _quantum(xlim), _quantum(ylim)
+    return np.round(x / qx) * qx, np.round(y / qy) * qy
+
+
+def _quantum(lim) -> float:
+    """A power of ten at most 1/2000 of the axis span (under 0.2 px on a 400 px axis)."""
+    return 10.0 ** math.floor(math.log10((lim[1] - lim[0]) / 2000))
+
+
+def _colour_mode(mp: ModePole) -> int:
+    """The colour a labelled pole takes: its mode number; extra real poles are the rigid
+    body's colour."""
+    return 0 if mp.mode.startswith("0") else int(mp.mode)
+
+
+def _rise_time(view: PDView) -> float:
+    """The first time the hub reaches 90 % of the step [s] (NaN if it does not)."""
+    above = np.nonzero(view.hub_deg >= 0.9 * STEP_DEG)[0]
+    return float(view.t_s[above[0]]) if above.size else float("nan")
+
+
+def _pole_html(view: PDView) -> str:
+    """The live pole table: one column per mode, rows f, ζ, τ (as Table 4.2)."""
+    cell = 'style="padding:0 7px;text-align:right"'
+    head = "".join(f"<th {cell}>{mp.mode}</th>" for mp in view.poles)
+
+    def row(name, fmt):
+        return (f"<tr><th {cell}>{name}</th>"
+                + "".join(f"<td {cell}>{fmt(mp)}</td>" for mp in view.poles) + "</tr>")
+
+    f = row("f (Hz)", lambda mp: "—" if mp.is_real else f"{mp.freq_hz:#.3g}")
+    z = row("ζ", lambda mp: "—" if mp.is_real else f"{mp.damping_ratio:#.3g}")
+    t = row("τ (s)", lambda mp: f"{mp.time_constant_s:#.3g}")
+    gains = (f"ω<sub>r</sub> = {view.omega_r_rad_s:.3f} rad/s ({view.omega_r_hz:.3f} Hz), "
+             f"ζ<sub>r</sub> = {view.zeta_r:.2f}: p = {view.p:.4g}, d = {view.d:.4g}")
+    return (f"{gains}<table style=\"border-collapse:collapse;font-size:12px;margin-top:2px\">"
+            f"<tr><th {cell}>mode</th>{head}</tr>{f}{z}{t}</table>")

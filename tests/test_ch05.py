@@ -1,0 +1,224 @@
+"""Chapter 5: its self-checks, the hub PD explorer's callbacks and the ledger rows.
+
+nbval cannot see into widget outputs, so the explorer is driven here directly: set a
+control's value, then assert on the data of the series in its figure (rounded to 6
+significant digits when sent).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import beamlab
+from beamlab import published
+from beamlab.exercises import ch05
+from beamlab.fidelity import pd as fidelity_pd
+from beamlab.interactive.pd import (CLOSE_UP, STEP_DEG, HubPDExplorer, design_locus,
+                                    pd_view_data, plot_root_locus)
+from beamlab.pd import (pd_closed_loop, pd_family, pole_table, rigid_body_design,
+                        rigid_body_plant, table4_1_gains)
+
+P = beamlab.testbed("hughes1992")
+N_FLEX = 5
+
+
+@pytest.fixture(scope="module")
+def sys():
+    return beamlab.plant(P, N_FLEX, units="ad", normalisation="hub_angle")
+
+
+@pytest.fixture(scope="module")
+def explorer():
+    return HubPDExplorer(P)
+
+
+def _poles_at(sys, w):
+    fam = pd_family(rigid_body_plant(sys), [w])
+    return pole_table(pd_closed_loop(sys, fam.p[0], fam.d[0]), N_FLEX)
+
+
+# --- self-checks --------------------------------------------------------------------------------
+
+def test_check_minimum_omega_r():
+    """ω_r1 = b/2 = 1/(2 τ_0) at ζ_r = 1; forgetting the 2 and Hz are named."""
+    w1 = 1.0 / (2 * P.rigid_time_constant_s)
+    assert ch05.check_minimum_omega_r(w1).ok is True
+    assert "divide by 2" in ch05.check_minimum_omega_r(2 * w1).message
+    assert "Hz" in ch05.check_minimum_omega_r(w1 / (2 * np.pi)).message
+    assert ch05.check_minimum_omega_r(...).ok is None
+
+
+def test_check_design_omega_r(sys):
+    a = rigid_body_plant(sys).a
+    p, _ = table4_1_gains()
+    assert ch05.check_design_omega_r(np.sqrt(a * p)).ok is True
+    assert "√(p/a)" in ch05.check_design_omega_r(np.sqrt(p / a)).message
+
+
+def test_check_slowest_time_constant(sys):
+    p, d = table4_1_gains()
+    ev = np.linalg.eigvals(pd_closed_loop(sys, p, d).A)
+    real = ev[np.abs(ev.imag) < 1e-9].real
+    tau = -1.0 / real[np.argmin(np.abs(real))]
+    assert ch05.check_slowest_time_constant(tau).ok is True
+    assert "open-loop" in ch05.check_slowest_time_constant(P.rigid_time_constant_s).message
+    assert "start of the family" in ch05.check_slowest_time_constant(
+        2 * P.rigid_time_constant_s).message
+    assert "1/ω_r" in ch05.check_slowest_time_constant(
+        1 / rigid_body_design(rigid_body_plant(sys), p, d).omega_r_rad_s).message
+
+
+def test_check_mode2_peak_damping(sys):
+    """A fine scan of ζ_2 along the family finds the same peak (to the check's 1 %)."""
+    rigid = rigid_body_plant(sys)
+    w = np.linspace(rigid.b / 2, 2 * np.pi * 4.0, 1500)
+    zeta = [next(mp for mp in _poles_at(sys, x) if mp.mode == "2").damping_ratio for x in w]
+    w_peak = w[int(np.argmax(zeta))]
+    assert ch05.check_mode2_peak_damping(w_peak).ok is True
+    assert ch05.check_mode2_peak_damping(2 * np.pi * 0.507).ok is False
+
+
+def test_check_mode1_real_axis(sys):
+    """Mode 1's pair reaches the real axis between a scan's neighbouring points."""
+    w = ch05._mode1_break_in()
+    n_pairs = lambda x: sum(not mp.is_real for mp in _poles_at(sys, x))   # noqa: E731
+    assert n_pairs(w * (1 - 1e-4)) == N_FLEX and n_pairs(w * (1 + 1e-4)) == N_FLEX - 1
+    assert ch05.check_mode1_real_axis(w).ok is True
+    assert ch05.check_mode1_real_axis(1.1 * w).ok is False
+
+
+# --- the explorer --------------------------------------------------------------------------------
+
+def test_view_data_at_the_design(sys):
+    p, d = table4_1_gains()
+    design = rigid_body_design(rigid_body_plant(sys), p, d)
+    view = pd_view_data(P, design.omega_r_hz, design.zeta_r)
+    assert view.p == pytest.approx(p, rel=1e-12) and view.d == pytest.approx(d, rel=1e-12)
+    assert view.valid and view.stable and view.message == ""
+    assert [mp.mode for mp in view.poles] == [mp.mode for mp in
+                                              pole_table(pd_closed_loop(sys, p, d), N_FLEX)]
+    assert view.hub_deg[-1] == pytest.approx(STEP_DEG, rel=1e-3)
+    with pytest.raises(ValueError, match="omega_r_hz = -1"):
+        pd_view_data(P, -1.0)
+    with pytest.raises(ValueError, match="zeta_r = 0"):
+        pd_view_data(P, 1.0, 0.0)
+
+
+def test_explorer_starts_at_table_4_1(explorer, sys):
+    fig = explorer.widget
+    assert fig.last_error is None and fig.status == ""
+    design = explorer.design
+    assert fig.values["omega_r"] == pytest.approx(design.omega_r_hz)
+    assert fig.values["zeta_r"] == 1.0
+    p, d = table4_1_gains()
+    assert f"p = {p:.4g}, d = {d:.4g}" in fig.text
+    # The marked poles (both halves of the pairs) are the closed loop's, in the close-up's
+    # and the wider view's series.
+    shown = np.concatenate([np.array(fig.series[f"now1_{m}"]["x"])
+                            + 1j * np.array(fig.series[f"now1_{m}"]["y"])
+                            for m in range(N_FLEX + 1)])
+    # The slider shows the family at ζ_r = 1 exactly; Table 4.1's d differs from it only by
+    # the rounding of the stored amplifier gain (inferred from the same gains).
+    fam = pd_family(rigid_body_plant(sys), [2 * np.pi * design.omega_r_hz], 1.0)
+    ev = np.linalg.eigvals(pd_closed_loop(sys, fam.p[0], fam.d[0]).A)
+    np.testing.assert_allclose(np.sort_complex(shown), np.sort_complex(ev), rtol=1e-5)
+    ev_table = np.linalg.eigvals(pd_closed_loop(sys, p, d).A)
+    np.testing.assert_allclose(np.sort_complex(shown), np.sort_complex(ev_table), rtol=1e-4)
+    # The ω_r slider's grid holds the design exactly and starts where d = 0 (eq. 4.23).
+    lo, hi = explorer.omega_range_hz
+    assert lo >= rigid_body_plant(sys).b / (4 * np.pi) * (1 - 1e-12) and hi <= 4.0
+
+
+def test_explorer_slider_moves_poles_and_step(explorer):
+    fig = explorer.widget
+    y0 = list(fig.series["step"]["y"])
+    fig.set_value("omega_r", 1.0)
+    assert fig.last_error is None
+    view = pd_view_data(P, 1.0)
+    np.testing.assert_allclose(fig.series["step"]["y"], view.hub_deg, rtol=1e-5, atol=1e-4)
+    assert not np.allclose(fig.series["step"]["y"], y0)
+    m1 = view.mode("1")
+    assert f"{m1.damping_ratio:#.3g}" in fig.text
+    assert "(1.000 Hz)" in fig.text
+    fig.set_value("reset", 1)
+    assert fig.values["omega_r"] == pytest.approx(explorer.design.omega_r_hz)
+    assert fig.values["reset"] == 0
+
+
+def test_explorer_zeta_slider_redraws_the_locus(explorer):
+    fig = explorer.widget
+    before = list(fig.base_series["locus0_1"]["x"])
+    assert "locus0_1" not in fig.series            # static: not resent with every move
+    fig.set_value("zeta_r", 0.5)
+    assert fig.last_error is None and fig.status == ""
+    locus, _ = design_locus(P, N_FLEX, 0.5)
+    assert locus.zeta_r == 0.5
+    assert fig.base_series["locus0_1"]["x"] != before
+    assert "design0" in fig.base_series            # the rest of the static figure stays
+    fig.set_value("zeta_r", 1.0)
+    assert fig.base_series["locus0_1"]["x"] == before
+
+
+def test_explorer_shows_an_invalid_unstable_design_plainly(explorer):
+    """ζ_r = 0.1 at the design ω_r makes d < 0 (eq. 4.23) and the loop unstable: the figure
+    says so in its status and draws the growing response, without an error."""
+    fig = explorer.widget
+    fig.set_values(omega_r=explorer.design.omega_r_hz, zeta_r=0.1)
+    assert fig.last_error is None
+    assert "d = " in fig.status and "< 0" in fig.status and "UNSTABLE" in fig.status
+    assert "unstable" in fig.titles["2"]
+    assert not explorer.view.stable and not explorer.view.valid
+    fig.set_values(zeta_r=1.0)
+    assert fig.status == ""
+
+
+def test_locus_series_stay_inside_their_views(explorer):
+    """What is sent for the close-up lies in (or just beyond) its axes."""
+    x = np.array([v for v in explorer.widget.base_series["locus0_1"]["x"] if v is not None])
+    (x0, x1), _ = CLOSE_UP
+    assert x.size and x.min() >= x0 - 0.5 * (x1 - x0)
+
+
+def test_plot_root_locus_returns_its_artists():
+    from beamlab import figures
+    locus, dots = design_locus(P)
+    fig, ax = figures.new_figure()
+    art = plot_root_locus(locus, ax, xlim=CLOSE_UP[0], ylim=CLOSE_UP[1], markers=dots)
+    assert len(art["lines"]) == N_FLEX + 1 and len(art["dots"]) == N_FLEX + 1
+    assert art["open_loop"] is not None
+    n_dots = sum(len(line.get_xdata()) for line in art["dots"])
+    assert n_dots == dots.size * 2 * (N_FLEX + 1)
+
+
+# --- ledger ----------------------------------------------------------------------------------------
+
+def test_ledger_rows_are_as_declared():
+    rows = fidelity_pd.rows()
+    ids = {r.id for r in rows}
+    for i in range(1, N_FLEX + 1):
+        assert {f"hughes1992.table4_2.f_pd_hz.{i}", f"hughes1992.table4_2.zeta_pd.{i}",
+                f"hughes1992.table4_2.tau_pd_s.{i}"} <= ids
+    assert "hughes1992.table4_2.tau_pd_s.0" in ids
+    t = published.load("hughes1992_table4_2")
+    for r in rows:
+        assert r.as_expected, r.id
+        if r.id.startswith("hughes1992.table4_2."):
+            _, _, col, mode = r.id.split(".")
+            assert r.published == t.value("mode", int(mode), col)
+
+
+def test_text_claim_rows_follow_the_published_file(published_dir, root_dir):
+    """The text's claims get rows once the published text file holds them: 1/2 and 1.85 s
+    are declared mismatches, 1.1 Hz a match."""
+    import shutil
+    for f in (root_dir / "data" / "published").glob("*.csv"):
+        shutil.copy(f, published_dir)
+    with open(published_dir / "hughes1992_text.csv", "a", encoding="utf-8") as fh:
+        fh.write("pd_mode1_damping_ratio,0.5,1 (test)\n"
+                 "pd_mode1_freq_hz,1.1,Hz (test)\n"
+                 "pd_slowest_real_time_constant_s,1.85,s (test)\n")
+    rows = {r.id: r for r in fidelity_pd.rows()}
+    assert rows["hughes1992.text.pd_mode1_damping_ratio"].expected == "mismatch"
+    assert rows["hughes1992.text.pd_slowest_real_time_constant_s"].expected == "mismatch"
+    assert rows["hughes1992.text.pd_mode1_freq_hz"].expected == "match"
+    assert all(r.as_expected for r in rows.values())
