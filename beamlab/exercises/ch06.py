@@ -1,0 +1,142 @@
+"""Self-checks for chapter 6, the synthesized SPR loop. Every expected value is computed here,
+from the parameters and the published tables."""
+from __future__ import annotations
+
+import numpy as np
+import scipy.linalg as sla
+
+from .. import spr
+from . import CheckResult, check_array, check_number, not_done
+
+__all__ = ["check_alpha0", "check_coupled_row", "check_mode3_doubling",
+           "check_spillover_phase"]
+
+
+def check_alpha0(alpha0) -> CheckResult:
+    """Exercise 6.1: α_0 that gives mode 2 the damping ratio 0.133 of Table 4.2."""
+    expected = spr.infer_alpha0()
+    res = check_number("Exercise 6.1", alpha0, expected, rtol=2e-3,
+                       hint="scale spr.table4_3_weights('coupled', alpha0=1.0) by a trial "
+                            "alpha_0 (.scaled(a)), design with spr.coupled_spr(sys_pd, w), read "
+                            "mode 2's damping from spr.mode_summary(spr.spr_closed_loop(d)) "
+                            "and let scipy.optimize.brentq find where it equals 0.133 (search "
+                            "log10(alpha_0) between -3 and 0).")
+    if res.ok is False:
+        try:
+            value = float(alpha0)
+        except (TypeError, ValueError):
+            return res
+        if value > 0 and abs(value * 20 - expected) < 0.02 * expected:
+            return CheckResult(res.exercise, False, f"{value:.4g} looks like α_0 divided by "
+                               "α_1/α_0 = 20: the weights of Table 4.3 are relative to α_0, "
+                               "which multiplies all of them.", res.hint)
+    return res
+
+
+def check_coupled_row(c_row) -> CheckResult:
+    """Exercise 6.2: C_spr = BᵀP of eq. 4.41 on the eight-state design model (Table 4.3
+    coupled weights), solved with ``scipy.linalg.solve_continuous_lyapunov``."""
+    d = spr.thesis_spr_design("coupled")
+    n = d.n_design_states
+    expected = d.C[:n]
+    hint = ("sys_pd = spr.thesis_pd_system(); A = sys_pd.A[:8, :8], B = sys_pd.B[:8]; "
+            "L = spr.table4_3_weights('coupled').L; scipy's solve_continuous_lyapunov(a, q) "
+            "solves a X + X aᵀ = q, so pass a = Aᵀ and q = −L; then C = Bᵀ P.")
+    if not_done(c_row):
+        return CheckResult("Exercise 6.2", None, "not done yet: replace the `...` with your "
+                           "answer.", hint)
+    try:
+        value = np.ravel(np.asarray(c_row, dtype=float))
+    except (TypeError, ValueError):
+        return CheckResult("Exercise 6.2", False, "the answer should be an array of numbers.",
+                           hint)
+    if value.size == d.C.size and np.allclose(value[n:], 0.0):
+        value = value[:n]            # the row on the whole Σ_pd, zero beyond the design model
+    if value.size == n:
+        scale = np.abs(expected).max()
+        if np.allclose(value, -expected, rtol=1e-4, atol=1e-6 * scale):
+            return CheckResult("Exercise 6.2", False, "every entry has the wrong sign: the "
+                               "Lyapunov equation has −L on its right (eq. 4.30).", hint)
+        sys_pd = d.sys_pd
+        A, B = np.asarray(sys_pd.A)[:n, :n], np.asarray(sys_pd.B)[:n]
+        transposed = (B.T @ sla.solve_continuous_lyapunov(A, -d.L)).ravel()
+        if np.allclose(value, transposed, rtol=1e-4, atol=1e-6 * scale):
+            return CheckResult("Exercise 6.2", False, "this solves A P + P Aᵀ = −L, not "
+                               "eq. 4.30's Aᵀ P + P A = −L: pass A.T to "
+                               "solve_continuous_lyapunov.", hint)
+    return check_array("Exercise 6.2", value, expected, rtol=1e-6,
+                       atol=1e-9 * np.abs(expected).max(), hint=hint)
+
+
+def _relative_weights(weights) -> np.ndarray:
+    if isinstance(weights, spr.SPRWeights):
+        return weights.relative[1:]
+    rel = np.ravel(np.asarray(weights, dtype=float))
+    if rel.size == 4:
+        rel = rel[1:] / rel[0]
+    if rel.size != 3:
+        raise ValueError(f"give three relative weights (alpha_1/alpha_0, alpha_2/alpha_0, "
+                         f"alpha_3/alpha_0), not {rel.size} numbers")
+    return rel
+
+
+def check_mode3_doubling(weights) -> CheckResult:
+    """Exercise 6.3: relative weights for the coupled design that double mode 3's damping
+    ratio of the Table 4.3 design while keeping modes 1 and 2 within 10 % of theirs."""
+    ex = "Exercise 6.3"
+    hint = ("start from Table 4.3's (20, 60, 80) in the explorer and raise alpha_3/alpha_0 "
+            "alone: in the coupled design each weight still acts mostly on its own mode, and "
+            "the damping added is nearly proportional to the weight.")
+    if not_done(weights):
+        return CheckResult(ex, None, "not done yet: replace the `...` with your answer.", hint)
+    try:
+        rel = _relative_weights(weights)
+        w = spr.SPRWeights.from_relative([1.0, *rel])
+    except (TypeError, ValueError) as exc:
+        return CheckResult(ex, False, f"{exc}.", hint)
+    sys_pd = spr.thesis_pd_system()
+    ref = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design("coupled")))
+    try:
+        got = spr.mode_summary(spr.spr_closed_loop(spr.coupled_spr(sys_pd, w)))
+    except ValueError as exc:
+        return CheckResult(ex, False, f"these weights give no design: {exc}.", hint)
+    missing = [i for i in (1, 2, 3) if i not in got.damping_ratio]
+    if missing:
+        return CheckResult(ex, False, f"with these weights mode {missing[0]} is overdamped "
+                           "(its poles are real): far from 'within 10 %'.", hint)
+    ratio3 = got.damping_ratio[3] / ref.damping_ratio[3]
+    changes = {i: got.damping_ratio[i] / ref.damping_ratio[i] - 1 for i in (1, 2)}
+    summary = (f"ζ₃ = {got.damping_ratio[3]:.4f} (×{ratio3:.2f} of {ref.damping_ratio[3]:.4f}), "
+               f"ζ₁ {changes[1]:+.1%}, ζ₂ {changes[2]:+.1%}")
+    bad = [i for i in (1, 2) if abs(changes[i]) > 0.10]
+    if bad:
+        return CheckResult(ex, False, f"{summary}: mode {bad[0]} moves by more than 10 %.",
+                           hint)
+    if not 1.9 <= ratio3 <= 2.1:
+        direction = "not enough" if ratio3 < 1.9 else "too much"
+        return CheckResult(ex, False, f"{summary}: {direction}; aim for a factor 1.9–2.1.",
+                           hint)
+    return CheckResult(ex, True, f"{summary}: mode 3 doubled, modes 1–2 within 10 %.")
+
+
+def check_spillover_phase(phase_deg) -> CheckResult:
+    """Exercise 6.4: the lowest phase [deg] of r → C_spr x for the thesis's coupled row on the
+    five-mode Σ_pd (modes 4–5 outside the design model)."""
+    d = spr.thesis_spr_design("coupled")
+    expected = spr.spr_pr_test(d, "full").phase_min_deg
+    ideal = spr.spr_pr_test(d, "design").phase_min_deg
+    res = check_number("Exercise 6.4", phase_deg, expected, unit="deg", atol=0.5,
+                       hint="spr.spr_pr_test(spr.thesis_spr_design('coupled'), 'full') "
+                            "evaluates the output on the whole Σ_pd (its phase_min_deg), or "
+                            "use control.frequency_response of spr.spr_output(d, 'full') on a "
+                            "fine grid around 35 Hz.")
+    if res.ok is False:
+        try:
+            value = float(phase_deg)
+        except (TypeError, ValueError):
+            return res
+        if abs(value - ideal) <= 0.5:
+            return CheckResult(res.exercise, False, f"{value:.1f}° is the design model's "
+                               "phase, which stays within ±90° by construction; the exercise "
+                               "asks for the five-mode Σ_pd (model='full').", res.hint)
+    return res

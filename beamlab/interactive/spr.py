@@ -1,0 +1,422 @@
+"""Chapter 6's exploration: the Lyapunov weights of the synthesized SPR loop (thesis §4.5).
+
+:func:`spr_view_data` computes, for one set of weights α_0…α_3 (Table 4.3's modes), one
+design (coupled, eq. 4.30, or decoupled, eqs 4.31–4.43) and one design model (the thesis's
+modes 0–3, or all six modes with :data:`beamlab.spr.EXTRA_MODE_RULE` for modes 4–5), the
+closed-loop damping ratio of every mode beside the PD-only loop, the Bode phase of the
+synthesized output r → C_spr x and the gain row C_spr. :class:`SPRExplorer` shows them in a
+:class:`beamlab.live.LiveFigure` with a preset dropdown, the design and model toggles and four
+log-scale weight sliders.
+
+Everything that does not depend on the weights is computed once (Σ_pd, its PD-only poles,
+the frequency grid and the state responses (jωI − A_pd)⁻¹B on it, the modal form of the
+decoupled design), so a slider move costs two small Lyapunov solves, one 12×12 eigenvalue
+problem and a matrix–vector product.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+
+from .. import figures, live, passivity, published, spr
+from ..params import Testbed, testbed
+from ..pd import table4_1_gains
+from ..plant import plant
+
+__all__ = ["ALPHA0_RANGE", "RELATIVE_RANGE", "PRESETS", "SPRView", "SPRContext",
+           "spr_context", "spr_view_data", "SPRExplorer"]
+
+#: Range of the absolute scale α_0 [controller units] (the inferred 0.3349 in the middle).
+ALPHA0_RANGE = (1e-3, 1e2)
+#: Range of the relative weights α_i/α_0 of modes 1–3.
+RELATIVE_RANGE = (1e-2, 1e4)
+#: The presets of the dropdown: value → label.
+PRESETS = {"coupled": "Table 4.3 coupled", "decoupled": "Table 4.3 decoupled",
+           "pd": "PD only", "custom": "custom"}
+#: The Bode panel's frequency range [Hz] (Fig. 5.4's 0.1–1000 Hz).
+BODE_RANGE_HZ = (0.1, 1000.0)
+#: The damping panel's (log) axis.
+ZETA_AXIS = (1e-3, 1.6)
+#: The gain panel's (log) axis, |C_spr| entries; smaller ones are drawn at its floor.
+GAIN_AXIS = (1e-3, 1e3)
+
+_INK = "#222222"
+_PD_COLOUR = "#7f7f7f"
+_NEG_COLOUR = "#c0392b"
+_POS_COLOUR = "#1f5fa8"
+_BAND_COLOUR = "#2e8b57"
+_THESIS_COLOUR = "#000000"
+
+
+@dataclass(frozen=True, eq=False)
+class SPRContext:
+    """What the explorer computes once: Σ_pd, its PD-only modes, the grid and responses."""
+
+    sys_pd: ct.StateSpace
+    n_flex: int
+    pd_modes: spr.ModeSummary
+    omega_rad_s: np.ndarray
+    states_full: np.ndarray                 # (n, N): (jωI − A_pd)⁻¹B on the grid
+    states_design: np.ndarray               # (8, N): the same on the four-mode design model
+    thesis_zeta: dict
+    thesis_tau0_s: float
+
+
+def spr_context(params: Testbed | None = None, n_flex: int = spr.THESIS_PLANT_FLEX
+                ) -> SPRContext:
+    """Precompute the weight-independent parts of the chapter-6 view (about 0.1 s)."""
+    p = testbed("hughes1992") if params is None else params
+    sys_pd = spr.thesis_pd_system(p, n_flex)
+    n_d = 2 * (spr.THESIS_DESIGN_FLEX + 1)
+    A, B = np.asarray(sys_pd.A), np.asarray(sys_pd.B)
+    design_model = ct.ss(A[:n_d, :n_d], B[:n_d], np.eye(n_d), np.zeros((n_d, 1)))
+    full = ct.ss(A, B, np.eye(A.shape[0]), np.zeros((A.shape[0], 1)))
+    # One grid for both models, dense around the resonances of each (passivity's grid).
+    grid = np.unique(np.concatenate([
+        passivity.frequency_grid(m, *BODE_RANGE_HZ, n_per_decade=120, n_per_mode=40)
+        for m in (full, design_model)]))
+    # Own, contiguous copies: a product with the (n, 1, N) response's view takes 1–8 ms,
+    # with a copy 10 µs.
+    states_full = np.array(ct.frequency_response(full, grid).complex[:, 0, :], dtype=complex)
+    states_design = np.array(ct.frequency_response(design_model, grid).complex[:, 0, :],
+                             dtype=complex)
+    t = published.load("hughes1992_table4_2")
+    return SPRContext(
+        sys_pd=sys_pd, n_flex=n_flex, pd_modes=spr.mode_summary(sys_pd, n_flex),
+        omega_rad_s=grid, states_full=states_full, states_design=states_design,
+        thesis_zeta={i: t.value("mode", i, "zeta_spr") for i in range(1, 6)},
+        thesis_tau0_s=t.value("mode", 0, "tau_spr_s"))
+
+
+@dataclass(frozen=True, eq=False)
+class SPRView:
+    """One position of the chapter-6 explorer.
+
+    ``design`` is None for the PD-only loop. ``phase_full_deg`` is the unwrapped phase of
+    r → C_spr x on all of Σ_pd, ``phase_design_deg`` on the design model alone (the same when
+    the design model is the whole plant); ``pr_design`` and ``pr_full`` whether Re ≥ 0 on the
+    grid; ``worst_phase_deg``/``worst_freq_hz`` where the full-plant phase is farthest from 0.
+    """
+
+    design: spr.SPRDesign | None
+    weights: spr.SPRWeights | None
+    modes: spr.ModeSummary
+    freq_hz: np.ndarray
+    phase_full_deg: np.ndarray
+    phase_design_deg: np.ndarray
+    pr_design: bool
+    pr_full: bool
+    worst_phase_deg: float
+    worst_freq_hz: float
+    gains: np.ndarray
+
+    @property
+    def stable(self) -> bool:
+        return self.modes.stable
+
+
+def _weights(model: str, alpha0: float, relative) -> spr.SPRWeights:
+    rel = [1.0, *(float(r) for r in relative)]
+    if model == "full":
+        # Modes 4-5 are not in Table 4.3: EXTRA_MODE_RULE gives them α_0 (relative 1).
+        rel += [1.0] * (spr.THESIS_PLANT_FLEX - spr.THESIS_DESIGN_FLEX)
+    elif model != "thesis":
+        raise ValueError(f"model = {model!r}: choose 'thesis' (modes 0–3) or 'full' (0–5)")
+    return spr.SPRWeights.from_relative(rel, alpha0)
+
+
+def _row_times(row: np.ndarray, states: np.ndarray) -> np.ndarray:
+    """row · states, (n,) by (n, N): C_spr (jωI − A)⁻¹B on the grid.
+
+    Written as a broadcast sum, not ``@``: OpenBLAS runs a product of this size on two
+    threads, and on a busy two-core machine waiting for the second costs 5–10 ms, against
+    20 µs here.
+    """
+    return (row[:, None] * states).sum(axis=0)
+
+
+def _phase(h: np.ndarray) -> np.ndarray:
+    return np.degrees(np.unwrap(np.angle(h)))
+
+
+def spr_view_data(ctx: SPRContext, design: str, model: str, alpha0: float, relative,
+                  loop: bool = True) -> SPRView:
+    """Compute the chapter-6 view for one setting.
+
+    Parameters
+    ----------
+    ctx : SPRContext
+        From :func:`spr_context`.
+    design : {"coupled", "decoupled"}
+    model : {"thesis", "full"}
+        Design model: modes 0–3 (the thesis's, §4.1) or all modes of Σ_pd.
+    alpha0 : float
+        The absolute weight α_0 (controller units).
+    relative : sequence of three floats
+        α_1/α_0, α_2/α_0, α_3/α_0.
+    loop : bool
+        False for the PD-only loop (no second loop).
+
+    Raises
+    ------
+    ValueError
+        For a weight that is not positive, an unknown design or model.
+    """
+    f_hz = ctx.omega_rad_s / (2 * np.pi)
+    if not loop:
+        n = ctx.sys_pd.nstates
+        nan = np.full(f_hz.size, np.nan)
+        return SPRView(None, None, ctx.pd_modes, f_hz, nan, nan, True, True, 0.0, np.nan,
+                       np.zeros(n))
+    weights = _weights(model, alpha0, relative)
+    d = spr.spr_design(ctx.sys_pd, weights, design)
+    A_cl = np.asarray(ctx.sys_pd.A) - np.outer(np.asarray(ctx.sys_pd.B)[:, 0], d.C)
+    modes = spr.mode_summary(A_cl, ctx.n_flex)
+    h_full = _row_times(d.C, ctx.states_full)
+    h_design = (_row_times(d.C[:ctx.states_design.shape[0]], ctx.states_design)
+                if model == "thesis" else h_full)
+    tol = 1e-9 * np.abs(h_full).max()
+    phase_full = _phase(h_full)
+    k = int(np.argmax(np.abs(phase_full)))
+    return SPRView(d, weights, modes, f_hz, phase_full, _phase(h_design),
+                   bool(h_design.real.min() >= -tol), bool(h_full.real.min() >= -tol),
+                   float(phase_full[k]), float(f_hz[k]), d.C)
+
+
+def _state_ticks(n_states: int):
+    sub = "₀₁₂₃₄₅₆₇₈₉"
+    return [(j, f"q{sub[j // 2]}" if j % 2 == 0 else f"q̇{sub[j // 2]}") for j in range(n_states)]
+
+
+class SPRExplorer:
+    """Chapter 6: the Lyapunov weights of the SPR second loop, live.
+
+    Controls: a preset (Table 4.3 coupled / decoupled / PD only / custom), the design
+    (coupled or decoupled), the design model (the thesis's modes 0–3, or 0–5), the absolute
+    weight α_0 and the relative weights α_1/α_0…α_3/α_0 (log sliders). Panels: (a) each
+    flexible mode's closed-loop damping ratio against the PD-only loop and the thesis's
+    Table 4.2; (b) the Bode phase of the synthesized output r → C_spr x with the ±90° band
+    of positive realness; (c) the gain row C_spr per state (log |entry|, coloured by sign)
+    beside the PD law's row. Use ``display(explorer.widget)``; :meth:`update` is what the
+    controls call.
+    """
+
+    def __init__(self, params: Testbed | None = None):
+        self.params = testbed("hughes1992") if params is None else params
+        self.ctx = spr_context(self.params)
+        self.view: SPRView | None = None
+        self.alpha0 = spr.alpha0_inferred(self.params)
+        self.table = {k: spr.table4_3_weights(k, spr.THESIS_DESIGN_FLEX).relative[1:]
+                      for k in spr.DESIGNS}
+        ctx, n = self.ctx, self.ctx.n_flex
+        x = np.arange(1, n + 1, dtype=float)
+        pd_row = spr.feedback_gains(self._open_loop_plant(), *table4_1_gains())
+        n_states = ctx.sys_pd.nstates
+        base = {
+            "zeta_pd": live.scatter(x, [ctx.pd_modes.damping_ratio.get(i, np.nan)
+                                        for i in range(1, n + 1)],
+                                    color=_PD_COLOUR, marker="o", size=5, markerfill="white",
+                                    label="PD only (Table 4.1)", z=2),
+            "zeta_thesis": live.scatter(x, [ctx.thesis_zeta[i] for i in range(1, n + 1)],
+                                        color=_THESIS_COLOUR, marker="x", size=4,
+                                        label="thesis Table 4.2, PD + SPR", z=4),
+            "band": live.hspan(-90.0, 90.0, panel=1, color=_BAND_COLOUR, alpha=0.12,
+                               label="±90°: positive real"),
+            "pd_gains": live.scatter(np.arange(n_states), np.maximum(np.abs(pd_row),
+                                                                     GAIN_AXIS[0]),
+                                     panel=2, color=_PD_COLOUR, marker="o", size=3.5,
+                                     markerfill="white", label="PD law (eq. 4.25)",
+                                     z=3),
+        }
+        W, H = 840, 520
+        top = 0.56
+        panels = [
+            live.panel((0.0, 0.0, 0.46, top), title="damping ratio per mode",
+                       ylabel="damping ratio ζ", yscale="log", ylim=ZETA_AXIS,
+                       xlim=(0.5, n + 0.5), xticks=[(i, f"mode {i}") for i in range(1, n + 1)],
+                       yticks=[(v, f"{v:g}") for v in (0.001, 0.01, 0.1, 1.0)],
+                       legend="lower left"),
+            live.panel((0.46, 0.0, 1.0, top), title="phase of r → C_spr x",
+                       xlabel="frequency (Hz)", ylabel="phase (deg)", xscale="log",
+                       xlim=BODE_RANGE_HZ, ylim=(-200.0, 200.0),
+                       yticks=[(v, f"{v:g}") for v in (-180, -90, 0, 90, 180)],
+                       xticks=[(v, f"{v:g}") for v in (0.1, 1, 10, 100, 1000)],
+                       legend="lower left"),
+            live.panel((0.0, top, 1.0, 1.0), title="gain row C_spr per state",
+                       ylabel="|gain|", yscale="log", ylim=GAIN_AXIS,
+                       xlim=(-0.6, n_states - 0.4), xticks=_state_ticks(n_states),
+                       yticks=[(v, f"{v:g}") for v in (0.001, 0.01, 0.1, 1, 10, 100, 1000)],
+                       legend="upper right", margin={"top": 34, "bottom": 28}),
+        ]
+        controls = [
+            live.dropdown("preset", "preset", [(lbl, key) for key, lbl in PRESETS.items()],
+                          "coupled"),
+            live.toggle("design", "design", [("coupled (4.30)", "coupled"),
+                                             ("decoupled (4.31–4.39)", "decoupled")],
+                        "coupled"),
+            live.toggle("model", "design model", [("modes 0–3 (thesis)", "thesis"),
+                                                  ("modes 0–5", "full")], "thesis"),
+            live.logslider("alpha0", "α₀", *ALPHA0_RANGE, self.alpha0, step_decades=0.05),
+            *[live.logslider(f"r{i}", f"α{'₁₂₃'[i - 1]}/α₀", *RELATIVE_RANGE,
+                             float(self.table["coupled"][i - 1]), step_decades=0.05)
+              for i in (1, 2, 3)],
+        ]
+        self._previous: dict | None = None
+        for design in spr.DESIGNS:          # decompose A_pd for the decoupled design now, once
+            for model in ("thesis", "full"):
+                spr_view_data(self.ctx, design, model, self.alpha0, self.table[design])
+        self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
+                                      width=W, height=H)
+
+    def _open_loop_plant(self) -> ct.StateSpace:
+        return plant(self.params, self.ctx.n_flex, units="ad", normalisation="hub_angle")
+
+    # --- controls ------------------------------------------------------------------------
+    def _on_change(self, values: dict) -> dict:
+        prev, self._previous = self._previous, dict(values)
+        moved = set() if prev is None else {k for k in values if values[k] != prev.get(k)}
+        preset = values["preset"]
+        changes: dict = {}
+        if "preset" in moved and preset in self.table:
+            # A Table 4.3 row: move the design toggle and the weight sliders there.
+            changes = {"design": preset, "alpha0": self.alpha0,
+                       **{f"r{i}": float(self.table[preset][i - 1]) for i in (1, 2, 3)}}
+        elif moved & {"design", "alpha0", "r1", "r2", "r3"} and preset != "custom":
+            # The weights no longer are a preset's (PD only: moving a weight closes the loop).
+            changes = {"preset": "custom"}
+            preset = "custom"
+        merged = {**values, **changes}
+        self._previous = merged
+        result = self.update(merged["design"], merged["model"], merged["alpha0"],
+                             (merged["r1"], merged["r2"], merged["r3"]), loop=preset != "pd")
+        if changes:
+            result["values"] = changes
+        return result
+
+    def update(self, design: str, model: str, alpha0: float, relative, loop: bool = True
+               ) -> dict:
+        """Show one setting; returns the figure's changes (see :func:`spr_view_data`).
+
+        An invalid or unstable setting does not raise: the figure shows what it can and a
+        ``status`` line says what is wrong (:attr:`view` is None when nothing could be
+        computed).
+        """
+        try:
+            view = spr_view_data(self.ctx, design, model, alpha0, relative, loop)
+        except (ValueError, np.linalg.LinAlgError) as exc:
+            self.view = None
+            return {"series": self._hidden(), "status": f"cannot synthesize this design: {exc}",
+                    "titles": {0: "damping ratio per mode", 1: "phase of r → C_spr x",
+                               2: "gain row C_spr per state"},
+                    "text": f'<span style="color:#b3261e">cannot synthesize this design: '
+                            f"{exc}</span>"}
+        self.view = view
+        n, ctx = self.ctx.n_flex, self.ctx
+        x = np.arange(1, n + 1, dtype=float)
+        m = view.modes
+        # An overdamped mode (its pair split into two real poles) is drawn at ζ = 1.
+        zeta = np.array([m.damping_ratio.get(i, 1.0) for i in range(1, n + 1)])
+        colours = [figures.MODE_COLOURS[i] for i in range(1, n + 1)]
+        outside = (np.array([spr.THESIS_DESIGN_FLEX + 0.5]) if view.design is not None
+                   and view.design.n_design_flex < n else np.array([]))
+        series = {
+            "outside": live.rect(outside, outside * 0 + n + 0.5, outside * 0 + ZETA_AXIS[0],
+                                 outside * 0 + ZETA_AXIS[1], color="#bdbdbd", alpha=0.25,
+                                 label="not in the design model" if outside.size else None,
+                                 z=-3),
+            "zeta": live.scatter(x, zeta, color=_INK, marker="D", size=5.5,
+                                 label="PD + SPR, this design", z=5),
+            "zeta_bars": live.rect(x - 0.18, x + 0.18, np.array([ctx.pd_modes.damping_ratio
+                                                                 .get(i, 1.0)
+                                                                 for i in range(1, n + 1)]),
+                                   zeta, colors=colours, alpha=0.55, z=1),
+        }
+        if view.design is None:
+            series["zeta"] = live.scatter([], [])
+            series["zeta_bars"] = live.rect([], [], [], [])
+        series.update(self._phase_series(view))
+        series.update(self._gain_series(view))
+        titles, text, status = self._captions(view)
+        return {"series": series, "titles": titles, "text": text, "status": status}
+
+    def _phase_series(self, view: SPRView) -> dict:
+        if view.design is None:
+            return {"phase_full": live.line([], [], panel=1),
+                    "phase_design": live.line([], [], panel=1)}
+        thesis_model = view.design.n_design_flex < self.ctx.n_flex
+        return {
+            "phase_full": live.line(view.freq_hz, view.phase_full_deg, panel=1, color=_INK,
+                                    width=1.6, label=f"on the {self.ctx.n_flex}-mode Σ_pd"),
+            "phase_design": live.line(view.freq_hz if thesis_model else [],
+                                      view.phase_design_deg if thesis_model else [], panel=1,
+                                      color="#1f5fa8", width=1.3, dash=live.DASHED,
+                                      label="on the design model (modes 0–3)"
+                                      if thesis_model else None),
+        }
+
+    def _gain_series(self, view: SPRView) -> dict:
+        g = view.gains
+        j = np.arange(g.size, dtype=float)
+        mag = np.abs(g)
+        shown = mag > 0
+        top = np.maximum(mag, GAIN_AXIS[0])
+        pos, neg = shown & (g > 0), shown & (g < 0)
+        zero = ~shown if view.design is not None else np.zeros(g.size, dtype=bool)
+        return {
+            "gains_pos": live.rect(j[pos] - 0.3, j[pos] + 0.3, np.full(pos.sum(), GAIN_AXIS[0]),
+                                   top[pos], panel=2, color=_POS_COLOUR, alpha=0.8,
+                                   label="C_spr entry > 0", z=1),
+            "gains_neg": live.rect(j[neg] - 0.3, j[neg] + 0.3, np.full(neg.sum(), GAIN_AXIS[0]),
+                                   top[neg], panel=2, color=_NEG_COLOUR, alpha=0.8,
+                                   label="C_spr entry < 0", z=1),
+            "gains_zero": live.text(j[zero], np.full(zero.sum(), 2 * GAIN_AXIS[0]),
+                                    ["0"] * int(zero.sum()), panel=2, size=10, align="center",
+                                    color="#555555"),
+        }
+
+    def _captions(self, view: SPRView):
+        m, pdm = view.modes, self.ctx.pd_modes
+        tau0 = m.time_constant_s.get(0, np.nan)
+        status = ""
+        if not m.stable:
+            worst = max(m.poles, key=lambda r: r.pole.real)
+            status = (f"unstable: the closed loop has a pole at {worst.pole.real:+.3g}"
+                      f"{worst.pole.imag:+.3g}j rad/s (mode {worst.mode}), spillover into modes "
+                      "the design model leaves out")
+        parts = [f"mode 0: τ = {tau0:.3f} s (PD {pdm.time_constant_s[0]:.3f} s, thesis "
+                 f"{self.ctx.thesis_tau0_s:.2f} s)"]
+        for i in range(1, self.ctx.n_flex + 1):
+            if i in m.damping_ratio:
+                ratio = m.damping_ratio[i] / pdm.damping_ratio[i]
+                parts.append(f"ζ<sub>{i}</sub> = {m.damping_ratio[i]:.3g} (×{ratio:.2f})")
+            else:
+                parts.append(f"mode {i} overdamped")
+        text = " · ".join(parts)
+        if view.design is None:
+            titles = {0: "damping ratio per mode: PD only", 1: "phase of r → C_spr x: no "
+                      "second loop", 2: "gain row: PD law only"}
+            return titles, "PD only: " + text, status
+        if view.pr_design and view.pr_full:
+            phase_title = "phase of r → C_spr x: within ±90°, positive real"
+        elif view.pr_design:
+            phase_title = (f"PR on the design model; on Σ_pd {view.worst_phase_deg:.0f}° at "
+                           f"{view.worst_freq_hz:.1f} Hz").replace("-", "−")
+        else:
+            phase_title = "phase of r → C_spr x: NOT positive real"
+        titles = {0: f"damping ratio per mode: {view.design.design} design",
+                  1: phase_title,
+                  2: "gain row C_spr per state (|entry|; PD law for comparison)"}
+        return titles, text, status
+
+    @staticmethod
+    def _hidden() -> dict:
+        return {
+            "outside": live.rect([], [], [], []), "zeta": live.scatter([], []),
+            "zeta_bars": live.rect([], [], [], []),
+            "phase_full": live.line([], [], panel=1), "phase_design": live.line([], [], panel=1),
+            "gains_pos": live.rect([], [], [], [], panel=2),
+            "gains_neg": live.rect([], [], [], [], panel=2),
+            "gains_zero": live.text([], [], [], panel=2),
+        }

@@ -1,0 +1,176 @@
+"""Chapter 6: its self-checks and the SPR-weight explorer's callbacks.
+
+nbval cannot see into widget outputs, so the explorer is driven here directly: set a
+control's value, then assert on the data of the series in its figure.
+"""
+import numpy as np
+import pytest
+import scipy.linalg as sla
+from scipy.optimize import brentq
+
+from beamlab import published, spr
+from beamlab.exercises import ch06
+from beamlab.interactive.spr import (ALPHA0_RANGE, RELATIVE_RANGE, SPRExplorer, spr_context,
+                                     spr_view_data)
+
+
+@pytest.fixture(scope="module")
+def explorer():
+    return SPRExplorer()
+
+
+# --- exercises ----------------------------------------------------------------------------
+
+def test_check_alpha0_against_an_independent_root_find():
+    sys_pd = spr.thesis_pd_system()
+    unit = spr.table4_3_weights("coupled", alpha0=1.0)
+
+    def excess(log_a):
+        d = spr.coupled_spr(sys_pd, unit.scaled(10 ** log_a))
+        return spr.mode_summary(spr.spr_closed_loop(d)).damping_ratio[2] - 0.133
+
+    a0 = 10 ** brentq(excess, -3, 0)
+    assert ch06.check_alpha0(a0).ok is True
+    assert ch06.check_alpha0(...).ok is None
+    slip = ch06.check_alpha0(a0 / 20)
+    assert slip.ok is False and "relative" in slip.message
+    assert ch06.check_alpha0(2 * a0).ok is False
+
+
+def test_check_coupled_row_and_its_slips():
+    sys_pd = spr.thesis_pd_system()
+    A, B = sys_pd.A[:8, :8], sys_pd.B[:8]
+    L = spr.table4_3_weights("coupled").L
+    C = B.T @ sla.solve_continuous_lyapunov(A.T, -L)
+    assert ch06.check_coupled_row(C).ok is True
+    assert ch06.check_coupled_row(np.concatenate([C.ravel(), np.zeros(4)])).ok is True
+    sign = ch06.check_coupled_row(-C)
+    assert sign.ok is False and "sign" in sign.message
+    wrong = ch06.check_coupled_row(B.T @ sla.solve_continuous_lyapunov(A, -L))
+    assert wrong.ok is False and "A.T" in wrong.message
+    assert ch06.check_coupled_row(C.ravel()[:5]).ok is False
+    assert ch06.check_coupled_row(...).ok is None
+
+
+def test_check_mode3_doubling_computes_the_closed_loop():
+    assert ch06.check_mode3_doubling((20, 60, 240)).ok is True
+    assert ch06.check_mode3_doubling((1, 20, 60, 240)).ok is True        # with α_0's 1
+    table = ch06.check_mode3_doubling((20, 60, 80))
+    assert table.ok is False and "not enough" in table.message
+    moved = ch06.check_mode3_doubling((20, 40, 240))
+    assert moved.ok is False and "mode 2" in moved.message
+    assert "too much" in ch06.check_mode3_doubling((20, 60, 400)).message
+    assert ch06.check_mode3_doubling((20, 60)).ok is False
+    assert ch06.check_mode3_doubling((20, -60, 240)).ok is False
+    assert ch06.check_mode3_doubling(...).ok is None
+
+
+def test_check_spillover_phase():
+    d = spr.thesis_spr_design("coupled")
+    low = spr.spr_pr_test(d, "full").phase_min_deg
+    assert low < -90
+    assert ch06.check_spillover_phase(low).ok is True
+    ideal = ch06.check_spillover_phase(spr.spr_pr_test(d, "design").phase_min_deg)
+    assert ideal.ok is False and "design model" in ideal.message
+    assert "radians" in ch06.check_spillover_phase(np.radians(low)).message
+
+
+# --- explorer -----------------------------------------------------------------------------
+
+def test_explorer_opens_on_the_table4_3_coupled_design(explorer):
+    """The first view is the thesis design: damping markers are Table 4.2's prediction."""
+    w = explorer.widget
+    assert w.last_error is None and w.status == ""
+    assert w.values["preset"] == "coupled" and w.values["alpha0"] == pytest.approx(
+        spr.alpha0_inferred())
+    s = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design("coupled")))
+    np.testing.assert_allclose(w.series["zeta"]["y"], [s.damping_ratio[i] for i in range(1, 6)],
+                               rtol=1e-5)
+    t = published.load("hughes1992_table4_2")
+    np.testing.assert_allclose(w.base_series["zeta_thesis"]["y"],
+                               [t.value("mode", i, "zeta_spr") for i in range(1, 6)])
+    # The gain row: bars of |C_spr| for the 8 design states, "0" for the 4 left out.
+    C = spr.thesis_spr_design("coupled").C
+    heights = sorted(w.series["gains_pos"]["y2"] + w.series["gains_neg"]["y2"])
+    np.testing.assert_allclose(heights, sorted(np.abs(C[:8])), rtol=1e-5)
+    assert w.series["gains_zero"]["x"] == [8.0, 9.0, 10.0, 11.0]
+    assert "PR on the design model" in w.titles["1"]
+
+
+def test_phase_panel_shows_the_pr_band_and_the_spillover(explorer):
+    w = explorer.widget
+    band = w.base_series["band"]
+    assert band["y"] == [-90.0] and band["y2"] == [90.0]
+    design = np.array(w.series["phase_design"]["y"], dtype=float)
+    full = np.array(w.series["phase_full"]["y"], dtype=float)
+    assert np.all(np.abs(design) <= 90.0 + 1e-3)
+    assert full.min() < -90.0
+    f = np.array(w.series["phase_full"]["x"])
+    assert 30 < f[np.argmin(full)] < 40
+
+
+def test_slider_moves_change_the_design_and_the_preset(explorer):
+    w = explorer.widget
+    w.set_value("preset", "coupled")
+    w.set_value("r3", 240.0)
+    assert w.last_error is None and w.values["preset"] == "custom"
+    weights = spr.SPRWeights.from_relative([1, 20, 60, 240])
+    s = spr.mode_summary(spr.spr_closed_loop(spr.coupled_spr(spr.thesis_pd_system(), weights)))
+    assert w.series["zeta"]["y"][2] == pytest.approx(s.damping_ratio[3], rel=1e-5)
+    assert f"{s.damping_ratio[3]:.3g}" in w.text
+    assert w.kernel_ms < 50          # generous here; the browser timing checks 15 ms
+
+
+def test_presets_move_the_controls(explorer):
+    w = explorer.widget
+    w.set_value("preset", "decoupled")
+    assert w.values["design"] == "decoupled"
+    assert [w.values[f"r{i}"] for i in (1, 2, 3)] == [1.0, 26.0, 6.0]
+    d = spr.thesis_spr_design("decoupled")
+    s = spr.mode_summary(spr.spr_closed_loop(d))
+    np.testing.assert_allclose(w.series["zeta"]["y"], [s.damping_ratio[i] for i in range(1, 6)],
+                               rtol=1e-5)
+    w.set_value("preset", "pd")
+    assert w.series["zeta"]["y"] == [] and w.series["phase_full"]["y"] == []
+    assert "PD only" in w.text
+    w.set_value("alpha0", 1.0)                 # moving a weight closes the loop again
+    assert w.values["preset"] == "custom" and len(w.series["zeta"]["y"]) == 5
+    w.set_value("preset", "coupled")
+    assert w.values["design"] == "coupled" and w.values["r3"] == 80.0
+
+
+def test_full_design_model_is_positive_real(explorer):
+    w = explorer.widget
+    w.set_values(preset="coupled")
+    w.set_value("model", "full")
+    assert w.values["preset"] == "coupled"     # the model toggle keeps the preset
+    assert w.series["phase_design"]["y"] == []
+    assert np.all(np.abs(np.array(w.series["phase_full"]["y"], dtype=float)) <= 90.0 + 1e-3)
+    assert "positive real" in w.titles["1"]
+    assert w.series["gains_zero"]["x"] == []   # every state weighed
+    w.set_value("model", "thesis")
+
+
+@pytest.mark.parametrize("name", ["alpha0", "r1", "r2", "r3"])
+@pytest.mark.parametrize("end", [0, 1])
+def test_every_slider_end_shows_something(explorer, name, end):
+    """At each slider's ends, in both designs, the figure updates without an error."""
+    w = explorer.widget
+    lo, hi = ALPHA0_RANGE if name == "alpha0" else RELATIVE_RANGE
+    for design in ("coupled", "decoupled"):
+        w.set_value("preset", design)
+        w.set_value(name, (lo, hi)[end])
+        assert w.last_error is None, w.last_error
+        assert len(w.series["zeta"]["y"]) == 5
+        assert all(v is None or 0 < v <= 1.0 for v in w.series["zeta"]["y"])
+
+
+def test_view_data_refuses_bad_input_and_the_widget_shows_it(explorer):
+    ctx = spr_context()
+    with pytest.raises(ValueError, match="alpha"):
+        spr_view_data(ctx, "coupled", "thesis", 1.0, (20, 0.0, 80))
+    with pytest.raises(ValueError, match="model"):
+        spr_view_data(ctx, "coupled", "half", 1.0, (20, 60, 80))
+    changes = explorer.update("coupled", "thesis", 1.0, (20, -1.0, 80))
+    assert changes["status"].startswith("cannot synthesize") and "alpha[2]" in changes["status"]
+    assert changes["series"]["zeta"]["y"] == []

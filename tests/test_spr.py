@@ -1,0 +1,276 @@
+"""The synthesized SPR second loop (beamlab.spr, thesis §4.5, eqs 4.30–4.43)."""
+import numpy as np
+import pytest
+
+import beamlab
+from beamlab import passivity, published, spr
+from beamlab.fidelity import spr as fidelity_spr
+from beamlab.pd import pd_closed_loop, table4_1_gains
+
+P = beamlab.testbed("hughes1992")
+SYS_PD = spr.thesis_pd_system(P)
+N_D = 2 * (spr.THESIS_DESIGN_FLEX + 1)
+
+
+def _random_weights(rng, n_modes):
+    return spr.SPRWeights(tuple(10.0 ** rng.uniform(-3, 2, n_modes)))
+
+
+# --- weights ------------------------------------------------------------------------------
+
+def test_table4_3_weights_read_from_the_csv():
+    """Relative weights are Table 4.3's; the absolute scale is the inferred α_0."""
+    t = published.load("hughes1992_table4_3")
+    a0 = spr.alpha0_inferred()
+    for design in spr.DESIGNS:
+        w = spr.table4_3_weights(design)
+        printed = [t.value("design", design, f"alpha{i}") for i in range(4)]
+        np.testing.assert_allclose(w.relative, printed)
+        assert w.alpha[0] == pytest.approx(a0)
+        np.testing.assert_allclose(w.L, np.diag(np.repeat(w.alpha, 2)))   # l_i = I₂ (4.35)
+
+
+def test_extra_modes_get_the_smallest_printed_weight():
+    """Modes beyond Table 4.3 get α_0 × its smallest relative weight (1), never zero."""
+    for design in spr.DESIGNS:
+        w = spr.table4_3_weights(design, n_flex=5)
+        rel = published.load("hughes1992_table4_3")
+        smallest = min(rel.value("design", design, f"alpha{i}") for i in range(4))
+        np.testing.assert_allclose(w.relative[4:], [smallest, smallest])
+        assert np.linalg.eigvalsh(w.L).min() > 0
+    assert spr.table4_3_weights("coupled", n_flex=2).n_modes == 3
+
+
+def test_alpha0_is_the_recorded_inference():
+    """infer_alpha0 recomputes the value in data/hughes1992.toml (to its 4 digits)."""
+    assert spr.infer_alpha0(P) == pytest.approx(spr.alpha0_inferred(P), rel=2e-4)
+    assert P.other["spr_alpha0"].source == "inferred"
+    assert "0.133" in P.other["spr_alpha0"].inferred
+
+
+@pytest.mark.parametrize("alpha, match", [
+    ((1.0, 0.0, 2.0), r"alpha\[1\] = 0.0"),
+    ((1.0, -3.0), r"alpha\[1\] = -3.0"),
+    ((np.nan,), r"alpha\[0\] = nan"),
+    ((), "at least"),
+    (("a", 1), "sequence of numbers"),
+])
+def test_bad_weights_are_refused(alpha, match):
+    with pytest.raises(ValueError, match=match):
+        spr.SPRWeights(alpha)
+
+
+def test_bad_l_blocks_are_refused():
+    with pytest.raises(ValueError, match="symmetric"):
+        spr.SPRWeights((1.0,), l=(((1.0, 0.5), (0.0, 1.0)),))
+    with pytest.raises(ValueError, match="positive definite"):
+        spr.SPRWeights((1.0,), l=(((1.0, 0.0), (0.0, -1.0)),))
+    with pytest.raises(ValueError, match="one 2x2 block per mode"):
+        spr.SPRWeights((1.0, 2.0), l=(((1.0, 0.0), (0.0, 1.0)),))
+    w = spr.SPRWeights((2.0,), l=(((2.0, 0.5), (0.5, 1.0)),))
+    np.testing.assert_allclose(w.L, [[4.0, 1.0], [1.0, 2.0]])
+
+
+def test_table4_3_bad_design_name():
+    with pytest.raises(ValueError, match="'coupled' or 'decoupled'"):
+        spr.table4_3_weights("both")
+
+
+# --- coupled design (eqs 4.30, 4.41) --------------------------------------------------------
+
+def test_coupled_row_solves_the_lyapunov_equation():
+    """A_pdᵀP + PA_pd = −L, P = Pᵀ > 0, C_spr = BᵀP on the design model; zero beyond it."""
+    d = spr.thesis_spr_design("coupled")
+    A, B = SYS_PD.A[:N_D, :N_D], SYS_PD.B[:N_D]
+    res = A.T @ d.P + d.P @ A + d.L
+    # Rounding scale of the products: ‖A‖‖P‖ (A's entries reach 1.3e4 (rad/s)²).
+    assert np.linalg.norm(res) < 1e-12 * np.linalg.norm(A) * np.linalg.norm(d.P)
+    np.testing.assert_allclose(d.P, d.P.T, rtol=0, atol=1e-12 * np.abs(d.P).max())
+    assert np.linalg.eigvalsh(d.P).min() > 0
+    np.testing.assert_allclose(d.C[:N_D], (B.T @ d.P).ravel(), rtol=1e-12)
+    assert np.all(d.C[N_D:] == 0) and d.n_design_flex == 3 and d.n_flex == 5
+
+
+def test_decoupled_row_solves_the_equivalent_lyapunov_equation():
+    """P = M⁻ᵀP̂M⁻¹ solves A_pdᵀP + PA_pd = −M⁻ᵀL̂M⁻¹ and C_sprd = BᵀP (eq. 4.43)."""
+    d = spr.thesis_spr_design("decoupled")
+    A, B = SYS_PD.A[:N_D, :N_D], SYS_PD.B[:N_D]
+    res = A.T @ d.P + d.P @ A + d.L
+    assert np.linalg.norm(res) < 1e-10 * np.linalg.norm(A) * np.linalg.norm(d.P)
+    np.testing.assert_allclose(d.C[:N_D], (B.T @ d.P).ravel(), rtol=1e-8,
+                               atol=1e-10 * np.abs(d.C).max())
+    mf = d.modal
+    # P̂ is block diagonal (4.37) and each block solves its own equation (4.38).
+    for i in range(4):
+        s = slice(2 * i, 2 * i + 2)
+        a = mf.block(i)
+        np.testing.assert_allclose(a.T @ d.P_hat[s, s] + d.P_hat[s, s] @ a,
+                                   -d.weights.block(i), atol=1e-9 * d.weights.alpha[i])
+    off = d.P_hat.copy()
+    for i in range(4):
+        off[2 * i:2 * i + 2, 2 * i:2 * i + 2] = 0
+    assert np.all(off == 0)
+
+
+@pytest.mark.parametrize("scaling", spr.SCALINGS)
+def test_modal_form_is_block_diagonal_and_ordered_by_mode(scaling):
+    """M⁻¹A_pdM is block diagonal; block 0 holds the two real rigid-mode poles, then the
+    flexible pairs by frequency; own_mode scaling makes M's own blocks I₂."""
+    A = SYS_PD.A
+    mf = spr.modal_form(A, scaling)
+    assert mf.residual < 1e-10
+    np.testing.assert_allclose(mf.M @ mf.A_hat @ mf.M_inv, A, atol=1e-8 * np.abs(A).max())
+    ev = [sorted(np.linalg.eigvals(mf.block(i)), key=lambda z: z.imag) for i in range(6)]
+    assert all(abs(z.imag) < 1e-9 for z in ev[0])
+    freqs = [abs(e[1]) for e in ev[1:]]
+    assert freqs == sorted(freqs) and all(e[1].imag > 0 for e in ev[1:])
+    np.testing.assert_allclose(sorted(np.concatenate(ev), key=lambda z: (z.real, z.imag)),
+                               sorted(np.linalg.eigvals(A), key=lambda z: (z.real, z.imag)),
+                               rtol=1e-8)
+    if scaling == "own_mode":
+        for i in range(6):
+            np.testing.assert_allclose(mf.M[2 * i:2 * i + 2, 2 * i:2 * i + 2], np.eye(2),
+                                       atol=1e-12)
+
+
+def test_eig_scaling_ignores_the_eigenvector_phase():
+    """With l_i = I₂ a rotation within a block leaves C_sprd unchanged, so LAPACK's choice of
+    phase does not matter (only the unit-norm scaling does)."""
+    w = spr.table4_3_weights("decoupled")
+    d = spr.decoupled_spr(SYS_PD, w)
+    mf = d.modal
+    B_hat = mf.M_inv @ SYS_PD.B[:N_D]
+    th = 0.7
+    R = np.array([[np.cos(th), -np.sin(th)], [np.sin(th), np.cos(th)]])
+    T = np.kron(np.eye(4), R)
+    A2, B2, Minv2 = T.T @ mf.A_hat @ T, T.T @ B_hat, T.T @ mf.M_inv
+    C = np.zeros(N_D)
+    for i in range(4):
+        s = slice(2 * i, 2 * i + 2)
+        syn = passivity.synthesize_pr_output(A2[s, s], B2[s], w.block(i))
+        C += (syn.C @ Minv2[s]).ravel()
+    np.testing.assert_allclose(C, d.C[:N_D], rtol=1e-8, atol=1e-10 * np.abs(d.C).max())
+
+
+# --- positive realness -------------------------------------------------------------------
+
+@pytest.mark.parametrize("design", spr.DESIGNS)
+def test_synthesized_output_is_pr_for_any_positive_weights(design):
+    """r → C_spr x is PR on the design model for random positive weights (seeded), and the
+    closed loop of the design model is stable (passivity theorem)."""
+    rng = np.random.default_rng(6)
+    omega = passivity.frequency_grid(spr.spr_output(spr.thesis_spr_design(design), "design"))
+    for _ in range(6):
+        for n_modes in (4, 6):
+            d = spr.spr_design(SYS_PD, _random_weights(rng, n_modes), design)
+            res = spr.spr_pr_test(d, "design", omega)
+            assert res.ok, res.reason
+            assert -90.0 - 1e-6 <= res.phase_min_deg and res.phase_max_deg <= 90.0 + 1e-6
+            n = d.n_design_states
+            A_cl = SYS_PD.A[:n, :n] - SYS_PD.B[:n] @ d.C[None, :n]
+            assert np.linalg.eigvals(A_cl).real.max() < 0
+
+
+def test_thesis_output_on_the_full_plant_is_not_pr():
+    """Modes 4–5, left out of the design model, push the phase beyond −90° near 35 Hz."""
+    res = spr.spr_pr_test(spr.thesis_spr_design("coupled"), "full")
+    assert not res.ok and res.phase_min_deg < -90
+    assert 30 < res.omega_at_min_rad_s / (2 * np.pi) < 40
+    full = spr.spr_design(SYS_PD, spr.table4_3_weights("coupled", n_flex=5))
+    assert spr.spr_pr_test(full, "full").ok
+
+
+@pytest.mark.parametrize("design", spr.DESIGNS)
+def test_output_zeros_are_minimum_phase_on_the_design_model(design):
+    """An SPR output is minimum phase: all zeros of r → C_spr x in the open left half plane."""
+    z = spr.spr_output_zeros(spr.thesis_spr_design(design), "design")
+    assert z.size == N_D - 1 and z[0].real == max(z.real) and np.all(z.real < 0)
+    zf = spr.spr_output_zeros(spr.thesis_spr_design(design), "full")
+    assert zf.size == SYS_PD.nstates - 1
+
+
+# --- the closed loop (eqs 4.40, 4.42) -----------------------------------------------------
+
+def test_closed_loop_is_the_combined_law():
+    """A_cl = A − B(p·B_shiftᵀ + d·Bᵀ + C_spr) from the open-loop plant."""
+    d = spr.thesis_spr_design("coupled")
+    g = beamlab.plant(P, 5, units="ad", normalisation="hub_angle")
+    K = spr.feedback_gains(g, *table4_1_gains(), d)
+    cl = spr.spr_closed_loop(d)
+    np.testing.assert_allclose(cl.A, g.A - g.B @ K[None, :], rtol=1e-12, atol=1e-9)
+    assert cl.output_labels[-1] == "spr_output" and cl.input_labels == ["reference"]
+    np.testing.assert_allclose(cl.C[-1], d.C)
+    np.testing.assert_allclose(spr.feedback_gains(g, *table4_1_gains()),
+                               K - d.C)          # without the design: the PD row of eq. 4.25
+
+
+def test_thesis_coupled_design_reproduces_table4_2():
+    """The ledger's match rows hold (frequencies ±0.5 %, damping ±5 %, τ_0 ±0.02 s)."""
+    s = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design("coupled")))
+    t = published.load("hughes1992_table4_2")
+    for i in (1, 2, 3):
+        assert s.freq_hz[i] == pytest.approx(t.value("mode", i, "f_spr_hz"), rel=0.005)
+        assert s.damping_ratio[i] == pytest.approx(t.value("mode", i, "zeta_spr"), rel=0.05)
+    assert s.time_constant_s[0] == pytest.approx(t.value("mode", 0, "tau_spr_s"), abs=0.02)
+
+
+def test_ledger_rows_have_their_declared_verdicts():
+    rows = fidelity_spr.rows()
+    assert all(r.as_expected for r in rows), [r.id for r in rows if not r.as_expected]
+    inferred = [r for r in rows if r.id.endswith(".inferred")]
+    assert len(inferred) == 1 and "INFERRED" in inferred[0].note
+    mism = {r.id for r in rows if r.expected == "mismatch"}
+    assert mism == {"hughes1992.table4_2.f_spr_hz.4", "hughes1992.table4_2.zeta_spr.4",
+                    "hughes1992.table4_2.zeta_spr.5", "hughes1992.table4_2.tau_spr_s.4",
+                    "hughes1992.table4_2.tau_spr_s.5"}
+    assert all(r.note for r in rows if r.expected == "mismatch")
+
+
+# --- per-mode weights in the decoupled design ----------------------------------------------
+
+@pytest.mark.parametrize("mode", [1, 2, 3])
+def test_decoupled_weight_raises_its_modes_damping_monotonically(mode):
+    """In the decoupled design α_i acts on mode i's block (eq. 4.39): over a factor of 300
+    around Table 4.3's weight (up to where the mode would become overdamped), raising α_i
+    raises ζ_i monotonically and moves the other modes' damping by less than 10 %."""
+    base = spr.table4_3_weights("decoupled")
+    top = {1: 0.2, 2: 1.0, 3: 2.0}[mode]           # log10 of the largest factor
+    zetas = []
+    for factor in np.logspace(top - 2.5, top, 11):
+        alpha = list(base.alpha)
+        alpha[mode] *= factor
+        d = spr.decoupled_spr(SYS_PD, spr.SPRWeights(tuple(alpha)))
+        zetas.append([spr.mode_summary(spr.spr_closed_loop(d)).damping_ratio[i]
+                      for i in (1, 2, 3)])
+    zetas = np.array(zetas)
+    own = zetas[:, mode - 1]
+    assert np.all(np.diff(own) > 0) and own[-1] > 1.2 * own[0], own
+    others = np.delete(zetas, mode - 1, axis=1)
+    assert np.all(np.abs(others / others[0] - 1) < 0.10), others
+
+
+# --- bad inputs ---------------------------------------------------------------------------
+
+@pytest.mark.parametrize("design", spr.DESIGNS)
+@pytest.mark.parametrize("p, d", [(2.472, -5.0), (-1.0, 1.287)])
+def test_non_hurwitz_a_pd_is_refused(design, p, d):
+    """A bad PD gain leaves Σ_pd unstable: the error names the eigenvalue and the cause."""
+    g = beamlab.plant(P, 3, units="ad", normalisation="hub_angle")
+    bad = pd_closed_loop(g, p, d)
+    with pytest.raises(ValueError, match=r"eigenvalue .* rad/s .*not exponentially stable"):
+        spr.spr_design(bad, spr.table4_3_weights(design), design)
+
+
+def test_design_model_larger_than_the_plant_is_refused():
+    g = beamlab.plant(P, 2, units="ad", normalisation="hub_angle")
+    small = pd_closed_loop(g, *table4_1_gains())
+    with pytest.raises(ValueError, match="only 3 modes"):
+        spr.coupled_spr(small, spr.table4_3_weights("coupled"))
+    with pytest.raises(ValueError, match="SPRWeights"):
+        spr.coupled_spr(small, (1.0, 2.0))
+    with pytest.raises(ValueError, match="'coupled' or 'decoupled'"):
+        spr.spr_design(small, spr.SPRWeights((1.0, 1.0)), "both")
+    with pytest.raises(ValueError, match="scaling"):
+        spr.modal_form(small.A, "unit")
+    with pytest.raises(ValueError, match="model"):
+        spr.spr_output(spr.thesis_spr_design(), "half")
