@@ -38,6 +38,9 @@ import scaling  # noqa: E402
 FIGURES = {
     "01_testbed.ipynb": ["beamlab.interactive.testbed:MaterialExplorer"],
     "02_mode_shapes.ipynb": ["beamlab.interactive.modes:HubInertiaExplorer"],
+    "03_sensors_positive_realness.ipynb": ["beamlab.interactive.sensors:GaugeExplorer"],
+    "05_hub_pd_root_locus.ipynb": ["beamlab.interactive.pd:HubPDExplorer"],
+    "06_spr_weighting.ipynb": ["beamlab.interactive.spr:SPRExplorer"],
 }
 
 BASELINE_CELL = '''\
