@@ -85,7 +85,10 @@ def running_lab(notebook_dir: Path = NOTEBOOKS, python: str = sys.executable,
     env.update(HOME=str(home), JUPYTER_CONFIG_DIR=str(home / "config"),
                JUPYTER_DATA_DIR=str(home / "data"), JUPYTER_RUNTIME_DIR=str(home / "runtime"),
                IPYTHONDIR=str(home / "ipython"), MPLCONFIGDIR=str(home / "mpl"),
-               JUPYTER_PLATFORM_DIRS="1")
+               JUPYTER_PLATFORM_DIRS="1", OPENBLAS_NUM_THREADS=os.environ.get(
+                   "BEAMLAB_KERNEL_BLAS_THREADS", os.environ.get("OPENBLAS_NUM_THREADS", "")))
+    if not env["OPENBLAS_NUM_THREADS"]:
+        del env["OPENBLAS_NUM_THREADS"]
     settings = home / "lab-settings"
     settings.mkdir()
     (settings / "overrides.json").write_text(json.dumps(LAB_OVERRIDES))
@@ -242,8 +245,15 @@ def move(widget, control: dict, i: int = 0) -> None:
     c = widget.locator(f"[data-control='{control['name']}']")
     kind = control["kind"]
     if kind in ("slider", "logslider"):
-        c.locator("input").focus()
-        c.page.keyboard.press("ArrowRight" if (i // 10) % 2 == 0 else "ArrowLeft")
+        slider = c.locator("input")
+        value, lo, hi = slider.evaluate("s => [Number(s.value), Number(s.min), Number(s.max)]")
+        right = (i // 10) % 2 == 0
+        if value >= hi:          # at an end, a key towards it would change nothing
+            right = False
+        elif value <= lo:
+            right = True
+        slider.focus()
+        c.page.keyboard.press("ArrowRight" if right else "ArrowLeft")
     elif kind == "toggle":
         buttons = c.locator("button")
         n = buttons.count()
@@ -269,7 +279,11 @@ def timed_move(widget, control: dict, i: int = 0, timeout_ms: float = 10000) -> 
     handle = widget.element_handle()
     page.evaluate(_WATCH_JS, handle)
     move(widget, control, i)
-    page.wait_for_function("() => window.__t1 !== null", timeout=timeout_ms, polling="raf")
+    try:
+        page.wait_for_function("() => window.__t1 !== null", timeout=timeout_ms, polling="raf")
+    except Exception as exc:   # name the control: "a timeout" alone says nothing
+        raise AssertionError(f"moving control {control['name']!r} ({control['kind']}, move {i}) "
+                             f"did not redraw its figure within {timeout_ms} ms") from exc
     out = page.evaluate("() => ({latency_ms: window.__t1 - window.__t0})")
     out.update(kernel_ms=float(widget.get_attribute("data-kernel-ms") or "nan"),
                round_trip_ms=float(widget.get_attribute("data-round-trip-ms") or "nan"),

@@ -145,18 +145,23 @@ def test_explorer_slider_moves_poles_and_step(explorer):
     assert fig.values["reset"] == 0
 
 
-def test_explorer_zeta_slider_redraws_the_locus(explorer):
+def test_explorer_zeta_slider_redraws_the_locus(explorer, monkeypatch):
+    """A new ζ_r sends a new locus; a move of ω_r does not resend it."""
     fig = explorer.widget
-    before = list(fig.base_series["locus0_1"]["x"])
-    assert "locus0_1" not in fig.series            # static: not resent with every move
+    before = list(fig.series["locus0_1"]["x"])
+    sent = []
+    monkeypatch.setattr(fig, "send", lambda msg, buffers=None: sent.append(msg))
+    fig.set_value("omega_r", explorer.design.omega_r_hz * 1.1)
+    assert "locus0_1" not in sent[-1]["series"]     # unchanged: not resent with the move
     fig.set_value("zeta_r", 0.5)
     assert fig.last_error is None and fig.status == ""
+    assert "locus0_1" in sent[-1]["series"]
     locus, _ = design_locus(P, N_FLEX, 0.5)
     assert locus.zeta_r == 0.5
-    assert fig.base_series["locus0_1"]["x"] != before
-    assert "design0" in fig.base_series            # the rest of the static figure stays
+    assert fig.series["locus0_1"]["x"] != before
+    assert "design0" in fig.base_series            # the static figure stays
     fig.set_value("zeta_r", 1.0)
-    assert fig.base_series["locus0_1"]["x"] == before
+    assert fig.series["locus0_1"]["x"] == before
 
 
 def test_explorer_shows_an_invalid_unstable_design_plainly(explorer):
@@ -174,7 +179,7 @@ def test_explorer_shows_an_invalid_unstable_design_plainly(explorer):
 
 def test_locus_series_stay_inside_their_views(explorer):
     """What is sent for the close-up lies in (or just beyond) its axes."""
-    x = np.array([v for v in explorer.widget.base_series["locus0_1"]["x"] if v is not None])
+    x = np.array([v for v in explorer.widget.series["locus0_1"]["x"] if v is not None])
     (x0, x1), _ = CLOSE_UP
     assert x.size and x.min() >= x0 - 0.5 * (x1 - x0)
 

@@ -289,12 +289,9 @@ class HubPDExplorer:
                                     dash=live.DASHED, nolimits=False)
         base["design_step"] = live.line(T_S, dv.hub_deg, panel=2, color=_DESIGN, width=1.2,
                                         dash=live.DOTTED, label="Table 4.1 design")
-        # The locus (thousands of points) is part of the static figure, sent once, and again
-        # only when ζ_r changes: the per-move messages then carry only the markers and the
-        # step response.
+        # The locus (thousands of points) is sent when ζ_r changes only: LiveFigure sends just
+        # the series that changed, so the per-move messages carry the markers and the step.
         self._static = dict(base)
-        base.update(_locus_series(params, self.n_flex, 1.0))
-        self._zeta_shown = 1.0
         (cx, cy), (wx, wy) = CLOSE_UP, WIDE_VIEW
         panels = [
             live.panel((0.0, 0.0, 0.44, 0.62), title="close-up near the origin",
@@ -313,6 +310,10 @@ class HubPDExplorer:
             live.slider("zeta_r", "ζ_r", zmin, zmax, 1.0, step=zstep, digits=3),
             live.button("reset", "back to Table 4.1"),
         ]
+        # The ζ_r slider has a few fixed positions, and a new ζ_r needs a new locus (500
+        # eigenvalue problems): compute them all once here, so that a move costs a lookup.
+        for z in np.arange(zmin, zmax + zstep / 2, zstep):
+            _locus_series(params, self.n_flex, round(float(z), 9))
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
                                       width=840, height=600)
 
@@ -331,18 +332,14 @@ class HubPDExplorer:
     def update(self, omega_r_hz: float, zeta_r: float = 1.0) -> dict:
         """Show the design ω_r = ``omega_r_hz`` [Hz], ζ_r = ``zeta_r``; returns the changes.
 
-        The locus is static (``widget.base_series``) and is replaced only when ζ_r changes
-        (cached per value); the view is kept in :attr:`view`. An invalid or unstable design
-        is drawn and named in ``status``.
+        The locus depends on ζ_r only (cached per value), so a move of ω_r leaves it alone;
+        the view is kept in :attr:`view`. An invalid or unstable design is drawn and named in
+        ``status``.
         """
         view = pd_view_data(self.params, omega_r_hz, zeta_r, self.n_flex)
         self.view = view
-        series = {}
-        if self._zeta_shown != round(zeta_r, 9) and hasattr(self, "widget"):
-            # A new family: replace the static locus (one message of its own).
-            self.widget.base_series = {**self._static, **_locus_series(
-                self.params, self.n_flex, round(float(zeta_r), 9))}
-            self._zeta_shown = round(zeta_r, 9)
+        # The family's locus: unchanged series are not resent (LiveFigure compares them).
+        series = dict(_locus_series(self.params, self.n_flex, round(float(zeta_r), 9)))
         for k in (0, 1):
             for m in range(self.n_flex + 1):
                 mine = [mp for mp in view.poles if _colour_mode(mp) == m]

@@ -218,16 +218,12 @@ class LiveFigure(anywidget.AnyWidget):
 
     _esm = _HERE / "live.js"
     _css = _HERE / "live.css"
+    # Synced once: the figure's layout, its controls and its static series.
     figure = traitlets.Dict().tag(sync=True)
     controls = traitlets.List().tag(sync=True)
-    values = traitlets.Dict().tag(sync=True)
     base_series = traitlets.Dict().tag(sync=True)
-    series = traitlets.Dict().tag(sync=True)
-    titles = traitlets.Dict().tag(sync=True)
-    text = traitlets.Unicode("").tag(sync=True)
-    status = traitlets.Unicode("").tag(sync=True)
-    seq = traitlets.Int(0).tag(sync=True)
-    kernel_ms = traitlets.Float(0.0).tag(sync=True)
+    # What changes travels as one small message per update carrying only the series that
+    # changed (a synced Dict would resend every series every time); a new view asks for all.
 
     def __init__(self, panels: list, controls: list,
                  on_change: Callable[[dict], Mapping[str, Any]],
@@ -238,8 +234,15 @@ class LiveFigure(anywidget.AnyWidget):
             raise ValueError(f"control names must be unique, got {names}")
         super().__init__(figure={"panels": list(panels), "width": int(width),
                                  "height": int(height)},
-                         controls=list(controls), values={c["name"]: c["value"] for c in controls},
-                         base_series=dict(base_series or {}), **kwargs)
+                         controls=list(controls), base_series=dict(base_series or {}), **kwargs)
+        #: The current state, as the browser shows it.
+        self.values: dict = {c["name"]: c["value"] for c in controls}
+        self.series: dict = {}
+        self.titles: dict = {}
+        self.text = ""
+        self.status = ""
+        self.seq = 0
+        self.kernel_ms = 0.0
         self._on_change = on_change
         self._specs = {c["name"]: c for c in controls}
         self.last_error: str | None = None
@@ -249,8 +252,18 @@ class LiveFigure(anywidget.AnyWidget):
 
     # --- kernel side of the protocol -------------------------------------------------------
     def _handle_message(self, _widget, content, _buffers) -> None:
-        if isinstance(content, dict) and content.get("type") == "control":
-            self.set_value(content.get("name"), content.get("value"), seq=content.get("seq"))
+        if not isinstance(content, dict):
+            return
+        if content.get("type") == "control":
+            self.set_value(content.get("name"), content.get("value"), ack=content.get("seq"))
+        elif content.get("type") == "sync":          # a new view: send the whole state
+            self.send(self._state_message(self.series, full=True))
+
+    def _state_message(self, series: dict, full: bool = False, ack=None) -> dict:
+        # seq counts the kernel's updates; ack names the browser request this one answers
+        return {"type": "update", "full": full, "series": series, "titles": self.titles,
+                "text": self.text, "status": self.status, "values": self.values,
+                "seq": self.seq, "ack": ack, "kernel_ms": self.kernel_ms}
 
     def _coerce(self, name: str, value):
         spec = self._specs.get(name)
@@ -271,11 +284,11 @@ class LiveFigure(anywidget.AnyWidget):
             return bool(value)
         return int(value)   # button click count
 
-    def set_value(self, name: str, value, seq: int | None = None) -> None:
+    def set_value(self, name: str, value, ack=None) -> None:
         """Set one control (as the browser does) and update the figure."""
         values = dict(self.values)
         values[name] = self._coerce(name, value)
-        self._apply(values, seq=self.seq + 1 if seq is None else int(seq))
+        self._apply(values, seq=self.seq + 1, ack=ack)
 
     def set_values(self, **changes) -> None:
         """Set several controls at once and update the figure once."""
@@ -284,7 +297,7 @@ class LiveFigure(anywidget.AnyWidget):
             values[name] = self._coerce(name, value)
         self._apply(values, seq=self.seq + 1)
 
-    def _apply(self, values: dict, seq: int) -> None:
+    def _apply(self, values: dict, seq: int, ack=None) -> None:
         t0 = time.perf_counter()
         try:
             result = dict(self._on_change(values) or {})
@@ -295,15 +308,15 @@ class LiveFigure(anywidget.AnyWidget):
         except Exception as exc:  # noqa: BLE001 - a control must never break the figure
             self.last_error = traceback.format_exc()
             result = {"status": f"cannot show this setting: {exc}"}
-        with self.hold_sync():
-            self.values = values
-            if "series" in result:
-                self.series = {**self.series, **result["series"]}
-            if "titles" in result:
-                self.titles = {str(k): v for k, v in result["titles"].items()}
-            if "text" in result:
-                self.text = result["text"]
-            self.status = result.get("status", "")
-            self.kernel_ms = round((time.perf_counter() - t0) * 1e3, 3)
-            self.seq = seq
+        changed = {k: v for k, v in result.get("series", {}).items() if self.series.get(k) != v}
+        self.series = {**self.series, **changed}
+        self.values = values
+        if "titles" in result:
+            self.titles = {str(k): v for k, v in result["titles"].items()}
+        if "text" in result:
+            self.text = result["text"]
+        self.status = result.get("status", "")
+        self.kernel_ms = round((time.perf_counter() - t0) * 1e3, 3)
+        self.seq = seq
+        self.send(self._state_message(changed, ack=ack))
         self.n_updates += 1

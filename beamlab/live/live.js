@@ -316,6 +316,8 @@ function render({ model, el }) {
   const ctx = canvas.getContext("2d");
 
   let frame = 0, scheduled = false;
+  // The changing state arrives in "update" messages (only the series that changed).
+  const state = { series: {}, titles: {}, text: "", status: "", values: {}, seq: 0, kernel_ms: 0 };
   let inFlight = false, pending = null, sentAt = 0, seqSent = 0;
 
   function send(name, value) {
@@ -349,13 +351,13 @@ function render({ model, el }) {
     }
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
-    const base = model.get("base_series"), live = model.get("series");
+    const base = model.get("base_series"), live = state.series;
     const all = Object.values(base).concat(Object.values(live));
-    const titles = model.get("titles") || {};
+    const titles = state.titles || {};
     (spec.panels || []).forEach((panel, index) => {
       drawPanel(ctx, Object.assign({}, panel, { index, title: titles[index] ?? panel.title }), all, W, H);
     });
-    const status = model.get("status");
+    const status = state.status;
     if (status) {
       ctx.font = `bold 13px ${FONT}`;
       const w = ctx.measureText(status).width + 24;
@@ -364,32 +366,40 @@ function render({ model, el }) {
       ctx.fillStyle = "#fff"; ctx.textAlign = "center"; ctx.textBaseline = "middle";
       ctx.fillText(status, W / 2, 18);
     }
-    readout.innerHTML = model.get("text");
+    readout.innerHTML = state.text;
     frame += 1;
     el.dataset.drawMs = (performance.now() - t0).toFixed(2);
     el.dataset.frame = String(frame);
-    el.dataset.seq = String(model.get("seq"));
+    el.dataset.seq = String(state.seq);
     el.dataset.status = status || "";
-    el.dataset.values = JSON.stringify(model.get("values"));
-    el.dataset.kernelMs = String(model.get("kernel_ms"));
+    el.dataset.values = JSON.stringify(state.values);
+    el.dataset.kernelMs = String(state.kernel_ms);
   }
   // All trait changes of one kernel message arrive in one task: draw once, right after them
   // (a microtask, not the next animation frame, which would add up to a frame of latency).
   function schedule() { if (!scheduled) { scheduled = true; queueMicrotask(draw); } }
 
-  model.on("change:seq", () => {
-    el.dataset.roundTripMs = (performance.now() - sentAt).toFixed(1);
-    inFlight = false;
-    if (pending) { const p = pending; pending = null; send(p.name, p.value); }
-  });
-  model.on("change:values", () => {
-    const values = model.get("values");
-    for (const [k, v] of Object.entries(values)) if (inputs[k] && document.activeElement !== inputs[k]) inputs[k]._set(v);
+  model.on("msg:custom", (msg) => {
+    if (!msg || msg.type !== "update") return;
+    state.series = msg.full ? msg.series : Object.assign({}, state.series, msg.series);
+    for (const key of ["titles", "text", "status", "values", "kernel_ms"]) state[key] = msg[key];
+    const acknowledged = msg.ack !== null && msg.ack === seqSent;
+    state.seq = msg.seq;
+    for (const [k, v] of Object.entries(state.values || {})) {
+      if (inputs[k] && document.activeElement !== inputs[k]) inputs[k]._set(v);
+    }
+    if (acknowledged && inFlight) {
+      el.dataset.roundTripMs = (performance.now() - sentAt).toFixed(1);
+      inFlight = false;
+      if (pending) { const p = pending; pending = null; send(p.name, p.value); }
+    }
+    schedule();
   });
   model.on("change:controls", buildControls);
-  for (const key of ["series", "base_series", "figure", "titles", "status", "text", "seq"]) model.on("change:" + key, schedule);
+  for (const key of ["base_series", "figure"]) model.on("change:" + key, schedule);
   buildControls();
   draw();
+  model.send({ type: "sync" });          // ask the kernel for the current state
 }
 
 export default { render };
