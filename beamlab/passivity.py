@@ -558,7 +558,6 @@ def lure_test(A, B, C, *, epsilon_rel: float = 1e-9) -> LureResult:
     negative: list[int] = []
     notes: list[str] = []
     for i, bl in enumerate(blocks):
-        mode = i + first_mode
         pos, vel = bl.states
         rigid = bl.omega2 == 0.0
         if rigid:

@@ -11,7 +11,6 @@ import csv
 import math
 from dataclasses import dataclass
 from functools import lru_cache
-from pathlib import Path
 
 from .params import DATA_DIR, DataFileError
 

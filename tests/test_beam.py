@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-import beamlab
 from beamlab import hub_inertia_sweep, modes
 
 CLAMPED_PRINTED = (1.8751, 4.6941, 7.8548, 10.9955)   # textbook, 4 decimals

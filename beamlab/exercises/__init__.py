@@ -20,7 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-__all__ = ["CheckResult", "check_number", "check_array", "check_choice", "not_done"]
+__all__ = ["CheckResult", "check_number", "check_array", "check_choice", "not_done", "pending",
+           "near"]
 
 
 @dataclass(frozen=True)
@@ -54,6 +55,22 @@ class CheckResult:
 def not_done(answer) -> bool:
     """True for an answer the student has not filled in (``...`` or ``None``)."""
     return answer is Ellipsis or answer is None
+
+
+def pending(exercise: str, hint: str = "") -> CheckResult:
+    """The "not done yet" verdict for an answer still ``...``."""
+    return CheckResult(exercise, None, "not done yet: replace the `...` with your answer.", hint)
+
+
+def near(answer, value: float, rtol: float = 1e-4) -> bool:
+    """True if ``answer`` is a number within ``rtol`` of ``value`` (False for non-numbers);
+    for recognising a specific wrong answer in a check."""
+    if isinstance(answer, (str, bytes, bool)) or not_done(answer):
+        return False
+    try:
+        return abs(float(answer) - value) <= rtol * abs(value)
+    except (TypeError, ValueError):
+        return False
 
 
 # Factors a wrong answer is often off by, with what they usually mean.
@@ -94,8 +111,7 @@ def check_number(exercise: str, answer, expected: float, *, unit: str = "", rtol
         Accepted relative and absolute deviation.
     """
     if not_done(answer):
-        return CheckResult(exercise, None, "not done yet: replace the `...` with your answer.",
-                           hint)
+        return pending(exercise, hint)
     u = f" {unit}" if unit else ""
     if isinstance(answer, (str, bytes, bool)):
         return CheckResult(exercise, False, f"the answer should be one number, not "
@@ -125,8 +141,7 @@ def check_array(exercise: str, answer, expected, *, unit: str = "", rtol: float 
                 atol: float = 0.0, hint: str = "") -> CheckResult:
     """Compare an array answer element by element (shape first, then the first mismatch)."""
     if not_done(answer):
-        return CheckResult(exercise, None, "not done yet: replace the `...` with your answer.",
-                           hint)
+        return pending(exercise, hint)
     expected = np.asarray(expected, dtype=float)
     try:
         value = np.asarray(answer, dtype=float)
@@ -147,8 +162,7 @@ def check_array(exercise: str, answer, expected, *, unit: str = "", rtol: float 
 def check_choice(exercise: str, answer, expected, *, options, hint: str = "") -> CheckResult:
     """Check a multiple-choice answer given as one of ``options``."""
     if not_done(answer):
-        return CheckResult(exercise, None, "not done yet: replace the `...` with your answer.",
-                           hint)
+        return pending(exercise, hint)
     if answer not in options:
         return CheckResult(exercise, False, f"{answer!r} is not one of {list(options)}.", hint)
     if answer == expected:

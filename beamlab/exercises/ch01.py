@@ -10,7 +10,7 @@ from .. import materials as mat
 from ..beam import modes
 from ..params import testbed
 from ..plant import gain_chain
-from . import CheckResult, check_choice, check_number, not_done
+from . import CheckResult, check_choice, check_number, near
 
 __all__ = ["check_corner_frequency", "check_strain_resolution", "check_mass_ratio",
            "check_lightest_material", "check_fourth_frequency", "check_thickness_for_50hz"]
@@ -23,13 +23,7 @@ def _thesis():
 
 
 def _near(answer, value: float, rtol: float = 1e-3) -> bool:
-    """True if ``answer`` is one number within ``rtol`` of ``value``."""
-    if not_done(answer) or isinstance(answer, (str, bytes)):
-        return False
-    try:
-        return abs(float(answer) - value) <= rtol * abs(value)
-    except (TypeError, ValueError):
-        return False
+    return near(answer, value, rtol)
 
 
 def _slip(res: CheckResult, answer, slips) -> CheckResult:

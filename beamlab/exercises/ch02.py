@@ -6,7 +6,7 @@ from scipy.optimize import brentq
 
 from ..beam import modes
 from ..params import testbed
-from . import CheckResult, check_number
+from . import CheckResult, check_number, near
 
 __all__ = ["check_clamped_root", "check_heavier_hub", "check_node_position",
            "check_plain_inner_product"]
@@ -23,17 +23,11 @@ def check_clamped_root(kl) -> CheckResult:
     res = check_number("Exercise 2.1", kl, expected, rtol=1e-6,
                        hint="bracket the first sign change of 1 + cos(z) cosh(z) between 1 and "
                             "3 and use scipy.optimize.brentq; the answer is k L, no units.")
-    if res.ok is False and _near(kl, pinned):
+    if res.ok is False and near(kl, pinned):
         return CheckResult(res.exercise, False, f"{float(kl):.6g} is the pinned-free root "
                            "(tan kL = tanh kL), not the clamped-free one.", res.hint)
     return res
 
-
-def _near(answer, value: float, rtol: float = 1e-4) -> bool:
-    try:
-        return abs(float(answer) - value) <= rtol * abs(value)
-    except (TypeError, ValueError):
-        return False
 
 
 def check_heavier_hub(freq_hz) -> CheckResult:
@@ -44,7 +38,7 @@ def check_heavier_hub(freq_hz) -> CheckResult:
     res = check_number("Exercise 2.2", freq_hz, expected, unit="Hz", rtol=1e-4,
                        hint="p.replace(hub_inertia=2 * p.hub_inertia) gives the modified "
                             "testbed; beamlab.modes(...).freq_hz[1] is mode 1 in Hz.")
-    if res.ok is False and _near(freq_hz, unchanged):
+    if res.ok is False and near(freq_hz, unchanged):
         return CheckResult(res.exercise, False, "that is the frequency with the original hub: "
                            "did you forget to change the hub inertia?", res.hint)
     return res

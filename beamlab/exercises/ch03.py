@@ -12,7 +12,7 @@ from ..params import testbed
 from ..passivity import drop_hub_angle_state, feedback_abscissa
 from ..plant import plant
 from ..sensors import linear_strain_relative_error, positive_real_limit
-from . import CheckResult, check_number, not_done
+from . import CheckResult, check_number, near, not_done, pending
 
 __all__ = ["check_one_percent_slope", "check_limit_three_modes", "check_gauge0_mode_count",
            "check_critical_gain", "CRITICAL_GAIN_GAUGE_M"]
@@ -33,18 +33,12 @@ def check_one_percent_slope(slope_rad) -> CheckResult:
     res = check_number("Exercise 3.1", slope_rad, expected, unit="rad", rtol=1e-4,
                        hint="solve (1 + w'²)^(3/2) − 1 = 0.01 for w' (brentq between 0 and 1, "
                             "or invert it by hand); the answer is in radians.")
-    if res.ok is False and _near(slope_rad, series, 1e-4):
+    if res.ok is False and near(slope_rad, series, 1e-4):
         return CheckResult(res.exercise, False, f"{float(slope_rad):.6g} rad is the small-slope "
                            "estimate from (3/2)w'² = 0.01; solve the exact relation instead.",
                            res.hint)
     return res
 
-
-def _near(answer, value: float, rtol: float) -> bool:
-    try:
-        return abs(float(answer) - value) <= rtol * abs(value)
-    except (TypeError, ValueError):
-        return False
 
 
 def check_limit_three_modes(x_mm) -> CheckResult:
@@ -59,7 +53,7 @@ def check_limit_three_modes(x_mm) -> CheckResult:
                             "brentq, and take the smallest; give it in millimetres.")
     if res.ok is False:
         for i, z in enumerate(limit.first_zero_m, 1):
-            if np.isfinite(z) and i != limit.mode and _near(x_mm, z * 1e3, 1e-3):
+            if np.isfinite(z) and i != limit.mode and near(x_mm, z * 1e3, 1e-3):
                 return CheckResult(res.exercise, False, f"{float(x_mm):.6g} mm is where mode "
                                    f"{i} changes sign; another mode does so nearer the hub.",
                                    res.hint)
@@ -84,7 +78,7 @@ def check_gauge0_mode_count(n_modes) -> CheckResult:
             "mode whose zero lies below 6.5 mm (beamlab.sensors.positive_real_limit on "
             "beamlab.modes(p, 80) gives every mode's first zero in .first_zero_m).")
     if not_done(n_modes):
-        return CheckResult(ex, None, "not done yet: replace the `...` with your answer.", hint)
+        return pending(ex, hint)
     expected = _gauge0_mode_count()
     try:
         value = float(n_modes)

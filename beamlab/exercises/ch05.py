@@ -11,7 +11,7 @@ from ..params import testbed
 from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pole_table, rigid_body_design,
                   rigid_body_plant, table4_1_gains)
 from ..plant import plant
-from . import CheckResult, check_number
+from . import CheckResult, check_number, near
 
 __all__ = ["check_minimum_omega_r", "check_design_omega_r", "check_slowest_time_constant",
            "check_mode2_peak_damping", "check_mode1_real_axis"]
@@ -37,12 +37,6 @@ def _mode(poles, label):
     return next((mp for mp in poles if mp.mode == label), None)
 
 
-def _near(answer, value: float, rtol: float = 2e-3) -> bool:
-    try:
-        return abs(float(answer) - value) <= rtol * abs(value)
-    except (TypeError, ValueError):
-        return False
-
 
 def check_minimum_omega_r(omega_rad_s) -> CheckResult:
     """Exercise 5.1: the smallest useful ω_r of the design family [rad/s] (eq. 4.23, ζ_r = 1)."""
@@ -51,7 +45,7 @@ def check_minimum_omega_r(omega_rad_s) -> CheckResult:
     res = check_number("Exercise 5.1", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
                        hint="d_i = (2 ζ_r ω_r − b)/a must not be negative (eq. 4.20); b is the "
                             "rigid-body pole 1/τ_0, rigid_body_plant(sys).b.")
-    if res.ok is False and _near(omega_rad_s, rigid.b):
+    if res.ok is False and near(omega_rad_s, rigid.b, rtol=2e-3):
         return CheckResult(res.exercise, False, "that is b = 1/τ_0 itself: d = 0 where "
                            "2 ζ_r ω_r = b, so divide by 2 ζ_r.", res.hint)
     return res
@@ -65,7 +59,7 @@ def check_design_omega_r(omega_rad_s) -> CheckResult:
     res = check_number("Exercise 5.2", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
                        hint="eq. 4.16 says ω_r² = a p; a is rigid_body_plant(sys).a and p is "
                             "Table 4.1's (table4_1_gains()).")
-    if res.ok is False and _near(omega_rad_s, np.sqrt(p / rigid.a)):
+    if res.ok is False and near(omega_rad_s, np.sqrt(p / rigid.a), rtol=2e-3):
         return CheckResult(res.exercise, False, "that is √(p/a): eq. 4.16 is ω_r² = a·p.",
                            res.hint)
     return res
@@ -96,7 +90,7 @@ def check_slowest_time_constant(tau_s) -> CheckResult:
                                             "4.1's gains"),
     ]
     for value, meaning in slips:
-        if _near(tau_s, value):
+        if near(tau_s, value, rtol=2e-3):
             return CheckResult(res.exercise, False, f"{float(tau_s):.4g} s: {meaning}.",
                                res.hint)
     return res

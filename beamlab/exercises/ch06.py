@@ -6,7 +6,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .. import spr
-from . import CheckResult, check_array, check_number, not_done
+from . import CheckResult, check_array, check_number, not_done, pending
 
 __all__ = ["check_alpha0", "check_coupled_row", "check_mode3_doubling",
            "check_spillover_phase"]
@@ -88,7 +88,7 @@ def check_mode3_doubling(weights) -> CheckResult:
             "alone: in the coupled design each weight still acts mostly on its own mode, and "
             "the damping added is nearly proportional to the weight.")
     if not_done(weights):
-        return CheckResult(ex, None, "not done yet: replace the `...` with your answer.", hint)
+        return pending(ex, hint)
     try:
         rel = _relative_weights(weights)
         w = spr.SPRWeights.from_relative([1.0, *rel])
