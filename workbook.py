@@ -215,6 +215,9 @@ def cmd_open(args):
     port = free_port(args.port)
     token = secrets.token_urlsafe(32)
     env = dict(os.environ, JUPYTER_TOKEN=token, JUPYTER_PLATFORM_DIRS="1")
+    # The workbook's matrices are small (at most ~100 x 100): one BLAS thread answers a
+    # slider faster than two that spin against the browser for the same two cores.
+    env.setdefault("OPENBLAS_NUM_THREADS", "1")
     url = "http://127.0.0.1:%d/lab/tree/%s?token=%s" % (port, INDEX_NOTEBOOK, token)
     say("starting JupyterLab on 127.0.0.1:%d (stop it with Ctrl-C). Open:" % port)
     print("\n    %s\n" % url, flush=True)

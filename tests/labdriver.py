@@ -85,10 +85,9 @@ def running_lab(notebook_dir: Path = NOTEBOOKS, python: str = sys.executable,
     env.update(HOME=str(home), JUPYTER_CONFIG_DIR=str(home / "config"),
                JUPYTER_DATA_DIR=str(home / "data"), JUPYTER_RUNTIME_DIR=str(home / "runtime"),
                IPYTHONDIR=str(home / "ipython"), MPLCONFIGDIR=str(home / "mpl"),
-               JUPYTER_PLATFORM_DIRS="1", OPENBLAS_NUM_THREADS=os.environ.get(
-                   "BEAMLAB_KERNEL_BLAS_THREADS", os.environ.get("OPENBLAS_NUM_THREADS", "")))
-    if not env["OPENBLAS_NUM_THREADS"]:
-        del env["OPENBLAS_NUM_THREADS"]
+               JUPYTER_PLATFORM_DIRS="1")
+    # As `workbook.py open`: one BLAS thread for the kernels unless told otherwise.
+    env.setdefault("OPENBLAS_NUM_THREADS", "1")
     settings = home / "lab-settings"
     settings.mkdir()
     (settings / "overrides.json").write_text(json.dumps(LAB_OVERRIDES))
