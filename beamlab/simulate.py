@@ -1,0 +1,484 @@
+r"""The digital implementation of the controllers: sampled simulation of a 45° hub step
+(thesis §5.1, with the A/D–D/A of eqs 3.63–3.66 and the conditioner filter of eq. 3.61).
+
+§5 of the thesis: "The compensators and observers are converted to discrete form using the
+bilinear Tustin transformation and a sampling frequency of 500 Hz … In each case reference
+trajectories are applied in the form of open loop plant modal states." This module does
+exactly that:
+
+* :func:`discretise_controller` — the observer and the law :math:`u = r - (K_{pd} + C_{spr})
+  \hat x` as one continuous state space, converted by ``control.c2d(method="tustin")``.
+* :func:`simulate_step` — a *true* plant with more flexible modes than the design model,
+  integrated exactly between samples (zero-order hold on the D/A output:
+  :math:`x_{k+1} = \Phi x_k + \Gamma u_k` with :math:`\Phi, \Gamma` from one
+  ``scipy.linalg.expm`` of the augmented matrix), the discrete controller at :math:`f_s`,
+  and between them the nonlinearities of :class:`SimulationOptions`: 12-bit A/D and D/A
+  rounding, hub Coulomb friction, the strain-gauge conditioner's low pass, sensor noise.
+* :func:`simulate_continuous_step` — the ideal continuous closed loop (no sampling), for the
+  discrete-versus-continuous comparison.
+
+The reference ("modal", the thesis's choice): the open-loop plant's modal state of a hub at
+rest at the step angle is :math:`x_{ref} = [q_{0,ref}, 0, 0, \dots]` — the rigid-body mode
+displaced so that the hub angle row reads the step, every rate and flexible amplitude zero.
+It is an equilibrium of the open-loop plant (the rigid column of A is zero), and the law
+:math:`u = K(x_{ref} - \hat x)`, i.e. :math:`r = K x_{ref}` held constant from t = 0, makes it
+the closed loop's equilibrium too, whatever K (PD or PD + SPR). ``reference="hub"`` instead
+feeds :math:`r = p\,\psi_{ref}` (the PD convention of :func:`beamlab.pd.pd_step_response`).
+
+Timing convention: the sensors are read at :math:`t_k`, the command computed from them and
+written to the D/A at the same :math:`t_k` (computation delay neglected, as the thesis's
+simulations do), and held until :math:`t_{k+1}`.
+
+Units: the plant is ``beamlab.plant(params, n, units="ad", normalisation="hub_angle")``, so the
+controller works in AD units as the testbed's computer does; the results are returned as a
+student reads them: hub angle [deg], gauge #0 [AD units], tip [mm], command [AD units].
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import control as ct
+import numpy as np
+import scipy.linalg as sla
+
+from .observers import FullStateObserver, ReducedOrderObserver
+from .params import Testbed
+from .pd import table4_1_gains
+from .plant import gain_chain, plant
+
+__all__ = ["SimulationOptions", "StepResponse", "exact_zoh", "controller_state_space",
+           "discretise_controller", "design_gains", "simulate_step",
+           "simulate_continuous_step", "AD_FULL_SCALE", "CONDITIONER_FREQ_HZ",
+           "CONDITIONER_DAMPING"]
+
+#: Half the 12-bit range: the A/D and D/A read and write integers in [−2048, 2047] (eqs 3.63–3.66,
+#: 2048 AD units per 10 V).
+AD_FULL_SCALE = 2048
+#: The conditioner's second-order low pass, ζ = 1 at 100 Hz (eq. 3.61, §3.4.5).
+CONDITIONER_FREQ_HZ = 100.0
+CONDITIONER_DAMPING = 1.0
+
+SENSORS = ("hub_angle", "gauge0")
+
+
+def _nonneg(value, name: str, unit: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) \
+            or not math.isfinite(value) or value < 0:
+        raise ValueError(f"{name} = {value!r} {unit}: must be a finite number ≥ 0")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class SimulationOptions:
+    """What lies between the digital controller and the beam in :func:`simulate_step`.
+
+    Attributes
+    ----------
+    sample_rate_hz : float
+        f_s [Hz]; the thesis's 500 Hz (§5).
+    quantise : bool
+        12-bit A/D and D/A (eqs 3.63–3.66): in controller units a count is one AD unit, so the
+        sensors are rounded to integers and clipped to [−2048, 2047], and so is the command.
+    coulomb_friction_nm : float
+        Hub Coulomb friction torque τ_c [N·m]; 0 = off. Applied as a torque on the hub, i.e.
+        through the plant's input column (a hub torque enters every mode as the motor's does),
+        held over each sample, with the stick rule of :func:`simulate_step`.
+    conditioner_filter : bool
+        The gauge signal passes the conditioner's low pass ω_c²/(s + ω_c)², ω_c = 2π·100 rad/s
+        (eq. 3.61, ζ = 1), integrated exactly with the plant.
+    sensor_noise : float
+        Standard deviation of white noise added to each sensor reading [AD units] (before
+        rounding); 0 = off.
+    seed : int
+        Seed of the noise generator (``numpy.random.default_rng``).
+    """
+
+    sample_rate_hz: float = 500.0
+    quantise: bool = False
+    coulomb_friction_nm: float = 0.0
+    conditioner_filter: bool = False
+    sensor_noise: float = 0.0
+    seed: int = 0
+
+    def __post_init__(self):
+        fs = self.sample_rate_hz
+        if isinstance(fs, bool) or not isinstance(fs, (int, float, np.floating)) \
+                or not math.isfinite(fs) or fs <= 0:
+            raise ValueError(f"sample_rate_hz = {fs!r} Hz: must be a positive number")
+        _nonneg(self.coulomb_friction_nm, "coulomb_friction_nm", "N·m")
+        _nonneg(self.sensor_noise, "sensor_noise", "AD units")
+
+
+@dataclass(frozen=True, eq=False)
+class StepResponse:
+    """A simulated hub step, sampled (in the units a student reads).
+
+    ``t_s`` [s]; ``hub_angle_deg`` [deg]; ``gauge0_ad`` [AD units, as the A/D reads it: after
+    the conditioner filter and rounding when those are on]; ``tip_mm`` [mm]; ``command_ad``
+    [AD units, the D/A command]; ``step_deg`` the commanded hub step [deg].
+    """
+
+    t_s: np.ndarray
+    hub_angle_deg: np.ndarray
+    gauge0_ad: np.ndarray
+    tip_mm: np.ndarray
+    command_ad: np.ndarray
+    step_deg: float
+
+    def _signal(self, signal: str) -> np.ndarray:
+        table = {"hub": self.hub_angle_deg, "gauge0": self.gauge0_ad, "tip": self.tip_mm,
+                 "command": self.command_ad}
+        if signal not in table:
+            raise ValueError(f"signal = {signal!r}: choose one of {', '.join(table)}")
+        return table[signal]
+
+    def rise_time_s(self, level: float = 0.9, signal: str = "hub") -> float:
+        """First time [s] the signal reaches ``level`` × its target (the thesis's 90 % rise
+        time, §5.1), linearly interpolated between samples; NaN if it never does.
+
+        The target is the commanded step for the hub (``step_deg``); for the tip, the tip
+        displacement of a rigid beam at that angle is not returned here, so the tip's target
+        is its final sample.
+        """
+        if not 0 < level <= 1:
+            raise ValueError(f"level = {level!r}: must lie in (0, 1]")
+        y = self._signal(signal)
+        target = self.step_deg if signal == "hub" else float(y[-1])
+        if target == 0:
+            return math.nan
+        frac = y / target
+        above = np.nonzero(frac >= level)[0]
+        if above.size == 0:
+            return math.nan
+        k = int(above[0])
+        if k == 0:
+            return float(self.t_s[0])
+        f0, f1 = frac[k - 1], frac[k]
+        return float(self.t_s[k - 1] + (level - f0) / (f1 - f0) * (self.t_s[k] - self.t_s[k - 1]))
+
+    def residual_amplitude(self, t_from_s: float = 4.0, signal: str = "gauge0") -> float:
+        """Half the peak-to-peak of the signal from ``t_from_s`` on (the residual oscillation
+        of Fig. 5.3, which starts at t = 4 s), in the signal's units."""
+        y = self._signal(signal)[self.t_s >= t_from_s]
+        if y.size == 0:
+            raise ValueError(f"t_from_s = {t_from_s!r} s: after the end of the response "
+                             f"({self.t_s[-1]:.3g} s)")
+        return float((y.max() - y.min()) / 2)
+
+    def steady_state(self, signal: str = "hub", last_s: float = 0.5) -> float:
+        """Mean of the signal over the last ``last_s`` seconds."""
+        y = self._signal(signal)
+        return float(np.mean(y[self.t_s >= self.t_s[-1] - last_s]))
+
+
+# --- the exact zero-order-hold step -----------------------------------------------------------
+
+def exact_zoh(A, B, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
+    r"""Φ = e^{A T}, Γ = ∫₀ᵀ e^{A s} ds B from one ``scipy.linalg.expm`` of
+    :math:`\begin{bmatrix}A & B\\ 0 & 0\end{bmatrix}T` (exact for an input held over T)."""
+    A, B = np.atleast_2d(np.asarray(A, float)), np.asarray(B, float).reshape(len(A), -1)
+    if not dt_s > 0:
+        raise ValueError(f"dt_s = {dt_s!r} s: must be positive")
+    n, m = A.shape[0], B.shape[1]
+    M = np.zeros((n + m, n + m))
+    M[:n, :n], M[:n, n:] = A * dt_s, B * dt_s
+    E = sla.expm(M)
+    return E[:n, :n], E[:n, n:]
+
+
+# --- the controller ---------------------------------------------------------------------------
+
+def _check_observer(observer):
+    if not isinstance(observer, (FullStateObserver, ReducedOrderObserver)):
+        raise ValueError(f"observer = {type(observer).__name__}: pass the result of "
+                         "place_observer, lqe_observer or reduced_order_observer (or None for "
+                         "the ideal observer of §5.1 in simulate_step)")
+
+
+def _gain_row(observer, K, C_spr) -> np.ndarray:
+    n1 = observer.design.nstates
+    k = np.ravel(np.asarray(K, dtype=float))
+    if C_spr is not None:
+        c = np.ravel(np.asarray(C_spr, dtype=float))
+        if c.size < n1:
+            raise ValueError(f"C_spr has {c.size} entries; the design model has {n1} states")
+        k = k + c[:n1]
+    if k.size != n1:
+        raise ValueError(f"K has {k.size} entries; the design model has {n1} states")
+    return k
+
+
+def controller_state_space(observer, K, C_spr=None) -> ct.StateSpace:
+    r"""The continuous compensator: observer + law :math:`u = r - (K_{pd} + C_{spr})\hat x`
+    (eqs 4.46–4.50, 4.67–4.70), inputs ``[reference, *sensors]``, output ``command``.
+
+    With the observer :math:`\dot w = A_o w + B_u u + B_y y`, :math:`\hat x = C_o w + D_y y`
+    and :math:`u = r - K\hat x` substituted:
+    :math:`\dot w = (A_o - B_uKC_o)w + B_u r + (B_y - B_uKD_y)y`,
+    :math:`u = -KC_o w + r - KD_y y`.
+    """
+    _check_observer(observer)
+    k = _gain_row(observer, K, C_spr)[None, :]
+    o = observer.sys
+    Ao, Bo, Co, Do = (np.asarray(m, float) for m in (o.A, o.B, o.C, o.D))
+    Bu, By, Du, Dy = Bo[:, :1], Bo[:, 1:], Do[:, :1], Do[:, 1:]
+    if np.any(Du != 0):
+        raise ValueError("the observer's x̂ depends directly on u: not an observer of "
+                         "beamlab.observers")
+    A = Ao - Bu @ k @ Co
+    B = np.hstack([Bu, By - Bu @ k @ Dy])
+    C = -k @ Co
+    D = np.hstack([np.ones((1, 1)), -k @ Dy])
+    sensors = list(observer.design.output_labels)
+    return ct.ss(A, B, C, D, states=list(o.state_labels), inputs=["reference"] + sensors,
+                 outputs=["command"], name="compensator")
+
+
+def discretise_controller(observer, K, C_spr=None, fs: float = 500.0) -> ct.StateSpace:
+    """The compensator of :func:`controller_state_space` in discrete form by the bilinear
+    Tustin transformation at ``fs`` [Hz] (thesis §5: Tustin, 500 Hz), ``control.c2d``."""
+    if isinstance(fs, bool) or not isinstance(fs, (int, float, np.floating)) \
+            or not math.isfinite(fs) or fs <= 0:
+        raise ValueError(f"fs = {fs!r} Hz: must be a positive number")
+    return ct.c2d(controller_state_space(observer, K, C_spr), 1.0 / fs, method="tustin")
+
+
+def design_gains(params: Testbed, design_modes: int, controller: str = "pd") -> tuple[np.ndarray, np.ndarray | None]:
+    """(K_pd, C_spr) on the design model: Table 4.1's PD row (eq. 4.25) and, for
+    ``controller="pd+spr"``, the coupled SPR row with Table 4.3's weights (eqs 4.38–4.40).
+
+    ``C_spr`` is None for ``"pd"``. Both are in controller (AD) units on the design model of
+    ``design_modes`` flexible modes (hub-angle normalisation).
+    """
+    from .spr import coupled_spr, feedback_gains, table4_3_weights
+    from .pd import pd_closed_loop
+    if controller not in ("pd", "pd+spr"):
+        raise ValueError(f"controller = {controller!r}: choose 'pd' or 'pd+spr'")
+    model = plant(params, design_modes, units="ad", normalisation="hub_angle")
+    kp, kd = table4_1_gains()
+    K = feedback_gains(model, kp, kd)
+    if controller == "pd":
+        return K, None
+    c = coupled_spr(pd_closed_loop(model, kp, kd),
+                    table4_3_weights("coupled", design_modes)).C
+    return K, np.asarray(c, float)
+
+
+# --- the simulation ---------------------------------------------------------------------------
+
+def _true_plant(params, n_true, design_modes, conditioner: bool):
+    if isinstance(n_true, bool) or not isinstance(n_true, (int, np.integer)) \
+            or not isinstance(design_modes, (int, np.integer)) or isinstance(design_modes, bool) \
+            or not 1 <= design_modes <= n_true:
+        raise ValueError(f"n_true = {n_true!r}, design_modes = {design_modes!r}: need whole "
+                         "numbers with 1 ≤ design_modes ≤ n_true")
+    sys = plant(params, int(n_true), units="ad", normalisation="hub_angle",
+                outputs=["hub_angle", "hub_rate", "gauge0", "tip"])
+    A, B, C = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C))
+    if conditioner:
+        # Two filter states driven by the gauge row: f'' + 2ζω f' + ω² f = ω² gauge.
+        w = 2 * np.pi * CONDITIONER_FREQ_HZ
+        n = A.shape[0]
+        Af = np.array([[0.0, 1.0], [-w**2, -2 * CONDITIONER_DAMPING * w]])
+        A = np.block([[A, np.zeros((n, 2))], [np.zeros((2, n)), Af]])
+        A[n + 1, :n] = w**2 * C[2]
+        B = np.vstack([B, np.zeros((2, 1))])
+        C = np.hstack([C, np.zeros((4, 2))])
+        C[2] = 0.0
+        C[2, n] = 1.0
+    return sys, A, B, C
+
+
+def _reference(sys, K, step_ad: float, reference: str) -> float:
+    if reference == "modal":
+        # x_ref: the rigid-body modal amplitude that makes the hub read the step (§5: "open
+        # loop plant modal states"); r = K x_ref.
+        c_hub = np.asarray(sys.C)[0]
+        return float(K[0] * step_ad / c_hub[0])
+    if reference == "hub":
+        kp, _ = table4_1_gains()
+        return float(kp * step_ad)
+    raise ValueError(f"reference = {reference!r}: choose 'modal' or 'hub'")
+
+
+def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=None,
+                  options: SimulationOptions = SimulationOptions(), step_deg: float = 45.0,
+                  duration_s: float = 6.0, reference: str = "modal", controller: str = "pd",
+                  K=None, C_spr=None) -> StepResponse:
+    r"""A hub step of the sampled loop (thesis §5.1, Fig. 5.2): true plant, D/A, A/D, digital
+    compensator.
+
+    Parameters
+    ----------
+    params : Testbed
+    n_true : int
+        Flexible modes of the true plant (≥ ``design_modes``; ≤ 6, the measured dampings).
+    design_modes : int
+        Flexible modes of the design model (the observer's; the thesis: 3).
+    observer : FullStateObserver, ReducedOrderObserver or None
+        ``None``: the ideal observer of §5.1 — the law uses the true design-mode states
+        x_1 (no estimator, still sampled and held; the A/D rounding and noise then reach only
+        the returned gauge reading, not the law; the D/A rounding still applies).
+    options : SimulationOptions
+    step_deg : float
+        The hub step [deg] (the thesis: 45°).
+    duration_s : float
+        Length [s].
+    reference : {"modal", "hub"}
+        See the module notes (the thesis's "modal" is the default).
+    controller : {"pd", "pd+spr"}
+        Which gains (:func:`design_gains`), unless ``K`` (and ``C_spr``) are given.
+
+    Notes
+    -----
+    Each sample k: the sensors (hub angle; gauge #0, through the conditioner filter if on) are
+    read, noise added, rounded and clipped if quantising; the discrete compensator gives the
+    command, rounded and clipped if quantising; the command and the friction torque are held
+    over [t_k, t_{k+1}) and the plant is advanced exactly (:func:`exact_zoh`).
+
+    Friction rule (stated, a Karnopp-type stick–slip on the rigid-body mode, evaluated per
+    sample): let ω be the rigid-body modal rate q̇_0 and Δω = b_0 u_c T the rate change one
+    sample of full Coulomb torque gives it (u_c = τ_c / (k_da k_a k_m) the torque in command
+    units). If |ω| ≤ Δω and the motor torque is within τ_c, the hub *sticks*: friction cancels
+    the motor torque (no torque on the beam) and q̇_0 is set to zero; otherwise it *slips*:
+    friction −τ_c·sign(ω) (sign of the motor torque if ω = 0). One level serves as static
+    and dynamic threshold. The flexible modes ring on freely while the rigid mode is stuck —
+    an approximation of a clamped hub.
+    """
+    if not isinstance(options, SimulationOptions):
+        raise ValueError(f"options = {type(options).__name__}: pass a SimulationOptions")
+    for name, v in (("step_deg", step_deg), ("duration_s", duration_s)):
+        if not math.isfinite(v):
+            raise ValueError(f"{name} = {v!r}: must be finite")
+    if not duration_s > 0:
+        raise ValueError(f"duration_s = {duration_s!r} s: must be positive")
+    sys, A, B, C = _true_plant(params, n_true, design_modes, options.conditioner_filter)
+    n1 = 2 * (design_modes + 1)
+    if K is None:
+        K, C_spr = design_gains(params, design_modes, controller)
+    K_tot = np.ravel(np.asarray(K, float)) + (0 if C_spr is None
+                                              else np.ravel(np.asarray(C_spr, float))[:n1])
+    if K_tot.size != n1:
+        raise ValueError(f"K has {K_tot.size} entries; the design model has {n1} states")
+    chain = gain_chain(params)
+    step_ad = math.radians(step_deg) * chain.angle_to_ad
+    r = _reference(sys, K_tot, step_ad, reference)
+
+    fs = options.sample_rate_hz
+    dt = 1.0 / fs
+    n_steps = int(round(duration_s * fs)) + 1
+    Phi, Gam = exact_zoh(A, B, dt)
+    gam = Gam[:, 0]
+    if observer is not None:
+        ctrl = discretise_controller(observer, K, C_spr, fs)
+        sensors = list(ctrl.input_labels[1:])
+        unknown = [s for s in sensors if s not in SENSORS]
+        if unknown:
+            raise ValueError(f"the observer reads {unknown}; simulate_step provides "
+                             f"{', '.join(SENSORS)}")
+        Ad, Bd, Cd, Dd = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
+        rows = [SENSORS.index(s) for s in sensors]
+        w = np.zeros(Ad.shape[0])
+
+    quant = options.quantise
+    lim_lo, lim_hi = -AD_FULL_SCALE, AD_FULL_SCALE - 1
+    u_c = options.coulomb_friction_nm / chain.command_to_torque   # friction in command units
+    dw = abs(B[1, 0]) * u_c * dt
+    rng = np.random.default_rng(options.seed)
+    noise = options.sensor_noise
+
+    x = np.zeros(A.shape[0])
+    out = np.empty((n_steps, 4))
+    cmd = np.empty(n_steps)
+    read = np.empty((n_steps, 2))                  # what the A/D reads
+    for k in range(n_steps):
+        y = C @ x                                  # hub_angle, hub_rate, gauge0(filtered), tip
+        out[k] = y
+        meas = y[[0, 2]]
+        if noise:
+            meas = meas + rng.normal(0.0, noise, 2)
+        if quant:
+            meas = np.clip(np.round(meas), lim_lo, lim_hi)
+        read[k] = meas
+        if observer is None:
+            u = r - K_tot @ x[:n1]
+        else:
+            yin = np.concatenate([[r], meas[rows]])
+            u = float(Cd[0] @ w + Dd[0] @ yin)
+            w = Ad @ w + Bd @ yin
+        if quant:
+            u = float(np.clip(np.round(u), lim_lo, lim_hi))
+        cmd[k] = u
+        u_eff = u
+        if u_c > 0:
+            rate = x[1]
+            if abs(rate) <= dw and abs(u) <= u_c:
+                u_eff = 0.0                        # stick: friction cancels the motor
+                x[1] = 0.0
+            else:
+                s = np.sign(rate) if rate != 0 else np.sign(u)
+                u_eff = u - u_c * s
+        x = Phi @ x + gam * u_eff
+
+    to_deg = 180.0 / math.pi / chain.angle_to_ad
+    gauge = read[:, 1]
+    return StepResponse(t_s=np.arange(n_steps) * dt, hub_angle_deg=out[:, 0] * to_deg,
+                        gauge0_ad=gauge, tip_mm=out[:, 3] * 1e3, command_ad=cmd,
+                        step_deg=float(step_deg))
+
+
+def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int, observer=None,
+                             step_deg: float = 45.0, duration_s: float = 6.0,
+                             sample_rate_hz: float = 500.0, reference: str = "modal",
+                             controller: str = "pd", K=None, C_spr=None) -> StepResponse:
+    """The ideal continuous closed loop (plant + continuous observer + law, no sampling, no
+    nonlinearities), evaluated exactly at ``sample_rate_hz`` for comparison with
+    :func:`simulate_step` (the step is constant, so the expm stepping is exact)."""
+    SimulationOptions(sample_rate_hz=sample_rate_hz)          # validates the rate
+    if not (math.isfinite(step_deg) and math.isfinite(duration_s) and duration_s > 0):
+        raise ValueError(f"step_deg = {step_deg!r} deg, duration_s = {duration_s!r} s: need "
+                         "a finite step and a positive duration")
+    if observer is not None:
+        _check_observer(observer)
+    sys, A, B, C = _true_plant(params, n_true, design_modes, False)
+    n1 = 2 * (design_modes + 1)
+    if K is None:
+        K, C_spr = design_gains(params, design_modes, controller)
+    K_tot = np.ravel(np.asarray(K, float)) + (0 if C_spr is None
+                                              else np.ravel(np.asarray(C_spr, float))[:n1])
+    chain = gain_chain(params)
+    step_ad = math.radians(step_deg) * chain.angle_to_ad
+    r = _reference(sys, K_tot, step_ad, reference)
+    n = A.shape[0]
+    if observer is None:
+        Kx = np.zeros(n)
+        Kx[:n1] = K_tot
+        A_cl, B_cl = A - B @ Kx[None, :], B
+        C_cl = C
+        u_row, u_r = -Kx[None, :], 1.0
+    else:
+        c = controller_state_space(observer, K, C_spr)
+        Ac, Bc, Cc, Dc = (np.asarray(m, float) for m in (c.A, c.B, c.C, c.D))
+        Cs = C[[SENSORS.index(s) * 2 for s in c.input_labels[1:]]]   # rows 0 and 2 of C
+        # u = Cc w + Dc_r r + Dc_y Cs x
+        Dr, Dy = Dc[:, :1], Dc[:, 1:]
+        Br, By = Bc[:, :1], Bc[:, 1:]
+        A_cl = np.block([[A + B @ Dy @ Cs, B @ Cc], [By @ Cs, Ac]])
+        B_cl = np.vstack([B @ Dr, Br])
+        C_cl = np.hstack([C, np.zeros((C.shape[0], Ac.shape[0]))])
+        u_row, u_r = np.hstack([Dy @ Cs, Cc]), float(Dr[0, 0])
+    dt = 1.0 / sample_rate_hz
+    n_steps = int(round(duration_s * sample_rate_hz)) + 1
+    Phi, Gam = exact_zoh(A_cl, B_cl, dt)
+    z = np.zeros(A_cl.shape[0])
+    out = np.empty((n_steps, C.shape[0]))
+    cmd = np.empty(n_steps)
+    for k in range(n_steps):
+        out[k] = C_cl @ z
+        cmd[k] = float(u_row[0] @ z + u_r * r)
+        z = Phi @ z + Gam[:, 0] * r
+    to_deg = 180.0 / math.pi / chain.angle_to_ad
+    return StepResponse(t_s=np.arange(n_steps) * dt, hub_angle_deg=out[:, 0] * to_deg,
+                        gauge0_ad=out[:, 2], tip_mm=out[:, 3] * 1e3, command_ad=cmd,
+                        step_deg=float(step_deg))

@@ -1,0 +1,160 @@
+"""Tests of beamlab.simulate: the sampled loop of thesis §5.1 (Tustin, 500 Hz) with the
+A/D–D/A (eqs 3.63–3.66), hub friction and the conditioner filter (eq. 3.61)."""
+import math
+
+import numpy as np
+import pytest
+
+import beamlab
+from beamlab import observers as ob
+from beamlab import plant
+from beamlab import simulate as sm
+from beamlab.pd import table4_1_gains
+from beamlab.plant import gain_chain
+
+K1, N_TRUE = 3, 5          # the thesis's design model and a true plant with two more modes
+
+
+def _pairs(omega_rad_s, zeta):
+    out = []
+    for w in omega_rad_s:
+        s = complex(-zeta * w, w * np.sqrt(1 - zeta**2))
+        out += [s, s.conjugate()]
+    return out
+
+
+@pytest.fixture(scope="module")
+def setup():
+    p = beamlab.testbed("hughes1992")
+    design = plant(p, K1, units="ad", normalisation="hub_angle", outputs=["hub_angle", "gauge0"])
+    flex = 2 * np.pi * np.asarray(p.measured_freq_hz[:K1])
+    obs = ob.place_observer(design, _pairs(np.r_[2 * np.pi * 2.0, 1.5 * flex], 0.7))
+    return dict(p=p, obs=obs)
+
+
+def _step(setup, observer="obs", **kw):
+    return sm.simulate_step(setup["p"], n_true=N_TRUE, design_modes=K1,
+                            observer=setup["obs"] if observer == "obs" else observer, **kw)
+
+
+def _cont(setup, observer="obs", **kw):
+    return sm.simulate_continuous_step(setup["p"], n_true=N_TRUE, design_modes=K1,
+                                       observer=setup["obs"] if observer == "obs" else observer,
+                                       **kw)
+
+
+@pytest.mark.parametrize("controller", ["pd", "pd+spr"])
+def test_tustin_at_500_hz_matches_continuous(setup, controller):
+    """Nonlinearities off, 500 Hz: the sampled hub step is within 1 % of the step of the
+    continuous closed loop at every sample; at 20 Hz it is visibly off (> 3 %)."""
+    d = _step(setup, controller=controller)
+    c = _cont(setup, controller=controller)
+    assert np.max(np.abs(d.hub_angle_deg - c.hub_angle_deg)) < 0.01 * 45
+    d20 = _step(setup, controller=controller, options=sm.SimulationOptions(sample_rate_hz=20))
+    c20 = _cont(setup, controller=controller, sample_rate_hz=20)
+    assert np.max(np.abs(d20.hub_angle_deg - c20.hub_angle_deg)) > 0.03 * 45
+
+
+def test_ideal_observer_loop_and_20_hz_instability(setup):
+    """The ideal observer of §5.1 sampled at 500 Hz is within 1 % of its continuous loop; at
+    20 Hz the sampled full-state law destabilises the fast modes (the response blows up)."""
+    d, c = _step(setup, observer=None), _cont(setup, observer=None)
+    assert np.max(np.abs(d.hub_angle_deg - c.hub_angle_deg)) < 0.01 * 45
+    d20 = _step(setup, observer=None, options=sm.SimulationOptions(sample_rate_hz=20))
+    assert np.max(np.abs(d20.hub_angle_deg)) > 10 * 45
+
+
+def test_modal_reference_settles_at_the_step(setup):
+    for controller in ("pd", "pd+spr"):
+        r = _step(setup, controller=controller, duration_s=10.0)
+        assert abs(r.steady_state() - 45.0) < 1e-3
+        assert 0.5 < r.rise_time_s() < 3.0
+
+
+def test_discretisation_is_tustin(setup):
+    K, _ = sm.design_gains(setup["p"], K1)
+    cont = sm.controller_state_space(setup["obs"], K)
+    disc = sm.discretise_controller(setup["obs"], K, fs=500.0)
+    T = 1 / 500.0
+    assert disc.dt == pytest.approx(T)
+    s = np.linalg.eigvals(np.asarray(cont.A))
+    want = np.sort_complex((1 + s * T / 2) / (1 - s * T / 2))
+    got = np.sort_complex(np.linalg.eigvals(np.asarray(disc.A)))
+    assert np.allclose(got, want, rtol=1e-8, atol=1e-10)
+    assert list(disc.input_labels) == ["reference", "hub_angle", "gauge0"]
+
+
+def test_quantisation_changes_steady_state_by_at_most_one_count(setup):
+    off = _step(setup)
+    on = _step(setup, options=sm.SimulationOptions(quantise=True))
+    count_deg = 180 / math.pi / gain_chain(setup["p"]).angle_to_ad      # one AD count [deg]
+    assert abs(on.steady_state() - off.steady_state()) <= 1.0 * count_deg
+    assert np.all(on.command_ad == np.round(on.command_ad))
+    assert np.all(np.abs(on.command_ad) <= sm.AD_FULL_SCALE)
+
+
+def test_friction_leaves_error_on_the_approach_side(setup):
+    """Below the static level the hub sticks short of the step (it approaches from below);
+    with the ideal observer the error is about the PD stall error τ_c/(k_cmd·p)."""
+    tau_c = 0.02                                            # N·m
+    opts = sm.SimulationOptions(coulomb_friction_nm=tau_c)
+    kp, _ = table4_1_gains()
+    chain = gain_chain(setup["p"])
+    stall_deg = math.degrees(tau_c / chain.command_to_torque / kp / chain.angle_to_ad)
+    ideal = _step(setup, observer=None, options=opts)
+    err = 45.0 - ideal.hub_angle_deg[-1]
+    # 1 %: at the stick instant the flexible modes' share of K·x also sits in the command
+    assert 0 < err <= stall_deg * 1.01
+    # stuck: only the flexible modes, ringing on, still move the hub reading (< 0.01°)
+    assert np.ptp(ideal.hub_angle_deg[ideal.t_s > 5.0]) < 0.01
+    est = _step(setup, options=opts)
+    assert 45.0 - est.hub_angle_deg[-1] > 0
+
+
+def test_zero_reference_stays_at_zero(setup):
+    opts = sm.SimulationOptions(quantise=True, coulomb_friction_nm=0.05,
+                                conditioner_filter=True)
+    r = _step(setup, step_deg=0.0, options=opts, duration_s=1.0)
+    for y in (r.hub_angle_deg, r.gauge0_ad, r.tip_mm, r.command_ad):
+        assert np.all(y == 0)
+
+
+def test_conditioner_filter_and_noise(setup):
+    base = _step(setup)
+    filt = _step(setup, options=sm.SimulationOptions(conditioner_filter=True))
+    # a 100 Hz low pass barely moves a ~1 Hz hub step
+    assert np.max(np.abs(filt.hub_angle_deg - base.hub_angle_deg)) < 0.5
+    n1 = _step(setup, options=sm.SimulationOptions(sensor_noise=1.0, seed=3))
+    n2 = _step(setup, options=sm.SimulationOptions(sensor_noise=1.0, seed=3))
+    assert np.array_equal(n1.command_ad, n2.command_ad)                # seeded
+    assert not np.array_equal(n1.command_ad, base.command_ad)
+
+
+def test_exact_discretisation_conserves_energy(setup):
+    """Controller off, no friction, no damping: ½Σ(q̇ᵢ² + ωᵢ²qᵢ²) is conserved by Φ = e^{AT}."""
+    sys = plant(setup["p"], N_TRUE, damping=0.0, rigid_time_constant_s=math.inf)
+    A = np.asarray(sys.A)
+    Phi, Gam = sm.exact_zoh(A, sys.B, 1 / 500.0)
+    stiff = -np.diag(A[1::2, 0::2])                   # ω_i² (0 for the rigid mode)
+    x = np.random.default_rng(1).normal(size=A.shape[0])
+
+    def energy(x):
+        return 0.5 * np.sum(x[1::2] ** 2 + stiff * x[0::2] ** 2)
+
+    e0 = energy(x)
+    for _ in range(3000):
+        x = Phi @ x
+    assert abs(energy(x) - e0) < 1e-9 * e0
+
+
+def test_bad_input_names_parameter(setup):
+    with pytest.raises(ValueError, match="sample_rate_hz"):
+        sm.SimulationOptions(sample_rate_hz=0)
+    with pytest.raises(ValueError, match="coulomb_friction_nm"):
+        sm.SimulationOptions(coulomb_friction_nm=-1)
+    with pytest.raises(ValueError, match="design_modes"):
+        sm.simulate_step(setup["p"], n_true=2, design_modes=3)
+    with pytest.raises(ValueError, match="reference"):
+        _step(setup, reference="ramp")
+    with pytest.raises(ValueError, match="observer"):
+        sm.discretise_controller("nope", np.zeros(8))
