@@ -41,6 +41,7 @@ FIGURES = {
     "03_sensors_positive_realness.ipynb": ["beamlab.interactive.sensors:GaugeExplorer"],
     "05_hub_pd_root_locus.ipynb": ["beamlab.interactive.pd:HubPDExplorer"],
     "06_spr_weighting.ipynb": ["beamlab.interactive.spr:SPRExplorer"],
+    "07_observers.ipynb": ["beamlab.interactive.observers:ObserverExplorer"],
 }
 
 BASELINE_CELL = '''\

@@ -241,7 +241,7 @@ function makeControl(spec, onValue) {
   let input, readout = null;
   const fmt = v => {
     if (spec.kind === "logslider") return Number(v).toPrecision(3);
-    return spec.format === "int" ? String(Math.round(v)) : Number(v).toPrecision(spec.digits ?? 3);
+    return spec.format === "int" ? String(Math.round(v)) : Number(v).toPrecision(Math.min(21, Math.max(1, spec.digits ?? 3)));
   };
   if (spec.kind === "slider" || spec.kind === "logslider") {
     input = document.createElement("input");

@@ -1,0 +1,111 @@
+"""Self-checks for chapter 7, observers and their distortion (thesis §4.6). Every expected
+value is computed here, from the parameters and beamlab's own observer designs."""
+from __future__ import annotations
+
+import numpy as np
+
+from ..interactive.observers import K1, SENSORS, observer_view_data, speed_grid
+from ..params import testbed
+from . import CheckResult, check_choice, check_number, near, not_done, pending
+
+__all__ = ["check_reduced_order_states", "check_place_distortion", "check_spillover_speed",
+           "check_best_observer"]
+
+
+def _thesis():
+    return testbed("hughes1992")
+
+
+def check_reduced_order_states(n_states) -> CheckResult:
+    """Exercise 7.1: how many states the reduced-order observer of eqs 4.67–4.70 has (k_1 = 3)."""
+    full = 2 * (K1 + 1)
+    expected = full - len(SENSORS)
+    res = check_number("Exercise 7.1", n_states, expected, rtol=0, atol=0.01,
+                       hint="the design model has 2(k₁ + 1) states; each independent sensor "
+                            "gives one of them (a combination) directly, eq. 4.68.")
+    if res.ok is False and near(n_states, full):
+        return CheckResult(res.exercise, False, f"{full} is the full-order observer's count: "
+                           "the reduced-order one does not re-estimate what the sensors "
+                           "measure.", res.hint)
+    return res
+
+
+def check_place_distortion(distortion) -> CheckResult:
+    """Exercise 7.2: max |actual/ideal − 1| in 0.5–20 Hz, pole placement at 2×, k_2 = 2."""
+    v = observer_view_data(_thesis(), "place", 2.0, k2=2)
+    ideal = observer_view_data(_thesis(), "place", 2.0, k2=0)
+    res = check_number("Exercise 7.2", distortion, v.distortion, rtol=1e-3,
+                       hint="observer_view_data(p, 'place', 2.0, k2=2).distortion, a fraction "
+                            "(not a percentage).")
+    if res.ok is False and near(distortion, 100 * v.distortion, 1e-3):
+        return CheckResult(res.exercise, False, "that is the percentage: give the fraction "
+                           "(divide by 100).", res.hint)
+    if res.ok is False and _is_small(distortion, 1e-6 + ideal.distortion):
+        return CheckResult(res.exercise, False, "that is (close to) zero, the k₂ = 0 value: "
+                           "without unmodelled modes every observer reproduces eq. 4.53 "
+                           "exactly. Use k2=2.", res.hint)
+    return res
+
+
+def _first_unstable_reduced(k2: int = 2):
+    p = _thesis()
+    last_stable = None
+    for s in speed_grid():
+        try:
+            v = observer_view_data(p, "reduced", float(s), k2=k2)
+        except ValueError:
+            continue
+        if not v.stable:
+            return last_stable, float(s)
+        last_stable = float(s)
+    return last_stable, None
+
+
+def check_spillover_speed(speed) -> CheckResult:
+    """Exercise 7.3: the slowest reduced-order speed on the slider's grid that is unstable, k_2 = 2."""
+    ex = "Exercise 7.3"
+    hint = ("loop over beamlab.interactive.observers.speed_grid() with "
+            "observer_view_data(p, 'reduced', s, k2=2) and stop at the first .stable == False.")
+    if not_done(speed):
+        return pending(ex, hint)
+    stable, unstable = _first_unstable_reduced()
+    try:
+        x = float(speed)
+    except (TypeError, ValueError):
+        return CheckResult(ex, False, f"{speed!r} is not a number.", hint)
+    if unstable is None:
+        return CheckResult(ex, False, "no speed on the grid is unstable.", hint)
+    if np.isclose(x, unstable, rtol=1e-3):
+        return CheckResult(ex, True, f"{x:.3g} × the mode frequencies: the first unstable "
+                           f"design ({stable:.3g} × is still stable).")
+    if stable is not None and stable * (1 - 1e-3) <= x < unstable:
+        return CheckResult(ex, False, f"{x:.3g} × is still stable: go one step faster.", hint)
+    if x > unstable:
+        return CheckResult(ex, False, f"{x:.3g} × is unstable, but a slower speed already is.",
+                           hint)
+    return CheckResult(ex, False, f"{x:.3g} × gives a stable closed loop.", hint)
+
+
+def _is_small(answer, bound: float) -> bool:
+    try:
+        return abs(float(answer)) < bound
+    except (TypeError, ValueError):
+        return False
+
+
+def check_best_observer(kind) -> CheckResult:
+    """Exercise 7.4: which observer, at the chapter's designs, distorts least (stable, k_2 = 2)."""
+    p = _thesis()
+    designs = {"place": observer_view_data(p, "place", 1.5, k2=2),
+               "lqe": observer_view_data(p, "lqe", noise_ratio=1e-4, k2=2),
+               "reduced": observer_view_data(p, "reduced", 0.5, k2=2)}
+    stable = {k: v.distortion for k, v in designs.items() if v.stable}
+    expected = min(stable, key=stable.get)
+    res = check_choice("Exercise 7.4", kind, expected, options=tuple(designs),
+                       hint="compare .distortion of the three stable designs of the table "
+                            "(place 1.5×, LQE ratio 1e-4, reduced order 0.5×) with k2=2.")
+    if res.ok is False and kind in designs:
+        return CheckResult(res.exercise, False, f"{kind!r} distorts "
+                           f"{100 * designs[kind].distortion:.0f} %; another distorts less.",
+                           res.hint)
+    return res

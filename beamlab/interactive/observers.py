@@ -1,0 +1,323 @@
+"""Chapter 7's exploration: how each observer distorts the synthesized SPR output (§4.6).
+
+The design model holds the rigid body and k_1 = 3 flexible modes (the thesis's four-mode
+model); the "true" plant adds k_2 = 0–4 unmodelled modes. Each observer rebuilds the state of
+the design model from the hub angle and strain gauge #0, the PD law of Table 4.1 runs on the
+estimate, and the coupled SPR row of Table 4.3 forms the synthesized output (eq. 4.48).
+
+The thesis prints neither its observer poles nor its noise intensities (§5.2: "designed
+through trial and error"), so both are the student's here:
+
+* pole placement and reduced order: observer poles in pairs of damping ratio
+  :data:`OBSERVER_ZETA` at ``speed`` × the design modes' natural frequencies (measured,
+  Table 4.2); the full-order observer's extra rigid-body pair sits at ``speed`` ×
+  :data:`RIGID_REFERENCE_HZ`, since the rigid mode has no natural frequency of its own;
+* LQE: process noise of unit intensity on the command and ``noise_ratio`` on each sensor.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import control as ct
+import numpy as np
+
+import warnings
+
+from scipy.signal import place_poles
+
+from .. import live
+from ..observers import (FullStateObserver, SynthesizedResponse, lqe_observer,
+                         max_relative_distortion,
+                         reduced_order_observer, synthesized_output_tf)
+from ..params import Testbed, testbed
+from ..pd import pd_closed_loop, table4_1_gains
+from ..plant import plant, split_modes
+from ..spr import coupled_spr, decoupled_spr, feedback_gains, table4_3_weights
+
+__all__ = ["K1", "SENSORS", "OBSERVER_KINDS", "OBSERVER_ZETA", "RIGID_REFERENCE_HZ",
+           "SPEED_RANGE", "SPEED_STEP_DECADES", "NOISE_RANGE", "EXTRA_MODE_DAMPING", "DISTORTION_BAND_HZ", "FREQ_HZ", "ObserverView",
+           "design_setup", "make_observer", "speed_grid", "observer_view_data", "ObserverExplorer"]
+
+#: Flexible modes of the design model (§4.1: "a four mode plant model (eight states)").
+K1 = 3
+#: The testbed's sensors (AD units), what every observer reads.
+SENSORS = ("hub_angle", "gauge0")
+OBSERVER_KINDS = ("place", "lqe", "reduced")
+#: Damping ratio of every observer pole pair (a choice: the thesis prints none).
+OBSERVER_ZETA = 0.7
+#: The rigid-body observer pair's reference frequency [Hz] (a choice, see the module text).
+RIGID_REFERENCE_HZ = 2.0
+#: Observer speed, multiple of the design modes' frequencies (log slider).
+SPEED_RANGE = (0.3, 10.0)
+#: The speed slider's step [decades]; the place gains on this grid are computed once.
+SPEED_STEP_DECADES = 0.02
+#: LQE sensor-to-process noise intensity ratio (log slider).
+NOISE_RANGE = (1e-8, 1e2)
+#: The band where the distortion is judged [Hz] (the thesis's bandwidth of interest).
+DISTORTION_BAND_HZ = (0.5, 20.0)
+#: The frequency grid of every Bode plot [Hz], 0.1–1000 Hz as Figs 5.4–5.6.
+FREQ_HZ = np.logspace(-1, 3, 401)
+#: Damping ratio given to a fourth unmodelled mode (mode 7), which Table 3.1 does not measure:
+#: the smallest measured ratio, a stated choice.
+EXTRA_MODE_DAMPING = "smallest measured ratio"
+
+
+@dataclass(frozen=True)
+class ObserverView:
+    """One observer design on one plant: ideal vs actual r → ŷ_spr (eqs 4.53, 4.62)."""
+
+    kind: str
+    k2: int
+    speed: float
+    noise_ratio: float
+    freq_hz: np.ndarray
+    ideal_mag_db: np.ndarray
+    ideal_phase_deg: np.ndarray
+    actual_mag_db: np.ndarray
+    actual_phase_deg: np.ndarray
+    stable: bool
+    max_closed_loop_real: float      # rightmost closed-loop pole's real part [rad/s]
+    distortion: float                # max |actual/ideal − 1| in DISTORTION_BAND_HZ
+    figure_of_merit_normalised: float
+
+
+def _sensor_model(sys: ct.StateSpace) -> ct.StateSpace:
+    idx = [list(sys.output_labels).index(s) for s in SENSORS]
+    return ct.ss(sys.A, sys.B, np.asarray(sys.C)[idx], np.zeros((len(idx), 1)),
+                 states=sys.state_labels, inputs=sys.input_labels, outputs=list(SENSORS))
+
+
+@lru_cache(maxsize=16)
+def design_setup(params: Testbed, k2: int, spr: str = "coupled") -> dict:
+    """The pieces that depend on k_2 only: true plant, design model, K_pd, C_spr (cached)."""
+    if isinstance(k2, bool) or not isinstance(k2, (int, np.integer)) or not 0 <= k2 <= 4:
+        raise ValueError(f"k2 = {k2!r} unmodelled modes: choose a whole number from 0 to 4")
+    n = K1 + int(k2)
+    measured = list(params.measured_damping_ratio)
+    damping = None if n <= len(measured) else measured + [min(measured)] * (n - len(measured))
+    full = plant(params, n, units="ad", normalisation="hub_angle", damping=damping)
+    modelled = split_modes(full, K1).modelled if k2 else full
+    kp, kd = table4_1_gains()
+    K = feedback_gains(modelled, kp, kd)
+    sys_pd = pd_closed_loop(modelled, kp, kd)
+    w = table4_3_weights(spr, K1)
+    c_spr = (coupled_spr(sys_pd, w) if spr == "coupled" else decoupled_spr(sys_pd, w)).C
+    return dict(full=full, design=_sensor_model(modelled), K=K, C_spr=np.asarray(c_spr),
+                flex_rad_s=2 * np.pi * np.asarray(params.measured_freq_hz[:K1]))
+
+
+def _pairs(omega_rad_s, zeta=OBSERVER_ZETA):
+    out = []
+    for w in omega_rad_s:
+        s = complex(-zeta * w, w * np.sqrt(1 - zeta ** 2))
+        out += [s, s.conjugate()]
+    return out
+
+
+def make_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
+                  spr: str = "coupled"):
+    """The observer of ``kind`` for the k_1 = 3 design model (poles or noise as the module says)."""
+    if kind not in OBSERVER_KINDS:
+        raise ValueError(f"kind = {kind!r}: choose one of {OBSERVER_KINDS}")
+    s = design_setup(params, 0, spr)
+    if kind == "lqe":
+        return lqe_observer(s["design"], 1.0, float(noise_ratio))
+    flex = float(speed) * s["flex_rad_s"]
+    if kind == "place":
+        return _place(params, spr, float(f"{float(speed):.6g}"))
+    return reduced_order_observer(s["design"], _pairs(flex))
+
+
+@lru_cache(maxsize=512)
+def _place(params: Testbed, spr: str, speed: float) -> FullStateObserver:
+    """Full-order pole placement with the poles of the module text (cached per speed).
+
+    With two sensors the poles do not fix L; scipy's YT algorithm spends the freedom on
+    robustness. ``control.place`` runs it to 30 sweeps (≈ 90 ms here); three sweeps (≈ 8 ms)
+    place the same poles (checked to 1e-6) with a slightly different L, and every figure and
+    number of chapter 7 uses this one design, so the explorer and the static figures agree.
+    """
+    s = design_setup(params, 0, spr)
+    d = s["design"]
+    A, B, C = (np.asarray(m, float) for m in (d.A, d.B, d.C))
+    poles = np.asarray(_pairs(np.r_[speed * 2 * np.pi * RIGID_REFERENCE_HZ,
+                                    speed * s["flex_rad_s"]]))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")         # YT's robustness objective, not the poles
+        L = place_poles(A.T, C.T, poles, method="YT", maxiter=3).gain_matrix.T
+    A_o = A - L @ C
+    got = np.linalg.eigvals(A_o)
+    far = max(np.min(np.abs(got - p)) / abs(p) for p in poles)
+    if far > 1e-6:
+        raise ValueError(f"pole placement at speed = {speed:g} × the mode frequencies missed "
+                         f"the poles by {far:.2g} (relative): the gains are too large")
+    n = A.shape[0]
+    sys = ct.ss(A_o, np.hstack([B, L]), np.eye(n), np.zeros((n, 1 + C.shape[0])),
+                states=[f"{x}_hat" for x in d.state_labels],
+                inputs=[d.input_labels[0]] + list(d.output_labels),
+                outputs=[f"{x}_hat" for x in d.state_labels], name="place_observer")
+    return FullStateObserver("place", d, L, sys, got)
+
+
+def speed_grid() -> np.ndarray:
+    """The speed slider's positions (its browser steps of SPEED_STEP_DECADES)."""
+    lo, hi = np.log10(SPEED_RANGE)
+    k = np.arange(int(np.floor((hi - lo) / SPEED_STEP_DECADES + 1e-9)) + 1)
+    return 10 ** (lo + SPEED_STEP_DECADES * k)
+
+
+def _modal_response(sys: ct.StateSpace, omega_rad_s: np.ndarray) -> np.ndarray:
+    """C(jωI − A)⁻¹B of a SISO system from one eigendecomposition of A.
+
+    H(jω) = Σᵢ (C vᵢ)(wᵢ B)/(jω − λᵢ) with A = V Λ V⁻¹; falls back to
+    ``control.frequency_response`` when V is ill-conditioned (nearly defective A).
+    """
+    A, B, C = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C))
+    lam, V = np.linalg.eig(A)
+    if np.linalg.cond(V) > 1e8:
+        return np.asarray(ct.frequency_response(sys, omega_rad_s).complex).ravel()
+    left = (C @ V).ravel()
+    right = np.linalg.solve(V, B).ravel()
+    return (1.0 / (1j * omega_rad_s[:, None] - lam[None, :])) @ (left * right)
+
+
+@lru_cache(maxsize=16)
+def _ideal_response(params: Testbed, k2: int, spr: str, f_bytes: bytes) -> np.ndarray:
+    """Eq. 4.53 on the grid (it does not depend on the observer: cached per k₂)."""
+    s = design_setup(params, k2, spr)
+    A = np.asarray(s["design"].A) - np.asarray(s["design"].B) @ s["K"][None, :]
+    sys = ct.ss(A, s["design"].B, s["C_spr"][None, :], 0)
+    return _modal_response(sys, 2 * np.pi * np.frombuffer(f_bytes))
+
+
+def observer_view_data(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
+                       k2: int = 2, spr: str = "coupled", freq_hz=None) -> ObserverView:
+    """Ideal vs actual r → ŷ_spr for one observer on the plant with ``k2`` unmodelled modes."""
+    s = design_setup(params, int(k2), spr)
+    f = FREQ_HZ if freq_hz is None else np.asarray(freq_hz, float)
+    obs = make_observer(params, kind, speed, noise_ratio, spr)
+    # synthesized_output_tf builds the loop (evaluated here at one frequency only); the grid
+    # is then evaluated by _modal_response, ~20× faster than control.frequency_response's
+    # one linear solve per frequency, so that a slider move stays within the kernel budget.
+    r1 = synthesized_output_tf(s["full"], K1, obs, s["K"], s["C_spr"], [1.0])
+    w = 2 * np.pi * f
+    actual = _modal_response(r1.closed_loop, w)
+    ideal = _ideal_response(params, int(k2), spr, f.tobytes()) if freq_hz is None \
+        else _modal_response(r1.ideal_sys, w)
+    fom = float(np.min(actual.real))
+    r = SynthesizedResponse(w, actual, ideal, r1.closed_loop, r1.ideal_sys, fom,
+                            fom / float(np.max(np.abs(ideal))), r1.closed_loop_poles)
+    lo, hi = DISTORTION_BAND_HZ
+
+    def db(h):
+        return 20 * np.log10(np.abs(h))
+
+    def deg(h):
+        return np.degrees(np.unwrap(np.angle(h)))
+
+    return ObserverView(kind, int(k2), float(speed), float(noise_ratio), f, db(r.ideal),
+                        deg(r.ideal), db(r.actual), deg(r.actual), r.stable,
+                        float(np.max(r.closed_loop_poles.real)),
+                        max_relative_distortion(r, lo, hi), r.figure_of_merit_normalised)
+
+
+_NAMES = {"place": "pole placement", "lqe": "LQE (Kalman)", "reduced": "reduced order"}
+
+
+class ObserverExplorer:
+    """Chapter 7: observer type, speed (or LQE noise ratio) and k_2; ideal vs actual Bode.
+
+    Top: magnitude of r → ŷ_spr, ideal (eq. 4.53, dashed) and actual (eq. 4.62); bottom: the
+    phase with the ±90° positive-real band shaded. The status line gives the closed-loop
+    stability and the distortion in 0.5–20 Hz. ``display(explorer.widget)``.
+    """
+
+    def __init__(self, params: Testbed | None = None):
+        self.params = testbed("hughes1992") if params is None else params
+        for speed in speed_grid():        # ≈ 0.6 s once, so that no slider move pays for place
+            try:
+                _place(self.params, "coupled", float(f"{speed:.6g}"))
+            except ValueError:
+                pass
+        for k2 in range(5):
+            design_setup(self.params, k2)
+        f = FREQ_HZ
+        lo, hi = DISTORTION_BAND_HZ
+        base = {"pr_band": live.hspan(-90.0, 90.0, panel=1, color="#2e8b57", alpha=0.10,
+                                      label="±90° (positive real)"),
+                "band_lo0": live.vline(lo, panel=0, color="#bbbbbb", dash=live.DOTTED),
+                "band_hi0": live.vline(hi, panel=0, color="#bbbbbb", dash=live.DOTTED),
+                "band_lo1": live.vline(lo, panel=1, color="#bbbbbb", dash=live.DOTTED),
+                "band_hi1": live.vline(hi, panel=1, color="#bbbbbb", dash=live.DOTTED)}
+        panels = [
+            live.panel((0.0, 0.0, 1.0, 0.5), title="r → synthesized output: magnitude",
+                       ylabel="|T(jω)| (dB)", xscale="log", xlim=(f[0], f[-1]),
+                       legend="lower left"),
+            live.panel((0.0, 0.5, 1.0, 1.0), xlabel="frequency (Hz)", ylabel="phase (deg)",
+                       xscale="log", xlim=(f[0], f[-1]), ylim=(-360, 180),
+                       yticks=[(v, str(v)) for v in (-360, -270, -180, -90, 0, 90, 180)],
+                       legend="lower left"),
+        ]
+        controls = [
+            live.toggle("kind", "observer", [(_NAMES[k], k) for k in OBSERVER_KINDS], "place"),
+            live.logslider("speed", "poles ×", SPEED_RANGE[0], SPEED_RANGE[1], 1.5,
+                           step_decades=SPEED_STEP_DECADES, unit="× mode freq."),
+            live.logslider("noise", "LQE noise ratio", NOISE_RANGE[0], NOISE_RANGE[1], 1e-4,
+                           step_decades=0.05),
+            live.slider("k2", "unmodelled modes k₂", 0, 4, 2, step=1, digits=1),
+        ]
+        self._last_key, self._last_out = None, None
+        self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
+                                      width=840, height=460)
+
+    def _on_change(self, values: dict) -> dict:
+        kind, k2 = values["kind"], int(round(float(values["k2"])))
+        # The LQE ignores the speed slider and the others the noise slider: moving the
+        # control that does not apply redraws nothing (and costs no kernel time).
+        key = (kind, k2, values["noise"] if kind == "lqe" else values["speed"])
+        if key == getattr(self, "_last_key", None) and self._last_out is not None:
+            return {"text": self._last_out["text"], "status": self._last_out["status"]}
+        self._last_key = key
+        self._last_out = self.update(kind, values["speed"], values["noise"], k2)
+        return self._last_out
+
+    def update(self, kind: str, speed: float, noise_ratio: float, k2) -> dict:
+        """Show ``kind`` at ``speed`` (or ``noise_ratio`` for LQE) with ``k2`` unmodelled modes."""
+        k2 = int(round(float(k2)))
+        try:
+            v = observer_view_data(self.params, kind, speed, noise_ratio, k2)
+        except ValueError as err:          # e.g. a pole placement the design cannot reach
+            self.view = None
+            return {"series": {}, "status": f"no observer for this choice: {err}",
+                    "text": ""}
+        self.view = v
+        colour = "#1f5fa8" if v.stable else "#c0392b"
+        setting = (f"sensor/process noise ratio {noise_ratio:.3g}" if kind == "lqe"
+                   else f"poles at {speed:.3g} × the design modes' frequencies, ζ = "
+                        f"{OBSERVER_ZETA}")
+        if v.stable:
+            status = ""         # the red banner is for trouble only; stability goes in the text
+            note = ""
+        else:
+            status = (f"UNSTABLE closed loop: pole at Re s = {v.max_closed_loop_real:+.3g} "
+                      "rad/s (spillover)")
+            note = ("; unstable, so the red curve is eq. 4.62 on s = jω, not a measurable "
+                    "response")
+        return {
+            "series": {
+                "ideal_mag": live.line(v.freq_hz, v.ideal_mag_db, color="#222222",
+                                       dash=live.DASHED, label="ideal (eq. 4.53)"),
+                "actual_mag": live.line(v.freq_hz, v.actual_mag_db, color=colour, width=2.0,
+                                        label=f"actual, k₂ = {k2} (eq. 4.62)"),
+                "ideal_phase": live.line(v.freq_hz, v.ideal_phase_deg, panel=1,
+                                         color="#222222", dash=live.DASHED, label="ideal"),
+                "actual_phase": live.line(v.freq_hz, v.actual_phase_deg, panel=1,
+                                          color=colour, width=2.0, label="actual"),
+            },
+            "titles": {0: f"{_NAMES[kind]}: r → synthesized output, k₁ = {K1}, k₂ = {k2}"},
+            "text": (f"closed loop {'stable' if v.stable else 'UNSTABLE'} · max distortion "
+                     f"0.5–20 Hz = {100 * v.distortion:.1f} % · {_NAMES[kind]}, {setting}; "
+                     f"dotted: the 0.5–20 Hz band{note}"),
+            "status": status,
+        }

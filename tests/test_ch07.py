@@ -1,0 +1,139 @@
+"""Chapter 7: the observer explorer's callbacks and the self-checks.
+
+nbval cannot see into widget outputs, so the explorer is driven here directly: set a
+control's value, then assert on the data of the series in its figure.
+"""
+import time
+
+import numpy as np
+import pytest
+
+import beamlab
+from beamlab.exercises import ch07
+from beamlab.interactive.observers import (FREQ_HZ, K1, ObserverExplorer, design_setup,
+                                           make_observer, observer_view_data, speed_grid)
+from beamlab.observers import max_relative_distortion, synthesized_output_tf
+
+P = beamlab.testbed("hughes1992")
+
+
+@pytest.fixture(scope="module")
+def explorer():
+    return ObserverExplorer(P)
+
+
+def _y(widget, name):
+    return np.asarray(widget.series[name]["y"], float)
+
+
+def test_k2_zero_gives_the_ideal_response(explorer):
+    """Without unmodelled modes every observer reproduces eq. 4.53 (to the 6 digits shown)."""
+    w = explorer.widget
+    w.set_value("k2", 0)
+    for kind in ("place", "lqe", "reduced"):
+        w.set_value("kind", kind)
+        assert np.allclose(_y(w, "actual_mag"), _y(w, "ideal_mag"), atol=1e-3)
+        assert w.status == "" and "stable · max distortion 0.5–20 Hz = 0.0 %" in w.text
+
+
+def test_unmodelled_modes_distort_and_status_reports(explorer):
+    """k2 = 2: the place curve departs from the ideal; the status number is the view's."""
+    w = explorer.widget
+    w.set_value("kind", "place")
+    w.set_value("speed", 1.5)
+    w.set_value("k2", 2)
+    v = observer_view_data(P, "place", 1.5, k2=2)
+    assert np.allclose(_y(w, "actual_mag"), v.actual_mag_db, rtol=1e-5, atol=1e-4)
+    assert np.max(np.abs(_y(w, "actual_mag") - _y(w, "ideal_mag"))) > 1.0
+    assert f"{100 * v.distortion:.1f} %" in w.text
+    # independent: the distortion from synthesized_output_tf directly (to round-off)
+    s = design_setup(P, 2)
+    r = synthesized_output_tf(s["full"], K1, make_observer(P, "place", 1.5), s["K"],
+                              s["C_spr"], 2 * np.pi * FREQ_HZ)
+    assert v.distortion == pytest.approx(max_relative_distortion(r, 0.5, 20.0), rel=1e-8)
+
+
+def test_spillover_is_shown_as_status(explorer):
+    """The reduced-order observer at 1.5× destabilises modes 4-5: said plainly, drawn red."""
+    w = explorer.widget
+    w.set_value("kind", "reduced")
+    w.set_value("speed", 1.5)
+    w.set_value("k2", 2)
+    assert "UNSTABLE" in w.status
+    assert w.series["actual_mag"]["color"] == "#c0392b"
+    w.set_value("speed", 0.5)
+    assert w.status == "" and "closed loop stable" in w.text
+
+
+def test_lqe_noise_slider_and_k2_four(explorer):
+    """The noise ratio changes the LQE curve; k2 = 4 (a mode 7) works."""
+    w = explorer.widget
+    w.set_value("kind", "lqe")
+    w.set_value("k2", 2)
+    w.set_value("noise", 1e-6)
+    a = _y(w, "actual_mag")
+    w.set_value("noise", 1.0)
+    assert np.max(np.abs(_y(w, "actual_mag") - a)) > 0.5
+    w.set_value("k2", 4)
+    assert "closed loop" in w.text
+    assert design_setup(P, 4)["full"].nstates == 2 * (K1 + 4 + 1)
+
+
+def test_invalid_design_is_status_not_traceback(explorer):
+    """At 10× the reduced-order [C1; T] is singular: a status message, no exception."""
+    w = explorer.widget
+    w.set_value("kind", "reduced")
+    w.set_value("speed", 10.0)
+    assert "no observer" in w.status or "closed loop" in w.text
+    with pytest.raises(ValueError, match="k2"):
+        design_setup(P, 5)
+
+
+def test_kernel_time(explorer):
+    """Each move stays near the 15 ms kernel budget (generous bound for CI machines)."""
+    g = speed_grid()
+    for kind in ("place", "lqe", "reduced"):
+        t = time.perf_counter()
+        for s in g[10:20]:
+            explorer.update(kind, float(s), 1e-4, 2)
+        assert (time.perf_counter() - t) / 10 < 0.05
+
+
+def test_checks():
+    n = make_observer(P, "reduced", 0.5).A_ro.shape[0]
+    assert ch07.check_reduced_order_states(n).ok is True
+    r = ch07.check_reduced_order_states(2 * (K1 + 1))
+    assert r.ok is False and "full-order" in r.message
+    assert ch07.check_reduced_order_states(...).ok is None
+
+    d = observer_view_data(P, "place", 2.0, k2=2).distortion
+    assert ch07.check_place_distortion(d).ok is True
+    assert "percentage" in ch07.check_place_distortion(100 * d).message
+    assert "zero" in ch07.check_place_distortion(0.0).message
+
+    first = next(float(s) for s in speed_grid()
+                 if not observer_view_data(P, "reduced", float(s), k2=2).stable)
+    assert ch07.check_spillover_speed(first).ok is True
+    assert ch07.check_spillover_speed(first / 1.1).ok is False
+    assert ch07.check_spillover_speed(...).ok is None
+
+    dist = {k: observer_view_data(P, k, sp, 1e-4, k2=2).distortion
+            for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5))}
+    best = min(dist, key=dist.get)
+    assert ch07.check_best_observer(best).ok is True
+    assert ch07.check_best_observer("lqe" if best != "lqe" else "place").ok is False
+    assert ch07.check_best_observer("kalman").ok is False
+
+
+@pytest.mark.parametrize("kind,speed", [("place", 1.5), ("lqe", 1.0), ("reduced", 0.5),
+                                        ("reduced", 1.5)])
+def test_fast_response_equals_synthesized_output_tf(kind, speed):
+    """The explorer's modal evaluation equals control.frequency_response (eqs 4.53, 4.62)."""
+    s = design_setup(P, 2)
+    r = synthesized_output_tf(s["full"], K1, make_observer(P, kind, speed), s["K"], s["C_spr"],
+                              2 * np.pi * FREQ_HZ)
+    v = observer_view_data(P, kind, speed, k2=2)
+    assert np.allclose(v.actual_mag_db, 20 * np.log10(np.abs(r.actual)), atol=1e-8)
+    assert np.allclose(v.ideal_mag_db, 20 * np.log10(np.abs(r.ideal)), atol=1e-8)
+    assert v.distortion == pytest.approx(max_relative_distortion(r, 0.5, 20.0), rel=1e-8)
+    assert v.stable == r.stable
