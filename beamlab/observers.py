@@ -37,9 +37,21 @@ import control as ct
 import numpy as np
 import scipy.linalg as sla
 
-__all__ = ["FullStateObserver", "ReducedOrderObserver", "SynthesizedResponse",
+__all__ = ["FullStateObserver", "ReducedOrderObserver", "SynthesizedResponse", "pole_pairs",
            "place_observer", "lqe_observer", "reduced_order_observer",
            "synthesized_output_tf", "max_relative_distortion"]
+
+
+def pole_pairs(omega_rad_s, zeta: float) -> list[complex]:
+    """Complex-conjugate pole pairs of natural frequencies ``omega_rad_s`` [rad/s] and damping
+    ratio ``zeta`` (0 < ζ < 1): −ζω ± jω√(1−ζ²), pair by pair."""
+    if not 0 < zeta < 1:
+        raise ValueError(f"zeta = {zeta!r}: a complex pole pair needs 0 < zeta < 1")
+    out: list[complex] = []
+    for w in np.atleast_1d(np.asarray(omega_rad_s, dtype=float)):
+        s = complex(-zeta * w, w * np.sqrt(1 - zeta**2))
+        out += [s, s.conjugate()]
+    return out
 
 
 # --- validation -------------------------------------------------------------------------------

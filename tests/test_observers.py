@@ -5,6 +5,7 @@ import pytest
 from scipy.linalg import expm
 
 import beamlab
+from beamlab.observers import pole_pairs
 from beamlab import observers as ob
 from beamlab import plant, split_modes
 from beamlab.pd import pd_closed_loop, table4_1_gains
@@ -15,11 +16,7 @@ SENSORS = ("hub_angle", "gauge0")      # the thesis's sensors, AD units
 
 
 def _pairs(omega_rad_s, zeta):
-    out = []
-    for w in omega_rad_s:
-        s = complex(-zeta * w, w * np.sqrt(1 - zeta**2))
-        out += [s, s.conjugate()]
-    return out
+    return pole_pairs(omega_rad_s, zeta)
 
 
 def _sensor_model(sys):

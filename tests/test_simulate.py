@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import beamlab
+from beamlab.observers import pole_pairs
 from beamlab import observers as ob
 from beamlab import plant
 from beamlab import simulate as sm
@@ -16,11 +17,7 @@ K1, N_TRUE = 3, 5          # the thesis's design model and a true plant with two
 
 
 def _pairs(omega_rad_s, zeta):
-    out = []
-    for w in omega_rad_s:
-        s = complex(-zeta * w, w * np.sqrt(1 - zeta**2))
-        out += [s, s.conjugate()]
-    return out
+    return pole_pairs(omega_rad_s, zeta)
 
 
 @pytest.fixture(scope="module")

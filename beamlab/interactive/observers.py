@@ -27,7 +27,7 @@ import warnings
 from scipy.signal import place_poles
 
 from .. import live
-from ..observers import (FullStateObserver, SynthesizedResponse, lqe_observer,
+from ..observers import (FullStateObserver, SynthesizedResponse, lqe_observer, pole_pairs,
                          max_relative_distortion,
                          reduced_order_observer, synthesized_output_tf)
 from ..params import Testbed, testbed
@@ -108,11 +108,7 @@ def design_setup(params: Testbed, k2: int, spr: str = "coupled") -> dict:
 
 
 def _pairs(omega_rad_s, zeta=OBSERVER_ZETA):
-    out = []
-    for w in omega_rad_s:
-        s = complex(-zeta * w, w * np.sqrt(1 - zeta ** 2))
-        out += [s, s.conjugate()]
-    return out
+    return pole_pairs(omega_rad_s, zeta)
 
 
 def make_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
