@@ -28,7 +28,7 @@ import numpy as np
 
 from . import published
 from .beam import frequency_scale_hz, hub_inertia_sweep
-from .params import Testbed, testbed
+from .params import Testbed, check_value, testbed
 
 __all__ = [
     "STANDARD_GRAVITY",
@@ -77,9 +77,8 @@ def _positive(name: str, value, unit: str) -> float:
 
 
 def _mode_count(n_modes) -> int:
-    if isinstance(n_modes, bool) or not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
-        raise ValueError(f"n_modes = {n_modes!r}: must be a whole number ≥ 1")
-    return int(n_modes)
+    return check_value("n_modes", int(n_modes) if isinstance(n_modes, np.integer) else n_modes,
+                       "int", "1")
 
 
 @dataclass(frozen=True)

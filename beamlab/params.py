@@ -24,6 +24,7 @@ __all__ = [
     "DataFileError",
     "Quantity",
     "SCHEMA",
+    "check_value",
     "Testbed",
     "TESTBEDS",
     "load_testbed_file",
@@ -89,8 +90,10 @@ _UNITS = {name: spec.unit for name, spec in SCHEMA.items()}
 _SECTIONS = {"testbed", "beam", "hub", "measured", "sensors", "actuator", "control", "other"}
 
 
-def _check_value(name: str, value: Any, kind: str, unit: str, where: str = "") -> Any:
-    """Validate one value; return it normalised (floats, tuples) or raise ValueError."""
+def check_value(name: str, value: Any, kind: str, unit: str, where: str = "") -> Any:
+    """Validate one value; return it normalised (floats, tuples) or raise ValueError naming
+    ``name``, the value and ``unit``. ``kind``: positive, nonnegative, real, fraction, int,
+    or a ``*_list`` of those (see :data:`SCHEMA`). Used for every parameter in the package."""
     u = "" if unit == "1" else f" {unit}"
     prefix = f"{where}{name} = {value!r}{u}"
     if kind == "int":
@@ -107,7 +110,7 @@ def _check_value(name: str, value: Any, kind: str, unit: str, where: str = "") -
         for i, item in enumerate(items):
             item_kind = {"positive_list": "positive", "fraction_list": "fraction",
                          "position_list": "nonnegative"}[kind]
-            out.append(_check_value(f"{name}[{i}]", item, item_kind, unit, where))
+            out.append(check_value(f"{name}[{i}]", item, item_kind, unit, where))
         return tuple(out)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ValueError(f"{prefix}: must be a number, not {type(value).__name__}")
@@ -168,7 +171,7 @@ class Testbed:
                 if spec.required:
                     raise ValueError(f"{name} = None {spec.unit}: a value is required")
                 continue
-            object.__setattr__(self, name, _check_value(name, value, spec.kind, spec.unit))
+            object.__setattr__(self, name, check_value(name, value, spec.kind, spec.unit))
         if self.measured_freq_hz is not None and self.measured_damping_ratio is not None:
             if len(self.measured_freq_hz) != len(self.measured_damping_ratio):
                 raise ValueError(
@@ -312,7 +315,7 @@ def load_testbed_file(path: str | Path) -> Testbed:
                 raise DataFileError(f"{path.name}: [{section}] {key}: unit {q.unit!r}, "
                                     f"expected {spec.unit!r}")
             try:
-                values[name] = _check_value(key, q.value, spec.kind, spec.unit,
+                values[name] = check_value(key, q.value, spec.kind, spec.unit,
                                             f"{path.name}: [{section}] ")
             except ValueError as exc:
                 raise DataFileError(str(exc)) from None

@@ -43,7 +43,7 @@ import numpy as np
 import scipy.linalg as sla
 
 from .observers import FullStateObserver, ReducedOrderObserver
-from .params import Testbed
+from .params import Testbed, check_value
 from .pd import table4_1_gains
 from .plant import gain_chain, plant
 
@@ -60,13 +60,6 @@ CONDITIONER_FREQ_HZ = 100.0
 CONDITIONER_DAMPING = 1.0
 
 SENSORS = ("hub_angle", "gauge0")
-
-
-def _nonneg(value, name: str, unit: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) \
-            or not math.isfinite(value) or value < 0:
-        raise ValueError(f"{name} = {value!r} {unit}: must be a finite number ≥ 0")
-    return float(value)
 
 
 @dataclass(frozen=True)
@@ -102,12 +95,9 @@ class SimulationOptions:
     seed: int = 0
 
     def __post_init__(self):
-        fs = self.sample_rate_hz
-        if isinstance(fs, bool) or not isinstance(fs, (int, float, np.floating)) \
-                or not math.isfinite(fs) or fs <= 0:
-            raise ValueError(f"sample_rate_hz = {fs!r} Hz: must be a positive number")
-        _nonneg(self.coulomb_friction_nm, "coulomb_friction_nm", "N·m")
-        _nonneg(self.sensor_noise, "sensor_noise", "AD units")
+        check_value("sample_rate_hz", self.sample_rate_hz, "positive", "Hz")
+        check_value("coulomb_friction_nm", self.coulomb_friction_nm, "nonnegative", "N·m")
+        check_value("sensor_noise", self.sensor_noise, "nonnegative", "AD units")
 
 
 @dataclass(frozen=True, eq=False)
