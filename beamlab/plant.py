@@ -115,7 +115,7 @@ def _damping(params: Testbed, n_flex: int, damping) -> np.ndarray:
 def plant(params: Testbed, n_flex: int, *, frequencies: str = "measured", damping=None,
           rigid_time_constant_s: float | None = None, units: str = "si",
           gauge_positions=None, outputs=None, normalisation: str = "modal",
-          mode_set: Modes | None = None) -> ct.StateSpace:
+          mode_set: Modes | None = None, stations_m=None) -> ct.StateSpace:
     """The modal state-space model of eqs 3.13–3.15 and 3.67–3.74.
 
     Parameters
@@ -150,6 +150,10 @@ def plant(params: Testbed, n_flex: int, *, frequencies: str = "measured", dampin
         (eq. 3.23), the form the PD law (4.25–4.27) uses.
     mode_set : Modes, optional
         Precomputed :func:`beamlab.modes` (≥ ``n_flex`` modes, unit modal mass) to reuse.
+    stations_m : sequence of float, optional
+        Extra positions x [m] along the beam at which outputs ``disp0, disp0_rate, …`` give the
+        lateral displacement :math:`w(x,t) = \\sum_i q_i\\phi_i(x)` [m] (rigid rotation
+        included, as the ``tip`` output; eq. 3.13) — for drawing the deflected shape.
 
     Returns
     -------
@@ -196,6 +200,11 @@ def plant(params: Testbed, n_flex: int, *, frequencies: str = "measured", dampin
         if not 0 <= x <= params.length:
             raise ValueError(f"gauge_positions[{i}] = {x!r} m lies outside the beam "
                              f"[0, {params.length!r}] m")
+    stations = tuple(float(x) for x in (() if stations_m is None else np.ravel(stations_m)))
+    for i, x in enumerate(stations):
+        if not 0 <= x <= params.length:
+            raise ValueError(f"stations_m[{i}] = {x!r} m lies outside the beam "
+                             f"[0, {params.length!r}] m")
     half_depth = params.gauge_half_depth if params.gauge_half_depth else params.thickness / 2
 
     if units == "ad":
@@ -222,6 +231,10 @@ def plant(params: Testbed, n_flex: int, *, frequencies: str = "measured", dampin
         for j in range(len(gauges)):
             add(f"gauge{j}", f"gauge{j}_rate", gauge_gain * curv[:, j])
     add("tip", "tip_rate", m.shape([params.length], 0)[:n, 0])
+    if stations:
+        disp = m.shape(np.array(stations), 0)[:n]
+        for j in range(len(stations)):
+            add(f"disp{j}", f"disp{j}_rate", disp[:, j])
 
     names = list(rows) if outputs is None else list(outputs)
     unknown = [o for o in names if o not in rows]

@@ -41,6 +41,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 import scipy.linalg as sla
+import scipy.signal as sig
 
 from .observers import FullStateObserver, ReducedOrderObserver
 from .params import Testbed, check_value
@@ -49,7 +50,8 @@ from .plant import gain_chain, plant
 
 __all__ = ["SimulationOptions", "StepResponse", "exact_zoh", "controller_state_space",
            "discretise_controller", "design_gains", "simulate_step",
-           "simulate_continuous_step", "AD_FULL_SCALE", "CONDITIONER_FREQ_HZ",
+           "simulate_continuous_step", "closed_loop_system", "deflected_shape",
+           "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "AD_FULL_SCALE", "CONDITIONER_FREQ_HZ",
            "CONDITIONER_DAMPING"]
 
 #: Half the 12-bit range: the A/D and D/A read and write integers in [−2048, 2047] (eqs 3.63–3.66,
@@ -106,7 +108,10 @@ class StepResponse:
 
     ``t_s`` [s]; ``hub_angle_deg`` [deg]; ``gauge0_ad`` [AD units, as the A/D reads it: after
     the conditioner filter and rounding when those are on]; ``tip_mm`` [mm]; ``command_ad``
-    [AD units, the D/A command]; ``step_deg`` the commanded hub step [deg].
+    [AD units, the D/A command]; ``step_deg`` the commanded hub step [deg]; ``states`` the
+    true plant's modal states at each sample (rows; hub-angle normalisation, AD units, as
+    ``beamlab.plant(params, n_true, units="ad", normalisation="hub_angle")``), for
+    :func:`deflected_shape`; ``n_true`` its number of flexible modes.
     """
 
     t_s: np.ndarray
@@ -115,6 +120,8 @@ class StepResponse:
     tip_mm: np.ndarray
     command_ad: np.ndarray
     step_deg: float
+    states: np.ndarray | None = None
+    n_true: int = 0
 
     def _signal(self, signal: str) -> np.ndarray:
         table = {"hub": self.hub_angle_deg, "gauge0": self.gauge0_ad, "tip": self.tip_mm,
@@ -147,10 +154,26 @@ class StepResponse:
         f0, f1 = frac[k - 1], frac[k]
         return float(self.t_s[k - 1] + (level - f0) / (f1 - f0) * (self.t_s[k] - self.t_s[k - 1]))
 
-    def residual_amplitude(self, t_from_s: float = 4.0, signal: str = "gauge0") -> float:
+    def residual_amplitude(self, t_from_s: float = 4.0, signal: str = "gauge0",
+                           highpass_hz: float | None = None) -> float:
         """Half the peak-to-peak of the signal from ``t_from_s`` on (the residual oscillation
-        of Fig. 5.3, which starts at t = 4 s), in the signal's units."""
-        y = self._signal(signal)[self.t_s >= t_from_s]
+        of Fig. 5.3, which starts at t = 4 s), in the signal's units.
+
+        ``highpass_hz`` first removes the slow part — the rigid body still creeping to its
+        final angle and the heavily damped first mode — with a 4th-order Butterworth high pass
+        run forwards and backwards (``scipy.signal.sosfiltfilt``, no phase shift), so that
+        what is measured is the *oscillation*, not the settling. Without it the tip's
+        "residual" from 4 s is mostly the last 0.02 mm of creep.
+        """
+        y = self._signal(signal)
+        if highpass_hz is not None:
+            nyq = 0.5 / (self.t_s[1] - self.t_s[0])
+            if not 0 < highpass_hz < nyq:
+                raise ValueError(f"highpass_hz = {highpass_hz!r} Hz: must lie in (0, {nyq:g}) "
+                                 "Hz, below the Nyquist frequency")
+            sos = sig.butter(4, highpass_hz / nyq, "highpass", output="sos")
+            y = sig.sosfiltfilt(sos, y - y[-1])
+        y = y[self.t_s >= t_from_s]
         if y.size == 0:
             raise ValueError(f"t_from_s = {t_from_s!r} s: after the end of the response "
                              f"({self.t_s[-1]:.3g} s)")
@@ -379,12 +402,15 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
     noise = options.sensor_noise
 
     x = np.zeros(A.shape[0])
+    nx_plant = sys.nstates
+    states = np.empty((n_steps, nx_plant))
     out = np.empty((n_steps, 4))
     cmd = np.empty(n_steps)
     read = np.empty((n_steps, 2))                  # what the A/D reads
     for k in range(n_steps):
         y = C @ x                                  # hub_angle, hub_rate, gauge0(filtered), tip
         out[k] = y
+        states[k] = x[:nx_plant]
         meas = y[[0, 2]]
         if noise:
             meas = meas + rng.normal(0.0, noise, 2)
@@ -415,20 +441,23 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
     gauge = read[:, 1]
     return StepResponse(t_s=np.arange(n_steps) * dt, hub_angle_deg=out[:, 0] * to_deg,
                         gauge0_ad=gauge, tip_mm=out[:, 3] * 1e3, command_ad=cmd,
-                        step_deg=float(step_deg))
+                        step_deg=float(step_deg), states=states, n_true=int(n_true))
 
 
-def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int, observer=None,
-                             step_deg: float = 45.0, duration_s: float = 6.0,
-                             sample_rate_hz: float = 500.0, reference: str = "modal",
-                             controller: str = "pd", K=None, C_spr=None) -> StepResponse:
-    """The ideal continuous closed loop (plant + continuous observer + law, no sampling, no
-    nonlinearities), evaluated exactly at ``sample_rate_hz`` for comparison with
-    :func:`simulate_step` (the step is constant, so the expm stepping is exact)."""
-    SimulationOptions(sample_rate_hz=sample_rate_hz)          # validates the rate
-    if not (math.isfinite(step_deg) and math.isfinite(duration_s) and duration_s > 0):
-        raise ValueError(f"step_deg = {step_deg!r} deg, duration_s = {duration_s!r} s: need "
-                         "a finite step and a positive duration")
+def closed_loop_system(params: Testbed, *, n_true: int, design_modes: int, observer=None,
+                       controller: str = "pd", K=None, C_spr=None) -> ct.StateSpace:
+    r"""The continuous closed loop: true plant of ``n_true`` flexible modes, the observer (or
+    the ideal one) and the law :math:`u = r - (K_{pd} + C_{spr})\hat x` (eqs 4.46–4.50,
+    4.67–4.70), no sampling, no nonlinearities.
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``reference`` r [AD units, the command the law adds]; outputs ``hub_angle``
+        [AD], ``hub_rate`` [AD/s], ``gauge0`` [AD], ``tip`` [m], ``command`` [AD]; states the
+        plant's ``q0, q0_dot, …`` then the observer's ``w0, …``. Its ``gauge0`` frequency
+        response is the closed-loop Bode plot of Fig. 5.11 (for a reference excitation).
+    """
     if observer is not None:
         _check_observer(observer)
     sys, A, B, C = _true_plant(params, n_true, design_modes, False)
@@ -437,9 +466,8 @@ def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int,
         K, C_spr = design_gains(params, design_modes, controller)
     K_tot = np.ravel(np.asarray(K, float)) + (0 if C_spr is None
                                               else np.ravel(np.asarray(C_spr, float))[:n1])
-    chain = gain_chain(params)
-    step_ad = math.radians(step_deg) * chain.angle_to_ad
-    r = _reference(sys, K_tot, step_ad, reference)
+    if K_tot.size != n1:
+        raise ValueError(f"K has {K_tot.size} entries; the design model has {n1} states")
     n = A.shape[0]
     if observer is None:
         Kx = np.zeros(n)
@@ -447,6 +475,7 @@ def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int,
         A_cl, B_cl = A - B @ Kx[None, :], B
         C_cl = C
         u_row, u_r = -Kx[None, :], 1.0
+        names = list(sys.state_labels)
     else:
         c = controller_state_space(observer, K, C_spr)
         Ac, Bc, Cc, Dc = (np.asarray(m, float) for m in (c.A, c.B, c.C, c.D))
@@ -458,17 +487,125 @@ def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int,
         B_cl = np.vstack([B @ Dr, Br])
         C_cl = np.hstack([C, np.zeros((C.shape[0], Ac.shape[0]))])
         u_row, u_r = np.hstack([Dy @ Cs, Cc]), float(Dr[0, 0])
+        names = list(sys.state_labels) + [f"w{j}" for j in range(Ac.shape[0])]
+    C_all = np.vstack([C_cl, u_row])
+    D_all = np.zeros((C_all.shape[0], 1))
+    D_all[-1, 0] = u_r
+    return ct.ss(A_cl, B_cl, C_all, D_all, states=names, inputs=["reference"],
+                 outputs=["hub_angle", "hub_rate", "gauge0", "tip", "command"],
+                 name=f"{params.name}_closed_loop_{controller.replace('+', '_')}")
+
+
+def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int, observer=None,
+                             step_deg: float = 45.0, duration_s: float = 6.0,
+                             sample_rate_hz: float = 500.0, reference: str = "modal",
+                             controller: str = "pd", K=None, C_spr=None) -> StepResponse:
+    """The ideal continuous closed loop (:func:`closed_loop_system`: plant + continuous
+    observer + law, no sampling, no nonlinearities), evaluated exactly at ``sample_rate_hz``
+    for comparison with :func:`simulate_step` (the step is constant, so the expm stepping is
+    exact)."""
+    SimulationOptions(sample_rate_hz=sample_rate_hz)          # validates the rate
+    if not (math.isfinite(step_deg) and math.isfinite(duration_s) and duration_s > 0):
+        raise ValueError(f"step_deg = {step_deg!r} deg, duration_s = {duration_s!r} s: need "
+                         "a finite step and a positive duration")
+    if K is None:
+        K, C_spr = design_gains(params, design_modes, controller)
+    cl = closed_loop_system(params, n_true=n_true, design_modes=design_modes,
+                            observer=observer, controller=controller, K=K, C_spr=C_spr)
+    n1 = 2 * (design_modes + 1)
+    K_tot = np.ravel(np.asarray(K, float)) + (0 if C_spr is None
+                                              else np.ravel(np.asarray(C_spr, float))[:n1])
+    chain = gain_chain(params)
+    step_ad = math.radians(step_deg) * chain.angle_to_ad
+    sys = plant(params, int(n_true), units="ad", normalisation="hub_angle", outputs=["hub_angle"])
+    r = _reference(sys, K_tot, step_ad, reference)
+    A_cl, B_cl, C_cl, D_cl = (np.asarray(m, float) for m in (cl.A, cl.B, cl.C, cl.D))
     dt = 1.0 / sample_rate_hz
     n_steps = int(round(duration_s * sample_rate_hz)) + 1
     Phi, Gam = exact_zoh(A_cl, B_cl, dt)
+    # The sampled trajectory z_k = Phi^k z_0 + (sum Phi^j) Gam r, by recursion (cheap, exact).
     z = np.zeros(A_cl.shape[0])
-    out = np.empty((n_steps, C.shape[0]))
-    cmd = np.empty(n_steps)
+    traj = np.empty((n_steps, A_cl.shape[0]))
     for k in range(n_steps):
-        out[k] = C_cl @ z
-        cmd[k] = float(u_row[0] @ z + u_r * r)
+        traj[k] = z
         z = Phi @ z + Gam[:, 0] * r
+    out = traj @ C_cl.T + D_cl[:, 0] * r
     to_deg = 180.0 / math.pi / chain.angle_to_ad
     return StepResponse(t_s=np.arange(n_steps) * dt, hub_angle_deg=out[:, 0] * to_deg,
-                        gauge0_ad=out[:, 2], tip_mm=out[:, 3] * 1e3, command_ad=cmd,
-                        step_deg=float(step_deg))
+                        gauge0_ad=out[:, 2], tip_mm=out[:, 3] * 1e3, command_ad=out[:, 4],
+                        step_deg=float(step_deg), states=traj[:, :sys.nstates],
+                        n_true=int(n_true))
+
+
+def deflected_shape(params: Testbed, response: StepResponse, stations_m) -> np.ndarray:
+    r"""The beam's flexural deflection during a simulated step [mm], rows = samples,
+    columns = ``stations_m``.
+
+    :math:`w(x,t) - x\,\theta(t)`: the lateral displacement of eq. 3.13 (all the true
+    plant's modes) minus the line tangent to the beam at the hub, i.e. the bending the strain
+    gauges see, with the hub's rotation taken out. Add :math:`x\,\theta` back (and draw it
+    in the rotating frame) for the picture of the whole beam.
+    """
+    if response.states is None or response.n_true < 1:
+        raise ValueError("response has no modal states: use a StepResponse from simulate_step "
+                         "or simulate_continuous_step")
+    x = np.ravel(np.asarray(stations_m, float))
+    sys = plant(params, response.n_true, units="ad", normalisation="hub_angle",
+                stations_m=x, outputs=[f"disp{j}" for j in range(x.size)])
+    w_m = response.states @ np.asarray(sys.C, float).T
+    theta_rad = np.radians(response.hub_angle_deg)
+    return 1e3 * (w_m - theta_rad[:, None] * x[None, :])
+
+
+def sample_rate_sweep(params: Testbed, rates_hz, *, n_true: int, design_modes: int,
+                      observer=None, controller: str = "pd", duration_s: float = 6.0,
+                      progress=None) -> list[StepResponse]:
+    """:func:`simulate_step` at each sample rate of ``rates_hz`` (ideal A/D, D/A), e.g. for
+    the discrete-versus-continuous comparison of §5.
+
+    ``progress``: ``True`` shows a progress bar (:func:`beamlab.progress.progress_bar`), or a
+    callable ``progress(done, total)``; ``None`` is silent.
+    """
+    from .progress import progress_bar
+    rates = [float(r) for r in np.ravel(rates_hz)]
+    for r in rates:
+        SimulationOptions(sample_rate_hz=r)
+    report = progress_bar(len(rates), "sample rates") if progress is True else progress
+    out = []
+    for k, rate in enumerate(rates):
+        out.append(simulate_step(params, n_true=n_true, design_modes=design_modes,
+                                 observer=observer, controller=controller,
+                                 duration_s=duration_s,
+                                 options=SimulationOptions(sample_rate_hz=rate)))
+        if report is not None:
+            report(k + 1, len(rates))
+    return out
+
+
+def gauge0_frequency_response(params: Testbed, freq_hz, *, n_true: int, design_modes: int,
+                              observer=None, controller: str = "pd") -> ct.FrequencyResponseData:
+    """Closed-loop frequency response reference r → strain gauge #0 [AD/AD] (Fig. 5.11 of the
+    thesis: the experimental Bode magnitude at gauge #0, PD vs PD + SPR), from
+    :func:`closed_loop_system` by ``control.frequency_response``."""
+    f = np.ravel(np.asarray(freq_hz, float))
+    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
+        raise ValueError("freq_hz: need positive, finite frequencies [Hz]")
+    cl = closed_loop_system(params, n_true=n_true, design_modes=design_modes,
+                            observer=observer, controller=controller)
+    g = cl[cl.output_index["gauge0"], cl.input_index["reference"]]
+    return ct.frequency_response(g, 2 * np.pi * f)
+
+
+def mode_peaks(freq_hz, magnitude, bands_hz) -> np.ndarray:
+    """The largest ``magnitude`` within each band ``(lo_hz, hi_hz)`` of ``bands_hz`` — the
+    closed-loop peak gain of an isolated flexible mode, which under differential feedback is
+    inversely proportional to its damping ratio (§5.3 of the thesis, on Fig. 5.11)."""
+    f = np.ravel(np.asarray(freq_hz, float))
+    m = np.ravel(np.asarray(magnitude, float))
+    peaks = []
+    for lo, hi in bands_hz:
+        sel = (f >= lo) & (f <= hi)
+        if not sel.any():
+            raise ValueError(f"band ({lo!r}, {hi!r}) Hz holds no frequency of freq_hz")
+        peaks.append(float(m[sel].max()))
+    return np.array(peaks)

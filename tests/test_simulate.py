@@ -155,3 +155,99 @@ def test_bad_input_names_parameter(setup):
         _step(setup, reference="ramp")
     with pytest.raises(ValueError, match="observer"):
         sm.discretise_controller("nope", np.zeros(8))
+
+
+# --- closed loop, deflected shape, frequency response, sweeps (chapter 8) ----------------
+
+def test_closed_loop_system_is_named_and_matches_the_step(setup):
+    """closed_loop_system has named input/outputs and its step is simulate_continuous_step's."""
+    p = setup["p"]
+    cl = sm.closed_loop_system(p, n_true=N_TRUE, design_modes=K1, observer=setup["obs"])
+    assert cl.input_labels == ["reference"]
+    assert cl.output_labels == ["hub_angle", "hub_rate", "gauge0", "tip", "command"]
+    assert cl.state_labels[0] == "q0" and cl.state_labels[-1].startswith("w")
+    assert np.max(np.linalg.eigvals(np.asarray(cl.A)).real) < 0
+    # The DC gain reference -> hub angle [AD per AD], times the modal reference r, is the step.
+    c = _cont(setup)
+    r = c.command_ad[0]                 # at t = 0 (observer at rest) the command is r itself
+    dc = float(np.real(cl[0, 0].dcgain()))
+    assert math.degrees(dc * r / gain_chain(p).angle_to_ad) == pytest.approx(45.0, rel=1e-6)
+
+
+def test_deflected_shape_is_the_tip_minus_the_rigid_line(setup):
+    """deflected_shape(x = L) = tip − L·θ, is zero at the hub, and needs states."""
+    p = setup["p"]
+    r = _step(setup, observer=None)
+    d = sm.deflected_shape(p, r, [0.0, p.length])
+    assert np.max(np.abs(d[:, 0])) < 1e-9
+    expected = r.tip_mm - 1e3 * p.length * np.radians(r.hub_angle_deg)
+    np.testing.assert_allclose(d[:, 1], expected, rtol=1e-9, atol=1e-9)
+    # The beam lags the hub at the start (tip behind the rigid line) and is straight at rest.
+    assert d[100, 1] < -10 and abs(d[-1, 1]) < 1.0
+    bare = sm.StepResponse(r.t_s, r.hub_angle_deg, r.gauge0_ad, r.tip_mm, r.command_ad, 45.0)
+    with pytest.raises(ValueError, match="no modal states"):
+        sm.deflected_shape(p, bare, [0.5])
+    with pytest.raises(ValueError, match="stations_m\\[0\\] = 2.0 m lies outside"):
+        sm.deflected_shape(p, r, [2.0])
+
+
+def test_gauge0_bode_attenuation_is_the_damping_ratio_gain(setup):
+    """At an isolated mode the closed-loop peak gain is ∝ 1/ζ (§5.3): the PD / PD+SPR peak
+    ratio at modes 2 and 3 equals the PD+SPR / PD damping ratio to within 15 %."""
+    from beamlab.spr import mode_summary, spr_closed_loop, thesis_spr_design
+    from beamlab.fidelity.simulation import bode_attenuation
+    att = bode_attenuation(setup["p"])
+    p = setup["p"]
+    model = plant(p, N_TRUE, units="ad", normalisation="hub_angle")
+    cl_pd = sm.closed_loop_system(p, n_true=N_TRUE, design_modes=K1, controller="pd")
+    cl_spr = sm.closed_loop_system(p, n_true=N_TRUE, design_modes=K1, controller="pd+spr")
+
+    def zeta_near(cl, f_hz):
+        ev = np.linalg.eigvals(np.asarray(cl.A))
+        ev = ev[ev.imag > 0]
+        e = ev[np.argmin(np.abs(np.abs(ev) / (2 * np.pi) - f_hz))]
+        return -e.real / abs(e)
+    for k, f in enumerate((6.8, 17.8)):
+        ratio = zeta_near(cl_spr, f) / zeta_near(cl_pd, f)
+        assert att[k] == pytest.approx(ratio, rel=0.15)
+    assert model.nstates == 2 * (N_TRUE + 1)
+
+
+def test_mode_peaks_and_bad_frequencies(setup):
+    f = np.array([1.0, 2.0, 3.0, 4.0])
+    np.testing.assert_array_equal(sm.mode_peaks(f, [1, 5, 2, 7], [(1.5, 3.5), (3.5, 9)]), [5, 7])
+    with pytest.raises(ValueError, match="holds no frequency"):
+        sm.mode_peaks(f, [1, 2, 3, 4], [(10, 20)])
+    with pytest.raises(ValueError, match="freq_hz"):
+        sm.gauge0_frequency_response(setup["p"], [0.0, 1.0], n_true=N_TRUE, design_modes=K1)
+
+
+def test_residual_highpass_removes_the_settling(setup):
+    """Without the high pass the tip's 'residual' from 4 s is the rigid creep; with it, the
+    oscillation only; a high pass above Nyquist is refused."""
+    r = _cont(setup, observer=None)
+    raw = r.residual_amplitude(4.0, "tip")
+    hp = r.residual_amplitude(4.0, "tip", highpass_hz=3.0)
+    assert hp < raw
+    with pytest.raises(ValueError, match="highpass_hz = 400"):
+        r.residual_amplitude(4.0, "tip", highpass_hz=400.0)
+
+
+def test_sample_rate_sweep_reports_progress(setup):
+    seen = []
+    out = sm.sample_rate_sweep(setup["p"], [500, 100], n_true=N_TRUE, design_modes=K1,
+                               duration_s=1.0, progress=lambda done, total: seen.append((done, total)))
+    assert [len(r.t_s) for r in out] == [501, 101]
+    assert seen == [(1, 2), (2, 2)]
+    with pytest.raises(ValueError, match="sample_rate_hz"):
+        sm.sample_rate_sweep(setup["p"], [500, -1], n_true=N_TRUE, design_modes=K1)
+
+
+def test_progress_bar_outside_a_kernel(capsys):
+    from beamlab.progress import progress_bar
+    report = progress_bar(3, "seeds")
+    report(1)
+    report(3)
+    assert "3 / 3 seeds done" in capsys.readouterr().err
+    with pytest.raises(ValueError, match="total = 0"):
+        progress_bar(0)
