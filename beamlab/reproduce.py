@@ -34,7 +34,13 @@ THESIS = "000_53b84f25f8cb6385.txt"
 
 @dataclass(frozen=True)
 class Row:
-    """One ledger row. ``tolerance`` is absolute (in ``unit``) or relative per ``tolerance_kind``."""
+    """One ledger row. ``tolerance`` is absolute (in ``unit``) or relative per ``tolerance_kind``.
+
+    ``tolerance_kind="below"`` is for a claim the text makes without a number ("less residual
+    oscillation than PD"): ``published`` is then the bound the claim implies (a ratio of 1) and
+    the row holds when ``computed ≤ published − tolerance``, the tolerance being the margin
+    that makes the difference clear rather than noise.
+    """
 
     id: str
     source: str
@@ -43,7 +49,7 @@ class Row:
     published: float
     computed: float
     tolerance: float
-    tolerance_kind: str = "abs"      # "abs" or "rel"
+    tolerance_kind: str = "abs"      # "abs", "rel" or "below"
     expected: str = "match"          # "match" or "mismatch"
     note: str = ""
 
@@ -57,6 +63,8 @@ class Row:
 
     @property
     def ok(self) -> bool:
+        if self.tolerance_kind == "below":
+            return bool(self.computed <= self.published - self.tolerance)
         dev = abs(self.deviation) if self.tolerance_kind == "abs" else abs(self.relative_deviation)
         return bool(dev <= self.tolerance)
 
@@ -67,6 +75,8 @@ class Row:
     def tolerance_text(self) -> str:
         if self.tolerance_kind == "rel":
             return f"±{self.tolerance:.2%}"
+        if self.tolerance_kind == "below":
+            return f"≤ {self.published - self.tolerance:.3g} {self.unit}".rstrip()
         return f"±{self.tolerance:.3g} {self.unit}".rstrip()
 
     def to_dict(self) -> dict:

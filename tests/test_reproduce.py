@@ -52,7 +52,7 @@ def test_every_verdict_is_as_declared(rows):
     assert unexpected == []
     for r in rows:
         assert r.expected in ("match", "mismatch")
-        assert r.tolerance_kind in ("abs", "rel") and r.tolerance > 0
+        assert r.tolerance_kind in ("abs", "rel", "below") and r.tolerance > 0
         if r.expected == "mismatch":
             assert r.note, r.id
 
@@ -114,6 +114,10 @@ def test_row_verdict_arithmetic():
     assert reproduce.Row("x.c", "s.txt", "q", "1", 200.0, 200.9, 0.005, "rel").ok
     assert not reproduce.Row("x.d", "s.txt", "q", "1", 200.0, 202.0, 0.005, "rel").ok
     assert reproduce.Row("x.e", "s.txt", "q", "1", 1.0, 2.0, 0.1, expected="mismatch").as_expected
+    # "below": a claim without a number ("less than PD"), with a margin.
+    assert reproduce.Row("x.f", "s.txt", "q", "1", 1.0, 0.85, 0.1, "below").ok
+    assert not reproduce.Row("x.g", "s.txt", "q", "1", 1.0, 0.95, 0.1, "below").ok
+    assert reproduce.Row("x.h", "s.txt", "q", "1", 1.0, 0.5, 0.1, "below").tolerance_text() == "≤ 0.9 1"
 
 
 # --- published tables: loader and malformed files -------------------------------------------

@@ -61,6 +61,11 @@ FREQ_HZ = np.logspace(-1, 3, 401)
 #: Damping ratio given to a fourth unmodelled mode (mode 7), which Table 3.1 does not measure:
 #: the smallest measured ratio, a stated choice.
 EXTRA_MODE_DAMPING = "smallest measured ratio"
+#: The stated observer choices of chapter 7 and of its ledger rows (the thesis prints none):
+#: label, kind, speed (× the design modes' frequencies), LQE noise ratio.
+STATED_DESIGNS = (("pole placement, poles 1.5x", "place", 1.5, 1e-4),
+                  ("LQE, noise ratio 1e-4", "lqe", 1.0, 1e-4),
+                  ("reduced order, poles 0.5x", "reduced", 0.5, 1e-4))
 
 
 @dataclass(frozen=True)
