@@ -1,5 +1,5 @@
 """Every notebook in a real JupyterLab, in headless Chromium: runs clean, widgets render,
-and every control updates its figure when moved.
+every control updates its figure when moved, and every slew animation draws and plays.
 
 It starts JupyterLab on 127.0.0.1 with a token in a throwaway home, opens each notebook in a
 fresh workspace, runs all cells, and fails on any error output, any "Error displaying
@@ -82,6 +82,15 @@ def test_notebook_in_jupyterlab(page, name):
             assert not result["status"].startswith("cannot show"), (
                 f"{name}: moving {control['name']} failed: {result['status']}")
         widget.screenshot(path=str(OUT / f"{stem}-figure{k}.png"))
+    for k, anim in enumerate(page.query_selector_all(".beamlab-animation")):
+        # The slew animation (beamlab.animation): its script ran, drew, and plays.
+        anim.scroll_into_view_if_needed()
+        assert anim.query_selector("canvas"), f"{name}: animation {k} did not draw (no canvas)"
+        start = anim.get_attribute("data-frame")
+        anim.query_selector("button.beamlab-anim-play").click()
+        page.wait_for_timeout(400)
+        assert anim.get_attribute("data-frame") != start, f"{name}: animation {k} does not play"
+        anim.screenshot(path=str(OUT / f"{stem}-animation{k}.png"))
     assert page.problems[before:] == [], "\n".join(page.problems[before:])
 
 
