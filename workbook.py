@@ -14,7 +14,8 @@ environment, ``.venv/`` beside this file, the first time a command needs it.
         Create or update .venv, then run pytest on tests/ and, under nbval
         (--nbval-lax), on every notebook in notebooks/. Jupyter, IPython and
         matplotlib use a temporary home. Exits with pytest's exit code; collecting
-        no test at all (pytest's code 5) is a failure.
+        no test at all (pytest's code 5) is a failure. Without arguments the browser
+        test runs as a second, concurrent pytest process (its report follows).
 
     python3 workbook.py student [--backup]
         Create or update .venv, then make the student edition (solutions removed)
@@ -280,21 +281,63 @@ def pytest_command(extra_args):
     ]
 
 
+BROWSER_TESTS = "tests/test_browser.py"
+
+
 def cmd_test(pytest_args):
-    """Run the unit tests and the notebooks; exit with pytest's exit code."""
+    """Run the unit tests and the notebooks; exit with pytest's exit code.
+
+    With no pytest arguments, the browser test (JupyterLab + Chromium, mostly waiting on the
+    browser and the lab's kernels) runs as a second pytest process beside the rest, so the
+    two cores of a small machine are both used; its report is printed after the main one.
+    The run fails if either fails. With arguments, one pytest runs exactly what was asked.
+    """
     ensure_environment()
     if not any(NOTEBOOKS.glob("*.ipynb")):
         say("warning: no notebooks in %s" % NOTEBOOKS)
     with tempfile.TemporaryDirectory(prefix="beamlab-test-home-") as home:
-        env = test_environment(home)
-        cmd = pytest_command(pytest_args)
-        say("running: " + " ".join(cmd))
-        code = subprocess.run(cmd, env=env, cwd=ROOT).returncode
+        if pytest_args:
+            env = test_environment(home)
+            cmd = pytest_command(pytest_args)
+            say("running: " + " ".join(cmd))
+            codes = [subprocess.run(cmd, env=env, cwd=ROOT).returncode]
+        else:
+            codes = _run_split(Path(home))
+    code = next((c for c in codes if c != 0), 0)
     if code == PYTEST_NO_TESTS_COLLECTED:
         say("FAILED: pytest ran no tests (exit code 5: none collected, or all deselected)")
     elif code != 0:
         say("FAILED: pytest exit code %d" % code)
     sys.exit(code)
+
+
+def _run_split(home):
+    """The main suite and the browser test as two concurrent pytest processes."""
+    (home / "main").mkdir()
+    (home / "browser").mkdir()
+    browser_cmd = pytest_command(["-p", "no:cacheprovider", BROWSER_TESTS])
+    main_cmd = pytest_command(["--ignore=" + BROWSER_TESTS])
+    log_path = home / "browser.log"
+    say("running, in parallel: " + " ".join(browser_cmd) + "  (report below)")
+    with open(log_path, "w", encoding="utf-8") as log:
+        browser = subprocess.Popen(browser_cmd, env=test_environment(home / "browser"), cwd=ROOT,
+                                   stdout=log, stderr=subprocess.STDOUT)
+        try:
+            say("running: " + " ".join(main_cmd))
+            main_code = subprocess.run(main_cmd, env=test_environment(home / "main"),
+                                       cwd=ROOT).returncode
+            browser_code = browser.wait()
+        except BaseException:
+            browser.kill()
+            raise
+    say("browser test (%s):" % BROWSER_TESTS)
+    sys.stdout.write(log_path.read_text(encoding="utf-8", errors="replace"))
+    sys.stdout.flush()
+    if main_code:
+        say("main suite: pytest exit code %d" % main_code)
+    if browser_code:
+        say("browser test: pytest exit code %d" % browser_code)
+    return [main_code, browser_code]
 
 
 # ----------------------------------------------------------------- student
