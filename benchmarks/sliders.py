@@ -34,7 +34,8 @@ sys.path.insert(0, str(HERE))
 import labdriver as ld  # noqa: E402
 import scaling  # noqa: E402
 
-#: The live figures of each chapter and how to build the same explorer for the baseline.
+#: The live figures of each chapter and how to build the same explorer for the baseline:
+#: "module:Class", or "module:Class@testbed" for an explorer of another testbed.
 FIGURES = {
     "01_testbed.ipynb": ["beamlab.interactive.testbed:MaterialExplorer"],
     "02_mode_shapes.ipynb": ["beamlab.interactive.modes:HubInertiaExplorer"],
@@ -51,8 +52,9 @@ import ipywidgets as w
 from IPython.display import display
 import beamlab
 from beamlab.live.static import to_matplotlib
-module, name = {target!r}.split(":")
-explorer = getattr(importlib.import_module(module), name)(beamlab.testbed("hughes1992"))
+target, _, testbed = {target!r}.partition("@")     # "module:Class[@testbed]"
+module, name = target.split(":")
+explorer = getattr(importlib.import_module(module), name)(beamlab.testbed(testbed or "hughes1992"))
 fig = explorer.widget
 
 def ipy_control(spec):
