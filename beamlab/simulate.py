@@ -51,7 +51,8 @@ from .plant import gain_chain, plant
 __all__ = ["SimulationOptions", "StepResponse", "exact_zoh", "controller_state_space",
            "discretise_controller", "design_gains", "simulate_step",
            "simulate_continuous_step", "closed_loop_system", "deflected_shape",
-           "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "AD_FULL_SCALE", "CONDITIONER_FREQ_HZ",
+           "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "StepCase",
+           "simulate_steps", "AD_FULL_SCALE", "CONDITIONER_FREQ_HZ",
            "CONDITIONER_DAMPING"]
 
 #: Half the 12-bit range: the A/D and D/A read and write integers in [−2048, 2047] (eqs 3.63–3.66,
@@ -609,3 +610,128 @@ def mode_peaks(freq_hz, magnitude, bands_hz) -> np.ndarray:
             raise ValueError(f"band ({lo!r}, {hi!r}) Hz holds no frequency of freq_hz")
         peaks.append(float(m[sel].max()))
     return np.array(peaks)
+
+
+# --- many steps at once -------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class StepCase:
+    """One simulation of :func:`simulate_steps`: the arguments of :func:`simulate_step` that
+    may differ from case to case."""
+
+    n_true: int
+    design_modes: int = 3
+    observer: object = None
+    options: SimulationOptions = SimulationOptions()
+    controller: str = "pd"
+
+
+def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s: float = 6.0,
+                   reference: str = "modal") -> list[StepResponse]:
+    """:func:`simulate_step` for many cases in lockstep: the same results (tested to
+    round-off), one pass over the samples for all of them.
+
+    A sampled loop with quantisation or friction has to be stepped sample by sample in
+    Python, and one 6 s step at 500 Hz costs 20–180 ms that way — too slow for an explorer
+    that shows any of 64 settings. Here every case's plant, compensator and nonlinearity
+    parameters are padded to common sizes and stacked, so each sample is a handful of
+    batched ``numpy.matmul`` calls for all cases: 128 cases cost about as much as a few
+    single runs. All cases must share the sample rate; ``states`` are not kept (use
+    :func:`simulate_step` for the animation).
+    """
+    cases = list(cases)
+    if not cases or not all(isinstance(c, StepCase) for c in cases):
+        raise ValueError("cases: give a non-empty sequence of StepCase")
+    rates = {c.options.sample_rate_hz for c in cases}
+    if len(rates) != 1:
+        raise ValueError(f"cases: all must share one sample_rate_hz (got {sorted(rates)} Hz)")
+    if not (math.isfinite(step_deg) and math.isfinite(duration_s) and duration_s > 0):
+        raise ValueError(f"step_deg = {step_deg!r} deg, duration_s = {duration_s!r} s: need "
+                         "a finite step and a positive duration")
+    fs = rates.pop()
+    dt = 1.0 / fs
+    n_steps = int(round(duration_s * fs)) + 1
+    chain = gain_chain(params)
+    step_ad = math.radians(step_deg) * chain.angle_to_ad
+    lim_lo, lim_hi = -AD_FULL_SCALE, AD_FULL_SCALE - 1
+
+    parts = []
+    for c in cases:
+        sys, A, B, C = _true_plant(params, c.n_true, c.design_modes, c.options.conditioner_filter)
+        n1 = 2 * (c.design_modes + 1)
+        K, C_spr = design_gains(params, c.design_modes, c.controller)
+        K_tot = np.ravel(K) + (0 if C_spr is None else np.ravel(C_spr)[:n1])
+        Phi, Gam = exact_zoh(A, B, dt)
+        part = dict(Phi=Phi, gam=Gam[:, 0], C=C, r=_reference(sys, K_tot, step_ad, reference),
+                    Kx=np.r_[K_tot, np.zeros(A.shape[0] - n1)], ideal=c.observer is None,
+                    u_c=c.options.coulomb_friction_nm / chain.command_to_torque,
+                    b0=abs(B[1, 0]), quant=c.options.quantise, noise=c.options.sensor_noise,
+                    seed=c.options.seed)
+        if c.observer is not None:
+            ctrl = discretise_controller(c.observer, K, C_spr, fs)
+            sensors = list(ctrl.input_labels[1:])
+            unknown = [s for s in sensors if s not in SENSORS]
+            if unknown:
+                raise ValueError(f"the observer reads {unknown}; simulate_steps provides "
+                                 f"{', '.join(SENSORS)}")
+            Ad, Bd, Cd, Dd = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
+            # Inputs reordered to [r, hub_angle, gauge0]; a sensor it does not read gets zeros.
+            cols = [0] + [1 + SENSORS.index(s) for s in sensors]
+            Bfull, Dfull = np.zeros((Ad.shape[0], 3)), np.zeros((1, 3))
+            Bfull[:, cols], Dfull[:, cols] = Bd, Dd[:1]
+            part.update(Ad=Ad, Bd=Bfull, Cd=Cd[0], Dd=Dfull[0])
+        parts.append(part)
+
+    nb = len(parts)
+    nx = max(p["Phi"].shape[0] for p in parts)
+    nw = max([p["Ad"].shape[0] for p in parts if "Ad" in p] or [1])
+    Phi = np.zeros((nb, nx, nx))
+    gam, Kx, Cm = np.zeros((nb, nx)), np.zeros((nb, nx)), np.zeros((nb, 4, nx))
+    Ad, Bd, Cd, Dd = (np.zeros((nb, nw, nw)), np.zeros((nb, nw, 3)), np.zeros((nb, nw)),
+                      np.zeros((nb, 3)))
+    for b, p in enumerate(parts):
+        n = p["Phi"].shape[0]
+        Phi[b, :n, :n], gam[b, :n], Kx[b, :n], Cm[b, :, :n] = p["Phi"], p["gam"], p["Kx"], p["C"]
+        if "Ad" in p:
+            m = p["Ad"].shape[0]
+            Ad[b, :m, :m], Bd[b, :m], Cd[b, :m], Dd[b] = p["Ad"], p["Bd"], p["Cd"], p["Dd"]
+    r = np.array([p["r"] for p in parts])
+    ideal = np.array([p["ideal"] for p in parts])
+    quant = np.array([p["quant"] for p in parts])
+    u_c = np.array([p["u_c"] for p in parts])
+    dw = np.array([p["b0"] for p in parts]) * u_c * dt
+    noise = np.zeros((nb, n_steps, 2))
+    for b, p in enumerate(parts):
+        if p["noise"]:
+            rng = np.random.default_rng(p["seed"])
+            noise[b] = rng.normal(0.0, p["noise"], (n_steps, 2))
+
+    x, w = np.zeros((nb, nx)), np.zeros((nb, nw))
+    out = np.empty((n_steps, nb, 4))
+    cmd = np.empty((n_steps, nb))
+    read = np.empty((n_steps, nb, 2))
+    with np.errstate(over="ignore", invalid="ignore"):     # an unstable case may overflow
+        for k in range(n_steps):
+            y = np.matmul(Cm, x[:, :, None])[:, :, 0]
+            out[k] = y
+            meas = y[:, [0, 2]] + noise[:, k]
+            meas = np.where(quant[:, None], np.clip(np.round(meas), lim_lo, lim_hi), meas)
+            read[k] = meas
+            yin = np.concatenate([r[:, None], meas], axis=1)
+            u = np.where(ideal, r - np.einsum("bi,bi->b", Kx, x),
+                         np.einsum("bi,bi->b", Cd, w) + np.einsum("bi,bi->b", Dd, yin))
+            w = np.matmul(Ad, w[:, :, None])[:, :, 0] + np.matmul(Bd, yin[:, :, None])[:, :, 0]
+            u = np.where(quant, np.clip(np.round(u), lim_lo, lim_hi), u)
+            cmd[k] = u
+            rate = x[:, 1]
+            stick = (u_c > 0) & (np.abs(rate) <= dw) & (np.abs(u) <= u_c)
+            s = np.where(rate != 0, np.sign(rate), np.sign(u))
+            u_eff = np.where(u_c > 0, np.where(stick, 0.0, u - u_c * s), u)
+            x[:, 1] = np.where(stick, 0.0, rate)
+            x = np.matmul(Phi, x[:, :, None])[:, :, 0] + gam * u_eff[:, None]
+
+    to_deg = 180.0 / math.pi / chain.angle_to_ad
+    t = np.arange(n_steps) * dt
+    return [StepResponse(t_s=t, hub_angle_deg=out[:, b, 0] * to_deg, gauge0_ad=read[:, b, 1],
+                         tip_mm=out[:, b, 3] * 1e3, command_ad=cmd[:, b], step_deg=float(step_deg),
+                         n_true=int(cases[b].n_true)) for b in range(nb)]

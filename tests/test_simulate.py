@@ -251,3 +251,35 @@ def test_progress_bar_outside_a_kernel(capsys):
     assert "3 / 3 seeds done" in capsys.readouterr().err
     with pytest.raises(ValueError, match="total = 0"):
         progress_bar(0)
+
+
+def test_simulate_steps_equals_simulate_step(setup):
+    """The batched simulation gives simulate_step's numbers (to round-off) for a mix of
+    observers, converters, friction, noise, filter and plant sizes; bad batches are refused."""
+    p, obs = setup["p"], setup["obs"]
+    reduced = ob.reduced_order_observer(
+        plant(p, K1, units="ad", normalisation="hub_angle", outputs=["hub_angle", "gauge0"]),
+        _pairs(0.5 * 2 * np.pi * np.asarray(p.measured_freq_hz[:K1]), 0.7))
+    cases = [sm.StepCase(n_true=3),
+             sm.StepCase(n_true=6, controller="pd+spr"),
+             sm.StepCase(n_true=5, observer=obs, options=sm.SimulationOptions(quantise=True)),
+             sm.StepCase(n_true=4, observer=reduced, controller="pd+spr",
+                         options=sm.SimulationOptions(coulomb_friction_nm=0.005, quantise=True)),
+             sm.StepCase(n_true=5, observer=reduced,
+                         options=sm.SimulationOptions(sensor_noise=1.5, seed=7,
+                                                      conditioner_filter=True)),
+             sm.StepCase(n_true=5, options=sm.SimulationOptions(coulomb_friction_nm=0.01))]
+    batch = sm.simulate_steps(p, cases, duration_s=3.0)
+    for c, b in zip(cases, batch):
+        one = sm.simulate_step(p, n_true=c.n_true, design_modes=c.design_modes,
+                               observer=c.observer, options=c.options, controller=c.controller,
+                               duration_s=3.0)
+        for name in ("hub_angle_deg", "gauge0_ad", "tip_mm", "command_ad"):
+            np.testing.assert_allclose(getattr(b, name), getattr(one, name), rtol=1e-9,
+                                       atol=1e-9, err_msg=f"{c}: {name}")
+    with pytest.raises(ValueError, match="sample_rate_hz"):
+        sm.simulate_steps(p, [sm.StepCase(n_true=3),
+                              sm.StepCase(n_true=3, options=sm.SimulationOptions(
+                                  sample_rate_hz=100))])
+    with pytest.raises(ValueError, match="StepCase"):
+        sm.simulate_steps(p, [])
