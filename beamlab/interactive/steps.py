@@ -1,0 +1,361 @@
+r"""Chapter 8's exploration: the 45° hub step, PD vs PD + SPR (thesis §§5.1, 5.3, Figs 5.2,
+5.3, 5.9–5.10).
+
+:func:`steps_view_data` simulates the sampled loop of :func:`beamlab.simulate.simulate_step`
+(500 Hz, true plant of ``n_true`` flexible modes, the 3-mode design model of Table 4.1's PD
+law and Table 4.3's coupled SPR row) for both controllers, with one of the observers of
+chapter 7 (:data:`OBSERVERS`: the ideal observer of §5.1, or the stated designs
+:data:`beamlab.interactive.observers.STATED_DESIGNS`), and optionally the 12-bit A/D–D/A
+rounding and hub Coulomb friction of :class:`beamlab.simulate.SimulationOptions`.
+:class:`StepExplorer` shows it in a :class:`beamlab.live.LiveFigure`.
+
+Cost: one 6 s simulation is a Python loop of 3001 samples, 20–180 ms (more with an observer,
+quantisation or friction). So the explorer's constructor runs all 64 settings × 2 controllers
+at once with :func:`beamlab.simulate.simulate_steps` (≈ 1 s: one pass over the samples for
+all 128 runs, :func:`precompute_runs`) and prepares every figure update; a move then costs
+only the drawing. :func:`step_run` serves from that table and simulates what is not in it.
+
+The friction torque is a workbook **choice** (:data:`FRICTION_NM`): the thesis prints none.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .. import live
+from ..fidelity.simulation import DESIGN_MODES, RESIDUAL_FROM_S, RESIDUAL_HIGHPASS_HZ
+from ..params import Testbed, testbed
+from ..plant import gain_chain, plant
+from ..simulate import SimulationOptions, StepCase, StepResponse, controller_state_space, \
+    design_gains, simulate_step, simulate_steps
+from .observers import STATED_DESIGNS, make_observer
+
+__all__ = ["OBSERVERS", "CONTROLLERS", "FRICTION_NM", "N_TRUE_RANGE", "DEFAULT_N_TRUE",
+           "STEP_DEG", "DURATION_S", "StepView", "observer_for", "step_run", "precompute_runs",
+           "settings", "is_settling",
+           "friction_dead_band_deg", "steps_view_data", "StepExplorer"]
+
+#: The explorer's observer choices: value → label. "ideal" is §5.1's (the law reads the true
+#: design-mode states); the others are chapter 7's stated designs (the thesis prints none).
+OBSERVERS = {"ideal": "ideal observer (§5.1)",
+             "reduced": "reduced order, poles 0.5×",
+             "place": "pole placement, poles 1.5×",
+             "lqe": "LQE, noise ratio 1e-4"}
+CONTROLLERS = ("pd", "pd+spr")
+#: Hub Coulomb friction τ_c [N·m] of the friction toggle — a workbook CHOICE (the thesis
+#: prints no friction torque): a round value with which the reduced-order loop of §5.3 stops
+#: about 1.5° short of 45°, the size of the error of Fig. 5.10 (43.1–43.45°).
+FRICTION_NM = 0.005
+#: Flexible modes of the true plant (Table 3.1 measures the damping of six).
+N_TRUE_RANGE = (3, 6)
+#: Table 3.1's five modes, as the ledger rows of §5.1.
+DEFAULT_N_TRUE = 5
+STEP_DEG = 45.0
+DURATION_S = 6.0
+
+_COLOURS = {"pd": "#d98c1f", "pd+spr": "#1f5fa8"}
+_LABELS = {"pd": "PD", "pd+spr": "PD + SPR"}
+# What is sent to the browser: the smooth hub angle and tip every 10th sample (50 Hz), gauge #0
+# every 6th (83 Hz: modes 2-3, 7 and 18 Hz, keep 5+ points a cycle), the close-up every 2nd
+# (250 Hz: mode 4, 35 Hz, gets 7). A move then sends ~3500 points (~55 kB) instead of 18000.
+_EVERY_GAUGE, _EVERY_SMOOTH, _EVERY_CLOSE = 6, 10, 2
+
+
+def observer_for(params: Testbed, name: str):
+    """The observer called ``name`` in :data:`OBSERVERS` (``None`` for ``"ideal"``)."""
+    if name not in OBSERVERS:
+        raise ValueError(f"observer = {name!r}: choose one of {', '.join(OBSERVERS)}")
+    if name == "ideal":
+        return None
+    _, kind, speed, noise = next(d for d in STATED_DESIGNS if d[1] == name)
+    return make_observer(params, kind, speed, noise)
+
+
+def _options(quantise: bool, friction: bool) -> SimulationOptions:
+    return SimulationOptions(quantise=bool(quantise),
+                             coulomb_friction_nm=FRICTION_NM if friction else 0.0)
+
+
+def settings() -> list[tuple]:
+    """Every setting of the explorer: (observer, quantise, friction, n_true)."""
+    return [(o, q, f, n) for o in OBSERVERS for q in (False, True) for f in (False, True)
+            for n in range(N_TRUE_RANGE[0], N_TRUE_RANGE[1] + 1)]
+
+
+@lru_cache(maxsize=4)
+def precompute_runs(params: Testbed) -> dict:
+    """Every setting × controller, ``{(observer, quantise, friction, n_true, controller):
+    StepResponse}``, from one :func:`beamlab.simulate.simulate_steps` call (≈ 1 s)."""
+    observers = {name: observer_for(params, name) for name in OBSERVERS}
+    keys = [(*s, c) for s in settings() for c in CONTROLLERS]
+    cases = [StepCase(n_true=n, design_modes=DESIGN_MODES, observer=observers[o],
+                      options=_options(q, f), controller=c) for o, q, f, n, c in keys]
+    runs = simulate_steps(params, cases, step_deg=STEP_DEG, duration_s=DURATION_S)
+    return dict(zip(keys, runs))
+
+
+@lru_cache(maxsize=256)
+def step_run(params: Testbed, observer: str = "ideal", quantise: bool = False,
+             friction: bool = False, n_true: int = DEFAULT_N_TRUE,
+             controller: str = "pd") -> StepResponse:
+    """One 45° step, 6 s at 500 Hz, cached: from :func:`precompute_runs` when that table has
+    been made, else by :func:`beamlab.simulate.simulate_step` (the same numbers).
+
+    ``friction`` switches on :data:`FRICTION_NM`; ``observer`` names one of :data:`OBSERVERS`.
+    """
+    if isinstance(n_true, bool) or not isinstance(n_true, (int, np.integer)) \
+            or not N_TRUE_RANGE[0] <= n_true <= N_TRUE_RANGE[1]:
+        raise ValueError(f"n_true = {n_true!r} flexible modes: choose a whole number from "
+                         f"{N_TRUE_RANGE[0]} to {N_TRUE_RANGE[1]}")
+    if precompute_runs.cache_info().currsize:
+        table = precompute_runs(params)
+        key = (observer, bool(quantise), bool(friction), int(n_true), controller)
+        if key in table:
+            return table[key]
+    with np.errstate(over="ignore", invalid="ignore"):     # an unstable loop may overflow
+        return simulate_step(params, n_true=int(n_true), design_modes=DESIGN_MODES,
+                             observer=observer_for(params, observer),
+                             options=_options(quantise, friction), step_deg=STEP_DEG,
+                             duration_s=DURATION_S, controller=controller)
+
+
+def is_settling(response: StepResponse) -> bool:
+    """False if the sampled loop diverges or sustains a limit cycle: gauge #0 over the last
+    second swings more than half its peak during the manoeuvre (first 2 s). A stable loop's
+    residual is a few AD units against a peak of about 1000."""
+    g = response.gauge0_ad
+    if not np.all(np.isfinite(g)) or not np.all(np.isfinite(response.hub_angle_deg)):
+        return False
+    t = response.t_s
+    early = np.max(np.abs(g[t <= 2.0]))
+    late = np.max(np.abs(g[t >= t[-1] - 1.0]))
+    return bool(late <= 0.5 * early)
+
+
+def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, observer=None,
+                           controller: str = "pd", design_modes: int = DESIGN_MODES) -> float:
+    r"""Half-width [deg] of the band of hub angles around the reference in which a hub at
+    rest stays stuck under Coulomb friction τ_c (the stick rule of
+    :func:`beamlab.simulate.simulate_step`: stuck while the motor command is within
+    :math:`u_c = \tau_c / (k_{da}k_ak_m)`).
+
+    At rest (hub still, flexible modes decayed) the compensator's command is its DC gain from
+    the hub-angle reading times the hub's error, :math:`u = G_\psi(0)\,\Delta\psi` — for the
+    ideal observer :math:`K_0/c_{\psi,0}` (the law's rigid-mode gain over the hub angle's
+    rigid-mode row); with an observer, ``control.dcgain`` of
+    :func:`beamlab.simulate.controller_state_space`, which includes what the observer makes of
+    a hub that does not move although a torque is commanded. So
+    :math:`|\Delta\psi| \le u_c/|G_\psi(0)|`.
+    """
+    if not (isinstance(coulomb_friction_nm, (int, float)) and math.isfinite(coulomb_friction_nm)
+            and coulomb_friction_nm >= 0):
+        raise ValueError(f"coulomb_friction_nm = {coulomb_friction_nm!r} N·m: must be a "
+                         "nonnegative number")
+    chain = gain_chain(params)
+    K, C_spr = design_gains(params, design_modes, controller)
+    if observer is None:
+        n1 = 2 * (design_modes + 1)
+        k = np.ravel(K) + (0 if C_spr is None else np.ravel(C_spr)[:n1])
+        c_hub = float(np.asarray(plant(params, design_modes, units="ad",
+                                       normalisation="hub_angle",
+                                       outputs=["hub_angle"]).C)[0, 0])
+        g_hub = k[0] / c_hub
+    else:
+        ctrl = controller_state_space(observer, K, C_spr)
+        A = np.asarray(ctrl.A, float)
+        if np.min(np.abs(np.linalg.eigvals(A))) < 1e-9:
+            raise ValueError("the compensator has a pole at s = 0: no finite DC gain")
+        g = np.asarray(ctrl.dcgain(), float).ravel()
+        g_hub = g[list(ctrl.input_labels).index("hub_angle")]
+    u_c = coulomb_friction_nm / chain.command_to_torque           # AD units of command
+    return math.degrees(u_c / abs(g_hub) / chain.angle_to_ad)
+
+
+@dataclass(frozen=True, eq=False)
+class StepView:
+    """What the chapter-8 explorer shows for one setting: both controllers' steps and numbers.
+
+    Dicts are keyed by controller (``"pd"``, ``"pd+spr"``). ``residual_gauge_ad`` and
+    ``residual_tip_mm`` are :meth:`beamlab.simulate.StepResponse.residual_amplitude` from
+    t = 4 s, high-passed at 3 Hz (the ledger's definition); NaN when the loop does not settle.
+    """
+
+    observer: str
+    quantise: bool
+    friction: bool
+    n_true: int
+    responses: dict
+    settling: dict
+    rise_time_s: dict
+    residual_gauge_ad: dict
+    residual_tip_mm: dict
+    final_hub_deg: dict
+
+    @property
+    def stable(self) -> bool:
+        return all(self.settling.values())
+
+    @property
+    def residual_ratio(self) -> float:
+        """PD + SPR / PD residual oscillation of gauge #0 (the ledger's ratio)."""
+        return self.residual_gauge_ad["pd+spr"] / self.residual_gauge_ad["pd"]
+
+
+def steps_view_data(params: Testbed, observer: str = "ideal", quantise: bool = False,
+                    friction: bool = False, n_true: int = DEFAULT_N_TRUE) -> StepView:
+    """Both controllers' 45° steps for one setting, with their rise times, residuals and
+    final hub angles (pure apart from the cache of :func:`step_run`)."""
+    n_true = int(round(float(n_true)))
+    runs, ok, rise, res_g, res_t, final = {}, {}, {}, {}, {}, {}
+    for c in CONTROLLERS:
+        r = step_run(params, observer, bool(quantise), bool(friction), n_true, c)
+        runs[c], ok[c] = r, is_settling(r)
+        rise[c] = r.rise_time_s(0.9, "hub") if ok[c] else math.nan
+        res_g[c] = (r.residual_amplitude(RESIDUAL_FROM_S, "gauge0", RESIDUAL_HIGHPASS_HZ)
+                    if ok[c] else math.nan)
+        res_t[c] = (r.residual_amplitude(RESIDUAL_FROM_S, "tip", RESIDUAL_HIGHPASS_HZ)
+                    if ok[c] else math.nan)
+        final[c] = r.steady_state("hub") if ok[c] else math.nan
+    return StepView(observer, bool(quantise), bool(friction), n_true, runs, ok, rise, res_g,
+                    res_t, final)
+
+
+def _finite(y, bound):
+    """NaN where the data are not finite or beyond ``bound`` (a diverging run stays drawable)."""
+    y = np.asarray(y, float).copy()
+    y[~np.isfinite(y) | (np.abs(y) > bound)] = np.nan
+    return y
+
+
+class StepExplorer:
+    """Chapter 8: the 45° step, PD vs PD + SPR, with an observer, 12-bit converters, hub
+    friction and the number of true modes; a close-up of the residual from t = 4 s.
+
+    Panels: hub angle [deg], strain gauge #0 [AD], tip [mm] over 0–6 s, and the close-up
+    (gauge #0 or the tip's deviation from the rigid arc L·45°, in µm). The line under the
+    controls gives the 90 % rise times, the residual amplitudes and the final hub angles; a
+    loop that does not settle is announced in the status banner.
+    ``display(explorer.widget)``.
+    """
+
+    def __init__(self, params: Testbed | None = None):
+        self.params = testbed("hughes1992") if params is None else params
+        self._arc_mm = 1e3 * self.params.length * math.radians(STEP_DEG)
+        self.view = None
+        # setting -> (figure changes, StepView): a setting seen once redraws from here.
+        self._outputs: dict = {}
+        self._warm()
+        base = {"ref": live.hline(STEP_DEG, panel=0, color="#888888", dash=live.DOTTED,
+                                  label="reference 45°"),
+                "from4": live.vline(RESIDUAL_FROM_S, panel=1, color="#bbbbbb",
+                                    dash=live.DOTTED)}
+        gap = 0.06
+        panels = [
+            live.panel((0.0, 0.0, 0.5 - gap / 2, 0.5), title="hub angle", ylabel="angle (deg)",
+                       xlim=(0, DURATION_S), legend="lower right"),
+            live.panel((0.5 + gap / 2, 0.0, 1.0, 0.5), title="strain gauge #0",
+                       ylabel="gauge #0 (AD units)", xlim=(0, DURATION_S), legend="none"),
+            live.panel((0.0, 0.5, 0.5 - gap / 2, 1.0), title="tip displacement",
+                       xlabel="time (s)", ylabel="tip (mm)", xlim=(0, DURATION_S),
+                       legend="none"),
+            live.panel((0.5 + gap / 2, 0.5, 1.0, 1.0), title="close-up from t = 4 s",
+                       xlabel="time (s)", ylabel="", xlim=(RESIDUAL_FROM_S, DURATION_S),
+                       legend="none"),
+        ]
+        controls = [
+            live.dropdown("observer", "observer", [(v, k) for k, v in OBSERVERS.items()],
+                          "ideal"),
+            live.checkbox("quantise", "12-bit A/D and D/A", False),
+            live.checkbox("friction", f"hub friction {FRICTION_NM:g} N·m", False),
+            live.slider("n_true", "true flexible modes", N_TRUE_RANGE[0], N_TRUE_RANGE[1],
+                        DEFAULT_N_TRUE, step=1, digits=1),
+            live.toggle("closeup", "close-up", [("gauge #0", "gauge0"), ("tip", "tip")],
+                        "gauge0"),
+        ]
+        self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
+                                      width=840, height=640)
+
+    def _warm(self) -> None:
+        """Simulate every setting at once (:func:`precompute_runs`, ≈ 1 s) and prepare its
+        figure update (≈ 0.3 s for all 64), so that every move costs only the drawing."""
+        precompute_runs(self.params)
+        for s in settings():
+            self._outputs[s] = (self.update(*s), self.view)
+        default = ("ideal", False, False, DEFAULT_N_TRUE)
+        self.view = self._outputs[default][1]
+
+    def _on_change(self, values: dict) -> dict:
+        n_true = int(round(float(values["n_true"])))
+        key = (values["observer"], bool(values["quantise"]), bool(values["friction"]), n_true)
+        if key not in self._outputs:
+            self._outputs[key] = (self.update(*key), self.view)
+        base, self.view = self._outputs[key]
+        out = dict(base)
+        out["series"] = dict(base["series"], **self._closeup(values["closeup"]))
+        out["titles"] = {**base["titles"], 3: self._closeup_title(values["closeup"])}
+        return out
+
+    def _closeup_title(self, which: str) -> str:
+        return ("close-up from 4 s: gauge #0 (AD units)" if which == "gauge0" else
+                f"close-up from 4 s: tip − L·45° (µm; L·45° = {self._arc_mm:.1f} mm)")
+
+    def _closeup(self, which: str) -> dict:
+        v = self.view
+        out = {}
+        if v is None:
+            return out
+        for c in CONTROLLERS:
+            r = v.responses[c]
+            sel = r.t_s >= RESIDUAL_FROM_S
+            t = r.t_s[sel][::_EVERY_CLOSE]
+            if which == "gauge0":
+                y = _finite(r.gauge0_ad[sel][::_EVERY_CLOSE], 1e5)
+            else:
+                y = _finite(1e3 * (r.tip_mm[sel][::_EVERY_CLOSE] - self._arc_mm), 1e7)
+            out[f"close_{c}"] = live.line(t, y, panel=3, color=_COLOURS[c],
+                                          width=1.6 if c == "pd+spr" else 1.2,
+                                          label=_LABELS[c])
+        return out
+
+    def update(self, observer: str, quantise: bool, friction: bool, n_true) -> dict:
+        """Show one setting (the close-up is added by the callback)."""
+        try:
+            v = steps_view_data(self.params, observer, quantise, friction, n_true)
+        except ValueError as err:
+            self.view = None
+            return {"series": {}, "titles": {}, "status": f"cannot simulate: {err}", "text": ""}
+        self.view = v
+        series = {}
+        for c in CONTROLLERS:
+            r = v.responses[c]
+            t, tg = r.t_s[::_EVERY_SMOOTH], r.t_s[::_EVERY_GAUGE]
+            kw = dict(color=_COLOURS[c], width=1.6 if c == "pd+spr" else 1.2, label=_LABELS[c])
+            series[f"hub_{c}"] = live.line(t, _finite(r.hub_angle_deg[::_EVERY_SMOOTH], 1e3),
+                                           panel=0, **kw)
+            series[f"gauge_{c}"] = live.line(tg, _finite(r.gauge0_ad[::_EVERY_GAUGE], 1e5),
+                                             panel=1, **kw)
+            series[f"tip_{c}"] = live.line(t, _finite(r.tip_mm[::_EVERY_SMOOTH], 1e4),
+                                           panel=2, **kw)
+        bad = [_LABELS[c] for c in CONTROLLERS if not v.settling[c]]
+        status = ("" if not bad else
+                  f"{' and '.join(bad)}: the sampled loop does NOT settle (it diverges or "
+                  "rings on in a limit cycle)")
+
+        def num(x, fmt):
+            return "—" if not math.isfinite(x) else format(x, fmt)
+
+        ratio = v.residual_ratio if v.stable else math.nan
+        setting = (f"{OBSERVERS[observer]}, {n_true} true modes"
+                   + (", 12-bit converters" if quantise else "")
+                   + (f", friction {FRICTION_NM:g} N·m" if friction else ""))
+        text = (f"{setting} · 90 % rise PD {num(v.rise_time_s['pd'], '.2f')} s, PD+SPR "
+                f"{num(v.rise_time_s['pd+spr'], '.2f')} s · gauge residual from 4 s PD "
+                f"{num(v.residual_gauge_ad['pd'], '.3g')}, PD+SPR "
+                f"{num(v.residual_gauge_ad['pd+spr'], '.3g')} AD (ratio {num(ratio, '.3g')}) · "
+                f"final hub PD {num(v.final_hub_deg['pd'], '.2f')}°, PD+SPR "
+                f"{num(v.final_hub_deg['pd+spr'], '.2f')}°")
+        return {"series": series, "status": status, "text": text,
+                "titles": {0: f"hub angle — {OBSERVERS[observer]}"}}
