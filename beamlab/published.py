@@ -1,9 +1,11 @@
 """Published results as the documents print them (``data/published/*.csv``).
 
 Each file starts with ``#`` lines that give its source (seed file, table or equation), then a
-CSV header and rows. The first column is the row key and a ``note`` column may hold text;
-every other cell is a number or blank (not printed). Values are kept as the printed strings as well as floats, so a check can
-derive its tolerance from the printed precision (:func:`half_unit`).
+CSV header and rows. The first column is the row key and a ``note`` column may hold text, as
+may the columns a caller names in ``text_columns`` (a factor's kind, a quoted statement);
+every other cell is a number or blank (not printed). Values are kept as the printed strings
+as well as floats, so a check can derive its tolerance from the printed precision
+(:func:`half_unit`).
 """
 from __future__ import annotations
 
@@ -58,8 +60,11 @@ def half_unit(printed: str) -> float:
 
 
 @lru_cache(maxsize=None)
-def load(name: str) -> PublishedTable:
-    """Read ``data/published/<name>.csv``; :class:`DataFileError` names the file and problem."""
+def load(name: str, text_columns: tuple[str, ...] = ()) -> PublishedTable:
+    """Read ``data/published/<name>.csv``; :class:`DataFileError` names the file and problem.
+
+    ``text_columns``: columns besides the key and ``note`` whose cells are text, not numbers.
+    """
     path = PUBLISHED_DIR / f"{name}.csv"
     try:
         lines = path.read_text(encoding="utf-8").splitlines()
@@ -76,6 +81,9 @@ def load(name: str) -> PublishedTable:
         raise DataFileError(f"{path.name}: no header row")
     reader = csv.reader(body)
     columns = tuple(c.strip() for c in next(reader))
+    unknown = [c for c in text_columns if c not in columns]
+    if unknown:
+        raise DataFileError(f"{path.name}: no column {unknown[0]!r} (columns: {columns})")
     rows = []
     for lineno, cells in enumerate(reader, 2):
         if len(cells) != len(columns):
@@ -83,7 +91,7 @@ def load(name: str) -> PublishedTable:
                                 f"the header has {len(columns)}")
         for col, cell in zip(columns, cells):
             cell = cell.strip()
-            if cell and col != columns[0] and col != "note":   # keys and notes may be text
+            if cell and col != columns[0] and col != "note" and col not in text_columns:
                 try:
                     if not math.isfinite(float(cell)):
                         raise ValueError

@@ -169,3 +169,17 @@ def test_valid_published_csv_with_text_key_and_note(published_dir):
     assert t.value("material", "steel", "e") == pytest.approx(1.9e11)
     assert t.value("material", "brass", "e") is None
     assert "000_test.txt" in t.comment
+
+
+def test_declared_text_columns(published_dir):
+    """Columns named in text_columns may hold text; others still must be numbers; an unknown
+    text column is an error naming it."""
+    (published_dir / "tf.csv").write_text(
+        HEADER + "equation,kind,a\n50,real,2\n50,complex,0.1\n", encoding="utf-8")
+    t = published.load("tf", ("kind",))
+    assert [r["kind"] for r in t.rows] == ["real", "complex"]
+    assert t.value("kind", "real", "a") == 2.0
+    with pytest.raises(DataFileError, match="'kind'"):
+        published.load("tf")
+    with pytest.raises(DataFileError, match="no column 'shape'"):
+        published.load("tf", ("shape",))
