@@ -1,0 +1,92 @@
+"""Self-checks for chapter 4, identifying the beam. Every expected value is computed here,
+from the lab records of ``data/lab`` and the published Table 3.1."""
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from .. import identification as ident
+from .. import labdata, published
+from . import CheckResult, check_number, near, not_done
+
+__all__ = ["check_crest_factor", "check_decay_time_constant", "check_mode2_damping",
+           "check_mode5_frequency"]
+
+
+@lru_cache(maxsize=1)
+def _lab() -> labdata.LabData:
+    return labdata.load_lab()
+
+
+def _one_period(rec: labdata.LabRecord) -> np.ndarray:
+    return rec.signal("command")[:int(rec.meta["period_samples"])]
+
+
+def check_crest_factor(crest) -> CheckResult:
+    """Exercise 4.1: the crest factor of the crest-minimised multisine's command (one period)."""
+    expected = ident.crest_factor(_one_period(_lab().multisine_crest))
+    random_cf = ident.crest_factor(_one_period(_lab().multisine_random))
+    res = check_number("Exercise 4.1", crest, expected, rtol=1e-3,
+                       hint="lab.multisine_crest.signal('command') is the command; take its "
+                            "first period_samples samples and divide max|u| by the RMS "
+                            "(or call identification.crest_factor).")
+    if res.ok is False and near(crest, random_cf, 1e-3):
+        return CheckResult(res.exercise, False, f"{float(crest):.4g} is the random-phase "
+                           "multisine's crest factor: use lab.multisine_crest.", res.hint)
+    if res.ok is False and near(crest, 1 / expected, 1e-3):
+        return CheckResult(res.exercise, False, "that is RMS over peak: the crest factor is "
+                           "peak over RMS (≥ 1).", res.hint)
+    return res
+
+
+def check_decay_time_constant(tau_s) -> CheckResult:
+    """Exercise 4.2: τ_3 [s] from eq. 3.75 with Table 3.1's measured ζ_3 and f_3."""
+    t = published.load("hughes1992_table3_1")
+    zeta, f = t.value("mode", 3, "zeta"), t.value("mode", 3, "f_meas_hz")
+    expected = 1.0 / (zeta * 2 * math.pi * f)
+    printed = t.value("mode", 3, "tau_s")
+    res = check_number("Exercise 4.2", tau_s, expected, unit="s", rtol=1e-3,
+                       hint="eq. 3.75: 1/τ = ζ ω with ω = 2π f in rad/s.")
+    if res.ok is False and near(tau_s, printed, 1e-3):
+        return CheckResult(res.exercise, False, f"{printed:g} s is the τ_3 Table 3.1 prints; "
+                           "compute it from ζ_3 and f_3 instead (they disagree: that is the "
+                           "point).", res.hint)
+    if res.ok is False and near(tau_s, 2 * math.pi * expected, 1e-3):
+        return CheckResult(res.exercise, False, "that uses f in Hz where ω in rad/s belongs "
+                           "(multiply f by 2π).", res.hint)
+    return res
+
+
+def check_mode2_damping(zeta) -> CheckResult:
+    """Exercise 4.3: ζ_2 from the mode-2 dwell's gauge, band-passed, viscous + Coulomb fit."""
+    rec = _lab().dwell[1]
+    args = (rec.t_s, rec.signal("gauge0"), float(rec.meta["t_off_s"]),
+            float(rec.meta["dwell_freq_hz"]))
+    expected = ident.decay_envelope(*args, bandpass=True, coulomb=True).damping_ratio
+    plain = ident.decay_envelope(*args, bandpass=True, coulomb=False).damping_ratio
+    res = check_number("Exercise 4.3", zeta, expected, rtol=2e-3,
+                       hint="identification.decay_envelope(rec.t_s, rec.signal('gauge0'), "
+                            "t_off, f_dwell, bandpass=True, coulomb=True).damping_ratio with "
+                            "rec = lab.dwell[1] and its meta values.")
+    if res.ok is False and near(zeta, plain, 2e-3):
+        return CheckResult(res.exercise, False, f"{float(zeta):.4g} is the plain exponential "
+                           "fit: it reads the hub friction as damping. Use coulomb=True.",
+                           res.hint)
+    return res
+
+
+def check_mode5_frequency(freq_hz) -> CheckResult:
+    """Exercise 4.4: mode 5's frequency [Hz] by peak picking on the crest multisine record."""
+    est = ident.lab_frf(_lab().multisine_crest)
+    peaks = ident.peak_frequencies(est, 6, interpolate=True)
+    raw = ident.peak_frequencies(est, 6, interpolate=False)
+    res = check_number("Exercise 4.4", freq_hz, float(peaks[4]), unit="Hz", rtol=1e-4,
+                       hint="identification.lab_frf(lab.multisine_crest) gives the estimate; "
+                            "identification.peak_frequencies(est, 6) the six peaks, "
+                            "interpolated; mode 5 is the fifth.")
+    if res.ok is False and not not_done(freq_hz) and near(freq_hz, float(raw[4]), 1e-6):
+        return CheckResult(res.exercise, False, f"{float(freq_hz):.5g} Hz is the peak line "
+                           "itself; interpolate between the lines (the default).", res.hint)
+    return res

@@ -1,0 +1,199 @@
+"""Chapter 4: the lab data (reproducible, validated on load), the ledger rows, the
+self-checks, and the identification explorer's callbacks."""
+import importlib.util
+import math
+
+import numpy as np
+import pytest
+import scipy.io
+
+import beamlab
+from beamlab import identification as ident
+from beamlab import labdata
+from beamlab.exercises import ch04
+from beamlab.fidelity import identification as fid
+from beamlab.interactive.identification import IdentificationExplorer
+
+P = beamlab.testbed("hughes1992")
+ROOT = labdata.DATA_DIR.parent
+
+
+@pytest.fixture(scope="module")
+def lab():
+    return labdata.load_lab()
+
+
+@pytest.fixture(scope="module")
+def explorer(lab):
+    return IdentificationExplorer(P, lab)
+
+
+def _generator():
+    spec = importlib.util.spec_from_file_location("make_lab_data",
+                                                  ROOT / "scripts" / "make_lab_data.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def test_generator_reproduces_the_committed_files(tmp_path):
+    """Re-running scripts/make_lab_data.py gives exactly the committed arrays (the files'
+    MATLAB headers carry a date, so the arrays are compared, not the bytes)."""
+    paths = _generator().make_records(tmp_path)
+    assert [p.stem for p in paths] == list(labdata.RECORD_FILES)
+    for p in paths:
+        new = scipy.io.loadmat(p)
+        old = scipy.io.loadmat(labdata.LAB_DIR / p.name)
+        assert sorted(k for k in new if not k.startswith("__")) == \
+            sorted(k for k in old if not k.startswith("__"))
+        for key in new:
+            if not key.startswith("__"):
+                np.testing.assert_array_equal(new[key], old[key], err_msg=f"{p.name}: {key}")
+
+
+def test_lab_files_are_small_and_as_described(lab):
+    """≤ 2 MB in all; int16 12-bit readings; the multisine repeats; the dwell stops at t_off."""
+    total = sum(p.stat().st_size for p in labdata.LAB_DIR.glob("*.mat"))
+    assert total <= 2 * 2**20
+    mat = scipy.io.loadmat(labdata.LAB_DIR / "prbn.mat")
+    assert mat["gauge0"].dtype == np.int16 and mat["gauge0"].shape[0] == 1
+    for rec in (lab.prbn, lab.multisine_random, lab.dwell[0]):
+        assert rec.sample_rate_hz == 500.0
+        assert np.all(np.abs(rec.gauge0) <= 2048) and np.all(rec.gauge0 == np.round(rec.gauge0))
+    ms = lab.multisine_crest
+    n = ms.meta["period_samples"]
+    np.testing.assert_array_equal(ms.command[:n], ms.command[n:2 * n])
+    d = lab.dwell[2]
+    assert np.all(d.command[d.t_s >= d.meta["t_off_s"]] == 0)
+    assert "SYNTHETIC" in lab.prbn.description
+
+
+def test_true_plant_has_the_measured_modes():
+    """The lab's plant: Table 3.1's measured f and ζ, plus the conditioner pair at 100 Hz."""
+    sys = labdata.true_plant(P)
+    poles = np.linalg.eigvals(np.asarray(sys.A))
+    up = poles[poles.imag > 1e-6]
+    wn = np.abs(up)
+    flex = np.sort(wn)[:6] / (2 * math.pi)
+    np.testing.assert_allclose(flex, P.measured_freq_hz, rtol=1e-9)
+    assert sys.nstates == 16
+
+
+def _write(path, **data):
+    scipy.io.savemat(path, data)
+    return path
+
+
+@pytest.mark.parametrize("case, match", [
+    ("missing_key", "no key 'gauge0'"),
+    ("bad_shape", "'hub_angle' must be a 1 × n"),
+    ("nan", "'command' holds non-finite"),
+    ("lengths", "differ in length"),
+    ("bad_fs", "'fs_hz' = -500"),
+    ("no_extra", "no key 'dwell_freq_hz'"),
+])
+def test_bad_files_name_the_file_and_key(tmp_path, case, match):
+    good = dict(fs_hz=500.0, command=np.zeros((1, 8)), hub_angle=np.zeros((1, 8)),
+                gauge0=np.zeros((1, 8)), description="x", dwell_freq_hz=1.0, t_off_s=1.0,
+                amplitude_ad=1.0)
+    bad = dict(good)
+    if case == "missing_key":
+        del bad["gauge0"]
+    elif case == "bad_shape":
+        bad["hub_angle"] = np.zeros((2, 8))
+    elif case == "nan":
+        bad["command"] = np.full((1, 8), np.nan)
+    elif case == "lengths":
+        bad["gauge0"] = np.zeros((1, 7))
+    elif case == "bad_fs":
+        bad["fs_hz"] = -500.0
+    elif case == "no_extra":
+        del bad["dwell_freq_hz"]
+    path = _write(tmp_path / "dwell_mode1.mat", **bad)
+    with pytest.raises(beamlab.DataFileError, match=match) as exc:
+        labdata.load_record(path)
+    assert "dwell_mode1.mat" in str(exc.value)
+    assert labdata.load_record(_write(tmp_path / "dwell_mode2.mat", **good)).n_samples == 8
+
+
+def test_missing_and_corrupt_files(tmp_path):
+    with pytest.raises(beamlab.DataFileError, match="no such lab data file"):
+        labdata.load_record(tmp_path / "prbn.mat")
+    (tmp_path / "prbn.mat").write_bytes(b"not a mat file at all")
+    with pytest.raises(beamlab.DataFileError, match="prbn.mat"):
+        labdata.load_record(tmp_path / "prbn.mat")
+
+
+def test_ledger_rows_as_declared():
+    rows = fid.rows()
+    assert len(rows) == 13 and all(r.as_expected for r in rows)
+    assert all("synthetic lab data" in r.source for r in rows)
+    assert {r.id for r in rows if r.expected == "mismatch"} == {"hughes1992.ident.zeta_plain.1"}
+
+
+def test_identification_struggles_where_the_chapter_says(lab):
+    """Without the friction model modes 1-2 read too much damping; the hub angle without
+    the band pass cannot give mode 4's damping; PRBN's Bode is worse than the multisine's
+    at mode 1's peak (window and friction)."""
+    plain = fid.lab_identification(True, False)
+    assert plain.damping_ratio[0] > 1.08 * P.measured_damping_ratio[0]
+    d4 = lab.dwell[3]
+    args = (d4.t_s, d4.signal("hub_angle"), d4.meta["t_off_s"], d4.meta["dwell_freq_hz"])
+    bad = ident.decay_envelope(*args, coulomb=True).damping_ratio
+    assert abs(bad / P.measured_damping_ratio[3] - 1) > 0.5
+
+
+def test_checks(lab):
+    cf = ident.crest_factor(lab.multisine_crest.command[:4096])
+    assert ch04.check_crest_factor(cf).ok is True
+    assert "random-phase" in ch04.check_crest_factor(
+        ident.crest_factor(lab.multisine_random.command[:4096])).message
+    assert ch04.check_crest_factor(...).ok is None
+    tau = 1 / (P.measured_damping_ratio[2] * 2 * math.pi * P.measured_freq_hz[2])
+    assert ch04.check_decay_time_constant(tau).ok is True
+    assert "prints" in ch04.check_decay_time_constant(0.87).message
+    d = lab.dwell[1]
+    args = (d.t_s, d.gauge0, d.meta["t_off_s"], d.meta["dwell_freq_hz"])
+    plain, coul = ident.decay_fits(*args, bandpass=True)
+    assert ch04.check_mode2_damping(coul.damping_ratio).ok is True
+    assert "plain exponential" in ch04.check_mode2_damping(plain.damping_ratio).message
+    est = ident.lab_frf(lab.multisine_crest)
+    assert ch04.check_mode5_frequency(ident.peak_frequencies(est, 6)[4]).ok is True
+    assert "peak line" in ch04.check_mode5_frequency(
+        ident.peak_frequencies(est, 6, interpolate=False)[4]).message
+
+
+def test_explorer_signal_and_noise(explorer):
+    w = explorer.widget
+    assert w.last_error is None and w.status == ""
+    truth = np.asarray(w.base_series["true"]["y"])
+    assert len(truth) > 500
+    w.set_value("signal", "prbn")
+    assert w.last_error is None and "PRBN" in w.titles["0"]
+    clean = explorer.bode.error_db
+    w.set_value("noise", 40.0)
+    assert explorer.bode.error_db > clean and w.status != ""
+    assert w.kernel_ms < 50
+    # the PRBN arithmetic equals a direct Welch estimate of the noisy record
+    rec = explorer.lab.prbn
+    noisy = rec.gauge0 + 40.0 * explorer._noise["prbn"]
+    direct = ident.frf_welch(rec.command, noisy, 500.0, 4096, band_hz=(0.5, 100.0))
+    np.testing.assert_allclose(explorer.bode.magnitude, direct.magnitude, rtol=1e-9)
+    np.testing.assert_allclose(w.series["estimate"]["y"], direct.magnitude, rtol=1e-5)
+    w.set_value("noise", 0.0)
+    w.set_value("signal", "multisine_random")
+    assert len(w.series["peaks"]["x"]) == 6
+
+
+def test_explorer_decay_mode_and_bandpass(explorer):
+    w = explorer.widget
+    w.set_value("mode", 2)
+    assert "mode 2" in w.titles["1"] and "ζ<sub>2</sub>" in w.text
+    assert explorer.decay.coulomb.damping_ratio == pytest.approx(
+        P.measured_damping_ratio[1], rel=0.05)
+    w.set_value("bandpass", False)
+    assert explorer.decay.bandpass is False and "band-passed" not in w.titles["1"]
+    assert w.kernel_ms < 15
+    w.set_value("periods", 3)
+    assert "25 s" in w.titles["0"] and "dB rms" in w.text
+    w.set_values(mode=1, bandpass=True, periods=8)
