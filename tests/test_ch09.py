@@ -1,0 +1,106 @@
+"""Chapter 9: its self-checks and the slew explorer's callbacks (driven directly, since nbval
+cannot see into widget outputs)."""
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+import beamlab
+from beamlab.exercises import ch09
+from beamlab.interactive.fibre import DEADBAND_V, SLEW_DEG, SlewExplorer, slew_view_data
+
+P = beamlab.testbed("vt_fiber1989")
+
+
+def test_check_linear_range():
+    x = brentq(lambda x: 1 - math.sin(x) / x - 0.05, 1e-6, 3.0)
+    assert ch09.check_linear_range(x).ok is True
+    one = ch09.check_linear_range(brentq(lambda x: 1 - math.sin(x) / x - 0.01, 1e-6, 3.0))
+    assert one.ok is False and "1 %" in one.message
+    assert "degrees" in ch09.check_linear_range(math.degrees(x)).message
+    assert ch09.check_linear_range(...).ok is None
+
+
+def test_check_lag_phase():
+    s = 1.1j
+    phase = math.degrees(np.angle((s**2 + 6.6 * s + 21.6) / (s**2 + 0.44 * s + 0.098)))
+    assert ch09.check_lag_phase(phase).ok is True
+    printed = ch09.check_lag_phase(-140.0)
+    assert printed.ok is False and "round number" in printed.message
+
+
+def test_check_cofs_departure():
+    """Computed independently from eq. 5's factors, by the angle condition."""
+    zeros = [0, 0, 0, -0.02 + 7.7j, -0.02 - 7.7j, -0.1 + 23.8j, -0.1 - 23.8j, -0.2 + 42.4j,
+             -0.2 - 42.4j]
+    poles = [-0.02 + 1.1j, -0.02 - 1.1j, -0.05 + 8.7j, -0.05 - 8.7j, -0.13 + 25j, -0.13 - 25j,
+             -0.2 + 43j, -0.2 - 43j]
+    p1 = poles[0]
+    phi = 180 + math.degrees(sum(np.angle(p1 - z) for z in zeros)
+                             - sum(np.angle(p1 - p) for p in poles[1:]))
+    phi = (phi + 180) % 360 - 180
+    assert ch09.check_cofs_departure(phi).ok is True
+    printed = ch09.check_cofs_departure(-14.0)
+    assert printed.ok is False and "does not follow" in printed.message
+
+
+def test_check_first_pole_compensator_phase():
+    from beamlab.phase_compensation import report_design
+    w = report_design(P, 3).uncompensated[0].imag
+    g = (1j * w + 2) / ((1j * w + 7) * (1j * w + 30))
+    assert ch09.check_first_pole_compensator_phase(math.degrees(np.angle(g))).ok is True
+    assert ch09.check_first_pole_compensator_phase(60.0).ok is False
+
+
+@pytest.fixture(scope="module")
+def explorer():
+    return SlewExplorer(P)
+
+
+def test_explorer_updates_and_is_fast(explorer):
+    """Moving the slew slider changes the plotted slews; each update is a cheap lookup."""
+    fig = explorer.widget
+    fig.set_value("slew", 15.0)
+    assert fig.last_error is None and fig.kernel_ms < 15.0
+    v = slew_view_data(P, 15.0, 0.0)
+    np.testing.assert_allclose(fig.series["tip_closed"]["y"], 1e3 * v.tip_closed_m,
+                               rtol=1e-5, atol=1e-6 * np.abs(1e3 * v.tip_closed_m).max())
+    assert fig.series["target"]["y"][0] == pytest.approx(1e3 * P.length * math.radians(15), rel=1e-5)
+    assert "folds back" in fig.text
+    fig.set_value("slew", 1.0)
+    assert "inside the 5 % linear range" in fig.text
+    # the fibre signal is bounded by I_p/2 in every grid cell
+    assert max(abs(y) for y in fig.series["fib_closed"]["y"]) <= 1.0
+
+
+def test_explorer_deadband(explorer):
+    """Below the deadband (k_p * slew = 2.04 V < 2.5 V) the motor never moves: flat tip
+    lines; without it the same slew moves the tip."""
+    fig = explorer.widget
+    fig.set_values(slew=1.0, deadband=2.5)
+    assert fig.last_error is None
+    assert np.all(np.asarray(fig.series["tip_open"]["y"]) == 0.0)
+    assert np.all(np.asarray(fig.series["fib_closed"]["y"]) == 0.0)
+    fig.set_values(slew=1.0, deadband=0.0)
+    assert np.abs(np.asarray(fig.series["tip_open"]["y"])).max() > 1.0
+
+
+def test_explorer_saturation(explorer):
+    """The amplifier limit toggle picks the saturated runs; every motor voltage stays inside."""
+    fig = explorer.widget
+    fig.set_values(slew=15.0, deadband=0.0, saturation="3")
+    assert fig.last_error is None and "±3 V" in fig.text
+    limited = slew_view_data(P, 15.0, 0.0, 3.0)
+    free = slew_view_data(P, 15.0, 0.0)
+    assert limited.peak_phase_rad < free.peak_phase_rad
+    np.testing.assert_allclose(fig.series["tip_open"]["y"], 1e3 * limited.tip_open_m,
+                               rtol=1e-5, atol=1e-3)
+
+
+def test_view_data_grid_checks():
+    assert 2.0 in DEADBAND_V and 1.0 in SLEW_DEG
+    with pytest.raises(ValueError, match="saturation_v"):
+        slew_view_data(P, 1.0, 0.0, 7.0)
+    with pytest.raises(ValueError, match="slew_deg"):
+        slew_view_data(P, 0.7, 0.0)
