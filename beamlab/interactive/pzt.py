@@ -1,0 +1,238 @@
+"""Chapter 10's explorations: the LQR with and without PZTs (Figs 4–7 of the drive-train
+paper), and the 90° slew under drive-train non-linearities (Figs 11–18)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import numpy as np
+
+from .. import live
+from ..drivetrain import CASES, case_options, simulate
+from ..params import Testbed
+from ..pzt import (DISTURBANCES, LinearResponse, disturbance_signal, linear_response,
+                   lqr_design, pzt_model)
+
+__all__ = ["LqrView", "lqr_view_data", "LqrExplorer", "SlewView", "slew_view_data",
+           "SlewExplorer", "WEIGHT_RANGE", "FREQ_RANGE_HZ", "DISTURBANCE_N"]
+
+#: Range of the two LQR weight multipliers (Q modal weight, R PZT weight).
+WEIGHT_RANGE = (1e-2, 1e2)
+#: Range of the disturbance frequency [Hz].
+FREQ_RANGE_HZ = (0.5, 12.0)
+#: Tip-force disturbance amplitude [N] (an assumed size: 3 mm static tip deflection).
+DISTURBANCE_N = 0.1
+_DT, _T_END = 5e-3, 4.0
+_SHOW = slice(None, None, 2)     # plot every 10 ms: fine for ≤ 12 Hz, half the message
+_WITH, _WITHOUT = "#1f5fa8", "#b3261e"
+
+
+@dataclass(frozen=True)
+class LqrView:
+    """Responses with and without the PZTs for one Q/R choice and one disturbance."""
+
+    with_pzt: LinearResponse | None
+    without_pzt: LinearResponse
+    zeta_with: np.ndarray | None
+    zeta_without: np.ndarray
+    freq_with_hz: np.ndarray | None
+    message: str
+
+
+@lru_cache(maxsize=256)
+def _design(params: Testbed, modal_weight: float, pzt_weight: float, use_pzt: bool):
+    return lqr_design(pzt_model(params, 3), modal_weight, pzt_weight, use_pzt)
+
+
+@lru_cache(maxsize=512)
+def _response(params: Testbed, modal_weight: float, pzt_weight: float, use_pzt: bool,
+              disturbance: str, freq_hz: float) -> LinearResponse:
+    t = np.arange(0.0, _T_END + _DT / 2, _DT)
+    d = disturbance_signal(disturbance, t, DISTURBANCE_N, freq_hz)
+    return linear_response(_design(params, modal_weight, pzt_weight, use_pzt), d, _DT)
+
+
+def lqr_view_data(params: Testbed, modal_weight: float, pzt_weight: float, disturbance: str,
+                  freq_hz: float) -> LqrView:
+    """The chapter-10 LQR view (eq. 28 of the drive-train paper): the tip deflection under a
+    tip-force disturbance with the LQR on the motor alone and on motor + PZTs. A bad choice
+    comes back as ``message``, not as an exception."""
+    lo, hi = WEIGHT_RANGE
+    for name, v in (("modal_weight", modal_weight), ("pzt_weight", pzt_weight)):
+        if not (np.isfinite(v) and lo <= v <= hi):
+            raise ValueError(f"{name} = {v!r}: choose a value in [{lo}, {hi}]")
+    without = _response(params, modal_weight, 1.0, False, disturbance, freq_hz)
+    d0 = _design(params, modal_weight, 1.0, False)
+    try:
+        with_ = _response(params, modal_weight, pzt_weight, True, disturbance, freq_hz)
+        d1 = _design(params, modal_weight, pzt_weight, True)
+        return LqrView(with_, without, d1.damping_ratio[:3], d0.damping_ratio[:3],
+                       d1.freq_hz[:3], "")
+    except (ValueError, np.linalg.LinAlgError) as exc:    # a Riccati failure, said plainly
+        return LqrView(None, without, None, d0.damping_ratio[:3], None,
+                       f"the LQR with PZTs has no solution here: {exc}")
+
+
+class LqrExplorer:
+    """Chapter 10: Q and R sliders for the LQR of eq. 28, a disturbance chooser.
+
+    Left: the tip deflection (mm) under the tip-force disturbance, LQR with PZTs (blue) and
+    without (red). Right: the PZT commands with the assumed ±150 V limit shaded."""
+
+    def __init__(self, params: Testbed):
+        self.params = params
+        v_lim = float(params.other["pzt_voltage_limit"].value)
+        base = {"zero": live.hline(0.0, panel=0, color="#999999", width=0.8),
+                "limit": live.hspan([-v_lim], [v_lim], panel=1, color="#7f7f7f", alpha=0.10)}
+        panels = [
+            live.panel((0.0, 0.0, 0.56, 1.0), xlabel="time t (s)", ylabel="tip deflection (mm)",
+                       xlim=(0.0, _T_END), legend="upper right"),
+            live.panel((0.60, 0.0, 1.0, 1.0), title="PZT commands", xlabel="time t (s)",
+                       ylabel="voltage (V)", xlim=(0.0, _T_END), legend="upper right"),
+        ]
+        lo, hi = WEIGHT_RANGE
+        controls = [
+            live.logslider("modal_weight", "Q: modal weight", lo, hi, 1.0, step_decades=0.1),
+            live.logslider("pzt_weight", "R: PZT weight", lo, hi, 1.0, step_decades=0.1),
+            live.dropdown("disturbance", "disturbance", [(d, d) for d in DISTURBANCES], "step"),
+            live.slider("freq_hz", "disturbance frequency", *FREQ_RANGE_HZ, 10.0, step=0.5,
+                        unit="Hz", digits=3),
+        ]
+        # The time axis never changes: format it once (the y data is all an update sends anew).
+        t = np.arange(0.0, _T_END + _DT / 2, _DT)[_SHOW]
+        zero = np.zeros_like(t)
+        self._templates = {
+            "without": live.line(t, zero, color=_WITHOUT, label="motor only"),
+            "with": live.line(t, zero, color=_WITH, width=2.0, label="motor + PZTs"),
+            "v1": live.line(t, zero, panel=1, color="#2a9d8f", label="pair 1 (x = 2.54 cm)"),
+            "v2": live.line(t, zero, panel=1, color="#e9a23b", label="pair 2 (x = 32.7 cm)"),
+        }
+        self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
+                                      width=860, height=330)
+
+    def _on_change(self, values: dict) -> dict:
+        return self.update(values["modal_weight"], values["pzt_weight"], values["disturbance"],
+                           values["freq_hz"])
+
+    def update(self, modal_weight: float, pzt_weight: float, disturbance: str,
+               freq_hz: float) -> dict:
+        """Redesign and re-simulate; returns the figure's changes."""
+        view = lqr_view_data(self.params, float(modal_weight), float(pzt_weight), disturbance,
+                             float(freq_hz))
+        self.view = view
+        w0 = view.without_pzt
+        k = _SHOW
+        tpl = self._templates
+        series = {"without": {**tpl["without"], "y": live._numbers(1e3 * w0.tip_m[k])}}
+        if view.with_pzt is not None:
+            w1 = view.with_pzt
+            series["with"] = {**tpl["with"], "y": live._numbers(1e3 * w1.tip_m[k])}
+            series["v1"] = {**tpl["v1"], "y": live._numbers(w1.volts[k, 1])}
+            series["v2"] = {**tpl["v2"], "y": live._numbers(w1.volts[k, 2])}
+            peak = float(np.abs(w1.volts[:, 1:]).max())
+            z = ", ".join(f"{a:.3f}→{b:.3f}" for a, b in zip(view.zeta_without, view.zeta_with))
+            text = (f"closed-loop damping ratios of the three lowest oscillatory poles, motor "
+                    f"only → with PZTs: {z}; peak PZT command {peak:.0f} V"
+                    + (" (beyond the assumed 150 V limit)" if peak > 150 else ""))
+        else:
+            series["with"] = live.line([], [], color=_WITH)
+            series["v1"] = live.line([], [], panel=1)
+            series["v2"] = live.line([], [], panel=1)
+            text = ""
+        return {"series": series, "text": text, "status": view.message,
+                "titles": {0: f"{disturbance} tip force of {DISTURBANCE_N:g} N"
+                              + ("" if disturbance == "step" else f" at {freq_hz:g} Hz")}}
+
+
+# --- the slew under drive-train non-linearities -----------------------------------------------
+
+_CASE_LABELS = {"none": "no added non-linearity", "stiction": "stiction (Table A)",
+                "backlash": "backlash 4.0 mrad", "compliance": "compliance 0.14 mrad/(N m)"}
+#: Slew length shown [s] and plotting stride.
+SLEW_DURATION_S = 20.0
+_STRIDE = 20
+
+
+@dataclass(frozen=True)
+class SlewView:
+    """The two slews (with and without PZTs) of one drive-train case, thinned for display:
+    time [s], end-tip angle [deg], strain at x_1 [microstrain]; ``summary`` numbers."""
+
+    case: str
+    t: np.ndarray
+    tip_deg: dict
+    strain_ue: dict
+    summary: dict
+
+
+def slew_view_data(params: Testbed, case: str) -> SlewView:
+    """The 90° slews of one of :data:`beamlab.drivetrain.CASES`, with and without PZTs."""
+    tip, strain, summary = {}, {}, {}
+    for use in (False, True):
+        r = simulate(params, case_options(params, case, use, duration_s=SLEW_DURATION_S))
+        tip[use] = np.degrees(r.tip_angle_rad[::_STRIDE])
+        strain[use] = 1e6 * r.strain1[::_STRIDE]
+        tail = r.t >= r.t[-1] / 2
+        summary[use] = {"final_tip_deg": float(np.degrees(r.tip_angle_rad[-1])),
+                        "residual_rms_ue": float(1e6 * np.sqrt(np.mean(r.strain1[tail] ** 2)))}
+    return SlewView(case=case, t=r.t[::_STRIDE], tip_deg=tip, strain_ue=strain,
+                    summary=summary)
+
+
+class SlewExplorer:
+    """Chapter 10: choose the drive-train non-linearity; see the 90° slew's end-tip angle and
+    the strain at x_1, with PZTs (blue) and without (red); the end-tip panel shows the error
+    from 90°, clipped at 6° to make the last degrees visible. All four cases are simulated once,
+    when the explorer is built (about 2 s); the control only switches between them."""
+
+    def __init__(self, params: Testbed):
+        self.params = params
+        self.views = {c: slew_view_data(params, c) for c in CASES}
+        self.slew_deg = float(np.degrees(params.other["slew_angle"].value))
+        # The figure's data per case, built once: switching cases only sends it.
+        self._changes = {c: self._build(c) for c in CASES}
+        base = {"ref": live.hline(0.0, panel=0, color="#999999", width=0.8, dash=live.DASHED),
+                "zero": live.hline(0.0, panel=1, color="#999999", width=0.8)}
+        panels = [
+            live.panel((0.0, 0.0, 0.48, 1.0), title="end-tip error (from 6°)",
+                       xlabel="time t (s)", ylabel="90° − end-tip angle (deg)",
+                       xlim=(0.0, SLEW_DURATION_S), ylim=(-0.5, 6.0), legend="upper right"),
+            live.panel((0.54, 0.0, 1.0, 1.0), title="strain at x₁ = 2.54 cm",
+                       xlabel="time t (s)", ylabel="strain (µε)", xlim=(0.0, SLEW_DURATION_S),
+                       legend="upper right"),
+        ]
+        controls = [live.dropdown("case", "drive train", [(_CASE_LABELS[c], c) for c in CASES],
+                                  "none")]
+        self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
+                                      width=860, height=330)
+
+    def _on_change(self, values: dict) -> dict:
+        return self.update(values["case"])
+
+    def update(self, case: str) -> dict:
+        """Show one drive-train case; returns the figure's changes."""
+        if case not in self._changes:
+            return {"status": f"unknown drive-train case {case!r}; choose one of {CASES}"}
+        return self._changes[case]
+
+    def _build(self, case: str) -> dict:
+        v = self.views[case]
+        s = v.summary
+        return {
+            "series": {
+                "tip_without": live.line(v.t, self.slew_deg - v.tip_deg[False],
+                                         color=_WITHOUT, label="without PZTs"),
+                "tip_with": live.line(v.t, self.slew_deg - v.tip_deg[True], color=_WITH,
+                                      width=2.0, label="with PZTs"),
+                "strain_without": live.line(v.t, v.strain_ue[False], panel=1, color=_WITHOUT,
+                                            label="without PZTs"),
+                "strain_with": live.line(v.t, v.strain_ue[True], panel=1, color=_WITH,
+                                         width=2.0, label="with PZTs"),
+            },
+            "text": (f"{_CASE_LABELS[case]}: end-tip angle at {SLEW_DURATION_S:g} s "
+                     f"{s[False]['final_tip_deg']:.2f}° without, {s[True]['final_tip_deg']:.2f}° "
+                     f"with PZTs; residual strain (rms, second half) "
+                     f"{s[False]['residual_rms_ue']:.2f} µε without, "
+                     f"{s[True]['residual_rms_ue']:.2f} µε with PZTs"),
+            "status": "",
+        }

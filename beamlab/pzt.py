@@ -1,0 +1,469 @@
+r"""The PZT-actuated clamped beam on the RPI positioning test bed (drive-train paper, eqs 9–28).
+
+Source: J. A. de Marchi, J. Ma, K. C. Craig, *Experimental Degradation of Flexible Beam
+Control in the Presence of Drive-Train Non-Linearities* (seed ``002_eccb25d21cd0a600.txt``,
+"the drive-train paper"); parameters in ``data/rpi_pzt1994.toml``.
+
+The beam deflection is expanded in **clamped-free** shapes (eq. 9, eq. 12 of the drive-train
+paper), :math:`w(x,t) = \sum_i q_i(t)\psi_i(x)`, with roots of
+:math:`1 + \cos\alpha l\cosh\alpha l = 0`. The hub angle :math:`\theta` and the modal
+amplitudes form :math:`y = [\theta, q_1, \dots, q_N]` (eq. 22) and obey
+:math:`J\ddot y + C\dot y + Ky = Fu` (eq. 21) with the mass matrix of eq. 23 (the hub row couples
+through :math:`\int\rho(R+x)\psi_i\,dx`), the damping of eq. 24, the stiffness of eq. 25 and the
+forcing matrix of eq. 26, whose PZT columns are the slope differences
+:math:`\psi_i'(x_-) - \psi_i'(x_+)` at the ends of each patch pair. The first-order form is
+eq. 27 and the LQR index eq. 28.
+
+Normalisation. Every shape here has :math:`\psi_i(l) = 1` ("unit tip"), so :math:`q_i` is the
+tip deflection of mode :math:`i` in metres and :math:`w(l) = \sum_i q_i`. Eq. 12 as printed is
+the same function times a constant per mode (:func:`eq12_shape`); for clamped-free shapes the
+unit-tip and unit-modal-mass scalings differ by the same factor for every mode
+(:math:`\int_0^l\psi^2 = l\,\psi(l)^2/4`), so the superposition of Table 1 gives the same sites
+and strain ratios in either.
+
+Choices the paper does not print (``data/rpi_pzt1994.toml`` [other], each made once): modal
+damping ratio, PZT patch length, the reading of :math:`k_{PZT}` as a moment per volt, the PZT
+voltage limit and the Bryson scales of Q and R.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import control as ct
+import numpy as np
+from scipy.linalg import expm
+from scipy.optimize import minimize_scalar
+from scipy.signal import fftconvolve
+
+from .beam import Modes, _basis, _bc_matrix, _gauss_legendre, _roots
+from .params import Testbed
+
+__all__ = ["clamped_free_roots", "clamped_free_modes", "eq12_shape", "superposed_strain",
+           "PlacementResult", "placement", "PztModel", "pzt_model", "LqrDesign", "lqr_design",
+           "lqr_weights", "table_b_implied", "TableBImplied", "disturbance_signal",
+           "DISTURBANCES", "linear_response", "LinearResponse"]
+
+
+def _other(params: Testbed, key: str) -> float:
+    try:
+        return float(params.other[key].value)
+    except KeyError:
+        raise ValueError(f"testbed {params.name!r} has no [other] {key}: the PZT model needs "
+                         "the drive-train paper's parameters (beamlab.testbed('rpi_pzt1994'))"
+                         ) from None
+
+
+def clamped_free_roots(n: int) -> np.ndarray:
+    r"""The first ``n`` roots :math:`\alpha_i l` of :math:`1 + \cos\alpha l\cosh\alpha l = 0`
+    (eq. 12 of the drive-train paper; the hub-inertia → ∞ limit of thesis eq. 3.7)."""
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
+        raise ValueError(f"n = {n!r} modes: must be a whole number ≥ 1")
+    return np.array(_roots(float("inf"), int(n)))
+
+
+@lru_cache(maxsize=32)
+def clamped_free_modes(params: Testbed, n: int) -> Modes:
+    r"""Clamped-free shapes :math:`\psi_1..\psi_n` with :math:`\psi_i(l) = 1` as a
+    :class:`beamlab.Modes` (index 0 is unused here; ``shape(x, m)`` gives the m-th derivative).
+
+    Built on the numerically stable basis of :mod:`beamlab.beam` with the clamped boundary
+    conditions (eq. 10 of the drive-train paper); :func:`eq12_shape` is the printed form.
+    ``freq_hz`` are the clamped-free frequencies :math:`\alpha_i^2\sqrt{EI/\rho A}` (eq. 13).
+    """
+    kl = clamped_free_roots(n)
+    coeffs = np.array([np.linalg.svd(_bc_matrix(lam, float("inf")))[2][-1] for lam in kl])
+    tip = np.einsum("nj,jn->n", coeffs, _basis(kl, np.ones(1), 0)[:, :, 0])
+    coeffs = coeffs / tip[:, None]
+    L = params.length
+    slope0 = np.zeros(n + 1)
+    mass = np.concatenate([[1.0], np.full(n, L / 4.0)])   # ∫ψ² = l/4 for unit-tip shapes
+    allkl = np.concatenate([[0.0], kl])
+    for arr in (allkl, coeffs, mass, slope0):
+        arr.setflags(write=False)
+    return Modes(params=params, kl=allkl, coefficients=coeffs, rigid_scale=1.0 / L,
+                 modal_mass=mass, normalisation="unit_tip", hub_slope=slope0)
+
+
+def eq12_shape(alpha_l: float, x, length: float, derivative: int = 0) -> np.ndarray:
+    r"""Eq. 12 (``derivative=0``) or eq. 16 (``derivative=2``) of the drive-train paper as
+    printed, un-normalised: :math:`\sin\alpha x - \sinh\alpha x + r(\cosh\alpha x - \cos\alpha x)`,
+    :math:`r = (\sin\alpha l + \sinh\alpha l)/(\cos\alpha l + \cosh\alpha l)`.
+
+    Direct hyperbolic form: fine for the first few modes (cancellation grows as
+    :math:`e^{\alpha l}`); :func:`clamped_free_modes` is the stable equivalent.
+    """
+    if derivative not in (0, 2):
+        raise ValueError(f"derivative = {derivative!r}: eq. 12 (0) or eq. 16 (2)")
+    a = alpha_l / length
+    x = np.asarray(x, dtype=float)
+    r = (np.sin(alpha_l) + np.sinh(alpha_l)) / (np.cos(alpha_l) + np.cosh(alpha_l))
+    if derivative == 0:
+        return np.sin(a * x) - np.sinh(a * x) + r * (np.cosh(a * x) - np.cos(a * x))
+    return a**2 * (-(np.sin(a * x) + np.sinh(a * x)) + r * (np.cos(a * x) + np.cosh(a * x)))
+
+
+def superposed_strain(params: Testbed, n_modes: int, x) -> np.ndarray:
+    r"""Surface strain :math:`\varepsilon(x) = \tfrac{t}{2}\sum_{i\le N}\psi_i''(x)` of the
+    superposed modes 1..N (eqs 14–17, 29 of the drive-train paper), each mode with unit tip
+    deflection (assumption (ii) of the placement section: equal shape maxima stand for equal
+    participation) [strain per metre of modal tip deflection]."""
+    m = clamped_free_modes(params, n_modes)
+    return 0.5 * params.thickness * m.shape(x, 2)[1:].sum(axis=0)
+
+
+@dataclass(frozen=True)
+class PlacementResult:
+    """Sites of the strain maxima of a superposition (Table 1 of the drive-train paper).
+
+    ``x_m`` from the clamped end [m]; ``strain`` the superposed strain there [per metre of
+    modal tip deflection]; ``ratio`` = |strain| / |strain at x_1| (comparable with the printed
+    "absolute strain maxima", which are of an un-normalised superposition)."""
+
+    n_modes: int
+    x_m: np.ndarray
+    strain: np.ndarray
+
+    @property
+    def ratio(self) -> np.ndarray:
+        return np.abs(self.strain) / abs(self.strain[0])
+
+
+def placement(params: Testbed, n_modes: int, n_grid: int = 4001) -> PlacementResult:
+    """The clamp (x = 0) and every interior local maximum of |ε(x)| of :func:`superposed_strain`
+    (Table 1 of the drive-train paper: modes 1–3 and 1–4), refined with a bounded search."""
+    L = params.length
+    x = np.linspace(0.0, L, n_grid)
+    e = np.abs(superposed_strain(params, n_modes, x))
+    inner = np.nonzero((e[1:-1] > e[:-2]) & (e[1:-1] >= e[2:]))[0] + 1
+    sites = [0.0]
+    dx = x[1] - x[0]
+    for i in inner:
+        res = minimize_scalar(lambda s: -abs(superposed_strain(params, n_modes, [s])[0]),
+                              bounds=(x[i] - dx, x[i] + dx), method="bounded",
+                              options={"xatol": 1e-9})
+        sites.append(float(res.x))
+    sites = np.array(sites)
+    return PlacementResult(n_modes=n_modes, x_m=sites,
+                           strain=superposed_strain(params, n_modes, sites))
+
+
+# --- Table B vs Table C -------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class TableBImplied:
+    """What Table C implies for Table B, and what Table B would need (drive-train paper).
+
+    ``freq_hz``: clamped-free frequencies from Table C, bending across t (eq. 13 with
+    I = w t³/12); ``strong_axis_hz``: bending about the strong axis (I = t w³/12);
+    ``eq13_printed_hz``: eq. 13's last form α² t √(E/ρ) taken literally; ``factor``: Table B's
+    fundamental over the computed one; ``thickness_needed_m``, ``modulus_needed_pa``,
+    ``length_needed_m``: each alone that would give Table B's fundamental (f ∝ t√E / l²)."""
+
+    freq_hz: np.ndarray
+    strong_axis_hz: np.ndarray
+    eq13_printed_hz: np.ndarray
+    factor: float
+    thickness_needed_m: float
+    modulus_needed_pa: float
+    length_needed_m: float
+
+
+def table_b_implied(params: Testbed, table_b_f1_hz: float) -> TableBImplied:
+    """Frequencies Table C implies (eq. 13 of the drive-train paper) and the thickness,
+    modulus or length that would reproduce Table B's printed fundamental ``table_b_f1_hz``."""
+    kl = clamped_free_roots(4)
+    L, t, w = params.length, params.thickness, params.depth
+    E, rho = params.youngs_modulus, params.density
+    weak = kl**2 / L**2 * np.sqrt(E * w * t**3 / 12 / (rho * w * t)) / (2 * np.pi)
+    strong = kl**2 / L**2 * np.sqrt(E * t * w**3 / 12 / (rho * w * t)) / (2 * np.pi)
+    printed = kl**2 / L**2 * t * np.sqrt(E / rho) / (2 * np.pi)
+    factor = float(table_b_f1_hz / weak[0])
+    return TableBImplied(freq_hz=weak, strong_axis_hz=strong, eq13_printed_hz=printed,
+                         factor=factor, thickness_needed_m=t * factor,
+                         modulus_needed_pa=E * factor**2, length_needed_m=L / np.sqrt(factor))
+
+
+# --- the coupled model, eqs 21-27 -----------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class PztModel:
+    r"""The coupled hub–beam model :math:`J\ddot y + C\dot y + Ky = Fu` (eqs 21–26 of the
+    drive-train paper) and its state space (eq. 27) as a named :class:`control.StateSpace`.
+
+    States ``theta, q1..qN, theta_dot, q1_dot..`` (rad, m, rad/s, m/s; q_i = modal tip
+    deflection); inputs ``motor`` [V], ``pzt1``, ``pzt2`` [V] and ``tip_force`` [N] (a
+    disturbance at the tip, for Figs 4–7); outputs ``hub_angle`` [rad], ``hub_rate``,
+    ``tip_deflection`` w(l) [m], ``tip_angle`` θ + w(l)/(R+l) [rad] and ``strain1..3`` at the
+    gauge sites (eqs 14–17, dimensionless).
+    """
+
+    params: Testbed
+    n_modes: int
+    J: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    F: np.ndarray
+    pzt_ends: tuple[tuple[float, float], ...]
+    gauge_positions: tuple[float, ...]
+    strain_rows: np.ndarray          # (n_gauges, n_modes): ε = strain_rows @ q
+    tip_arm_m: float                 # R_hub + l
+    sys: ct.StateSpace = field(repr=False)
+
+    @property
+    def n_states(self) -> int:
+        return 2 * (self.n_modes + 1)
+
+    def frequencies_hz(self) -> np.ndarray:
+        """Undamped natural frequencies of J ÿ + K y = 0 (0 first: the rigid mode) [Hz]."""
+        w2 = np.sort(np.linalg.eigvals(np.linalg.solve(self.J, self.K)).real)
+        return np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
+
+
+def _patch_ends(centres, length_m: float, beam_length: float):
+    ends = []
+    for i, c in enumerate(centres):
+        a, b = c - length_m / 2, c + length_m / 2
+        if a < -1e-12 or b > beam_length + 1e-12:
+            raise ValueError(f"pzt_positions[{i}] = {c!r} m: a {length_m!r} m patch centred "
+                             f"there does not fit on the beam [0, {beam_length!r}] m")
+        ends.append((max(a, 0.0), min(b, beam_length)))
+    return tuple(ends)
+
+
+@lru_cache(maxsize=16)
+def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool = True,
+              damping_ratio: float | None = None) -> PztModel:
+    """Build the coupled model of eqs 21–27 of the drive-train paper.
+
+    Parameters
+    ----------
+    params : Testbed
+        ``beamlab.testbed("rpi_pzt1994")`` (needs its [other] values).
+    n_modes : int
+        Clamped-free modes N (the paper controls 3 and checks 4 for spill-over).
+    include_motor_inertia : bool
+        Add the motor rotor to I_tot (a rigid direct drive; the rotor is 3e-4 of the hub).
+    damping_ratio : float, optional
+        Modal damping of the beam modes (default: the assumed [other] modal_damping_ratio).
+
+    Notes
+    -----
+    Eq. 24's hub damping k_motor k_EMF + v_viscous is used as printed (its first product is in
+    N m s only per ohm; it is 9 % of the total). I_tot = I_hub + ρA[(R+l)³ − R³]/3 (Table C's
+    beam moment about the spindle).
+    """
+    if isinstance(n_modes, bool) or not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
+        raise ValueError(f"n_modes = {n_modes!r}: must be a whole number ≥ 1")
+    n = int(n_modes)
+    zeta = _other(params, "modal_damping_ratio") if damping_ratio is None else damping_ratio
+    if not 0 <= zeta < 1:
+        raise ValueError(f"damping_ratio = {zeta!r}: must lie in [0, 1)")
+    L, rhoA, EI = params.length, params.mass_per_length, params.flexural_rigidity
+    R = _other(params, "hub_radius")
+    m = clamped_free_modes(params, n)
+    nodes, weights = _gauss_legendre(96)
+    x = 0.5 * L * (nodes + 1.0)
+    wq = 0.5 * L * weights
+    psi = m.shape(x)[1:]
+    psi2 = m.shape(x, 2)[1:]
+    beam_inertia = rhoA * ((R + L) ** 3 - R**3) / 3.0
+    hub = params.hub_inertia + (_other(params, "motor_inertia") if include_motor_inertia else 0)
+    J = np.zeros((n + 1, n + 1))
+    J[0, 0] = hub + beam_inertia                                      # I_tot, eq. 23
+    J[0, 1:] = J[1:, 0] = rhoA * (psi * (R + x)) @ wq                 # flexible momentum
+    # Orthogonality (eq. 19) makes the modal blocks diagonal; quadrature leaves ~1e-15 off it.
+    J[1:, 1:] = np.diag(rhoA * (psi**2) @ wq)
+    K = np.zeros_like(J)
+    K[1:, 1:] = np.diag(EI * (psi2**2) @ wq)                          # eq. 25
+    C = np.zeros_like(J)
+    C[0, 0] = (_other(params, "motor_torque_constant") * _other(params, "back_emf_constant")
+               + _other(params, "viscous_friction"))                  # eq. 24
+    omega = np.sqrt(np.diag(K)[1:] / np.diag(J)[1:])                  # eq. 20
+    C[1:, 1:] = np.diag(2 * zeta * omega * np.diag(J)[1:])
+    ends = _patch_ends(_other_list(params, "pzt_positions"), _other(params, "pzt_patch_length"),
+                       L)
+    k_pzt = _other(params, "pzt_moment_per_volt")
+    F = np.zeros((n + 1, 2 + len(ends)))
+    F[0, 0] = params.amp_motor_gain_nm_per_v                           # k_motor k_amp
+    for j, (a, b) in enumerate(ends):
+        F[1:, 1 + j] = k_pzt * (m.shape([a], 1)[1:, 0] - m.shape([b], 1)[1:, 0])  # eq. 26
+    F[0, -1] = R + L                                                  # tip force: its moment
+    F[1:, -1] = 1.0                                                   # ψ_i(l) = 1
+    gauges = tuple(params.gauge_positions)
+    strain_rows = 0.5 * params.thickness * m.shape(np.array(gauges), 2)[1:].T
+    Jinv = np.linalg.inv(J)
+    nz = n + 1
+    A = np.block([[np.zeros((nz, nz)), np.eye(nz)], [-Jinv @ K, -Jinv @ C]])   # eq. 27
+    B = np.vstack([np.zeros((nz, F.shape[1])), Jinv @ F])
+    Cout = np.zeros((4 + len(gauges), 2 * nz))
+    Cout[0, 0] = 1.0
+    Cout[1, nz] = 1.0
+    Cout[2, 1:nz] = 1.0
+    Cout[3, 0] = 1.0
+    Cout[3, 1:nz] = 1.0 / (R + L)
+    Cout[4:, 1:nz] = strain_rows
+    states = (["theta"] + [f"q{i}" for i in range(1, n + 1)] + ["theta_dot"]
+              + [f"q{i}_dot" for i in range(1, n + 1)])
+    inputs = ["motor"] + [f"pzt{j + 1}" for j in range(len(ends))] + ["tip_force"]
+    outputs = (["hub_angle", "hub_rate", "tip_deflection", "tip_angle"]
+               + [f"strain{g + 1}" for g in range(len(gauges))])
+    sys = ct.ss(A, B, Cout, np.zeros((Cout.shape[0], B.shape[1])), states=states,
+                inputs=inputs, outputs=outputs, name=f"rpi_pzt_{n}modes")
+    for arr in (J, C, K, F, strain_rows):
+        arr.setflags(write=False)
+    return PztModel(params=params, n_modes=n, J=J, C=C, K=K, F=F, pzt_ends=ends,
+                    gauge_positions=gauges, strain_rows=strain_rows, tip_arm_m=R + L, sys=sys)
+
+
+def _other_list(params: Testbed, key: str) -> tuple[float, ...]:
+    try:
+        return tuple(float(v) for v in params.other[key].value)
+    except KeyError:
+        raise ValueError(f"testbed {params.name!r} has no [other] {key}") from None
+
+
+# --- LQR (eq. 28) -----------------------------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class LqrDesign:
+    """An LQR design on a :class:`PztModel` (eq. 28 of the drive-train paper).
+
+    ``K`` maps the state to the used inputs (``inputs``: motor, or motor and the PZT pairs);
+    ``closed_loop`` is A − B K with the tip-force disturbance input kept; ``poles`` its
+    eigenvalues; ``freq_hz`` and ``damping_ratio`` of its oscillatory poles (ascending)."""
+
+    model: PztModel
+    use_pzt: bool
+    Q: np.ndarray
+    R: np.ndarray
+    K: np.ndarray
+    poles: np.ndarray
+    closed_loop: ct.StateSpace = field(repr=False)
+
+    @property
+    def inputs(self) -> list[str]:
+        return ["motor"] + ([f"pzt{j + 1}" for j in range(len(self.model.pzt_ends))]
+                            if self.use_pzt else [])
+
+    @property
+    def freq_hz(self) -> np.ndarray:
+        p = self.poles[self.poles.imag > 1e-9]
+        return np.sort(np.abs(p)) / (2 * np.pi)
+
+    @property
+    def damping_ratio(self) -> np.ndarray:
+        p = self.poles[self.poles.imag > 1e-9]
+        p = p[np.argsort(np.abs(p))]
+        return -p.real / np.abs(p)
+
+
+def lqr_weights(model: PztModel, modal_weight: float = 1.0, pzt_weight: float = 1.0,
+                use_pzt: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Diagonal Q and R of eq. 28 (Bryson scales, data/rpi_pzt1994.toml [other]).
+
+    Q = diag(1/θ_s², modal_weight/q_s² per mode, 0 per rate); R = diag(1/V_m², and
+    pzt_weight/V_p² per PZT pair if ``use_pzt``): ``modal_weight`` > 1 asks for less vibration,
+    ``pzt_weight`` > 1 makes PZT volts dearer."""
+    for name, v in (("modal_weight", modal_weight), ("pzt_weight", pzt_weight)):
+        if not np.isfinite(v) or v <= 0:
+            raise ValueError(f"{name} = {v!r}: must be a positive number")
+    p = model.params
+    n = model.n_modes
+    q = np.concatenate([[1.0 / _other(p, "lqr_hub_angle_scale") ** 2],
+                        np.full(n, modal_weight / _other(p, "lqr_modal_scale") ** 2),
+                        np.zeros(n + 1)])
+    r = [1.0 / _other(p, "command_voltage_max") ** 2]
+    if use_pzt:
+        r += [pzt_weight / _other(p, "pzt_voltage_limit") ** 2] * len(model.pzt_ends)
+    return np.diag(q), np.diag(r)
+
+
+def lqr_design(model: PztModel, modal_weight: float = 1.0, pzt_weight: float = 1.0,
+               use_pzt: bool = True) -> LqrDesign:
+    """LQR of eq. 28 by :func:`control.lqr` on the coupled model, with or without the PZTs."""
+    Q, R = lqr_weights(model, modal_weight, pzt_weight, use_pzt)
+    n_in = 1 + (len(model.pzt_ends) if use_pzt else 0)
+    A = model.sys.A
+    B = model.sys.B[:, :n_in]
+    K, _, poles = ct.lqr(A, B, Q, R)
+    K = np.asarray(K)
+    Acl = A - B @ K
+    cl = ct.ss(Acl, model.sys.B[:, -1:], model.sys.C, np.zeros((model.sys.C.shape[0], 1)),
+               states=model.sys.state_labels, inputs=["tip_force"],
+               outputs=model.sys.output_labels, name="lqr_closed_loop")
+    return LqrDesign(model=model, use_pzt=use_pzt, Q=Q, R=R, K=K, poles=np.asarray(poles),
+                     closed_loop=cl)
+
+
+# --- disturbance responses (Figs 4-7) ---------------------------------------------------------
+
+#: Disturbance shapes of Figs 4–7 of the drive-train paper.
+DISTURBANCES = ("step", "sine", "square", "step+sine")
+
+
+def disturbance_signal(kind: str, t, amplitude_n: float, freq_hz: float) -> np.ndarray:
+    """A tip-force disturbance [N]: ``step``, ``sine``, ``square`` or ``step+sine`` (Fig. 7:
+    a steady load plus a periodic one, each of ``amplitude_n``)."""
+    t = np.asarray(t, dtype=float)
+    if kind not in DISTURBANCES:
+        raise ValueError(f"disturbance = {kind!r}: choose one of {DISTURBANCES}")
+    if not np.isfinite(freq_hz) or freq_hz <= 0:
+        raise ValueError(f"freq_hz = {freq_hz!r} Hz: must be positive")
+    sine = np.sin(2 * np.pi * freq_hz * t)
+    return amplitude_n * {"step": np.ones_like(t), "sine": sine,
+                          "square": np.where(sine >= 0, 1.0, -1.0),
+                          "step+sine": 1.0 + sine}[kind]
+
+
+@dataclass(frozen=True)
+class LinearResponse:
+    """A linear closed-loop response: time [s], tip deflection [m], strain at x_1, the
+    inputs (volts, columns as ``LqrDesign.inputs``)."""
+
+    t: np.ndarray
+    tip_m: np.ndarray
+    strain1: np.ndarray
+    volts: np.ndarray
+
+
+def linear_response(design: LqrDesign, disturbance: np.ndarray, dt: float) -> LinearResponse:
+    """Simulate the LQR loop from rest under a tip-force ``disturbance`` sampled every ``dt``
+    [s] (zero-order hold, exact discretisation).
+
+    The response is the discrete convolution of the disturbance with the loop's pulse
+    response C Φᵏ Γ, formed from the eigen-decomposition of Φ: a few matrix products instead
+    of a time-step loop, so a slider can redesign and re-simulate within its budget."""
+    d = np.asarray(disturbance, dtype=float)
+    if d.ndim != 1 or d.size < 2:
+        raise ValueError(f"disturbance: need a 1-D array of ≥ 2 samples, got shape {d.shape}")
+    if not np.isfinite(dt) or dt <= 0:
+        raise ValueError(f"dt = {dt!r} s: must be positive")
+    A = np.asarray(design.closed_loop.A)
+    b = np.asarray(design.closed_loop.B)[:, 0]
+    n = A.shape[0]
+    aug = np.zeros((n + 1, n + 1))
+    aug[:n, :n], aug[:n, n] = A * dt, b * dt
+    E = expm(aug)
+    Phi, Gam = E[:n, :n], E[:n, n]
+    nm = design.model.n_modes
+    C = np.zeros((2 + design.K.shape[0], n))
+    C[0, 1:nm + 1] = 1.0                                   # tip deflection w(l) = Σ q_i
+    C[1, 1:nm + 1] = design.model.strain_rows[0]           # strain at x_1
+    C[2:] = -design.K                                      # the commands u = −K x
+    lam, V = np.linalg.eig(Phi)
+    N = d.size
+    if np.linalg.cond(V) < 1e8:
+        w = np.linalg.solve(V, Gam.astype(complex))
+        powers = lam[None, :] ** np.arange(N - 1)[:, None]            # (N−1, n)
+        H = ((powers * w[None, :]) @ (C @ V).T).real                  # pulse response
+        y = np.zeros((N, C.shape[0]))
+        y[1:] = fftconvolve(H, d[:, None], axes=0)[:N - 1]
+    else:                                                  # defective: step it plainly
+        x = np.zeros(n)
+        y = np.zeros((N, C.shape[0]))
+        for k in range(N - 1):
+            x = Phi @ x + Gam * d[k]
+            y[k + 1] = C @ x
+    return LinearResponse(t=np.arange(N) * dt, tip_m=y[:, 0], strain1=y[:, 1],
+                          volts=y[:, 2:])

@@ -1,0 +1,91 @@
+"""Chapter 10: its self-checks and the two explorers' callbacks (set a control, read the
+series' data)."""
+import numpy as np
+import pytest
+
+import beamlab
+from beamlab import drivetrain as dt
+from beamlab import pzt
+from beamlab.exercises import ch10
+from beamlab.interactive.pzt import (DISTURBANCE_N, LqrExplorer, SlewExplorer, lqr_view_data)
+
+P = beamlab.testbed("rpi_pzt1994")
+
+
+def test_check_table1_site():
+    x = np.linspace(0, P.length, 20001)
+    e = np.abs(pzt.superposed_strain(P, 3, x))
+    i = np.nonzero((e[1:-1] > e[:-2]) & (e[1:-1] >= e[2:]))[0][0] + 1
+    assert ch10.check_table1_site(100 * x[i]).ok is True
+    assert ch10.check_table1_site(...).ok is None
+    wrong = ch10.check_table1_site(50.0)
+    assert wrong.ok is False and "too large" in wrong.message
+
+
+def test_check_table_b_thickness():
+    f_c = pzt.clamped_free_modes(P, 1).freq_hz[1]
+    t_needed = P.thickness * 89.6 / f_c
+    assert ch10.check_table_b_thickness(t_needed).ok is True
+    sq = ch10.check_table_b_thickness(P.thickness * (89.6 / f_c) ** 2)
+    assert sq.ok is False and "square" in sq.message
+
+
+def test_check_stuck_error_and_torsional_frequency():
+    o = P.other
+    band = o["static_friction"].value / (P.amp_motor_gain_nm_per_v
+                                         * o["pd_proportional_gain"].value)
+    assert ch10.check_stuck_error(band).ok is True
+    dyn = ch10.check_stuck_error(band * o["dynamic_friction"].value / o["static_friction"].value)
+    assert dyn.ok is False and "dynamic" in dyn.message
+    i_tot = P.hub_inertia + P.mass_per_length * ((0.05715 + P.length) ** 3 - 0.05715**3) / 3
+    f = np.sqrt(1 / o["compliance"].value / i_tot) / (2 * np.pi)
+    assert ch10.check_torsional_frequency(f).ok is True
+    assert "rad/s" in ch10.check_torsional_frequency(2 * np.pi * f).message
+    # The locked-motor torsional mode of the simulation model lies near this rigid estimate.
+    lin = dt.linear_matrices(P, dt.DriveTrainOptions(compliance_rad_per_nm=o["compliance"].value,
+                                                     motor_locked=True))
+    w2 = np.sort(np.linalg.eigvals(np.linalg.solve(lin.M, lin.K0 + lin.k * lin.Ks)).real)
+    f_sim = np.sqrt(w2[w2 > 1e-6]) / (2 * np.pi)
+    assert np.min(np.abs(f_sim - f)) / f < 0.1
+
+
+def test_lqr_explorer_moves():
+    """Each control changes the plotted data; the PZT curve is the with-PZT design's response."""
+    e = LqrExplorer(P)
+    w = e.widget
+    before = list(w.series["with"]["y"])
+    w.set_value("pzt_weight", 0.05)
+    assert w.series["with"]["y"] != before
+    view = lqr_view_data(P, 1.0, 0.05, "step", 10.0)
+    np.testing.assert_allclose(w.series["with"]["y"], 1e3 * view.with_pzt.tip_m[::2], rtol=1e-5,
+                               atol=1e-9)
+    without = list(w.series["without"]["y"])
+    w.set_value("modal_weight", 10.0)
+    assert w.series["without"]["y"] != without
+    w.set_value("disturbance", "square")
+    y = np.array(w.series["with"]["y"], dtype=float)
+    assert np.any(y < 0) and np.any(y > 0)
+    w.set_value("freq_hz", 2.5)
+    assert "2.5 Hz" in w.titles["0"] and w.status == ""
+    assert f"{DISTURBANCE_N:g} N" in w.titles["0"]
+    # Cheaper PZT volts damp mode 2 more (the damping ratios are in the text).
+    assert "→" in w.text
+    with pytest.raises(ValueError, match="pzt_weight"):
+        lqr_view_data(P, 1.0, 1e4, "step", 1.0)
+
+
+def test_slew_explorer_cases():
+    """The drop-down switches between the precomputed cases; stiction leaves the largest
+    steady-state error; the PZT loop lowers the residual strain in every case."""
+    s = SlewExplorer(P)
+    w = s.widget
+    finals = {}
+    for case in dt.CASES:
+        w.set_value("case", case)
+        assert w.status == ""
+        err_with = np.array(w.series["tip_with"]["y"], dtype=float)   # 90° − end-tip angle
+        finals[case] = err_with[-1]
+        v = s.views[case]
+        assert v.summary[True]["residual_rms_ue"] < v.summary[False]["residual_rms_ue"]
+    assert finals["stiction"] > finals["none"] > 0
+    assert s.update("gears")["status"].startswith("unknown")
