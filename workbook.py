@@ -266,6 +266,9 @@ def test_environment(home):
         MPLBACKEND="Agg",
         PYTHONDONTWRITEBYTECODE="1",
     )
+    # As for `open`: one BLAS thread per kernel, so that the suite, its kernels and the
+    # browser test do not oversubscribe a small machine's cores.
+    env.setdefault("OPENBLAS_NUM_THREADS", "1")
     write_test_kernelspec(env["JUPYTER_PATH"])
     return env
 

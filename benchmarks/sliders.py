@@ -42,7 +42,12 @@ FIGURES = {
     "03_sensors_positive_realness.ipynb": ["beamlab.interactive.sensors:GaugeExplorer"],
     "05_hub_pd_root_locus.ipynb": ["beamlab.interactive.pd:HubPDExplorer"],
     "06_spr_weighting.ipynb": ["beamlab.interactive.spr:SPRExplorer"],
+    "04_identification.ipynb": ["beamlab.interactive.identification:IdentificationExplorer"],
     "07_observers.ipynb": ["beamlab.interactive.observers:ObserverExplorer"],
+    "08_step_responses.ipynb": ["beamlab.interactive.steps:StepExplorer"],
+    "09_fibre_phase_compensation.ipynb": ["beamlab.interactive.fibre:SlewExplorer@vt_fiber1989"],
+    "10_pzt_lqr_drivetrain.ipynb": ["beamlab.interactive.pzt:LqrExplorer@rpi_pzt1994",
+                                    "beamlab.interactive.pzt:SlewExplorer@rpi_pzt1994"],
 }
 
 BASELINE_CELL = '''\
