@@ -32,7 +32,7 @@ Model (the choices are stated once; see ``data/rpi_pzt1994.toml`` [other]):
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np

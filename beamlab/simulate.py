@@ -258,6 +258,19 @@ def discretise_controller(observer, K, C_spr=None, fs: float = 500.0) -> ct.Stat
     return ct.c2d(controller_state_space(observer, K, C_spr), 1.0 / fs, method="tustin")
 
 
+def _sampled_controller(observer, K, C_spr, fs):
+    """The Tustin compensator's matrices and the sensors it reads (which must be among
+    :data:`SENSORS`, the ones the simulations provide)."""
+    ctrl = discretise_controller(observer, K, C_spr, fs)
+    sensors = list(ctrl.input_labels[1:])
+    unknown = [s for s in sensors if s not in SENSORS]
+    if unknown:
+        raise ValueError(f"the observer reads {unknown}; the simulation provides "
+                         f"{', '.join(SENSORS)}")
+    Ad, Bd, Cd, Dd = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
+    return Ad, Bd, Cd, Dd, sensors
+
+
 def design_gains(params: Testbed, design_modes: int, controller: str = "pd") -> tuple[np.ndarray, np.ndarray | None]:
     """(K_pd, C_spr) on the design model: Table 4.1's PD row (eq. 4.25) and, for
     ``controller="pd+spr"``, the coupled SPR row with Table 4.3's weights (eqs 4.38–4.40).
@@ -385,13 +398,7 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
     Phi, Gam = exact_zoh(A, B, dt)
     gam = Gam[:, 0]
     if observer is not None:
-        ctrl = discretise_controller(observer, K, C_spr, fs)
-        sensors = list(ctrl.input_labels[1:])
-        unknown = [s for s in sensors if s not in SENSORS]
-        if unknown:
-            raise ValueError(f"the observer reads {unknown}; simulate_step provides "
-                             f"{', '.join(SENSORS)}")
-        Ad, Bd, Cd, Dd = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
+        Ad, Bd, Cd, Dd, sensors = _sampled_controller(observer, K, C_spr, fs)
         rows = [SENSORS.index(s) for s in sensors]
         w = np.zeros(Ad.shape[0])
 
@@ -668,13 +675,7 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
                     b0=abs(B[1, 0]), quant=c.options.quantise, noise=c.options.sensor_noise,
                     seed=c.options.seed)
         if c.observer is not None:
-            ctrl = discretise_controller(c.observer, K, C_spr, fs)
-            sensors = list(ctrl.input_labels[1:])
-            unknown = [s for s in sensors if s not in SENSORS]
-            if unknown:
-                raise ValueError(f"the observer reads {unknown}; simulate_steps provides "
-                                 f"{', '.join(SENSORS)}")
-            Ad, Bd, Cd, Dd = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
+            Ad, Bd, Cd, Dd, sensors = _sampled_controller(c.observer, K, C_spr, fs)
             # Inputs reordered to [r, hub_angle, gauge0]; a sensor it does not read gets zeros.
             cols = [0] + [1 + SENSORS.index(s) for s in sensors]
             Bfull, Dfull = np.zeros((Ad.shape[0], 3)), np.zeros((1, 3))

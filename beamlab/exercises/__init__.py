@@ -94,7 +94,7 @@ def _slips(unit: str) -> list[tuple[float, str]]:
 
 
 def check_number(exercise: str, answer, expected: float, *, unit: str = "", rtol: float = 1e-3,
-                 atol: float = 0.0, hint: str = "") -> CheckResult:
+                 atol: float = 0.0, hint: str = "", mistakes=()) -> CheckResult:
     """Compare a numeric answer with the expected value and explain a near miss.
 
     Parameters
@@ -109,6 +109,10 @@ def check_number(exercise: str, answer, expected: float, *, unit: str = "", rtol
         The expected unit ("Hz", "rad/s", "m", "mm", "deg", "rad", …), used to recognise slips.
     rtol, atol : float
         Accepted relative and absolute deviation.
+    mistakes : sequence of (value, message) or (value, message, rtol)
+        Specific wrong answers this exercise invites (the printed value where the chapter
+        shows it is wrong, the uncorrected fit, …), each recognised within its ``rtol``
+        (default: the check's) and explained by its message before the generic slips.
     """
     if not_done(answer):
         return pending(exercise, hint)
@@ -128,6 +132,9 @@ def check_number(exercise: str, answer, expected: float, *, unit: str = "", rtol
     tol = max(atol, rtol * abs(expected))
     if abs(value - expected) <= tol:
         return CheckResult(exercise, True, f"{value:.6g}{u} is right (expected {expected:.6g}{u}).")
+    for wrong, meaning, *tol in mistakes:
+        if near(value, wrong, tol[0] if tol else rtol):
+            return CheckResult(exercise, False, f"{value:.6g}{u}: {meaning}", hint)
     if expected != 0:
         for factor, meaning in _slips(unit):
             if abs(value - factor * expected) <= max(atol, rtol * abs(factor * expected)):

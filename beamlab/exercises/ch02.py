@@ -6,7 +6,7 @@ from scipy.optimize import brentq
 
 from ..beam import modes
 from ..params import testbed
-from . import CheckResult, check_number, near
+from . import CheckResult, check_number
 
 __all__ = ["check_clamped_root", "check_heavier_hub", "check_node_position",
            "check_plain_inner_product"]
@@ -20,13 +20,11 @@ def check_clamped_root(kl) -> CheckResult:
     """Exercise 2.1: the first root k_1 L of the clamped-free equation 1 + cos kL cosh kL = 0."""
     expected = brentq(lambda z: 1 + np.cos(z) * np.cosh(z), 1.0, 3.0, xtol=1e-14)
     pinned = brentq(lambda z: np.tan(z) - np.tanh(z), 3.5, 4.5, xtol=1e-14)
-    res = check_number("Exercise 2.1", kl, expected, rtol=1e-6,
-                       hint="bracket the first sign change of 1 + cos(z) cosh(z) between 1 and "
-                            "3 and use scipy.optimize.brentq; the answer is k L, no units.")
-    if res.ok is False and near(kl, pinned):
-        return CheckResult(res.exercise, False, f"{float(kl):.6g} is the pinned-free root "
-                           "(tan kL = tanh kL), not the clamped-free one.", res.hint)
-    return res
+    return check_number("Exercise 2.1", kl, expected, rtol=1e-6,
+                        hint="bracket the first sign change of 1 + cos(z) cosh(z) between 1 "
+                             "and 3 and use scipy.optimize.brentq; the answer is k L, no units.",
+                        mistakes=[(pinned, "the pinned-free root (tan kL = tanh kL), not the "
+                                           "clamped-free one.", 1e-4)])
 
 
 
@@ -35,13 +33,11 @@ def check_heavier_hub(freq_hz) -> CheckResult:
     p = _thesis()
     expected = float(modes(p.replace(hub_inertia=2 * p.hub_inertia), 1).freq_hz[1])
     unchanged = float(modes(p, 1).freq_hz[1])
-    res = check_number("Exercise 2.2", freq_hz, expected, unit="Hz", rtol=1e-4,
-                       hint="p.replace(hub_inertia=2 * p.hub_inertia) gives the modified "
-                            "testbed; beamlab.modes(...).freq_hz[1] is mode 1 in Hz.")
-    if res.ok is False and near(freq_hz, unchanged):
-        return CheckResult(res.exercise, False, "that is the frequency with the original hub: "
-                           "did you forget to change the hub inertia?", res.hint)
-    return res
+    return check_number("Exercise 2.2", freq_hz, expected, unit="Hz", rtol=1e-4,
+                        hint="p.replace(hub_inertia=2 * p.hub_inertia) gives the modified "
+                             "testbed; beamlab.modes(...).freq_hz[1] is mode 1 in Hz.",
+                        mistakes=[(unchanged, "that is the frequency with the original hub: "
+                                              "did you forget to change the hub inertia?")])
 
 
 def check_node_position(x_node_m) -> CheckResult:

@@ -30,14 +30,11 @@ def check_one_percent_slope(slope_rad) -> CheckResult:
     the exact relation (3.47) by 1 %."""
     expected = brentq(lambda s: linear_strain_relative_error(s) - 0.01, 0.0, 1.0, xtol=1e-14)
     series = math.sqrt(0.01 / 1.5)          # the first-order estimate (3/2) w'² = 1 %
-    res = check_number("Exercise 3.1", slope_rad, expected, unit="rad", rtol=1e-4,
-                       hint="solve (1 + w'²)^(3/2) − 1 = 0.01 for w' (brentq between 0 and 1, "
-                            "or invert it by hand); the answer is in radians.")
-    if res.ok is False and near(slope_rad, series, 1e-4):
-        return CheckResult(res.exercise, False, f"{float(slope_rad):.6g} rad is the small-slope "
-                           "estimate from (3/2)w'² = 0.01; solve the exact relation instead.",
-                           res.hint)
-    return res
+    return check_number("Exercise 3.1", slope_rad, expected, unit="rad", rtol=1e-4,
+                        hint="solve (1 + w'²)^(3/2) − 1 = 0.01 for w' (brentq between 0 and 1, "
+                             "or invert it by hand); the answer is in radians.",
+                        mistakes=[(series, "the small-slope estimate from (3/2)w'² = 0.01; "
+                                           "solve the exact relation instead.")])
 
 
 

@@ -28,17 +28,14 @@ def check_crest_factor(crest) -> CheckResult:
     """Exercise 4.1: the crest factor of the crest-minimised multisine's command (one period)."""
     expected = ident.crest_factor(_one_period(_lab().multisine_crest))
     random_cf = ident.crest_factor(_one_period(_lab().multisine_random))
-    res = check_number("Exercise 4.1", crest, expected, rtol=1e-3,
-                       hint="lab.multisine_crest.signal('command') is the command; take its "
-                            "first period_samples samples and divide max|u| by the RMS "
-                            "(or call identification.crest_factor).")
-    if res.ok is False and near(crest, random_cf, 1e-3):
-        return CheckResult(res.exercise, False, f"{float(crest):.4g} is the random-phase "
-                           "multisine's crest factor: use lab.multisine_crest.", res.hint)
-    if res.ok is False and near(crest, 1 / expected, 1e-3):
-        return CheckResult(res.exercise, False, "that is RMS over peak: the crest factor is "
-                           "peak over RMS (≥ 1).", res.hint)
-    return res
+    return check_number("Exercise 4.1", crest, expected, rtol=1e-3,
+                        hint="lab.multisine_crest.signal('command') is the command; take its "
+                             "first period_samples samples and divide max|u| by the RMS "
+                             "(or call identification.crest_factor).",
+                        mistakes=[(random_cf, "the random-phase multisine's crest factor: use "
+                                              "lab.multisine_crest."),
+                                  (1 / expected, "that is RMS over peak: the crest factor is "
+                                                 "peak over RMS (≥ 1).")])
 
 
 def check_decay_time_constant(tau_s) -> CheckResult:
@@ -47,16 +44,12 @@ def check_decay_time_constant(tau_s) -> CheckResult:
     zeta, f = t.value("mode", 3, "zeta"), t.value("mode", 3, "f_meas_hz")
     expected = 1.0 / (zeta * 2 * math.pi * f)
     printed = t.value("mode", 3, "tau_s")
-    res = check_number("Exercise 4.2", tau_s, expected, unit="s", rtol=1e-3,
-                       hint="eq. 3.75: 1/τ = ζ ω with ω = 2π f in rad/s.")
-    if res.ok is False and near(tau_s, printed, 1e-3):
-        return CheckResult(res.exercise, False, f"{printed:g} s is the τ_3 Table 3.1 prints; "
-                           "compute it from ζ_3 and f_3 instead (they disagree: that is the "
-                           "point).", res.hint)
-    if res.ok is False and near(tau_s, 2 * math.pi * expected, 1e-3):
-        return CheckResult(res.exercise, False, "that uses f in Hz where ω in rad/s belongs "
-                           "(multiply f by 2π).", res.hint)
-    return res
+    return check_number("Exercise 4.2", tau_s, expected, unit="s", rtol=1e-3,
+                        hint="eq. 3.75: 1/τ = ζ ω with ω = 2π f in rad/s.",
+                        mistakes=[(printed, "the τ_3 Table 3.1 prints; compute it from ζ_3 and "
+                                            "f_3 instead (they disagree: that is the point)."),
+                                  (2 * math.pi * expected, "that uses f in Hz where ω in rad/s "
+                                                           "belongs (multiply f by 2π).")])
 
 
 def check_mode2_damping(zeta) -> CheckResult:
@@ -66,15 +59,12 @@ def check_mode2_damping(zeta) -> CheckResult:
             float(rec.meta["dwell_freq_hz"]))
     expected = ident.decay_envelope(*args, bandpass=True, coulomb=True).damping_ratio
     plain = ident.decay_envelope(*args, bandpass=True, coulomb=False).damping_ratio
-    res = check_number("Exercise 4.3", zeta, expected, rtol=2e-3,
-                       hint="identification.decay_envelope(rec.t_s, rec.signal('gauge0'), "
-                            "t_off, f_dwell, bandpass=True, coulomb=True).damping_ratio with "
-                            "rec = lab.dwell[1] and its meta values.")
-    if res.ok is False and near(zeta, plain, 2e-3):
-        return CheckResult(res.exercise, False, f"{float(zeta):.4g} is the plain exponential "
-                           "fit: it reads the hub friction as damping. Use coulomb=True.",
-                           res.hint)
-    return res
+    return check_number("Exercise 4.3", zeta, expected, rtol=2e-3,
+                        hint="identification.decay_envelope(rec.t_s, rec.signal('gauge0'), "
+                             "t_off, f_dwell, bandpass=True, coulomb=True).damping_ratio with "
+                             "rec = lab.dwell[1] and its meta values.",
+                        mistakes=[(plain, "the plain exponential fit: it reads the hub friction "
+                                          "as damping. Use coulomb=True.")])
 
 
 def check_mode5_frequency(freq_hz) -> CheckResult:

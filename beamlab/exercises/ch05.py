@@ -42,13 +42,11 @@ def check_minimum_omega_r(omega_rad_s) -> CheckResult:
     """Exercise 5.1: the smallest useful ω_r of the design family [rad/s] (eq. 4.23, ζ_r = 1)."""
     _, rigid = _setup()
     expected = minimum_omega_r(rigid, 1.0)
-    res = check_number("Exercise 5.1", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
-                       hint="d_i = (2 ζ_r ω_r − b)/a must not be negative (eq. 4.20); b is the "
-                            "rigid-body pole 1/τ_0, rigid_body_plant(sys).b.")
-    if res.ok is False and near(omega_rad_s, rigid.b, rtol=2e-3):
-        return CheckResult(res.exercise, False, "that is b = 1/τ_0 itself: d = 0 where "
-                           "2 ζ_r ω_r = b, so divide by 2 ζ_r.", res.hint)
-    return res
+    return check_number("Exercise 5.1", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
+                        hint="d_i = (2 ζ_r ω_r − b)/a must not be negative (eq. 4.20); b is "
+                             "the rigid-body pole 1/τ_0, rigid_body_plant(sys).b.",
+                        mistakes=[(rigid.b, "that is b = 1/τ_0 itself: d = 0 where "
+                                            "2 ζ_r ω_r = b, so divide by 2 ζ_r.", 2e-3)])
 
 
 def check_design_omega_r(omega_rad_s) -> CheckResult:
@@ -56,13 +54,11 @@ def check_design_omega_r(omega_rad_s) -> CheckResult:
     _, rigid = _setup()
     p, d = table4_1_gains()
     expected = rigid_body_design(rigid, p, d).omega_r_rad_s
-    res = check_number("Exercise 5.2", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
-                       hint="eq. 4.16 says ω_r² = a p; a is rigid_body_plant(sys).a and p is "
-                            "Table 4.1's (table4_1_gains()).")
-    if res.ok is False and near(omega_rad_s, np.sqrt(p / rigid.a), rtol=2e-3):
-        return CheckResult(res.exercise, False, "that is √(p/a): eq. 4.16 is ω_r² = a·p.",
-                           res.hint)
-    return res
+    return check_number("Exercise 5.2", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
+                        hint="eq. 4.16 says ω_r² = a p; a is rigid_body_plant(sys).a and p is "
+                             "Table 4.1's (table4_1_gains()).",
+                        mistakes=[(np.sqrt(p / rigid.a), "that is √(p/a): eq. 4.16 is "
+                                                         "ω_r² = a·p.", 2e-3)])
 
 
 def check_slowest_time_constant(tau_s) -> CheckResult:

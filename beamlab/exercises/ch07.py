@@ -20,14 +20,12 @@ def check_reduced_order_states(n_states) -> CheckResult:
     """Exercise 7.1: how many states the reduced-order observer of eqs 4.67–4.70 has (k_1 = 3)."""
     full = 2 * (K1 + 1)
     expected = full - len(SENSORS)
-    res = check_number("Exercise 7.1", n_states, expected, rtol=0, atol=0.01,
-                       hint="the design model has 2(k₁ + 1) states; each independent sensor "
-                            "gives one of them (a combination) directly, eq. 4.68.")
-    if res.ok is False and near(n_states, full):
-        return CheckResult(res.exercise, False, f"{full} is the full-order observer's count: "
-                           "the reduced-order one does not re-estimate what the sensors "
-                           "measure.", res.hint)
-    return res
+    return check_number("Exercise 7.1", n_states, expected, rtol=0, atol=0.01,
+                        hint="the design model has 2(k₁ + 1) states; each independent sensor "
+                             "gives one of them (a combination) directly, eq. 4.68.",
+                        mistakes=[(full, "the full-order observer's count: the reduced-order "
+                                         "one does not re-estimate what the sensors measure.",
+                                   1e-4)])
 
 
 def check_place_distortion(distortion) -> CheckResult:

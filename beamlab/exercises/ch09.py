@@ -2,11 +2,11 @@
 Every expected value is computed here from the parameters and the printed equations."""
 from __future__ import annotations
 
-from .. import fibre
+from .. import fibre, published
 from ..params import testbed
 from ..phase_compensation import (compensator_phase, departure_angles, report_compensator,
                                   report_design, report_factors, report_tf, required_phase)
-from . import CheckResult, check_number, near
+from . import CheckResult, check_number
 
 __all__ = ["check_linear_range", "check_lag_phase", "check_cofs_departure",
            "check_first_pole_compensator_phase"]
@@ -16,25 +16,23 @@ def check_linear_range(delta_gamma_rad) -> CheckResult:
     """Exercise 9.1: the largest fibre phase |ΔΓ| [rad] for which eq. 12's linear
     approximation is within 5 % of the sine."""
     expected = fibre.linear_range(0.05)
-    res = check_number("Exercise 9.1", delta_gamma_rad, expected, unit="rad", rtol=1e-4,
-                       hint="solve 1 - sin(x)/x = 0.05 for x in (0, pi) with "
-                            "scipy.optimize.brentq; the answer is in radians.")
-    if res.ok is False and near(delta_gamma_rad, fibre.linear_range(0.01), 1e-3):
-        return CheckResult(res.exercise, False, "that is the 1 % range; the exercise asks for "
-                           "5 %.", res.hint)
-    return res
+    return check_number("Exercise 9.1", delta_gamma_rad, expected, unit="rad", rtol=1e-4,
+                        hint="solve 1 - sin(x)/x = 0.05 for x in (0, pi) with "
+                             "scipy.optimize.brentq; the answer is in radians.",
+                        mistakes=[(fibre.linear_range(0.01), "that is the 1 % range; the "
+                                                             "exercise asks for 5 %.", 1e-3)])
 
 
 def check_lag_phase(phase_deg) -> CheckResult:
     """Exercise 9.2: arg C_lag(j 1.1) [deg] of App. A eq. 7."""
     expected = float(compensator_phase(report_tf(7), 1.1)[0])
-    res = check_number("Exercise 9.2", phase_deg, expected, unit="deg", rtol=1e-4,
-                       hint="evaluate (s**2 + 6.6*s + 21.6)/(s**2 + 0.44*s + 0.098) at "
-                            "s = 1.1j and take np.degrees(np.angle(...)).")
-    if res.ok is False and near(phase_deg, -140.0, 1e-3):
-        return CheckResult(res.exercise, False, "-140 deg is the report's round number; "
-                           "compute the phase of eq. 7 itself.", res.hint)
-    return res
+    printed = published.load("vt_fiber1989_appA_compensator_phase").value(
+        "quantity", "lag_compensator_phase", "phase_deg")
+    return check_number("Exercise 9.2", phase_deg, expected, unit="deg", rtol=1e-4,
+                        hint="evaluate (s**2 + 6.6*s + 21.6)/(s**2 + 0.44*s + 0.098) at "
+                             "s = 1.1j and take np.degrees(np.angle(...)).",
+                        mistakes=[(printed, "the report's round number; compute the phase of "
+                                            "eq. 7 itself.", 1e-3)])
 
 
 def check_cofs_departure(angle_deg) -> CheckResult:
@@ -42,16 +40,16 @@ def check_cofs_departure(angle_deg) -> CheckResult:
     as printed (positive gain, negative feedback)."""
     k, z, p = report_factors(5)
     expected = float(departure_angles((z, p), 1 if k > 0 else -1).angle_deg[0])
-    res = check_number("Exercise 9.3", angle_deg, expected, unit="deg", atol=0.05,
-                       hint="phi = 180 + sum of angles from the zeros - sum of angles from "
-                            "the other poles, at p_1 = -0.02 + 1.1j; s^3 is three zeros at 0.")
-    if res.ok is False and near(angle_deg, -14.0, 1e-3):
-        return CheckResult(res.exercise, False, "-14 deg is what the report prints; it does "
-                           "not follow from eq. 5. Compute the angles yourself.", res.hint)
-    if res.ok is False and near(angle_deg, float(required_phase(expected)) + 0.0, 1e-3):
-        return CheckResult(res.exercise, False, "that is the phase to add (180 - phi), not "
-                           "the departure angle phi.", res.hint)
-    return res
+    printed = next(float(r["phi_deg"]) for r in
+                   published.load("vt_fiber1989_appA_departure_angles").rows
+                   if r["example"] == "cofs1_mast" and r["mode"] == "1")
+    return check_number("Exercise 9.3", angle_deg, expected, unit="deg", atol=0.05,
+                        hint="phi = 180 + sum of angles from the zeros - sum of angles from "
+                             "the other poles, at p_1 = -0.02 + 1.1j; s^3 is three zeros at 0.",
+                        mistakes=[(printed, "what the report prints; it does not follow from "
+                                            "eq. 5. Compute the angles yourself.", 1e-3),
+                                  (float(required_phase(expected)), "that is the phase to add "
+                                   "(180 - phi), not the departure angle phi.", 1e-3)])
 
 
 def check_first_pole_compensator_phase(phase_deg) -> CheckResult:

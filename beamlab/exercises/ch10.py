@@ -45,14 +45,12 @@ def check_table_b_thickness(thickness_m) -> CheckResult:
     f1 = published.load("rpi_pzt1994_tableB").value("mode", 1, "f_hz")
     imp = table_b_implied(p, f1)
     expected = imp.thickness_needed_m
-    res = check_number("Exercise 10.2", thickness_m, expected, unit="m", rtol=2e-3,
-                       hint="f_1 is proportional to t (eq. 13: sqrt(E I / rho A) = t sqrt(E / "
-                            "12 rho)), so scale 1/8 in by Table B's f_1 over the clamped-free "
-                            "f_1 from Table C.")
-    if res.ok is False and near(thickness_m, p.thickness * imp.factor**2, 2e-3):
-        return CheckResult(res.exercise, False, "that scales t by the square of the frequency "
-                           "ratio: the frequency is linear in t.", res.hint)
-    return res
+    return check_number("Exercise 10.2", thickness_m, expected, unit="m", rtol=2e-3,
+                        hint="f_1 is proportional to t (eq. 13: sqrt(E I / rho A) = t sqrt(E / "
+                             "12 rho)), so scale 1/8 in by Table B's f_1 over the clamped-free "
+                             "f_1 from Table C.",
+                        mistakes=[(p.thickness * imp.factor**2, "that scales t by the square "
+                                   "of the frequency ratio: the frequency is linear in t.")])
 
 
 def check_stuck_error(error_deg) -> CheckResult:
@@ -62,15 +60,13 @@ def check_stuck_error(error_deg) -> CheckResult:
     o = p.other
     expected = float(o["static_friction"].value
                      / (p.amp_motor_gain_nm_per_v * o["pd_proportional_gain"].value))
-    res = check_number("Exercise 10.3", error_deg, expected, unit="deg", rtol=2e-3,
-                       hint="at rest the PD torque is k_motor k_amp k_p e; it must exceed "
-                            "mu_static = 0.11075 N m to move the hub.")
-    if res.ok is False and near(error_deg, float(o["dynamic_friction"].value
-                                                  / (p.amp_motor_gain_nm_per_v
-                                                     * o["pd_proportional_gain"].value)), 2e-3):
-        return CheckResult(res.exercise, False, "that uses the dynamic friction: a hub at rest "
-                           "is held by the static one.", res.hint)
-    return res
+    dynamic = float(o["dynamic_friction"].value
+                    / (p.amp_motor_gain_nm_per_v * o["pd_proportional_gain"].value))
+    return check_number("Exercise 10.3", error_deg, expected, unit="deg", rtol=2e-3,
+                        hint="at rest the PD torque is k_motor k_amp k_p e; it must exceed "
+                             "mu_static (Table A) to move the hub.",
+                        mistakes=[(dynamic, "that uses the dynamic friction: a hub at rest is "
+                                            "held by the static one.")])
 
 
 def check_torsional_frequency(freq_hz) -> CheckResult:
@@ -82,10 +78,9 @@ def check_torsional_frequency(freq_hz) -> CheckResult:
     i_tot = p.hub_inertia + p.mass_per_length * ((R + L) ** 3 - R**3) / 3.0
     k = 1.0 / o["compliance"].value
     expected = float(np.sqrt(k / i_tot) / (2 * np.pi))
-    res = check_number("Exercise 10.4", freq_hz, expected, unit="Hz", rtol=2e-3,
-                       hint="k = 1/compliance in N m/rad; I_tot = I_hub + rho A ((R+l)^3 - "
-                            "R^3)/3; f = sqrt(k / I_tot) / (2 pi).")
-    if res.ok is False and near(freq_hz, float(np.sqrt(k / p.hub_inertia) / (2 * np.pi)), 2e-3):
-        return CheckResult(res.exercise, False, "that leaves out the beam's inertia about the "
-                           "spindle (0.16 kg m^2).", res.hint)
-    return res
+    return check_number("Exercise 10.4", freq_hz, expected, unit="Hz", rtol=2e-3,
+                        hint="k = 1/compliance in N m/rad; I_tot = I_hub + rho A ((R+l)^3 - "
+                             "R^3)/3; f = sqrt(k / I_tot) / (2 pi).",
+                        mistakes=[(float(np.sqrt(k / p.hub_inertia) / (2 * np.pi)),
+                                   "that leaves out the beam's inertia about the spindle "
+                                   "(Table C).")])
