@@ -3,7 +3,6 @@
 nbval cannot see into widget outputs, so the explorer is driven here directly: set a
 control's value, then assert on the data of the series in its figure.
 """
-import time
 
 import numpy as np
 import pytest
@@ -87,16 +86,6 @@ def test_invalid_design_is_status_not_traceback(explorer):
     assert "no observer" in w.status or "closed loop" in w.text
     with pytest.raises(ValueError, match="k2"):
         design_setup(P, 5)
-
-
-def test_kernel_time(explorer):
-    """Each move stays near the 15 ms kernel budget (generous bound for CI machines)."""
-    g = speed_grid()
-    for kind in ("place", "lqe", "reduced"):
-        t = time.perf_counter()
-        for s in g[10:20]:
-            explorer.update(kind, float(s), 1e-4, 2)
-        assert (time.perf_counter() - t) / 10 < 0.05
 
 
 def test_checks():

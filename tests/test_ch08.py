@@ -5,7 +5,6 @@ nbval cannot see into widget outputs, so the explorer is driven here directly: s
 control's value, then assert on the data of the series in its figure.
 """
 import math
-import time
 
 import numpy as np
 import pytest
@@ -55,17 +54,22 @@ def test_closeup_toggle_switches_signal(explorer):
     w.set_value("closeup", "gauge0")
 
 
-def test_cached_moves_are_cheap(explorer):
-    """The constructor prepared the first move of each control from the default: those
-    moves (and the way back) redraw in ≤ 15 ms (40 here: CI machines are slower)."""
+def test_every_setting_is_prepared(explorer, monkeypatch):
+    """The constructor prepared every setting (speed itself is measured in benchmarks/): no
+    move simulates anything, whatever the path through the controls."""
+    from beamlab.interactive import steps
+    assert set(explorer._outputs) == set(steps.settings())
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("a move ran a simulation")
+    monkeypatch.setattr(steps, "simulate_step", refuse)
+    monkeypatch.setattr(steps, "simulate_steps", refuse)
     w = explorer.widget
-    for name, value in (("observer", "reduced"), ("observer", "ideal"), ("quantise", True),
-                        ("quantise", False), ("friction", True), ("friction", False),
-                        ("n_true", 6), ("n_true", 4), ("n_true", 5), ("closeup", "tip"),
-                        ("closeup", "gauge0")):
-        t0 = time.perf_counter()
+    for name, value in (("observer", "lqe"), ("quantise", True), ("friction", True),
+                        ("n_true", 3), ("observer", "place"), ("n_true", 6),
+                        ("closeup", "tip"), ("quantise", False), ("observer", "ideal"),
+                        ("friction", False), ("n_true", 5), ("closeup", "gauge0")):
         w.set_value(name, value)
-        assert (time.perf_counter() - t0) * 1e3 < 40, name
     assert w.status == ""
 
 
