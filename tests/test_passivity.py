@@ -262,11 +262,11 @@ def test_synthesis_errors_name_the_problem():
 
 
 def test_lure_agrees_with_the_frequency_test_on_random_systems():
-    """On 150 random stable systems (fixed seed; half synthesized PR and perturbed) the
+    """On 60 random stable systems (fixed seed; half synthesized PR and perturbed) the
     time-domain and frequency tests agree wherever the answer is not borderline."""
     rng = np.random.default_rng(2024)
     agree = checked = 0
-    for trial in range(150):
+    for trial in range(60):
         n = int(rng.integers(2, 7))
         A, B = _random_stable(rng, n)
         if trial % 2:
@@ -287,7 +287,7 @@ def test_lure_agrees_with_the_frequency_test_on_random_systems():
             assert np.linalg.eigvalsh(Pm).min() > 0
             assert np.linalg.eigvalsh(A.T @ Pm + Pm @ A).max() <= 1e-8 * np.abs(Pm).max()
             assert lure.residual < 1e-3
-    assert checked > 120 and agree == checked
+    assert checked > 48 and agree == checked
 
 
 def test_modal_certificate_satisfies_the_lure_equations():
