@@ -150,11 +150,18 @@ def measure_baseline(page, lab, target: str, moves: int) -> dict:
     out = page.locator(".jp-OutputArea-output .widget-output").first
     out.scroll_into_view_if_needed()
     page.evaluate(ld._ARM_JS)
+    # Start away from the nearer end, so that no key press is lost at a slider's limit
+    # (an integer slider of a few steps, e.g. chapter 4's record length, may start at its
+    # maximum); then back and forth in runs of up to ten.
+    value, lo, hi = (float(handle.get_attribute(a) or "nan")
+                     for a in ("aria-valuenow", "aria-valuemin", "aria-valuemax"))
+    first_right = not (value - lo > hi - value)
     samples = []
     for i in range(moves + 1):
         page.evaluate(_WATCH_IMG_JS, out.element_handle())
         handle.focus()
-        page.keyboard.press("ArrowRight" if (i // 10) % 2 == 0 else "ArrowLeft")
+        right = first_right == ((i // 10) % 2 == 0) if hi - lo >= 10 else first_right == (i % 2 == 0)
+        page.keyboard.press("ArrowRight" if right else "ArrowLeft")
         page.wait_for_function("() => window.__t1 !== null", timeout=20000, polling="raf")
         if i:                                              # the first move is a warm-up
             samples.append(page.evaluate("() => window.__t1 - window.__t0"))
