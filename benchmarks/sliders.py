@@ -46,8 +46,9 @@ FIGURES = {
     "07_observers.ipynb": ["beamlab.interactive.observers:ObserverExplorer"],
     "08_step_responses.ipynb": ["beamlab.interactive.steps:StepExplorer"],
     "09_fibre_phase_compensation.ipynb": ["beamlab.interactive.fibre:SlewExplorer@vt_fiber1989"],
-    "10_pzt_lqr_drivetrain.ipynb": ["beamlab.interactive.pzt:LqrExplorer@rpi_pzt1994",
-                                    "beamlab.interactive.pzt:SlewExplorer@rpi_pzt1994"],
+    # The slew explorer has no slider (one menu), so only the LQR figure gets a baseline;
+    # both figures' controls are measured live.
+    "10_pzt_lqr_drivetrain.ipynb": ["beamlab.interactive.pzt:LqrExplorer@rpi_pzt1994"],
 }
 
 BASELINE_CELL = '''\
