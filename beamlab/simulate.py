@@ -258,6 +258,19 @@ def discretise_controller(observer, K, C_spr=None, fs: float = 500.0) -> ct.Stat
     return ct.c2d(controller_state_space(observer, K, C_spr), 1.0 / fs, method="tustin")
 
 
+def _law(params, design_modes, controller, K=None, C_spr=None):
+    """(K, C_spr, K_pd + C_spr): the given gains or :func:`design_gains`'s, and their sum on
+    the design model's states (the law u = r − (K_pd + C_spr) x̂)."""
+    n1 = 2 * (design_modes + 1)
+    if K is None:
+        K, C_spr = design_gains(params, design_modes, controller)
+    K_tot = np.ravel(np.asarray(K, float)) + (0 if C_spr is None
+                                              else np.ravel(np.asarray(C_spr, float))[:n1])
+    if K_tot.size != n1:
+        raise ValueError(f"K has {K_tot.size} entries; the design model has {n1} states")
+    return K, C_spr, K_tot
+
+
 def _sampled_controller(observer, K, C_spr, fs):
     """The Tustin compensator's matrices and the sensors it reads (which must be among
     :data:`SENSORS`, the ones the simulations provide)."""
@@ -382,12 +395,7 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
         raise ValueError(f"duration_s = {duration_s!r} s: must be positive")
     sys, A, B, C = _true_plant(params, n_true, design_modes, options.conditioner_filter)
     n1 = 2 * (design_modes + 1)
-    if K is None:
-        K, C_spr = design_gains(params, design_modes, controller)
-    K_tot = np.ravel(np.asarray(K, float)) + (0 if C_spr is None
-                                              else np.ravel(np.asarray(C_spr, float))[:n1])
-    if K_tot.size != n1:
-        raise ValueError(f"K has {K_tot.size} entries; the design model has {n1} states")
+    K, C_spr, K_tot = _law(params, design_modes, controller, K, C_spr)
     chain = gain_chain(params)
     step_ad = math.radians(step_deg) * chain.angle_to_ad
     r = _reference(sys, K_tot, step_ad, reference)
@@ -470,12 +478,7 @@ def closed_loop_system(params: Testbed, *, n_true: int, design_modes: int, obser
         _check_observer(observer)
     sys, A, B, C = _true_plant(params, n_true, design_modes, False)
     n1 = 2 * (design_modes + 1)
-    if K is None:
-        K, C_spr = design_gains(params, design_modes, controller)
-    K_tot = np.ravel(np.asarray(K, float)) + (0 if C_spr is None
-                                              else np.ravel(np.asarray(C_spr, float))[:n1])
-    if K_tot.size != n1:
-        raise ValueError(f"K has {K_tot.size} entries; the design model has {n1} states")
+    K, C_spr, K_tot = _law(params, design_modes, controller, K, C_spr)
     n = A.shape[0]
     if observer is None:
         Kx = np.zeros(n)
@@ -516,13 +519,9 @@ def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int,
     if not (math.isfinite(step_deg) and math.isfinite(duration_s) and duration_s > 0):
         raise ValueError(f"step_deg = {step_deg!r} deg, duration_s = {duration_s!r} s: need "
                          "a finite step and a positive duration")
-    if K is None:
-        K, C_spr = design_gains(params, design_modes, controller)
+    K, C_spr, K_tot = _law(params, design_modes, controller, K, C_spr)
     cl = closed_loop_system(params, n_true=n_true, design_modes=design_modes,
                             observer=observer, controller=controller, K=K, C_spr=C_spr)
-    n1 = 2 * (design_modes + 1)
-    K_tot = np.ravel(np.asarray(K, float)) + (0 if C_spr is None
-                                              else np.ravel(np.asarray(C_spr, float))[:n1])
     chain = gain_chain(params)
     step_ad = math.radians(step_deg) * chain.angle_to_ad
     sys = plant(params, int(n_true), units="ad", normalisation="hub_angle", outputs=["hub_angle"])
@@ -666,8 +665,7 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
     for c in cases:
         sys, A, B, C = _true_plant(params, c.n_true, c.design_modes, c.options.conditioner_filter)
         n1 = 2 * (c.design_modes + 1)
-        K, C_spr = design_gains(params, c.design_modes, c.controller)
-        K_tot = np.ravel(K) + (0 if C_spr is None else np.ravel(C_spr)[:n1])
+        K, C_spr, K_tot = _law(params, c.design_modes, c.controller)
         Phi, Gam = exact_zoh(A, B, dt)
         part = dict(Phi=Phi, gam=Gam[:, 0], C=C, r=_reference(sys, K_tot, step_ad, reference),
                     Kx=np.r_[K_tot, np.zeros(A.shape[0] - n1)], ideal=c.observer is None,
