@@ -123,12 +123,12 @@ class LqrExplorer:
         w0 = view.without_pzt
         k = _SHOW
         tpl = self._templates
-        series = {"without": {**tpl["without"], "y": live._numbers(1e3 * w0.tip_m[k])}}
+        series = {"without": live.with_y(tpl["without"], 1e3 * w0.tip_m[k])}
         if view.with_pzt is not None:
             w1 = view.with_pzt
-            series["with"] = {**tpl["with"], "y": live._numbers(1e3 * w1.tip_m[k])}
-            series["v1"] = {**tpl["v1"], "y": live._numbers(w1.volts[k, 1])}
-            series["v2"] = {**tpl["v2"], "y": live._numbers(w1.volts[k, 2])}
+            series["with"] = live.with_y(tpl["with"], 1e3 * w1.tip_m[k])
+            series["v1"] = live.with_y(tpl["v1"], w1.volts[k, 1])
+            series["v2"] = live.with_y(tpl["v2"], w1.volts[k, 2])
             peak = float(np.abs(w1.volts[:, 1:]).max())
             z = ", ".join(f"{a:.3f}→{b:.3f}" for a, b in zip(view.zeta_without, view.zeta_with))
             text = (f"closed-loop damping ratios of the three lowest oscillatory poles, motor "

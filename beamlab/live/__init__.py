@@ -33,7 +33,7 @@ import traitlets
 
 __all__ = ["LiveFigure", "panel", "line", "scatter", "vline", "hline", "band", "hspan",
            "rect", "text", "slider", "logslider", "toggle", "dropdown", "checkbox", "button",
-           "DASHED", "DOTTED", "DASHDOT"]
+           "with_y", "DASHED", "DOTTED", "DASHDOT"]
 
 _HERE = Path(__file__).resolve().parent
 DASHED, DOTTED, DASHDOT = [6, 4], [1.5, 3], [7, 3, 1.5, 3]
@@ -60,6 +60,12 @@ def _series(kind: str, panel: int, **kw) -> dict:
 
 
 # --- series ---------------------------------------------------------------------------------
+
+def with_y(series: dict, y) -> dict:
+    """A copy of ``series`` with new y values (same x, style and panel): for an update that
+    moves only the curve, so the x values are formatted once, in the template."""
+    return {**series, "y": _numbers(y)}
+
 
 def line(x, y, panel: int = 0, color: str = "#222222", width: float = 1.6, dash=None,
          label: str | None = None, marker: str | None = None, size: float | None = None,
