@@ -67,7 +67,8 @@ def _nice(x: float) -> float:
 
 
 def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: float = 0.05,
-                        duration_s: float | None = 3.0, magnify: float | None = None) -> dict:
+                        duration_s: float | None = 3.0, magnify: float | None = None,
+                        colours=None) -> dict:
     """The numbers the animation draws (JSON-ready, rounded to 0.01 mm / 0.1 mm).
 
     Parameters
@@ -83,6 +84,9 @@ def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: f
     magnify : float or None
         Factor on the bending in the plan view; default: the largest bending drawn as 12 % of
         the beam length, rounded to 1-2-5 (the factor is shown in the figure).
+    colours : sequence of str, optional
+        One colour per response, in order (default: the mode colours 1, 2, …); e.g.
+        ``[CONTROLLER_COLOURS["pd"], CONTROLLER_COLOURS["pd+spr"]]`` to match chapter 8.
     """
     if not isinstance(responses, dict) or not responses:
         raise ValueError("responses: give a dict {label: StepResponse}, at least one")
@@ -93,9 +97,11 @@ def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: f
     if magnify is None:
         magnify = _nice(0.12 * params.length / max(peak_mm * 1e-3, 1e-9))
     check_value("magnify", magnify, "positive", "1")
-    colours = (MODE_COLOURS[1], MODE_COLOURS[2], MODE_COLOURS[3], MODE_COLOURS[4])
+    palette = list(colours) if colours is not None else list(MODE_COLOURS[1:])
+    if len(palette) < len(frames):
+        raise ValueError(f"colours: {len(palette)} given for {len(frames)} responses")
     series = []
-    for (label, f), c in zip(frames.items(), colours * 4):
+    for (label, f), c in zip(frames.items(), palette):
         X, Y = f.plan_view(magnify)
         series.append({"label": str(label), "colour": c,
                        "X": np.round(X[:n] * 1e3, 1).tolist(),      # plan view, mm
@@ -111,12 +117,13 @@ def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: f
 
 
 def slew_animation_html(params: Testbed, responses: dict, *, frame_interval_s: float = 0.05,
-                        duration_s: float | None = 3.0, magnify: float | None = None):
+                        duration_s: float | None = 3.0, magnify: float | None = None,
+                        colours=None):
     """The animation of :func:`slew_animation_data` as an ``IPython.display.HTML`` block
     (canvas + JavaScript, no kernel needed; see the module notes). Same parameters."""
     from IPython.display import HTML
     data = slew_animation_data(params, responses, frame_interval_s=frame_interval_s,
-                               duration_s=duration_s, magnify=magnify)
+                               duration_s=duration_s, magnify=magnify, colours=colours)
     payload = json.dumps(data, separators=(",", ":"))
     # The id is a hash of the data, so re-running the cell gives the same output (nbval).
     uid = "beamlab-anim-" + hashlib.sha1(payload.encode()).hexdigest()[:12]

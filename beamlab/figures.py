@@ -18,7 +18,7 @@ from .params import Testbed
 
 __all__ = ["STYLE", "use_style", "style", "new_figure", "plot_mode_shapes",
            "plot_mode_shape_grid", "plot_frequency_sweep", "draw_testbed_diagram",
-           "MODE_COLOURS"]
+           "MODE_COLOURS", "CONTROLLER_COLOURS"]
 
 #: The workbook's matplotlib settings (serif text like a textbook, light grid, no top/right
 #: spines, fixed DPI so saved figures are the same size everywhere).
@@ -44,6 +44,10 @@ STYLE = {
 #: One colour per mode number, the same in every chapter (mode 0 = rigid body).
 MODE_COLOURS = ("#222222", "#1f5fa8", "#c0392b", "#2e8b57", "#8e44ad", "#d68910",
                 "#17a2b8", "#7f8c8d", "#a0522d", "#2c3e50")
+
+
+#: One colour per controller in every step-response figure (chapter 8): PD, PD + SPR.
+CONTROLLER_COLOURS = {"pd": "#d98c1f", "pd+spr": "#1f5fa8"}
 
 
 def use_style() -> None:

@@ -52,3 +52,11 @@ def test_bad_input(runs):
         slew_animation_data(p, rs, magnify=-1.0)
     with pytest.raises(ValueError, match="frame_interval_s"):
         slew_animation_data(p, rs, frame_interval_s=0.0)
+
+
+def test_colours_follow_the_caller(runs):
+    p, rs = runs
+    d = slew_animation_data(p, rs, colours=["#d98c1f", "#1f5fa8"])
+    assert [s["colour"] for s in d["series"]] == ["#d98c1f", "#1f5fa8"]
+    with pytest.raises(ValueError, match="colours: 1 given for 2 responses"):
+        slew_animation_data(p, rs, colours=["#000000"])

@@ -26,6 +26,7 @@ from functools import lru_cache
 import numpy as np
 
 from .. import live
+from ..figures import CONTROLLER_COLOURS
 from ..fidelity.simulation import DESIGN_MODES, RESIDUAL_FROM_S, RESIDUAL_HIGHPASS_HZ
 from ..params import Testbed, testbed
 from ..plant import gain_chain, plant
@@ -56,7 +57,7 @@ DEFAULT_N_TRUE = 5
 STEP_DEG = 45.0
 DURATION_S = 6.0
 
-_COLOURS = {"pd": "#d98c1f", "pd+spr": "#1f5fa8"}
+_COLOURS = CONTROLLER_COLOURS
 _LABELS = {"pd": "PD", "pd+spr": "PD + SPR"}
 # What is sent to the browser: the smooth hub angle and tip every 10th sample (50 Hz), gauge #0
 # every 6th (83 Hz: modes 2-3, 7 and 18 Hz, keep 5+ points a cycle), the close-up every 2nd
