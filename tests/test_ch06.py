@@ -174,3 +174,13 @@ def test_view_data_refuses_bad_input_and_the_widget_shows_it(explorer):
     changes = explorer.update("coupled", "thesis", 1.0, (20, -1.0, 80))
     assert changes["status"].startswith("cannot synthesize") and "alpha[2]" in changes["status"]
     assert changes["series"]["zeta"]["y"] == []
+
+
+def test_checks_explain_the_expected_mistakes():
+    """α_0 divided by 20 and the design model's phase are recognised and explained."""
+    from beamlab import spr
+    from beamlab.exercises import ch06
+    e = spr.infer_alpha0()
+    assert "divided by" in ch06.check_alpha0(e / 20).message
+    ideal = spr.spr_pr_test(spr.thesis_spr_design("coupled"), "design").phase_min_deg
+    assert "design model's phase" in ch06.check_spillover_phase(ideal + 0.3).message

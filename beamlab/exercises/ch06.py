@@ -15,22 +15,16 @@ __all__ = ["check_alpha0", "check_coupled_row", "check_mode3_doubling",
 def check_alpha0(alpha0) -> CheckResult:
     """Exercise 6.1: α_0 that gives mode 2 the damping ratio 0.133 of Table 4.2."""
     expected = spr.infer_alpha0()
-    res = check_number("Exercise 6.1", alpha0, expected, rtol=2e-3,
-                       hint="scale spr.table4_3_weights('coupled', alpha0=1.0) by a trial "
-                            "alpha_0 (.scaled(a)), design with spr.coupled_spr(sys_pd, w), read "
-                            "mode 2's damping from spr.mode_summary(spr.spr_closed_loop(d)) "
-                            "and let scipy.optimize.brentq find where it equals 0.133 (search "
-                            "log10(alpha_0) between -3 and 0).")
-    if res.ok is False:
-        try:
-            value = float(alpha0)
-        except (TypeError, ValueError):
-            return res
-        if value > 0 and abs(value * 20 - expected) < 0.02 * expected:
-            return CheckResult(res.exercise, False, f"{value:.4g} looks like α_0 divided by "
-                               "α_1/α_0 = 20: the weights of Table 4.3 are relative to α_0, "
-                               "which multiplies all of them.", res.hint)
-    return res
+    return check_number("Exercise 6.1", alpha0, expected, rtol=2e-3,
+                        hint="scale spr.table4_3_weights('coupled', alpha0=1.0) by a trial "
+                             "alpha_0 (.scaled(a)), design with spr.coupled_spr(sys_pd, w), "
+                             "read mode 2's damping from "
+                             "spr.mode_summary(spr.spr_closed_loop(d)) and let "
+                             "scipy.optimize.brentq find where it equals 0.133 (search "
+                             "log10(alpha_0) between -3 and 0).",
+                        mistakes=[(expected / 20, "looks like α_0 divided by α_1/α_0 = 20: the "
+                                                  "weights of Table 4.3 are relative to α_0, "
+                                                  "which multiplies all of them.", 0.02)])
 
 
 def check_coupled_row(c_row) -> CheckResult:
@@ -125,18 +119,12 @@ def check_spillover_phase(phase_deg) -> CheckResult:
     d = spr.thesis_spr_design("coupled")
     expected = spr.spr_pr_test(d, "full").phase_min_deg
     ideal = spr.spr_pr_test(d, "design").phase_min_deg
-    res = check_number("Exercise 6.4", phase_deg, expected, unit="deg", atol=0.5,
-                       hint="spr.spr_pr_test(spr.thesis_spr_design('coupled'), 'full') "
-                            "evaluates the output on the whole Σ_pd (its phase_min_deg), or "
-                            "use control.frequency_response of spr.spr_output(d, 'full') on a "
-                            "fine grid around 35 Hz.")
-    if res.ok is False:
-        try:
-            value = float(phase_deg)
-        except (TypeError, ValueError):
-            return res
-        if abs(value - ideal) <= 0.5:
-            return CheckResult(res.exercise, False, f"{value:.1f}° is the design model's "
-                               "phase, which stays within ±90° by construction; the exercise "
-                               "asks for the five-mode Σ_pd (model='full').", res.hint)
-    return res
+    return check_number("Exercise 6.4", phase_deg, expected, unit="deg", atol=0.5,
+                        hint="spr.spr_pr_test(spr.thesis_spr_design('coupled'), 'full') "
+                             "evaluates the output on the whole Σ_pd (its phase_min_deg), or "
+                             "use control.frequency_response of spr.spr_output(d, 'full') on "
+                             "a fine grid around 35 Hz.",
+                        mistakes=[(ideal, "the design model's phase, which stays within ±90° "
+                                          "by construction; the exercise asks for the "
+                                          "five-mode Σ_pd (model='full').",
+                                   0.5 / max(abs(ideal), 1e-9))])
