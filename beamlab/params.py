@@ -126,7 +126,7 @@ def check_value(name: str, value: Any, kind: str, unit: str, where: str = "") ->
     return value
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Testbed:
     """A validated testbed parameter set (SI units).
 
@@ -163,6 +163,23 @@ class Testbed:
     sources: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
     inferred: Mapping[str, str] = field(default_factory=dict, compare=False, repr=False)
     other: Mapping[str, Quantity] = field(default_factory=dict, compare=False, repr=False)
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return self._identity() == other._identity()
+
+    def __hash__(self) -> int:
+        return hash(self._identity())
+
+    def _identity(self) -> tuple:
+        """Every field, the mappings included, as a hashable tuple.
+
+        Equality and hash cover *all* values, ``other`` and the provenance too, because
+        cached functions (``functools.lru_cache``) key on the parameter set: two sets that
+        differ in any value must never share a cache entry.
+        """
+        return tuple(_frozen(getattr(self, f.name)) for f in dataclasses.fields(self))
 
     def __post_init__(self) -> None:
         for name, spec in SCHEMA.items():
@@ -236,6 +253,34 @@ class Testbed:
                                 + ", ".join(sorted(SCHEMA)))
         return dataclasses.replace(self, **changes)
 
+    def with_other(self, **values: Any) -> "Testbed":
+        """Return a copy with some ``[other]`` values changed (SI, each keeping its unit).
+
+        Parameters
+        ----------
+        **values
+            ``key=value`` for keys the set's ``[other]`` section already has, e.g.
+            ``with_other(motor_inertia=10 * p.other["motor_inertia"].value)``.
+
+        Returns
+        -------
+        Testbed
+            The modified copy; its ``source`` for each changed key says it was changed by hand.
+
+        Raises
+        ------
+        KeyError
+            For a key the ``[other]`` section does not have (the message lists the keys).
+        """
+        other = dict(self.other)
+        for key, value in values.items():
+            if key not in other:
+                raise KeyError(f"{self.name} has no [other] value {key!r}; known: "
+                               + ", ".join(sorted(other)))
+            other[key] = dataclasses.replace(other[key], value=value,
+                                             source=f"changed from {other[key].value!r}")
+        return dataclasses.replace(self, other=other)
+
     def unit(self, field_name: str) -> str:
         """The SI unit of a field (``'1'`` for a pure number)."""
         return _UNITS[field_name]
@@ -243,6 +288,17 @@ class Testbed:
     def source(self, field_name: str) -> str:
         """Where a field's value comes from (seed file and table/equation)."""
         return self.sources.get(field_name, "")
+
+
+def _frozen(value: Any) -> Any:
+    """A hashable stand-in for a field value: mappings and lists become sorted tuples."""
+    if isinstance(value, Mapping):
+        return tuple(sorted((k, _frozen(v)) for k, v in value.items()))
+    if isinstance(value, Quantity):
+        return (_frozen(value.value), value.unit, value.source, value.inferred)
+    if isinstance(value, (list, tuple)):
+        return tuple(_frozen(v) for v in value)
+    return value
 
 
 def _quantity(path: Path, section: str, key: str, raw: Any) -> Quantity:

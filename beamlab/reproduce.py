@@ -1,13 +1,35 @@
 """The reproduction ledger: every published number the workbook reproduces, or refutes.
 
-``python -m beamlab.reproduce`` prints one row per number: its stable id, source (seed file,
-table/equation), the published value, the value computed from the parameters, the deviation,
-the tolerance and the verdict; ``--json`` prints the same as a JSON list of objects.
+``python -m beamlab.reproduce`` prints one row per number: its stable id, kind, source (seed
+file, table/equation), the published value, the value computed from the parameters, the
+deviation, the tolerance and the verdict, then the notes and the count of rows of each kind;
+``--json`` prints the same as a JSON list of objects.
 
 A row's ``expected`` says whether the number is expected to follow from the parameters
 (``"match"``) or is known not to (``"mismatch"``, with the reason in ``note``): a printed
 number that does not follow from the printed equations keeps its row, with what they do give.
 Tests check every verdict against its expectation.
+
+A row's ``kind`` says what its verdict is worth (see :data:`KINDS` and ``data/README.md``):
+
+``prediction``
+    computed from the parameters, nothing fitted to it;
+``fitted``
+    matches by construction: a parameter was inferred from this number (or the row depends on
+    such a parameter in the same way); ``fitted_to`` names the parameter;
+``self_test``
+    a round trip on data the workbook made itself (the synthetic lab records);
+``reading``
+    reproduced only under a stated re-reading of a garbled equation or table (the note says
+    which, and what the literal reading gives);
+``undetermined``
+    depends on a choice the document never prints (an observer, a loop gain, a gain rule):
+    ``computed`` is the value for the workbook's stated choice, ``range_computed`` the range
+    over the choices scanned; the row holds when the published value lies in that range;
+``not_reproducible``
+    no reading the source allows gives the printed number (the note lists those tried).
+
+The text form ends with the number of rows of each kind.
 
 Later chapters add their rows as modules of :mod:`beamlab.fidelity` (see
 :func:`_fidelity_providers`).
@@ -27,9 +49,27 @@ from . import published
 from .beam import modes
 from .params import testbed
 
-__all__ = ["Row", "ledger", "main"]
+__all__ = ["Row", "KINDS", "INFERRED_FROM", "ledger", "kind_counts", "main"]
 
 THESIS = "000_53b84f25f8cb6385.txt"
+
+#: The kinds of ledger row, in the order the counts are printed.
+KINDS = ("prediction", "fitted", "self_test", "reading", "undetermined", "not_reproducible")
+
+#: Every parameter inferred from a published number (``data/README.md``, "Every inferred
+#: value"), as ``"<testbed>.<field>"``, with the ids of the ledger rows holding the numbers it
+#: was inferred from. Those rows are ``fitted`` (a test checks it), as is any row that
+#: depends on the parameter in the same way; a rule without a published number (e.g.
+#: ``vt_fiber1989.fibre_loop_gain``, maximise mode 1's damping) fits no row and is not listed.
+INFERRED_FROM: dict[str, tuple[str, ...]] = {
+    "hughes1992.amp_motor_gain_nm_per_v": (),
+    "hughes1992.spr_alpha0": ("hughes1992.table4_2.zeta_spr.2.inferred",),
+    # solved together from both numbers; each row names the gain it chiefly fixes
+    "vt_fiber1989.position_gain": ("vt_fiber1989.sec4_1.first_pole_rad_s.inferred",
+                                   "vt_fiber1989.sec4_1.required_phase_deg.2.inferred"),
+    "vt_fiber1989.velocity_gain": ("vt_fiber1989.sec4_1.first_pole_rad_s.inferred",
+                                   "vt_fiber1989.sec4_1.required_phase_deg.2.inferred"),
+}
 
 
 @dataclass(frozen=True)
@@ -40,6 +80,19 @@ class Row:
     oscillation than PD"): ``published`` is then the bound the claim implies (a ratio of 1) and
     the row holds when ``computed ≤ published − tolerance``, the tolerance being the margin
     that makes the difference clear rather than noise.
+
+    ``kind`` is one of :data:`KINDS`. An ``undetermined`` row carries ``range_computed``,
+    ``(low, high)`` over the unprinted choices scanned (``computed``, the stated choice, lies
+    in it); it holds when the published value lies in the range widened by the tolerance. A
+    ``fitted`` row names in ``fitted_to`` the parameter of :data:`INFERRED_FROM` it was fitted
+    by.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``kind``, ``tolerance_kind`` or ``expected``, an ``undetermined`` row
+        without a range (or whose computed value lies outside it), a ``fitted`` row without
+        ``fitted_to``, or a ``not_reproducible`` row declared ``"match"``.
     """
 
     id: str
@@ -52,6 +105,35 @@ class Row:
     tolerance_kind: str = "abs"      # "abs", "rel" or "below"
     expected: str = "match"          # "match" or "mismatch"
     note: str = ""
+    kind: str = "prediction"         # one of KINDS
+    range_computed: tuple[float, float] | None = None   # undetermined rows: over the choices
+    fitted_to: str = ""              # fitted rows: a key of INFERRED_FROM
+
+    def __post_init__(self) -> None:
+        if self.kind not in KINDS:
+            raise ValueError(f"{self.id}: kind = {self.kind!r}; must be one of {KINDS}")
+        if self.tolerance_kind not in ("abs", "rel", "below"):
+            raise ValueError(f"{self.id}: tolerance_kind = {self.tolerance_kind!r}")
+        if self.expected not in ("match", "mismatch"):
+            raise ValueError(f"{self.id}: expected = {self.expected!r}")
+        if self.kind == "undetermined":
+            if self.range_computed is None:
+                raise ValueError(f"{self.id}: an undetermined row needs range_computed")
+            lo, hi = (float(v) for v in self.range_computed)
+            if not lo <= hi:
+                raise ValueError(f"{self.id}: range_computed = {self.range_computed!r}")
+            object.__setattr__(self, "range_computed", (lo, hi))
+            if not lo - 1e-12 * max(1.0, abs(lo)) <= self.computed <= hi + 1e-12 * max(1.0, abs(hi)):
+                raise ValueError(f"{self.id}: computed = {self.computed!r} {self.unit} lies "
+                                 f"outside range_computed = {self.range_computed!r}")
+        elif self.range_computed is not None:
+            raise ValueError(f"{self.id}: range_computed is for undetermined rows only")
+        if self.kind == "fitted" and not self.fitted_to:
+            raise ValueError(f"{self.id}: a fitted row must name fitted_to")
+        if self.kind != "fitted" and self.fitted_to:
+            raise ValueError(f"{self.id}: fitted_to = {self.fitted_to!r} on a {self.kind} row")
+        if self.kind == "not_reproducible" and self.expected != "mismatch":
+            raise ValueError(f"{self.id}: a not_reproducible row is expected to mismatch")
 
     @property
     def deviation(self) -> float:
@@ -63,6 +145,14 @@ class Row:
 
     @property
     def ok(self) -> bool:
+        """Whether the published value follows: within tolerance of ``computed``, or, for an
+        ``undetermined`` row, within the range over the choices (widened by the tolerance)."""
+        if self.kind == "undetermined":
+            lo, hi = self.range_computed
+            if self.tolerance_kind == "below":
+                return bool(lo <= self.published - self.tolerance)
+            tol = self.tolerance * (abs(self.published) if self.tolerance_kind == "rel" else 1)
+            return bool(lo - tol <= self.published <= hi + tol)
         if self.tolerance_kind == "below":
             return bool(self.computed <= self.published - self.tolerance)
         dev = abs(self.deviation) if self.tolerance_kind == "abs" else abs(self.relative_deviation)
@@ -79,9 +169,21 @@ class Row:
             return f"≤ {self.published - self.tolerance:.3g} {self.unit}".rstrip()
         return f"±{self.tolerance:.3g} {self.unit}".rstrip()
 
+    @property
+    def verdict(self) -> str:
+        """``ok`` / ``MISMATCH``, or for an undetermined row ``in range`` / ``OUT OF RANGE``,
+        with ``(unexpected!)`` where the verdict is not the declared one."""
+        if self.kind == "undetermined":
+            text = "in range" if self.ok else "OUT OF RANGE"
+        else:
+            text = "ok" if self.ok else "MISMATCH"
+        return text + ("" if self.as_expected else " (unexpected!)")
+
     def to_dict(self) -> dict:
         d = asdict(self)
         d.update(deviation=self.deviation, ok=self.ok)
+        if d["range_computed"] is not None:
+            d["range_computed"] = list(d["range_computed"])
         return d
 
 
@@ -214,25 +316,50 @@ def ledger() -> list[Row]:
 
 
 def _format(rows: list[Row]) -> str:
-    head = ("id", "source", "published", "computed", "deviation", "tolerance", "verdict")
+    head = ("id", "kind", "source", "published", "computed", "deviation", "tolerance",
+            "verdict")
     table = [head]
     for r in rows:
-        verdict = ("ok" if r.ok else "MISMATCH") + ("" if r.as_expected else " (unexpected!)")
-        table.append((r.id, r.source, f"{r.published:.6g}", f"{r.computed:.6g}", f"{r.deviation:+.3g}",
-                      r.tolerance_text(), verdict))
+        table.append((r.id, r.kind, r.source, f"{r.published:.6g}", f"{r.computed:.6g}",
+                      f"{r.deviation:+.3g}", r.tolerance_text() + _range_text(r), r.verdict))
     widths = [max(len(row[j]) for row in table) for j in range(len(head))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip() for row in table]
     lines.insert(1, "  ".join("-" * w for w in widths))
-    n_ok = sum(r.ok for r in rows)
-    lines.append("")
-    lines.append(f"{len(rows)} rows: {n_ok} reproduced, {len(rows) - n_ok} not "
-                 f"({sum(not r.as_expected for r in rows)} unexpected)")
     notes = [(r.id, r.note) for r in rows if r.note]
     if notes:
         lines.append("")
         lines.append("Notes:")
         lines += [f"  {rid}: {note}" for rid, note in notes]
+    lines.append("")
+    lines.append(f"{len(rows)} rows ({sum(not r.as_expected for r in rows)} unexpected), "
+                 "by kind:")
+    for kind, n in kind_counts(rows).items():
+        lines.append(f"  {kind:<17} {n:>3}")
     return "\n".join(lines)
+
+
+def _range_text(r: Row) -> str:
+    if r.range_computed is None:
+        return ""
+    lo, hi = r.range_computed
+    return f"; range {lo:.3g}..{hi:.3g}"
+
+
+def kind_counts(rows: Iterable[Row] | None = None) -> dict[str, int]:
+    """Number of ledger rows of each kind, in the order of :data:`KINDS` (zeros included).
+
+    Parameters
+    ----------
+    rows : iterable of Row, optional
+        The rows to count; the whole :func:`ledger` by default.
+
+    Returns
+    -------
+    dict
+        ``{kind: count}`` for every kind of :data:`KINDS`.
+    """
+    rows = ledger() if rows is None else list(rows)
+    return {k: sum(r.kind == k for r in rows) for k in KINDS}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -13,6 +13,7 @@ import sys
 import numpy as np
 import pytest
 
+import beamlab
 from beamlab import modes, published, reproduce
 from beamlab.params import DataFileError
 
@@ -183,3 +184,72 @@ def test_declared_text_columns(published_dir):
         published.load("tf")
     with pytest.raises(DataFileError, match="no column 'shape'"):
         published.load("tf", ("shape",))
+
+
+# --- row kinds (issue 10) -------------------------------------------------------------------
+
+def test_every_row_has_a_known_kind(rows):
+    assert {r.kind for r in rows} <= set(reproduce.KINDS)
+    counts = reproduce.kind_counts(rows)
+    assert list(counts) == list(reproduce.KINDS) and sum(counts.values()) == len(rows)
+
+
+def test_rows_an_inference_was_made_from_are_fitted(rows):
+    """A row holding a number that a parameter was inferred from is ``fitted`` (it matches by
+    construction), never a ``prediction``; every ``fitted`` row names such a parameter, and
+    that parameter is recorded as inferred in its testbed's data file."""
+    by_id = {r.id: r for r in rows}
+    for param, sources in reproduce.INFERRED_FROM.items():
+        name, field = param.split(".", 1)
+        p = beamlab.testbed(name)
+        assert field in p.inferred or (field in p.other and p.other[field].inferred), param
+        for rid in sources:
+            assert rid in by_id, (param, rid)
+            r = by_id[rid]
+            assert r.kind == "fitted", rid
+            assert param in reproduce.INFERRED_FROM and rid in reproduce.INFERRED_FROM[r.fitted_to]
+    for r in rows:
+        if r.kind == "fitted":
+            assert r.fitted_to in reproduce.INFERRED_FROM, r.id
+
+
+def test_rows_of_each_kind_say_what_they_rest_on(rows):
+    for r in rows:
+        if r.kind in ("reading", "not_reproducible", "undetermined", "fitted", "self_test"):
+            assert r.note, r.id
+        if r.kind == "not_reproducible":
+            assert r.expected == "mismatch"
+            assert "tried" in r.note.lower(), r.id
+        if r.kind == "reading":
+            assert "read" in r.note.lower(), r.id
+
+
+def test_text_output_ends_with_counts_per_kind(rows, capsys):
+    reproduce.main([])
+    tail = capsys.readouterr().out.rstrip().splitlines()[-len(reproduce.KINDS):]
+    counts = reproduce.kind_counts(rows)
+    assert [line.split() for line in tail] == [[k, str(n)] for k, n in counts.items()]
+
+
+def test_json_rows_carry_their_kind(capsys):
+    reproduce.main(["--json", "--only", "hughes1992.table1_1."])
+    data = json.loads(capsys.readouterr().out)
+    assert data and all(d["kind"] in reproduce.KINDS for d in data)
+
+
+def test_undetermined_row_holds_when_the_published_value_is_in_the_range():
+    Row = reproduce.Row
+    r = Row("x.u", "s.txt", "q", "%", 35.0, 34.4, 1.0, kind="undetermined",
+            range_computed=(3.0, 53.0), note="observer unprinted")
+    assert r.ok and r.verdict == "in range"
+    out = Row("x.v", "s.txt", "q", "%", 80.0, 34.4, 1.0, kind="undetermined",
+              range_computed=(3.0, 53.0), note="observer unprinted", expected="mismatch")
+    assert not out.ok and out.as_expected and out.verdict == "OUT OF RANGE"
+    with pytest.raises(ValueError, match="range_computed"):
+        Row("x.w", "s.txt", "q", "%", 35.0, 34.4, 1.0, kind="undetermined")
+    with pytest.raises(ValueError, match="outside"):
+        Row("x.x", "s.txt", "q", "%", 35.0, 60.0, 1.0, kind="undetermined", range_computed=(3, 53))
+    with pytest.raises(ValueError, match="kind"):
+        Row("x.y", "s.txt", "q", "%", 35.0, 34.4, 1.0, kind="match")
+    with pytest.raises(ValueError, match="fitted_to"):
+        Row("x.z", "s.txt", "q", "%", 35.0, 34.4, 1.0, kind="fitted")

@@ -38,7 +38,8 @@ def rows() -> list[Row]:
         t.value("mode", 2, "zeta_spr"), s.damping_ratio[2], 0.05, "rel",
         note="INFERRED, not a reproduction: this number fixed the weight scale alpha_0 "
              "(data/hughes1992.toml [other] spr_alpha0, beamlab.spr.infer_alpha0), so it "
-             "matches by construction and cannot fail")]
+             "matches by construction and cannot fail",
+        kind="fitted", fitted_to="hughes1992.spr_alpha0")]
 
     f_tol = ("rel 0.5 %: the printed frequencies have three digits (17.7 is +-0.3 %); the "
              "plant's open-loop frequencies are the measured ones of Table 3.1")
