@@ -49,7 +49,9 @@ from . import published
 from .beam import modes
 from .params import testbed
 
-__all__ = ["Row", "KINDS", "INFERRED_FROM", "ledger", "kind_counts", "main"]
+__all__ = ["Row", "KINDS", "INFERRED_FROM", "ledger", "kind_counts", "main",
+           "tau_from_zeta", "table_a2_readings",
+           "table_a2_depth_intervals"]
 
 THESIS = "000_53b84f25f8cb6385.txt"
 
@@ -199,32 +201,87 @@ def _table3_1() -> list[Row]:
         rows.append(Row(
             f"hughes1992.table3_1.f_calc_hz.{i}", src + f", mode {i}, f_i calculated",
             f"calculated frequency of flexible mode {i} (eqs 3.7-3.8)", "Hz",
-            t.value("mode", i, "f_calc_hz"), float(m.freq_hz[i]), 0.01))
+            t.value("mode", i, "f_calc_hz"), float(m.freq_hz[i]), 0.01, kind="prediction"))
     for i in range(0, 10):
         rows.append(Row(
             f"hughes1992.table3_1.b.{i}", src + f", mode {i}, b_i",
             f"modal torque input gain b_{i} = phi_i'(0)/(a_i rho), a_i = 1 (eqs 3.11-3.14)",
-            "1/(kg m)", t.value("mode", i, "b"), float(m.input_gain[i]), 0.005, "rel"))
-    # Eq. 3.75: the measured decay time constants and damping ratios should agree,
-    # tau_i = 1/(zeta_i omega_i). The tolerance is the printed numbers' rounding, propagated.
-    # Found when this ledger was first run: modes 3-5 disagree beyond rounding (by 6-7 %).
-    disagree = {3, 4, 5}
+            "1/(kg m)", t.value("mode", i, "b"), float(m.input_gain[i]), 0.005, "rel",
+            kind="prediction"))
     for i in range(1, 7):
-        tau_txt, zeta_txt = t.text("mode", i, "tau_s"), t.text("mode", i, "zeta")
-        f_txt = t.text("mode", i, "f_meas_hz")
-        tau, zeta, f = float(tau_txt), float(zeta_txt), float(f_txt)
-        computed = 1.0 / (zeta * 2 * np.pi * f)
-        tol = published.half_unit(tau_txt) + computed * (
-            published.half_unit(zeta_txt) / zeta + published.half_unit(f_txt) / f)
-        bad = i in disagree
-        rows.append(Row(
-            f"hughes1992.table3_1.tau_s.{i}", src + f", mode {i}, tau_i vs zeta_i (eq. 3.75)",
-            f"decay time constant of mode {i} from the printed zeta_i and measured f_i", "s",
-            tau, computed, tol, expected="mismatch" if bad else "match",
-            note=("the printed tau_i and zeta_i do not satisfy tau = 1/(zeta omega) (eq. 3.75) "
-                  "within their rounding; the thesis does not say how each was obtained")
-            if bad else ""))
+        rows.append(_tau_row(t, i, src))
     return rows
+
+
+def tau_from_zeta(table, mode: int, frequency: str) -> tuple[float, float]:
+    r"""Eq. 3.75, :math:`\tau_i = 1/(\zeta_i\omega_i)`, on Table 3.1's printed numbers.
+
+    §3.8.2: once τ_i is measured by curve fitting the decay envelope, "ζ_i may be calculated
+    since ω_i is known" — without saying which ω_i, the *calculated* (Table 3.1's legend: ω_i,
+    f_i = ω_i/2π) or the *measured* (ω̂_i, the dwell frequency). This gives τ_i from the
+    printed ζ_i with either, and the printed numbers' rounding carried through.
+
+    Parameters
+    ----------
+    table : beamlab.published.PublishedTable
+        ``published.load("hughes1992_table3_1")``.
+    mode : int
+        Flexible mode i, 1-6 (the modes with a printed ζ_i).
+    frequency : {"measured", "calculated"}
+        Which printed frequency is ω_i/2π: ``f_meas_hz`` or ``f_calc_hz``.
+
+    Returns
+    -------
+    tau_s, tolerance_s : float
+        τ_i [s], and the half unit of the printed τ_i plus τ_i times the relative half units
+        of the printed ζ_i and f_i [s] (the deviation the rounding allows).
+
+    Raises
+    ------
+    ValueError
+        For ``frequency`` other than ``"measured"`` or ``"calculated"``.
+    """
+    columns = {"measured": "f_meas_hz", "calculated": "f_calc_hz"}
+    if frequency not in columns:
+        raise ValueError(f"frequency = {frequency!r}: must be 'measured' or 'calculated'")
+    tau_txt, zeta_txt = table.text("mode", mode, "tau_s"), table.text("mode", mode, "zeta")
+    f_txt = table.text("mode", mode, columns[frequency])
+    zeta, f = float(zeta_txt), float(f_txt)
+    tau = 1.0 / (zeta * 2 * np.pi * f)
+    tol = published.half_unit(tau_txt) + tau * (published.half_unit(zeta_txt) / zeta
+                                                + published.half_unit(f_txt) / f)
+    return float(tau), float(tol)
+
+
+def _tau_row(t, i: int, src: str) -> Row:
+    """Eq. 3.75 on Table 3.1, mode i: a prediction where the measured frequency gives the
+    printed τ_i, a reading where only the calculated one does, else not reproducible."""
+    printed = t.value("mode", i, "tau_s")
+    tau_m, tol_m = tau_from_zeta(t, i, "measured")
+    tau_c, tol_c = tau_from_zeta(t, i, "calculated")
+    ok_m, ok_c = abs(tau_m - printed) <= tol_m, abs(tau_c - printed) <= tol_c
+    f_m, f_c = t.text("mode", i, "f_meas_hz"), t.text("mode", i, "f_calc_hz")
+    both = (f"with the measured f = {f_m} Hz (the dwell frequency) tau = {tau_m:.4f} s "
+            f"({'within' if ok_m else 'outside'} the rounding, ±{tol_m:.4f} s); with the "
+            f"calculated f = {f_c} Hz tau = {tau_c:.4f} s ({'within' if ok_c else 'outside'}"
+            f" ±{tol_c:.4f} s)")
+    quantity = f"decay time constant of mode {i} from the printed zeta_i (eq. 3.75)"
+    where = src + f", mode {i}, tau_i vs zeta_i (eq. 3.75)"
+    rid = f"hughes1992.table3_1.tau_s.{i}"
+    if ok_m:
+        return Row(rid, where, quantity + " and the measured f_i", "s", printed, tau_m, tol_m,
+                   kind="prediction", note=both)
+    if ok_c:
+        return Row(rid, where, quantity + " and the calculated f_i", "s", printed, tau_c,
+                   tol_c, kind="reading",
+                   note=("read with the calculated omega_i of Table 3.1 in eq. 3.75 (sec. "
+                         "3.8.2: zeta_i 'may be calculated since omega_i is known'; the table's "
+                         "legend names the calculated frequency omega_i, the measured one "
+                         "omega-hat_i): the literal, physical reading with the measured "
+                         "frequency misses the printed tau; " + both))
+    return Row(rid, where, quantity + " and the measured f_i", "s", printed, tau_m, tol_m,
+               expected="mismatch", kind="not_reproducible",
+               note="tried both frequencies of Table 3.1 in eq. 3.75: " + both)
 
 
 def _table1_1() -> list[Row]:
@@ -236,7 +293,7 @@ def _table1_1() -> list[Row]:
         rows.append(Row(
             f"hughes1992.table1_1.sqrt_e_over_rho.{r['material']}",
             f"{THESIS} Table 1.1, {r['material']}", f"sqrt(E/density) of {r['material']}",
-            "m/s", float(printed), computed, published.half_unit(printed)))
+            "m/s", float(printed), computed, published.half_unit(printed), kind="prediction"))
     return rows
 
 
@@ -262,32 +319,133 @@ def _text_numbers() -> list[Row]:
         truncated = key == "strain_gauge_gain_v_m"
         tol = published.half_unit(printed) * (2 if truncated else 1)
         rows.append(Row(f"hughes1992.text.{key}", f"{THESIS} {where}", quantity, unit,
-                        float(printed), float(computed), tol,
+                        float(printed), float(computed), tol, kind="prediction",
                         note="printed truncated to four figures" if truncated else ""))
     return rows
+
+
+def table_a2_readings() -> dict[str, dict[str, float]]:
+    r"""Table A.2's four products under every reading of Table A.1 tried (thesis App. A).
+
+    Table A.2 prints the area w·h, the mass per length density·A, the area moment A·w²/12
+    and the mass w·h·l·density of the beam of Table A.1 (w = 1.5875e-3 m bending, h =
+    1.03e-1 m, l = 1.098 m, density 2.713e3 kg/m³). The readings tried: the literal products;
+    Table A.2's own chain of formulas on its printed area (ρ = density·A, I = A w²/12); w cut
+    to 1.587 mm or rounded to 1.588 mm; h = 0.1029 m; the area the printed ρ implies
+    (ρ/density); and, for the mass, one metre of beam (density·w·h·1 m) and the printed ρ
+    times l. ``"needs h"`` and ``"needs w"`` are the unrounded depth and thickness the printed
+    value would need (the others as printed); each such value reproduces its row by
+    construction and is therefore only evidence of what the printed number requires.
+
+    Returns
+    -------
+    dict
+        ``{quantity: {reading: value}}`` for ``area`` [m²], ``mass_per_length`` [kg/m],
+        ``area_moment`` [m⁴] and ``mass`` [kg].
+    """
+    p = testbed("hughes1992")
+    t = published.load("hughes1992_table_a2")
+    printed = {k: t.value("quantity", k, "value")
+               for k in ("area", "mass_per_length", "area_moment", "mass")}
+    w, h, length, dens = p.thickness, p.depth, p.length, p.density
+
+    def products(w_m, h_m):
+        a = w_m * h_m
+        return {"area": a, "mass_per_length": dens * a, "area_moment": h_m * w_m**3 / 12,
+                "mass": dens * a * length}
+
+    literal = products(w, h)
+    out = {k: {"literal (Table A.1 as printed)": v} for k, v in literal.items()}
+    for label, ww, hh in (("w cut to 1.587e-3 m", 1.587e-3, h),
+                          ("w rounded to 1.588e-3 m", 1.588e-3, h),
+                          ("h = 0.1029 m", w, 0.1029)):
+        for k, v in products(ww, hh).items():
+            out[k][label] = v
+    a_printed = printed["area"]
+    out["mass_per_length"]["density x printed area"] = dens * a_printed
+    out["area_moment"]["printed area x w^2/12 (Table A.2's formula)"] = a_printed * w**2 / 12
+    a_rho = printed["mass_per_length"] / dens
+    out["area"]["printed rho / density"] = a_rho
+    out["area_moment"]["(printed rho / density) x w^2/12"] = a_rho * w**2 / 12
+    out["mass"]["density w h x 1 m (one metre of beam)"] = dens * w * h * 1.0
+    out["mass"]["printed rho x l"] = printed["mass_per_length"] * length
+    # The depth (thickness) each printed value needs, the other dimensions as printed.
+    out["area"]["needs h"] = printed["area"] / w
+    out["mass_per_length"]["needs h"] = printed["mass_per_length"] / (dens * w)
+    out["area_moment"]["needs h"] = printed["area_moment"] * 12 / w**3
+    out["area"]["needs w"] = printed["area"] / h
+    out["mass_per_length"]["needs w"] = printed["mass_per_length"] / (dens * h)
+    out["area_moment"]["needs w"] = (printed["area_moment"] * 12 / h) ** (1 / 3)
+    return out
+
+
+def table_a2_depth_intervals() -> dict[str, tuple[float, float]]:
+    """The depths h [m] that give each printed Table A.2 value within its rounding (w, l and
+    the density as Table A.1 prints them): ``{quantity: (low, high)}`` for ``area``,
+    ``mass_per_length`` and ``area_moment``; each is linear in h."""
+    p = testbed("hughes1992")
+    t = published.load("hughes1992_table_a2")
+    per_h = {"area": p.thickness, "mass_per_length": p.density * p.thickness,
+             "area_moment": p.thickness**3 / 12}
+    out = {}
+    for key, k in per_h.items():
+        text = t.text("quantity", key, "value")
+        v, half = float(text), published.half_unit(text)
+        out[key] = ((v - half) / k, (v + half) / k)
+    return out
 
 
 def _table_a2() -> list[Row]:
     p = testbed("hughes1992")
     t = published.load("hughes1992_table_a2")
-    ratio_note = ("printed rho and I are both about 0.07 % below the products of Table A.1's "
-                  "dimensions, by nearly the same factor; the frequencies depend on EI/rho, "
-                  "which agrees to 0.01 %, and Table 3.1 is reproduced with the products")
+    readings = table_a2_readings()
     entries = (
-        ("area", p.area, "m^2", "cross-sectional area w h", "mismatch",
-         "the printed 1.6345e-4 is 0.04 % below w h = 1.635125e-4 m^2 from Table A.1"),
-        ("mass_per_length", p.mass_per_length, "kg/m", "mass per unit length density w h",
-         "mismatch", ratio_note),
-        ("area_moment", p.area_moment, "m^4", "area moment h w^3 / 12", "mismatch", ratio_note),
-        ("mass", p.mass_per_length * p.length, "kg", "beam mass w h l density", "mismatch",
-         "the printed 0.4436 equals density w h (the mass of one metre), not w h l density"),
+        ("area", "m^2", "cross-sectional area w h"),
+        ("mass_per_length", "kg/m", "mass per unit length density w h"),
+        ("area_moment", "m^4", "area moment h w^3 / 12"),
+        ("mass", "kg", "beam mass w h l density"),
     )
+    depth = table_a2_depth_intervals()
+    lo, hi = max(v[0] for v in depth.values()), min(v[1] for v in depth.values())
+    common = ("a common h exists" if lo <= hi else "the intervals are disjoint, so no single "
+              "unrounded depth gives all three")
+    rounds = all(abs(v - p.depth) <= 0.5e-3 for ab in depth.values() for v in ab)
+    span = ("The depth each printed value needs (w, density as printed)"
+            + (", all rounding to Table A.1's 1.03e-1 m" if rounds else "") + ": " + ", ".join(
+                f"{k} {a:.6f}-{b:.6f} m" for k, (a, b) in depth.items()) + f"; {common}")
+    # What the frequencies see: EI/rho, printed against literal (eq. 3.8).
+    ei_rho_printed = t.value("quantity", "area_moment", "value") / t.value(
+        "quantity", "mass_per_length", "value")
+    ei_rho_literal = p.area_moment / p.mass_per_length
+    freq_change = math.sqrt(ei_rho_printed / ei_rho_literal) - 1
     rows = []
-    for key, computed, unit, quantity, expected, note in entries:
-        printed = t.text("quantity", key, "value")
-        rows.append(Row(f"hughes1992.table_a2.{key}", f"{THESIS} Table A.2, {key}", quantity,
-                        unit, float(printed), float(computed), published.half_unit(printed),
-                        expected=expected, note=note))
+    for key, unit, quantity in entries:
+        text = t.text("quantity", key, "value")
+        printed, tol = float(text), published.half_unit(text)
+        tried = {r: v for r, v in readings[key].items() if not r.startswith("needs")}
+        listing = "; ".join(f"{r}: {v:.5g}{' (within)' if abs(v - printed) <= tol else ''}"
+                            for r, v in tried.items())
+        literal = tried["literal (Table A.1 as printed)"]
+        rid, where = f"hughes1992.table_a2.{key}", f"{THESIS} Table A.2, {key}"
+        if key == "mass":
+            one_metre = tried["density w h x 1 m (one metre of beam)"]
+            rows.append(Row(
+                rid, where, "beam mass, read as the mass of one metre of beam density w h (1 m)",
+                unit, printed, one_metre, tol, kind="reading",
+                note=(f"read as the mass of one metre, density w h x 1 m = {one_metre:.5g} "
+                      f"kg; the literal w h l density (the printed formula) gives "
+                      f"{literal:.5g} kg, {literal / printed - 1:+.1%}. Readings tried: "
+                      + listing)))
+            continue
+        rows.append(Row(
+            rid, where, quantity, unit, printed, literal, tol, expected="mismatch",
+            kind="not_reproducible",
+            note=(f"the literal product lies {literal / printed - 1:+.3%} from the printed "
+                  "value. Tried: " + listing
+                  + f" (w needed with h as printed: {readings[key]['needs w']:.6g} m). {span}. "
+                  f"The frequencies go with sqrt(EI/rho): the printed I and rho change them by "
+                  f"{freq_change:+.4%} against the literal products, with which Table 3.1 is "
+                  "reproduced")))
     return rows
 
 

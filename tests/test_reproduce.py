@@ -39,6 +39,69 @@ def test_table_3_1_input_gains(hughes, table3_1):
     np.testing.assert_allclose(modes(hughes, 9).input_gain, printed, rtol=5e-3, atol=0)
 
 
+def _eq_3_75(table3_1, i, column):
+    """tau = 1/(zeta omega) from the printed zeta_i and f_i, and the printed rounding."""
+    zt, ft, tt = (table3_1.text("mode", i, c) for c in ("zeta", column, "tau_s"))
+    tau = 1 / (float(zt) * 2 * np.pi * float(ft))
+    tol = published.half_unit(tt) + tau * (published.half_unit(zt) / float(zt)
+                                           + published.half_unit(ft) / float(ft))
+    return tau, abs(tau - float(tt)) <= tol
+
+
+def test_table_3_1_tau_rows_try_both_frequencies(table3_1):
+    """Eq. 3.75 with the measured and with the calculated f_i: a row that holds with the
+    measured frequency is a prediction; one that holds only with the calculated is a reading
+    (its computed value the calculated-frequency tau, both numbers in the note); one that
+    holds with neither would be not_reproducible. Modes 3-5 hold only with the calculated
+    frequency; with it every mode holds."""
+    by_id = {r.id: r for r in reproduce.ledger() if r.id.startswith("hughes1992.table3_1.tau")}
+    readings = set()
+    for i in range(1, 7):
+        r = by_id[f"hughes1992.table3_1.tau_s.{i}"]
+        (tau_m, ok_m), (tau_c, ok_c) = (_eq_3_75(table3_1, i, c)
+                                        for c in ("f_meas_hz", "f_calc_hz"))
+        assert ok_c, i
+        assert r.ok and r.expected == "match"
+        if ok_m:
+            assert r.kind == "prediction" and r.computed == pytest.approx(tau_m, rel=1e-12)
+        else:
+            readings.add(i)
+            assert r.kind == "reading" and r.computed == pytest.approx(tau_c, rel=1e-12)
+            assert f"{tau_m:.4f}" in r.note and f"{tau_c:.4f}" in r.note
+            assert "calculated" in r.note and "measured" in r.note
+    assert readings == {3, 4, 5}
+    with pytest.raises(ValueError, match="frequency = 'dwell'"):
+        reproduce.tau_from_zeta(table3_1, 3, "dwell")
+
+
+def test_table_a2_rows(hughes):
+    """Table A.2: the area, rho and I are the literal products of Table A.1 and no reading
+    tried gives them (the depths each needs are disjoint); the mass is the mass of one metre,
+    the literal w h l density being 10 % above it."""
+    a2 = published.load("hughes1992_table_a2")
+    by_id = {r.id: r for r in reproduce.ledger() if r.id.startswith("hughes1992.table_a2.")}
+    w, h, rho = hughes.thickness, hughes.depth, hughes.density
+    literal = {"area": w * h, "mass_per_length": rho * w * h, "area_moment": h * w**3 / 12}
+    readings = reproduce.table_a2_readings()
+    for key, value in literal.items():
+        r = by_id[f"hughes1992.table_a2.{key}"]
+        assert r.kind == "not_reproducible" and r.expected == "mismatch" and not r.ok
+        assert r.computed == pytest.approx(value, rel=1e-12)
+        half = published.half_unit(a2.text("quantity", key, "value"))
+        tried = {k: v for k, v in readings[key].items() if not k.startswith("needs")}
+        assert len(tried) >= 4
+        assert all(abs(v - r.published) > half for v in tried.values()), key
+        assert "tried" in r.note.lower()
+    intervals = reproduce.table_a2_depth_intervals()
+    assert max(a for a, _ in intervals.values()) > min(b for _, b in intervals.values())
+    for (a, b) in intervals.values():
+        assert round(a, 3) == round(b, 3) == h
+    m = by_id["hughes1992.table_a2.mass"]
+    assert m.kind == "reading" and m.ok and m.computed == pytest.approx(rho * w * h * 1.0)
+    assert rho * w * h * hughes.length > 1.05 * m.published
+    assert "read" in m.note
+
+
 # --- the ledger -----------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
