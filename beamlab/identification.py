@@ -34,13 +34,16 @@ import control as ct
 import numpy as np
 from scipy import optimize, signal
 
-__all__ = ["PHASES", "FrequencyResponseEstimate", "DecayFit", "IdentifiedMode",
+__all__ = ["PHASES", "SETTLE_RESIDUAL", "FrequencyResponseEstimate", "DecayFit", "IdentifiedMode",
            "Identification", "prbn", "multisine_lines", "multisine", "crest_factor",
            "frf_welch", "frf_periodic", "model_frf", "frf_error_db", "peak_height_error_db", "peak_frequencies",
-           "decay_envelope", "decay_fits", "steady_gain", "modal_gain", "identify_modes", "lab_frf"]
+           "decay_envelope", "decay_fits", "bandpass_settle_time", "steady_gain", "modal_gain", "identify_modes", "lab_frf"]
 
 #: The phase choices of :func:`multisine`.
 PHASES = ("random", "schroeder", "crest")
+#: Fraction of a band pass's switch-off transient left when a band-passed decay fit starts
+#: (:func:`bandpass_settle_time`).
+SETTLE_RESIDUAL = 0.01
 
 
 # --- test signals -----------------------------------------------------------------------------
@@ -446,13 +449,24 @@ def decay_envelope(t_s, y, t_off_s: float, freq_hz: float, *, bandpass: bool = F
     (or ``end_s``). With ``bandpass`` the record is first filtered by a Butterworth band
     pass of ``order`` around ``freq_hz`` (±``half_bandwidth`` × freq_hz), forward and
     backward (``scipy.signal.sosfiltfilt``, zero phase), §3.8.4 item 3: it removes the other
-    modes, the rigid-body drift and the harmonics friction adds. A zero-phase filter whose
-    band is much wider than the mode's half-power width 2ζf leaves the decay rate unchanged
-    away from the switch-off; ``settle_s`` (default three of the filter's time constants
-    1/(π B), B its bandwidth, at least two periods) skips the smeared edge.
+    modes, the rigid-body drift and the harmonics friction adds. On a steady decay
+    e^{−t/τ}cos ωt a zero-phase filter whose band is much wider than the mode's half-power
+    width 2ζf acts as a gain (within 0.1 % of its gain on cos ωt for ±20 % bands), which
+    changes neither τ nor, with ``coulomb``, the fitted τ of the viscous + Coulomb envelope
+    (a gain on each part only changes A_0 and k). Near the switch-off it does change the
+    envelope: running forward and backward it smears the edge both ways in time, and the
+    smear dies out only at the rate of the filter's slowest pole. The plain exponential
+    barely notices the residue, but the viscous + Coulomb envelope's third parameter reads
+    its curvature as friction (about +1 % on ζ of a clean decay with the lab's friction if
+    the fit started after three time constants 1/(πB), the former default). So ``settle_s``
+    defaults to :func:`bandpass_settle_time`, when the edge's transient has fallen to
+    :data:`SETTLE_RESIDUAL` (6.5/(πB) for order 2, B the bandwidth; at least two periods;
+    without the band pass two periods).
 
-    Hub Coulomb friction takes a fixed amount of energy per cycle, so it shrinks the envelope
-    by a constant rate k besides the viscous e^{−t/τ}: the plain exponential then reads too
+    Hub Coulomb friction opposes the hub's motion with a constant torque, so each cycle it
+    takes energy in proportion to the amplitude (viscous damping: to its square); with the
+    mode's energy ∝ A², it removes a fixed *amplitude* per cycle — the envelope shrinks at
+    a constant rate k besides the viscous e^{−t/τ}: the plain exponential then reads too
     much damping, most at small amplitudes. With ``coulomb`` the envelope is fitted
     (``scipy.optimize.curve_fit``) by the solution of dA/dt = −A/τ − k,
     :math:`A(t) = (A_0 + k\tau)e^{-t/\tau} - k\tau`, and τ is the viscous part alone — a
@@ -474,7 +488,9 @@ def decay_envelope(t_s, y, t_off_s: float, freq_hz: float, *, bandpass: bool = F
     order : int
         Butterworth order of the band pass (``scipy.signal.butter``).
     settle_s : float, optional
-        Time after ``t_off_s`` before the fit starts [s] (default above).
+        Time after ``t_off_s`` before the fit starts [s] (default above: with ``bandpass``
+        :func:`bandpass_settle_time` of the pass band, at least two periods of
+        ``freq_hz``; without, two periods).
     floor : float
         The fit ends where the envelope has fallen to this fraction of its start.
     end_s : float, optional
@@ -489,8 +505,9 @@ def decay_envelope(t_s, y, t_off_s: float, freq_hz: float, *, bandpass: bool = F
     Raises
     ------
     ValueError
-        For a switch-off outside the record, a decay too short to fit, or an envelope that
-        does not decay.
+        For a switch-off outside the record, a decay too short to fit (a narrow band pass
+        may need longer to settle than the record lasts), or an envelope that does not
+        decay.
     """
     prep = _decay_prepare(t_s, y, t_off_s, freq_hz, bandpass, half_bandwidth, order, settle_s,
                           floor, end_s)
@@ -510,6 +527,49 @@ def decay_fits(t_s, y, t_off_s: float, freq_hz: float, **kwargs) -> tuple[DecayF
     defaults.update(kwargs)
     prep = _decay_prepare(t_s, y, t_off_s, freq_hz, *(defaults[n] for n in names))
     return _decay_fit(prep, False), _decay_fit(prep, True)
+
+
+def bandpass_settle_time(bandwidth_hz: float, *, order: int = 2,
+                         residual: float = SETTLE_RESIDUAL) -> float:
+    r"""How long a Butterworth band pass takes to forget a switch-off edge [s].
+
+    A band pass of ``order`` n (``scipy.signal.butter(n, …, btype="bandpass")``, 2n poles)
+    and width B [Hz] has, near its centre, the poles of the low-pass prototype scaled by
+    πB (half the width in rad/s): the slowest decays at the rate :math:`\pi B\sin(\pi/2n)`.
+    Run forward and backward (``sosfiltfilt``) it smears the switch-off edge of a dwell
+    both ways in time, and that smear dies out at the same rate. So the residue falls to
+    ``residual`` of the edge after
+
+    .. math:: t_s = \frac{\ln(1/r)}{\pi B\,\sin(\pi/2n)}
+
+    (6.5/(πB) for n = 2 and r = 1 %). :func:`decay_envelope` starts its fit no earlier.
+
+    Parameters
+    ----------
+    bandwidth_hz : float
+        Width B of the pass band, upper minus lower edge [Hz].
+    order : int
+        Butterworth order n of the band pass.
+    residual : float
+        Fraction r of the edge's transient left when the fit starts, in (0, 1).
+
+    Returns
+    -------
+    float
+        The settle time t_s [s].
+
+    Raises
+    ------
+    ValueError
+        For a non-positive ``bandwidth_hz``, an ``order`` that is not a whole number ≥ 1 or
+        a ``residual`` outside (0, 1).
+    """
+    b = _positive("bandwidth_hz", bandwidth_hz, "Hz")
+    n = _whole("order", order)
+    if not (isinstance(residual, (int, float, np.floating)) and 0 < residual < 1):
+        raise ValueError(f"residual = {residual!r}: must lie in (0, 1) (a fraction of the "
+                         "edge's transient)")
+    return math.log(1.0 / residual) / (math.pi * b * math.sin(math.pi / (2 * n)))
 
 
 @lru_cache(maxsize=64)
@@ -536,8 +596,7 @@ def _decay_prepare(t_s, y, t_off_s, freq_hz, bandpass, half_bandwidth, order, se
         band = (f0 * (1 - half_bandwidth), min(f0 * (1 + half_bandwidth), 0.99 * fs / 2))
         sos = _bandpass_sos(_whole("order", order), band[0], band[1], round(fs, 9))
         x = signal.sosfiltfilt(sos, x)
-        width = band[1] - band[0]
-        default_settle = max(3.0 / (math.pi * width), 2.0 / f0)
+        default_settle = max(bandpass_settle_time(band[1] - band[0], order=order), 2.0 / f0)
     else:
         default_settle = 2.0 / f0
     settle = default_settle if settle_s is None else float(settle_s)

@@ -9,7 +9,7 @@ import scipy.io
 
 import beamlab
 from beamlab import identification as ident
-from beamlab import labdata
+from beamlab import labdata, published
 from beamlab.exercises import ch04
 from beamlab.fidelity import identification as fid
 from beamlab.interactive.identification import IdentificationExplorer
@@ -125,10 +125,42 @@ def test_missing_and_corrupt_files(tmp_path):
 
 
 def test_ledger_rows_as_declared():
+    """Every identification row is a self-test on the synthetic lab data, and holds."""
     rows = fid.rows()
     assert len(rows) == 13 and all(r.as_expected for r in rows)
     assert all("synthetic lab data" in r.source for r in rows)
-    assert {r.id for r in rows if r.expected == "mismatch"} == {"hughes1992.ident.zeta_plain.1"}
+    assert all(r.kind == "self_test" and r.expected == "match" and r.note for r in rows)
+
+
+def test_plain_fit_is_exact_without_friction_and_biased_with_it():
+    """The frictionless re-simulation of the mode-1 dwell differs from the lab record only
+    by the friction (same noise seed); there the plain exponential recovers ζ_1 to 1 %, on
+    the lab record it reads more than 10 % too much."""
+    zeta1 = P.measured_damping_ratio[0]
+    row = {r.id: r for r in fid.rows()}["hughes1992.ident.zeta_plain_no_friction.1"]
+    quiet = fid.frictionless_mode1_plain_fit()
+    assert row.computed == quiet.damping_ratio == pytest.approx(zeta1, rel=0.01)
+    with_friction = fid.lab_identification(True, False).damping_ratio[0]
+    assert with_friction > 1.10 * zeta1
+    assert f"{with_friction:.4f}" in row.note
+
+
+def test_band_pass_no_longer_biases_the_coulomb_fit(lab):
+    """On the lab's mode-1 and mode-2 dwells the band-passed viscous + Coulomb fit recovers
+    ζ to 1 % once the filter has settled (bandpass_settle_time); started after the former
+    3/(πB) the residue of the switch-off edge adds more than 1 % on mode 1."""
+    for i in (1, 2):
+        rec = lab.dwell[i - 1]
+        f = float(rec.meta["dwell_freq_hz"])
+        args = (rec.t_s, rec.gauge0, float(rec.meta["t_off_s"]), f)
+        zeta = P.measured_damping_ratio[i - 1]
+        fit = ident.decay_envelope(*args, bandpass=True, coulomb=True)
+        assert fit.damping_ratio == pytest.approx(zeta, rel=0.01)
+        assert fit.damping_ratio == fid.lab_identification(True, True).damping_ratio[i - 1]
+        if i == 1:
+            early = ident.decay_envelope(*args, bandpass=True, coulomb=True,
+                                         settle_s=3 / (math.pi * 0.4 * f))
+            assert early.damping_ratio > 1.01 * zeta
 
 
 def test_identification_struggles_where_the_chapter_says(lab):
@@ -149,14 +181,25 @@ def test_checks(lab):
     assert "random-phase" in ch04.check_crest_factor(
         ident.crest_factor(lab.multisine_random.command[:4096])).message
     assert ch04.check_crest_factor(...).ok is None
-    tau = 1 / (P.measured_damping_ratio[2] * 2 * math.pi * P.measured_freq_hz[2])
-    assert ch04.check_decay_time_constant(tau).ok is True
-    assert "prints" in ch04.check_decay_time_constant(0.87).message
+    t31 = published.load("hughes1992_table3_1")
+    zeta3, printed = t31.value("mode", 3, "zeta"), t31.value("mode", 3, "tau_s")
+    tau_calc = 1 / (zeta3 * 2 * math.pi * t31.value("mode", 3, "f_calc_hz"))
+    tau_meas = 1 / (zeta3 * 2 * math.pi * P.measured_freq_hz[2])
+    assert ch04.check_decay_time_constant(tau_calc).ok is True
+    # the model's own f_3 (19.0597... Hz) is as good as the printed 19.06
+    tau_model = 1 / (zeta3 * 2 * math.pi * beamlab.modes(P, 3).freq_hz[3])
+    assert ch04.check_decay_time_constant(tau_model).ok is True
+    assert "measured frequency" in ch04.check_decay_time_constant(tau_meas).message
+    assert "prints" in ch04.check_decay_time_constant(printed).message
+    assert "Hz where" in ch04.check_decay_time_constant(2 * math.pi * tau_calc).message
+    assert ch04.check_decay_time_constant(...).ok is None
     d = lab.dwell[1]
     args = (d.t_s, d.gauge0, d.meta["t_off_s"], d.meta["dwell_freq_hz"])
     plain, coul = ident.decay_fits(*args, bandpass=True)
     assert ch04.check_mode2_damping(coul.damping_ratio).ok is True
     assert "plain exponential" in ch04.check_mode2_damping(plain.damping_ratio).message
+    unfiltered = ident.decay_envelope(*args, bandpass=False, coulomb=True).damping_ratio
+    assert "without the band pass" in ch04.check_mode2_damping(unfiltered).message
     est = ident.lab_frf(lab.multisine_crest)
     assert ch04.check_mode5_frequency(ident.peak_frequencies(est, 6)[4]).ok is True
     assert "peak line" in ch04.check_mode5_frequency(

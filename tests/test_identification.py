@@ -6,6 +6,7 @@ import math
 import control as ct
 import numpy as np
 import pytest
+from scipy import signal
 
 from beamlab import identification as ident
 
@@ -119,6 +120,63 @@ def test_coulomb_envelope():
     assert coul.time_constant_s == pytest.approx(tau, rel=0.01)
     assert coul.coulomb_offset == pytest.approx(c, rel=0.05)
     assert plain.time_constant_s < 0.9 * tau
+
+
+def _switched_off_decay(f, zeta, c_rel, t_s, t_off):
+    """A dwell at f switched off at t_off, then the viscous + Coulomb envelope
+    (1 + c) e^{-ζω t} - c (c = c_rel, until it reaches zero)."""
+    w = 2 * math.pi * f
+    after = np.clip(t_s - t_off, 0, None)
+    env = np.where(t_s < t_off, 1.0,
+                   np.maximum((1 + c_rel) * np.exp(-zeta * w * after) - c_rel, 0.0))
+    phase = np.where(t_s < t_off, w * t_s, w * t_off + w * math.sqrt(1 - zeta**2) * after)
+    return env * np.cos(phase)
+
+
+def test_bandpass_settle_time():
+    """ln(1/r)/(πB sin(π/2n)); after it the band-passed envelope of a switched-off decay is
+    within the residual (plus the envelope's own ripple) of the true one, after the former
+    default 3/(πB) it is not."""
+    assert ident.bandpass_settle_time(1.0) == pytest.approx(
+        math.log(100) * math.sqrt(2) / math.pi)
+    assert ident.bandpass_settle_time(2.0, order=1, residual=0.05) == pytest.approx(
+        math.log(20) / (2 * math.pi))
+    f, zeta = 2.83, 0.0229
+    t = np.arange(0, 30, 1 / FS)
+    t_off = 15.0
+    y = _switched_off_decay(f, zeta, 0.0, t, t_off)
+    band = (0.8 * f, 1.2 * f)
+    x = signal.sosfiltfilt(signal.butter(2, band, btype="bandpass", fs=FS, output="sos"), y)
+    after = t >= t_off
+    err = np.abs(np.abs(signal.hilbert(x[after]))
+                 / np.exp(-zeta * 2 * math.pi * f * (t[after] - t_off)) - 1)
+    B = band[1] - band[0]
+    at = lambda ts: err[int(round(ts * FS))]
+    assert at(ident.bandpass_settle_time(B)) < 0.01 < at(3 / (math.pi * B))
+    for call, match in ((lambda: ident.bandpass_settle_time(0.0), "bandwidth_hz = 0.0 Hz"),
+                        (lambda: ident.bandpass_settle_time(1.0, order=0), "order"),
+                        (lambda: ident.bandpass_settle_time(1.0, residual=1.5), "residual")):
+        with pytest.raises(ValueError, match=match):
+            call()
+
+
+def test_coulomb_envelope_after_the_band_pass():
+    """With the lab's friction on mode 1 (constant-rate loss 3 % of the amplitude per
+    time constant) the band-passed viscous + Coulomb fit recovers ζ to 0.3 % once the
+    filter's switch-off transient has settled; starting after 3/(πB), the residue of the
+    edge reads as friction and ζ comes out more than 0.8 % high."""
+    f, zeta, c = 2.83, 0.0229, 0.03
+    t = np.arange(0, 30, 1 / FS)
+    y = _switched_off_decay(f, zeta, c, t, 15.0)
+    fit = ident.decay_envelope(t, y, 15.0, f, bandpass=True, coulomb=True)
+    assert fit.damping_ratio == pytest.approx(zeta, rel=3e-3)
+    assert fit.fit_window_s[0] - 15.0 == pytest.approx(
+        ident.bandpass_settle_time(0.4 * f), abs=2 / FS)
+    early = ident.decay_envelope(t, y, 15.0, f, bandpass=True, coulomb=True,
+                                 settle_s=3 / (math.pi * 0.4 * f))
+    assert early.damping_ratio > 1.008 * zeta
+    bare = ident.decay_envelope(t, y, 15.0, f, bandpass=False, coulomb=True)
+    assert bare.damping_ratio == pytest.approx(zeta, rel=1e-2)
 
 
 def test_steady_and_modal_gain():
