@@ -353,7 +353,8 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
         the fibre loop is closed, and amplifier limits [V] (``None`` or ``inf``: none; the
         report does not print its level).
     kp_v_rad, kv_v_s_rad, loop_gain : float
-        The position, velocity and fibre-loop gains (negative feedback of k G(s) s_f).
+        The position [V/rad], velocity [V s/rad] and fibre-loop [V s/rad; eq. 50's G(s)
+        is in 1/s] gains (negative feedback of k G(s) s_f).
     compensator : control.TransferFunction, optional
         G(s); default eq. 50, (s + 2)/((s + 7)(s + 30)).
     fringe_elongation_m : float
@@ -386,7 +387,7 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
     check_value("duration_s", duration_s, "positive", "s")
     check_value("dt_s", dt_s, "positive", "s")
     for name, v, unit in (("kp_v_rad", kp_v_rad, "V/rad"), ("kv_v_s_rad", kv_v_s_rad, "V s/rad"),
-                          ("loop_gain", loop_gain, "V/rad")):
+                          ("loop_gain", loop_gain, "V s/rad")):
         check_value(name, v, "real", unit)
     G = report_compensator() if compensator is None else compensator
     gss = ct.ss(G)

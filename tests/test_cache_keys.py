@@ -78,6 +78,8 @@ def _cached_functions():
 #: A new cached function taking a parameter set must be added here (the test below fails).
 CALLS = {
     "beamlab.phase_compensation.report_design": ("vt_fiber1989", ()),
+    "beamlab.phase_compensation.report_damping_scan": ("vt_fiber1989", ()),
+    "beamlab.phase_compensation.velocity_gain_scan": ("vt_fiber1989", ()),
     "beamlab.pzt.clamped_free_modes": ("rpi_pzt1994", (3,)),
     "beamlab.pzt.pzt_model": ("rpi_pzt1994", ()),
     "beamlab.fibre.clamped_modes": ("vt_fiber1989", (3,)),
