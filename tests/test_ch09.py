@@ -42,7 +42,7 @@ def test_check_cofs_departure():
     phi = (phi + 180) % 360 - 180
     assert ch09.check_cofs_departure(phi).ok is True
     printed = ch09.check_cofs_departure(-14.0)
-    assert printed.ok is False and "does not follow" in printed.message
+    assert printed.ok is False and "does not give it" in printed.message
 
 
 def test_check_first_pole_compensator_phase():
@@ -104,3 +104,23 @@ def test_view_data_grid_checks():
         slew_view_data(P, 1.0, 0.0, 7.0)
     with pytest.raises(ValueError, match="slew_deg"):
         slew_view_data(P, 0.7, 0.0)
+
+
+def test_check_slewing_departure():
+    """Computed by hand from eq. 9 read with 33 rad/s; the printed 85, the literal 3.3 reading
+    and the 180-deg slip are named."""
+    zeros = [0, -1.15, -0.5 + 61j, -0.5 - 61j]
+    poles = [-0.4 + 4.8j, -0.4 - 4.8j, -1.3 + 33j, -1.3 - 33j]
+    p1 = poles[0]
+    phi = math.degrees(sum(np.angle(p1 - z) for z in zeros) - sum(np.angle(p1 - p) for p in poles[1:]))
+    phi = (phi + 180) % 360 - 180
+    assert ch09.check_slewing_departure(phi).ok is True
+    printed = ch09.check_slewing_departure(85.0)
+    assert printed.ok is False and "whole-degree" in printed.message
+    turned = ch09.check_slewing_departure((phi + 360) % 360 - 180)
+    assert turned.ok is False and "180 deg" in turned.message
+    lit = [-0.4 + 4.8j, -0.4 - 4.8j, -1.3 + 3.3j, -1.3 - 3.3j]
+    a = math.degrees(sum(np.angle(lit[0] - z) for z in zeros) - sum(np.angle(lit[0] - p) for p in lit[1:]))
+    literal = ch09.check_slewing_departure((a + 180) % 360 - 180)
+    assert literal.ok is False and "3.3" in literal.message
+    assert ch09.check_slewing_departure(...).ok is None

@@ -111,3 +111,165 @@ def test_root_locus_tracks_branches():
     assert steps < 5.0                                    # continuous branches
     with pytest.raises(ValueError, match="SISO"):
         pc.root_locus(ct.ss(np.eye(2) * -1, np.eye(2), np.eye(2), 0), gains)
+
+
+# --- issue 10: the readings of App. A and the ranges over the unprinted gains ----------------
+
+def _angle_condition(pole, zeros, poles, start_deg):
+    """phi = start + sum angle(p - z) - sum angle(p - other poles), wrapped; by hand."""
+    others = [q for q in poles if abs(q - pole) > 1e-12]
+    a = start_deg + np.degrees(sum(np.angle(pole - z) for z in zeros)
+                               - sum(np.angle(pole - q) for q in others))
+    return float((a + 180) % 360 - 180)
+
+
+def test_report_factors_is_cached_once():
+    """The duplicated @lru_cache is gone: one cache, no cache inside it."""
+    assert hasattr(pc.report_factors, "cache_info")
+    assert not hasattr(pc.report_factors.__wrapped__, "cache_info")
+
+
+def test_eq9_read_with_33_gives_the_printed_departure_angles():
+    """Eq. 9 with (s+1.3)^2 + 33^2: the angle condition by hand gives the printed 85 and -92
+    deg to within 1 deg (whole degrees); the literal 3.3^2 misses both by more than 35 deg."""
+    from beamlab import published
+    printed = [float(r["phi_deg"]) for r in published.load("vt_fiber1989_appA_departure_angles").rows
+               if r["example"] == "slewing_beam"]
+    zeros = [0, -1.15, -0.5 + 61j, -0.5 - 61j]
+    read = [-0.4 + 4.8j, -0.4 - 4.8j, -1.3 + 33j, -1.3 - 33j]
+    # gain -2.3 < 0 with k > 0: the condition starts from 0 deg
+    by_hand = [_angle_condition(read[0], zeros, read, 0.0), _angle_condition(read[2], zeros, read, 0.0)]
+    np.testing.assert_allclose(by_hand, printed, atol=1.0)
+    k, z, p = pc.report_factors(9, reading="33")
+    assert k == -2.3
+    np.testing.assert_allclose(pc.departure_angles((z, p), -1).angle_deg, by_hand, atol=1e-9)
+    literal = [-0.4 + 4.8j, -0.4 - 4.8j, -1.3 + 3.3j, -1.3 - 3.3j]
+    lit = [_angle_condition(literal[0], zeros, literal, 0.0),
+           _angle_condition(literal[2], zeros, literal, 0.0)]
+    assert min(abs(float(pc.wrap_deg(a - b))) for a in lit for b in printed) > 35
+    # the printed 3.3 rad/s pair is heavily damped (Remark 2 excludes it)
+    assert pc.damping_ratio(-1.3 + 3.3j) > pc.DAMPED_LIMIT
+    # eq. 10 adds phase at mode 1 and subtracts it at mode 2, as the text says
+    c10 = pc.compensator_phase(pc.report_tf(10), [4.8, 33.0])
+    assert c10[0] > 30 and c10[1] < -30
+    with pytest.raises(ValueError, match="reading"):
+        pc.report_factors(5, reading="33")
+
+
+def test_cofs_actuator_pair_hypothesis():
+    """Eq. 5 with a proof-mass actuator pair: proper, and the fitted pair reproduces the two
+    angles it was fitted to; checked by hand. Modes 3 and 4 then depart into the left half
+    plane; C_lag brings mode 2 near 180 deg, C_lead sends it away."""
+    pair = pc.fit_cofs_actuator()
+    k, z, p = pc.cofs_factors(pair)
+    assert len(z) == 9 and len(p) == 10                     # proper: 9 over 10
+    structural = pc.report_factors(5)[2][::2]
+    by_hand = [_angle_condition(q, z, p, 180.0) for q in structural]
+    np.testing.assert_allclose(by_hand[:2], [-14.0, -145.0], atol=0.01)
+    np.testing.assert_allclose(pc.cofs_departures(pair.omega_rad_s, pair.damping), by_hand,
+                               atol=1e-9)
+    assert all(abs(a) > 160 for a in by_hand[2:])           # leave to the left, near 180
+    lag = pc.cofs_departures(pair.omega_rad_s, pair.damping, compensator=7)
+    lead = pc.cofs_departures(pair.omega_rad_s, pair.damping, compensator=8)
+    assert abs(float(pc.wrap_deg(lag[1] - 180))) < 10 < abs(float(pc.wrap_deg(lead[1] - 180)))
+    # the literal eq. 5 leaves every mode to the right
+    assert np.all(np.abs(pc.cofs_departures()) < 5)
+    scan = pc.cofs_actuator_scan(5.0)
+    assert scan.omega_rad_s.min() <= pair.omega_rad_s <= scan.omega_rad_s.max()
+    lo, hi = scan.span("departure", 3, near_deg=180.0)
+    assert lo <= 180 + float(pc.wrap_deg(by_hand[2] - 180)) <= hi
+    with pytest.raises(ValueError, match="damping"):
+        pc.ActuatorPair(4.0, 1.2)
+    with pytest.raises(ValueError, match="omega_rad_s"):
+        pc.ActuatorPair(-4.0, 0.5)
+
+
+def test_stability_limit_of_a_triple_pole():
+    """1 + k/(s+1)^3 = 0 reaches the imaginary axis at k = 8 (Routh)."""
+    loop = ct.tf([1.0], [1.0, 3.0, 3.0, 1.0])
+    assert pc.stability_limit(loop, k_max=100.0) == pytest.approx(8.0, rel=1e-6)
+    assert pc.stability_limit(loop, k_max=5.0) == float("inf")
+    with pytest.raises(ValueError, match="open loop"):
+        pc.stability_limit(ct.tf([1.0], [1.0, -1.0]))
+
+
+@pytest.fixture(scope="module")
+def scans():
+    return {"model": pc.report_damping_scan(P, 3), "eq9": pc.slewing_beam_damping_scan()}
+
+
+def test_damping_scan_agrees_with_direct_eigenvalues(scans):
+    """At a few gains the tracked damping ratios are those of the closed-loop eigenvalues."""
+    s = scans["model"]
+    kp, kv, _ = pc.report_gains(P)
+    for i in (100, 600, 1100):
+        ev = pc.fibre_compensated_poles(P, 3, kp, kv, s.gains[i])
+        up = ev[(ev.imag > 1e-6) & (pc.damping_ratio(ev) < 0.5)]
+        for m in range(2):
+            near = up[np.argmin(np.abs(up.imag - [5.0, 33.8][m]))]
+            assert pc.damping_ratio(near) == pytest.approx(s.zeta[i, m], rel=1e-6)
+    assert s.stability_limit == pytest.approx(2563.2, abs=1.0)
+    with pytest.raises(ValueError, match="reading"):
+        s.change("percent")
+
+
+def test_sixteen_points_is_out_of_reach_and_one_gain_misses_28(scans):
+    """The verdicts of the damping rows, recomputed from the closed-loop polynomial: on the
+    workbook's model no stable gain adds 16 points to mode 1; on eq. 9 (33 rad/s) with G the
+    gain that adds 16 points to mode 1 adds 22-26 to mode 2, not 28; as % of itself 16 %
+    brings mode 2 to about 62 %."""
+    s = scans["model"]
+    assert s.change_range(1, "points")[1] < 8.0
+    assert 0 < s.gain_for_change(1, 16.0, "relative") < 200       # 16 % of itself: small gain
+    kr, zr, pr = pc.report_factors(9, reading="33")
+    num = np.polymul(kr * np.real(np.poly(zr)), [1.0, 2.0])
+    den = np.polymul(np.real(np.poly(pr)), np.polymul([1.0, 7.0], [1.0, 30.0]))
+    z0 = pc.damping_ratio(pr[pr.imag > 0][np.argsort(pr[pr.imag > 0].imag)])
+
+    def zetas(k):
+        r = np.roots(np.polyadd(den, k * num))
+        up = r[r.imag > 1e-6]
+        return [pc.damping_ratio(up[np.argmin(np.abs(up - q))]) for q in (-0.4 + 4.8j, -1.3 + 33j)]
+
+    from scipy.optimize import brentq
+    k16 = brentq(lambda k: 100 * (zetas(k)[0] - z0[0]) - 16.0, 1e-3, 3.0)
+    assert k16 == pytest.approx(scans["eq9"].gain_for_change(1, 16.0, "points"), rel=1e-2)
+    second = 100 * (zetas(k16)[1] - z0[1])
+    assert 22 < second < 26
+    k16r = brentq(lambda k: 100 * (zetas(k)[0] / z0[0] - 1) - 16.0, 1e-4, 2.0)
+    assert 100 * (zetas(k16r)[1] / z0[1] - 1) > 50
+    # the ratio 28/16 lies in the range over the stable gains under both readings
+    for reading in pc.DAMPING_READINGS:
+        lo, hi = scans["eq9"].ratio_range(reading)
+        assert lo <= 1.75 <= hi
+
+
+def test_velocity_gain_scan_never_reaches_31_rad_s():
+    """With the first pole held at 5 rad/s, no velocity gain puts the second at 31 rad/s or
+    asks for less than 85 deg at the first."""
+    s = pc.velocity_gain_scan(P)
+    assert s.second_pole_rad_s.min() > 32.0
+    assert s.required_deg[:, 0].min() > 85.0
+    kp, kv, _ = pc.report_gains(P)
+    i = int(np.argmin(np.abs(s.kv - kv)))
+    assert s.kp[i] == pytest.approx(kp, rel=1e-5)
+    with pytest.raises(ValueError, match="kv_v_s_rad"):
+        pc.velocity_gain_scan(P, 3, 5.0, (-1.0,))
+
+
+def test_fibre_loop_gain_is_in_volt_seconds_per_radian():
+    """G of eq. 50 is in 1/s, so the recorded k is in V s/rad; errors name that unit."""
+    assert P.other["fibre_loop_gain"].unit == "V s/rad"
+    with pytest.raises(ValueError, match="V s/rad"):
+        pc.report_design(P, 3, float("nan"))
+
+
+def test_six_mode_losses_over_the_stable_gains():
+    """The 6-mode check: mode 3 can lose the printed 0.5 point at some stable gain, mode 5
+    never loses more than 0.01 point (printed 0.2); as % of itself both are reachable."""
+    s6 = pc.report_damping_scan(P, 6)
+    assert s6.change_range(3, "points")[0] < -0.5 < s6.change_range(3, "points")[1] + 1e-12
+    assert s6.change_range(5, "points")[0] > -0.01
+    assert s6.change_range(5, "relative")[0] < -0.1
+    np.testing.assert_allclose(s6.stability_limit, pc.report_damping_scan(P, 3).stability_limit,
+                               rtol=1e-3)

@@ -5,11 +5,12 @@ from __future__ import annotations
 from .. import fibre, published
 from ..params import testbed
 from ..phase_compensation import (compensator_phase, departure_angles, report_compensator,
-                                  report_design, report_factors, report_tf, required_phase)
+                                  report_design, report_factors, report_tf, required_phase,
+                                  wrap_deg)
 from . import CheckResult, check_number
 
 __all__ = ["check_linear_range", "check_lag_phase", "check_cofs_departure",
-           "check_first_pole_compensator_phase"]
+           "check_first_pole_compensator_phase", "check_slewing_departure"]
 
 
 def check_linear_range(delta_gamma_rad) -> CheckResult:
@@ -46,8 +47,10 @@ def check_cofs_departure(angle_deg) -> CheckResult:
     return check_number("Exercise 9.3", angle_deg, expected, unit="deg", atol=0.05,
                         hint="phi = 180 + sum of angles from the zeros - sum of angles from "
                              "the other poles, at p_1 = -0.02 + 1.1j; s^3 is three zeros at 0.",
-                        mistakes=[(printed, "what the report prints; it does not follow from "
-                                            "eq. 5. Compute the angles yourself.", 1e-3),
+                        mistakes=[(printed, "what the report prints; eq. 5 as printed does "
+                                            "not give it (it needs the actuator pole pair eq. 5 "
+                                            "lacks, sec. 9.3). Compute the angle of eq. 5 as "
+                                            "printed.", 1e-3),
                                   (float(required_phase(expected)), "that is the phase to add "
                                    "(180 - phi), not the departure angle phi.", 1e-3)])
 
@@ -60,3 +63,28 @@ def check_first_pole_compensator_phase(phase_deg) -> CheckResult:
     return check_number("Exercise 9.4", phase_deg, expected, unit="deg", atol=0.05,
                         hint="report_design(p, 3).uncompensated[0].imag is the frequency; "
                              "evaluate G(1j*w) and take its angle in degrees.")
+
+
+def check_slewing_departure(angle_deg) -> CheckResult:
+    """Exercise 9.5: the departure angle [deg] of the 4.8 rad/s pole of App. A eq. 9 read with
+    (s + 1.3)² + 33² for the printed 3.3², for positive gain k on eq. 9 (whose own gain is
+    −2.3), negative feedback."""
+    k, z, p = report_factors(9, reading="33")
+    expected = float(departure_angles((z, p), 1 if k > 0 else -1).angle_deg[0])
+    kl, zl, pl = report_factors(9)
+    literal = departure_angles((zl, pl), 1 if kl > 0 else -1, 1.0)
+    at_48 = float(literal.angle_deg[int(abs(literal.freq_rad_s - 4.8).argmin())])
+    printed = next(float(r["phi_deg"]) for r in
+                   published.load("vt_fiber1989_appA_departure_angles").rows
+                   if r["example"] == "slewing_beam" and r["mode"] == "1")
+    return check_number("Exercise 9.5", angle_deg, expected, unit="deg", atol=0.05,
+                        hint="poles -0.4 ± 4.8j and -1.3 ± 33j, zeros 0, -1.15, -0.5 ± 61j; "
+                             "the gain -2.3 is negative, so the angle condition starts from "
+                             "0 deg, not 180 deg.",
+                        mistakes=[(printed, "the report's whole-degree number; compute the "
+                                            "angle to a tenth of a degree.", 1e-3),
+                                  (at_48, "that is eq. 9 with the printed 3.3² (the 3.3 rad/s "
+                                          "pair); read the second pair as 33².", 1e-3),
+                                  (float(wrap_deg(expected + 180.0)), "off by 180 deg: eq. 9's "
+                                   "gain -2.3 is negative, so start from 0 deg, not 180 deg.",
+                                   1e-3)])
