@@ -88,6 +88,18 @@ def _cofs_rows() -> list[Row]:
         f"{pair.damping:.3f}; two fitted parameters reproduce two angles, which is plausibility, "
         f"not proof. Readings tried: literal eq. 5 (s^3, no pair) gives {_fmt(literal)} deg "
         f"for modes 1-4 (every mode leaving to the right); s^1 for s^3 gives {_fmt(s1)} deg")
+    st = published.load("vt_fiber1989_appA_compensated_departures", ("statement",))
+    checks = {f"mode {m}": np.abs(wrap_deg(scan.departure_deg[:, m - 1] - 180.0)) <= 5.0
+              for m in (3, 4)}
+    for r in st.rows:
+        if r["phi_deg"] not in (None, ""):
+            a = scan.lag_deg if int(r["compensator"]) == 7 else scan.lead_deg
+            checks[f"mode {r['mode']} with C_{'lag' if int(r['compensator']) == 7 else 'lead'}"] = (
+                np.abs(wrap_deg(a[:, int(r["mode"]) - 1] - float(r["phi_deg"]))) <= 5.0)
+    together = int(np.max(np.sum(list(checks.values()), axis=0)))
+    joint = (f" Jointly: no one pair gives more than {together} of the {len(checks)} angles "
+             f"{', '.join(checks)} within 5 deg of 180, so these rows hold separately, not "
+             "together.")
     out = []
     for r in (r for r in t.rows if r["example"] == "cofs1_mast"):
         mode = int(r["mode"])
@@ -116,9 +128,8 @@ def _cofs_rows() -> list[Row]:
                       f"{scan.damping.max():.2f}): mode {mode} then departs at "
                       f"{lo - 360:+.1f} to {hi - 360:+.1f} deg, into the left half plane"
                       + (", within 5 deg of 180" if ok else
-                         f", {lo - pub:.0f}-{hi - pub:.0f} deg from 180") + ". "
-                      + hypothesis)))
-    st = published.load("vt_fiber1989_appA_compensated_departures", ("statement",))
+                         f", {lo - pub:.0f}-{hi - pub:.0f} deg from 180") + "." + joint
+                      + " " + hypothesis)))
     for r in st.rows:
         if r["phi_deg"] is None or r["phi_deg"] == "":
             continue
@@ -140,7 +151,7 @@ def _cofs_rows() -> list[Row]:
                   f"C_{which}; C_lead sends it to "
                   f"{_fmt([scan.span('lead', mode)[0], scan.span('lead', mode)[1]])} deg, away "
                   f"from 180 ('the wrong direction', as printed). Literal eq. 5 with C_{which}: "
-                  f"{lit:+.1f} deg. " + hypothesis)))
+                  f"{lit:+.1f} deg." + joint + " " + hypothesis)))
     return out
 
 
@@ -276,6 +287,16 @@ def _damping_rows(p) -> list[Row]:
             c = s.change_at_gain(k, 2, reading) / s.change_at_gain(k, 1, reading)
             lo, hi = min(lo, c), max(hi, c)          # the choice is one of the gains scanned
             ok = lo - ratio_tol <= ratio_pub <= hi + ratio_tol
+            band = np.abs(s.ratio(reading) - ratio_pub) <= ratio_tol
+            if band.any():
+                c1 = s.change(reading)[band, 0]
+                share = f"{band.mean():.0%}" if band.mean() >= 0.01 else "under 1 %"
+                band_text = (f"It is within the printed band at {share} of the stable "
+                             f"gains, where mode 1 gains {c1.min():.1f}-{c1.max():.1f} "
+                             f"({'points' if reading == 'points' else '%'}), against the "
+                             f"printed {first:g}. ")
+            else:
+                band_text = "It is never within the printed band. "
             where = ("App. A eq. 9 read with 33 rad/s (the report's own transfer function of "
                      "this testbed) with eq. 50's G(s)" if plant == "eq9" else
                      "the workbook's 3-mode fibre model with eq. 50's G(s)")
@@ -291,8 +312,8 @@ def _damping_rows(p) -> list[Row]:
                       f"gain's scale, but it does vary along the locus: over every stable gain "
                       f"(0 < k < {s.stability_limit:.4g}) at which both modes gain damping it is "
                       f"{lo:.3f}-{hi:.3f}; computed: at {choice_text}. "
-                      + ("In range, so the ratio alone cannot decide the reading. " if ok else
-                         "Out of range: no stable gain gives this ratio. ")
+                      + ("In range. " if ok else "Out of range: no stable gain gives this ratio. ")
+                      + band_text
                       + f"Plant: {where}")))
     # joint test: the gain the first number fixes, and the second number it then predicts
     tried = []
