@@ -313,7 +313,18 @@ class ActuatorPair:
 
 def cofs_factors(actuator: ActuatorPair | None = None) -> tuple[float, np.ndarray, np.ndarray]:
     """(gain, zeros, poles) of App. A eq. 5 (COFS-I mast), as printed or with ``actuator``'s
-    pole pair added to the denominator (then proper: degree 9 over degree 10)."""
+    pole pair added to the denominator (then proper: degree 9 over degree 10).
+
+    Parameters
+    ----------
+    actuator : ActuatorPair, optional
+        The proof-mass actuator's pair; ``None`` for eq. 5 as printed (improper, 9 over 8).
+
+    Returns
+    -------
+    (float, numpy.ndarray, numpy.ndarray)
+        The gain 3.4, the zeros and the poles.
+    """
     k, z, p = report_factors(5)
     if actuator is None:
         return k, z, p
@@ -323,8 +334,24 @@ def cofs_factors(actuator: ActuatorPair | None = None) -> tuple[float, np.ndarra
 def actuator_angle_deg(poles, omega_rad_s, damping) -> np.ndarray:
     r"""∠(p_i − p_a) + ∠(p_i − p̄_a) [deg] of an actuator pair (ω_a, ζ_a) at each pole p_i.
 
-    The pair takes this angle from each departure angle (App. A eq. 2). Broadcasts: the
-    result has shape ``broadcast(omega_rad_s, damping).shape + (len(poles),)``.
+    The pair takes this angle from each departure angle (App. A eq. 2).
+
+    Parameters
+    ----------
+    poles : array of complex
+        The poles p_i [1/s].
+    omega_rad_s, damping : float or array
+        The pair's natural frequency [rad/s] and damping ratio, broadcast together.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``broadcast(omega_rad_s, damping).shape + (len(poles),)``, in degrees.
+
+    Raises
+    ------
+    ValueError
+        For a non-positive frequency or a damping ratio outside (0, 1).
     """
     w = np.asarray(omega_rad_s, float)[..., None]
     z = np.asarray(damping, float)[..., None]
@@ -440,7 +467,24 @@ class CofsActuatorScan:
 def cofs_actuator_scan(tolerance_deg: float = 5.0, *, n_omega: int = 400, n_damping: int = 197
                        ) -> CofsActuatorScan:
     """Every actuator pair on a grid (ω_a 0.2–30 rad/s geometric, ζ_a 0.01–0.99) whose φ_1, φ_2
-    lie within ``tolerance_deg`` of the printed −14°, −145° (App. A Example 1)."""
+    lie within ``tolerance_deg`` of the printed −14°, −145° (App. A Example 1).
+
+    Parameters
+    ----------
+    tolerance_deg : float
+        Largest |φ − printed| [deg] accepted for modes 1 and 2 (the ledger's 5°).
+    n_omega, n_damping : int, keyword-only
+        Grid points in ω_a and ζ_a.
+
+    Returns
+    -------
+    CofsActuatorScan
+
+    Raises
+    ------
+    ValueError
+        For a non-positive tolerance.
+    """
     check_value("tolerance_deg", tolerance_deg, "positive", "deg")
     rows = published.load("vt_fiber1989_appA_departure_angles").rows
     target = np.array([float(r["phi_deg"]) for r in rows if r["example"] == "cofs1_mast"][:2])
@@ -725,7 +769,18 @@ def stability_limit(loop, *, gain_sign: int = 1, k_max: float = 1e6) -> float:
     """The smallest gain |k| at which 1 + k L(s) = 0 (k of sign ``gain_sign``) has a root with
     Re s ≥ 0: a log scan over (k_max·1e-9, k_max], then bisection to 1e-9 relative.
 
-    Returns ``inf`` if the loop is stable for every gain up to ``k_max``.
+    Parameters
+    ----------
+    loop : control.StateSpace or control.TransferFunction
+        The proper SISO open loop.
+    gain_sign : {1, -1}, keyword-only
+    k_max : float, keyword-only
+        Largest |k| searched (in the loop gain's unit).
+
+    Returns
+    -------
+    float
+        The limit, or ``inf`` if the loop is stable for every gain up to ``k_max``.
 
     Raises
     ------
@@ -839,6 +894,10 @@ def damping_scan(loop, mode_poles, *, gain_sign: int = 1, n_gains: int = 1201,
         Largest |k| searched for the stability limit (used as the grid's end if the loop
         stays stable).
 
+    Returns
+    -------
+    DampingScan
+
     Raises
     ------
     ValueError
@@ -867,7 +926,20 @@ def damping_scan(loop, mode_poles, *, gain_sign: int = 1, n_gains: int = 1201,
 @lru_cache(maxsize=8)
 def report_damping_scan(params: Testbed, n_modes: int = 3, n_gains: int = 1201) -> DampingScan:
     """:func:`damping_scan` of the fibre testbed's loop with eq. 50's G(s) (the recorded k_p,
-    k_v; the sign of the recorded fibre-loop gain), its ``n_modes`` lowest modes."""
+    k_v; the sign of the recorded fibre-loop gain), its ``n_modes`` lowest modes (sec. 4.1).
+
+    Parameters
+    ----------
+    params : Testbed
+    n_modes : int
+        Modes of the model (3: design model, 6: the report's check).
+    n_gains : int
+        Grid points from k = 0 to the stability limit [V s/rad].
+
+    Returns
+    -------
+    DampingScan
+    """
     kp, kv, k = report_gains(params)
     loop = loop_system(params, n_modes, kp, kv, report_compensator())
     unc = _mode_poles(np.linalg.eigvals(np.asarray(loop_system(params, n_modes, kp, kv).A)),
@@ -881,7 +953,24 @@ def slewing_beam_damping_scan(*, reading: str = "33", compensator: int = 50,
                               n_gains: int = 1201) -> DampingScan:
     """:func:`damping_scan` of App. A eq. 9 (the report's own transfer function of the fibre
     testbed; by default read with 33 rad/s) with eq. 50's G(s) or eq. 10's C(s), positive
-    gain on the negative gain −2.3 of eq. 9, as App. A's Figs 8 and 10; both modes."""
+    gain on the negative gain −2.3 of eq. 9, as App. A's Figs 8 and 10; both modes.
+
+    Parameters
+    ----------
+    reading : str, keyword-only
+        ``"33"`` (default) or ``"printed"`` (see :func:`report_factors`).
+    compensator : {50, 10}, keyword-only
+    n_gains : int, keyword-only
+
+    Returns
+    -------
+    DampingScan
+
+    Raises
+    ------
+    ValueError
+        For another compensator or an unknown reading.
+    """
     if compensator not in (10, 50):
         raise ValueError(f"compensator = {compensator!r}: 50 (G of sec. 4.1) or 10 (App. A)")
     k9, z9, p9 = report_factors(9, reading=reading)
