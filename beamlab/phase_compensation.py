@@ -703,10 +703,12 @@ def infer_report_gains(params: Testbed, n_modes: int = 3,
        lightly damped pair at Im s = ``first_pole_rad_s`` (5 rad/s), k_v makes the phase
        required at the second pair equal ``second_phase_deg`` (−45°); both solved together
        (for k_v > 0; the fibre-loop sign is the one for which the first pole needs lead, as the
-       report's does). The other two printed numbers (60°, 31 rad/s) are then predictions.
+       report's does). The other two printed numbers (60°, 31 rad/s) depend on k_v, which is
+       not printed: :func:`velocity_gain_scan` gives their range.
     2. k: the fibre-loop gain (eq. 50's G(s)) at which mode 1's damping ratio is largest on
-       the design model: a rule, using no published number, so the damping changes the
-       report states (16 %, 28 %, the six-mode remarks) are all predictions. (Read as
+       the design model: a rule, using no published number; the damping changes the
+       report states (16 %, 28 %, the six-mode remarks) depend on k, which is not printed, so
+       :func:`report_damping_scan` gives their range over every stable gain. (Read as
        16 % of itself, mode 1's increase would fix k ≈ 120 V s/rad, at which the fibre loop
        barely changes the slews of Figs 11–12 that the report says "settle out much faster";
        read as 16 percentage points, no stable gain reaches it.)
