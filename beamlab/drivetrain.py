@@ -2,36 +2,58 @@ r"""Drive-train non-linearities on the RPI test bed: stiction, backlash, complia
 
 The experiments of the drive-train paper (seed ``002_eccb25d21cd0a600.txt``, sec.
 "Experimental results", Figs 11–18) slew the beam through 90° with a PD hub loop
-(:math:`k_p = 0.145` V, :math:`k_d = 0.570` V s), with and without the PZT pairs damping the
-beam, while the test bed adds friction, backlash (up to 4.0 mrad) or compliance
-(0.14 mrad/N m) to the drive train. This module simulates that, fixed-step and deterministic.
+(:math:`k_p = 0.145` V/deg, :math:`k_d = 0.570` V s/deg, the angle unit read as the degree),
+with and without the PZT pairs damping the beam, while the test bed adds friction (about
+2.271 N m), backlash (up to 4.0 mrad) or compliance (0.14 mrad/N m) to the drive train. This
+module simulates that, fixed-step and deterministic.
 
 Model (the choices are stated once; see ``data/rpi_pzt1994.toml`` [other]):
 
 * The hub–beam part is the coupled model of eqs 21–26 (:func:`beamlab.pzt.pzt_model`), with
   more modes simulated (4) than the PZT design uses (3), so spill-over is present.
+* The motor is driven by a current amplifier (Tables E–F): its torque is k_motor k_amp V,
+  saturated at 10 V (2.049 N m), with no back-EMF damping (the amplifier's current loop
+  cancels it; see :func:`beamlab.pzt.pzt_model`).
+* Gear ratio: none is printed, so the chapter's drive is direct (``gear_ratio = 1``). A ratio
+  N multiplies the torque at the spindle by N and refers the rotor inertia to the spindle as
+  N² I_motor; backlash and compliance are taken at the spindle side.
 * Rigid drive: the motor rotor is part of the hub. With backlash or compliance the rotor
-  (Table A I_motor) is a separate inertia joined to the spindle–clamp hub by a torsional spring
-  :math:`k = 1/c` (compliance :math:`c`) acting only outside a dead zone of width :math:`b`
-  (backlash): :math:`\tau_s = k\,(\Delta - \mathrm{sat}(\Delta, b/2))`,
+  (Table A I_motor, referred to the spindle) is a separate inertia joined to the spindle–clamp
+  hub by a torsional spring :math:`k = 1/c` (compliance :math:`c`) acting only outside a dead
+  zone of width :math:`b` (backlash): :math:`\tau_s = k\,(\Delta - \mathrm{sat}(\Delta, b/2))`,
   :math:`\Delta = \theta_m - \theta_h`. Backlash without compliance uses a stiff contact
   (``backlash_contact_stiffness``); with backlash, the engaged contact is damped
-  (``backlash_contact_damping_ratio``) so that impacts are partly plastic and a light rotor
-  does not chatter in the gap for ever. Back-EMF damping acts on the rotor, viscous friction on the hub.
-* Stiction (Karnopp type) acts on the hub: inside a small velocity band the hub sticks as long
-  as the torque needed to hold it is below :math:`\mu_{static}`; sliding, it feels
-  :math:`\mu_{dynamic}\,\mathrm{sign}(\dot\theta_h)`; viscous friction is in the linear part
-  (eq. 24). The torque needed to hold the hub is taken from the discrete step itself, so sticking
-  is exact at any step size and the friction never reverses the motion.
-* The linear part is discretised exactly (zero-order hold); switches of the backlash contact
-  inside a step are resolved by re-doing that step in 16 sub-steps.
+  (``backlash_contact_damping_ratio``) so that impacts are partly plastic. Viscous friction
+  acts on the hub.
+* Friction (Karnopp type) acts on the hub: inside a small velocity band the hub sticks as
+  long as the torque needed to hold it is below the static level; sliding, it feels the
+  dynamic level times :math:`\mathrm{sign}(\dot\theta_h)`. The levels are Table A's
+  μ_static, μ_dynamic (``stiction``) plus the experiments' added friction torque
+  (``added_friction_nm``, Figs 13–14: 2.271 N m, taken as a Coulomb brake adding the same
+  torque to both levels). With the added friction, a direct drive (at most 2.049 N m at
+  10 V) never moves the hub: Figs 13–14 need a gear ratio the paper does not print
+  (:func:`friction_breakaway_gear_ratio`). The torque needed to hold the hub is taken from
+  the discrete step itself, so sticking is exact at any step size and the friction never
+  reverses the motion.
+* The linear part is discretised exactly (zero-order hold). Backlash impacts are *located*,
+  not left to the step: a contact change inside a step (seen at the step's end, or in a
+  cubic Hermite interpolation of the twist Δ between its ends) makes the step be re-done in
+  sub-steps of a sixteenth of the contact's period :math:`2\pi/\omega_c`,
+  :math:`\omega_c = \sqrt{k/I_{motor}}` (13 µs for the default contact: a 2 ms step would
+  hold 19 contact periods, and even the earlier 125 µs sub-steps exceed an impact's 121 µs);
+  inside a sub-step each opening or closing is found by bisection to 10 ns, and the sub-steps
+  continue until three whole steps pass without a contact change. The times are kept in
+  :attr:`SlewResult.contact_times_s`. A free flight shorter than one sub-step between two
+  contacts is not resolved.
 * Controller (sampled every step): :math:`V_m = \mathrm{sat}_{10\,V}(k_p(\theta_r - \theta_h)
   - k_d\dot\theta_h)` with the hub angle in degrees (assumed unit) measured at the spindle, and
   with PZTs :math:`V_{pzt} = \mathrm{sat}(-K_{pzt}[q;\dot q])` from the LQR of eq. 28 on the
-  3-mode design model (full modal state, as the paper's full-state feedback).
+  3-mode design model (full modal state, as the paper's full-state feedback; the design
+  model is the direct drive's whatever ``gear_ratio``).
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -42,9 +64,18 @@ from .params import Testbed
 from .pzt import lqr_design, pzt_model, _other
 
 __all__ = ["DriveTrainOptions", "SlewResult", "simulate", "deadzone", "linear_matrices",
-           "first_frequency_hz", "CASES", "case_options"]
+           "first_frequency_hz", "CASES", "case_options", "friction_breakaway_gear_ratio",
+           "inertia_matched_gear_ratio", "rotor_spring_frequency_hz", "contact_substep_s",
+           "gear_ratio_scan", "slew_completed_fraction", "residual_strain_rms",
+           "GearScan", "gear_scan", "EVENT_TOLERANCE_S", "SUBSTEPS_PER_CONTACT_PERIOD"]
 
-_SUBSTEPS = 16
+#: Sub-steps per contact period 2π/ω_c when a backlash contact changes inside a step.
+SUBSTEPS_PER_CONTACT_PERIOD = 16
+#: Bisection tolerance on the time of a backlash contact change [s].
+EVENT_TOLERANCE_S = 1e-8
+_FINE_WINDOW_STEPS = 3            # whole steps without a contact change before coarse again
+_MAX_EVENTS_PER_SUBSTEP = 32      # a grazing contact may chatter: then finish the sub-step
+_HERMITE_S = tuple(np.linspace(0.0, 1.0, 9)[1:-1])
 
 
 def deadzone(delta, width: float):
@@ -62,10 +93,22 @@ class DriveTrainOptions:
     ----------
     stiction : bool
         Coulomb friction on the hub (Table A μ_static, μ_dynamic), Karnopp type.
+    added_friction_nm : float
+        Friction torque added on the hub, to both the static and the dynamic level [N m]
+        (Figs 13–14: 2.271 N m; see :func:`case_options`).
     backlash_rad : float
         Width of the drive-train dead zone, 0 to 4.0e-3 rad (the test bed's maximum).
     compliance_rad_per_nm : float
         Drive-train compliance, 0 (rigid) or e.g. 1.4e-4 rad/(N m).
+    gear_ratio : float
+        Motor turns per spindle turn, ≥ 1 (1 = direct drive, the chapter's choice: none is
+        printed). The spindle torque is N times the motor's; the rotor inertia is referred to
+        the spindle as N² I_motor.
+    rotor_damping_nm_s : float
+        Viscous damping on the motor shaft [N m s], referred to the spindle as N² times it.
+        0, the chapter's choice: the current amplifier removes the back-EMF damping and the
+        paper prints no bearing friction of the motor (eq. 24's k_motor k_EMF = 0.042 for a
+        comparison).
     use_pzt : bool
         Close the PZT loop (LQR, eq. 28) besides the PD hub loop.
     static_friction_nm, dynamic_friction_nm : float, optional
@@ -85,17 +128,28 @@ class DriveTrainOptions:
         drive-train spring.
     initial_tip_m : float
         Initial tip deflection in mode 1 (a free-vibration start).
+    initial_rotor_rate_rad_s : float
+        Initial rotor speed (referred to the spindle) with the hub at rest, from the middle of
+        the backlash gap (tests of the impacts).
     stick_band_rad_s : float
         Karnopp velocity band.
     sensor : {"hub", "motor"}
         The angle the PD loop reads: the spindle ("hub", the chapter's choice; the paper does
         not say) or the motor rotor. With a compliant drive and the rotor read, the sampled
         rate loop on the light rotor limit-cycles.
+
+    Raises
+    ------
+    ValueError
+        Naming the option, its value and unit, for a value outside its range.
     """
 
     stiction: bool = False
+    added_friction_nm: float = 0.0
     backlash_rad: float = 0.0
     compliance_rad_per_nm: float = 0.0
+    gear_ratio: float = 1.0
+    rotor_damping_nm_s: float = 0.0
     use_pzt: bool = False
     static_friction_nm: float | None = None
     dynamic_friction_nm: float | None = None
@@ -109,6 +163,7 @@ class DriveTrainOptions:
     open_loop_torque_nm: float | None = None
     motor_locked: bool = False
     initial_tip_m: float = 0.0
+    initial_rotor_rate_rad_s: float = 0.0
     stick_band_rad_s: float = 1e-4
     sensor: str = "hub"
 
@@ -122,10 +177,22 @@ class DriveTrainOptions:
         if not np.isfinite(self.compliance_rad_per_nm) or self.compliance_rad_per_nm < 0:
             raise ValueError(f"compliance_rad_per_nm = {self.compliance_rad_per_nm!r} rad/(N m): "
                              "must be ≥ 0 (0 is a rigid drive)")
+        if not np.isfinite(self.gear_ratio) or self.gear_ratio < 1:
+            raise ValueError(f"gear_ratio = {self.gear_ratio!r} (motor turns per spindle turn): "
+                             "must be ≥ 1 (1 is a direct drive)")
+        if not np.isfinite(self.rotor_damping_nm_s) or self.rotor_damping_nm_s < 0:
+            raise ValueError(f"rotor_damping_nm_s = {self.rotor_damping_nm_s!r} N m s: must "
+                             "be ≥ 0")
+        if not np.isfinite(self.added_friction_nm) or self.added_friction_nm < 0:
+            raise ValueError(f"added_friction_nm = {self.added_friction_nm!r} N m: must be ≥ 0")
+        if not np.isfinite(self.initial_rotor_rate_rad_s):
+            raise ValueError(f"initial_rotor_rate_rad_s = {self.initial_rotor_rate_rad_s!r} "
+                             "rad/s: must be finite")
         for name in ("duration_s", "dt_s", "stick_band_rad_s"):
             v = getattr(self, name)
             if not np.isfinite(v) or v <= 0:
-                raise ValueError(f"{name} = {v!r}: must be positive")
+                raise ValueError(f"{name} = {v!r} s: must be positive" if name != "stick_band_rad_s"
+                                 else f"{name} = {v!r} rad/s: must be positive")
         if self.dt_s > 5e-3:
             raise ValueError(f"dt_s = {self.dt_s!r} s: at most 5e-3 s (the controller samples "
                              "every step)")
@@ -148,14 +215,73 @@ CASES = ("none", "stiction", "backlash", "compliance")
 
 
 def case_options(params: Testbed, case: str, use_pzt: bool, **kw) -> DriveTrainOptions:
-    """Options of one of :data:`CASES` with the paper's values (Table A friction, 4.0 mrad
-    backlash, 0.14 mrad/(N m) compliance)."""
+    """Options of one of :data:`CASES` with the paper's values: ``"stiction"`` is Table A's
+    friction plus the added 2.271 N m of Figs 13–14 ([other] added_friction), ``"backlash"``
+    4.0 mrad, ``"compliance"`` 0.14 mrad/(N m). Further options (e.g. ``gear_ratio``) in
+    ``kw``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``case``.
+    """
     if case not in CASES:
         raise ValueError(f"case = {case!r}: choose one of {CASES}")
-    extra = {"none": {}, "stiction": {"stiction": True},
+    extra = {"none": {},
+             "stiction": {"stiction": True,
+                          "added_friction_nm": _other(params, "added_friction")},
              "backlash": {"backlash_rad": _other(params, "backlash")},
              "compliance": {"compliance_rad_per_nm": _other(params, "compliance")}}[case]
     return DriveTrainOptions(use_pzt=use_pzt, **extra, **kw)
+
+
+def friction_breakaway_gear_ratio(params: Testbed) -> float:
+    """The smallest gear ratio at which the saturated motor (10 V, k_motor k_amp × 10 V =
+    2.049 N m) can break the hub free of Table A's static friction plus the added friction of
+    Figs 13–14: (μ_static + added) / (k_motor k_amp V_max). Above 1: a direct drive cannot."""
+    torque_max = params.amp_motor_gain_nm_per_v * _other(params, "command_voltage_max")
+    return (_other(params, "static_friction") + _other(params, "added_friction")) / torque_max
+
+
+def inertia_matched_gear_ratio(params: Testbed) -> float:
+    """The gear ratio that gives the spindle the largest acceleration per motor torque,
+    √(I_tot / I_motor) (I_tot: hub and beam about the spindle): a natural upper end of the
+    ratios a designer would choose."""
+    i_tot = pzt_model(params, 1, include_motor_inertia=False).J[0, 0]
+    return float(np.sqrt(i_tot / _other(params, "motor_inertia")))
+
+
+def rotor_spring_frequency_hz(params: Testbed, gear_ratio: float = 1.0,
+                              compliance_rad_per_nm: float | None = None) -> float:
+    """The rotor-against-hub mode of the compliant drive, rigid hub and beam:
+    √(k (1/(N² I_motor) + 1/I_tot)) / 2π [Hz], k = 1/compliance (default the paper's
+    0.14 mrad/(N m)). About 480 Hz for a direct drive; a gear ratio brings it down among the
+    beam modes."""
+    c = _other(params, "compliance") if compliance_rad_per_nm is None else compliance_rad_per_nm
+    if not np.isfinite(c) or c <= 0:
+        raise ValueError(f"compliance_rad_per_nm = {c!r} rad/(N m): must be positive")
+    if not np.isfinite(gear_ratio) or gear_ratio < 1:
+        raise ValueError(f"gear_ratio = {gear_ratio!r}: must be ≥ 1")
+    i_tot = pzt_model(params, 1, include_motor_inertia=False).J[0, 0]
+    i_rotor = gear_ratio**2 * _other(params, "motor_inertia")
+    return float(np.sqrt((1.0 / c) * (1.0 / i_rotor + 1.0 / i_tot)) / (2 * np.pi))
+
+
+def gear_ratio_scan(params: Testbed, n: int = 9) -> np.ndarray:
+    """The gear ratios the chapter scans where a verdict depends on the unprinted ratio:
+    ``n`` ratios spaced geometrically from 1 (direct drive) to
+    :func:`inertia_matched_gear_ratio` (rounded to 3 significant figures)."""
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
+        raise ValueError(f"n = {n!r} gear ratios: must be a whole number ≥ 2")
+    top = inertia_matched_gear_ratio(params)
+    return np.array([float(f"{v:.3g}") for v in np.geomspace(1.0, top, int(n))])
+
+
+def slew_completed_fraction(result: "SlewResult", *, tail_s: float = 1.0) -> float:
+    """The fraction of the reference slew the end tip has completed: the mean end-tip angle
+    over the last ``tail_s`` seconds over the reference (1 = at the set point)."""
+    tail = result.t >= result.t[-1] - tail_s
+    return float(np.mean(result.tip_angle_rad[tail]) / result.reference_rad)
 
 
 @dataclass(frozen=True, eq=False)
@@ -169,39 +295,41 @@ class _Linear:
     B: np.ndarray         # columns: motor torque, hub torque, PZTs..., spring offset
     hub: int              # index of the hub angle in y
     n_modes: int
+    rotor_inertia: float  # referred to the spindle (N² I_motor) [kg m²]
 
 
 def linear_matrices(params: Testbed, options: DriveTrainOptions) -> _Linear:
     """M ÿ + C ẏ + (K0 + k Ks) y = B u of the simulation (engaged drive train).
 
-    y = [θ_h, q] (rigid) or [θ_m, θ_h, q] (two inertias); u = [motor torque, hub torque,
-    PZT volts…, spring offset k·s·b/2]."""
+    y = [θ_h, q] (rigid) or [θ_m, θ_h, q] (two inertias; θ_m the rotor angle referred to the
+    spindle, θ_motor / N); u = [motor torque, hub torque, PZT volts…, spring offset k·s·b/2].
+    The motor-torque column carries the gear ratio N; the rotor inertia is N² I_motor."""
     two = options.two_inertia
-    model = pzt_model(params, options.n_modes, include_motor_inertia=not two)
+    model = pzt_model(params, options.n_modes, include_motor_inertia=False)
     n = options.n_modes
+    N = float(options.gear_ratio)
     J, C, K, F = (np.array(a) for a in (model.J, model.C, model.K, model.F))
-    motor_c = _other(params, "motor_torque_constant") * _other(params, "back_emf_constant")
     n_pzt = len(model.pzt_ends)
-    i_motor = _other(params, "motor_inertia")
+    i_motor = N**2 * _other(params, "motor_inertia")
     if options.motor_locked:
         i_motor = 1e9 * J[0, 0]
-        if not two:
-            J[0, 0] = i_motor
     if not two:
         nz = n + 1
+        J[0, 0] += i_motor
+        C[0, 0] += N**2 * options.rotor_damping_nm_s
         M, Cd, K0, Ks = J, C, K, np.zeros_like(K)
         B = np.zeros((nz, 3 + n_pzt))
-        B[0, 0] = B[0, 1] = 1.0
+        B[0, 0] = N                                   # motor torque, geared, on the hub
+        B[0, 1] = 1.0                                 # friction on the hub
         B[1:, 2:2 + n_pzt] = F[1:, 1:1 + n_pzt]
-        return _Linear(M, Cd, K0, Ks, 0.0, 0.0, B, 0, n)
+        return _Linear(M, Cd, K0, Ks, 0.0, 0.0, B, 0, n, i_motor)
     nz = n + 2
     M = np.zeros((nz, nz))
     M[0, 0] = i_motor
     M[1:, 1:] = J
     Cd = np.zeros((nz, nz))
-    Cd[1:, 1:] = C
-    Cd[1, 1] = _other(params, "viscous_friction")
-    Cd[0, 0] = motor_c
+    Cd[1:, 1:] = C                                    # viscous friction on the hub
+    Cd[0, 0] = N**2 * options.rotor_damping_nm_s      # on the rotor (0 by default)
     K0 = np.zeros((nz, nz))
     K0[1:, 1:] = K
     Ks = np.zeros((nz, nz))
@@ -212,11 +340,22 @@ def linear_matrices(params: Testbed, options: DriveTrainOptions) -> _Linear:
     if options.backlash_rad > 0:
         c = 2 * _other(params, "backlash_contact_damping_ratio") * np.sqrt(k * i_motor)
     B = np.zeros((nz, 4 + n_pzt))
-    B[0, 0] = 1.0                                     # motor torque on the rotor
+    B[0, 0] = N                                       # motor torque on the rotor (geared)
     B[1, 1] = 1.0                                     # friction on the hub
     B[2:, 2:2 + n_pzt] = F[1:, 1:1 + n_pzt]
     B[0, -1], B[1, -1] = 1.0, -1.0                    # + s k b/2 on the rotor, − on the hub
-    return _Linear(M, Cd, K0, Ks, k, c, B, 1, n)
+    return _Linear(M, Cd, K0, Ks, k, c, B, 1, n, i_motor)
+
+
+def contact_substep_s(params: Testbed, options: DriveTrainOptions) -> float:
+    """The sub-step [s] that resolves a backlash contact: the contact period
+    2π/ω_c, ω_c = √(k (1/I_rotor + 1/I_hub)), over :data:`SUBSTEPS_PER_CONTACT_PERIOD`, and
+    at most ``options.dt_s`` (for the default contact about 13 µs)."""
+    lin = linear_matrices(params, options)
+    if lin.k == 0.0:
+        return options.dt_s
+    w = math.sqrt(lin.k * (1.0 / lin.rotor_inertia + 1.0 / lin.M[1, 1]))
+    return min(options.dt_s, 2 * math.pi / w / SUBSTEPS_PER_CONTACT_PERIOD)
 
 
 def _discrete(lin: _Linear, engaged: bool, dt: float):
@@ -245,9 +384,11 @@ def first_frequency_hz(params: Testbed, options: DriveTrainOptions) -> float:
 
 @dataclass(frozen=True, eq=False)
 class SlewResult:
-    """One simulation: time [s]; hub and rotor angles [rad]; end-tip angle θ_h + w(l)/(R+l)
-    [rad]; tip deflection w(l) [m]; strain at gauge x_1 (Table 2) [1]; motor and PZT
-    commands [V]; the full state ``x`` (y then ẏ) for :meth:`energy`."""
+    """One simulation: time [s]; hub and rotor angles [rad] (the rotor's referred to the
+    spindle); end-tip angle θ_h + w(l)/(R+l) [rad]; tip deflection w(l) [m]; strain at gauge
+    x_1 (Table 2) [1]; motor and PZT commands [V]; the full state ``x`` (y then ẏ) for
+    :meth:`energy`; ``contact_times_s``, the located times at which a backlash contact
+    closed or opened [s] (empty without backlash); ``reference_rad``, the hub's set point."""
 
     options: DriveTrainOptions
     t: np.ndarray
@@ -260,6 +401,8 @@ class SlewResult:
     pzt_v: np.ndarray
     x: np.ndarray = field(repr=False)
     lin: _Linear = field(repr=False)
+    contact_times_s: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    reference_rad: float = math.nan
 
     def energy(self) -> np.ndarray:
         """Kinetic + strain + drive-train spring energy [J] at every sample."""
@@ -272,13 +415,28 @@ class SlewResult:
         return e
 
 
-@lru_cache(maxsize=32)
+@lru_cache(maxsize=64)
 def simulate(params: Testbed, options: DriveTrainOptions = DriveTrainOptions()) -> SlewResult:
     """Simulate a slew (or a test manoeuvre) with the drive-train non-linearities of
     ``options`` (drive-train paper, sec. "Experimental results", Figs 11–18).
 
-    Deterministic and fixed-step (``options.dt_s``); about 0.1–0.3 s for 10 s. Cached: the
-    arguments are frozen dataclasses.
+    Parameters
+    ----------
+    params : Testbed
+        ``beamlab.testbed("rpi_pzt1994")``.
+    options : DriveTrainOptions
+        The case, the controllers and the step.
+
+    Returns
+    -------
+    SlewResult
+        Sampled every ``options.dt_s``; backlash contact changes located in time (module
+        docstring).
+
+    Notes
+    -----
+    Deterministic and fixed-step; about 0.1–0.3 s for 20 s. Cached: the arguments are frozen
+    dataclasses.
     """
     o = options
     lin = linear_matrices(params, o)
@@ -289,19 +447,36 @@ def simulate(params: Testbed, options: DriveTrainOptions = DriveTrainOptions()) 
     sens = 0 if o.sensor == "motor" else hub
     q0 = nz - o.n_modes                                # index of q1 in y
     b_half = 0.5 * o.backlash_rad
-    disc = {}
-    for engaged in ((True, False) if two else (True,)):
-        disc[engaged] = (_discrete(lin, engaged, o.dt_s), _discrete(lin, engaged,
-                                                                     o.dt_s / _SUBSTEPS))
-    mu_s = (o.static_friction_nm if o.static_friction_nm is not None
-            else _other(params, "static_friction")) if o.stiction else 0.0
-    mu_d = (o.dynamic_friction_nm if o.dynamic_friction_nm is not None
-            else _other(params, "dynamic_friction")) if o.stiction else 0.0
+    located = two and b_half > 0.0
+    h_fine = contact_substep_s(params, o) if located else o.dt_s
+    n_fine = max(1, int(math.ceil(o.dt_s / h_fine - 1e-9)))
+    h_fine = o.dt_s / n_fine
+    mats = {}
+
+    def matrices(engaged: bool, h: float, keep: bool = True):
+        key = (engaged, h)
+        if key in mats:
+            return mats[key]
+        m = _discrete(lin, engaged, h)
+        if keep:
+            mats[key] = m
+        return m
+
+    friction = o.stiction or o.added_friction_nm > 0.0
+    if o.stiction:
+        base_s = (o.static_friction_nm if o.static_friction_nm is not None
+                  else _other(params, "static_friction"))
+        base_d = (o.dynamic_friction_nm if o.dynamic_friction_nm is not None
+                  else _other(params, "dynamic_friction"))
+    else:
+        base_s = base_d = 0.0
+    mu_s = base_s + o.added_friction_nm if friction else 0.0
+    mu_d = base_d + o.added_friction_nm if friction else 0.0
     gain = params.amp_motor_gain_nm_per_v
     v_max = _other(params, "command_voltage_max")
     deg = _other(params, "pd_gain_angle_unit")
-    kp = _other(params, "pd_proportional_gain") / deg
-    kd = _other(params, "pd_derivative_gain") / deg
+    kp = _other(params, "pd_proportional_gain") / deg      # V/deg → V/rad
+    kd = _other(params, "pd_derivative_gain") / deg        # V s/deg → V s/rad
     ref = o.slew_rad if o.slew_rad is not None else _other(params, "slew_angle")
     n_pzt = lin.B.shape[1] - (4 if two else 3)
     if o.use_pzt and o.open_loop_torque_nm is None:
@@ -318,24 +493,27 @@ def simulate(params: Testbed, options: DriveTrainOptions = DriveTrainOptions()) 
     n_steps = int(round(o.duration_s / o.dt_s)) + 1
     x = np.zeros(ns)
     x[q0] = o.initial_tip_m
+    if two:
+        x[nz] = o.initial_rotor_rate_rad_s
     X = np.empty((n_steps, ns))
     motor_v = np.zeros(n_steps)
     pzt_v = np.zeros((n_steps, n_pzt))
     u = np.zeros(lin.B.shape[1])
     band = o.stick_band_rad_s
+    events: list[float] = []
 
-    def engaged_of(state):
+    def side_of(state) -> int:
+        """+1 / −1: the rotor presses the hub's flank; 0: inside the gap (never without it)."""
         d = state[0] - state[1]
         if d > b_half:
-            return True, 1.0
+            return 1
         if d < -b_half:
-            return True, -1.0
-        return (b_half == 0.0), 0.0
+            return -1
+        return 0
 
-    def step(state, uu, phi, gam, eng_sign):
-        eng, s = eng_sign
+    def step(state, uu, phi, gam, side):
         if two:
-            uu[-1] = s * lin.k * b_half
+            uu[-1] = side * lin.k * b_half
         free = phi @ state + gam @ uu
         if mu_s > 0.0 or mu_d > 0.0:
             gf = gam[:, 1]
@@ -351,6 +529,48 @@ def simulate(params: Testbed, options: DriveTrainOptions = DriveTrainOptions()) 
             free = free + gf * tau
         return free
 
+    def engaged(side: int) -> bool:
+        return side != 0 or b_half == 0.0
+
+    def hermite_leaves(a, b, h: float, side: int) -> bool:
+        """Whether the cubic through the twist and its rate at both ends leaves ``side``."""
+        d0, d1 = a[0] - a[1], b[0] - b[1]
+        v0, v1 = (a[nz] - a[nz + 1]) * h, (b[nz] - b[nz + 1]) * h
+        for s in _HERMITE_S:
+            s2, s3 = s * s, s * s * s
+            d = ((2 * s3 - 3 * s2 + 1) * d0 + (s3 - 2 * s2 + s) * v0
+                 + (3 * s2 - 2 * s3) * d1 + (s3 - s2) * v1)
+            if (1 if d > b_half else (-1 if d < -b_half else 0)) != side:
+                return True
+        return False
+
+    def fine_substep(state, t_start: float):
+        """Advance one sub-step, locating every contact change in it by bisection."""
+        remaining, t_at = h_fine, t_start
+        for _ in range(_MAX_EVENTS_PER_SUBSTEP):
+            side = side_of(state)
+            phi, gam = matrices(engaged(side), remaining, keep=remaining == h_fine)
+            new = step(state, u, phi, gam, side)
+            if side_of(new) == side:
+                return new
+            lo, hi = 0.0, remaining
+            while hi - lo > EVENT_TOLERANCE_S:
+                mid = 0.5 * (lo + hi)
+                if side_of(step(state, u, *matrices(engaged(side), mid, keep=False),
+                                side)) == side:
+                    lo = mid
+                else:
+                    hi = mid
+            state = step(state, u, *matrices(engaged(side), hi, keep=False), side)
+            t_at += hi
+            remaining -= hi
+            events.append(t_at)
+            if remaining <= 0.0:
+                return state
+        side = side_of(state)                  # chattering: finish the sub-step as it is
+        return step(state, u, *matrices(engaged(side), remaining, keep=False), side)
+
+    fine_left = 0
     for k in range(n_steps):
         X[k] = x
         if o.open_loop_torque_nm is not None:
@@ -367,26 +587,98 @@ def simulate(params: Testbed, options: DriveTrainOptions = DriveTrainOptions()) 
         motor_v[k] = vm
         if k == n_steps - 1:
             break
-        if not two:
-            (phi, gam), _ = disc[True]
-            x = step(x, u, phi, gam, (True, 0.0))
-            continue
-        es = engaged_of(x)
-        (phi, gam), _ = disc[es[0]]
-        new = step(x, u, phi, gam, es)
-        if b_half > 0.0 and engaged_of(new) != es:
-            # The contact opened or closed inside the step: redo it in sub-steps.
-            for _ in range(_SUBSTEPS):
-                es = engaged_of(x)
-                _, (phi, gam) = disc[es[0]]
-                x = step(x, u, phi, gam, es)
-        else:
+        side = side_of(x) if two else 1
+        phi, gam = matrices(engaged(side), o.dt_s)
+        new = step(x, u, phi, gam, side)
+        if not located:
             x = new
+            continue
+        if (fine_left == 0 and side_of(new) == side
+                and not hermite_leaves(x, new, o.dt_s, side)):
+            x = new
+            continue
+        n_before = len(events)
+        t0 = k * o.dt_s
+        for j in range(n_fine):
+            x = fine_substep(x, t0 + j * h_fine)
+        fine_left = _FINE_WINDOW_STEPS if len(events) > n_before else fine_left - 1
+        fine_left = max(fine_left, 0)
     nmod = o.n_modes
     q = X[:, q0:q0 + nmod]
     model = pzt_model(params, nmod, include_motor_inertia=not two)
     tip = q.sum(axis=1)
+    times = np.array(events)
+    times.setflags(write=False)
     return SlewResult(options=o, t=np.arange(n_steps) * o.dt_s, hub_rad=X[:, hub],
                       motor_rad=X[:, 0], tip_angle_rad=X[:, hub] + tip / model.tip_arm_m,
                       tip_m=tip, strain1=q @ model.strain_rows[0], motor_v=motor_v,
-                      pzt_v=pzt_v, x=X, lin=lin)
+                      pzt_v=pzt_v, x=X, lin=lin, contact_times_s=times, reference_rad=ref)
+
+
+def residual_strain_rms(result: SlewResult) -> float:
+    """The residual vibration of a slew: rms strain at gauge x_1 over its second half [1]."""
+    tail = result.t >= result.t[-1] / 2
+    return float(np.sqrt(np.mean(result.strain1[tail] ** 2)))
+
+
+@dataclass(frozen=True)
+class GearScan:
+    """The drive-train cases over the unprinted gear ratio (:func:`gear_scan`).
+
+    ``gear_ratio`` (:func:`gear_ratio_scan`); for each: ``friction_fraction``, the fraction
+    of the 90° slew the end tip completes under the added friction of Figs 13–14 (no PZTs);
+    the residual strain (:func:`residual_strain_rms`) without added non-linearity
+    (``residual_none``), with the compliance of Figs 17–18 without and with the PZT loop
+    (``residual_compliance``, ``residual_compliance_pzt``) [1]; ``duration_s`` of each slew."""
+
+    gear_ratio: np.ndarray
+    friction_fraction: np.ndarray
+    residual_none: np.ndarray
+    residual_compliance: np.ndarray
+    residual_compliance_pzt: np.ndarray
+    duration_s: float
+
+
+@lru_cache(maxsize=4)
+def gear_scan(params: Testbed, n: int = 9, duration_s: float = 20.0) -> GearScan:
+    """Simulate the friction and compliance cases of Figs 13–14 and 17–18 over ``n`` gear
+    ratios from direct drive to the inertia-matched ratio (:func:`gear_ratio_scan`), every
+    other choice as stated in the module docstring.
+
+    Parameters
+    ----------
+    params : Testbed
+        ``beamlab.testbed("rpi_pzt1994")``.
+    n : int
+        Number of gear ratios.
+    duration_s : float
+        Length of each slew [s].
+
+    Returns
+    -------
+    GearScan
+        ``4 n`` slews summarised (about 0.15 s each).
+
+    Raises
+    ------
+    ValueError
+        For ``n`` < 2 or a bad ``duration_s``.
+    """
+    ratios = gear_ratio_scan(params, n)
+    out = {k: [] for k in ("friction", "none", "comp", "comp_pzt")}
+    for N in ratios:
+        kw = {"duration_s": duration_s, "gear_ratio": float(N)}
+        out["friction"].append(slew_completed_fraction(
+            simulate(params, case_options(params, "stiction", False, **kw))))
+        out["none"].append(residual_strain_rms(
+            simulate(params, case_options(params, "none", False, **kw))))
+        out["comp"].append(residual_strain_rms(
+            simulate(params, case_options(params, "compliance", False, **kw))))
+        out["comp_pzt"].append(residual_strain_rms(
+            simulate(params, case_options(params, "compliance", True, **kw))))
+    arrays = {k: np.array(v) for k, v in out.items()}
+    for a in (ratios, *arrays.values()):
+        a.setflags(write=False)
+    return GearScan(gear_ratio=ratios, friction_fraction=arrays["friction"],
+                    residual_none=arrays["none"], residual_compliance=arrays["comp"],
+                    residual_compliance_pzt=arrays["comp_pzt"], duration_s=float(duration_s))

@@ -36,12 +36,13 @@ from scipy.linalg import expm
 from scipy.optimize import minimize_scalar
 from scipy.signal import fftconvolve
 
-from .beam import Modes, _basis, _bc_matrix, _gauss_legendre, _roots
+from .beam import Modes, _basis, _bc_matrix, _gauss_legendre, _roots, modes
 from .params import Testbed
 
 __all__ = ["clamped_free_roots", "clamped_free_modes", "eq12_shape", "superposed_strain",
            "PlacementResult", "placement", "PztModel", "pzt_model", "LqrDesign", "lqr_design",
-           "lqr_weights", "table_b_implied", "TableBImplied", "disturbance_signal",
+           "lqr_weights", "table_b_implied", "TableBImplied", "table_b_readings",
+           "TableBReading", "TABLE_B_READING", "disturbance_signal",
            "DISTURBANCES", "linear_response", "LinearResponse"]
 
 
@@ -156,9 +157,10 @@ class TableBImplied:
 
     ``freq_hz``: clamped-free frequencies from Table C, bending across t (eq. 13 with
     I = w t³/12); ``strong_axis_hz``: bending about the strong axis (I = t w³/12);
-    ``eq13_printed_hz``: eq. 13's last form α² t √(E/ρ) taken literally; ``factor``: Table B's
-    fundamental over the computed one; ``thickness_needed_m``, ``modulus_needed_pa``,
-    ``length_needed_m``: each alone that would give Table B's fundamental (f ∝ t√E / l²)."""
+    ``eq13_printed_hz``: eq. 13's last form α² t √(E/ρ) with α = (αl)/l (the 1/√12 dropped);
+    ``factor``: Table B's fundamental over the computed one; ``thickness_needed_m``,
+    ``modulus_needed_pa``, ``length_needed_m``: each alone that would give Table B's
+    fundamental (f ∝ t√E / l²)."""
 
     freq_hz: np.ndarray
     strong_axis_hz: np.ndarray
@@ -182,6 +184,103 @@ def table_b_implied(params: Testbed, table_b_f1_hz: float) -> TableBImplied:
     return TableBImplied(freq_hz=weak, strong_axis_hz=strong, eq13_printed_hz=printed,
                          factor=factor, thickness_needed_m=t * factor,
                          modulus_needed_pa=E * factor**2, length_needed_m=L / np.sqrt(factor))
+
+
+@dataclass(frozen=True)
+class TableBReading:
+    """One reading of eq. 13 and Table C tried against Table B: a stable ``key``, what was
+    read (``description``) and the first four frequencies it gives [Hz]."""
+
+    key: str
+    description: str
+    freq_hz: np.ndarray
+
+
+#: The key of the reading that reproduces Table B (see :func:`table_b_readings`).
+TABLE_B_READING = "eq13_literal_t32mm"
+
+
+def table_b_readings(params: Testbed) -> tuple[TableBReading, ...]:
+    r"""Every reading of eq. 13 and Table C the garbled source allows, tried against Table B
+    (drive-train paper, Appendix), each with the four frequencies it gives.
+
+    Eq. 13 prints :math:`\omega_i = \alpha_i^2\sqrt{E I_c/\rho A_c} = \alpha_i^2 t\sqrt{E/\rho}`,
+    with the roots listed after eq. 12 as "dimensionless" (they are :math:`\alpha_i l`), and
+    Table C prints t = 1/8 in "~ 32 mm". The readings, in order:
+
+    ``clamped_free``
+        the physics: :math:`(\alpha_i l)^2/l^2 \cdot t/\sqrt{12}\cdot\sqrt{E/\rho}`, t = 1/8 in;
+    ``with_hub``
+        the same beam on the hub of the data file (thesis eq. 3.7, :func:`beamlab.modes`);
+    ``clamp_only_hub``
+        on the clamp alone (Table A's I_hub = 1.329e-3 kg m², without the spindle);
+    ``strong_axis``
+        bending about the strong axis (I = t w³/12, Table C's printed I_c);
+    ``eq13_no_sqrt12``
+        eq. 13's last form with α = (αl)/l, t = 1/8 in (the 1/√12 dropped);
+    ``eq13_literal``
+        eq. 13's last form with the printed dimensionless roots as α (no 1/l², no 1/√12),
+        t = 1/8 in;
+    ``t32mm_clamped_free``
+        the physics with Table C's "~ 32 mm";
+    ``t32mm_no_sqrt12``
+        eq. 13's last form with α = (αl)/l and t = 32 mm;
+    ``eq13_literal_t32mm`` (:data:`TABLE_B_READING`)
+        eq. 13's last form literally, dimensionless roots, t = 32 mm:
+        :math:`(\alpha_i l)^2\,t_{printed}\sqrt{E/\rho}` taken as rad/s;
+    ``eq13_literal_t10x``
+        the same with t = 10 × 1/8 in = 31.75 mm, the value "~ 32 mm" rounds.
+
+    Parameters
+    ----------
+    params : Testbed
+        ``beamlab.testbed("rpi_pzt1994")`` (needs [other] ``thickness_printed_si`` and
+        ``clamp_inertia``).
+
+    Returns
+    -------
+    tuple of TableBReading
+        In the order above.
+
+    Raises
+    ------
+    ValueError
+        If ``params`` lacks the drive-train paper's [other] values.
+    """
+    kl = clamped_free_roots(4)
+    L, t, w = params.length, params.thickness, params.depth
+    c = np.sqrt(params.youngs_modulus / params.density)       # √(E/ρ) [m/s]
+    t32 = _other(params, "thickness_printed_si")
+    to_hz = 1.0 / (2 * np.pi)
+    with_hub = modes(params, 4).freq_hz[1:]
+    clamp = modes(params.replace(hub_inertia=_other(params, "clamp_inertia")), 4).freq_hz[1:]
+    table = (
+        ("clamped_free", "clamped-free, bending across t = 1/8 in (eq. 13 with I = w t^3/12)",
+         kl**2 / L**2 * t / np.sqrt(12) * c * to_hz),
+        ("with_hub", "the beam on the data file's hub (clamp + spindle), thesis eq. 3.7",
+         with_hub),
+        ("clamp_only_hub", "the beam on the clamp alone (Table A I_hub, no spindle)", clamp),
+        ("strong_axis", "bending about the strong axis (I = t w^3/12, Table C's I_c)",
+         kl**2 / L**2 * w / np.sqrt(12) * c * to_hz),
+        ("eq13_no_sqrt12", "eq. 13's last form, alpha = (alpha l)/l, t = 1/8 in (no 1/sqrt 12)",
+         kl**2 / L**2 * t * c * to_hz),
+        ("eq13_literal", "eq. 13's last form literally: dimensionless roots, no 1/l^2, "
+         "no 1/sqrt 12, t = 1/8 in", kl**2 * t * c * to_hz),
+        ("t32mm_clamped_free", "clamped-free with Table C's '~32 mm'",
+         kl**2 / L**2 * t32 / np.sqrt(12) * c * to_hz),
+        ("t32mm_no_sqrt12", "eq. 13's last form, alpha = (alpha l)/l, t = 32 mm",
+         kl**2 / L**2 * t32 * c * to_hz),
+        (TABLE_B_READING, "eq. 13's last form literally with Table C's '~32 mm': dimensionless "
+         "roots, no 1/l^2, no 1/sqrt 12", kl**2 * t32 * c * to_hz),
+        ("eq13_literal_t10x", "eq. 13's last form literally with t = 10 x 1/8 in = 31.75 mm "
+         "(which '~32 mm' rounds)", kl**2 * 10 * t * c * to_hz),
+    )
+    out = []
+    for key, text, f in table:
+        f = np.array(f, dtype=float)
+        f.setflags(write=False)
+        out.append(TableBReading(key, text, f))
+    return tuple(out)
 
 
 # --- the coupled model, eqs 21-27 -----------------------------------------------------------
@@ -213,6 +312,12 @@ class PztModel:
     @property
     def n_states(self) -> int:
         return 2 * (self.n_modes + 1)
+
+    @property
+    def pzt_force_n_per_v(self) -> np.ndarray:
+        """The PZT columns of F (eq. 26): generalised force on each unit-tip mode q_i per volt
+        on each pair, shape (n_modes, n_pairs) [N/V]."""
+        return self.F[1:, 1:1 + len(self.pzt_ends)]
 
     def frequencies_hz(self) -> np.ndarray:
         """Undamped natural frequencies of J ÿ + K y = 0 (0 first: the rigid mode) [Hz]."""
@@ -247,11 +352,26 @@ def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool 
     damping_ratio : float, optional
         Modal damping of the beam modes (default: the assumed [other] modal_damping_ratio).
 
+    Returns
+    -------
+    PztModel
+        J, C, K, F of eqs 23–26 and the state space of eq. 27.
+
+    Raises
+    ------
+    ValueError
+        For ``n_modes`` not a whole number ≥ 1, a damping ratio outside [0, 1), a PZT patch
+        that does not fit on the beam, or a parameter set without the paper's [other] values.
+
     Notes
     -----
-    Eq. 24's hub damping k_motor k_EMF + v_viscous is used as printed (its first product is in
-    N m s only per ohm; it is 9 % of the total). I_tot = I_hub + ρA[(R+l)³ − R³]/3 (Table C's
-    beam moment about the spindle).
+    Hub damping: only Table A's viscous friction v_viscous. Eq. 24 also prints
+    k_motor k_EMF, but that product is no damping (N m/A × V s = N m s·Ω: a voltage drive's
+    back-EMF damping would be k_motor k_EMF / R_motor = 0.026 N m s), and Tables E–F drive
+    the motor through a *current* amplifier (k_amp in A/V), whose current loop cancels the
+    back-EMF (0.21 V per rad/s, far inside its supply): the torque is k_motor k_amp V_motor
+    whatever the speed. Eq. 24's printed sum would add 9.6 % to the hub damping.
+    I_tot = I_hub + ρA[(R+l)³ − R³]/3 (Table C's beam moment about the spindle).
     """
     if isinstance(n_modes, bool) or not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
         raise ValueError(f"n_modes = {n_modes!r}: must be a whole number ≥ 1")
@@ -277,8 +397,7 @@ def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool 
     K = np.zeros_like(J)
     K[1:, 1:] = np.diag(EI * (psi2**2) @ wq)                          # eq. 25
     C = np.zeros_like(J)
-    C[0, 0] = (_other(params, "motor_torque_constant") * _other(params, "back_emf_constant")
-               + _other(params, "viscous_friction"))                  # eq. 24
+    C[0, 0] = _other(params, "viscous_friction")                      # eq. 24, see Notes
     omega = np.sqrt(np.diag(K)[1:] / np.diag(J)[1:])                  # eq. 20
     C[1:, 1:] = np.diag(2 * zeta * omega * np.diag(J)[1:])
     ends = _patch_ends(_other_list(params, "pzt_positions"), _other(params, "pzt_patch_length"),

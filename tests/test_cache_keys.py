@@ -95,7 +95,7 @@ LISTED_ONLY = {
     "beamlab.interactive.pzt._response", "beamlab.interactive.pd._design_locus",
     "beamlab.interactive.pd._locus_series", "beamlab.interactive.steps.precompute_runs",
     "beamlab.interactive.steps.step_run", "beamlab.interactive.observers._place",
-    "beamlab.interactive.observers._ideal_response",
+    "beamlab.interactive.observers._ideal_response", "beamlab.drivetrain.gear_scan",
 }
 
 

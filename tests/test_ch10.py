@@ -75,8 +75,9 @@ def test_lqr_explorer_moves():
 
 
 def test_slew_explorer_cases():
-    """The drop-down switches between the precomputed cases; stiction leaves the largest
-    steady-state error; the PZT loop lowers the residual strain in every case."""
+    """The drop-down switches between the precomputed cases; under the added friction the
+    direct-drive hub never moves (the error stays 90°, and the panel says why); the PZT loop
+    lowers the residual strain in every case where the beam moves."""
     s = SlewExplorer(P)
     w = s.widget
     finals = {}
@@ -86,6 +87,13 @@ def test_slew_explorer_cases():
         err_with = np.array(w.series["tip_with"]["y"], dtype=float)   # 90° − end-tip angle
         finals[case] = err_with[-1]
         v = s.views[case]
-        assert v.summary[True]["residual_rms_ue"] < v.summary[False]["residual_rms_ue"]
-    assert finals["stiction"] > finals["none"] > 0
+        note = w.series["note"]
+        if case == "stiction":
+            assert not v.hub_moved and "never moves" in note["text"][0]
+            assert v.summary[True]["residual_rms_ue"] == v.summary[False]["residual_rms_ue"] == 0
+        else:
+            assert v.hub_moved and note["text"] == []
+            assert v.summary[True]["residual_rms_ue"] < v.summary[False]["residual_rms_ue"]
+    assert finals["stiction"] == pytest.approx(90.0) and finals["none"] > 0
+    assert "2.271" in s.labels["stiction"]
     assert s.update("gears")["status"].startswith("unknown")

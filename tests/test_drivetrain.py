@@ -79,19 +79,109 @@ def test_compliance_lowers_the_first_frequency_as_predicted():
 
 
 def test_slew_is_deterministic_and_reaches_the_set_point():
-    """Same options, same numbers; the PD slew ends within a degree of 90 deg; stiction leaves a
-    larger error but below the PD loop's stuck band mu_s / (k_motor k_amp k_p)."""
+    """Same options, same numbers; the PD slew ends within a degree of 90 deg; Table A's
+    stiction leaves a larger error but below the PD loop's stuck band
+    mu_s / (k_motor k_amp k_p)."""
     o = dt.case_options(P, "none", False, duration_s=20.0)
     a = dt.simulate(P, o)
     b = dt.simulate.__wrapped__(P, o)
     np.testing.assert_array_equal(a.x, b.x)
     err = np.degrees(np.pi / 2 - a.tip_angle_rad[-1])
     assert 0 < err < 1.0
-    s = dt.simulate(P, dt.case_options(P, "stiction", False, duration_s=20.0))
+    s = dt.simulate(P, Opt(stiction=True, duration_s=20.0))
     band = MU_S / (P.amp_motor_gain_nm_per_v * P.other["pd_proportional_gain"].value)
     err_s = np.degrees(np.pi / 2 - s.hub_rad[-1])
     assert err < err_s < band
     assert np.all(np.abs(a.motor_v) <= 10.0 + 1e-12)
+
+
+def test_added_friction_needs_a_gear_ratio():
+    """Figs 13-14's added 2.271 N m: a direct drive (2.049 N m at 10 V) never moves the hub;
+    a ratio just below the break-away ratio does not either, one just above does, and a
+    geared PD loop creeps towards the error at which its torque equals the sliding friction,
+    (mu_d + added) / (N k_motor k_amp k_p), never past it."""
+    n_free = dt.friction_breakaway_gear_ratio(P)
+    t_max = P.amp_motor_gain_nm_per_v * P.other["command_voltage_max"].value
+    mu = MU_S + P.other["added_friction"].value
+    assert n_free == pytest.approx(mu / t_max) and n_free > 1
+    direct = dt.simulate(P, dt.case_options(P, "stiction", False, duration_s=5.0))
+    assert direct.options.added_friction_nm == P.other["added_friction"].value
+    assert np.max(np.abs(direct.hub_rad)) < 1e-15
+    assert np.all(direct.motor_v == 10.0)              # saturated, and still stuck
+    below = dt.simulate(P, dt.case_options(P, "stiction", False, duration_s=2.0,
+                                           gear_ratio=0.98 * n_free))
+    assert np.max(np.abs(below.hub_rad)) < 1e-15
+    above = dt.simulate(P, dt.case_options(P, "stiction", False, duration_s=2.0,
+                                           gear_ratio=1.05 * n_free))
+    assert above.hub_rad[-1] > 1e-3
+    N = 20.0
+    geared = dt.simulate(P, dt.case_options(P, "stiction", False, duration_s=20.0,
+                                            gear_ratio=N))
+    mu_d = P.other["dynamic_friction"].value + P.other["added_friction"].value
+    e_slide = mu_d / (N * P.amp_motor_gain_nm_per_v * P.other["pd_proportional_gain"].value)
+    err = np.degrees(np.pi / 2 - geared.hub_rad)
+    assert np.all(err > e_slide) and np.all(np.diff(geared.hub_rad) >= 0)
+    assert err[-1] < 1.2 * e_slide
+    assert dt.slew_completed_fraction(geared) == pytest.approx(
+        np.mean(geared.tip_angle_rad[geared.t >= 19.0]) / (np.pi / 2))
+
+
+def test_gear_ratio_scales_torque_and_reflects_the_rotor():
+    """N multiplies the spindle torque and refers the rotor as N^2 I_motor: a constant motor
+    torque accelerates the frictionless rigid hub at N tau / (I_tot + N^2 I_motor)."""
+    i_m = P.other["motor_inertia"].value
+    for N in (1.0, 10.0):
+        lin = dt.linear_matrices(P, Opt(gear_ratio=N))
+        i_tot = beamlab.pzt.pzt_model(P, 4, include_motor_inertia=False).J[0, 0]
+        assert lin.M[0, 0] == pytest.approx(i_tot + N**2 * i_m, rel=1e-12)
+        assert lin.B[0, 0] == N
+        r = dt.simulate(P, Opt(open_loop_torque_nm=0.1, gear_ratio=N, duration_s=0.2))
+        # θ(t) ≈ ½ a t² with the beam's flexible momentum a small correction early on
+        a_exp = N * 0.1 / (i_tot + N**2 * i_m)
+        viscous = P.other["viscous_friction"].value
+        t = r.t[-1]
+        tau = (i_tot + N**2 * i_m) / viscous              # viscous time constant
+        theta = a_exp * tau * (t - tau * (1 - np.exp(-t / tau)))
+        assert r.hub_rad[-1] == pytest.approx(theta, rel=0.02)
+    two = dt.linear_matrices(P, Opt(compliance_rad_per_nm=C, gear_ratio=10.0))
+    assert two.M[0, 0] == pytest.approx(100 * i_m) and two.Cd[0, 0] == 0.0
+    f = dt.rotor_spring_frequency_hz(P, 10.0)
+    i_tot = beamlab.pzt.pzt_model(P, 1, include_motor_inertia=False).J[0, 0]
+    assert f == pytest.approx(np.sqrt(1 / C * (1 / (100 * i_m) + 1 / i_tot)) / (2 * np.pi))
+    with pytest.raises(ValueError, match="gear_ratio"):
+        Opt(gear_ratio=0.5)
+
+
+def test_backlash_impact_is_located_in_time():
+    """A rotor crossing the gap at v hits the flank at (b/2)/v, located to 1e-7 s inside a
+    2 ms step; the damped contact lasts pi/omega_d and returns the rotor at -e v, e =
+    exp(-zeta pi / sqrt(1 - zeta^2)) (Kelvin-Voigt contact on the rotor)."""
+    v = 0.5
+    o = Opt(open_loop_torque_nm=0.0, backlash_rad=B, initial_rotor_rate_rad_s=v,
+            duration_s=0.03)
+    r = dt.simulate(P, o)
+    ev = r.contact_times_s
+    assert len(ev) >= 2
+    assert ev[0] == pytest.approx(B / 2 / v, abs=1e-7)           # 4 ms: between samples
+    k = P.other["backlash_contact_stiffness"].value
+    zeta = P.other["backlash_contact_damping_ratio"].value
+    i_m = P.other["motor_inertia"].value
+    i_h = r.lin.M[1, 1]
+    i_r = i_m * i_h / (i_m + i_h)
+    wn = np.sqrt(k / i_r)
+    z = 2 * zeta * np.sqrt(k * i_m) / (2 * np.sqrt(k * i_r))
+    wd = wn * np.sqrt(1 - z**2)
+    assert ev[1] - ev[0] == pytest.approx(np.pi / wd, rel=0.02)  # ~121 µs: < one 2 ms step
+    assert ev[1] - ev[0] < 0.1 * o.dt_s
+    assert dt.contact_substep_s(P, o) < (ev[1] - ev[0]) / 5
+    nz = r.lin.M.shape[0]
+    after = int(np.searchsorted(r.t, ev[1])) + 1
+    rel_rate = r.x[after, nz] - r.x[after, nz + 1]
+    e = np.exp(-z * np.pi / np.sqrt(1 - z**2))
+    assert rel_rate == pytest.approx(-e * v, rel=0.03)
+    # Energy lost in the impact, none gained anywhere.
+    en = r.energy()
+    assert np.max(np.diff(en)) <= 1e-9 * en[0] and en[-1] < en[0]
 
 
 def test_pzts_reduce_residual_strain():
@@ -115,3 +205,7 @@ def test_options_are_validated():
         Opt(sensor="tip")
     with pytest.raises(ValueError, match="case"):
         dt.case_options(P, "gears", False)
+    with pytest.raises(ValueError, match="added_friction_nm"):
+        Opt(added_friction_nm=-1.0)
+    with pytest.raises(ValueError, match="rotor_damping_nm_s"):
+        Opt(rotor_damping_nm_s=-1.0)

@@ -66,6 +66,28 @@ def test_table_b_implied():
         assert pzt.table_b_implied(q, f1).freq_hz[0] == pytest.approx(f1, rel=1e-9)
 
 
+def test_table_b_is_eq13_read_literally_with_32_mm():
+    """Only eq. 13's last form read literally - dimensionless roots, no 1/l^2, no 1/sqrt(12) -
+    with Table C's printed 32 mm comes within 2 % of all four Table B values; every other
+    reading the source allows misses by more than 5 %."""
+    tb = published.load("rpi_pzt1994_tableB")
+    printed = np.array([tb.value("mode", i, "f_hz") for i in range(1, 5)])
+    readings = {r.key: r for r in pzt.table_b_readings(P)}
+    # The chosen reading, formed here from scratch: roots by brentq, Table C's SI column.
+    roots = [brentq(lambda s: 1 + np.cos(s) * np.cosh(s), (i + 0.3) * np.pi, (i + 0.7) * np.pi)
+             for i in range(4)]
+    literal = np.array(roots) ** 2 * 0.032 * np.sqrt(70e9 / 2.7e3) / (2 * np.pi)
+    np.testing.assert_allclose(readings[pzt.TABLE_B_READING].freq_hz, literal, rtol=1e-9)
+    assert np.all(np.abs(literal / printed - 1) < 0.02)
+    for key, r in readings.items():
+        if key not in (pzt.TABLE_B_READING, "eq13_literal_t10x"):
+            assert np.all(np.abs(r.freq_hz / printed - 1) > 0.05), key
+    # The physical reading is the clamped-free model of the chapter (2.73 Hz).
+    np.testing.assert_allclose(readings["clamped_free"].freq_hz,
+                               pzt.clamped_free_modes(P, 4).freq_hz[1:], rtol=1e-9)
+    assert P.other["thickness_printed_si"].value == pytest.approx(10 * P.thickness, rel=0.01)
+
+
 def test_coupled_model_structure_and_frequencies():
     """Named StateSpace; J symmetric positive definite; the coupled first mode lies between the
     clamped-free value and the exact hub-inertia value of beamlab.modes (Rayleigh-Ritz bound)."""
@@ -92,6 +114,10 @@ def test_coupled_model_structure_and_frequencies():
     expected = P.other["pzt_moment_per_volt"].value * (mm.shape([a], 1)[1:, 0]
                                                         - mm.shape([b], 1)[1:, 0])
     np.testing.assert_allclose(m.F[1:, 2], expected)
+    np.testing.assert_array_equal(m.pzt_force_n_per_v, m.F[1:, 1:3])
+    # A current amplifier: the hub's damping is Table A's viscous friction alone (eq. 24's
+    # printed k_motor k_EMF is no damping with it).
+    assert m.C[0, 0] == P.other["viscous_friction"].value
 
 
 def test_bad_patch_site_is_named():

@@ -146,8 +146,13 @@ class LqrExplorer:
 
 # --- the slew under drive-train non-linearities -----------------------------------------------
 
-_CASE_LABELS = {"none": "no added non-linearity", "stiction": "stiction (Table A)",
-                "backlash": "backlash 4.0 mrad", "compliance": "compliance 0.14 mrad/(N m)"}
+def _case_labels(params: Testbed) -> dict:
+    o = params.other
+    return {"none": "no added non-linearity",
+            "stiction": f"added friction {o['added_friction'].value:.3f} N m (Figs 13–14)",
+            "backlash": f"backlash {1e3 * o['backlash'].value:.1f} mrad",
+            "compliance": f"compliance {1e3 * o['compliance'].value:.2f} mrad/(N m)"}
+
 #: Slew length shown [s] and plotting stride.
 SLEW_DURATION_S = 20.0
 _STRIDE = 20
@@ -163,30 +168,41 @@ class SlewView:
     tip_deg: dict
     strain_ue: dict
     summary: dict
+    hub_moved: bool
 
 
 def slew_view_data(params: Testbed, case: str) -> SlewView:
     """The 90° slews of one of :data:`beamlab.drivetrain.CASES`, with and without PZTs."""
     tip, strain, summary = {}, {}, {}
+    moved = False
     for use in (False, True):
         r = simulate(params, case_options(params, case, use, duration_s=SLEW_DURATION_S))
+        moved = moved or bool(np.max(np.abs(r.hub_rad)) > 1e-9)
         tip[use] = np.degrees(r.tip_angle_rad[::_STRIDE])
         strain[use] = 1e6 * r.strain1[::_STRIDE]
         tail = r.t >= r.t[-1] / 2
         summary[use] = {"final_tip_deg": float(np.degrees(r.tip_angle_rad[-1])),
                         "residual_rms_ue": float(1e6 * np.sqrt(np.mean(r.strain1[tail] ** 2)))}
     return SlewView(case=case, t=r.t[::_STRIDE], tip_deg=tip, strain_ue=strain,
-                    summary=summary)
+                    summary=summary, hub_moved=moved)
 
 
 class SlewExplorer:
     """Chapter 10: choose the drive-train non-linearity; see the 90° slew's end-tip angle and
     the strain at x_1, with PZTs (blue) and without (red); the end-tip panel shows the error
     from 90°, clipped at 6° to make the last degrees visible. All four cases are simulated once,
-    when the explorer is built (about 2 s); the control only switches between them."""
+    when the explorer is built (about 2 s); the control only switches between them. The drive
+    is direct (no gear ratio is printed): under the added friction the hub never moves, which
+    the panel says."""
 
     def __init__(self, params: Testbed):
         self.params = params
+        self.labels = _case_labels(params)
+        o = params.other
+        torque_max = params.amp_motor_gain_nm_per_v * o["command_voltage_max"].value
+        friction = o["static_friction"].value + o["added_friction"].value
+        self._stuck_text = (f"the hub never moves: {torque_max:.2f} N m at 10 V "
+                            f"< {friction:.2f} N m of friction")
         self.views = {c: slew_view_data(params, c) for c in CASES}
         self.slew_deg = float(np.degrees(params.other["slew_angle"].value))
         # The figure's data per case, built once: switching cases only sends it.
@@ -201,7 +217,7 @@ class SlewExplorer:
                        xlabel="time t (s)", ylabel="strain (µε)", xlim=(0.0, SLEW_DURATION_S),
                        legend="upper right"),
         ]
-        controls = [live.dropdown("case", "drive train", [(_CASE_LABELS[c], c) for c in CASES],
+        controls = [live.dropdown("case", "drive train", [(self.labels[c], c) for c in CASES],
                                   "none")]
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
                                       width=860, height=330)
@@ -228,8 +244,10 @@ class SlewExplorer:
                                             label="without PZTs"),
                 "strain_with": live.line(v.t, v.strain_ue[True], panel=1, color=_WITH,
                                          width=2.0, label="with PZTs"),
+                "note": (live.text([0.5], [3.0], [self._stuck_text], size=10)
+                         if not v.hub_moved else live.text([], [], [])),
             },
-            "text": (f"{_CASE_LABELS[case]}: end-tip angle at {SLEW_DURATION_S:g} s "
+            "text": (f"{self.labels[case]}: end-tip angle at {SLEW_DURATION_S:g} s "
                      f"{s[False]['final_tip_deg']:.2f}° without, {s[True]['final_tip_deg']:.2f}° "
                      f"with PZTs; residual strain (rms, second half) "
                      f"{s[False]['residual_rms_ue']:.2f} µε without, "
