@@ -22,21 +22,33 @@ def test_check_table1_site():
     assert wrong.ok is False and "too large" in wrong.message
 
 
-def test_check_table_b_thickness():
-    f_c = pzt.clamped_free_modes(P, 1).freq_hz[1]
-    t_needed = P.thickness * 89.6 / f_c
-    assert ch10.check_table_b_thickness(t_needed).ok is True
-    sq = ch10.check_table_b_thickness(P.thickness * (89.6 / f_c) ** 2)
-    assert sq.ok is False and "square" in sq.message
+def test_check_table_b_slip():
+    """The thickness with which eq. 13's last form, read literally, gives Table B's 89.6 Hz:
+    right within 0.2 % (and close to Table C's printed 32 mm); keeping 1/l², keeping
+    1/sqrt(12), the correct formula and Hz taken as rad/s are each named."""
+    f1 = beamlab.published.load("rpi_pzt1994_tableB").value("mode", 1, "f_hz")
+    t = 2 * np.pi * f1 / (1.8751**2 * np.sqrt(P.youngs_modulus / P.density))
+    assert ch10.check_table_b_slip(t).ok is True
+    assert ch10.check_table_b_slip(...).ok is None
+    assert abs(t / P.other["thickness_printed_si"].value - 1) < 0.02
+    assert "1/l²" in ch10.check_table_b_slip(t * P.length**2).message
+    assert "sqrt(I/A)" in ch10.check_table_b_slip(t * np.sqrt(12)).message
+    assert "correct formula" in ch10.check_table_b_slip(t * np.sqrt(12) * P.length**2).message
+    assert "2 pi" in ch10.check_table_b_slip(t / (2 * np.pi)).message
+    assert ch10.check_table_b_slip(P.other["thickness_printed_si"].value).ok is False
 
 
-def test_check_stuck_error_and_torsional_frequency():
+def test_check_breakaway_gear_ratio_and_torsional_frequency():
     o = P.other
-    band = o["static_friction"].value / (P.amp_motor_gain_nm_per_v
-                                         * o["pd_proportional_gain"].value)
-    assert ch10.check_stuck_error(band).ok is True
-    dyn = ch10.check_stuck_error(band * o["dynamic_friction"].value / o["static_friction"].value)
-    assert dyn.ok is False and "dynamic" in dyn.message
+    t_max = 10.0 * P.amp_motor_gain_nm_per_v
+    n = (o["static_friction"].value + o["added_friction"].value) / t_max
+    assert ch10.check_breakaway_gear_ratio(n).ok is True
+    assert n == pytest.approx(dt.friction_breakaway_gear_ratio(P))
+    assert "static friction" in ch10.check_breakaway_gear_ratio(
+        o["added_friction"].value / t_max).message
+    assert "dynamic" in ch10.check_breakaway_gear_ratio(
+        (o["dynamic_friction"].value + o["added_friction"].value) / t_max).message
+    assert "inverse" in ch10.check_breakaway_gear_ratio(1 / n).message
     i_tot = P.hub_inertia + P.mass_per_length * ((0.05715 + P.length) ** 3 - 0.05715**3) / 3
     f = np.sqrt(1 / o["compliance"].value / i_tot) / (2 * np.pi)
     assert ch10.check_torsional_frequency(f).ok is True

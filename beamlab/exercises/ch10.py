@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import published
 from ..params import testbed
-from ..pzt import clamped_free_modes, placement, table_b_implied
+from .. import published
+from ..pzt import clamped_free_modes, clamped_free_roots, placement
 from . import CheckResult, check_number, near
 
-__all__ = ["check_table1_site", "check_table_b_thickness", "check_stuck_error",
+__all__ = ["check_table1_site", "check_table_b_slip", "check_breakaway_gear_ratio",
            "check_torsional_frequency"]
 
 
@@ -38,35 +38,55 @@ def check_table1_site(x_cm) -> CheckResult:
     return res
 
 
-def check_table_b_thickness(thickness_m) -> CheckResult:
-    """Exercise 10.2: the beam thickness [m] that alone would give Table B's fundamental
-    with Table C's other values (clamped-free, eq. 13)."""
+def check_table_b_slip(thickness_m) -> CheckResult:
+    """Exercise 10.2: the thickness t [m] with which eq. 13's last form taken literally,
+    ω = α² t √(E/ρ) with the printed dimensionless root α = 1.8751 (no 1/l², no 1/√12) and
+    Table C's E and ρ, gives exactly Table B's fundamental (accepted to 0.2 %)."""
     p = _p()
     f1 = published.load("rpi_pzt1994_tableB").value("mode", 1, "f_hz")
-    imp = table_b_implied(p, f1)
-    expected = imp.thickness_needed_m
+    alpha = float(clamped_free_roots(1)[0])
+    c = float(np.sqrt(p.youngs_modulus / p.density))
+    expected = 2 * np.pi * f1 / (alpha**2 * c)
+    L = p.length
     return check_number("Exercise 10.2", thickness_m, expected, unit="m", rtol=2e-3,
-                        hint="f_1 is proportional to t (eq. 13: sqrt(E I / rho A) = t sqrt(E / "
-                             "12 rho)), so scale 1/8 in by Table B's f_1 over the clamped-free "
-                             "f_1 from Table C.",
-                        mistakes=[(p.thickness * imp.factor**2, "that scales t by the square "
-                                   "of the frequency ratio: the frequency is linear in t.")])
+                        hint="solve 2 pi f_1 = 1.8751**2 * t * sqrt(E / rho) for t, with f_1 "
+                             "Table B's fundamental in Hz (no 1/l², no 1/sqrt(12)).",
+                        mistakes=[
+                            (expected * L**2, "that keeps the 1/l²: eq. 13 read literally has "
+                                              "none, because its roots are the dimensionless "
+                                              "alpha l."),
+                            (expected * np.sqrt(12), "that keeps the 1/sqrt(12) of sqrt(I/A): "
+                                                     "eq. 13's last form drops it."),
+                            (expected * np.sqrt(12) * L**2, "that is the thickness the correct "
+                                                            "formula would need: read eq. 13's "
+                                                            "last form literally."),
+                            (expected / (2 * np.pi), "that takes Table B's f in Hz as omega in "
+                                                     "rad/s: multiply by 2 pi first.")])
 
 
-def check_stuck_error(error_deg) -> CheckResult:
-    """Exercise 10.3: the largest hub-angle error [deg] at which the paper's PD loop (k_p per
-    degree) cannot break the hub free of Table A's static friction."""
+def check_breakaway_gear_ratio(ratio) -> CheckResult:
+    """Exercise 10.3: the smallest gear ratio N at which the motor, saturated at 10 V, can
+    break the hub free of Table A's static friction plus the added 2.271 N m of Figs 13–14
+    (accepted to 0.2 %)."""
     p = _p()
     o = p.other
-    expected = float(o["static_friction"].value
-                     / (p.amp_motor_gain_nm_per_v * o["pd_proportional_gain"].value))
-    dynamic = float(o["dynamic_friction"].value
-                    / (p.amp_motor_gain_nm_per_v * o["pd_proportional_gain"].value))
-    return check_number("Exercise 10.3", error_deg, expected, unit="deg", rtol=2e-3,
-                        hint="at rest the PD torque is k_motor k_amp k_p e; it must exceed "
-                             "mu_static (Table A) to move the hub.",
-                        mistakes=[(dynamic, "that uses the dynamic friction: a hub at rest is "
-                                            "held by the static one.")])
+    torque_max = p.amp_motor_gain_nm_per_v * o["command_voltage_max"].value
+    expected = float((o["static_friction"].value + o["added_friction"].value) / torque_max)
+    return check_number("Exercise 10.3", ratio, expected, rtol=2e-3,
+                        hint="at 10 V the motor gives k_motor k_amp x 10 V (Table F); geared N:1 "
+                             "the spindle gets N times that, which must exceed mu_static + the "
+                             "added friction.",
+                        mistakes=[
+                            (float(o["added_friction"].value / torque_max),
+                             "that leaves out Table A's static friction, which the added "
+                             "friction comes on top of."),
+                            (float((o["dynamic_friction"].value + o["added_friction"].value)
+                                   / torque_max),
+                             "that uses the dynamic friction: a hub at rest is held by the "
+                             "static one."),
+                            (float(torque_max / (o["static_friction"].value
+                                                 + o["added_friction"].value)),
+                             "that is the inverse: the ratio multiplies the motor's torque.")])
 
 
 def check_torsional_frequency(freq_hz) -> CheckResult:
