@@ -39,8 +39,8 @@ Model (the choices are stated once; see ``data/rpi_pzt1994.toml`` [other]):
   not left to the step: a contact change inside a step (seen at the step's end, or in a
   cubic Hermite interpolation of the twist Δ between its ends) makes the step be re-done in
   sub-steps of a sixteenth of the contact's period :math:`2\pi/\omega_c`,
-  :math:`\omega_c = \sqrt{k/I_{motor}}` (13 µs for the default contact: a 2 ms step would
-  hold 19 contact periods, and even the earlier 125 µs sub-steps exceed an impact's 121 µs);
+  :math:`\omega_c = \sqrt{k/I_{motor}}` (13 µs for the default contact; a 2 ms step holds 10
+  contact periods, and an impact lasts about 121 µs, so the step alone cannot resolve it);
   inside a sub-step each opening or closing is found by bisection to 10 ns, and the sub-steps
   continue until three whole steps pass without a contact change. The times are kept in
   :attr:`SlewResult.contact_times_s`. A free flight shorter than one sub-step between two
