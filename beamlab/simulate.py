@@ -49,11 +49,12 @@ from .pd import table4_1_gains
 from .plant import gain_chain, plant
 
 __all__ = ["SimulationOptions", "StepResponse", "exact_zoh", "controller_state_space",
-           "discretise_controller", "design_gains", "simulate_step",
+           "discretise_controller", "design_gains", "ideal_law_row", "simulate_step",
            "simulate_continuous_step", "closed_loop_system", "deflected_shape",
            "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "StepCase",
            "simulate_steps", "AD_FULL_SCALE", "CONDITIONER_FREQ_HZ",
-           "CONDITIONER_DAMPING"]
+           "CONDITIONER_DAMPING", "DESIGN_MODES", "StepMetrics", "step_metrics",
+           "DampedComponent", "damped_components", "component_near", "DECAY_FROM_S"]
 
 #: Half the 12-bit range: the A/D and D/A read and write integers in [−2048, 2047] (eqs 3.63–3.66,
 #: 2048 AD units per 10 V).
@@ -63,6 +64,13 @@ CONDITIONER_FREQ_HZ = 100.0
 CONDITIONER_DAMPING = 1.0
 
 SENSORS = ("hub_angle", "gauge0")
+
+#: Flexible modes of the thesis's design model (§4.1: "a four mode plant model (eight states)").
+DESIGN_MODES = 3
+#: Where :func:`damped_components` starts reading a step's residual by default [s]: after the
+#: manoeuvre (the hub is within 10 % of the step by about 1.2 s). Any later start gives the
+#: same decay rates (the response after the step is a sum of damped exponentials).
+DECAY_FROM_S = 1.0
 
 
 @dataclass(frozen=True)
@@ -156,9 +164,14 @@ class StepResponse:
         return float(self.t_s[k - 1] + (level - f0) / (f1 - f0) * (self.t_s[k] - self.t_s[k - 1]))
 
     def residual_amplitude(self, t_from_s: float = 4.0, signal: str = "gauge0",
-                           highpass_hz: float | None = None) -> float:
-        """Half the peak-to-peak of the signal from ``t_from_s`` on (the residual oscillation
-        of Fig. 5.3, which starts at t = 4 s), in the signal's units.
+                           highpass_hz: float | None = None,
+                           t_to_s: float | None = None) -> float:
+        """Half the peak-to-peak of the signal from ``t_from_s`` on (to ``t_to_s``, default the
+        end), in the signal's units: what a close-up such as Fig. 5.3 (from 3.8 s) shows.
+
+        It depends on where the window starts — each mode decays at its own rate — so it is
+        no measure of damping; :func:`damped_components` gives the window-independent decay
+        rates.
 
         ``highpass_hz`` first removes the slow part — the rigid body still creeping to its
         final angle and the heavily damped first mode — with a 4th-order Butterworth high pass
@@ -174,7 +187,10 @@ class StepResponse:
                                  "Hz, below the Nyquist frequency")
             sos = sig.butter(4, highpass_hz / nyq, "highpass", output="sos")
             y = sig.sosfiltfilt(sos, y - y[-1])
-        y = y[self.t_s >= t_from_s]
+        keep = self.t_s >= t_from_s
+        if t_to_s is not None:
+            keep &= self.t_s <= t_to_s
+        y = y[keep]
         if y.size == 0:
             raise ValueError(f"t_from_s = {t_from_s!r} s: after the end of the response "
                              f"({self.t_s[-1]:.3g} s)")
@@ -184,6 +200,227 @@ class StepResponse:
         """Mean of the signal over the last ``last_s`` seconds."""
         y = self._signal(signal)
         return float(np.mean(y[self.t_s >= self.t_s[-1] - last_s]))
+
+
+# --- step metrics and decay rates --------------------------------------------------------------
+
+@dataclass(frozen=True)
+class StepMetrics:
+    """The standard step-response metrics of one signal, by ``control.step_info``.
+
+    Conventions (python-control 0.10 ``step_info`` on sampled data; no interpolation between
+    samples, so every time is a sample time, to ±1/f_s):
+
+    ``rise_0_90_s``
+        0 → 90 % rise time: ``RiseTimeLimits=(0.0, 0.9)``, from t = 0 to the first sample at
+        or above 90 % of the target (the thesis's "90 % rise time", §5.1).
+    ``rise_10_90_s``
+        10 → 90 % rise time: python-control's default ``RiseTimeLimits=(0.1, 0.9)``.
+    ``settling_2pct_s``, ``settling_5pct_s``
+        2 % (5 %) settling time (``SettlingTimeThreshold=0.02``, ``0.05``): the first sample
+        after the last one outside ±2 % (±5 %) of the target; NaN if the signal is still
+        outside at the end.
+    ``overshoot_pct``, ``undershoot_pct``
+        Peak beyond the target, and excursion to the wrong side of zero, in % of the target.
+    ``time_to_target_s``
+        First sample at or beyond 100 % of the target (``RiseTimeLimits=(0.0, 1.0)``); NaN if
+        the record never gets there (a response that creeps in without overshoot).
+    ``target``
+        The steady-state value used (``final_output`` of ``step_info``), in the signal's unit.
+    """
+
+    rise_0_90_s: float
+    rise_10_90_s: float
+    settling_2pct_s: float
+    settling_5pct_s: float
+    overshoot_pct: float
+    undershoot_pct: float
+    time_to_target_s: float
+    target: float
+
+
+def step_metrics(response: "StepResponse", signal: str = "hub", *,
+                 target: float | None = None) -> StepMetrics:
+    """:class:`StepMetrics` of one signal of a simulated step (``control.step_info``).
+
+    Parameters
+    ----------
+    response : StepResponse
+    signal : {"hub", "tip", "gauge0", "command"}
+        Which signal; the hub angle in degrees, the tip in mm.
+    target : float, optional
+        The steady-state value the metrics refer to, in the signal's unit. Default: the
+        commanded step for the hub (``response.step_deg``), the last sample otherwise (for
+        the tip pass the rigid arc L·step, 1e3·L·radians(step) mm).
+
+    Returns
+    -------
+    StepMetrics
+
+    Raises
+    ------
+    ValueError
+        For an unknown signal, a zero or non-finite target, or a signal that is not finite.
+    """
+    y = response._signal(signal)
+    if target is None:
+        target = response.step_deg if signal == "hub" else float(y[-1])
+    if not (math.isfinite(target) and target != 0):
+        raise ValueError(f"target = {target!r} (unit of {signal}): must be finite and non-zero")
+    if not np.all(np.isfinite(y)):
+        raise ValueError(f"signal = {signal!r}: the response is not finite (an unstable loop)")
+    t = response.t_s
+
+    def info(**kw):
+        return ct.step_info(y, t, final_output=target, **kw)
+
+    def reaching(level: float) -> float:
+        # step_info indexes the first sample at the level and fails if there is none
+        if not np.any(np.sign(target) * (y - level * target) >= 0):
+            return math.nan
+        return float(info(RiseTimeLimits=(0.0, level))["RiseTime"])
+
+    base = info(SettlingTimeThreshold=0.02)
+    return StepMetrics(rise_0_90_s=reaching(0.9), rise_10_90_s=float(base["RiseTime"]),
+                       settling_2pct_s=float(base["SettlingTime"]),
+                       settling_5pct_s=float(info(SettlingTimeThreshold=0.05)["SettlingTime"]),
+                       overshoot_pct=float(base["Overshoot"]),
+                       undershoot_pct=float(base["Undershoot"]),
+                       time_to_target_s=reaching(1.0), target=float(target))
+
+
+@dataclass(frozen=True)
+class DampedComponent:
+    r"""One damped exponential :math:`c\,e^{\lambda t}` of a signal (a complex pair counted
+    once): ``freq_hz`` = |λ|/2π, the natural frequency (as Table 4.2's f), ``damped_freq_hz``
+    = Im λ/2π (0 for a real one), ``decay_rate_1_s`` = −Re λ, ``time_constant_s`` = −1/Re λ
+    (the envelope's time constant, eq. 3.75; Table 4.2's τ), ``damping_ratio`` = −Re λ/|λ|,
+    ``amplitude`` the envelope at ``t_ref_s`` (2|c| for a pair: its peak value; |c| for a
+    real one), in the signal's unit."""
+
+    freq_hz: float
+    damped_freq_hz: float
+    decay_rate_1_s: float
+    time_constant_s: float
+    damping_ratio: float
+    amplitude: float
+    t_ref_s: float
+
+    def envelope(self, t_s) -> np.ndarray:
+        """The envelope A e^{−(t − t_ref)/τ} at ``t_s`` [s], in the signal's unit."""
+        t = np.asarray(t_s, float)
+        return self.amplitude * np.exp(-self.decay_rate_1_s * (t - self.t_ref_s))
+
+
+def damped_components(response: "StepResponse", signal: str = "gauge0", *,
+                      t_from_s: float = DECAY_FROM_S, t_to_s: float | None = None,
+                      every: int = 2, rel_tol: float = 1e-10) -> tuple[DampedComponent, ...]:
+    r"""The damped exponentials a simulated step is made of, by the matrix-pencil method.
+
+    After the step (a constant reference from t = 0) a *linear* loop's response is exactly a
+    sum :math:`y_k = \sum_i c_i z_i^k` over the closed loop's poles, sampled
+    (:math:`z_i = e^{\lambda_i T}`). The matrix pencil (Hua & Sarkar 1990) finds the
+    :math:`z_i` from the samples: the Hankel matrix of :math:`y_k` has rank equal to the
+    number of components; its leading right singular vectors V (singular values above
+    ``rel_tol`` × the largest) give :math:`z_i` as the eigenvalues of
+    :math:`V_1^+V_2` (V without its last and its first row), and least squares gives the
+    :math:`c_i`. The decay rates are those of the sampled loop (:func:`exact_zoh` and the
+    law at 500 Hz), so they differ from the continuous closed loop's poles by the sampling
+    (a few % at mode 2).
+
+    Unlike the amplitude left in a window, a decay rate is the same whichever window it is
+    read from (a test checks it to 1e-6); the amplitudes are referred to ``t_from_s``. A
+    nonlinear record (12-bit rounding, friction) is not such a sum, and the fit then means
+    little: check it against the record (``DampedComponent.envelope``).
+
+    Parameters
+    ----------
+    response : StepResponse
+    signal : {"gauge0", "hub", "tip", "command"}
+    t_from_s, t_to_s : float
+        The span read [s] (default from :data:`DECAY_FROM_S` to the end).
+    every : int
+        Use every ``every``-th sample (2: 250 Hz from 500 Hz, Nyquist 125 Hz, above the six
+        modes of Table 3.1).
+    rel_tol : float
+        Relative singular-value threshold for the number of components.
+
+    Returns
+    -------
+    tuple of DampedComponent
+        Oscillating components (one per pair, Im λ > 0), then real ones, each group slowest
+        decay first.
+
+    Raises
+    ------
+    ValueError
+        For a span outside the record or too short, a bad ``every`` or ``rel_tol``, or a
+        signal that is not finite.
+    """
+    y = response._signal(signal)
+    t = response.t_s
+    t_to = t[-1] if t_to_s is None else float(t_to_s)
+    if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
+        raise ValueError(f"every = {every!r}: a whole number of samples ≥ 1")
+    if not 0 < rel_tol < 1:
+        raise ValueError(f"rel_tol = {rel_tol!r}: must lie in (0, 1)")
+    if not (t[0] <= t_from_s < t_to <= t[-1]):
+        raise ValueError(f"t_from_s = {t_from_s!r} s, t_to_s = {t_to_s!r} s: need a span "
+                         f"inside the record [{t[0]:.3g}, {t[-1]:.3g}] s")
+    sel = (t >= t_from_s - 1e-12) & (t <= t_to + 1e-12)
+    tt, yy = t[sel][::every], np.asarray(y[sel][::every], float)
+    if not np.all(np.isfinite(yy)):
+        raise ValueError(f"signal = {signal!r}: the response is not finite (an unstable loop)")
+    if yy.size < 40:
+        raise ValueError(f"the span {t_from_s:g}–{t_to:g} s holds {yy.size} samples after "
+                         "decimation: too few (need 40)")
+    dt = float(tt[1] - tt[0])
+    pencil = min(150, yy.size // 3)
+    H = np.lib.stride_tricks.sliding_window_view(yy, pencil + 1)
+    _, sv, Vh = np.linalg.svd(H, full_matrices=False)
+    if sv[0] == 0:
+        return ()
+    m = int(np.sum(sv > rel_tol * sv[0]))
+    V = Vh[:m].T
+    z = np.linalg.eigvals(np.linalg.pinv(V[:-1]) @ V[1:]).astype(complex)
+    lam = np.log(z) / dt
+    Z = np.exp(np.outer(tt - tt[0], lam))
+    c = np.linalg.lstsq(Z, yy.astype(complex), rcond=None)[0]
+    out_osc, out_real = [], []
+    scale = 1e-9 * max(1.0, float(np.max(np.abs(lam))))
+    for lk, ck in zip(lam, c):
+        if abs(lk.imag) > scale:
+            if lk.imag < 0:
+                continue
+            item = (lk, 2 * abs(ck))
+            out_osc.append(item)
+        else:
+            out_real.append((complex(lk.real, 0.0), abs(ck)))
+
+    def comp(lk, amp):
+        rate = -lk.real
+        return DampedComponent(freq_hz=float(abs(lk) / (2 * np.pi)),
+                               damped_freq_hz=float(lk.imag / (2 * np.pi)),
+                               decay_rate_1_s=float(rate),
+                               time_constant_s=float(1 / rate) if rate != 0 else math.inf,
+                               damping_ratio=float(rate / abs(lk)) if abs(lk) > 0 else math.nan,
+                               amplitude=float(amp), t_ref_s=float(tt[0]))
+
+    key = lambda item: item[0].real                 # noqa: E731  (slowest decay first)
+    return tuple(comp(*i) for i in sorted(out_osc, key=key, reverse=True)) + \
+        tuple(comp(*i) for i in sorted(out_real, key=key, reverse=True))
+
+
+def component_near(components, freq_hz: float, *, rel_tol: float = 0.1) -> DampedComponent | None:
+    """The oscillating component of :func:`damped_components` whose natural frequency is
+    nearest ``freq_hz`` [Hz] (within ``rel_tol`` of it), or None."""
+    if not (math.isfinite(freq_hz) and freq_hz > 0):
+        raise ValueError(f"freq_hz = {freq_hz!r} Hz: must be positive")
+    osc = [c for c in components if c.damped_freq_hz > 0]
+    if not osc:
+        return None
+    best = min(osc, key=lambda c: abs(c.freq_hz - freq_hz))
+    return best if abs(best.freq_hz - freq_hz) <= rel_tol * freq_hz else None
 
 
 # --- the exact zero-order-hold step -----------------------------------------------------------
@@ -258,17 +495,82 @@ def discretise_controller(observer, K, C_spr=None, fs: float = 500.0) -> ct.Stat
     return ct.c2d(controller_state_space(observer, K, C_spr), 1.0 / fs, method="tustin")
 
 
-def _law(params, design_modes, controller, K=None, C_spr=None):
-    """(K, C_spr, K_pd + C_spr): the given gains or :func:`design_gains`'s, and their sum on
-    the design model's states (the law u = r − (K_pd + C_spr) x̂)."""
-    n1 = 2 * (design_modes + 1)
+def ideal_law_row(params: Testbed, *, n_true: int, design_modes: int, controller: str = "pd",
+                  K=None, C_spr=None) -> np.ndarray:
+    r"""The ideal-observer law's feedback row on the true plant's states (§5.1, eqs 4.25, 4.40).
+
+    The law is :math:`u = r - (p\,y_{hub} + d\,\dot y_{hub}) - C_{spr}x_1`: the hub PD acts on
+    the hub angle and rate as the potentiometer measures them — the hub-angle and hub-rate rows
+    of the *true* plant, every flexible mode of it included (eq. 4.25 on the full plant,
+    :math:`p\,B_{shift}^T + d\,B^T`) — and the SPR row on the states of the design model's
+    modes :math:`x_1` (zero on the modes it leaves out). This is the loop whose poles chapter 5
+    (Table 4.2's PD column, :func:`beamlab.pd.pd_closed_loop`) and chapter 6 (the PD + SPR
+    column, :func:`beamlab.spr.spr_closed_loop`) reproduce.
+
+    Parameters
+    ----------
+    params : Testbed
+    n_true : int
+        Flexible modes of the true plant.
+    design_modes : int
+        Flexible modes of the design model (the SPR row's states), 1 ≤ design_modes ≤ n_true.
+    controller : {"pd", "pd+spr"}
+        Which gains (Table 4.1; Table 4.3's coupled SPR row), unless ``K`` is given.
+    K, C_spr : array_like, optional
+        Rows to use instead: of the design model's length 2(design_modes + 1) (the law then
+        reads the design-mode states only, zero beyond) or of the true plant's
+        2(n_true + 1).
+
+    Returns
+    -------
+    numpy.ndarray
+        The row :math:`K_x`, length 2(n_true + 1), so that u = r − K_x x.
+
+    Raises
+    ------
+    ValueError
+        For an unknown controller, inconsistent mode counts or rows of another length.
+    """
     if K is None:
         K, C_spr = design_gains(params, design_modes, controller)
-    K_tot = np.ravel(np.asarray(K, float)) + (0 if C_spr is None
-                                              else np.ravel(np.asarray(C_spr, float))[:n1])
-    if K_tot.size != n1:
-        raise ValueError(f"K has {K_tot.size} entries; the design model has {n1} states")
-    return K, C_spr, K_tot
+        return _ideal_row(params, n_true, design_modes, None, C_spr)
+    return _ideal_row(params, n_true, design_modes, K, C_spr)
+
+
+def _ideal_row(params, n_true, design_modes, K, C_spr) -> np.ndarray:
+    """The row of :func:`ideal_law_row`; ``K = None``: Table 4.1's PD on the true plant's
+    hub-angle and hub-rate rows."""
+    _check_modes(n_true, design_modes)
+    n1, n = 2 * (design_modes + 1), 2 * (int(n_true) + 1)
+
+    def padded(row, name):
+        row = np.ravel(np.asarray(row, float))
+        if row.size not in (n1, n):
+            raise ValueError(f"{name} has {row.size} entries; the design model has {n1} "
+                             f"states and the true plant {n}")
+        return np.r_[row, np.zeros(n - row.size)]
+
+    if K is None:
+        from .spr import feedback_gains
+        kp, kd = table4_1_gains()
+        row = feedback_gains(plant(params, int(n_true), units="ad", normalisation="hub_angle"),
+                             kp, kd)
+    else:
+        row = padded(K, "K")
+    if C_spr is not None:
+        c = np.ravel(np.asarray(C_spr, float))
+        row = row + padded(c if c.size == n else c[:n1], "C_spr")
+    return row
+
+
+def _law(params, n_true, design_modes, controller, K=None, C_spr=None):
+    """(K, C_spr, K_x): the design-model gains (given or :func:`design_gains`'s), which an
+    observer's compensator uses, and the ideal-observer row on the true plant's states
+    (:func:`ideal_law_row`)."""
+    if K is None:
+        K, C_spr = design_gains(params, design_modes, controller)
+        return K, C_spr, _ideal_row(params, n_true, design_modes, None, C_spr)
+    return K, C_spr, _ideal_row(params, n_true, design_modes, K, C_spr)
 
 
 def _sampled_controller(observer, K, C_spr, fs):
@@ -307,12 +609,16 @@ def design_gains(params: Testbed, design_modes: int, controller: str = "pd") -> 
 
 # --- the simulation ---------------------------------------------------------------------------
 
-def _true_plant(params, n_true, design_modes, conditioner: bool):
+def _check_modes(n_true, design_modes) -> None:
     if isinstance(n_true, bool) or not isinstance(n_true, (int, np.integer)) \
             or not isinstance(design_modes, (int, np.integer)) or isinstance(design_modes, bool) \
             or not 1 <= design_modes <= n_true:
         raise ValueError(f"n_true = {n_true!r}, design_modes = {design_modes!r}: need whole "
                          "numbers with 1 ≤ design_modes ≤ n_true")
+
+
+def _true_plant(params, n_true, design_modes, conditioner: bool):
+    _check_modes(n_true, design_modes)
     sys = plant(params, int(n_true), units="ad", normalisation="hub_angle",
                 outputs=["hub_angle", "hub_rate", "gauge0", "tip"])
     A, B, C = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C))
@@ -394,11 +700,10 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
     if not duration_s > 0:
         raise ValueError(f"duration_s = {duration_s!r} s: must be positive")
     sys, A, B, C = _true_plant(params, n_true, design_modes, options.conditioner_filter)
-    n1 = 2 * (design_modes + 1)
-    K, C_spr, K_tot = _law(params, design_modes, controller, K, C_spr)
+    K, C_spr, Kx = _law(params, n_true, design_modes, controller, K, C_spr)
     chain = gain_chain(params)
     step_ad = math.radians(step_deg) * chain.angle_to_ad
-    r = _reference(sys, K_tot, step_ad, reference)
+    r = _reference(sys, Kx, step_ad, reference)
 
     fs = options.sample_rate_hz
     dt = 1.0 / fs
@@ -434,7 +739,7 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
             meas = np.clip(np.round(meas), lim_lo, lim_hi)
         read[k] = meas
         if observer is None:
-            u = r - K_tot @ x[:n1]
+            u = r - Kx @ x[:nx_plant]
         else:
             yin = np.concatenate([[r], meas[rows]])
             u = float(Cd[0] @ w + Dd[0] @ yin)
@@ -477,12 +782,8 @@ def closed_loop_system(params: Testbed, *, n_true: int, design_modes: int, obser
     if observer is not None:
         _check_observer(observer)
     sys, A, B, C = _true_plant(params, n_true, design_modes, False)
-    n1 = 2 * (design_modes + 1)
-    K, C_spr, K_tot = _law(params, design_modes, controller, K, C_spr)
-    n = A.shape[0]
+    K, C_spr, Kx = _law(params, n_true, design_modes, controller, K, C_spr)
     if observer is None:
-        Kx = np.zeros(n)
-        Kx[:n1] = K_tot
         A_cl, B_cl = A - B @ Kx[None, :], B
         C_cl = C
         u_row, u_r = -Kx[None, :], 1.0
@@ -519,13 +820,13 @@ def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int,
     if not (math.isfinite(step_deg) and math.isfinite(duration_s) and duration_s > 0):
         raise ValueError(f"step_deg = {step_deg!r} deg, duration_s = {duration_s!r} s: need "
                          "a finite step and a positive duration")
-    K, C_spr, K_tot = _law(params, design_modes, controller, K, C_spr)
+    K, C_spr, Kx = _law(params, n_true, design_modes, controller, K, C_spr)
     cl = closed_loop_system(params, n_true=n_true, design_modes=design_modes,
                             observer=observer, controller=controller, K=K, C_spr=C_spr)
     chain = gain_chain(params)
     step_ad = math.radians(step_deg) * chain.angle_to_ad
     sys = plant(params, int(n_true), units="ad", normalisation="hub_angle", outputs=["hub_angle"])
-    r = _reference(sys, K_tot, step_ad, reference)
+    r = _reference(sys, Kx, step_ad, reference)
     A_cl, B_cl, C_cl, D_cl = (np.asarray(m, float) for m in (cl.A, cl.B, cl.C, cl.D))
     dt = 1.0 / sample_rate_hz
     n_steps = int(round(duration_s * sample_rate_hz)) + 1
@@ -664,11 +965,10 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
     parts = []
     for c in cases:
         sys, A, B, C = _true_plant(params, c.n_true, c.design_modes, c.options.conditioner_filter)
-        n1 = 2 * (c.design_modes + 1)
-        K, C_spr, K_tot = _law(params, c.design_modes, c.controller)
+        K, C_spr, Kx = _law(params, c.n_true, c.design_modes, c.controller)
         Phi, Gam = exact_zoh(A, B, dt)
-        part = dict(Phi=Phi, gam=Gam[:, 0], C=C, r=_reference(sys, K_tot, step_ad, reference),
-                    Kx=np.r_[K_tot, np.zeros(A.shape[0] - n1)], ideal=c.observer is None,
+        part = dict(Phi=Phi, gam=Gam[:, 0], C=C, r=_reference(sys, Kx, step_ad, reference),
+                    Kx=np.r_[Kx, np.zeros(A.shape[0] - Kx.size)], ideal=c.observer is None,
                     u_c=c.options.coulomb_friction_nm / chain.command_to_torque,
                     b0=abs(B[1, 0]), quant=c.options.quantise, noise=c.options.sensor_noise,
                     seed=c.options.seed)

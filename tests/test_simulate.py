@@ -282,3 +282,76 @@ def test_simulate_steps_equals_simulate_step(setup):
                                   sample_rate_hz=100))])
     with pytest.raises(ValueError, match="StepCase"):
         sm.simulate_steps(p, [])
+
+
+# --- the ideal-observer law, step metrics and decay rates (issue 10) -------------------------
+
+def test_ideal_law_row_feeds_the_pd_back_from_every_true_mode(setup):
+    """PD on the true plant's hub angle and rate (all modes), SPR on the design modes only."""
+    p = setup["p"]
+    kp, kd = table4_1_gains()
+    true = plant(p, N_TRUE, units="ad", normalisation="hub_angle")
+    C = np.asarray(true.C)
+    pd_row = kp * C[true.output_labels.index("hub_angle")] + kd * C[
+        true.output_labels.index("hub_rate")]
+    np.testing.assert_allclose(sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1), pd_row)
+    spr = sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1, controller="pd+spr") - pd_row
+    _, c_spr = sm.design_gains(p, K1, "pd+spr")
+    np.testing.assert_allclose(spr[:2 * (K1 + 1)], c_spr[:2 * (K1 + 1)])
+    assert np.all(spr[2 * (K1 + 1):] == 0)
+    with pytest.raises(ValueError, match="K has 5 entries"):
+        sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1, K=np.zeros(5))
+    with pytest.raises(ValueError, match="controller"):
+        sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1, controller="lqr")
+
+
+def _first_order(tau_s=0.5, duration_s=6.0, fs=500.0):
+    t = np.arange(int(duration_s * fs) + 1) / fs
+    y = 45.0 * (1 - np.exp(-t / tau_s))
+    return sm.StepResponse(t, y, np.zeros_like(t), np.zeros_like(t), np.zeros_like(t), 45.0)
+
+
+def test_step_metrics_follow_step_info_conventions():
+    """A first-order step 1 − e^{−t/τ}: 0–90 % rise τ ln 10, 10–90 % τ ln 9, 2 % settling
+    τ ln 50, 5 % τ ln 20, no overshoot, 45° never reached; each to one sample (2 ms)."""
+    tau = 0.5
+    m = sm.step_metrics(_first_order(tau))
+    assert m.rise_0_90_s == pytest.approx(tau * math.log(10), abs=2e-3)
+    assert m.rise_10_90_s == pytest.approx(tau * math.log(9), abs=2e-3)
+    assert m.settling_2pct_s == pytest.approx(tau * math.log(50), abs=2e-3)
+    assert m.settling_5pct_s == pytest.approx(tau * math.log(20), abs=2e-3)
+    assert m.overshoot_pct == 0 and math.isnan(m.time_to_target_s) and m.target == 45.0
+    with pytest.raises(ValueError, match="target = 0"):
+        sm.step_metrics(_first_order(), target=0.0)
+    with pytest.raises(ValueError, match="signal = 'elbow'"):
+        sm.step_metrics(_first_order(), "elbow")
+
+
+def test_damped_components_are_window_independent_and_the_sampled_loops_poles(setup):
+    """The matrix pencil gives the same decay rates from 1, 2 or 3 s on (unlike a residual
+    amplitude), and they are the eigenvalues of the sampled loop Φ − ΓK."""
+    p = setup["p"]
+    r = _step(setup, observer=None, controller="pd")
+    starts = (1.0, 2.0, 3.0)
+    fits = [sm.damped_components(r, "gauge0", t_from_s=t0) for t0 in starts]
+    true = plant(p, N_TRUE, units="ad", normalisation="hub_angle")
+    Phi, Gam = sm.exact_zoh(np.asarray(true.A), np.asarray(true.B), 1 / 500.0)
+    Kx = sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1)
+    lam = np.log(np.linalg.eigvals(Phi - Gam @ Kx[None, :]).astype(complex)) * 500.0
+    amplitudes = []
+    for f in np.asarray(p.measured_freq_hz[1:N_TRUE]):
+        comps = [sm.component_near(c, float(f)) for c in fits]
+        taus = [c.time_constant_s for c in comps]
+        assert max(taus) / min(taus) - 1 < 1e-6, f
+        exact = lam[np.argmin(np.abs(lam - comps[0].decay_rate_1_s * -1
+                                     - 2j * np.pi * comps[0].damped_freq_hz))]
+        assert taus[0] == pytest.approx(-1 / exact.real, rel=1e-6)
+        amplitudes.append([c.amplitude for c in comps])
+    # ... whereas the amplitudes left in the window shrink with its start
+    assert all(a[0] > a[1] > a[2] for a in amplitudes)
+    with pytest.raises(ValueError, match="t_from_s = 7"):
+        sm.damped_components(r, t_from_s=7.0)
+    with pytest.raises(ValueError, match="every"):
+        sm.damped_components(r, every=0)
+    with pytest.raises(ValueError, match="freq_hz"):
+        sm.component_near(fits[0], -1.0)
