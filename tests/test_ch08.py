@@ -1,5 +1,6 @@
-"""Chapter 8: the step explorer's callbacks, the self-checks, and the simulation facts the
-chapter states (discrete vs continuous, the residual with 3 true modes, the friction band).
+"""Chapter 8: the step explorer's callbacks, the self-checks, the simulation facts the
+chapter states (discrete vs continuous, the decay of the residual with 3 and 5 true modes, the
+friction band), its loop against chapters 5–6's, and the ledger rows of §§5.1, 5.3.
 
 nbval cannot see into widget outputs, so the explorer is driven here directly: set a
 control's value, then assert on the data of the series in its figure.
@@ -11,10 +12,14 @@ import pytest
 
 import beamlab
 from beamlab.exercises import ch08
-from beamlab.interactive.steps import (FRICTION_NM, OBSERVERS, StepExplorer,
-                                       friction_dead_band_deg, is_settling, observer_for,
-                                       step_run, steps_view_data)
-from beamlab.simulate import (SimulationOptions, simulate_continuous_step, simulate_step)
+from beamlab.fidelity import simulation as fsim
+from beamlab.interactive.steps import (CLOSEUP_FROM_S, FRICTION_NM, OBSERVERS, StepExplorer,
+                                       friction_dead_band_deg, half_count_time_s, is_settling,
+                                       observer_for, step_run, steps_view_data)
+from beamlab.pd import pd_closed_loop, table4_1_gains
+from beamlab.simulate import (SimulationOptions, closed_loop_system, simulate_continuous_step,
+                              simulate_step, step_metrics)
+from beamlab.spr import spr_closed_loop, thesis_spr_design
 
 P = beamlab.testbed("hughes1992")
 
@@ -36,16 +41,20 @@ def test_default_view_shows_both_controllers(explorer):
         hub = _y(w, f"hub_{c}")
         assert hub[-1] == pytest.approx(45.0, abs=1e-3)
         assert np.nanmax(np.abs(_y(w, f"gauge_{c}"))) > 500      # the ~1000 AD transient
-    assert f"90 % rise PD {v.rise_time_s['pd']:.2f} s" in w.text
+    assert f"0–90 % rise PD {v.rise_time_s['pd']:.2f} s" in w.text
+    assert f"2 % settling PD {v.metrics['pd'].settling_2pct_s:.2f} s" in w.text
+    taus = "/".join(f"{x:.2f}" for x in v.decay_tau_s["pd+spr"].values())
+    assert f"PD+SPR {taus} s" in w.text and len(v.decay_tau_s["pd+spr"]) == 4
     assert w.status == ""
 
 
 def test_closeup_toggle_switches_signal(explorer):
-    """The close-up shows gauge #0 from 4 s, or the tip's deviation from L·45° in µm."""
+    """The close-up shows gauge #0 from 3.8 s (Fig. 5.3), or the tip's deviation from L·45°."""
     w = explorer.widget
     w.set_value("closeup", "gauge0")
     x = np.asarray(w.series["close_pd"]["x"], float)
-    assert x[0] >= 4.0 - 1e-9 and x[-1] == pytest.approx(6.0)
+    assert x[0] >= CLOSEUP_FROM_S - 1e-9 and x[0] < CLOSEUP_FROM_S + 0.01
+    assert x[-1] == pytest.approx(6.0)
     w.set_value("closeup", "tip")
     r = step_run(P, "ideal", False, False, int(round(w.values["n_true"])), "pd")
     arc_mm = 1e3 * P.length * math.radians(45.0)
@@ -94,12 +103,55 @@ def test_unsettled_loop_is_a_status_not_a_traceback(explorer):
     assert w.status == ""
 
 
-def test_pd_spr_reduces_gauge_residual_with_three_true_modes():
-    """With only the design modes the doubled damping of modes 2-3 shows: ratio ≪ 1."""
+def test_pd_spr_decays_faster_with_three_true_modes_only():
+    """Window-independent: with the design modes only, PD + SPR halves the envelope time
+    constants of modes 2 and 3; with five modes the longest-ringing ones (4, 5) decay alike."""
     v = steps_view_data(P, n_true=3)
-    assert v.residual_ratio < 0.01
+    for m in (2, 3):
+        assert v.decay_tau_s["pd+spr"][m] / v.decay_tau_s["pd"][m] == pytest.approx(0.5, abs=0.05)
     v5 = steps_view_data(P, n_true=5)
-    assert v5.residual_ratio == pytest.approx(1.0, abs=0.1)     # mode 4 rings on in both
+    for m in (4, 5):
+        assert v5.decay_tau_s["pd+spr"][m] / v5.decay_tau_s["pd"][m] == pytest.approx(1.0, abs=0.01)
+    assert max(v5.decay_tau_s["pd"], key=v5.decay_tau_s["pd"].get) == 5
+
+
+def test_quantised_setting_shows_no_decay_rates_and_the_half_count_time(explorer):
+    """12-bit converters: no envelope fit (not a sum of damped sinusoids), but the time after
+    which the gauge #0 reading stops changing; with 3 true modes it is the same for both."""
+    w = explorer.widget
+    w.set_values(quantise=True, n_true=3)
+    assert "envelope τ: —" in w.text
+    v = explorer.view
+    assert v.decay_tau_s == {"pd": {}, "pd+spr": {}}
+    for c in ("pd", "pd+spr"):
+        r = v.responses[c]
+        late = r.t_s > v.half_count_s[c]
+        assert np.all(r.gauge0_ad[late] == r.gauge0_ad[-1])       # the reading is frozen
+    assert v.half_count_s["pd"] == pytest.approx(v.half_count_s["pd+spr"], abs=0.1)
+    w.set_values(quantise=False, n_true=5)
+    lin = steps_view_data(P, n_true=3)
+    assert half_count_time_s(lin.responses["pd+spr"]) < half_count_time_s(lin.responses["pd"])
+
+
+def test_chapter_8_closed_loop_poles_are_chapter_5_and_6s():
+    """The ideal-observer loop of chapter 8 has exactly the poles chapter 5 (Table 4.2's PD
+    column, the PD on the measured hub angle and rate) and chapter 6 (PD + SPR, the SPR row on
+    the design-mode states) reproduce — mode 4's PD damping 0.0032, not its open-loop 0.0025."""
+    kp, kd = table4_1_gains()
+
+    def poles(A):
+        return np.sort_complex(np.linalg.eigvals(np.asarray(A, float)))
+
+    for n in (3, 5, 6):
+        pd = closed_loop_system(P, n_true=n, design_modes=3, controller="pd")
+        ch5 = pd_closed_loop(beamlab.plant(P, n, units="ad", normalisation="hub_angle"), kp, kd)
+        np.testing.assert_allclose(poles(pd.A), poles(ch5.A), rtol=1e-9, atol=1e-9)
+        spr = closed_loop_system(P, n_true=n, design_modes=3, controller="pd+spr")
+        ch6 = spr_closed_loop(thesis_spr_design("coupled", P, n_flex=n))
+        np.testing.assert_allclose(poles(spr.A), poles(ch6.A), rtol=1e-9, atol=1e-9)
+    lam = poles(closed_loop_system(P, n_true=5, design_modes=3, controller="pd").A)
+    pole4 = lam[np.argmin(np.abs(lam - 2j * np.pi * P.measured_freq_hz[3]))]
+    assert -pole4.real / abs(pole4) == pytest.approx(0.0032, abs=5e-5)
 
 
 def test_discrete_follows_continuous_at_500_hz_and_departs_at_low_rates():
@@ -141,15 +193,71 @@ def test_checks_accept_the_solutions_and_name_slips():
     assert ch08.check_rise_time(r.rise_time_s()).ok is True
     assert "thesis" in ch08.check_rise_time(1.8).message
     assert ch08.check_rise_time(...).ok is None
-    assert ch08.check_residual_amplitude(
-        r.residual_amplitude(4.0, "gauge0", 3.0)).ok is True
-    assert ch08.check_residual_amplitude(2 * r.residual_amplitude(4.0, "gauge0", 3.0)).ok is False
+    m = step_metrics(r)
+    assert ch08.check_settling_time(m.settling_2pct_s).ok is True
+    assert "typed in" in ch08.check_settling_time(1.8).message       # the thesis's value
+    assert "5 %" in ch08.check_settling_time(m.settling_5pct_s).message
+    assert "rise time" in ch08.check_settling_time(m.rise_0_90_s).message
     f = ch08.residual_frequency_hz(r)
     ok = ch08.check_residual_frequency(f)
-    assert ok.ok is True and "mode 4" in ok.message
+    assert ok.ok is True and "mode 4" in ok.message and "0.0032" in ok.message
     assert f == pytest.approx(P.measured_freq_hz[3], abs=0.5)
     assert "mode 2" in ch08.check_residual_frequency(P.measured_freq_hz[1]).message
+    tau4 = ch08.mode4_decay(P).time_constant_s
+    assert ch08.check_envelope_time_constant(tau4).ok is True
+    open_loop = 1 / (P.measured_damping_ratio[3] * 2 * math.pi * P.measured_freq_hz[3])
+    assert "open-loop" in ch08.check_envelope_time_constant(open_loop).message
+    assert ch08.check_envelope_time_constant(1.5 * tau4).ok is False
     rr = step_run(P, "reduced", False, True, 5, "pd")
     assert ch08.check_friction_error(45.0 - rr.steady_state()).ok is True
     ideal_band = friction_dead_band_deg(P, FRICTION_NM, None, "pd")
     assert "ideal observer" in ch08.check_friction_error(ideal_band).message
+
+
+# --- the ledger rows of §§5.1, 5.3 -------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def sec5_rows():
+    return {r.id: r for r in fsim.rows()}
+
+
+def test_rise_time_rows_hold_only_as_the_settling_time(sec5_rows):
+    """'approximately 1.8 s' is the 2 % settling time of the printed design; the literal 0-90 %
+    rise time is 1.2 s; the D/A never saturates (peak command < 2047 AD)."""
+    runs = fsim.simulated_runs(P)
+    arc = 1e3 * P.length * math.radians(45.0)
+    for c in ("pd", "pd+spr"):
+        for sig in ("hub", "tip"):
+            row = sec5_rows[f"hughes1992.sec5_1.rise_time_s.{sig}.{c.replace('+', '_')}"]
+            m = step_metrics(runs[(c, fsim.THESIS_SIM_TRUE_MODES)], sig,
+                             target=arc if sig == "tip" else None)
+            assert row.kind == "reading" and row.ok and "read" in row.note
+            assert row.computed == m.settling_2pct_s
+            assert abs(m.rise_0_90_s - row.published) > 0.5          # the literal reading fails
+        assert np.max(np.abs(runs[(c, 5)].command_ad)) < 2047
+
+
+def test_residual_rows_are_decay_rates_and_the_true_modes_are_undetermined(sec5_rows):
+    r2, r3 = (sec5_rows[f"hughes1992.sec5_1.residual_decay.{m}"] for m in (2, 3))
+    assert r2.kind == "fitted" and r2.fitted_to == "hughes1992.spr_alpha0"
+    assert r3.kind == "prediction" and r3.ok and r3.computed == pytest.approx(0.49, abs=0.03)
+    slow = sec5_rows["hughes1992.sec5_1.residual_decay.slowest"]
+    lo, hi = slow.range_computed
+    assert slow.kind == "undetermined" and slow.ok
+    assert slow.computed == lo < 0.6 and hi > 0.99             # 3 modes: yes; 4-5 modes: no
+    fig = sec5_rows["hughes1992.sec5_1.fig5_3_gauge0_residual_ad"]
+    assert fig.kind == "undetermined" and fig.ok
+    # the figure's ~0.2 AD is nearer (on a log scale) to 3 true modes than to 5
+    assert abs(math.log(fig.published / fig.computed)) < abs(math.log(fig.range_computed[1]
+                                                                       / fig.published))
+    assert not any(r.id.startswith("hughes1992.sec5_1.residual_ratio") for r in sec5_rows.values())
+
+
+def test_gauge0_attenuation_mode2_is_fitted_mode3_a_prediction(sec5_rows):
+    from beamlab.reproduce import INFERRED_FROM
+    a2 = sec5_rows["hughes1992.sec5_3.gauge0_attenuation.2"]
+    a3 = sec5_rows["hughes1992.sec5_3.gauge0_attenuation.3"]
+    assert a2.kind == "fitted" and a2.fitted_to == "hughes1992.spr_alpha0"
+    assert a2.id not in INFERRED_FROM["hughes1992.spr_alpha0"]       # alpha_0 was not fitted to it
+    assert a3.kind == "prediction" and a3.ok
+    assert all(r.as_expected for r in sec5_rows.values())

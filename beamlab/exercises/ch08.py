@@ -3,17 +3,24 @@ computed here, from the parameters and beamlab's own simulations (the cached run
 :func:`beamlab.interactive.steps.step_run`, so a check costs nothing after the notebook)."""
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .. import published
-from ..fidelity.simulation import RESIDUAL_FROM_S, RESIDUAL_HIGHPASS_HZ
 from ..interactive.steps import FRICTION_NM, friction_dead_band_deg, observer_for, step_run
 from ..params import testbed
-from ..simulate import closed_loop_system
+from ..simulate import closed_loop_system, component_near, damped_components, step_metrics
 from . import CheckResult, check_number, near, not_done, pending
 
-__all__ = ["check_rise_time", "check_residual_amplitude", "check_residual_frequency",
-           "check_friction_error", "residual_frequency_hz", "ringing_mode"]
+__all__ = ["check_rise_time", "check_settling_time", "check_residual_frequency",
+           "check_envelope_time_constant", "check_friction_error", "residual_frequency_hz",
+           "ringing_mode", "mode4_decay", "RESIDUAL_FROM_S", "HIGHPASS_HZ"]
+
+#: Where Exercise 8.3 takes the residual's spectrum from [s].
+RESIDUAL_FROM_S = 4.0
+#: Below this [Hz] the spectrum is ignored: the rigid body and the heavily damped mode 1.
+HIGHPASS_HZ = 3.0
 
 
 def _thesis():
@@ -33,8 +40,8 @@ def check_rise_time(rise_time_s) -> CheckResult:
                                                           "value")
         if near(rise_time_s, thesis, 0.02):
             return CheckResult(res.exercise, False, f"{thesis:g} s is the thesis's reading of "
-                               "Fig. 5.2; the simulation here rises faster (see the ledger "
-                               "row in §8.2).", hint)
+                               "Fig. 5.2; the simulated hub reaches 90 % sooner — Exercise 8.2 "
+                               "finds which time the 1.8 s is.", hint)
         tip = r.rise_time_s(0.9, "tip")
         if near(rise_time_s, tip, 0.005):
             return CheckResult(res.exercise, False, "that is the tip's rise time; the "
@@ -46,22 +53,29 @@ def check_rise_time(rise_time_s) -> CheckResult:
     return res
 
 
-def check_residual_amplitude(amplitude_ad) -> CheckResult:
-    """Exercise 8.2: residual oscillation of gauge #0 from t = 4 s [AD], PD, 5 true modes."""
+def check_settling_time(settling_s) -> CheckResult:
+    """Exercise 8.2: the hub's 2 % settling time [s], PD, ideal observer, 5 true modes, 500 Hz
+    (``control.step_info``, ``SettlingTimeThreshold=0.02``), to the sample (2 ms)."""
     p = _thesis()
-    r = step_run(p, "ideal", False, False, 5, "pd")
-    expected = r.residual_amplitude(RESIDUAL_FROM_S, "gauge0", RESIDUAL_HIGHPASS_HZ)
-    hint = (f"r.residual_amplitude({RESIDUAL_FROM_S:g}, 'gauge0', highpass_hz="
-            f"{RESIDUAL_HIGHPASS_HZ:g}): half the peak-to-peak from t = 4 s, after the 3 Hz "
-            "high pass.")
-    res = check_number("Exercise 8.2", amplitude_ad, expected, unit="AD", rtol=0.01, hint=hint)
-    if res.ok is False:
-        three = step_run(p, "ideal", False, False, 3, "pd").residual_amplitude(
-            RESIDUAL_FROM_S, "gauge0", RESIDUAL_HIGHPASS_HZ)
-        if near(amplitude_ad, three, 0.05):
-            return CheckResult(res.exercise, False, "that is the 3-true-mode plant's: use "
-                               "n_true = 5.", hint)
-    return res
+    m = step_metrics(step_run(p, "ideal", False, False, 5, "pd"), "hub")
+    spr = step_metrics(step_run(p, "ideal", False, False, 5, "pd+spr"), "hub")
+    thesis = published.load("hughes1992_text").value("quantity", "step_rise_time_s", "value")
+    hint = ("control.step_info(r.hub_angle_deg, r.t_s, final_output=45.0)['SettlingTime'] "
+            "(its default threshold is 2 %): the first sample after the hub last lay outside "
+            "45° ± 2 %.")
+    # ±3 ms, a sample and a half; the thesis's number typed in lies outside
+    return check_number("Exercise 8.2", settling_s, m.settling_2pct_s, unit="s", atol=3e-3,
+                        rtol=0, hint=hint, mistakes=[
+                            (thesis, "that is the thesis's 'approximately 1.8 s' typed in; "
+                                     "compute the simulated loop's.", 1e-6),
+                            (m.settling_5pct_s, "that is the 5 % settling time "
+                                                "(SettlingTimeThreshold=0.05).", 2e-3),
+                            (m.rise_0_90_s, "that is the 0–90 % rise time of Exercise 8.1.",
+                             3e-3),
+                            (m.rise_10_90_s, "that is step_info's RiseTime, from 10 to 90 %.",
+                             3e-3),
+                            (spr.settling_2pct_s, "that is PD + SPR's; the exercise asks for "
+                                                  "PD's.", 1e-3)])
 
 
 def residual_frequency_hz(response, t_from_s: float = RESIDUAL_FROM_S) -> float:
@@ -74,7 +88,7 @@ def residual_frequency_hz(response, t_from_s: float = RESIDUAL_FROM_S) -> float:
     n = max(y.size, int(round(1 / (0.05 * dt))))
     spec = np.abs(np.fft.rfft(y, n))
     f = np.fft.rfftfreq(n, dt)
-    spec[f < RESIDUAL_HIGHPASS_HZ] = 0.0
+    spec[f < HIGHPASS_HZ] = 0.0
     return float(f[np.argmax(spec)])
 
 
@@ -103,9 +117,11 @@ def check_residual_frequency(freq_hz) -> CheckResult:
     # ±0.5 Hz: a 2 s record resolves 0.5 Hz without zero padding.
     res = check_number(ex, freq_hz, f, unit="Hz", atol=0.5, rtol=0, hint=hint)
     if res.ok:
+        zeta_ol = float(_thesis().measured_damping_ratio[mode - 1])
         return CheckResult(ex, True, f"{float(freq_hz):.4g} Hz: mode {mode}, whose closed-loop "
-                           f"damping ratio is {zeta:.2g} — what it had open loop, since "
-                           "neither law acts on it.")
+                           f"damping ratio is {zeta:.2g} ({zeta_ol:.2g} open loop): the PD law "
+                           "damps it a little through the hub angle and rate, the SPR row, "
+                           "designed on modes 0–3, not at all.")
     p = _thesis()
     for k, fk in enumerate(p.measured_freq_hz[:3], start=1):
         if near(freq_hz, float(fk), 0.1):
@@ -114,8 +130,37 @@ def check_residual_frequency(freq_hz) -> CheckResult:
     return res
 
 
+def mode4_decay(params=None, controller: str = "pd"):
+    """The :class:`beamlab.simulate.DampedComponent` of mode 4 in gauge #0 of the 45° step
+    (ideal observer, 5 true modes, ``controller``), by the matrix pencil of
+    :func:`beamlab.simulate.damped_components`."""
+    p = params or _thesis()
+    r = step_run(p, "ideal", False, False, 5, controller)
+    return component_near(damped_components(r, "gauge0"), float(p.measured_freq_hz[3]))
+
+
+def check_envelope_time_constant(tau_s) -> CheckResult:
+    """Exercise 8.4: the envelope time constant [s] of mode 4 in gauge #0 (PD, ideal observer,
+    5 true modes), within 3 %."""
+    p = _thesis()
+    expected = mode4_decay(p).time_constant_s
+    f4 = float(p.measured_freq_hz[3])
+    open_loop = 1.0 / (float(p.measured_damping_ratio[3]) * 2 * math.pi * f4)
+    r = step_run(p, "ideal", False, False, 5, "pd")
+    mode2 = component_near(damped_components(r, "gauge0"), float(p.measured_freq_hz[1]))
+    hint = ("damped_components(r, 'gauge0') and component_near(..., 35.4) give it; or fit a "
+            "straight line to the log of the band-passed envelope around 35.4 Hz (chapter 4's "
+            "beamlab.identification.decay_envelope, eq. 3.75).")
+    return check_number("Exercise 8.4", tau_s, expected, unit="s", rtol=0.03, hint=hint,
+                        mistakes=[(open_loop, "that is mode 4's open-loop 1/(ζω) from Table "
+                                              "3.1: the PD law adds a little damping through "
+                                              "the hub.", 0.02),
+                                  (mode2.time_constant_s, "that is mode 2's; what rings from "
+                                                          "4 s is mode 4.", 0.03)])
+
+
 def check_friction_error(error_deg) -> CheckResult:
-    """Exercise 8.4: 45° − final hub angle [deg], PD, reduced-order observer (0.5×), friction
+    """Exercise 8.5: 45° − final hub angle [deg], PD, reduced-order observer (0.5×), friction
     FRICTION_NM, 5 true modes (predicted by the stick band or read from the simulation)."""
     p = _thesis()
     r = step_run(p, "reduced", False, True, 5, "pd")
@@ -123,7 +168,7 @@ def check_friction_error(error_deg) -> CheckResult:
     band = friction_dead_band_deg(p, FRICTION_NM, observer_for(p, "reduced"), "pd")
     hint = ("45 − step_run(p, 'reduced', False, True, 5, 'pd').steady_state('hub'), or the "
             "stick band friction_dead_band_deg(p, FRICTION_NM, observer_for(p, 'reduced')).")
-    res = check_number("Exercise 8.4", error_deg, simulated, unit="deg", rtol=0.02, hint=hint)
+    res = check_number("Exercise 8.5", error_deg, simulated, unit="deg", rtol=0.02, hint=hint)
     if res.ok is False and near(error_deg, band, 0.02):
         return CheckResult(res.exercise, True, f"{float(error_deg):.4g}° is the stick band's "
                            f"half-width; the simulated hub stops {simulated:.4g}° short — at "
@@ -132,7 +177,7 @@ def check_friction_error(error_deg) -> CheckResult:
         ideal = friction_dead_band_deg(p, FRICTION_NM, None, "pd")
         if near(error_deg, ideal, 0.05):
             return CheckResult(res.exercise, False, "that is the ideal observer's band: the "
-                               "reduced-order observer's is wider (§8.5).", hint)
+                               "reduced-order observer's is wider (§8.6).", hint)
         if near(error_deg, -simulated, 0.02):
             return CheckResult(res.exercise, False, "the sign is flipped: the hub stops "
                                "short of 45°, so 45° − final angle is positive.", hint)

@@ -7,7 +7,11 @@ law and Table 4.3's coupled SPR row) for both controllers, with one of the obser
 chapter 7 (:data:`OBSERVERS`: the ideal observer of §5.1, or the stated designs
 :data:`beamlab.interactive.observers.STATED_DESIGNS`), and optionally the 12-bit A/D–D/A
 rounding and hub Coulomb friction of :class:`beamlab.simulate.SimulationOptions`.
-:class:`StepExplorer` shows it in a :class:`beamlab.live.LiveFigure`.
+:class:`StepExplorer` shows it in a :class:`beamlab.live.LiveFigure`, with the step metrics
+(:func:`beamlab.simulate.step_metrics`), the envelope time constant of each flexible mode in
+gauge #0 (:func:`beamlab.simulate.damped_components`, window-independent) and the time after
+which gauge #0 stays within half an A/D count of its final value (what a 12-bit reading still
+shows).
 
 Cost: one 6 s simulation is a Python loop of 3001 samples, 20–180 ms (more with an observer,
 quantisation or friction). So the explorer's constructor runs all 64 settings × 2 controllers
@@ -27,16 +31,16 @@ import numpy as np
 
 from .. import live
 from ..figures import CONTROLLER_COLOURS
-from ..fidelity.simulation import DESIGN_MODES, RESIDUAL_FROM_S, RESIDUAL_HIGHPASS_HZ
 from ..params import Testbed, testbed
 from ..plant import gain_chain, plant
-from ..simulate import SimulationOptions, StepCase, StepResponse, controller_state_space, \
-    design_gains, simulate_step, simulate_steps
+from ..simulate import DESIGN_MODES, SimulationOptions, StepCase, StepResponse, \
+    component_near, controller_state_space, damped_components, design_gains, simulate_step, \
+    simulate_steps, step_metrics
 from .observers import STATED_DESIGNS, make_observer
 
 __all__ = ["OBSERVERS", "CONTROLLERS", "FRICTION_NM", "N_TRUE_RANGE", "DEFAULT_N_TRUE",
            "STEP_DEG", "DURATION_S", "StepView", "observer_for", "step_run", "precompute_runs",
-           "settings", "is_settling",
+           "settings", "is_settling", "CLOSEUP_FROM_S", "half_count_time_s",
            "friction_dead_band_deg", "steps_view_data", "StepExplorer"]
 
 #: The explorer's observer choices: value → label. "ideal" is §5.1's (the law reads the true
@@ -56,6 +60,8 @@ N_TRUE_RANGE = (3, 6)
 DEFAULT_N_TRUE = 5
 STEP_DEG = 45.0
 DURATION_S = 6.0
+#: The close-up starts where Fig. 5.3's does (its time axis begins at 3.8 s).
+CLOSEUP_FROM_S = 3.8
 
 _COLOURS = CONTROLLER_COLOURS
 _LABELS = {"pd": "PD", "pd+spr": "PD + SPR"}
@@ -175,13 +181,29 @@ def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, observer
     return math.degrees(u_c / abs(g_hub) / chain.angle_to_ad)
 
 
+def half_count_time_s(response: StepResponse) -> float:
+    """The last time [s] at which gauge #0 is half an A/D count or more away from its final
+    value: after it, a 12-bit reading (rounded to whole counts) no longer changes. 0 if it
+    never is; NaN if the record is not finite."""
+    g = response.gauge0_ad
+    if not np.all(np.isfinite(g)):
+        return math.nan
+    away = np.nonzero(np.abs(g - g[-1]) >= 0.5)[0]
+    return float(response.t_s[away[-1]]) if away.size else 0.0
+
+
 @dataclass(frozen=True, eq=False)
 class StepView:
     """What the chapter-8 explorer shows for one setting: both controllers' steps and numbers.
 
-    Dicts are keyed by controller (``"pd"``, ``"pd+spr"``). ``residual_gauge_ad`` and
-    ``residual_tip_mm`` are :meth:`beamlab.simulate.StepResponse.residual_amplitude` from
-    t = 4 s, high-passed at 3 Hz (the ledger's definition); NaN when the loop does not settle.
+    Dicts are keyed by controller (``"pd"``, ``"pd+spr"``); NaN (or empty) where the loop does
+    not settle. ``metrics``: the hub's :class:`beamlab.simulate.StepMetrics`
+    (``control.step_info``); ``rise_time_s``: its 0–90 % rise time; ``decay_tau_s``:
+    ``{mode: envelope time constant [s]}`` of flexible modes 2…n_true in gauge #0, by
+    :func:`beamlab.simulate.damped_components` — the same whichever window it is read from,
+    and only for a linear setting (no 12-bit rounding, no friction: otherwise the record is
+    not a sum of damped sinusoids and the dict is empty); ``half_count_s``:
+    :func:`half_count_time_s`; ``final_hub_deg``: the mean hub angle over the last 0.5 s.
     """
 
     observer: str
@@ -190,9 +212,10 @@ class StepView:
     n_true: int
     responses: dict
     settling: dict
+    metrics: dict
     rise_time_s: dict
-    residual_gauge_ad: dict
-    residual_tip_mm: dict
+    decay_tau_s: dict
+    half_count_s: dict
     final_hub_deg: dict
 
     @property
@@ -200,28 +223,37 @@ class StepView:
         return all(self.settling.values())
 
     @property
-    def residual_ratio(self) -> float:
-        """PD + SPR / PD residual oscillation of gauge #0 (the ledger's ratio)."""
-        return self.residual_gauge_ad["pd+spr"] / self.residual_gauge_ad["pd"]
+    def linear(self) -> bool:
+        """No 12-bit rounding and no friction: the decay rates are meaningful."""
+        return not (self.quantise or self.friction)
+
+
+def _decay_taus(params: Testbed, response: StepResponse) -> dict:
+    comps = damped_components(response, "gauge0")
+    out = {}
+    for m in range(2, response.n_true + 1):
+        c = component_near(comps, float(params.measured_freq_hz[m - 1]))
+        out[m] = c.time_constant_s if c is not None else math.nan
+    return out
 
 
 def steps_view_data(params: Testbed, observer: str = "ideal", quantise: bool = False,
                     friction: bool = False, n_true: int = DEFAULT_N_TRUE) -> StepView:
-    """Both controllers' 45° steps for one setting, with their rise times, residuals and
-    final hub angles (pure apart from the cache of :func:`step_run`)."""
+    """Both controllers' 45° steps for one setting, with their step metrics, the envelope
+    time constants of the flexible modes, the half-count time and the final hub angles (pure
+    apart from the cache of :func:`step_run`)."""
     n_true = int(round(float(n_true)))
-    runs, ok, rise, res_g, res_t, final = {}, {}, {}, {}, {}, {}
+    runs, ok, met, rise, taus, half, final = {}, {}, {}, {}, {}, {}, {}
     for c in CONTROLLERS:
         r = step_run(params, observer, bool(quantise), bool(friction), n_true, c)
         runs[c], ok[c] = r, is_settling(r)
-        rise[c] = r.rise_time_s(0.9, "hub") if ok[c] else math.nan
-        res_g[c] = (r.residual_amplitude(RESIDUAL_FROM_S, "gauge0", RESIDUAL_HIGHPASS_HZ)
-                    if ok[c] else math.nan)
-        res_t[c] = (r.residual_amplitude(RESIDUAL_FROM_S, "tip", RESIDUAL_HIGHPASS_HZ)
-                    if ok[c] else math.nan)
+        met[c] = step_metrics(r, "hub") if ok[c] else None
+        rise[c] = met[c].rise_0_90_s if ok[c] else math.nan
+        taus[c] = _decay_taus(params, r) if ok[c] and not (quantise or friction) else {}
+        half[c] = half_count_time_s(r) if ok[c] else math.nan
         final[c] = r.steady_state("hub") if ok[c] else math.nan
-    return StepView(observer, bool(quantise), bool(friction), n_true, runs, ok, rise, res_g,
-                    res_t, final)
+    return StepView(observer, bool(quantise), bool(friction), n_true, runs, ok, met, rise, taus,
+                    half, final)
 
 
 def _finite(y, bound):
@@ -233,12 +265,15 @@ def _finite(y, bound):
 
 class StepExplorer:
     """Chapter 8: the 45° step, PD vs PD + SPR, with an observer, 12-bit converters, hub
-    friction and the number of true modes; a close-up of the residual from t = 4 s.
+    friction and the number of true modes; a close-up of the residual from t = 3.8 s (as
+    Fig. 5.3).
 
     Panels: hub angle [deg], strain gauge #0 [AD], tip [mm] over 0–6 s, and the close-up
     (gauge #0 or the tip's deviation from the rigid arc L·45°, in µm). The line under the
-    controls gives the 90 % rise times, the residual amplitudes and the final hub angles; a
-    loop that does not settle is announced in the status banner.
+    controls gives the hub's 0–90 % rise and 2 % settling times, the envelope time constants
+    of the flexible modes in gauge #0 (linear settings only), the time after which gauge #0
+    stays within half an A/D count, and the final hub angles; a loop that does not settle is
+    announced in the status banner.
     ``display(explorer.widget)``.
     """
 
@@ -251,7 +286,7 @@ class StepExplorer:
         self._warm()
         base = {"ref": live.hline(STEP_DEG, panel=0, color="#888888", dash=live.DOTTED,
                                   label="reference 45°"),
-                "from4": live.vline(RESIDUAL_FROM_S, panel=1, color="#bbbbbb",
+                "from4": live.vline(CLOSEUP_FROM_S, panel=1, color="#bbbbbb",
                                     dash=live.DOTTED)}
         gap = 0.06
         panels = [
@@ -262,8 +297,8 @@ class StepExplorer:
             live.panel((0.0, 0.5, 0.5 - gap / 2, 1.0), title="tip displacement",
                        xlabel="time (s)", ylabel="tip (mm)", xlim=(0, DURATION_S),
                        legend="none"),
-            live.panel((0.5 + gap / 2, 0.5, 1.0, 1.0), title="close-up from t = 4 s",
-                       xlabel="time (s)", ylabel="", xlim=(RESIDUAL_FROM_S, DURATION_S),
+            live.panel((0.5 + gap / 2, 0.5, 1.0, 1.0), title=f"close-up from t = {CLOSEUP_FROM_S:g} s",
+                       xlabel="time (s)", ylabel="", xlim=(CLOSEUP_FROM_S, DURATION_S),
                        legend="none"),
         ]
         controls = [
@@ -300,8 +335,9 @@ class StepExplorer:
         return out
 
     def _closeup_title(self, which: str) -> str:
-        return ("close-up from 4 s: gauge #0 (AD units)" if which == "gauge0" else
-                f"close-up from 4 s: tip − L·45° (µm; L·45° = {self._arc_mm:.1f} mm)")
+        start = f"close-up from {CLOSEUP_FROM_S:g} s"
+        return (f"{start}: gauge #0 (AD units)" if which == "gauge0" else
+                f"{start}: tip − L·45° (µm; L·45° = {self._arc_mm:.1f} mm)")
 
     def _closeup(self, which: str) -> dict:
         v = self.view
@@ -310,7 +346,7 @@ class StepExplorer:
             return out
         for c in CONTROLLERS:
             r = v.responses[c]
-            sel = r.t_s >= RESIDUAL_FROM_S
+            sel = r.t_s >= CLOSEUP_FROM_S
             t = r.t_s[sel][::_EVERY_CLOSE]
             if which == "gauge0":
                 y = _finite(r.gauge0_ad[sel][::_EVERY_CLOSE], 1e5)
@@ -348,14 +384,27 @@ class StepExplorer:
         def num(x, fmt):
             return "—" if not math.isfinite(x) else format(x, fmt)
 
-        ratio = v.residual_ratio if v.stable else math.nan
+        def settle(c):
+            m = v.metrics[c]
+            return num(m.settling_2pct_s if m is not None else math.nan, '.2f')
+
+        def taus(c):
+            if not v.decay_tau_s[c]:
+                return "—"
+            return "/".join(num(x, '.2f') for x in v.decay_tau_s[c].values())
+
+        modes = f"modes 2–{n_true}" if n_true > 2 else "mode 2"
         setting = (f"{OBSERVERS[observer]}, {n_true} true modes"
                    + (", 12-bit converters" if quantise else "")
                    + (f", friction {FRICTION_NM:g} N·m" if friction else ""))
-        text = (f"{setting} · 90 % rise PD {num(v.rise_time_s['pd'], '.2f')} s, PD+SPR "
-                f"{num(v.rise_time_s['pd+spr'], '.2f')} s · gauge residual from 4 s PD "
-                f"{num(v.residual_gauge_ad['pd'], '.3g')}, PD+SPR "
-                f"{num(v.residual_gauge_ad['pd+spr'], '.3g')} AD (ratio {num(ratio, '.3g')}) · "
+        decay = (f"envelope τ of {modes} in gauge #0 PD {taus('pd')} s, PD+SPR "
+                 f"{taus('pd+spr')} s" if v.linear else
+                 "envelope τ: — (12-bit rounding or friction: not a sum of damped sinusoids)")
+        text = (f"{setting} · 0–90 % rise PD {num(v.rise_time_s['pd'], '.2f')} s, PD+SPR "
+                f"{num(v.rise_time_s['pd+spr'], '.2f')} s · 2 % settling PD {settle('pd')} s, "
+                f"PD+SPR {settle('pd+spr')} s · {decay} · gauge #0 within ½ count from PD "
+                f"{num(v.half_count_s['pd'], '.2f')} s, PD+SPR "
+                f"{num(v.half_count_s['pd+spr'], '.2f')} s · "
                 f"final hub PD {num(v.final_hub_deg['pd'], '.2f')}°, PD+SPR "
                 f"{num(v.final_hub_deg['pd+spr'], '.2f')}°")
         return {"series": series, "status": status, "text": text,
