@@ -227,3 +227,36 @@ def test_text_claim_rows_follow_the_published_file(published_dir, root_dir):
     assert rows["hughes1992.text.pd_slowest_real_time_constant_s"].expected == "mismatch"
     assert rows["hughes1992.text.pd_mode1_freq_hz"].expected == "match"
     assert all(r.as_expected for r in rows.values())
+
+
+def test_text_claims_are_tried_on_every_reading_before_not_reproducible():
+    """'close to 1/2', '1.85 s' and 'a factor of three' stay not_reproducible after the
+    readings the text allows (Fig. 4.4's two-mode plant, calculated frequencies, decay rates,
+    step-response times); '1.1 Hz' and 'six' are predictions that hold."""
+    import control as ct
+    from beamlab.pd import pd_step_response
+    rows = {r.id: r for r in fidelity_pd.rows() if r.id.startswith("hughes1992.text.pd")}
+    for key in ("pd_mode1_damping_ratio", "pd_slowest_real_time_constant_s",
+                "pd_mode2_damping_peak_gain"):
+        r = rows[f"hughes1992.text.{key}"]
+        assert r.kind == "not_reproducible" and not r.ok and "tried" in r.note, key
+        assert "two-flexible-mode plant" in r.note and "calculated frequencies" in r.note
+    for key in ("pd_mode1_freq_hz", "pd_mode2_damping_gain"):
+        assert rows[f"hughes1992.text.{key}"].kind == "prediction"
+        assert rows[f"hughes1992.text.{key}"].ok
+    tau = rows["hughes1992.text.pd_slowest_real_time_constant_s"]
+    assert "1/omega_r1" not in tau.note                    # no numerology with the family start
+    # the nearest reading, the hub's 2 % settling time, is in the note and not 1.85 s
+    sys = beamlab.plant(P, N_FLEX, units="ad", normalisation="hub_angle")
+    p, d = table4_1_gains()
+    t = np.arange(3001) / 500.0
+    settle = ct.step_info(pd_step_response(sys, p, d, t, 1.0), t, final_output=1.0)[
+        "SettlingTime"]
+    assert f"2 % settling time {settle:.2f} s" in tau.note
+    assert abs(settle - tau.published) > tau.tolerance
+    # two-flexible-mode plant of Fig. 4.4: the same 0.81 for mode 1 (not 1/2)
+    two = beamlab.plant(P, 2, units="ad", normalisation="hub_angle")
+    z1 = {mp.mode: mp for mp in pole_table(pd_closed_loop(two, p, d), 2)}["1"].damping_ratio
+    assert f"two-flexible-mode plant of Fig. 4.4 {z1:.2f}" in rows[
+        "hughes1992.text.pd_mode1_damping_ratio"].note
+    assert abs(z1 - 0.5) > 0.25
