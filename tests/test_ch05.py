@@ -260,3 +260,13 @@ def test_text_claims_are_tried_on_every_reading_before_not_reproducible():
     assert f"two-flexible-mode plant of Fig. 4.4 {z1:.2f}" in rows[
         "hughes1992.text.pd_mode1_damping_ratio"].note
     assert abs(z1 - 0.5) > 0.25
+
+
+def test_step_panel_title_gives_rise_and_settling_as_step_info(explorer):
+    """The explorer's step title: 0–90 % rise and 2 % settling as control.step_info has them."""
+    import control as ct
+    view = pd_view_data(P, 1.0)
+    info = ct.step_info(view.hub_deg, view.t_s, final_output=STEP_DEG)
+    explorer.widget.set_value("omega_r", 1.0)
+    assert f"2 % settling {info['SettlingTime']:.2f} s" in explorer.widget.titles["2"]
+    explorer.widget.set_value("reset", 1)

@@ -353,9 +353,12 @@ class HubPDExplorer:
                                    label="this design")
         rise = _rise_time(view)
         over = (np.max(view.hub_deg) / STEP_DEG - 1) * 100 if view.stable else np.nan
+        settle = _settling_time(view) if view.stable else np.nan
+        settled = f"2 % settling {settle:.2f} s" if np.isfinite(settle) else "not settled in 6 s"
         title = (f"hub angle, {STEP_DEG:.0f}° step: " + (
-            f"90 % rise {rise:.2f} s, overshoot {max(over, 0):.1f} %" if view.stable and
-            np.isfinite(rise) else ("no 90 % rise within 6 s" if view.stable else "unstable")))
+            f"0–90 % rise {rise:.2f} s, {settled}, overshoot {max(over, 0):.1f} %"
+            if view.stable and np.isfinite(rise) else
+            ("no 90 % rise within 6 s" if view.stable else "unstable")))
         return {
             "series": series,
             "titles": {2: title},
@@ -435,6 +438,15 @@ def _rise_time(view: PDView) -> float:
     """The first time the hub reaches 90 % of the step [s] (NaN if it does not)."""
     above = np.nonzero(view.hub_deg >= 0.9 * STEP_DEG)[0]
     return float(view.t_s[above[0]]) if above.size else float("nan")
+
+
+def _settling_time(view: PDView) -> float:
+    """The 2 % settling time [s] of the hub (``control.step_info``'s convention: the first
+    sample after the last one outside 45° ± 2 %); NaN if it is still outside at the end."""
+    y = np.asarray(view.hub_deg, float)
+    outside = np.nonzero(np.abs(y / STEP_DEG - 1) >= 0.02)[0]
+    k = 0 if outside.size == 0 else outside[-1] + 1
+    return float(view.t_s[k]) if k < y.size else float("nan")
 
 
 def _pole_html(view: PDView) -> str:
