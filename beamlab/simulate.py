@@ -16,6 +16,12 @@ exactly that:
   rounding, hub Coulomb friction, the strain-gauge conditioner's low pass, sensor noise.
 * :func:`simulate_continuous_step` — the ideal continuous closed loop (no sampling), for the
   discrete-versus-continuous comparison.
+* :func:`ideal_law_row` — the law with the ideal observer of §5.1: the hub PD on the true
+  plant's hub angle and rate (every mode), the SPR row on the design modes' states, the loop
+  chapters 5–6 reproduce.
+* :func:`step_metrics` (``control.step_info``: rise, settling, overshoot, conventions stated)
+  and :func:`damped_components` (the matrix pencil: each mode's decay rate, the same from any
+  window) for reading a step.
 
 The reference ("modal", the thesis's choice): the open-loop plant's modal state of a hub at
 rest at the step angle is :math:`x_{ref} = [q_{0,ref}, 0, 0, \dots]` — the rigid-body mode
@@ -663,9 +669,10 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
     design_modes : int
         Flexible modes of the design model (the observer's; the thesis: 3).
     observer : FullStateObserver, ReducedOrderObserver or None
-        ``None``: the ideal observer of §5.1 — the law uses the true design-mode states
-        x_1 (no estimator, still sampled and held; the A/D rounding and noise then reach only
-        the returned gauge reading, not the law; the D/A rounding still applies).
+        ``None``: the ideal observer of §5.1 — the law of :func:`ideal_law_row`: the PD on
+        the true plant's hub angle and rate (every mode), the SPR row on the true design-mode
+        states x_1 (no estimator, still sampled and held; the A/D rounding and noise then
+        reach only the returned gauge reading, not the law; the D/A rounding still applies).
     options : SimulationOptions
     step_deg : float
         The hub step [deg] (the thesis: 45°).
@@ -767,9 +774,10 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
 
 def closed_loop_system(params: Testbed, *, n_true: int, design_modes: int, observer=None,
                        controller: str = "pd", K=None, C_spr=None) -> ct.StateSpace:
-    r"""The continuous closed loop: true plant of ``n_true`` flexible modes, the observer (or
-    the ideal one) and the law :math:`u = r - (K_{pd} + C_{spr})\hat x` (eqs 4.46–4.50,
-    4.67–4.70), no sampling, no nonlinearities.
+    r"""The continuous closed loop: true plant of ``n_true`` flexible modes, the observer and
+    the law :math:`u = r - (K_{pd} + C_{spr})\hat x` (eqs 4.46–4.50, 4.67–4.70) — or, with
+    the ideal observer, the law of :func:`ideal_law_row`, whose poles are Table 4.2's (chapters
+    5–6) — no sampling, no nonlinearities.
 
     Returns
     -------
