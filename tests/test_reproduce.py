@@ -316,3 +316,13 @@ def test_undetermined_row_holds_when_the_published_value_is_in_the_range():
         Row("x.y", "s.txt", "q", "%", 35.0, 34.4, 1.0, kind="match")
     with pytest.raises(ValueError, match="fitted_to"):
         Row("x.z", "s.txt", "q", "%", 35.0, 34.4, 1.0, kind="fitted")
+
+
+def test_a_mismatch_is_declared_only_after_the_readings(rows):
+    """No row is simply a failed prediction: a printed number that does not follow is either
+    ``not_reproducible`` (the readings tried are in its note) or ``undetermined`` and outside
+    the range over the unprinted choices."""
+    wrong = [(r.id, r.kind) for r in rows
+             if r.expected == "mismatch" and r.kind not in ("not_reproducible", "undetermined")]
+    assert wrong == []
+    assert all(not r.ok for r in rows if r.kind == "undetermined" and r.expected == "mismatch")
