@@ -86,7 +86,7 @@ CALLS = {
     "beamlab.interactive.modes._limit_shapes": ("hughes1992", (3, 50)),
     "beamlab.interactive.pd._plant": ("hughes1992", (5,)),
     "beamlab.interactive.sensors.gauge_model": ("hughes1992", (5,)),
-    "beamlab.interactive.observers.design_setup": ("hughes1992", (2,)),
+    "beamlab.observers.design_setup": ("hughes1992", (2,)),
     "beamlab.drivetrain.simulate": ("rpi_pzt1994", ()),
 }
 #: Cached functions whose call is costly; their cache key is the same (params, ...) tuple, so
@@ -94,8 +94,8 @@ CALLS = {
 LISTED_ONLY = {
     "beamlab.interactive.pzt._response", "beamlab.interactive.pd._design_locus",
     "beamlab.interactive.pd._locus_series", "beamlab.interactive.steps.precompute_runs",
-    "beamlab.interactive.steps.step_run", "beamlab.interactive.observers._place",
-    "beamlab.interactive.observers._ideal_response",
+    "beamlab.interactive.steps.step_run", "beamlab.observers._placed",
+    "beamlab.observers.ledger_scan", "beamlab.interactive.observers._ideal_response",
 }
 
 

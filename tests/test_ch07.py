@@ -126,3 +126,33 @@ def test_fast_response_equals_synthesized_output_tf(kind, speed):
     assert np.allclose(v.ideal_mag_db, 20 * np.log10(np.abs(r.ideal)), atol=1e-8)
     assert v.distortion == pytest.approx(max_relative_distortion(r, 0.5, 20.0), rel=1e-8)
     assert v.stable == r.stable
+
+
+def test_fom_ranking_check():
+    """Exercise 7.5: by eq. 4.66 the stated designs rank reduced, LQE, place (computed);
+    the thesis's distortion order and the reversed order are named as such."""
+    from beamlab.observers import evaluate_design
+    d = {k: evaluate_design(P, k, x) for k, x in (("place", 1.5), ("lqe", 1e-4),
+                                                  ("reduced", 0.5))}
+    best_first = tuple(sorted(d, key=lambda k: -d[k].figure_of_merit))
+    assert ch07.check_fom_ranking(best_first).ok is True
+    assert "worst first" in ch07.check_fom_ranking(best_first[::-1]).message
+    by_distortion = tuple(sorted(d, key=lambda k: d[k].distortion))
+    assert by_distortion != best_first
+    assert "distortion" in ch07.check_fom_ranking(by_distortion).message
+    assert ch07.check_fom_ranking(("place", "place", "lqe")).ok is False
+    assert ch07.check_fom_ranking(...).ok is None
+
+
+def test_zeta4_with_observer_check():
+    """Exercise 7.6: ζ₄ under PD + SPR on the stated reduced-order estimate; the ideal-state
+    value and the PD value are named slips."""
+    from beamlab import spr
+    from beamlab.observers import evaluate_design
+    z = evaluate_design(P, "reduced", 0.5).spr_mode("damping", 4)
+    assert ch07.check_zeta4_with_observer(z).ok is True
+    assert ch07.check_zeta4_with_observer(z * 1.005).ok is True
+    ideal = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design())).damping_ratio[4]
+    assert "ideal-state" in ch07.check_zeta4_with_observer(ideal).message
+    assert "percentage" in ch07.check_zeta4_with_observer(100 * z).message
+    assert ch07.check_zeta4_with_observer(z * 1.05).ok is False

@@ -203,3 +203,113 @@ def test_spillover_can_destabilise(setup):
     args = (setup["K"], setup["C_spr"], w)
     assert not ob.synthesized_output_tf(setup["full"], K1, fast, *args).stable
     assert ob.synthesized_output_tf(setup["full"], K1, slow, *args).stable
+
+
+# --- the thesis's observer problem and the scan over its unprinted choices (issue 10) ------
+
+def test_explorer_placement_agrees_with_the_accurate_one():
+    """The explorer's 3-sweep YT placement and the accurate 30-sweep one place the same poles;
+    over the ledger's grid they give the same stability and zero counts, zeta_4 to 1e-3 and
+    the distortion to 1e-4 wherever it is below 100 % (to 5 % where it is 400-1000 %, at
+    0.38-0.48x), so the slider's setting changes no verdict of chapter 7 or the ledger."""
+    p = beamlab.testbed("hughes1992")
+    for x in ob.SCAN_SPEEDS:
+        fast = ob.evaluate_design(p, "place", x, place_maxiter=3)
+        accurate = ob.evaluate_design(p, "place", x)
+        assert fast.stable == accurate.stable and fast.spr_loop_stable == accurate.spr_loop_stable
+        rel = 1e-4 if accurate.distortion < 1.0 else 5e-2
+        assert fast.distortion == pytest.approx(accurate.distortion, rel=rel)
+        assert fast.spr_mode("damping", 4) == pytest.approx(accurate.spr_mode("damping", 4),
+                                                            rel=1e-3)
+        assert fast.rhp_zeros_coupled == accurate.rhp_zeros_coupled
+        assert fast.rhp_zeros_decoupled == accurate.rhp_zeros_decoupled
+
+
+def _design(kind, x, dist, fom=-0.1, stable=True):
+    return ob.ObserverDesign(kind, x, stable, dist, fom, 0, 0, True, ((4, 35.4),),
+                             ((4, 0.003),))
+
+
+def test_rank_range_and_order_fraction_arithmetic():
+    """Ranks over independent choices: reduced {1, 5}, place {2, 3}, lqe {4}: reduced can be
+    1st or 3rd, place 1st-2nd, lqe 2nd-3rd; the thesis's order (reduced < place < lqe) holds
+    for the triples with reduced = 1: 2 of 4."""
+    designs = (_design("reduced", 0.3, 1.0), _design("reduced", 0.5, 5.0),
+               _design("place", 1.0, 2.0), _design("place", 2.0, 3.0),
+               _design("lqe", 1.0, 4.0), _design("lqe", 2.0, 0.5, stable=False))
+    scan = ob.ObserverScan(designs, (), 2, (0.3, 0.5, 1.0, 2.0), (1.0, 2.0))
+    assert scan.rank_range("reduced") == (1, 3)
+    assert scan.rank_range("place") == (1, 2)
+    assert scan.rank_range("lqe") == (2, 3)
+    assert scan.order_fraction() == pytest.approx(0.5)
+    assert scan.best("place").setting == 1.0
+    assert scan.settings_text("reduced", designs) == "0.3-0.5x"
+    assert scan.settings_text("place", designs[3:4]) == "2x"
+    with pytest.raises(ValueError, match="kind"):
+        scan.of_kind("kalman")
+
+
+def _rhp_zeros_from_the_numerator(sys):
+    """Independent count: roots of the transfer function's numerator (control.ss2tf)."""
+    num = np.trim_zeros(np.ravel(ct.ss2tf(sys).num[0][0]), "f")
+    z = np.roots(num / num[0])
+    return int(np.sum(z.real > 1e-6 * np.maximum(1.0, np.abs(z))))
+
+
+@pytest.mark.parametrize("kind,speed,spr", [("reduced", 0.3, "coupled"),
+                                            ("place", 3.0, "decoupled"),
+                                            ("reduced", 0.5, "decoupled")])
+def test_stable_loops_can_have_right_half_plane_zeros(kind, speed, spr):
+    """A right-half-plane zero of r -> ŷ_spr does not need an unstable loop: a slow reduced-
+    order observer gives the coupled row two, a fast pole placement the decoupled row two,
+    in stable loops; the stated reduced-order 0.5x gives the decoupled row none."""
+    p = beamlab.testbed("hughes1992")
+    s = ob.design_setup(p, 2, spr)
+    o = ob.thesis_observer(p, kind, speed)
+    loop = ob.observer_closed_loop(s["full"], 3, o, s["K"], s["C_spr"])
+    assert np.all(np.linalg.eigvals(np.asarray(loop.A)).real < 0)
+    n = ob.rhp_zero_count(loop)
+    assert n == _rhp_zeros_from_the_numerator(loop)
+    assert n == (0 if (kind, speed) == ("reduced", 0.5) else 2)
+    assert ob.evaluate_design(p, kind, speed).rhp_zeros(spr) == n
+
+
+def test_sec5_2_rows_are_undetermined_over_the_scan():
+    """The five rows of §5.2 are undetermined; their ranges are the scan's, computed, and the
+    decoupled row's printed zero lies outside every stable reduced-order design's count."""
+    from beamlab.fidelity import observers as fo
+    p = beamlab.testbed("hughes1992")
+    scan = ob.ledger_scan(p)
+    rows = {r.id: r for r in fo.rows()}
+    ranks = fo.stated_ranks()
+    for kind in ob.OBSERVER_KINDS:
+        r = rows[f"hughes1992.sec5_2.distortion_rank.{kind}"]
+        assert r.kind == "undetermined" and r.as_expected
+        assert r.range_computed == tuple(float(v) for v in scan.rank_range(kind))
+        assert r.computed == ranks[kind]
+        assert "over all stable designs pole placement" not in r.note
+    for spr in ("coupled", "decoupled"):
+        r = rows[f"hughes1992.sec5_2.rhp_zeros.{spr}"]
+        assert r.kind == "undetermined" and r.as_expected
+        assert r.range_computed == tuple(float(v) for v in scan.rhp_zero_range(spr, ("reduced",)))
+        assert "only with an unstable" not in r.note
+    assert rows["hughes1992.sec5_2.rhp_zeros.decoupled"].range_computed == (0.0, 0.0)
+    assert not rows["hughes1992.sec5_2.rhp_zeros.decoupled"].ok
+    assert rows["hughes1992.sec5_2.rhp_zeros.coupled"].ok
+    # the stated designs' distortions, ranked as the thesis ranks them
+    d = fo.stated_designs()
+    assert d["reduced"].distortion < d["place"].distortion < d["lqe"].distortion
+    # by the figure of merit of eq. 4.66 the stated LQE beats the stated pole placement
+    assert fo.stated_ranks("figure_of_merit") == {"reduced": 1, "lqe": 2, "place": 3}
+
+
+def test_scan_refuses_a_bad_grid():
+    p = beamlab.testbed("hughes1992")
+    with pytest.raises(ValueError, match="speeds"):
+        ob.observer_scan(p, speeds=[])
+    with pytest.raises(ValueError, match="noise_ratios"):
+        ob.observer_scan(p, noise_ratios=[1.0, -1.0])
+    with pytest.raises(ValueError, match="speed"):
+        ob.thesis_observer(p, "place", 0.0)
+    with pytest.raises(ValueError, match="kind"):
+        ob.thesis_observer(p, "kalman")

@@ -3,6 +3,7 @@ import numpy as np
 import pytest
 
 import beamlab
+from beamlab import observers as ob
 from beamlab import passivity, published, spr
 from beamlab.fidelity import spr as fidelity_spr
 from beamlab.pd import pd_closed_loop, table4_1_gains
@@ -215,15 +216,61 @@ def test_thesis_coupled_design_reproduces_table4_2():
 
 
 def test_ledger_rows_have_their_declared_verdicts():
+    """Every row as declared; only modes 4-5 (outside the design model) are undetermined,
+    with the range over the ideal-state loop and the observers of the ledger's scan."""
     rows = fidelity_spr.rows()
     assert all(r.as_expected for r in rows), [r.id for r in rows if not r.as_expected]
     inferred = [r for r in rows if r.id.endswith(".inferred")]
     assert len(inferred) == 1 and "INFERRED" in inferred[0].note
-    mism = {r.id for r in rows if r.expected == "mismatch"}
-    assert mism == {"hughes1992.table4_2.f_spr_hz.4", "hughes1992.table4_2.zeta_spr.4",
-                    "hughes1992.table4_2.zeta_spr.5", "hughes1992.table4_2.tau_spr_s.4",
-                    "hughes1992.table4_2.tau_spr_s.5"}
-    assert all(r.note for r in rows if r.expected == "mismatch")
+    assert {r.id for r in rows if r.expected == "mismatch"} == set()
+    undetermined = {r.id: r for r in rows if r.kind == "undetermined"}
+    assert set(undetermined) == {f"hughes1992.table4_2.{c}.{m}" for m in (4, 5)
+                                 for c in ("f_spr_hz", "zeta_spr", "tau_spr_s")}
+    assert {r.kind for r in rows} == {"fitted", "prediction", "undetermined"}
+    for (quantity, col) in (("freq_hz", "f_spr_hz"), ("damping", "zeta_spr"), ("tau_s", "tau_spr_s")):
+        for m in (4, 5):
+            r = undetermined[f"hughes1992.table4_2.{col}.{m}"]
+            ranges = fidelity_spr.observer_ranges(quantity, m)
+            assert r.range_computed == pytest.approx(ranges["all"])
+            assert r.computed == pytest.approx(ranges["ideal"][0])
+            assert "tried" in r.note or quantity != "tau_s"
+
+
+@pytest.fixture(scope="module")
+def stated_reduced_loop():
+    """PD + SPR closed on the stated reduced-order observer's estimate (0.5x), built here
+    from the pieces: plant with modes 0-5, observer, u = r − (K_pd + C_spr) x̂."""
+    s = ob.design_setup(P, 2)
+    o = ob.thesis_observer(P, "reduced", 0.5)
+    return ob.observer_closed_loop(s["full"], 3, o, s["K"] + s["C_spr"], s["C_spr"])
+
+
+def test_the_stated_reduced_order_observer_raises_zeta4_and_zeta5(stated_reduced_loop):
+    """Chapter 6 once promised that the observer lowers zeta_4, zeta_5 towards Table 4.2's
+    0.0026, 0.0013; with the stated reduced-order observer it raises both, above the
+    ideal-state loop's values (and the loop is stable)."""
+    A = np.asarray(stated_reduced_loop.A)
+    assert np.all(np.linalg.eigvals(A).real < 0)
+    ideal = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design("coupled")))
+    poles = ob.unmodelled_mode_poles(A, (4, 5))
+    t = published.load("hughes1992_table4_2")
+    for m in (4, 5):
+        zeta = -poles[m].real / abs(poles[m])
+        assert zeta > 1.3 * ideal.damping_ratio[m] > t.value("mode", m, "zeta_spr")
+        # the pole found is mode m's: within 1 % of its frequency
+        assert abs(poles[m]) / (2 * np.pi) == pytest.approx(ideal.freq_hz[m], rel=0.01)
+    d = ob.evaluate_design(P, "reduced", 0.5)
+    assert d.spr_mode("damping", 4) == pytest.approx(-poles[4].real / abs(poles[4]), rel=1e-9)
+
+
+def test_an_lqe_that_ignores_the_sensors_leaves_modes_4_5_undamped_by_the_loop():
+    """At a large sensor-noise ratio L -> 0: the law acts on a simulation of modes 0-3, so
+    modes 4-5 get no feedback and keep about their open-loop damping (Table 3.1) -- which is
+    how an observer can lower them below the ideal-state loop's values."""
+    d = ob.evaluate_design(P, "lqe", 1e4)
+    measured = P.measured_damping_ratio
+    for m in (4, 5):
+        assert d.spr_mode("damping", m) == pytest.approx(measured[m - 1], rel=0.03)
 
 
 # --- per-mode weights in the decoupled design ----------------------------------------------

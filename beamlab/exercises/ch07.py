@@ -5,11 +5,13 @@ from __future__ import annotations
 import numpy as np
 
 from ..interactive.observers import K1, SENSORS, observer_view_data, speed_grid
+from ..observers import STATED_DESIGNS, evaluate_design
 from ..params import testbed
+from ..spr import mode_summary, spr_closed_loop, thesis_pd_system, thesis_spr_design
 from . import CheckResult, check_choice, check_number, near, not_done, pending
 
 __all__ = ["check_reduced_order_states", "check_place_distortion", "check_spillover_speed",
-           "check_best_observer"]
+           "check_best_observer", "check_fom_ranking", "check_zeta4_with_observer"]
 
 
 def _thesis():
@@ -107,3 +109,57 @@ def check_best_observer(kind) -> CheckResult:
                            f"{100 * designs[kind].distortion:.0f} %; another distorts less.",
                            res.hint)
     return res
+
+
+def _stated():
+    p = _thesis()
+    return {kind: evaluate_design(p, kind, noise if kind == "lqe" else speed)
+            for _label, kind, speed, noise in STATED_DESIGNS}
+
+
+def check_fom_ranking(order) -> CheckResult:
+    """Exercise 7.5: the three stated designs ranked by the figure of merit of eq. 4.66
+    (normalised, larger = closer to positive real), best first."""
+    ex = "Exercise 7.5"
+    hint = ("evaluate_design(p, kind, setting).figure_of_merit for place 1.5, lqe 1e-4, "
+            "reduced 0.5; sort from the largest (least negative) to the smallest.")
+    if not_done(order):
+        return pending(ex, hint)
+    d = _stated()
+    expected = tuple(sorted(d, key=lambda k: -d[k].figure_of_merit))
+    try:
+        got = tuple(str(k) for k in order)
+    except TypeError:
+        return CheckResult(ex, False, f"{order!r} is not a sequence of three kinds.", hint)
+    if sorted(got) != sorted(expected):
+        return CheckResult(ex, False, f"give each of {sorted(expected)} once, best first.",
+                           hint)
+    if got == expected:
+        return CheckResult(ex, True, "right: " + ", ".join(
+            f"{k} {d[k].figure_of_merit:+.2f}" for k in expected) + ".")
+    if got == expected[::-1]:
+        return CheckResult(ex, False, "that is worst first: the figure of merit is best when "
+                           "largest (closest to zero from below).", hint)
+    by_distortion = tuple(sorted(d, key=lambda k: d[k].distortion))
+    if got == by_distortion:
+        return CheckResult(ex, False, "that is the order by the distortion in 0.5–20 Hz (the "
+                           "thesis's); eq. 4.66 ranks them differently.", hint)
+    return CheckResult(ex, False, f"{got} is not the order of the figures of merit.", hint)
+
+
+def check_zeta4_with_observer(zeta4) -> CheckResult:
+    """Exercise 7.6: ζ₄ of PD + SPR closed on the stated reduced-order observer's estimate
+    (0.5×, k₂ = 2), to 1 %."""
+    d = evaluate_design(_thesis(), "reduced", 0.5)
+    expected = d.spr_mode("damping", 4)
+    ideal = mode_summary(spr_closed_loop(thesis_spr_design("coupled"))).damping_ratio[4]
+    pd = mode_summary(thesis_pd_system()).damping_ratio[4]
+    return check_number("Exercise 7.6", zeta4, expected, rtol=1e-2,
+                        hint="evaluate_design(p, 'reduced', 0.5).spr_mode('damping', 4); or "
+                             "build observer_closed_loop(s['full'], 3, o, s['K'] + s['C_spr'], "
+                             "s['C_spr']) and take mode 4's pole (unmodelled_mode_poles).",
+                        mistakes=[(ideal, "that is the ideal-state PD + SPR loop (chapter 6): "
+                                          "close the loop on the observer's estimate.", 3e-3),
+                                  (pd, "that is the PD loop alone.", 3e-3),
+                                  (100 * expected, "that is a percentage: give the ratio.",
+                                   1e-2)])

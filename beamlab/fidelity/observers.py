@@ -1,78 +1,133 @@
 """Ledger rows of the observers (thesis §5.2, Figs 5.4–5.6 and 5.8): the text's ranking of the
-three observers' distortion and its non-minimum-phase decoupled output.
+three observers' distortion and the right-half-plane zeros of the two SPR rows.
 
-The thesis prints neither observer poles nor noise intensities ("designed through trial and
-error"), so the rows use the stated choices of chapter 7
-(:data:`beamlab.interactive.observers.STATED_DESIGNS`: pole placement at 1.5×, LQE at noise
-ratio 1e-4, reduced order at 0.5× the design modes' frequencies) on the k_1 = 3 design model
-with k_2 = 2 unmodelled modes. The claims are read from ``data/published/hughes1992_text.csv``
-(``observer_distortion_rank_*``, ``*_spr_rhp_zeros``).
+The thesis prints neither observer poles nor noise intensities ("each observer was designed
+through trial and error", §5.2), so every row here is ``undetermined``: ``computed`` is the
+value for the stated choices of chapter 7 (:data:`beamlab.observers.STATED_DESIGNS`: pole
+placement at 1.5×, LQE at noise ratio 1e-4, reduced order at 0.5× the design modes'
+frequencies, accurate pole placement), and ``range_computed`` the range over the ledger's
+scan (:func:`beamlab.observers.ledger_scan`: speeds 0.3–9.5× in steps of 0.1 decade, LQE
+noise ratios 1e-8–1e2 in steps of 0.5 decade; ζ_o = 0.7, the reduced-order G and the LQE's
+process noise fixed), on the k_1 = 3 design model with k_2 = 2 unmodelled modes. The claims
+are read from ``data/published/hughes1992_text.csv`` (``observer_distortion_rank_*``,
+``*_spr_rhp_zeros``).
 """
 from __future__ import annotations
 
-import numpy as np
-
 from .. import published
-from ..interactive.observers import (FREQ_HZ, K1, STATED_DESIGNS, design_setup, make_observer,
-                                     observer_view_data)
-from ..observers import synthesized_output_tf
+from ..observers import (OBSERVER_KINDS, STATED_DESIGNS, evaluate_design, ledger_scan)
 from ..params import testbed
 from ..reproduce import THESIS, Row
 
-__all__ = ["rows", "K2", "distortion_by_kind", "rhp_zero_count"]
+__all__ = ["rows", "stated_designs", "stated_ranks"]
 
-#: Unmodelled modes in the true plant for these rows (modes 4–5 of Table 3.1).
-K2 = 2
+_NAMES = {"reduced": "reduced-order Luenberger", "place": "pole-placement", "lqe": "LQE"}
+_SHORT = {"reduced": "reduced", "place": "place", "lqe": "LQE"}
 
 
-def distortion_by_kind(params=None) -> dict:
-    """Maximum relative distortion in 0.5–20 Hz of each stated design, by kind."""
+def stated_designs(params=None) -> dict:
+    """:class:`beamlab.observers.ObserverDesign` of each stated design, by kind (accurate
+    placement, k_2 = 2)."""
     p = params or testbed("hughes1992")
-    return {kind: observer_view_data(p, kind, speed, rho, k2=K2).distortion
-            for _label, kind, speed, rho in STATED_DESIGNS}
+    return {kind: evaluate_design(p, kind, noise if kind == "lqe" else speed)
+            for _label, kind, speed, noise in STATED_DESIGNS}
 
 
-def rhp_zero_count(spr: str, params=None) -> int:
-    """Right-half-plane zeros of r → ŷ_spr with the stated reduced-order observer (0.5×) and
-    k_2 = 2 (Fig. 5.8: "both simulations are with the reduced order Luenberger observer")."""
-    p = params or testbed("hughes1992")
-    _label, kind, speed, rho = next(d for d in STATED_DESIGNS if d[1] == "reduced")
-    s = design_setup(p, K2, spr)
-    o = make_observer(p, kind, speed, rho, spr)
-    r = synthesized_output_tf(s["full"], K1, o, s["K"], s["C_spr"], 2 * np.pi * FREQ_HZ[:2])
-    z = np.asarray(r.closed_loop.zeros())
-    return int(np.sum(z.real > 1e-6 * np.maximum(1.0, np.abs(z))))
+def stated_ranks(by: str = "distortion", params=None) -> dict:
+    """Rank (1 = best) of each stated design by ``distortion`` (least first) or by the
+    ``figure_of_merit`` of eq. 4.66 (largest first)."""
+    d = stated_designs(params)
+    sign = -1.0 if by == "figure_of_merit" else 1.0
+    order = sorted(d, key=lambda k: sign * getattr(d[k], by))
+    return {k: order.index(k) + 1 for k in d}
+
+
+def _setting(d) -> str:
+    return f"noise ratio {d.setting:.3g}" if d.kind == "lqe" else f"{d.setting:.3g}x"
+
+
+def _rank_rows(t, src) -> list[Row]:
+    p = testbed("hughes1992")
+    scan = ledger_scan(p)
+    d = stated_designs(p)
+    rank, rank_fom = stated_ranks("distortion", p), stated_ranks("figure_of_merit", p)
+    at_stated = ", ".join(f"{_SHORT[k]} {100 * d[k].distortion:.1f} %" for k in
+                          sorted(d, key=lambda k: d[k].distortion))
+    best = {k: scan.best(k) for k in OBSERVER_KINDS}
+    best_txt = ", ".join(f"{_SHORT[k]} {100 * b.distortion:.1f} % at {_setting(b)}"
+                         for k, b in sorted(best.items(), key=lambda kv: kv[1].distortion))
+    fom_txt = ", ".join(f"{_SHORT[k]} {d[k].figure_of_merit:+.2f}" for k in
+                        sorted(d, key=lambda k: -d[k].figure_of_merit))
+    share = scan.order_fraction()
+    share_fom = scan.order_fraction(by="figure_of_merit")
+    n_stable = {k: len(scan.of_kind(k)) for k in OBSERVER_KINDS}
+    out = []
+    for kind in ("reduced", "place", "lqe"):
+        lo, hi = scan.rank_range(kind)
+        flo, fhi = scan.rank_range(kind, "figure_of_merit")
+        out.append(Row(
+            f"hughes1992.sec5_2.distortion_rank.{kind}", src + ", on Figs 5.4-5.6",
+            f"rank of the {_NAMES[kind]} observer's distortion of the synthesized output "
+            "(1 = least), 0.5-20 Hz, k2 = 2", "1",
+            t.value("quantity", f"observer_distortion_rank_{kind}", "value"),
+            float(rank[kind]), 0.5, "abs", kind="undetermined",
+            range_computed=(float(lo), float(hi)),
+            note=(f"undetermined: the thesis prints no observer design. The stated designs "
+                  f"(place 1.5x, LQE 1e-4, reduced 0.5x) distort {at_stated}, the thesis's "
+                  f"order; over the scan ({n_stable['place']} stable place, "
+                  f"{n_stable['lqe']} LQE, {n_stable['reduced']} reduced designs) this "
+                  f"observer's rank runs {lo}-{hi}, and {100 * share:.0f} % of the triples "
+                  f"of stable designs give the thesis's order. Least distortion per kind: "
+                  f"{best_txt}; the LQE distorts least of all when it barely listens to the "
+                  f"sensors, so no kind is best over all designs. By the thesis's own figure "
+                  f"of merit (eq. 4.66, inf Re T / max|T_ideal|, larger is better) the stated "
+                  f"designs rank {fom_txt} (this one {rank_fom[kind]}; over the scan "
+                  f"{flo}-{fhi}; {100 * share_fom:.0f} % of the triples in the thesis's "
+                  "order)")))
+    return out
+
+
+def _rhp_rows(t, src) -> list[Row]:
+    p = testbed("hughes1992")
+    scan = ledger_scan(p)
+    stated = stated_designs(p)["reduced"]
+    everyone = {spr: scan.rhp_zero_range(spr) for spr in ("coupled", "decoupled")}
+    out = []
+    # The thesis's pattern of Fig. 5.8 (decoupled row non-minimum phase, coupled not), and
+    # where each row has RHP zeros in a stable loop.
+    pattern = [d for d in scan.designs if d.kind == "reduced"
+               and d.rhp_zeros_decoupled > 0 and d.rhp_zeros_coupled == 0]
+    pattern_txt = ((scan.settings_text("reduced", pattern)
+                    + (" (all with an unstable loop)" if not any(d.stable for d in pattern)
+                       else "")) if pattern else "no speed")
+    for spr in ("coupled", "decoupled"):
+        lo, hi = scan.rhp_zero_range(spr, ("reduced",))
+        published_n = t.value("quantity", f"{spr}_spr_rhp_zeros", "value")
+        ok = lo - 0.5 <= published_n <= hi + 0.5
+        with_txt = "; ".join(
+            f"{_SHORT[k]} {scan.settings_text(k, ds)}" for k in OBSERVER_KINDS
+            if (ds := [d for d in scan.of_kind(k) if d.rhp_zeros(spr) > 0])) or "none"
+        out.append(Row(
+            f"hughes1992.sec5_2.rhp_zeros.{spr}", src + ", on Fig. 5.8",
+            f"right-half-plane zeros of r -> synthesized output, {spr} SPR row, reduced-order "
+            "observer, k2 = 2 (range over its stable designs)", "1",
+            published_n, float(stated.rhp_zeros(spr)), 0.5, "abs",
+            expected="match" if ok else "mismatch", kind="undetermined",
+            range_computed=(float(lo), float(hi)),
+            note=(f"undetermined: Fig. 5.8 is 'with the reduced order Luenberger observer', "
+                  f"whose poles the thesis does not print; computed for the stated 0.5x, "
+                  f"range over the stable reduced-order designs scanned. Stable loops with "
+                  f"right-half-plane zeros in this row: {with_txt} (all kinds: "
+                  f"{everyone[spr][0]}-{everyone[spr][1]} zeros), so such zeros do not need an "
+                  f"unstable loop. The thesis's pattern (decoupled non-minimum phase, coupled "
+                  f"not) appears with the reduced-order observer at {pattern_txt}"
+                  + ("" if ok else "; no stable reduced-order design on the grid gives it, "
+                     "so the printed zero is out of the range of our observer family "
+                     "(its G and zeta_o = 0.7 fixed)"))))
+    return out
 
 
 def rows() -> list[Row]:
     t = published.load("hughes1992_text")
     src = f"{THESIS} sec. 5.2"
-    dist = distortion_by_kind()
-    order = sorted(dist, key=dist.get)
-    names = {"reduced": "reduced-order Luenberger", "place": "pole-placement", "lqe": "LQE"}
-    out = []
-    for kind in ("reduced", "place", "lqe"):
-        out.append(Row(
-            f"hughes1992.sec5_2.distortion_rank.{kind}", src + ", on Figs 5.4-5.6",
-            f"rank of the {names[kind]} observer's distortion of the synthesized output "
-            "(1 = least), 0.5-20 Hz, k2 = 2", "1",
-            t.value("quantity", f"observer_distortion_rank_{kind}", "value"),
-            float(order.index(kind) + 1), 0.5, "abs",
-            note=("for the stated observers of chapter 7 (place 1.5x, LQE 1e-4, reduced "
-                  f"0.5x): distortions {', '.join(f'{k} {100 * dist[k]:.0f} %' for k in order)}; "
-                  "the thesis prints no observer design, and over all stable designs scanned "
-                  "in chapter 7 pole placement distorts least")))
-    for spr, expected in (("coupled", "match"), ("decoupled", "mismatch")):
-        out.append(Row(
-            f"hughes1992.sec5_2.rhp_zeros.{spr}", src + ", on Fig. 5.8",
-            f"right-half-plane zeros of r -> synthesized output, {spr} SPR row, reduced-order "
-            "observer 0.5x, k2 = 2", "1",
-            t.value("quantity", f"{spr}_spr_rhp_zeros", "value"), float(rhp_zero_count(spr)),
-            0.5, "abs", expected=expected,
-            note=("" if expected == "match" else
-                  "the text's non-minimum-phase zero does not appear with our stated observer: "
-                  "the ideal decoupled output is SPR, hence minimum phase, and with the stable "
-                  "observers of chapter 7 no right-half-plane zero appears (one does only with "
-                  "an unstable reduced-order loop, 1.5x); it must come from the thesis's "
-                  "unprinted observer design")))
-    return out
+    return _rank_rows(t, src) + _rhp_rows(t, src)

@@ -22,50 +22,37 @@ from functools import lru_cache
 import control as ct
 import numpy as np
 
-import warnings
-
-from scipy.signal import place_poles
-
 from .. import live
-from ..observers import (FullStateObserver, SynthesizedResponse, lqe_observer, pole_pairs,
-                         max_relative_distortion,
-                         reduced_order_observer, synthesized_output_tf)
+from ..observers import (DESIGN_FLEX, DISTORTION_BAND_HZ, FREQ_HZ, OBSERVER_KINDS,
+                         OBSERVER_ZETA, RIGID_REFERENCE_HZ, SENSORS, STATED_DESIGNS,
+                         SynthesizedResponse, design_setup, max_relative_distortion,
+                         modal_response, synthesized_output_tf, thesis_observer)
 from ..params import Testbed, testbed
-from ..pd import pd_closed_loop, table4_1_gains
-from ..plant import plant, split_modes
-from ..spr import coupled_spr, decoupled_spr, feedback_gains, table4_3_weights
 
 __all__ = ["K1", "SENSORS", "OBSERVER_KINDS", "OBSERVER_ZETA", "RIGID_REFERENCE_HZ",
-           "SPEED_RANGE", "SPEED_STEP_DECADES", "NOISE_RANGE", "EXTRA_MODE_DAMPING", "DISTORTION_BAND_HZ", "FREQ_HZ", "ObserverView",
-           "design_setup", "make_observer", "speed_grid", "observer_view_data", "ObserverExplorer"]
+           "SPEED_RANGE", "SPEED_STEP_DECADES", "NOISE_RANGE", "EXTRA_MODE_DAMPING",
+           "DISTORTION_BAND_HZ", "FREQ_HZ", "STATED_DESIGNS", "EXPLORER_PLACE_MAXITER",
+           "ObserverView", "design_setup", "make_observer", "speed_grid", "observer_view_data",
+           "ObserverExplorer"]
 
-#: Flexible modes of the design model (§4.1: "a four mode plant model (eight states)").
-K1 = 3
-#: The testbed's sensors (AD units), what every observer reads.
-SENSORS = ("hub_angle", "gauge0")
-OBSERVER_KINDS = ("place", "lqe", "reduced")
-#: Damping ratio of every observer pole pair (a choice: the thesis prints none).
-OBSERVER_ZETA = 0.7
-#: The rigid-body observer pair's reference frequency [Hz] (a choice, see the module text).
-RIGID_REFERENCE_HZ = 2.0
+#: Flexible modes of the design model (§4.1: "a four mode plant model (eight states)");
+#: :data:`beamlab.observers.DESIGN_FLEX`.
+K1 = DESIGN_FLEX
 #: Observer speed, multiple of the design modes' frequencies (log slider).
 SPEED_RANGE = (0.3, 10.0)
 #: The speed slider's step [decades]; the place gains on this grid are computed once.
 SPEED_STEP_DECADES = 0.02
 #: LQE sensor-to-process noise intensity ratio (log slider).
 NOISE_RANGE = (1e-8, 1e2)
-#: The band where the distortion is judged [Hz] (the thesis's bandwidth of interest).
-DISTORTION_BAND_HZ = (0.5, 20.0)
-#: The frequency grid of every Bode plot [Hz], 0.1–1000 Hz as Figs 5.4–5.6.
-FREQ_HZ = np.logspace(-1, 3, 401)
 #: Damping ratio given to a fourth unmodelled mode (mode 7), which Table 3.1 does not measure:
 #: the smallest measured ratio, a stated choice.
 EXTRA_MODE_DAMPING = "smallest measured ratio"
-#: The stated observer choices of chapter 7 and of its ledger rows (the thesis prints none):
-#: label, kind, speed (× the design modes' frequencies), LQE noise ratio.
-STATED_DESIGNS = (("pole placement, poles 1.5x", "place", 1.5, 1e-4),
-                  ("LQE, noise ratio 1e-4", "lqe", 1.0, 1e-4),
-                  ("reduced order, poles 0.5x", "reduced", 0.5, 1e-4))
+#: Sweeps of the YT pole placement behind the explorer and its figures (≈ 8 ms against
+#: ≈ 130 ms for the accurate :data:`beamlab.observers.PLACE_MAXITER`). They place the same
+#: poles with a slightly different L; ``tests/test_observers.py`` checks on the ledger's grid
+#: that stability and zeros agree and the distortion to 1e-4 wherever it is below 100 %. The
+#: ledger and chapter 7's scan use the accurate setting.
+EXPLORER_PLACE_MAXITER = 3
 
 
 @dataclass(frozen=True)
@@ -87,78 +74,18 @@ class ObserverView:
     figure_of_merit_normalised: float
 
 
-def _sensor_model(sys: ct.StateSpace) -> ct.StateSpace:
-    idx = [list(sys.output_labels).index(s) for s in SENSORS]
-    return ct.ss(sys.A, sys.B, np.asarray(sys.C)[idx], np.zeros((len(idx), 1)),
-                 states=sys.state_labels, inputs=sys.input_labels, outputs=list(SENSORS))
-
-
-@lru_cache(maxsize=16)
-def design_setup(params: Testbed, k2: int, spr: str = "coupled") -> dict:
-    """The pieces that depend on k_2 only: true plant, design model, K_pd, C_spr (cached)."""
-    if isinstance(k2, bool) or not isinstance(k2, (int, np.integer)) or not 0 <= k2 <= 4:
-        raise ValueError(f"k2 = {k2!r} unmodelled modes: choose a whole number from 0 to 4")
-    n = K1 + int(k2)
-    measured = list(params.measured_damping_ratio)
-    damping = None if n <= len(measured) else measured + [min(measured)] * (n - len(measured))
-    full = plant(params, n, units="ad", normalisation="hub_angle", damping=damping)
-    modelled = split_modes(full, K1).modelled if k2 else full
-    kp, kd = table4_1_gains()
-    K = feedback_gains(modelled, kp, kd)
-    sys_pd = pd_closed_loop(modelled, kp, kd)
-    w = table4_3_weights(spr, K1)
-    c_spr = (coupled_spr(sys_pd, w) if spr == "coupled" else decoupled_spr(sys_pd, w)).C
-    return dict(full=full, design=_sensor_model(modelled), K=K, C_spr=np.asarray(c_spr),
-                flex_rad_s=2 * np.pi * np.asarray(params.measured_freq_hz[:K1]))
-
-
-def _pairs(omega_rad_s, zeta=OBSERVER_ZETA):
-    return pole_pairs(omega_rad_s, zeta)
-
-
 def make_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
                   spr: str = "coupled"):
-    """The observer of ``kind`` for the k_1 = 3 design model (poles or noise as the module says)."""
-    if kind not in OBSERVER_KINDS:
-        raise ValueError(f"kind = {kind!r}: choose one of {OBSERVER_KINDS}")
-    s = design_setup(params, 0, spr)
-    if kind == "lqe":
-        return lqe_observer(s["design"], 1.0, float(noise_ratio))
-    flex = float(speed) * s["flex_rad_s"]
-    if kind == "place":
-        return _place(params, spr, float(f"{float(speed):.6g}"))
-    return reduced_order_observer(s["design"], _pairs(flex))
+    """The explorer's observer of ``kind`` for the k_1 = 3 design model
+    (:func:`beamlab.observers.thesis_observer` with :data:`EXPLORER_PLACE_MAXITER`).
 
-
-@lru_cache(maxsize=512)
-def _place(params: Testbed, spr: str, speed: float) -> FullStateObserver:
-    """Full-order pole placement with the poles of the module text (cached per speed).
-
-    With two sensors the poles do not fix L; scipy's YT algorithm spends the freedom on
-    robustness. ``control.place`` runs it to 30 sweeps (≈ 90 ms here); three sweeps (≈ 8 ms)
-    place the same poles (checked to 1e-6) with a slightly different L, and every figure and
-    number of chapter 7 uses this one design, so the explorer and the static figures agree.
+    ``spr`` is accepted for the callers that name the SPR row; the observer does not depend
+    on it (it estimates the design model's state, whatever row is formed from it).
     """
-    s = design_setup(params, 0, spr)
-    d = s["design"]
-    A, B, C = (np.asarray(m, float) for m in (d.A, d.B, d.C))
-    poles = np.asarray(_pairs(np.r_[speed * 2 * np.pi * RIGID_REFERENCE_HZ,
-                                    speed * s["flex_rad_s"]]))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")         # YT's robustness objective, not the poles
-        L = place_poles(A.T, C.T, poles, method="YT", maxiter=3).gain_matrix.T
-    A_o = A - L @ C
-    got = np.linalg.eigvals(A_o)
-    far = max(np.min(np.abs(got - p)) / abs(p) for p in poles)
-    if far > 1e-6:
-        raise ValueError(f"pole placement at speed = {speed:g} × the mode frequencies missed "
-                         f"the poles by {far:.2g} (relative): the gains are too large")
-    n = A.shape[0]
-    sys = ct.ss(A_o, np.hstack([B, L]), np.eye(n), np.zeros((n, 1 + C.shape[0])),
-                states=[f"{x}_hat" for x in d.state_labels],
-                inputs=[d.input_labels[0]] + list(d.output_labels),
-                outputs=[f"{x}_hat" for x in d.state_labels], name="place_observer")
-    return FullStateObserver("place", d, L, sys, got)
+    if spr not in ("coupled", "decoupled"):
+        raise ValueError(f"spr = {spr!r}: choose 'coupled' or 'decoupled'")
+    return thesis_observer(params, kind, speed, noise_ratio,
+                           place_maxiter=EXPLORER_PLACE_MAXITER)
 
 
 def speed_grid() -> np.ndarray:
@@ -168,28 +95,13 @@ def speed_grid() -> np.ndarray:
     return 10 ** (lo + SPEED_STEP_DECADES * k)
 
 
-def _modal_response(sys: ct.StateSpace, omega_rad_s: np.ndarray) -> np.ndarray:
-    """C(jωI − A)⁻¹B of a SISO system from one eigendecomposition of A.
-
-    H(jω) = Σᵢ (C vᵢ)(wᵢ B)/(jω − λᵢ) with A = V Λ V⁻¹; falls back to
-    ``control.frequency_response`` when V is ill-conditioned (nearly defective A).
-    """
-    A, B, C = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C))
-    lam, V = np.linalg.eig(A)
-    if np.linalg.cond(V) > 1e8:
-        return np.asarray(ct.frequency_response(sys, omega_rad_s).complex).ravel()
-    left = (C @ V).ravel()
-    right = np.linalg.solve(V, B).ravel()
-    return (1.0 / (1j * omega_rad_s[:, None] - lam[None, :])) @ (left * right)
-
-
 @lru_cache(maxsize=16)
 def _ideal_response(params: Testbed, k2: int, spr: str, f_bytes: bytes) -> np.ndarray:
     """Eq. 4.53 on the grid (it does not depend on the observer: cached per k₂)."""
     s = design_setup(params, k2, spr)
     A = np.asarray(s["design"].A) - np.asarray(s["design"].B) @ s["K"][None, :]
     sys = ct.ss(A, s["design"].B, s["C_spr"][None, :], 0)
-    return _modal_response(sys, 2 * np.pi * np.frombuffer(f_bytes))
+    return modal_response(sys, 2 * np.pi * np.frombuffer(f_bytes))
 
 
 def observer_view_data(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
@@ -203,9 +115,9 @@ def observer_view_data(params: Testbed, kind: str, speed: float = 1.5, noise_rat
     # one linear solve per frequency, so that a slider move stays within the kernel budget.
     r1 = synthesized_output_tf(s["full"], K1, obs, s["K"], s["C_spr"], [1.0])
     w = 2 * np.pi * f
-    actual = _modal_response(r1.closed_loop, w)
+    actual = modal_response(r1.closed_loop, w)
     ideal = _ideal_response(params, int(k2), spr, f.tobytes()) if freq_hz is None \
-        else _modal_response(r1.ideal_sys, w)
+        else modal_response(r1.ideal_sys, w)
     fom = float(np.min(actual.real))
     r = SynthesizedResponse(w, actual, ideal, r1.closed_loop, r1.ideal_sys, fom,
                             fom / float(np.max(np.abs(ideal))), r1.closed_loop_poles)
@@ -238,7 +150,7 @@ class ObserverExplorer:
         self.params = testbed("hughes1992") if params is None else params
         for speed in speed_grid():        # ≈ 0.6 s once, so that no slider move pays for place
             try:
-                _place(self.params, "coupled", float(f"{speed:.6g}"))
+                make_observer(self.params, "place", float(speed))
             except ValueError:
                 pass
         for k2 in range(5):
