@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import beamlab
+import beamlab.observers
 from beamlab.exercises import ch07
 from beamlab.interactive.observers import (FREQ_HZ, K1, ObserverExplorer, design_setup,
                                            make_observer, observer_view_data, speed_grid)
@@ -128,20 +129,20 @@ def test_fast_response_equals_synthesized_output_tf(kind, speed):
     assert v.stable == r.stable
 
 
-def test_fom_ranking_check():
-    """Exercise 7.5: by eq. 4.66 the stated designs rank reduced, LQE, place (computed);
-    the thesis's distortion order and the reversed order are named as such."""
-    from beamlab.observers import evaluate_design
-    d = {k: evaluate_design(P, k, x) for k, x in (("place", 1.5), ("lqe", 1e-4),
-                                                  ("reduced", 0.5))}
-    best_first = tuple(sorted(d, key=lambda k: -d[k].figure_of_merit))
-    assert ch07.check_fom_ranking(best_first).ok is True
-    assert "worst first" in ch07.check_fom_ranking(best_first[::-1]).message
-    by_distortion = tuple(sorted(d, key=lambda k: d[k].distortion))
-    assert by_distortion != best_first
-    assert "distortion" in ch07.check_fom_ranking(by_distortion).message
-    assert ch07.check_fom_ranking(("place", "place", "lqe")).ok is False
-    assert ch07.check_fom_ranking(...).ok is None
+def test_fom_frequency_check():
+    """Exercise 7.5: the infimum of Re T for the stated pole placement lies at mode 4, outside
+    the working band; the in-band minimum and rad/s are named slips."""
+    s = design_setup(P, 2)
+    r = synthesized_output_tf(s["full"], K1, beamlab.observers.thesis_observer(P, "place", 1.5),
+                              s["K"], s["C_spr"], 2 * np.pi * FREQ_HZ)
+    f = FREQ_HZ[np.argmin(r.actual.real)]
+    assert f == pytest.approx(P.measured_freq_hz[3], rel=0.03)      # mode 4, 35.4 Hz
+    assert ch07.check_fom_frequency(f).ok is True
+    assert "rad/s" in ch07.check_fom_frequency(2 * np.pi * f).message
+    band = (FREQ_HZ >= 0.5) & (FREQ_HZ <= 20)
+    assert "inside 0.5–20 Hz" in ch07.check_fom_frequency(
+        FREQ_HZ[band][np.argmin(r.actual.real[band])]).message
+    assert ch07.check_fom_frequency(...).ok is None
 
 
 def test_zeta4_with_observer_check():

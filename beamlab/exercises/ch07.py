@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..interactive.observers import K1, SENSORS, observer_view_data, speed_grid
-from ..observers import STATED_DESIGNS, evaluate_design
+from ..observers import (DISTORTION_BAND_HZ, FREQ_HZ, design_setup, evaluate_design,
+                         synthesized_output_tf, thesis_observer)
 from ..params import testbed
 from ..spr import mode_summary, spr_closed_loop, thesis_pd_system, thesis_spr_design
 from . import CheckResult, check_choice, check_number, near, not_done, pending
 
 __all__ = ["check_reduced_order_states", "check_place_distortion", "check_spillover_speed",
-           "check_best_observer", "check_fom_ranking", "check_zeta4_with_observer"]
+           "check_best_observer", "check_fom_frequency", "check_zeta4_with_observer"]
 
 
 def _thesis():
@@ -111,40 +112,25 @@ def check_best_observer(kind) -> CheckResult:
     return res
 
 
-def _stated():
+def check_fom_frequency(freq_hz) -> CheckResult:
+    """Exercise 7.5: the frequency [Hz] at which the stated pole-placement observer (1.5×,
+    k₂ = 2) reaches the infimum of Re T(jω) of eq. 4.66, on the chapter's grid FREQ_HZ
+    (whose points are 2.3 % apart: 3 % accepted)."""
     p = _thesis()
-    return {kind: evaluate_design(p, kind, noise if kind == "lqe" else speed)
-            for _label, kind, speed, noise in STATED_DESIGNS}
-
-
-def check_fom_ranking(order) -> CheckResult:
-    """Exercise 7.5: the three stated designs ranked by the figure of merit of eq. 4.66
-    (normalised, larger = closer to positive real), best first."""
-    ex = "Exercise 7.5"
-    hint = ("evaluate_design(p, kind, setting).figure_of_merit for place 1.5, lqe 1e-4, "
-            "reduced 0.5; sort from the largest (least negative) to the smallest.")
-    if not_done(order):
-        return pending(ex, hint)
-    d = _stated()
-    expected = tuple(sorted(d, key=lambda k: -d[k].figure_of_merit))
-    try:
-        got = tuple(str(k) for k in order)
-    except TypeError:
-        return CheckResult(ex, False, f"{order!r} is not a sequence of three kinds.", hint)
-    if sorted(got) != sorted(expected):
-        return CheckResult(ex, False, f"give each of {sorted(expected)} once, best first.",
-                           hint)
-    if got == expected:
-        return CheckResult(ex, True, "right: " + ", ".join(
-            f"{k} {d[k].figure_of_merit:+.2f}" for k in expected) + ".")
-    if got == expected[::-1]:
-        return CheckResult(ex, False, "that is worst first: the figure of merit is best when "
-                           "largest (closest to zero from below).", hint)
-    by_distortion = tuple(sorted(d, key=lambda k: d[k].distortion))
-    if got == by_distortion:
-        return CheckResult(ex, False, "that is the order by the distortion in 0.5–20 Hz (the "
-                           "thesis's); eq. 4.66 ranks them differently.", hint)
-    return CheckResult(ex, False, f"{got} is not the order of the figures of merit.", hint)
+    s = design_setup(p, 2)
+    r = synthesized_output_tf(s["full"], K1, thesis_observer(p, "place", 1.5), s["K"],
+                              s["C_spr"], 2 * np.pi * FREQ_HZ)
+    expected = float(FREQ_HZ[np.argmin(r.actual.real)])
+    lo, hi = DISTORTION_BAND_HZ
+    band = (FREQ_HZ >= lo) & (FREQ_HZ <= hi)
+    in_band = float(FREQ_HZ[band][np.argmin(r.actual.real[band])])
+    return check_number("Exercise 7.5", freq_hz, expected, unit="Hz", rtol=0.03,
+                        hint="synthesized_output_tf(...) on 2π·FREQ_HZ with "
+                             "thesis_observer(p, 'place', 1.5); FREQ_HZ at the argmin of "
+                             ".actual.real.",
+                        mistakes=[(in_band, "that is the lowest Re T inside 0.5–20 Hz; eq. "
+                                            "4.66 takes the infimum over all frequencies.",
+                                   0.03)])
 
 
 def check_zeta4_with_observer(zeta4) -> CheckResult:

@@ -68,11 +68,11 @@ def observer_ranges(quantity: str, mode: int, params=None) -> dict:
     return out
 
 
-def joint_matches(params=None) -> list:
-    """The scanned designs (PD + SPR loop stable) that give Table 4.2's f, ζ and τ of both
-    modes 4 and 5 within the rows' tolerances at once."""
+def joint_matches(params=None, scan=None) -> list:
+    """The designs of ``scan`` (default the ledger's; PD + SPR loop stable) that give Table
+    4.2's f, ζ and τ of both modes 4 and 5 within the rows' tolerances at once."""
     t = published.load("hughes1992_table4_2")
-    scan = ledger_scan(params or testbed("hughes1992"))
+    scan = ledger_scan(params or testbed("hughes1992")) if scan is None else scan
     return [d for k in OBSERVER_KINDS for d in scan.of_kind(k, loop="spr")
             if all(abs(d.spr_mode(q, m) / t.value("mode", m, col) - 1) <= tol
                    for q, (col, tol, *_rest) in _QUANTITIES.items() for m in UNMODELLED)]
