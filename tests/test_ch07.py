@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import beamlab
+import beamlab.observers
 from beamlab.exercises import ch07
 from beamlab.interactive.observers import (FREQ_HZ, K1, ObserverExplorer, design_setup,
                                            make_observer, observer_view_data, speed_grid)
@@ -126,3 +127,33 @@ def test_fast_response_equals_synthesized_output_tf(kind, speed):
     assert np.allclose(v.ideal_mag_db, 20 * np.log10(np.abs(r.ideal)), atol=1e-8)
     assert v.distortion == pytest.approx(max_relative_distortion(r, 0.5, 20.0), rel=1e-8)
     assert v.stable == r.stable
+
+
+def test_fom_frequency_check():
+    """Exercise 7.5: the infimum of Re T for the stated pole placement lies at mode 4, outside
+    the working band; the in-band minimum and rad/s are named slips."""
+    s = design_setup(P, 2)
+    r = synthesized_output_tf(s["full"], K1, beamlab.observers.thesis_observer(P, "place", 1.5),
+                              s["K"], s["C_spr"], 2 * np.pi * FREQ_HZ)
+    f = FREQ_HZ[np.argmin(r.actual.real)]
+    assert f == pytest.approx(P.measured_freq_hz[3], rel=0.03)      # mode 4, 35.4 Hz
+    assert ch07.check_fom_frequency(f).ok is True
+    assert "rad/s" in ch07.check_fom_frequency(2 * np.pi * f).message
+    band = (FREQ_HZ >= 0.5) & (FREQ_HZ <= 20)
+    assert "inside 0.5–20 Hz" in ch07.check_fom_frequency(
+        FREQ_HZ[band][np.argmin(r.actual.real[band])]).message
+    assert ch07.check_fom_frequency(...).ok is None
+
+
+def test_zeta4_with_observer_check():
+    """Exercise 7.6: ζ₄ under PD + SPR on the stated reduced-order estimate; the ideal-state
+    value and the PD value are named slips."""
+    from beamlab import spr
+    from beamlab.observers import evaluate_design
+    z = evaluate_design(P, "reduced", 0.5).spr_mode("damping", 4)
+    assert ch07.check_zeta4_with_observer(z).ok is True
+    assert ch07.check_zeta4_with_observer(z * 1.005).ok is True
+    ideal = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design())).damping_ratio[4]
+    assert "ideal-state" in ch07.check_zeta4_with_observer(ideal).message
+    assert "percentage" in ch07.check_zeta4_with_observer(100 * z).message
+    assert ch07.check_zeta4_with_observer(z * 1.05).ok is False

@@ -5,11 +5,14 @@ from __future__ import annotations
 import numpy as np
 
 from ..interactive.observers import K1, SENSORS, observer_view_data, speed_grid
+from ..observers import (DISTORTION_BAND_HZ, FREQ_HZ, design_setup, evaluate_design,
+                         synthesized_output_tf, thesis_observer)
 from ..params import testbed
+from ..spr import mode_summary, spr_closed_loop, thesis_pd_system, thesis_spr_design
 from . import CheckResult, check_choice, check_number, near, not_done, pending
 
 __all__ = ["check_reduced_order_states", "check_place_distortion", "check_spillover_speed",
-           "check_best_observer"]
+           "check_best_observer", "check_fom_frequency", "check_zeta4_with_observer"]
 
 
 def _thesis():
@@ -107,3 +110,42 @@ def check_best_observer(kind) -> CheckResult:
                            f"{100 * designs[kind].distortion:.0f} %; another distorts less.",
                            res.hint)
     return res
+
+
+def check_fom_frequency(freq_hz) -> CheckResult:
+    """Exercise 7.5: the frequency [Hz] at which the stated pole-placement observer (1.5×,
+    k₂ = 2) reaches the infimum of Re T(jω) of eq. 4.66, on the chapter's grid FREQ_HZ
+    (whose points are 2.3 % apart: 3 % accepted)."""
+    p = _thesis()
+    s = design_setup(p, 2)
+    r = synthesized_output_tf(s["full"], K1, thesis_observer(p, "place", 1.5), s["K"],
+                              s["C_spr"], 2 * np.pi * FREQ_HZ)
+    expected = float(FREQ_HZ[np.argmin(r.actual.real)])
+    lo, hi = DISTORTION_BAND_HZ
+    band = (FREQ_HZ >= lo) & (FREQ_HZ <= hi)
+    in_band = float(FREQ_HZ[band][np.argmin(r.actual.real[band])])
+    return check_number("Exercise 7.5", freq_hz, expected, unit="Hz", rtol=0.03,
+                        hint="synthesized_output_tf(...) on 2π·FREQ_HZ with "
+                             "thesis_observer(p, 'place', 1.5); FREQ_HZ at the argmin of "
+                             ".actual.real.",
+                        mistakes=[(in_band, "that is the lowest Re T inside 0.5–20 Hz; eq. "
+                                            "4.66 takes the infimum over all frequencies.",
+                                   0.03)])
+
+
+def check_zeta4_with_observer(zeta4) -> CheckResult:
+    """Exercise 7.6: ζ₄ of PD + SPR closed on the stated reduced-order observer's estimate
+    (0.5×, k₂ = 2), to 1 %."""
+    d = evaluate_design(_thesis(), "reduced", 0.5)
+    expected = d.spr_mode("damping", 4)
+    ideal = mode_summary(spr_closed_loop(thesis_spr_design("coupled"))).damping_ratio[4]
+    pd = mode_summary(thesis_pd_system()).damping_ratio[4]
+    return check_number("Exercise 7.6", zeta4, expected, rtol=1e-2,
+                        hint="evaluate_design(p, 'reduced', 0.5).spr_mode('damping', 4); or "
+                             "build observer_closed_loop(s['full'], 3, o, s['K'] + s['C_spr'], "
+                             "s['C_spr']) and take mode 4's pole (unmodelled_mode_poles).",
+                        mistakes=[(ideal, "that is the ideal-state PD + SPR loop (chapter 6): "
+                                          "close the loop on the observer's estimate.", 3e-3),
+                                  (pd, "that is the PD loop alone.", 3e-3),
+                                  (100 * expected, "that is a percentage: give the ratio.",
+                                   1e-2)])
