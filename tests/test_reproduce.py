@@ -326,3 +326,10 @@ def test_a_mismatch_is_declared_only_after_the_readings(rows):
              if r.expected == "mismatch" and r.kind not in ("not_reproducible", "undetermined")]
     assert wrong == []
     assert all(not r.ok for r in rows if r.kind == "undetermined" and r.expected == "mismatch")
+
+
+def test_readme_quotes_the_ledgers_counts_per_kind(rows, root_dir):
+    """The README's table of rows per kind is the ledger's own count (not a stale copy)."""
+    text = (root_dir / "README.md").read_text(encoding="utf-8")
+    quoted = dict(re.findall(r"^\| (\w+) \| (\d+) \|", text, re.M))
+    assert {k: int(quoted[k]) for k in reproduce.KINDS if k in quoted} == reproduce.kind_counts(rows)
