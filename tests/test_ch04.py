@@ -176,10 +176,21 @@ def test_identification_struggles_where_the_chapter_says(lab):
 
 
 def test_checks(lab):
-    cf = ident.crest_factor(lab.multisine_crest.command[:4096])
+    # Exercise 4.1: Schroeder's phases phi_k = -pi k'(k'-1)/K on the lab's lines, built by hand
+    meta = lab.multisine_random.meta
+    n, lines = int(meta["period_samples"]), np.asarray(meta["lines"])
+    kp = np.arange(1, len(lines) + 1)
+    t = np.arange(n)
+    u = sum(np.cos(2 * np.pi * k * t / n - np.pi * j * (j - 1) / len(lines))
+            for k, j in zip(lines, kp))
+    cf = np.abs(u).max() / np.sqrt(np.mean(u ** 2))
+    assert 1.7 < cf < 1.9
     assert ch04.check_crest_factor(cf).ok is True
     assert "random-phase" in ch04.check_crest_factor(
         ident.crest_factor(lab.multisine_random.command[:4096])).message
+    assert "crest-minimised" in ch04.check_crest_factor(
+        ident.crest_factor(lab.multisine_crest.command[:4096])).message
+    assert "RMS over peak" in ch04.check_crest_factor(1 / cf).message
     assert ch04.check_crest_factor(...).ok is None
     t31 = published.load("hughes1992_table3_1")
     zeta3, printed = t31.value("mode", 3, "zeta"), t31.value("mode", 3, "tau_s")
@@ -200,10 +211,24 @@ def test_checks(lab):
     assert "plain exponential" in ch04.check_mode2_damping(plain.damping_ratio).message
     unfiltered = ident.decay_envelope(*args, bandpass=False, coulomb=True).damping_ratio
     assert "without the band pass" in ch04.check_mode2_damping(unfiltered).message
+    # the identification is within 0.2 % of the lab's truth: the check must still refuse it
+    truth = P.measured_damping_ratio[1]
+    assert abs(coul.damping_ratio / truth - 1) < 2e-3
+    assert "Table 3.1" in ch04.check_mode2_damping(truth).message
+    # Exercise 4.4: mode 5's interpolated peak against Table 3.1, in line spacings
     est = ident.lab_frf(lab.multisine_crest)
-    assert ch04.check_mode5_frequency(ident.peak_frequencies(est, 6)[4]).ok is True
-    assert "peak line" in ch04.check_mode5_frequency(
-        ident.peak_frequencies(est, 6, interpolate=False)[4]).message
+    spacing = lab.multisine_crest.sample_rate_hz / 4096
+    offset = (ident.peak_frequencies(est, 6)[4] - P.measured_freq_hz[4]) / spacing
+    assert -0.1 < offset < 0
+    assert ch04.check_mode5_offset(offset).ok is True
+    assert "in Hz" in ch04.check_mode5_offset(offset * spacing).message
+    raw = (ident.peak_frequencies(est, 6, interpolate=False)[4] - P.measured_freq_hz[4]) / spacing
+    assert "peak line" in ch04.check_mode5_offset(raw).message
+    other = ident.peak_frequencies(ident.lab_frf(lab.multisine_random), 6)[4]
+    assert "random-phase" in ch04.check_mode5_offset(
+        (other - P.measured_freq_hz[4]) / spacing).message
+    assert ch04.check_mode5_offset(0.0).ok is False          # Table 3.1's own value
+    assert ch04.check_mode5_offset(...).ok is None
 
 
 def test_explorer_signal_and_noise(explorer):

@@ -12,7 +12,7 @@ from .. import labdata, published
 from . import CheckResult, check_number, near, not_done
 
 __all__ = ["check_crest_factor", "check_decay_time_constant", "check_mode2_damping",
-           "check_mode5_frequency"]
+           "check_mode5_offset", "schroeder_period"]
 
 
 @lru_cache(maxsize=1)
@@ -24,16 +24,45 @@ def _one_period(rec: labdata.LabRecord) -> np.ndarray:
     return rec.signal("command")[:int(rec.meta["period_samples"])]
 
 
+def schroeder_period(rec: labdata.LabRecord | None = None) -> np.ndarray:
+    """One period of the multisine with Schroeder's phases on a lab multisine's lines.
+
+    Parameters
+    ----------
+    rec : LabRecord, optional
+        The multisine record whose period length, lines and RMS it copies (default: the
+        random-phase multisine, ``lab.multisine_random``).
+
+    Returns
+    -------
+    ndarray
+        The command over one period, in AD units, at the record's RMS (§3.8.4, Schroeder's
+        phases φ_k = −π k'(k'−1)/K).
+    """
+    rec = _lab().multisine_random if rec is None else rec
+    u = _one_period(rec)
+    return ident.multisine(int(rec.meta["period_samples"]), rec.meta["lines"],
+                           phases="schroeder", rms=float(np.sqrt(np.mean(u ** 2))))
+
+
 def check_crest_factor(crest) -> CheckResult:
-    """Exercise 4.1: the crest factor of the crest-minimised multisine's command (one period)."""
-    expected = ident.crest_factor(_one_period(_lab().multisine_crest))
+    """Exercise 4.1: the crest factor of one period of the multisine with Schroeder's phases
+    on the lab multisine's lines (§3.8.4). Recognised slips: the random-phase and the
+    crest-minimised records' crest factors (printed in § 4.2), RMS over peak."""
+    expected = ident.crest_factor(schroeder_period())
     random_cf = ident.crest_factor(_one_period(_lab().multisine_random))
+    crest_cf = ident.crest_factor(_one_period(_lab().multisine_crest))
     return check_number("Exercise 4.1", crest, expected, rtol=1e-3,
-                        hint="lab.multisine_crest.signal('command') is the command; take its "
-                             "first period_samples samples and divide max|u| by the RMS "
+                        hint="identification.multisine(N, lines, phases='schroeder', rms=100.0) "
+                             "with N = meta['period_samples'] and lines = meta['lines'] of "
+                             "lab.multisine_random is one period; divide max|u| by the RMS "
                              "(or call identification.crest_factor).",
-                        mistakes=[(random_cf, "the random-phase multisine's crest factor: use "
-                                              "lab.multisine_crest."),
+                        mistakes=[(random_cf, "the random-phase multisine's crest factor, "
+                                              "printed in § 4.2: build the signal with "
+                                              "phases='schroeder'."),
+                                  (crest_cf, "the crest-minimised record's crest factor, "
+                                             "printed in § 4.2: build the signal with "
+                                             "phases='schroeder'."),
                                   (1 / expected, "that is RMS over peak: the crest factor is "
                                                  "peak over RMS (≥ 1).")])
 
@@ -69,33 +98,55 @@ def check_decay_time_constant(tau_s) -> CheckResult:
 
 def check_mode2_damping(zeta) -> CheckResult:
     """Exercise 4.3: ζ_2 from the mode-2 dwell's gauge, band-passed, viscous + Coulomb fit,
-    to 0.2 %. Recognised slips: the plain exponential fit, the fit without the band pass."""
+    to 0.05 % (the fit is within 0.2 % of the lab's truth, so a looser check would accept
+    Table 3.1's printed ζ_2 itself). Recognised slips: the plain exponential fit, the fit
+    without the band pass, Table 3.1's ζ_2."""
     rec = _lab().dwell[1]
     args = (rec.t_s, rec.signal("gauge0"), float(rec.meta["t_off_s"]),
             float(rec.meta["dwell_freq_hz"]))
     expected = ident.decay_envelope(*args, bandpass=True, coulomb=True).damping_ratio
     plain = ident.decay_envelope(*args, bandpass=True, coulomb=False).damping_ratio
     unfiltered = ident.decay_envelope(*args, bandpass=False, coulomb=True).damping_ratio
-    return check_number("Exercise 4.3", zeta, expected, rtol=2e-3,
+    truth = published.load("hughes1992_table3_1").value("mode", 2, "zeta")
+    return check_number("Exercise 4.3", zeta, expected, rtol=5e-4,
                         hint="identification.decay_envelope(rec.t_s, rec.signal('gauge0'), "
                              "t_off, f_dwell, bandpass=True, coulomb=True).damping_ratio with "
                              "rec = lab.dwell[1] and its meta values.",
                         mistakes=[(plain, "the plain exponential fit: it reads the hub friction "
                                           "as damping. Use coulomb=True."),
                                   (unfiltered, "that is the viscous + Coulomb fit without the "
-                                               "band pass. Use bandpass=True as well.")])
+                                               "band pass. Use bandpass=True as well."),
+                                  (truth, "that is Table 3.1's ζ_2, the value the lab data "
+                                          "were made with: identify it from the record.",
+                                   1e-9)])
 
 
-def check_mode5_frequency(freq_hz) -> CheckResult:
-    """Exercise 4.4: mode 5's frequency [Hz] by peak picking on the crest multisine record."""
-    est = ident.lab_frf(_lab().multisine_crest)
-    peaks = ident.peak_frequencies(est, 6, interpolate=True)
-    raw = ident.peak_frequencies(est, 6, interpolate=False)
-    res = check_number("Exercise 4.4", freq_hz, float(peaks[4]), unit="Hz", rtol=1e-4,
-                       hint="identification.lab_frf(lab.multisine_crest) gives the estimate; "
-                            "identification.peak_frequencies(est, 6) the six peaks, "
-                            "interpolated; mode 5 is the fifth.")
-    if res.ok is False and not not_done(freq_hz) and near(freq_hz, float(raw[4]), 1e-6):
-        return CheckResult(res.exercise, False, f"{float(freq_hz):.5g} Hz is the peak line "
-                           "itself; interpolate between the lines (the default).", res.hint)
-    return res
+def check_mode5_offset(offset_lines) -> CheckResult:
+    """Exercise 4.4: how far mode 5's frequency, picked from the crest-minimised multisine's
+    estimate (interpolated), lies from Table 3.1's measured f_5, in units of the line spacing
+    f_s/N (dimensionless, to 1 %).
+
+    Recognised slips: the offset in Hz, the offset of the peak line itself (no
+    interpolation), the random-phase record's offset, a percentage of a line.
+    """
+    rec = _lab().multisine_crest
+    spacing_hz = rec.sample_rate_hz / int(rec.meta["period_samples"])
+    f5 = published.load("hughes1992_table3_1").value("mode", 5, "f_meas_hz")
+    est = ident.lab_frf(rec)
+    expected = (float(ident.peak_frequencies(est, 6, interpolate=True)[4]) - f5) / spacing_hz
+    raw = (float(ident.peak_frequencies(est, 6, interpolate=False)[4]) - f5) / spacing_hz
+    other = (float(ident.peak_frequencies(ident.lab_frf(_lab().multisine_random), 6)[4])
+             - f5) / spacing_hz
+    return check_number("Exercise 4.4", offset_lines, expected, rtol=1e-2,
+                        hint="identification.lab_frf(lab.multisine_crest) gives the estimate, "
+                             "identification.peak_frequencies(est, 6)[4] mode 5's interpolated "
+                             "peak; subtract Table 3.1's f_5 (f_table[4]) and divide by the "
+                             "line spacing fs / N.",
+                        mistakes=[(expected * spacing_hz, "that is the offset in Hz; divide "
+                                                          "it by the line spacing fs / N."),
+                                  (raw, "that is the peak line itself; interpolate between the "
+                                        "lines (the default of peak_frequencies)."),
+                                  (other, "that is the random-phase multisine's peak; use "
+                                          "lab.multisine_crest."),
+                                  (100 * expected, "that is a percentage of a line; give the "
+                                                   "fraction.")])

@@ -4,7 +4,7 @@ Left: the Bode magnitude command → gauge #0 estimated from one lab record (PRB
 H1, or a multisine by the DFT ratio over its periods) against the true plant's, with the
 picked peaks; right: the free decay of one sine dwell after switch-off, its envelope and the
 two fits of eq. 3.75 (plain exponential, and viscous + Coulomb). Controls: the test signal,
-the record length (in multisine periods of 8.19 s), extra sensor noise on the Bode record's
+the record length (in multisine periods of 4096 samples), extra sensor noise on the Bode record's
 gauge, the mode, and the band pass.
 
 The records are fixed (``data/lab``), so everything but the added noise is computed once, in
@@ -238,7 +238,8 @@ class IdentificationExplorer:
         ]
         controls = [
             live.dropdown("signal", "test signal", SIGNALS, "multisine_random"),
-            live.slider("periods", "record length (periods of 8.19 s)", PERIODS_RANGE[0],
+            live.slider("periods", f"record length (periods of {period / fs:.2f} s)",
+                        PERIODS_RANGE[0],
                         PERIODS_RANGE[1], PERIODS_RANGE[1], step=1, digits=1),
             live.slider("noise", "extra noise on the Bode record", NOISE_RANGE_AD[0], NOISE_RANGE_AD[1],
                         0.0, step=0.5, unit="AD RMS", digits=3),
