@@ -12,13 +12,32 @@ from beamlab.interactive.pzt import (DISTURBANCE_N, LqrExplorer, SlewExplorer, l
 P = beamlab.testbed("rpi_pzt1994")
 
 
-def test_check_table1_site():
+def _first_interior_max_cm(curve, x):
+    i = np.nonzero((curve[1:-1] > curve[:-2]) & (curve[1:-1] >= curve[2:]))[0][0] + 1
+    return 100 * x[i]
+
+
+def test_check_five_mode_site():
+    """Exercise 10.1 asks for Table 1's rule with five modes (the chapter prints Table 1's three-
+    and four-mode sites above it): the signed superposition's first interior maximum is right
+    to 0.05 cm; the unsigned sum, Table 1's own x_2 and metres are each named."""
     x = np.linspace(0, P.length, 20001)
-    e = np.abs(pzt.superposed_strain(P, 3, x))
-    i = np.nonzero((e[1:-1] > e[:-2]) & (e[1:-1] >= e[2:]))[0][0] + 1
-    assert ch10.check_table1_site(100 * x[i]).ok is True
-    assert ch10.check_table1_site(...).ok is None
-    wrong = ch10.check_table1_site(50.0)
+    site = _first_interior_max_cm(np.abs(pzt.superposed_strain(P, 5, x)), x)
+    assert ch10.check_five_mode_site(site).ok is True
+    assert ch10.check_five_mode_site(site + 0.04).ok is True
+    assert ch10.check_five_mode_site(site + 0.08).ok is False
+    assert ch10.check_five_mode_site(...).ok is None
+    # not Table 1's number: the answer is not printed above the exercise
+    for n in (3, 4):
+        x2 = 100 * pzt.placement(P, n).x_m[1]
+        assert abs(x2 - site) > 1.0
+        assert f"modes 1–{n}" in ch10.check_five_mode_site(x2).message
+    unsigned = _first_interior_max_cm(
+        np.abs(pzt.clamped_free_modes(P, 5).shape(x, 2)[1:]).sum(axis=0), x)
+    assert abs(unsigned - site) > 1.0
+    assert "|ψ_i''|" in ch10.check_five_mode_site(unsigned).message
+    assert "metres" in ch10.check_five_mode_site(site / 100).message
+    wrong = ch10.check_five_mode_site(50.0)
     assert wrong.ok is False and "too large" in wrong.message
 
 

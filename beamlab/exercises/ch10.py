@@ -7,9 +7,9 @@ import numpy as np
 from ..params import testbed
 from .. import published
 from ..pzt import clamped_free_modes, clamped_free_roots, placement
-from . import CheckResult, check_number, near
+from . import CheckResult, check_number
 
-__all__ = ["check_table1_site", "check_table_b_slip", "check_breakaway_gear_ratio",
+__all__ = ["check_five_mode_site", "check_table_b_slip", "check_breakaway_gear_ratio",
            "check_torsional_frequency"]
 
 
@@ -17,25 +17,32 @@ def _p():
     return testbed("rpi_pzt1994")
 
 
-def check_table1_site(x_cm) -> CheckResult:
-    """Exercise 10.1: the interior |strain| maximum of the superposed modes 1–3 nearest the
-    clamp (Table 1's x_2), in cm from the clamped end, with unit-tip shapes."""
+def check_five_mode_site(x_cm) -> CheckResult:
+    """Exercise 10.1: the first interior |strain| maximum of the superposed modes 1–5 (Table 1
+    stops at four), in cm from the clamped end, with unit-tip shapes (accepted to 0.05 cm).
+    Recognises the sum of |ψ_i''| without signs, Table 1's own x_2 for three or four modes,
+    and an answer in metres."""
     p = _p()
-    expected = float(placement(p, 3).x_m[1] * 100)
-    res = check_number("Exercise 10.1", x_cm, expected, unit="cm", atol=0.05,
-                       hint="evaluate beamlab.pzt.superposed_strain(p, 3, x) on a fine grid of "
-                            "x in [0, l], take |strain|, and find its first local maximum after "
-                            "the clamp (in cm: multiply metres by 100).")
-    if res.ok is False:
-        # The sum of |ψ_i''| (no signs) peaks elsewhere: a common slip.
-        x = np.linspace(0.0, p.length, 20001)
-        abs_sum = np.abs(clamped_free_modes(p, 3).shape(x, 2)[1:]).sum(axis=0)
-        inner = np.nonzero((abs_sum[1:-1] > abs_sum[:-2]) & (abs_sum[1:-1] >= abs_sum[2:]))[0]
-        if inner.size and near(x_cm, x[inner[0] + 1] * 100, 2e-3):
-            return CheckResult(res.exercise, False, "that is the maximum of the sum of |ψ_i''|: "
-                               "superpose the signed curvatures (all tips +1), then take the "
-                               "absolute value.", res.hint)
-    return res
+    expected = float(placement(p, 5).x_m[1] * 100)
+    x = np.linspace(0.0, p.length, 20001)
+    mistakes = []
+    # The sum of |ψ_i''| (no signs) peaks elsewhere: a common slip.
+    abs_sum = np.abs(clamped_free_modes(p, 5).shape(x, 2)[1:]).sum(axis=0)
+    inner = np.nonzero((abs_sum[1:-1] > abs_sum[:-2]) & (abs_sum[1:-1] >= abs_sum[2:]))[0]
+    if inner.size:
+        mistakes.append((float(x[inner[0] + 1] * 100), "that is the maximum of the sum of "
+                         "|ψ_i''|: superpose the signed curvatures (all tips +1), then take the "
+                         "absolute value.", 3e-3))
+    for n in (3, 4):
+        mistakes.append((float(placement(p, n).x_m[1] * 100), f"that is Table 1's x_2 for "
+                         f"modes 1–{n}: superpose five modes.", 3e-3))
+    mistakes.append((expected / 100, "that is in metres: the answer is in cm (multiply by "
+                                     "100).", 3e-3))
+    return check_number("Exercise 10.1", x_cm, expected, unit="cm", atol=0.05,
+                        hint="evaluate beamlab.pzt.superposed_strain(p, 5, x) on a fine grid of "
+                             "x in [0, l], take |strain|, and find its first local maximum after "
+                             "the clamp (in cm: multiply metres by 100).",
+                        mistakes=mistakes)
 
 
 def check_table_b_slip(thickness_m) -> CheckResult:
