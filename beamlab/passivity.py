@@ -67,7 +67,8 @@ def frequency_grid(sys, f_min_hz: float = 0.01, f_max_hz: float | None = None,
     λ = −σ ± jω_d (σ ≤ 0.5 ω_d), ``n_per_mode`` points within ±4 half-power bandwidths
     (±8σ) of the natural frequency |λ|, clustered towards it, and the points |λ| and ω_d
     themselves. The beam's fifth mode (58 Hz, ζ = 0.0016) has σ = 0.58 rad/s: its phase turns
-    through 180° within about ±1 rad/s, while 200 log points per decade are 4.2 rad/s apart
+    through 90° between the half-power points |λ| ± σ (and nearly all of its 180° within
+    ±8σ ≈ ±5 rad/s), while 200 log points per decade are 4.2 rad/s apart
     there, so without the dense points the test of eq. 4.11 could miss it.
 
     Parameters
