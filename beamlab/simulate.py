@@ -60,7 +60,8 @@ __all__ = ["SimulationOptions", "StepResponse", "exact_zoh", "controller_state_s
            "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "StepCase",
            "simulate_steps", "AD_FULL_SCALE", "CONDITIONER_FREQ_HZ",
            "CONDITIONER_DAMPING", "DESIGN_MODES", "StepMetrics", "step_metrics",
-           "DampedComponent", "damped_components", "component_near", "DECAY_FROM_S"]
+           "DampedComponent", "damped_components", "component_near", "DECAY_FROM_S",
+           "half_count_time_s"]
 
 #: Half the 12-bit range: the A/D and D/A read and write integers in [−2048, 2047] (eqs 3.63–3.66,
 #: 2048 AD units per 10 V).
@@ -430,6 +431,29 @@ def component_near(components, freq_hz: float, *, rel_tol: float = 0.1) -> Dampe
 
 
 # --- the exact zero-order-hold step -----------------------------------------------------------
+
+def half_count_time_s(response: "StepResponse") -> float:
+    """The last time [s] at which gauge #0 is half an A/D count or more away from its final
+    value: after it, a 12-bit reading (rounded to whole counts, eqs 3.63–3.66) no longer
+    changes.
+
+    Parameters
+    ----------
+    response : StepResponse
+        A simulated step (:func:`simulate_step`).
+
+    Returns
+    -------
+    float
+        The time [s]; 0 if gauge #0 never is half a count away from its final value, NaN if
+        the record is not finite (a loop that diverges).
+    """
+    g = response.gauge0_ad
+    if not np.all(np.isfinite(g)):
+        return math.nan
+    away = np.nonzero(np.abs(g - g[-1]) >= 0.5)[0]
+    return float(response.t_s[away[-1]]) if away.size else 0.0
+
 
 def exact_zoh(A, B, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
     r"""Φ = e^{A T}, Γ = ∫₀ᵀ e^{A s} ds B from one ``scipy.linalg.expm`` of

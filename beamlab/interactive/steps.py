@@ -34,8 +34,8 @@ from ..figures import CONTROLLER_COLOURS
 from ..params import Testbed, testbed
 from ..plant import gain_chain, plant
 from ..simulate import DESIGN_MODES, SimulationOptions, StepCase, StepResponse, \
-    component_near, controller_state_space, damped_components, design_gains, simulate_step, \
-    simulate_steps, step_metrics
+    component_near, controller_state_space, damped_components, design_gains, \
+    half_count_time_s, simulate_step, simulate_steps, step_metrics
 from .observers import STATED_DESIGNS, make_observer
 
 __all__ = ["OBSERVERS", "CONTROLLERS", "FRICTION_NM", "N_TRUE_RANGE", "DEFAULT_N_TRUE",
@@ -52,7 +52,7 @@ OBSERVERS = {"ideal": "ideal observer (§5.1)",
 CONTROLLERS = ("pd", "pd+spr")
 #: Hub Coulomb friction τ_c [N·m] of the friction toggle — a workbook CHOICE (the thesis
 #: prints no friction torque): a round value with which the reduced-order loop of §5.3 stops
-#: about 1.5° short of 45°, the size of the error of Fig. 5.10 (43.1–43.45°).
+#: short of 45° by about the error of Fig. 5.10 (43.1–43.45°); §8.6 of chapter 8 prints how far.
 FRICTION_NM = 0.005
 #: Flexible modes of the true plant (Table 3.1 measures the damping of six).
 N_TRUE_RANGE = (3, 6)
@@ -179,17 +179,6 @@ def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, observer
         g_hub = g[list(ctrl.input_labels).index("hub_angle")]
     u_c = coulomb_friction_nm / chain.command_to_torque           # AD units of command
     return math.degrees(u_c / abs(g_hub) / chain.angle_to_ad)
-
-
-def half_count_time_s(response: StepResponse) -> float:
-    """The last time [s] at which gauge #0 is half an A/D count or more away from its final
-    value: after it, a 12-bit reading (rounded to whole counts) no longer changes. 0 if it
-    never is; NaN if the record is not finite."""
-    g = response.gauge0_ad
-    if not np.all(np.isfinite(g)):
-        return math.nan
-    away = np.nonzero(np.abs(g - g[-1]) >= 0.5)[0]
-    return float(response.t_s[away[-1]]) if away.size else 0.0
 
 
 @dataclass(frozen=True, eq=False)
