@@ -55,17 +55,43 @@ def test_check_design_omega_r(sys):
     assert "√(p/a)" in ch05.check_design_omega_r(np.sqrt(p / a)).message
 
 
-def test_check_slowest_time_constant(sys):
-    p, d = table4_1_gains()
-    ev = np.linalg.eigvals(pd_closed_loop(sys, p, d).A)
+def test_check_faster_design_time_constant(sys):
+    """Exercise 5.3: the slowest real pole of the family's member at 1 Hz, by the eigenvalues;
+    Table 4.1's design, mode 1's pair, 1/ω_r and the open-loop τ_0 are named."""
+    rigid = rigid_body_plant(sys)
+    w = 2 * np.pi * ch05.FASTER_DESIGN_HZ
+    fam = pd_family(rigid, [w])
+    ev = np.linalg.eigvals(pd_closed_loop(sys, fam.p[0], fam.d[0]).A)
     real = ev[np.abs(ev.imag) < 1e-9].real
     tau = -1.0 / real[np.argmin(np.abs(real))]
-    assert ch05.check_slowest_time_constant(tau).ok is True
-    assert "open-loop" in ch05.check_slowest_time_constant(P.rigid_time_constant_s).message
-    assert "start of the family" in ch05.check_slowest_time_constant(
-        2 * P.rigid_time_constant_s).message
-    assert "1/ω_r" in ch05.check_slowest_time_constant(
-        1 / rigid_body_design(rigid_body_plant(sys), p, d).omega_r_rad_s).message
+    assert ch05.check_faster_design_time_constant(tau).ok is True
+    assert ch05.check_faster_design_time_constant(round(tau, 4)).ok is True    # 4 figures
+    assert ch05.check_faster_design_time_constant(round(tau, 3)).ok is False   # 3 are not
+    assert ch05.check_faster_design_time_constant(...).ok is None
+    p, d = table4_1_gains()
+    design = {mp.mode: mp for mp in pole_table(pd_closed_loop(sys, p, d), N_FLEX)}
+    assert "Table 4.1" in ch05.check_faster_design_time_constant(
+        design["0"].time_constant_s).message
+    at_1hz = {mp.mode: mp for mp in ch05.faster_design_poles()}
+    assert "mode 1" in ch05.check_faster_design_time_constant(at_1hz["1"].time_constant_s).message
+    assert "1/ω_r" in ch05.check_faster_design_time_constant(1 / w).message
+    assert "open-loop" in ch05.check_faster_design_time_constant(P.rigid_time_constant_s).message
+    with pytest.raises(ValueError, match="omega_r_hz"):
+        ch05.faster_design_poles(-1.0)
+
+
+def test_faster_design_is_faster_and_less_damped(sys):
+    """What Exercise 5.3's solution says: past Table 4.1 the slowest real pole only gets faster
+    along the family, and at 1 Hz mode 1 is far less damped than Table 4.2's."""
+    rigid = rigid_body_plant(sys)
+    p, d = table4_1_gains()
+    w0 = rigid_body_design(rigid, p, d).omega_r_rad_s
+    taus = [next(mp for mp in _poles_at(sys, w) if mp.mode == "0").time_constant_s
+            for w in np.linspace(w0, 2 * np.pi * 4.0, 60)]
+    assert np.all(np.diff(taus) < 0)
+    design = {mp.mode: mp for mp in pole_table(pd_closed_loop(sys, p, d), N_FLEX)}
+    at_1hz = {mp.mode: mp for mp in ch05.faster_design_poles()}
+    assert at_1hz["1"].damping_ratio < 0.5 * design["1"].damping_ratio
 
 
 def test_check_mode2_peak_damping(sys):

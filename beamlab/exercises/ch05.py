@@ -13,10 +13,13 @@ from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pole_table, rigid_
 from ..plant import plant
 from . import CheckResult, check_number, near
 
-__all__ = ["check_minimum_omega_r", "check_design_omega_r", "check_slowest_time_constant",
+__all__ = ["check_minimum_omega_r", "check_design_omega_r", "check_faster_design_time_constant",
+           "faster_design_poles", "FASTER_DESIGN_HZ",
            "check_mode2_peak_damping", "check_mode1_real_axis"]
 
 N_FLEX = 5
+#: Exercise 5.3's member of the design family [Hz]: a faster design than Table 4.1's.
+FASTER_DESIGN_HZ = 1.0
 #: The ω_r range searched [rad/s]: the family's start (eq. 4.23) to 4 Hz.
 _OMEGA_MAX_RAD_S = 2 * np.pi * 4.0
 
@@ -61,29 +64,43 @@ def check_design_omega_r(omega_rad_s) -> CheckResult:
                                                          "ω_r² = a·p.", 2e-3)])
 
 
-def check_slowest_time_constant(tau_s) -> CheckResult:
-    """Exercise 5.3: the time constant [s] of the slowest real closed-loop pole with Table 4.1's
-    gains on the full (5-mode) plant."""
+def faster_design_poles(omega_r_hz: float = FASTER_DESIGN_HZ):
+    """The pole table (as :func:`beamlab.pd.pole_table`) of the family's gains at ``omega_r_hz``
+    [Hz] (ζ_r = 1, eqs 4.19–4.20) on the full 5-mode plant: Exercise 5.3's design."""
+    if not np.isfinite(omega_r_hz) or omega_r_hz <= 0:
+        raise ValueError(f"omega_r_hz = {omega_r_hz!r} Hz: must be a positive frequency")
+    return _poles_at(2 * np.pi * float(omega_r_hz))
+
+
+def check_faster_design_time_constant(tau_s) -> CheckResult:
+    """Exercise 5.3: the time constant [s] of the slowest real closed-loop pole with the
+    family's gains at ω_r = :data:`FASTER_DESIGN_HZ` (ζ_r = 1, eqs 4.19–4.20) on the full
+    (5-mode) plant, to four significant figures (0.1 %)."""
     sys, rigid = _setup()
-    p, d = table4_1_gains()
-    poles = pole_table(pd_closed_loop(sys, p, d), N_FLEX)
+    poles = faster_design_poles()
     expected = _mode(poles, "0").time_constant_s
-    res = check_number("Exercise 5.3", tau_s, expected, unit="s", rtol=2e-3,
-                       hint="build pd_closed_loop(sys, p, d), take the eigenvalues of its A, and "
-                            "among the real ones the one nearest the origin: τ = −1/Re s.")
+    res = check_number("Exercise 5.3", tau_s, expected, unit="s", rtol=1e-3,
+                       hint="take the family's gains at ω_r = 2π·1 rad/s, "
+                            "fam = pd_family(rigid, [2 * np.pi * 1.0]), build "
+                            "pd_closed_loop(sys, fam.p[0], fam.d[0]), and among the real "
+                            "eigenvalues of its A take the one nearest the origin: "
+                            "τ = −1/Re s.")
     if res.ok is not False:
         return res
-    design = rigid_body_design(rigid, p, d)
+    p, d = table4_1_gains()
+    design = _mode(pole_table(pd_closed_loop(sys, p, d), N_FLEX), "0").time_constant_s
+    w_r = 2 * np.pi * FASTER_DESIGN_HZ
     slips = [
-        (1.0 / rigid.b, "that is the open-loop τ_0 of the hub friction (Table 3.1), not the "
-                        "closed loop's"),
+        (design, "that is Table 4.1's design (Table 4.2's mode 0), not the family's member at "
+                 f"{FASTER_DESIGN_HZ:g} Hz"),
         (_mode(poles, "1").time_constant_s, "that is mode 1's pair (τ = 1/(ζω)), not a real "
                                             "pole"),
-        (1.0 / design.omega_r_rad_s, "that is 1/ω_r, the rigid-body-only double pole: with "
-                                     "the flexible modes the pair splits"),
-        (1.0 / minimum_omega_r(rigid, 1.0), "that is 1/ω_r1 = 2τ_0, the double pole at the "
-                                            "start of the family (eq. 4.23), not at Table "
-                                            "4.1's gains"),
+        (_mode(poles, "0b").time_constant_s, "that is the fast real pole far to the left; the "
+                                             "slowest is the one nearest the origin"),
+        (1.0 / w_r, "that is 1/ω_r, the rigid-body-only double pole: with the flexible modes "
+                    "the pair splits"),
+        (1.0 / rigid.b, "that is the open-loop τ_0 of the hub friction (Table 3.1), not the "
+                        "closed loop's"),
     ]
     for value, meaning in slips:
         if near(tau_s, value, rtol=2e-3):
