@@ -7,6 +7,7 @@ control's value, then assert on the data of the series in its figure.
 """
 import math
 
+import control as ct
 import numpy as np
 import pytest
 
@@ -190,28 +191,78 @@ def test_bad_choices_raise_named_errors():
 
 def test_checks_accept_the_solutions_and_name_slips():
     r = step_run(P, "ideal", False, False, 5, "pd")
-    assert ch08.check_rise_time(r.rise_time_s()).ok is True
-    assert "thesis" in ch08.check_rise_time(1.8).message
-    assert ch08.check_rise_time(...).ok is None
     m = step_metrics(r)
-    assert ch08.check_settling_time(m.settling_2pct_s).ok is True
+    # 8.1: the delay time (to 50 %)
+    assert ch08.check_delay_time(r.rise_time_s(0.5, "hub")).ok is True
+    assert ch08.check_delay_time(...).ok is None
+    assert "0–90 %" in ch08.check_delay_time(m.rise_0_90_s).message
+    assert "tip" in ch08.check_delay_time(r.rise_time_s(0.5, "tip")).message
+    # 8.2: the 1 % settling time
+    one = ct.step_info(r.hub_angle_deg, r.t_s, final_output=45.0,
+                       SettlingTimeThreshold=0.01)["SettlingTime"]
+    assert ch08.check_settling_time(one).ok is True
     assert "typed in" in ch08.check_settling_time(1.8).message       # the thesis's value
+    assert "2 %" in ch08.check_settling_time(m.settling_2pct_s).message
     assert "5 %" in ch08.check_settling_time(m.settling_5pct_s).message
     assert "rise time" in ch08.check_settling_time(m.rise_0_90_s).message
+    # 8.3: the residual's frequency
     f = ch08.residual_frequency_hz(r)
     ok = ch08.check_residual_frequency(f)
     assert ok.ok is True and "mode 4" in ok.message and "0.0032" in ok.message
     assert f == pytest.approx(P.measured_freq_hz[3], abs=0.5)
     assert "mode 2" in ch08.check_residual_frequency(P.measured_freq_hz[1]).message
-    tau4 = ch08.mode4_decay(P).time_constant_s
-    assert ch08.check_envelope_time_constant(tau4).ok is True
-    open_loop = 1 / (P.measured_damping_ratio[3] * 2 * math.pi * P.measured_freq_hz[3])
-    assert "open-loop" in ch08.check_envelope_time_constant(open_loop).message
-    assert ch08.check_envelope_time_constant(1.5 * tau4).ok is False
-    rr = step_run(P, "reduced", False, True, 5, "pd")
-    assert ch08.check_friction_error(45.0 - rr.steady_state()).ok is True
+    # 8.4: when mode 4's envelope falls below half a count, solved on the envelope itself
+    c4 = ch08.mode4_decay(P)
+    t = np.linspace(c4.t_ref_s, 20.0, 190001)
+    crossing = t[np.argmax(c4.envelope(t) < 0.5)]
+    assert ch08.mode4_half_count_time_s(P) == pytest.approx(crossing, abs=1e-3)
+    assert ch08.check_half_count_time(crossing).ok is True
+    assert "time constant" in ch08.check_half_count_time(c4.time_constant_s).message
+    assert "whole gauge" in ch08.check_half_count_time(half_count_time_s(r)).message
+    assert "12-bit" in ch08.check_half_count_time(
+        half_count_time_s(step_run(P, "ideal", True, False, 5, "pd"))).message
+    assert ch08.check_half_count_time(1.5 * crossing).ok is False
+    # 8.5: the pole-placement observer's friction error
+    rp = step_run(P, "place", False, True, 5, "pd")
+    assert ch08.check_friction_error(45.0 - rp.steady_state()).ok is True
+    band = friction_dead_band_deg(P, FRICTION_NM, observer_for(P, "place"), "pd")
+    assert ch08.check_friction_error(band).ok is True                # the band's edge
     ideal_band = friction_dead_band_deg(P, FRICTION_NM, None, "pd")
     assert "ideal observer" in ch08.check_friction_error(ideal_band).message
+    rr = step_run(P, "reduced", False, True, 5, "pd")
+    assert "reduced-order" in ch08.check_friction_error(45.0 - rr.steady_state()).message
+    assert "sign" in ch08.check_friction_error(rp.steady_state() - 45.0).message
+
+
+def test_halving_the_settling_band_costs_tau0_ln2():
+    """Exercise 8.2's solution: the hub creeps in along the slowest real pole, so the 1 %
+    settling time exceeds the 2 % one by about τ_0 ln 2 (τ_0 that pole's time constant)."""
+    r = step_run(P, "ideal", False, False, 5, "pd")
+    one = ct.step_info(r.hub_angle_deg, r.t_s, final_output=45.0,
+                       SettlingTimeThreshold=0.01)["SettlingTime"]
+    cl = pd_closed_loop(beamlab.plant(P, 5, units="ad", normalisation="hub_angle"),
+                        *table4_1_gains())
+    ev = np.linalg.eigvals(cl.A)
+    tau0 = -1 / max(ev[np.abs(ev.imag) < 1e-9].real)
+    assert one - step_metrics(r).settling_2pct_s == pytest.approx(tau0 * math.log(2), rel=0.05)
+
+
+def test_pole_placement_friction_error_lies_between_the_ideal_and_reduced_ones():
+    """Exercise 8.5's solution: each observer widens the stick band by its own amount."""
+    err = {o: 45.0 - step_run(P, o, False, True, 5, "pd").steady_state()
+           for o in ("ideal", "place", "reduced")}
+    assert err["ideal"] < err["place"] < err["reduced"]
+
+
+def test_quantised_friction_runs_as_section_8_6_says():
+    """§8.6: with 12-bit converters and friction the ideal loop barely moves, the reduced-order
+    loop keeps hunting (gauge #0 swings by several counts after 5 s, the hub stops elsewhere)."""
+    for c in ("pd", "pd+spr"):
+        moved = {o: step_run(P, o, True, True, 5, c).steady_state()
+                 - step_run(P, o, False, True, 5, c).steady_state() for o in ("ideal", "reduced")}
+        assert abs(moved["ideal"]) < 0.01 and abs(moved["reduced"]) > 0.1
+        rq = step_run(P, "reduced", True, True, 5, c)
+        assert np.max(np.abs(rq.gauge0_ad[rq.t_s >= 5.0])) >= 5
 
 
 # --- the ledger rows of §§5.1, 5.3 -------------------------------------------------------------

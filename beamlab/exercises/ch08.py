@@ -4,19 +4,32 @@ computed here, from the parameters and beamlab's own simulations (the cached run
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
+import control as ct
 import numpy as np
 
 from .. import published
 from ..interactive.steps import FRICTION_NM, friction_dead_band_deg, observer_for, step_run
 from ..params import testbed
-from ..simulate import closed_loop_system, component_near, damped_components, step_metrics
+from ..simulate import (closed_loop_system, component_near, damped_components,
+                        half_count_time_s, step_metrics)
 from . import CheckResult, check_number, near, not_done, pending
 
-__all__ = ["check_rise_time", "check_settling_time", "check_residual_frequency",
-           "check_envelope_time_constant", "check_friction_error", "residual_frequency_hz",
-           "ringing_mode", "mode4_decay", "RESIDUAL_FROM_S", "HIGHPASS_HZ"]
+__all__ = ["check_delay_time", "check_settling_time", "check_residual_frequency",
+           "check_half_count_time", "check_friction_error", "residual_frequency_hz",
+           "ringing_mode", "mode4_decay", "mode4_half_count_time_s", "RESIDUAL_FROM_S",
+           "HIGHPASS_HZ", "DELAY_LEVEL", "SETTLING_BAND", "HALF_COUNT_AD", "FRICTION_OBSERVER"]
 
+#: Exercise 8.1's level: the delay time is the time to half the step.
+DELAY_LEVEL = 0.5
+#: Exercise 8.2's settling band (a fraction of the step): tighter than §8.2's 2 %.
+SETTLING_BAND = 0.01
+#: Exercise 8.4's threshold [AD units]: half an A/D count, below which a 12-bit reading of a
+#: signal that oscillates about zero no longer changes.
+HALF_COUNT_AD = 0.5
+#: Exercise 8.5's observer (a key of beamlab.interactive.steps.OBSERVERS).
+FRICTION_OBSERVER = "place"
 #: Where Exercise 8.3 takes the residual's spectrum from [s].
 RESIDUAL_FROM_S = 4.0
 #: Below this [Hz] the spectrum is ignored: the rigid body and the heavily damped mode 1.
@@ -27,55 +40,54 @@ def _thesis():
     return testbed("hughes1992")
 
 
-def check_rise_time(rise_time_s) -> CheckResult:
-    """Exercise 8.1: the hub's 90 % rise time [s], PD, ideal observer, 5 true modes, 500 Hz."""
+def check_delay_time(delay_time_s) -> CheckResult:
+    """Exercise 8.1: the hub's delay time [s], the time to reach half the step (0–50 %), PD,
+    ideal observer, 5 true modes, 500 Hz, within 1 %."""
     p = _thesis()
     r = step_run(p, "ideal", False, False, 5, "pd")
-    expected = r.rise_time_s(0.9, "hub")
-    hint = ("step_run(p, 'ideal', False, False, 5, 'pd').rise_time_s(0.9, 'hub'): the first "
-            "time the hub reaches 0.9 × 45° = 40.5°.")
-    res = check_number("Exercise 8.1", rise_time_s, expected, unit="s", rtol=0.01, hint=hint)
-    if res.ok is False:
-        thesis = published.load("hughes1992_text").value("quantity", "step_rise_time_s",
-                                                          "value")
-        if near(rise_time_s, thesis, 0.02):
-            return CheckResult(res.exercise, False, f"{thesis:g} s is the thesis's reading of "
-                               "Fig. 5.2; the simulated hub reaches 90 % sooner — Exercise 8.2 "
-                               "finds which time the 1.8 s is.", hint)
-        tip = r.rise_time_s(0.9, "tip")
-        if near(rise_time_s, tip, 0.005):
-            return CheckResult(res.exercise, False, "that is the tip's rise time; the "
-                               "exercise asks for the hub angle's.", hint)
-        ten = r.rise_time_s(0.1, "hub")
-        if near(rise_time_s, expected - ten, 0.01):
-            return CheckResult(res.exercise, False, "that is the 10–90 % rise time; the "
-                               "thesis's (and this exercise's) is from t = 0 to 90 %.", hint)
-    return res
+    expected = r.rise_time_s(DELAY_LEVEL, "hub")
+    hint = ("step_run(p, 'ideal', False, False, 5, 'pd').rise_time_s(0.5, 'hub'): the first "
+            "time the hub reaches 0.5 × 45° = 22.5°.")
+    m = step_metrics(r, "hub")
+    return check_number("Exercise 8.1", delay_time_s, expected, unit="s", rtol=0.01, hint=hint,
+                        mistakes=[(m.rise_0_90_s, "that is the 0–90 % rise time of §8.2; the "
+                                                  "delay time is the time to 50 %.", 0.01),
+                                  (m.rise_10_90_s, "that is step_info's RiseTime, from 10 to "
+                                                   "90 %.", 0.01),
+                                  (r.rise_time_s(DELAY_LEVEL, "tip"), "that is the tip's; the "
+                                   "exercise asks for the hub angle's.", 0.005)])
 
 
 def check_settling_time(settling_s) -> CheckResult:
-    """Exercise 8.2: the hub's 2 % settling time [s], PD, ideal observer, 5 true modes, 500 Hz
-    (``control.step_info``, ``SettlingTimeThreshold=0.02``), to the sample (2 ms)."""
+    """Exercise 8.2: the hub's 1 % settling time [s], PD, ideal observer, 5 true modes, 500 Hz
+    (``control.step_info``, ``SettlingTimeThreshold=0.01``), to the sample (2 ms)."""
     p = _thesis()
-    m = step_metrics(step_run(p, "ideal", False, False, 5, "pd"), "hub")
-    spr = step_metrics(step_run(p, "ideal", False, False, 5, "pd+spr"), "hub")
+    r = step_run(p, "ideal", False, False, 5, "pd")
+    expected = _settling_time_s(r, SETTLING_BAND)
+    m = step_metrics(r, "hub")
+    spr = _settling_time_s(step_run(p, "ideal", False, False, 5, "pd+spr"), SETTLING_BAND)
     thesis = published.load("hughes1992_text").value("quantity", "step_rise_time_s", "value")
-    hint = ("control.step_info(r.hub_angle_deg, r.t_s, final_output=45.0)['SettlingTime'] "
-            "(its default threshold is 2 %): the first sample after the hub last lay outside "
-            "45° ± 2 %.")
-    # ±3 ms, a sample and a half; the thesis's number typed in lies outside
-    return check_number("Exercise 8.2", settling_s, m.settling_2pct_s, unit="s", atol=3e-3,
-                        rtol=0, hint=hint, mistakes=[
+    hint = ("control.step_info(r.hub_angle_deg, r.t_s, final_output=45.0, "
+            "SettlingTimeThreshold=0.01)['SettlingTime']: the first sample after the hub last "
+            "lay outside 45° ± 1 %.")
+    # ±3 ms, a sample and a half; the 2 % settling time and the thesis's number lie outside
+    return check_number("Exercise 8.2", settling_s, expected, unit="s", atol=3e-3, rtol=0,
+                        hint=hint, mistakes=[
                             (thesis, "that is the thesis's 'approximately 1.8 s' typed in; "
                                      "compute the simulated loop's.", 1e-6),
+                            (m.settling_2pct_s, "that is the 2 % settling time of §8.2 "
+                                                "(step_info's default threshold); set "
+                                                "SettlingTimeThreshold=0.01.", 2e-3),
                             (m.settling_5pct_s, "that is the 5 % settling time "
                                                 "(SettlingTimeThreshold=0.05).", 2e-3),
-                            (m.rise_0_90_s, "that is the 0–90 % rise time of Exercise 8.1.",
-                             3e-3),
-                            (m.rise_10_90_s, "that is step_info's RiseTime, from 10 to 90 %.",
-                             3e-3),
-                            (spr.settling_2pct_s, "that is PD + SPR's; the exercise asks for "
-                                                  "PD's.", 1e-3)])
+                            (m.rise_0_90_s, "that is the 0–90 % rise time.", 3e-3),
+                            (spr, "that is PD + SPR's; the exercise asks for PD's.", 1e-3)])
+
+
+def _settling_time_s(response, band: float) -> float:
+    return float(ct.step_info(response.hub_angle_deg, response.t_s,
+                              final_output=response.step_deg,
+                              SettlingTimeThreshold=band)["SettlingTime"])
 
 
 def residual_frequency_hz(response, t_from_s: float = RESIDUAL_FROM_S) -> float:
@@ -139,46 +151,70 @@ def mode4_decay(params=None, controller: str = "pd"):
     return component_near(damped_components(r, "gauge0"), float(p.measured_freq_hz[3]))
 
 
-def check_envelope_time_constant(tau_s) -> CheckResult:
-    """Exercise 8.4: the envelope time constant [s] of mode 4 in gauge #0 (PD, ideal observer,
-    5 true modes), within 3 %."""
+@lru_cache(maxsize=2)
+def _thesis_mode4(controller: str):
+    """:func:`mode4_decay` of the thesis testbed, computed once per controller for the checks."""
+    return mode4_decay(None, controller)
+
+
+def mode4_half_count_time_s(params=None, controller: str = "pd") -> float:
+    """When mode 4's envelope in gauge #0 of the 45° step (ideal observer, 5 true modes,
+    ``controller``) falls below half an A/D count [s]: t_ref + τ ln(A / ½) of
+    :func:`mode4_decay` (eq. 3.75's envelope)."""
+    comp = _thesis_mode4(controller) if params is None else mode4_decay(params, controller)
+    return float(comp.t_ref_s + comp.time_constant_s * math.log(comp.amplitude / HALF_COUNT_AD))
+
+
+def check_half_count_time(t_s) -> CheckResult:
+    """Exercise 8.4: the time [s] at which mode 4's envelope in gauge #0 (PD, ideal observer,
+    5 true modes) falls below half an A/D count, within 3 %."""
     p = _thesis()
-    expected = mode4_decay(p).time_constant_s
-    f4 = float(p.measured_freq_hz[3])
-    open_loop = 1.0 / (float(p.measured_damping_ratio[3]) * 2 * math.pi * f4)
+    expected = mode4_half_count_time_s()
+    comp = _thesis_mode4("pd")
     r = step_run(p, "ideal", False, False, 5, "pd")
-    mode2 = component_near(damped_components(r, "gauge0"), float(p.measured_freq_hz[1]))
-    hint = ("damped_components(r, 'gauge0') and component_near(..., 35.4) give it; or fit a "
-            "straight line to the log of the band-passed envelope around 35.4 Hz (chapter 4's "
-            "beamlab.identification.decay_envelope, eq. 3.75).")
-    return check_number("Exercise 8.4", tau_s, expected, unit="s", rtol=0.03, hint=hint,
-                        mistakes=[(open_loop, "that is mode 4's open-loop 1/(ζω) from Table "
-                                              "3.1: the PD law adds a little damping through "
-                                              "the hub.", 0.02),
-                                  (mode2.time_constant_s, "that is mode 2's; what rings from "
-                                                          "4 s is mode 4.", 0.03)])
+    rq = step_run(p, "ideal", True, False, 5, "pd")
+    hint = ("c = component_near(damped_components(r, 'gauge0'), 35.4) gives the envelope "
+            "c.envelope(t) = A e^(−(t − t_ref)/τ); solve A e^(−(t − t_ref)/τ) = 0.5 for t. Or "
+            "fit a straight line to the log of the band-passed envelope around 35.4 Hz "
+            "(chapter 4's beamlab.identification.decay_envelope, eq. 3.75).")
+    return check_number("Exercise 8.4", t_s, expected, unit="s", rtol=0.03, hint=hint,
+                        mistakes=[(comp.time_constant_s, "that is mode 4's envelope time "
+                                   "constant τ; the envelope needs ln(A/0.5) of them from "
+                                   "t_ref.", 0.03),
+                                  (half_count_time_s(r), "that is when the whole gauge #0 "
+                                   "signal stays within half a count (modes 4 and 5 "
+                                   "together); the exercise asks for mode 4's envelope.", 0.005),
+                                  (half_count_time_s(rq), "that is when the 12-bit reading "
+                                   "last changes; the exercise asks for mode 4's envelope "
+                                   "in the unquantised signal.", 0.005)])
 
 
 def check_friction_error(error_deg) -> CheckResult:
-    """Exercise 8.5: 45° − final hub angle [deg], PD, reduced-order observer (0.5×), friction
-    FRICTION_NM, 5 true modes (predicted by the stick band or read from the simulation)."""
+    """Exercise 8.5: 45° − final hub angle [deg], PD, chapter 7's pole-placement observer
+    (1.5×), friction FRICTION_NM, 5 true modes (read from the simulation or predicted by the
+    stick band), within 1 %."""
     p = _thesis()
-    r = step_run(p, "reduced", False, True, 5, "pd")
+    r = step_run(p, FRICTION_OBSERVER, False, True, 5, "pd")
     simulated = r.step_deg - r.steady_state("hub")
-    band = friction_dead_band_deg(p, FRICTION_NM, observer_for(p, "reduced"), "pd")
-    hint = ("45 − step_run(p, 'reduced', False, True, 5, 'pd').steady_state('hub'), or the "
-            "stick band friction_dead_band_deg(p, FRICTION_NM, observer_for(p, 'reduced')).")
-    res = check_number("Exercise 8.5", error_deg, simulated, unit="deg", rtol=0.02, hint=hint)
-    if res.ok is False and near(error_deg, band, 0.02):
+    band = friction_dead_band_deg(p, FRICTION_NM, observer_for(p, FRICTION_OBSERVER), "pd")
+    hint = ("45 − step_run(p, 'place', False, True, 5, 'pd').steady_state('hub'), or the stick "
+            "band friction_dead_band_deg(p, FRICTION_NM, observer_for(p, 'place')).")
+    res = check_number("Exercise 8.5", error_deg, simulated, unit="deg", rtol=0.01, hint=hint)
+    if res.ok is False and near(error_deg, band, 0.01):
         return CheckResult(res.exercise, True, f"{float(error_deg):.4g}° is the stick band's "
                            f"half-width; the simulated hub stops {simulated:.4g}° short — at "
                            "its edge.")
     if res.ok is False:
-        ideal = friction_dead_band_deg(p, FRICTION_NM, None, "pd")
-        if near(error_deg, ideal, 0.05):
-            return CheckResult(res.exercise, False, "that is the ideal observer's band: the "
-                               "reduced-order observer's is wider (§8.6).", hint)
-        if near(error_deg, -simulated, 0.02):
+        others = [("ideal", "that is the ideal observer's: an observer that knows no friction "
+                            "widens the band"),
+                  ("reduced", "that is the reduced-order observer's of §8.6; the exercise "
+                              "asks for the pole-placement observer's")]
+        for obs, meaning in others:
+            sim = r.step_deg - step_run(p, obs, False, True, 5, "pd").steady_state("hub")
+            edge = friction_dead_band_deg(p, FRICTION_NM, observer_for(p, obs), "pd")
+            if near(error_deg, sim, 0.02) or near(error_deg, edge, 0.02):
+                return CheckResult(res.exercise, False, meaning + ".", hint)
+        if near(error_deg, -simulated, 0.01):
             return CheckResult(res.exercise, False, "the sign is flipped: the hub stops "
                                "short of 45°, so 45° − final angle is positive.", hint)
     return res
