@@ -49,7 +49,8 @@ from .plant import plant
 
 __all__ = ["DESIGNS", "SCALINGS", "EXTRA_MODE_RULE", "THESIS_DESIGN_FLEX", "THESIS_PLANT_FLEX",
            "SPRWeights", "ModalForm", "SPRDesign", "table4_3_weights", "alpha0_inferred",
-           "infer_alpha0", "thesis_pd_system", "modal_form", "coupled_spr", "decoupled_spr",
+           "infer_alpha0", "ALPHA0_QUANTITIES", "alpha0_rounding_range",
+           "overdamping_factor", "thesis_pd_system", "modal_form", "coupled_spr", "decoupled_spr",
            "spr_design", "thesis_spr_design", "spr_output", "spr_closed_loop", "feedback_gains",
            "spr_pr_test", "spr_output_zeros", "ModeSummary", "closed_loop_modes",
            "mode_summary"]
@@ -580,30 +581,162 @@ def mode_summary(sys_or_A, n_flex: int | None = None) -> ModeSummary:
 
 # --- the one inference --------------------------------------------------------------------
 
+#: What :func:`infer_alpha0` can match: Table 4.2's PD + SPR damping ratio of a flexible mode
+#: (column ``zeta_spr``) or time constant of any mode (``tau_spr_s``; mode 0's slowest pole).
+ALPHA0_QUANTITIES = {"damping_ratio": "zeta_spr", "time_constant_s": "tau_spr_s"}
+
+
 def infer_alpha0(params: Testbed | None = None, mode: int = 2,
-                 target: float | None = None) -> float:
+                 target: float | None = None, *, quantity: str = "damping_ratio") -> float:
     r"""α_0 from one published number: Table 4.2's PD + SPR damping ratio of ``mode`` (2).
 
     With the coupled design of Table 4.3's relative weights on the four-mode design model
     around Σ_pd (Table 4.1, five flexible modes), the damping ratio of mode 2 rises with α_0
     from its PD value 0.066 (α_0 → 0); the α_0 giving the printed 0.133 is found by root
     finding. Mode 2's damping is the most informative of Table 4.2's SPR column: the SPR loop
-    moves it most (×2) and it is printed to three digits, so its rounding (±0.0005) fixes
-    α_0 to ±0.8 %; mode 3's 0.029 would fix it to ±3 %, mode 0's 0.40 s to ±25 %. This is the
-    one value recorded in ``data/hughes1992.toml``; everything else is a prediction.
+    moves it most (×2) and it is printed to three digits, so its rounding fixes α_0 most
+    tightly (:func:`alpha0_rounding_range` gives the band for any candidate number). This is
+    the one value recorded in ``data/hughes1992.toml``; everything else is a prediction.
 
-    ``mode`` and ``target`` (a damping ratio; default Table 4.2's printed one) let a chapter
-    show what another choice would have given.
+    Parameters
+    ----------
+    params : Testbed, optional
+        The thesis testbed (default ``hughes1992``).
+    mode : int
+        Table 4.2's mode whose PD + SPR number is matched (default 2).
+    target : float, optional
+        The value to match (damping ratio, or time constant in s); default Table 4.2's
+        printed one.
+    quantity : {"damping_ratio", "time_constant_s"}, keyword-only
+        Which of Table 4.2's columns (:data:`ALPHA0_QUANTITIES`); mode 0 has only a time
+        constant.
+
+    Returns
+    -------
+    float
+        α_0 in controller units.
+
+    Raises
+    ------
+    ValueError
+        For an unknown quantity, a mode the quantity does not exist for, or a target that no
+        α_0 in 10⁻³ … 10 reaches.
     """
+    if quantity not in ALPHA0_QUANTITIES:
+        raise ValueError(f"quantity = {quantity!r}: choose one of {tuple(ALPHA0_QUANTITIES)}")
+    if quantity == "damping_ratio" and mode == 0:
+        raise ValueError("mode = 0 has no damping ratio in Table 4.2 (two real poles): use "
+                         "quantity='time_constant_s'")
     p = testbed("hughes1992") if params is None else params
     if target is None:
-        target = published.load("hughes1992_table4_2").value("mode", mode, "zeta_spr")
+        target = published.load("hughes1992_table4_2").value("mode", mode,
+                                                            ALPHA0_QUANTITIES[quantity])
     sys_pd = thesis_pd_system(p)
     rel = table4_3_weights("coupled", THESIS_DESIGN_FLEX, alpha0=1.0)
 
     def excess(log_a0: float) -> float:
-        d = coupled_spr(sys_pd, rel.scaled(10.0 ** log_a0))
-        return mode_summary(spr_closed_loop(d).A, sys_pd.nstates // 2 - 1
-                            ).damping_ratio[mode] - target
+        s = mode_summary(spr_closed_loop(coupled_spr(sys_pd, rel.scaled(10.0 ** log_a0))).A,
+                         sys_pd.nstates // 2 - 1)
+        return getattr(s, quantity)[mode] - target
 
-    return float(10.0 ** brentq(excess, -3.0, 0.0, xtol=1e-10))
+    lo, hi = -3.0, 1.0
+    if quantity == "damping_ratio":
+        hi = 0.0                     # as recorded; ζ_3 peaks and falls again at large α_0
+    if excess(lo) * excess(hi) > 0:
+        unit = " s" if quantity == "time_constant_s" else ""
+        raise ValueError(f"target = {target:g}{unit} ({quantity} of mode {mode}): no alpha_0 "
+                         f"from {10 ** lo:g} to {10 ** hi:g} gives it")
+    return float(10.0 ** brentq(excess, lo, hi, xtol=1e-10))
+
+
+def alpha0_rounding_range(params: Testbed | None = None, mode: int = 2, *,
+                          quantity: str = "damping_ratio") -> tuple[float, float]:
+    """The α_0 allowed by the printed rounding of one Table 4.2 PD + SPR number.
+
+    The printed value ± half a unit of its last digit (:func:`beamlab.published.half_unit`)
+    is matched as in :func:`infer_alpha0`; the more digits a number has and the more the SPR
+    loop moves it, the tighter the band.
+
+    Parameters
+    ----------
+    params : Testbed, optional
+    mode : int
+    quantity : {"damping_ratio", "time_constant_s"}, keyword-only
+
+    Returns
+    -------
+    (float, float)
+        The smallest and largest α_0 (controller units).
+
+    Raises
+    ------
+    ValueError
+        As :func:`infer_alpha0`.
+    """
+    if quantity not in ALPHA0_QUANTITIES:
+        raise ValueError(f"quantity = {quantity!r}: choose one of {tuple(ALPHA0_QUANTITIES)}")
+    printed = published.load("hughes1992_table4_2").text("mode", mode,
+                                                         ALPHA0_QUANTITIES[quantity])
+    h = published.half_unit(printed)
+    ends = [infer_alpha0(params, mode, float(printed) + s * h, quantity=quantity)
+            for s in (-1, 1)]
+    return min(ends), max(ends)
+
+
+def overdamping_factor(sys_pd: ct.StateSpace, weights: SPRWeights, index: int,
+                       design: str = "coupled", *, scaling: str = "eig",
+                       factor_max: float = 100.0, rtol: float = 1e-4) -> float | None:
+    """The smallest factor on the weight α_index at which a flexible mode becomes overdamped.
+
+    Scales ``weights.alpha[index]`` alone (the others fixed) and bisects, on a log scale,
+    between 1 and ``factor_max`` for the first factor at which the closed loop of
+    :func:`spr_design` has a mode whose pole pair has turned into two real poles
+    (:attr:`ModeSummary.missing`).
+
+    Parameters
+    ----------
+    sys_pd : control.StateSpace
+        Σ_pd (eqs 4.28–4.29).
+    weights : SPRWeights
+        The weights at factor 1 (e.g. :func:`table4_3_weights`).
+    index : int
+        The mode whose weight is scaled.
+    design : {"coupled", "decoupled"}
+    scaling : str, keyword-only
+        The decoupled design's column scaling (:func:`modal_form`).
+    factor_max : float, keyword-only
+        The largest factor tried.
+    rtol : float, keyword-only
+        Relative accuracy of the factor.
+
+    Returns
+    -------
+    float or None
+        The factor, or None if no mode is overdamped up to ``factor_max``.
+
+    Raises
+    ------
+    ValueError
+        If a mode is already overdamped at factor 1, or for a bad index or factor_max.
+    """
+    alpha = np.asarray(weights.alpha, dtype=float)
+    if not (isinstance(index, (int, np.integer)) and 0 <= index < alpha.size):
+        raise ValueError(f"index = {index!r}: a mode of the weights, 0 to {alpha.size - 1}")
+    if not factor_max > 1:
+        raise ValueError(f"factor_max = {factor_max!r}: must be larger than 1")
+
+    def overdamped(factor: float) -> bool:
+        a = alpha.copy()
+        a[index] *= factor
+        d = spr_design(sys_pd, SPRWeights(a), design, scaling=scaling)
+        return bool(mode_summary(spr_closed_loop(d)).missing)
+
+    if overdamped(1.0):
+        raise ValueError("a mode is already overdamped with the weights as given (factor 1)")
+    if not overdamped(factor_max):
+        return None
+    lo, hi = 0.0, float(np.log(factor_max))
+    while hi - lo > rtol:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if overdamped(float(np.exp(mid))) else (mid, hi)
+    return float(np.exp(hi))

@@ -22,12 +22,14 @@ def explorer():
 # --- exercises ----------------------------------------------------------------------------
 
 def test_check_alpha0_against_an_independent_root_find():
+    """Exercise 6.1 matches mode 0's printed τ0 = 0.40 s (not the recorded ζ2 inference)."""
     sys_pd = spr.thesis_pd_system()
     unit = spr.table4_3_weights("coupled", alpha0=1.0)
+    tau0 = published.load("hughes1992_table4_2").value("mode", 0, "tau_spr_s")
 
     def excess(log_a):
         d = spr.coupled_spr(sys_pd, unit.scaled(10 ** log_a))
-        return spr.mode_summary(spr.spr_closed_loop(d)).damping_ratio[2] - 0.133
+        return spr.mode_summary(spr.spr_closed_loop(d)).time_constant_s[0] - tau0
 
     a0 = 10 ** brentq(excess, -3, 0)
     assert ch06.check_alpha0(a0).ok is True
@@ -35,6 +37,10 @@ def test_check_alpha0_against_an_independent_root_find():
     slip = ch06.check_alpha0(a0 / 20)
     assert slip.ok is False and "relative" in slip.message
     assert ch06.check_alpha0(2 * a0).ok is False
+    recorded = ch06.check_alpha0(spr.alpha0_inferred())
+    assert recorded.ok is False and "0.133" in recorded.message
+    # the two inferences differ by far more than the check's tolerance
+    assert abs(a0 / spr.alpha0_inferred() - 1) > 0.1
 
 
 def test_check_coupled_row_and_its_slips():
@@ -66,12 +72,16 @@ def test_check_mode3_doubling_computes_the_closed_loop():
 
 
 def test_check_spillover_phase():
-    d = spr.thesis_spr_design("coupled")
+    """Exercise 6.4 asks for the decoupled row on the full Σ_pd; §6.5 printed the coupled one."""
+    d = spr.thesis_spr_design("decoupled")
     low = spr.spr_pr_test(d, "full").phase_min_deg
     assert low < -90
     assert ch06.check_spillover_phase(low).ok is True
     ideal = ch06.check_spillover_phase(spr.spr_pr_test(d, "design").phase_min_deg)
     assert ideal.ok is False and "design model" in ideal.message
+    coupled = spr.spr_pr_test(spr.thesis_spr_design("coupled"), "full").phase_min_deg
+    assert abs(coupled - low) > 1.0                  # not the number §6.5 prints
+    assert "coupled row" in ch06.check_spillover_phase(coupled).message
     assert "radians" in ch06.check_spillover_phase(np.radians(low)).message
 
 
@@ -180,7 +190,7 @@ def test_checks_explain_the_expected_mistakes():
     """α_0 divided by 20 and the design model's phase are recognised and explained."""
     from beamlab import spr
     from beamlab.exercises import ch06
-    e = spr.infer_alpha0()
+    e = spr.infer_alpha0(mode=0, quantity="time_constant_s")
     assert "divided by" in ch06.check_alpha0(e / 20).message
-    ideal = spr.spr_pr_test(spr.thesis_spr_design("coupled"), "design").phase_min_deg
+    ideal = spr.spr_pr_test(spr.thesis_spr_design("decoupled"), "design").phase_min_deg
     assert "design model's phase" in ch06.check_spillover_phase(ideal + 0.3).message

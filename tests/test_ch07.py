@@ -90,10 +90,13 @@ def test_invalid_design_is_status_not_traceback(explorer):
 
 
 def test_checks():
-    n = make_observer(P, "reduced", 0.5).A_ro.shape[0]
+    # Exercise 7.1 asks for k1 = 5; the chapter's k1 = 3 observer (6 states) is printed above it
+    n3 = make_observer(P, "reduced", 0.5).A_ro.shape[0]
+    n = n3 + 2 * (ch07.REDUCED_ORDER_K1 - K1)        # two states more per modelled mode
     assert ch07.check_reduced_order_states(n).ok is True
-    r = ch07.check_reduced_order_states(2 * (K1 + 1))
+    r = ch07.check_reduced_order_states(2 * (ch07.REDUCED_ORDER_K1 + 1))
     assert r.ok is False and "full-order" in r.message
+    assert "k₁ = 3" in ch07.check_reduced_order_states(n3).message
     assert ch07.check_reduced_order_states(...).ok is None
 
     d = observer_view_data(P, "place", 2.0, k2=2).distortion
@@ -107,12 +110,21 @@ def test_checks():
     assert ch07.check_spillover_speed(first / 1.1).ok is False
     assert ch07.check_spillover_speed(...).ok is None
 
-    dist = {k: observer_view_data(P, k, sp, 1e-4, k2=2).distortion
-            for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5))}
-    best = min(dist, key=dist.get)
-    assert ch07.check_best_observer(best).ok is True
-    assert ch07.check_best_observer("lqe" if best != "lqe" else "place").ok is False
-    assert ch07.check_best_observer("kalman").ok is False
+    # Exercise 7.4: with k2 = 3 exactly one stated design is unstable; with k2 = 2 none is
+    k2 = ch07.UNSTABLE_K2
+    stable = {k: observer_view_data(P, k, sp, 1e-4, k2=k2).stable
+              for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5))}
+    assert all(observer_view_data(P, k, sp, 1e-4, k2=2).stable
+               for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5)))
+    unstable = [k for k, ok in stable.items() if not ok]
+    assert len(unstable) == 1
+    right = ch07.check_unstable_observer(unstable[0])
+    assert right.ok is True and "Re s = +" in right.message
+    other = next(k for k in stable if stable[k])
+    wrong = ch07.check_unstable_observer(other)
+    assert wrong.ok is False and "stays stable" in wrong.message
+    assert ch07.check_unstable_observer("kalman").ok is False
+    assert ch07.check_unstable_observer(...).ok is None
 
 
 @pytest.mark.parametrize("kind,speed", [("place", 1.5), ("lqe", 1.0), ("reduced", 0.5),

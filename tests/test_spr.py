@@ -321,3 +321,57 @@ def test_design_model_larger_than_the_plant_is_refused():
         spr.modal_form(small.A, "unit")
     with pytest.raises(ValueError, match="model"):
         spr.spr_output(spr.thesis_spr_design(), "half")
+
+
+# --- the inference and its alternatives (chapter 6, §6.3 and Exercise 6.1) ------------------
+
+def test_alpha0_from_the_time_constant_matches_tau0_and_differs_from_the_recorded_one():
+    a_tau = spr.infer_alpha0(mode=0, quantity="time_constant_s")
+    d = spr.coupled_spr(spr.thesis_pd_system(), spr.table4_3_weights("coupled", alpha0=a_tau))
+    tau0 = spr.mode_summary(spr.spr_closed_loop(d)).time_constant_s[0]
+    assert tau0 == pytest.approx(published.load("hughes1992_table4_2").value(
+        "mode", 0, "tau_spr_s"), rel=1e-8)
+    assert a_tau > 1.1 * spr.alpha0_inferred()        # mode 0 asks for a larger alpha_0
+
+
+def test_alpha0_rounding_ranges_bracket_their_inference_and_order_by_information():
+    width = {}
+    for mode, q in ((2, "damping_ratio"), (3, "damping_ratio"), (0, "time_constant_s")):
+        lo, hi = spr.alpha0_rounding_range(mode=mode, quantity=q)
+        assert lo < spr.infer_alpha0(mode=mode, quantity=q) < hi
+        width[mode] = hi / lo - 1
+    assert spr.alpha0_rounding_range() == pytest.approx(
+        (spr.infer_alpha0(target=0.1325), spr.infer_alpha0(target=0.1335)), rel=1e-9)
+    assert width[2] < width[3] < width[0]             # zeta_2 fixes alpha_0 most tightly
+
+
+def test_alpha0_inference_refuses_bad_requests():
+    with pytest.raises(ValueError, match="quantity"):
+        spr.infer_alpha0(quantity="frequency")
+    with pytest.raises(ValueError, match="mode = 0"):
+        spr.infer_alpha0(mode=0)
+    with pytest.raises(ValueError, match="target = 0.9"):
+        spr.infer_alpha0(target=0.9)
+    with pytest.raises(ValueError, match="quantity"):
+        spr.alpha0_rounding_range(quantity="zeta")
+
+
+def test_overdamping_factor_is_where_mode_1_leaves_the_summary():
+    sys_pd = spr.thesis_pd_system()
+    w = spr.table4_3_weights("decoupled")
+    f = spr.overdamping_factor(sys_pd, w, 1, "decoupled")
+    assert 1 < f < 10
+
+    def missing(factor):
+        a = np.array(w.alpha)
+        a[1] *= factor
+        d = spr.decoupled_spr(sys_pd, spr.SPRWeights(a))
+        return spr.mode_summary(spr.spr_closed_loop(d)).missing
+
+    assert missing(f * 1.001) == (1,) and missing(f / 1.001) == ()
+    assert spr.overdamping_factor(sys_pd, spr.table4_3_weights("coupled"), 3) is None
+    with pytest.raises(ValueError, match="index"):
+        spr.overdamping_factor(sys_pd, w, 4, "decoupled")
+    overdamped = spr.SPRWeights(np.array(w.alpha) * [1, 3, 1, 1])    # α1 × 3 > the limit
+    with pytest.raises(ValueError, match="already overdamped"):
+        spr.overdamping_factor(sys_pd, overdamped, 1, "decoupled")

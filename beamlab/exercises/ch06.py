@@ -13,16 +13,21 @@ __all__ = ["check_alpha0", "check_coupled_row", "check_mode3_doubling",
 
 
 def check_alpha0(alpha0) -> CheckResult:
-    """Exercise 6.1: α_0 that gives mode 2 the damping ratio 0.133 of Table 4.2."""
-    expected = spr.infer_alpha0()
+    """Exercise 6.1: α_0 for which the coupled design (Table 4.3's relative weights) gives
+    mode 0 Table 4.2's PD + SPR time constant, 0.40 s (its slowest real pole)."""
+    expected = spr.infer_alpha0(mode=0, quantity="time_constant_s")
+    recorded = spr.infer_alpha0()
     return check_number("Exercise 6.1", alpha0, expected, rtol=2e-3,
                         hint="scale spr.table4_3_weights('coupled', alpha0=1.0) by a trial "
                              "alpha_0 (.scaled(a)), design with spr.coupled_spr(sys_pd, w), "
-                             "read mode 2's damping from "
-                             "spr.mode_summary(spr.spr_closed_loop(d)) and let "
-                             "scipy.optimize.brentq find where it equals 0.133 (search "
+                             "read mode 0's time constant from "
+                             "spr.mode_summary(spr.spr_closed_loop(d)).time_constant_s[0] and "
+                             "let scipy.optimize.brentq find where it equals 0.40 s (search "
                              "log10(alpha_0) between -3 and 0).",
-                        mistakes=[(expected / 20, "looks like α_0 divided by α_1/α_0 = 20: the "
+                        mistakes=[(recorded, "that is the α_0 recorded from mode 2's damping "
+                                             "ratio 0.133 (§6.3); this exercise matches mode "
+                                             "0's time constant 0.40 s instead.", 2e-3),
+                                  (expected / 20, "looks like α_0 divided by α_1/α_0 = 20: the "
                                                   "weights of Table 4.3 are relative to α_0, "
                                                   "which multiplies all of them.", 0.02)])
 
@@ -114,17 +119,27 @@ def check_mode3_doubling(weights) -> CheckResult:
 
 
 def check_spillover_phase(phase_deg) -> CheckResult:
-    """Exercise 6.4: the lowest phase [deg] of r → C_spr x for the thesis's coupled row on the
-    five-mode Σ_pd (modes 4–5 outside the design model)."""
-    d = spr.thesis_spr_design("coupled")
+    """Exercise 6.4: the lowest phase [deg] of r → C_sprd x for the thesis's decoupled row
+    (Table 4.3, unit-length eigenvectors, ``scaling="eig"``) on the five-mode Σ_pd (modes 4–5
+    outside the design model)."""
+    d = spr.thesis_spr_design("decoupled")
     expected = spr.spr_pr_test(d, "full").phase_min_deg
     ideal = spr.spr_pr_test(d, "design").phase_min_deg
+    coupled = spr.spr_pr_test(spr.thesis_spr_design("coupled"), "full").phase_min_deg
+    own = spr.spr_pr_test(spr.thesis_spr_design("decoupled", scaling="own_mode"),
+                          "full").phase_min_deg
     return check_number("Exercise 6.4", phase_deg, expected, unit="deg", atol=0.5,
-                        hint="spr.spr_pr_test(spr.thesis_spr_design('coupled'), 'full') "
+                        hint="spr.spr_pr_test(spr.thesis_spr_design('decoupled'), 'full') "
                              "evaluates the output on the whole Σ_pd (its phase_min_deg), or "
                              "use control.frequency_response of spr.spr_output(d, 'full') on "
                              "a fine grid around 35 Hz.",
                         mistakes=[(ideal, "the design model's phase, which stays within ±90° "
                                           "by construction; the exercise asks for the "
                                           "five-mode Σ_pd (model='full').",
-                                   0.5 / max(abs(ideal), 1e-9))])
+                                   0.5 / max(abs(ideal), 1e-9)),
+                                  (coupled, "that is the coupled row of §6.5; the exercise "
+                                            "asks for the decoupled one.",
+                                   0.5 / max(abs(coupled), 1e-9)),
+                                  (own, "that is the decoupled row with scaling='own_mode'; "
+                                        "the thesis's design (and the default) is 'eig'.",
+                                   0.2 / max(abs(own), 1e-9))])   # 0.6° from the answer

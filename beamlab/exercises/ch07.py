@@ -12,23 +12,32 @@ from ..spr import mode_summary, spr_closed_loop, thesis_pd_system, thesis_spr_de
 from . import CheckResult, check_choice, check_number, near, not_done, pending
 
 __all__ = ["check_reduced_order_states", "check_place_distortion", "check_spillover_speed",
-           "check_best_observer", "check_fom_frequency", "check_zeta4_with_observer"]
+           "check_unstable_observer", "check_fom_frequency", "check_zeta4_with_observer"]
 
 
 def _thesis():
     return testbed("hughes1992")
 
 
+#: Exercise 7.1's design model: all five flexible modes of chapter 6's plant modelled.
+REDUCED_ORDER_K1 = 5
+
+
 def check_reduced_order_states(n_states) -> CheckResult:
-    """Exercise 7.1: how many states the reduced-order observer of eqs 4.67–4.70 has (k_1 = 3)."""
-    full = 2 * (K1 + 1)
+    """Exercise 7.1: how many states the reduced-order observer of eqs 4.67–4.70 has for a
+    design model with k_1 = :data:`REDUCED_ORDER_K1` flexible modes and the two sensors."""
+    full = 2 * (REDUCED_ORDER_K1 + 1)
     expected = full - len(SENSORS)
+    chapter = 2 * (K1 + 1) - len(SENSORS)
     return check_number("Exercise 7.1", n_states, expected, rtol=0, atol=0.01,
                         hint="the design model has 2(k₁ + 1) states; each independent sensor "
                              "gives one of them (a combination) directly, eq. 4.68.",
                         mistakes=[(full, "the full-order observer's count: the reduced-order "
                                          "one does not re-estimate what the sensors measure.",
-                                   1e-4)])
+                                   1e-4),
+                                  (chapter, f"that is the count for the chapter's k₁ = {K1}; "
+                                            f"the exercise models k₁ = {REDUCED_ORDER_K1} "
+                                            "flexible modes.", 1e-4)])
 
 
 def check_place_distortion(distortion) -> CheckResult:
@@ -94,21 +103,36 @@ def _is_small(answer, bound: float) -> bool:
         return False
 
 
-def check_best_observer(kind) -> CheckResult:
-    """Exercise 7.4: which observer, at the chapter's designs, distorts least (stable, k_2 = 2)."""
+#: Exercise 7.4's true plant: one more unmodelled mode than the chapter's k_2 = 2.
+UNSTABLE_K2 = 3
+
+
+def check_unstable_observer(kind) -> CheckResult:
+    """Exercise 7.4: which of the stated designs (place 1.5×, LQE 10⁻⁴, reduced order 0.5×)
+    no longer gives a stable loop when the true plant has k_2 = :data:`UNSTABLE_K2`
+    unmodelled modes (mode 6 added)."""
     p = _thesis()
-    designs = {"place": observer_view_data(p, "place", 1.5, k2=2),
-               "lqe": observer_view_data(p, "lqe", noise_ratio=1e-4, k2=2),
-               "reduced": observer_view_data(p, "reduced", 0.5, k2=2)}
-    stable = {k: v.distortion for k, v in designs.items() if v.stable}
-    expected = min(stable, key=stable.get)
-    res = check_choice("Exercise 7.4", kind, expected, options=tuple(designs),
-                       hint="compare .distortion of the three stable designs of the table "
-                            "(place 1.5×, LQE ratio 1e-4, reduced order 0.5×) with k2=2.")
+    designs = {"place": observer_view_data(p, "place", 1.5, k2=UNSTABLE_K2),
+               "lqe": observer_view_data(p, "lqe", noise_ratio=1e-4, k2=UNSTABLE_K2),
+               "reduced": observer_view_data(p, "reduced", 0.5, k2=UNSTABLE_K2)}
+    unstable = [k for k, v in designs.items() if not v.stable]
+    if len(unstable) != 1:
+        raise RuntimeError(f"Exercise 7.4 expects exactly one unstable design with "
+                           f"k2 = {UNSTABLE_K2}, the model gives {unstable}")
+    expected = unstable[0]
+    hint = (f"observer_view_data(p, kind, speed, noise_ratio, k2={UNSTABLE_K2}).stable for "
+            "the three stated designs (place 1.5×, LQE ratio 1e-4, reduced order 0.5×).")
+    res = check_choice("Exercise 7.4", kind, expected, options=tuple(designs), hint=hint)
+    if res.ok is True:
+        v = designs[expected]
+        return CheckResult(res.exercise, True, f"{kind!r} is right: with k₂ = {UNSTABLE_K2} "
+                           f"its loop's rightmost pole has Re s = "
+                           f"{v.max_closed_loop_real:+.3f} rad/s.")
     if res.ok is False and kind in designs:
-        return CheckResult(res.exercise, False, f"{kind!r} distorts "
-                           f"{100 * designs[kind].distortion:.0f} %; another distorts less.",
-                           res.hint)
+        v = designs[kind]
+        return CheckResult(res.exercise, False, f"{kind!r} stays stable with k₂ = "
+                           f"{UNSTABLE_K2} (rightmost pole Re s = "
+                           f"{v.max_closed_loop_real:+.3f} rad/s); another does not.", hint)
     return res
 
 
