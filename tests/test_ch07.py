@@ -117,7 +117,13 @@ def test_checks():
     assert all(observer_view_data(P, k, sp, 1e-4, k2=2).stable
                for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5)))
     unstable = [k for k, ok in stable.items() if not ok]
-    assert len(unstable) == 1
+    assert unstable == ["lqe"]
+    # the crossing pole is mode 6's, the mode the solution names
+    s3 = design_setup(P, k2)
+    loop = beamlab.observers.observer_closed_loop(s3["full"], K1, make_observer(P, "lqe"),
+                                                  s3["K"], s3["C_spr"])
+    poles = beamlab.observers.unmodelled_mode_poles(loop.A, (4, 5, 6))
+    assert poles[6].real > 0 and poles[4].real < 0 and poles[5].real < 0
     right = ch07.check_unstable_observer(unstable[0])
     assert right.ok is True and "Re s = +" in right.message
     other = next(k for k in stable if stable[k])
