@@ -156,6 +156,9 @@ def test_fom_frequency_check():
     f = FREQ_HZ[np.argmin(r.actual.real)]
     assert f == pytest.approx(P.measured_freq_hz[3], rel=0.03)      # mode 4, 35.4 Hz
     assert ch07.check_fom_frequency(f).ok is True
+    # the question asks for the grid point: mode 4's printed 35.4 Hz (above the exercise) is close
+    printed = ch07.check_fom_frequency(P.measured_freq_hz[3])
+    assert printed.ok is False and "grid point" in printed.message
     assert "rad/s" in ch07.check_fom_frequency(2 * np.pi * f).message
     band = (FREQ_HZ >= 0.5) & (FREQ_HZ <= 20)
     assert "inside 0.5–20 Hz" in ch07.check_fom_frequency(
@@ -170,7 +173,8 @@ def test_zeta4_with_observer_check():
     from beamlab.observers import evaluate_design
     z = evaluate_design(P, "reduced", 0.5).spr_mode("damping", 4)
     assert ch07.check_zeta4_with_observer(z).ok is True
-    assert ch07.check_zeta4_with_observer(z * 1.005).ok is True
+    assert ch07.check_zeta4_with_observer(z * 1.003).ok is True
+    assert ch07.check_zeta4_with_observer(z * 1.008).ok is False     # not to 0.5 %
     ideal = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design())).damping_ratio[4]
     assert "ideal-state" in ch07.check_zeta4_with_observer(ideal).message
     assert "percentage" in ch07.check_zeta4_with_observer(100 * z).message

@@ -137,9 +137,13 @@ def check_unstable_observer(kind) -> CheckResult:
 
 
 def check_fom_frequency(freq_hz) -> CheckResult:
-    """Exercise 7.5: the frequency [Hz] at which the stated pole-placement observer (1.5×,
-    k₂ = 2) reaches the infimum of Re T(jω) of eq. 4.66, on the chapter's grid FREQ_HZ
-    (whose points are 2.3 % apart: 3 % accepted)."""
+    """Exercise 7.5: the point of the chapter's grid FREQ_HZ [Hz] at which the stated
+    pole-placement observer (1.5×, k₂ = 2) reaches the infimum of Re T(jω) of eq. 4.66.
+
+    The grid point is asked for, so 0.1 % is accepted (the points are 2.3 % apart); an answer
+    within 3 % (a finer grid, or mode 4's printed frequency) is told it is close but not the
+    grid point.
+    """
     p = _thesis()
     s = design_setup(p, 2)
     r = synthesized_output_tf(s["full"], K1, thesis_observer(p, "place", 1.5), s["K"],
@@ -148,23 +152,27 @@ def check_fom_frequency(freq_hz) -> CheckResult:
     lo, hi = DISTORTION_BAND_HZ
     band = (FREQ_HZ >= lo) & (FREQ_HZ <= hi)
     in_band = float(FREQ_HZ[band][np.argmin(r.actual.real[band])])
-    return check_number("Exercise 7.5", freq_hz, expected, unit="Hz", rtol=0.03,
-                        hint="synthesized_output_tf(...) on 2π·FREQ_HZ with "
-                             "thesis_observer(p, 'place', 1.5); FREQ_HZ at the argmin of "
-                             ".actual.real.",
-                        mistakes=[(in_band, "that is the lowest Re T inside 0.5–20 Hz; eq. "
-                                            "4.66 takes the infimum over all frequencies.",
-                                   0.03)])
+    res = check_number("Exercise 7.5", freq_hz, expected, unit="Hz", rtol=1e-3,
+                       hint="synthesized_output_tf(...) on 2π·FREQ_HZ with "
+                            "thesis_observer(p, 'place', 1.5); FREQ_HZ at the argmin of "
+                            ".actual.real.",
+                       mistakes=[(in_band, "that is the lowest Re T inside 0.5–20 Hz; eq. "
+                                           "4.66 takes the infimum over all frequencies.",
+                                  1e-3)])
+    if res.ok is False and near(freq_hz, expected, 0.03):
+        return CheckResult(res.exercise, False, "close (within 3 %), but not the grid point: "
+                           "give the element of FREQ_HZ at which Re T is lowest.", res.hint)
+    return res
 
 
 def check_zeta4_with_observer(zeta4) -> CheckResult:
     """Exercise 7.6: ζ₄ of PD + SPR closed on the stated reduced-order observer's estimate
-    (0.5×, k₂ = 2), to 1 %."""
+    (0.5×, k₂ = 2), to 0.5 % (the reduced-order range printed in §7.6 ends within 1 %)."""
     d = evaluate_design(_thesis(), "reduced", 0.5)
     expected = d.spr_mode("damping", 4)
     ideal = mode_summary(spr_closed_loop(thesis_spr_design("coupled"))).damping_ratio[4]
     pd = mode_summary(thesis_pd_system()).damping_ratio[4]
-    return check_number("Exercise 7.6", zeta4, expected, rtol=1e-2,
+    return check_number("Exercise 7.6", zeta4, expected, rtol=5e-3,
                         hint="evaluate_design(p, 'reduced', 0.5).spr_mode('damping', 4); or "
                              "build observer_closed_loop(s['full'], 3, o, s['K'] + s['C_spr'], "
                              "s['C_spr']) and take mode 4's pole (unmodelled_mode_poles).",
