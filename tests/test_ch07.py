@@ -90,10 +90,13 @@ def test_invalid_design_is_status_not_traceback(explorer):
 
 
 def test_checks():
-    n = make_observer(P, "reduced", 0.5).A_ro.shape[0]
+    # Exercise 7.1 asks for k1 = 5; the chapter's k1 = 3 observer (6 states) is printed above it
+    n3 = make_observer(P, "reduced", 0.5).A_ro.shape[0]
+    n = n3 + 2 * (ch07.REDUCED_ORDER_K1 - K1)        # two states more per modelled mode
     assert ch07.check_reduced_order_states(n).ok is True
-    r = ch07.check_reduced_order_states(2 * (K1 + 1))
+    r = ch07.check_reduced_order_states(2 * (ch07.REDUCED_ORDER_K1 + 1))
     assert r.ok is False and "full-order" in r.message
+    assert "k₁ = 3" in ch07.check_reduced_order_states(n3).message
     assert ch07.check_reduced_order_states(...).ok is None
 
     d = observer_view_data(P, "place", 2.0, k2=2).distortion
@@ -107,12 +110,27 @@ def test_checks():
     assert ch07.check_spillover_speed(first / 1.1).ok is False
     assert ch07.check_spillover_speed(...).ok is None
 
-    dist = {k: observer_view_data(P, k, sp, 1e-4, k2=2).distortion
-            for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5))}
-    best = min(dist, key=dist.get)
-    assert ch07.check_best_observer(best).ok is True
-    assert ch07.check_best_observer("lqe" if best != "lqe" else "place").ok is False
-    assert ch07.check_best_observer("kalman").ok is False
+    # Exercise 7.4: with k2 = 3 exactly one stated design is unstable; with k2 = 2 none is
+    k2 = ch07.UNSTABLE_K2
+    stable = {k: observer_view_data(P, k, sp, 1e-4, k2=k2).stable
+              for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5))}
+    assert all(observer_view_data(P, k, sp, 1e-4, k2=2).stable
+               for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5)))
+    unstable = [k for k, ok in stable.items() if not ok]
+    assert unstable == ["lqe"]
+    # the crossing pole is mode 6's, the mode the solution names
+    s3 = design_setup(P, k2)
+    loop = beamlab.observers.observer_closed_loop(s3["full"], K1, make_observer(P, "lqe"),
+                                                  s3["K"], s3["C_spr"])
+    poles = beamlab.observers.unmodelled_mode_poles(loop.A, (4, 5, 6))
+    assert poles[6].real > 0 and poles[4].real < 0 and poles[5].real < 0
+    right = ch07.check_unstable_observer(unstable[0])
+    assert right.ok is True and "Re s = +" in right.message
+    other = next(k for k in stable if stable[k])
+    wrong = ch07.check_unstable_observer(other)
+    assert wrong.ok is False and "stays stable" in wrong.message
+    assert ch07.check_unstable_observer("kalman").ok is False
+    assert ch07.check_unstable_observer(...).ok is None
 
 
 @pytest.mark.parametrize("kind,speed", [("place", 1.5), ("lqe", 1.0), ("reduced", 0.5),
@@ -138,6 +156,9 @@ def test_fom_frequency_check():
     f = FREQ_HZ[np.argmin(r.actual.real)]
     assert f == pytest.approx(P.measured_freq_hz[3], rel=0.03)      # mode 4, 35.4 Hz
     assert ch07.check_fom_frequency(f).ok is True
+    # the question asks for the grid point: mode 4's printed 35.4 Hz (above the exercise) is close
+    printed = ch07.check_fom_frequency(P.measured_freq_hz[3])
+    assert printed.ok is False and "grid point" in printed.message
     assert "rad/s" in ch07.check_fom_frequency(2 * np.pi * f).message
     band = (FREQ_HZ >= 0.5) & (FREQ_HZ <= 20)
     assert "inside 0.5–20 Hz" in ch07.check_fom_frequency(
@@ -152,7 +173,8 @@ def test_zeta4_with_observer_check():
     from beamlab.observers import evaluate_design
     z = evaluate_design(P, "reduced", 0.5).spr_mode("damping", 4)
     assert ch07.check_zeta4_with_observer(z).ok is True
-    assert ch07.check_zeta4_with_observer(z * 1.005).ok is True
+    assert ch07.check_zeta4_with_observer(z * 1.003).ok is True
+    assert ch07.check_zeta4_with_observer(z * 1.008).ok is False     # not to 0.5 %
     ideal = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design())).damping_ratio[4]
     assert "ideal-state" in ch07.check_zeta4_with_observer(ideal).message
     assert "percentage" in ch07.check_zeta4_with_observer(100 * z).message

@@ -12,23 +12,32 @@ from ..spr import mode_summary, spr_closed_loop, thesis_pd_system, thesis_spr_de
 from . import CheckResult, check_choice, check_number, near, not_done, pending
 
 __all__ = ["check_reduced_order_states", "check_place_distortion", "check_spillover_speed",
-           "check_best_observer", "check_fom_frequency", "check_zeta4_with_observer"]
+           "check_unstable_observer", "check_fom_frequency", "check_zeta4_with_observer"]
 
 
 def _thesis():
     return testbed("hughes1992")
 
 
+#: Exercise 7.1's design model: all five flexible modes of chapter 6's plant modelled.
+REDUCED_ORDER_K1 = 5
+
+
 def check_reduced_order_states(n_states) -> CheckResult:
-    """Exercise 7.1: how many states the reduced-order observer of eqs 4.67–4.70 has (k_1 = 3)."""
-    full = 2 * (K1 + 1)
+    """Exercise 7.1: how many states the reduced-order observer of eqs 4.67–4.70 has for a
+    design model with k_1 = :data:`REDUCED_ORDER_K1` flexible modes and the two sensors."""
+    full = 2 * (REDUCED_ORDER_K1 + 1)
     expected = full - len(SENSORS)
+    chapter = 2 * (K1 + 1) - len(SENSORS)
     return check_number("Exercise 7.1", n_states, expected, rtol=0, atol=0.01,
                         hint="the design model has 2(k₁ + 1) states; each independent sensor "
                              "gives one of them (a combination) directly, eq. 4.68.",
                         mistakes=[(full, "the full-order observer's count: the reduced-order "
                                          "one does not re-estimate what the sensors measure.",
-                                   1e-4)])
+                                   1e-4),
+                                  (chapter, f"that is the count for the chapter's k₁ = {K1}; "
+                                            f"the exercise models k₁ = {REDUCED_ORDER_K1} "
+                                            "flexible modes.", 1e-4)])
 
 
 def check_place_distortion(distortion) -> CheckResult:
@@ -94,28 +103,47 @@ def _is_small(answer, bound: float) -> bool:
         return False
 
 
-def check_best_observer(kind) -> CheckResult:
-    """Exercise 7.4: which observer, at the chapter's designs, distorts least (stable, k_2 = 2)."""
+#: Exercise 7.4's true plant: one more unmodelled mode than the chapter's k_2 = 2.
+UNSTABLE_K2 = 3
+
+
+def check_unstable_observer(kind) -> CheckResult:
+    """Exercise 7.4: which of the stated designs (place 1.5×, LQE 10⁻⁴, reduced order 0.5×)
+    no longer gives a stable loop when the true plant has k_2 = :data:`UNSTABLE_K2`
+    unmodelled modes (mode 6 added)."""
     p = _thesis()
-    designs = {"place": observer_view_data(p, "place", 1.5, k2=2),
-               "lqe": observer_view_data(p, "lqe", noise_ratio=1e-4, k2=2),
-               "reduced": observer_view_data(p, "reduced", 0.5, k2=2)}
-    stable = {k: v.distortion for k, v in designs.items() if v.stable}
-    expected = min(stable, key=stable.get)
-    res = check_choice("Exercise 7.4", kind, expected, options=tuple(designs),
-                       hint="compare .distortion of the three stable designs of the table "
-                            "(place 1.5×, LQE ratio 1e-4, reduced order 0.5×) with k2=2.")
+    designs = {"place": observer_view_data(p, "place", 1.5, k2=UNSTABLE_K2),
+               "lqe": observer_view_data(p, "lqe", noise_ratio=1e-4, k2=UNSTABLE_K2),
+               "reduced": observer_view_data(p, "reduced", 0.5, k2=UNSTABLE_K2)}
+    unstable = [k for k, v in designs.items() if not v.stable]
+    if len(unstable) != 1:
+        raise RuntimeError(f"Exercise 7.4 expects exactly one unstable design with "
+                           f"k2 = {UNSTABLE_K2}, the model gives {unstable}")
+    expected = unstable[0]
+    hint = (f"observer_view_data(p, kind, speed, noise_ratio, k2={UNSTABLE_K2}).stable for "
+            "the three stated designs (place 1.5×, LQE ratio 1e-4, reduced order 0.5×).")
+    res = check_choice("Exercise 7.4", kind, expected, options=tuple(designs), hint=hint)
+    if res.ok is True:
+        v = designs[expected]
+        return CheckResult(res.exercise, True, f"{kind!r} is right: with k₂ = {UNSTABLE_K2} "
+                           f"its loop's rightmost pole has Re s = "
+                           f"{v.max_closed_loop_real:+.3f} rad/s.")
     if res.ok is False and kind in designs:
-        return CheckResult(res.exercise, False, f"{kind!r} distorts "
-                           f"{100 * designs[kind].distortion:.0f} %; another distorts less.",
-                           res.hint)
+        v = designs[kind]
+        return CheckResult(res.exercise, False, f"{kind!r} stays stable with k₂ = "
+                           f"{UNSTABLE_K2} (rightmost pole Re s = "
+                           f"{v.max_closed_loop_real:+.3f} rad/s); another does not.", hint)
     return res
 
 
 def check_fom_frequency(freq_hz) -> CheckResult:
-    """Exercise 7.5: the frequency [Hz] at which the stated pole-placement observer (1.5×,
-    k₂ = 2) reaches the infimum of Re T(jω) of eq. 4.66, on the chapter's grid FREQ_HZ
-    (whose points are 2.3 % apart: 3 % accepted)."""
+    """Exercise 7.5: the point of the chapter's grid FREQ_HZ [Hz] at which the stated
+    pole-placement observer (1.5×, k₂ = 2) reaches the infimum of Re T(jω) of eq. 4.66.
+
+    The grid point is asked for, so 0.1 % is accepted (the points are 2.3 % apart); an answer
+    within 3 % (a finer grid, or mode 4's printed frequency) is told it is close but not the
+    grid point.
+    """
     p = _thesis()
     s = design_setup(p, 2)
     r = synthesized_output_tf(s["full"], K1, thesis_observer(p, "place", 1.5), s["K"],
@@ -124,23 +152,27 @@ def check_fom_frequency(freq_hz) -> CheckResult:
     lo, hi = DISTORTION_BAND_HZ
     band = (FREQ_HZ >= lo) & (FREQ_HZ <= hi)
     in_band = float(FREQ_HZ[band][np.argmin(r.actual.real[band])])
-    return check_number("Exercise 7.5", freq_hz, expected, unit="Hz", rtol=0.03,
-                        hint="synthesized_output_tf(...) on 2π·FREQ_HZ with "
-                             "thesis_observer(p, 'place', 1.5); FREQ_HZ at the argmin of "
-                             ".actual.real.",
-                        mistakes=[(in_band, "that is the lowest Re T inside 0.5–20 Hz; eq. "
-                                            "4.66 takes the infimum over all frequencies.",
-                                   0.03)])
+    res = check_number("Exercise 7.5", freq_hz, expected, unit="Hz", rtol=1e-3,
+                       hint="synthesized_output_tf(...) on 2π·FREQ_HZ with "
+                            "thesis_observer(p, 'place', 1.5); FREQ_HZ at the argmin of "
+                            ".actual.real.",
+                       mistakes=[(in_band, "that is the lowest Re T inside 0.5–20 Hz; eq. "
+                                           "4.66 takes the infimum over all frequencies.",
+                                  1e-3)])
+    if res.ok is False and near(freq_hz, expected, 0.03):
+        return CheckResult(res.exercise, False, "close (within 3 %), but not the grid point: "
+                           "give the element of FREQ_HZ at which Re T is lowest.", res.hint)
+    return res
 
 
 def check_zeta4_with_observer(zeta4) -> CheckResult:
     """Exercise 7.6: ζ₄ of PD + SPR closed on the stated reduced-order observer's estimate
-    (0.5×, k₂ = 2), to 1 %."""
+    (0.5×, k₂ = 2), to 0.5 % (the reduced-order range printed in §7.6 ends within 1 %)."""
     d = evaluate_design(_thesis(), "reduced", 0.5)
     expected = d.spr_mode("damping", 4)
     ideal = mode_summary(spr_closed_loop(thesis_spr_design("coupled"))).damping_ratio[4]
     pd = mode_summary(thesis_pd_system()).damping_ratio[4]
-    return check_number("Exercise 7.6", zeta4, expected, rtol=1e-2,
+    return check_number("Exercise 7.6", zeta4, expected, rtol=5e-3,
                         hint="evaluate_design(p, 'reduced', 0.5).spr_mode('damping', 4); or "
                              "build observer_closed_loop(s['full'], 3, o, s['K'] + s['C_spr'], "
                              "s['C_spr']) and take mode 4's pole (unmodelled_mode_poles).",
