@@ -58,8 +58,8 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
-from scipy.linalg import expm
 
+from .linsys import zoh
 from .params import Testbed
 from .pzt import lqr_design, pzt_model, _other
 
@@ -365,11 +365,7 @@ def _discrete(lin: _Linear, engaged: bool, dt: float):
     Minv = np.linalg.inv(lin.M)
     A = np.block([[np.zeros((nz, nz)), np.eye(nz)], [-Minv @ Kt, -Minv @ Ct]])
     B = np.vstack([np.zeros_like(lin.B), Minv @ lin.B])
-    aug = np.zeros((A.shape[0] + B.shape[1],) * 2)
-    aug[:A.shape[0], :A.shape[0]] = A * dt
-    aug[:A.shape[0], A.shape[0]:] = B * dt
-    E = expm(aug)
-    return E[:A.shape[0], :A.shape[0]], E[:A.shape[0], A.shape[0]:]
+    return zoh(A, B, dt)
 
 
 def first_frequency_hz(params: Testbed, options: DriveTrainOptions) -> float:

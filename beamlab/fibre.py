@@ -18,7 +18,7 @@ Three parts, each citing the report's equations:
   :func:`pd_loop`.
 * **Slews with the actuator's and the sensor's nonlinearities** (secs 3.5, 4.2; Figs 11–16):
   :func:`simulate_slews`, batched over slew sizes and deadbands, exact zero-order hold
-  (:func:`beamlab.simulate.exact_zoh`).
+  (:func:`beamlab.linsys.zoh`).
 
 Numbers the report does not print and this module therefore does not claim: the sensor's
 :math:`\alpha`, :math:`K_o` and :math:`I_p`, the viscous friction :math:`D_v` (0 by default),
@@ -41,7 +41,7 @@ import numpy as np
 
 from .beam import modes as _beam_modes
 from .params import Testbed, check_value
-from .simulate import exact_zoh
+from .linsys import zoh
 
 __all__ = ["QUADRATURE_PHASE_RAD", "ILLUSTRATIVE_FRINGE_ELONGATION_M", "intensity",
            "fibre_output", "linear_range", "ClampedModes", "clamped_modes", "sensor_row",
@@ -405,7 +405,7 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
     A_all[:n, :n], A_all[n:, n:] = A, Ag
     B_all = np.zeros((n + nc, 2))
     B_all[:n, 0], B_all[n:, 1] = B[:, 0], Bg[:, 0]
-    Phi, Gam = exact_zoh(A_all, B_all, dt_s)
+    Phi, Gam = zoh(A_all, B_all, dt_s)
     gamma = 2 * math.pi / fringe_elongation_m * params.thickness / 2   # ΔΓ per rad of y'(l)
     n_steps = int(round(duration_s / dt_s)) + 1
     if isinstance(record_every, bool) or not isinstance(record_every, int) or record_every < 1:

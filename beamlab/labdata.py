@@ -21,7 +21,7 @@ What lies between the D/A command and the A/D readings of the synthetic lab
 * white sensor noise, then 12-bit rounding and clipping to [−2048, 2047] (eqs 3.63–3.66);
   the command is a D/A integer too.
 
-The plant is advanced exactly between samples (zero-order hold, :func:`beamlab.simulate.exact_zoh`).
+The plant is advanced exactly between samples (zero-order hold, :func:`beamlab.linsys.zoh`).
 
 :func:`load_record` and :func:`load_lab` read the files with ``scipy.io.loadmat``; a missing
 file, a missing key, a wrong shape or a non-finite value raises
@@ -40,7 +40,8 @@ import scipy.io
 
 from .params import DATA_DIR, DataFileError, Testbed, check_value
 from .plant import gain_chain, plant
-from .simulate import AD_FULL_SCALE, CONDITIONER_DAMPING, CONDITIONER_FREQ_HZ, exact_zoh
+from .simulate import AD_FULL_SCALE, CONDITIONER_DAMPING, CONDITIONER_FREQ_HZ
+from .linsys import zoh
 
 __all__ = ["LAB_DIR", "LAB_SEED", "SIGNAL_KEYS", "RECORD_FILES", "LabConditions",
            "LabRecord", "LabData", "true_plant", "simulate_record", "load_record", "load_lab"]
@@ -157,7 +158,7 @@ def simulate_record(params: Testbed, command, conditions: LabConditions = LabCon
         u = np.clip(np.round(u), lo, hi)
     sys = true_plant(params, conditions)
     A, B, C = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C))
-    Phi, Gam = exact_zoh(A, B, conditions.dt_s)
+    Phi, Gam = zoh(A, B, conditions.dt_s)
     gam = Gam[:, 0]
     chain = gain_chain(params)
     # Friction in command units, on the hub's rate in rad/s (the hub_rate row is in AD/s).

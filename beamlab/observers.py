@@ -45,6 +45,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.signal import place_poles
 
+from .linsys import modal_frequency_response, pole_tolerance
 from .params import Testbed
 from .pd import pd_closed_loop, table4_1_gains
 from .plant import plant, split_modes
@@ -107,7 +108,7 @@ def _check_poles(poles, count: int, rank: int, what: str, why: str) -> np.ndarra
         if not s.real < 0:
             raise ValueError(f"pole {_fmt(s)} rad/s is not in the open left half-plane: the "
                              "observer error would not decay")
-    tol = 1e-9 * max(1.0, float(np.max(np.abs(ev))))
+    tol = pole_tolerance(ev)
     for s in ev[np.abs(ev.imag) > tol]:
         n_s = np.sum(np.abs(ev - s) <= tol)
         n_c = np.sum(np.abs(ev - np.conj(s)) <= tol)
@@ -521,16 +522,11 @@ def modal_response(sys: ct.StateSpace, omega_rad_s) -> np.ndarray:
 
     H(jω) = Σᵢ (C vᵢ)(wᵢ B)/(jω − λᵢ) with A = V Λ V⁻¹, about 20× faster than
     ``control.frequency_response`` (one linear solve per frequency); falls back to it when V
-    is ill-conditioned (a nearly defective A). ``omega_rad_s`` in rad/s.
+    is ill-conditioned (a nearly defective A): :func:`beamlab.linsys.modal_frequency_response`.
+    ``omega_rad_s`` in rad/s; ``sys``'s D is ignored (the loops it is used on are strictly
+    proper).
     """
-    w = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
-    A, B, C = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C))
-    lam, V = np.linalg.eig(A)
-    if np.linalg.cond(V) > 1e8:
-        return np.asarray(ct.frequency_response(sys, w).complex).ravel()
-    left = (C @ V).ravel()
-    right = np.linalg.solve(V, B).ravel()
-    return (1.0 / (1j * w[:, None] - lam[None, :])) @ (left * right)
+    return modal_frequency_response(sys.A, sys.B, sys.C, omega_rad_s)
 
 
 def unmodelled_mode_poles(A_cl, modes, *, min_participation: float = 0.5) -> dict:

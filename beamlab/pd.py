@@ -23,10 +23,10 @@ from dataclasses import dataclass
 
 import control as ct
 import numpy as np
-from scipy.linalg import expm
 from scipy.optimize import linear_sum_assignment
 
 from . import published
+from .linsys import is_complex, modal_step_response, track_branches
 from .tables import Table
 
 __all__ = ["RigidBodyPlant", "PDFamily", "rigid_body_plant", "pd_family", "minimum_omega_r",
@@ -174,16 +174,10 @@ def _pd_matrices(sys: ct.StateSpace, p, d) -> np.ndarray:
     return sys.A[None, :, :] - sys.B[None, :, :] @ gains[:, None, :]
 
 
-def _is_complex(ev: np.ndarray) -> np.ndarray:
-    """Which eigenvalues count as complex: the imaginary part beyond rounding of the largest."""
-    scale = max(1.0, float(np.max(np.abs(ev)))) if ev.size else 1.0
-    return np.abs(ev.imag) > 1e-9 * scale
-
-
 def _open_loop_order(ev: np.ndarray) -> tuple[np.ndarray, list[int]]:
     """Open-loop poles ordered [real poles slowest first, pair 1 (+, −), pair 2, …] and the
     mode each belongs to (0 for the real poles, i for the i-th pair in frequency order)."""
-    cplx = _is_complex(ev)
+    cplx = is_complex(ev)
     real = np.sort_complex(ev[~cplx].real.astype(complex))[::-1]      # 0, −b: slowest first
     upper = ev[cplx & (ev.imag > 0)]
     upper = upper[np.argsort(np.abs(upper))]
@@ -227,23 +221,11 @@ class PDRootLocus:
         return np.array([j for j, m in enumerate(self.branch_mode) if m == mode], dtype=int)
 
 
-def _track(ev: np.ndarray, start: np.ndarray) -> np.ndarray:
-    """Reorder each row of ``ev`` to continue the previous row's branches (the first row
-    continues ``start``): an optimal assignment of nearest neighbours."""
-    tracked = np.empty_like(ev)
-    previous = start
-    for k in range(ev.shape[0]):
-        _, cols = linear_sum_assignment(np.abs(previous[:, None] - ev[k][None, :]))
-        tracked[k] = ev[k][cols]
-        previous = tracked[k]
-    return tracked
-
-
 def _row_modes(poles: np.ndarray, branch_mode, n_flex: int) -> np.ndarray:
     """Table 4.2's label of every pole (vectorised over rows): complex pairs by frequency
     order, taking the highest mode numbers if some pair has reached the real axis; real poles
     by their branch."""
-    cplx = _is_complex(poles.ravel()).reshape(poles.shape)
+    cplx = is_complex(poles.ravel()).reshape(poles.shape)
     key = np.where(cplx, np.abs(poles), np.inf)
     order = np.argsort(key, axis=1, kind="stable")
     rank = np.empty_like(order)
@@ -335,14 +317,14 @@ def pd_root_locus(sys: ct.StateSpace, family: PDFamily, max_step: float | None =
     p, d = np.asarray(family.p, float), np.asarray(family.d, float)
     ev = np.linalg.eigvals(_pd_matrices(sys, p, d))
     open_loop, branch_mode = _open_loop_order(np.linalg.eigvals(sys.A))
-    tracked = _track(ev, open_loop)
+    tracked = track_branches(ev, open_loop)
     if max_step is not None and w.size > 1:
         rigid = rigid_body_plant(sys)
         if not np.allclose(p, w**2 / rigid.a, rtol=1e-9):
             raise ValueError("family was not made from this plant's rigid body "
                              "(p ≠ omega_r²/a); refining needs pd_family(rigid_body_plant(sys), …)")
         w, p, d, ev = _refine(sys, rigid, family.zeta_r, w, p, d, ev, tracked, max_step)
-        tracked = _track(ev, open_loop)
+        tracked = track_branches(ev, open_loop)
     modes = _row_modes(tracked, branch_mode, max(branch_mode))
     arrays = [w.copy(), p.copy(), d.copy(), tracked, open_loop, modes]
     for a in arrays:
@@ -391,7 +373,7 @@ def _mode_pole(mode: str, s: complex) -> ModePole:
 
 
 def _label_poles(ev: np.ndarray, n_flex: int) -> list[ModePole]:
-    cplx = _is_complex(ev)
+    cplx = is_complex(ev)
     upper = ev[cplx & (ev.imag > 0)]
     upper = upper[np.argsort(np.abs(upper))]
     if len(upper) > n_flex + 1:
@@ -505,8 +487,8 @@ def pd_step_response(sys: ct.StateSpace, p: float, d: float, t_s, reference: flo
     :math:`r = p\,\psi_{ref}`, so that the hub settles at ``reference`` (in the plant's units
     of the hub angle: AD units for ``units="ad"``). The response is evaluated from the
     eigenvalues of :math:`A_{pd}` (exact for the step), or, if the eigenvectors are nearly
-    dependent (two poles about to meet), by exact zero-order-hold stepping with
-    ``scipy.linalg.expm`` on the uniform grid.
+    dependent (two poles about to meet), by exact zero-order-hold stepping on the uniform
+    grid (:func:`beamlab.linsys.modal_step_response`).
 
     Parameters
     ----------
@@ -535,32 +517,7 @@ def pd_step_response(sys: ct.StateSpace, p: float, d: float, t_s, reference: flo
         raise ValueError(f"p = {p!r}, d = {d!r}: the PD gains must be finite")
     if not np.isfinite(reference):
         raise ValueError(f"reference = {reference!r}: the step must be finite")
-    t = np.asarray(t_s, dtype=float)
-    if t.ndim != 1 or t.size < 2 or t[0] != 0.0:
-        raise ValueError("t_s must be a 1-D grid of at least two times starting at 0 s")
-    dt = t[1] - t[0]
-    if not dt > 0 or not np.allclose(np.diff(t), dt, rtol=1e-9, atol=0):
-        raise ValueError(f"t_s must be uniformly spaced and increasing (first step {dt!r} s)")
     A = sys.A - sys.B @ (p * c_hub + d * c_rate)[None, :]
     b = sys.B[:, 0] * (p * reference)
     c = sys.C[sys.output_labels.index(output)]
-    lam, V = np.linalg.eig(A)
-    if np.linalg.cond(V) < 1e8:
-        w = np.linalg.solve(V, b.astype(complex))
-        weights = (c @ V) * w
-        lt = t[:, None] * lam[None, :]
-        small = np.abs(lam) < 1e-12
-        with np.errstate(divide="ignore", invalid="ignore"):
-            phi = np.where(small[None, :], t[:, None], np.expm1(lt) / np.where(small, 1, lam))
-        return (phi @ weights).real
-    # Nearly defective: x_{k+1} = Φ x_k + Γ for the constant input, exactly (ZOH).
-    n = A.shape[0]
-    M = np.zeros((n + 1, n + 1))
-    M[:n, :n], M[:n, n] = A * dt, b * dt
-    E = expm(M)
-    Phi, gamma = E[:n, :n], E[:n, n]
-    x, y = np.zeros(n), np.empty(t.size)
-    for k in range(t.size):
-        y[k] = c @ x
-        x = Phi @ x + gamma
-    return y
+    return modal_step_response(A, b, c, t_s)

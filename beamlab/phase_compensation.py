@@ -36,6 +36,7 @@ import control as ct
 import numpy as np
 
 from . import published
+from .linsys import is_complex, track_branches
 from .params import Testbed, check_value
 
 __all__ = ["report_factors", "report_tf", "report_compensator", "wrap_deg", "READINGS",
@@ -237,7 +238,7 @@ def departure_angles(loop, gain_sign: int = 1, max_damping: float = DAMPED_LIMIT
     if gain_sign not in (1, -1):
         raise ValueError(f"gain_sign = {gain_sign!r}: must be +1 or -1")
     z, p, k_sign = _poles_zeros(loop)
-    upper = np.nonzero((p.imag > 1e-9 * np.maximum(1.0, np.abs(p)))
+    upper = np.nonzero(is_complex(p) & (p.imag > 0)
                        & (damping_ratio(p) < max_damping))[0]
     upper = upper[np.argsort(p[upper].imag)]
     angles = []
@@ -518,7 +519,6 @@ def root_locus(loop, gains) -> RootLocus:
     roots of den(s) + k num(s) are taken, and every gain must be non-zero (at k = 0 a branch
     comes in from infinity).
     """
-    from .pd import _track
     k = np.atleast_1d(np.asarray(gains, dtype=float))
     if k.ndim != 1 or np.any(~np.isfinite(k)):
         raise ValueError("gains must be a 1-D array of finite numbers")
@@ -535,7 +535,7 @@ def root_locus(loop, gains) -> RootLocus:
             width = num.size
             num_p, den_p = num, np.concatenate([np.zeros(width - den.size), den])
             ev = np.array([np.roots(den_p + kk * num_p) for kk in k])
-            tracked = _track(ev, ev[0])
+            tracked = track_branches(ev, ev[0])
             tracked.setflags(write=False)
             return RootLocus(gains=k.copy(), poles=tracked)
         loop = ct.ss(loop)
@@ -552,7 +552,7 @@ def root_locus(loop, gains) -> RootLocus:
     mats = A[None] - kk * (B @ C)[None]
     ev = np.linalg.eigvals(mats)
     start = np.linalg.eigvals(A) if k[0] == 0 else ev[0]
-    tracked = _track(ev, start)
+    tracked = track_branches(ev, start)
     tracked.setflags(write=False)
     return RootLocus(gains=k.copy(), poles=tracked)
 
@@ -601,7 +601,7 @@ def fibre_compensated_poles(params: Testbed, n_modes: int, kp_v_rad: float, kv_v
 
 def _mode_poles(ev: np.ndarray, n: int) -> np.ndarray:
     """The n lowest-frequency lightly damped upper-half-plane poles, by frequency."""
-    up = ev[(ev.imag > 1e-6) & (damping_ratio(ev) < DAMPED_LIMIT)]
+    up = ev[is_complex(ev) & (ev.imag > 0) & (damping_ratio(ev) < DAMPED_LIMIT)]
     up = up[np.argsort(up.imag)]
     if up.size < n:
         raise ValueError(f"only {up.size} lightly damped pole pairs, {n} wanted")

@@ -32,11 +32,10 @@ from functools import lru_cache
 
 import control as ct
 import numpy as np
-from scipy.linalg import expm
 from scipy.optimize import minimize_scalar
-from scipy.signal import fftconvolve
 
 from .beam import Modes, _basis, _bc_matrix, _gauss_legendre, _roots, modes
+from .linsys import discrete_forced_response, is_complex, zoh
 from .params import Testbed
 
 __all__ = ["clamped_free_roots", "clamped_free_modes", "eq12_shape", "superposed_strain",
@@ -467,12 +466,12 @@ class LqrDesign:
 
     @property
     def freq_hz(self) -> np.ndarray:
-        p = self.poles[self.poles.imag > 1e-9]
+        p = self.poles[is_complex(self.poles) & (self.poles.imag > 0)]
         return np.sort(np.abs(p)) / (2 * np.pi)
 
     @property
     def damping_ratio(self) -> np.ndarray:
-        p = self.poles[self.poles.imag > 1e-9]
+        p = self.poles[is_complex(self.poles) & (self.poles.imag > 0)]
         p = p[np.argsort(np.abs(p))]
         return -p.real / np.abs(p)
 
@@ -551,8 +550,9 @@ def linear_response(design: LqrDesign, disturbance: np.ndarray, dt: float) -> Li
     [s] (zero-order hold, exact discretisation).
 
     The response is the discrete convolution of the disturbance with the loop's pulse
-    response C Φᵏ Γ, formed from the eigen-decomposition of Φ: a few matrix products instead
-    of a time-step loop, so a slider can redesign and re-simulate within its budget."""
+    response C Φᵏ Γ, formed from the eigen-decomposition of Φ
+    (:func:`beamlab.linsys.discrete_forced_response`): a few matrix products instead of a
+    time-step loop, so a slider can redesign and re-simulate within its budget."""
     d = np.asarray(disturbance, dtype=float)
     if d.ndim != 1 or d.size < 2:
         raise ValueError(f"disturbance: need a 1-D array of ≥ 2 samples, got shape {d.shape}")
@@ -561,28 +561,12 @@ def linear_response(design: LqrDesign, disturbance: np.ndarray, dt: float) -> Li
     A = np.asarray(design.closed_loop.A)
     b = np.asarray(design.closed_loop.B)[:, 0]
     n = A.shape[0]
-    aug = np.zeros((n + 1, n + 1))
-    aug[:n, :n], aug[:n, n] = A * dt, b * dt
-    E = expm(aug)
-    Phi, Gam = E[:n, :n], E[:n, n]
+    Phi, Gam = zoh(A, b, dt)
     nm = design.model.n_modes
     C = np.zeros((2 + design.K.shape[0], n))
     C[0, 1:nm + 1] = 1.0                                   # tip deflection w(l) = Σ q_i
     C[1, 1:nm + 1] = design.model.strain_rows[0]           # strain at x_1
     C[2:] = -design.K                                      # the commands u = −K x
-    lam, V = np.linalg.eig(Phi)
-    N = d.size
-    if np.linalg.cond(V) < 1e8:
-        w = np.linalg.solve(V, Gam.astype(complex))
-        powers = lam[None, :] ** np.arange(N - 1)[:, None]            # (N−1, n)
-        H = ((powers * w[None, :]) @ (C @ V).T).real                  # pulse response
-        y = np.zeros((N, C.shape[0]))
-        y[1:] = fftconvolve(H, d[:, None], axes=0)[:N - 1]
-    else:                                                  # defective: step it plainly
-        x = np.zeros(n)
-        y = np.zeros((N, C.shape[0]))
-        for k in range(N - 1):
-            x = Phi @ x + Gam * d[k]
-            y[k + 1] = C @ x
-    return LinearResponse(t=np.arange(N) * dt, tip_m=y[:, 0], strain1=y[:, 1],
+    y = discrete_forced_response(Phi, Gam, C, d)
+    return LinearResponse(t=np.arange(d.size) * dt, tip_m=y[:, 0], strain1=y[:, 1],
                           volts=y[:, 2:])

@@ -46,15 +46,15 @@ from dataclasses import dataclass
 
 import control as ct
 import numpy as np
-import scipy.linalg as sla
 import scipy.signal as sig
 
+from .linsys import is_complex, zoh
 from .observers import FullStateObserver, ReducedOrderObserver
 from .params import Testbed, check_value
 from .pd import table4_1_gains
 from .plant import gain_chain, plant
 
-__all__ = ["SimulationOptions", "StepResponse", "exact_zoh", "controller_state_space",
+__all__ = ["SimulationOptions", "StepResponse", "controller_state_space",
            "discretise_controller", "design_gains", "ideal_law_row", "simulate_step",
            "simulate_continuous_step", "closed_loop_system", "deflected_shape",
            "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "StepCase",
@@ -331,7 +331,7 @@ def damped_components(response: "StepResponse", signal: str = "gauge0", *,
     number of components; its leading right singular vectors V (singular values above
     ``rel_tol`` × the largest) give :math:`z_i` as the eigenvalues of
     :math:`V_1^+V_2` (V without its last and its first row), and least squares gives the
-    :math:`c_i`. The decay rates are those of the sampled loop (:func:`exact_zoh` and the
+    :math:`c_i`. The decay rates are those of the sampled loop (:func:`beamlab.linsys.zoh` and the
     law at 500 Hz), so they differ from the continuous closed loop's poles by the sampling
     (a few % at mode 2).
 
@@ -394,9 +394,8 @@ def damped_components(response: "StepResponse", signal: str = "gauge0", *,
     Z = np.exp(np.outer(tt - tt[0], lam))
     c = np.linalg.lstsq(Z, yy.astype(complex), rcond=None)[0]
     out_osc, out_real = [], []
-    scale = 1e-9 * max(1.0, float(np.max(np.abs(lam))))
-    for lk, ck in zip(lam, c):
-        if abs(lk.imag) > scale:
+    for lk, ck, oscillating in zip(lam, c, is_complex(lam)):
+        if oscillating:
             if lk.imag < 0:
                 continue
             item = (lk, 2 * abs(ck))
@@ -453,19 +452,6 @@ def half_count_time_s(response: "StepResponse") -> float:
         return math.nan
     away = np.nonzero(np.abs(g - g[-1]) >= 0.5)[0]
     return float(response.t_s[away[-1]]) if away.size else 0.0
-
-
-def exact_zoh(A, B, dt_s: float) -> tuple[np.ndarray, np.ndarray]:
-    r"""Φ = e^{A T}, Γ = ∫₀ᵀ e^{A s} ds B from one ``scipy.linalg.expm`` of
-    :math:`\begin{bmatrix}A & B\\ 0 & 0\end{bmatrix}T` (exact for an input held over T)."""
-    A, B = np.atleast_2d(np.asarray(A, float)), np.asarray(B, float).reshape(len(A), -1)
-    if not dt_s > 0:
-        raise ValueError(f"dt_s = {dt_s!r} s: must be positive")
-    n, m = A.shape[0], B.shape[1]
-    M = np.zeros((n + m, n + m))
-    M[:n, :n], M[:n, n:] = A * dt_s, B * dt_s
-    E = sla.expm(M)
-    return E[:n, :n], E[:n, n:]
 
 
 # --- the controller ---------------------------------------------------------------------------
@@ -712,7 +698,7 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
     Each sample k: the sensors (hub angle; gauge #0, through the conditioner filter if on) are
     read, noise added, rounded and clipped if quantising; the discrete compensator gives the
     command, rounded and clipped if quantising; the command and the friction torque are held
-    over [t_k, t_{k+1}) and the plant is advanced exactly (:func:`exact_zoh`).
+    over [t_k, t_{k+1}) and the plant is advanced exactly (:func:`beamlab.linsys.zoh`).
 
     Friction rule (stated, a Karnopp-type stick–slip on the rigid-body mode, evaluated per
     sample): let ω be the rigid-body modal rate q̇_0 and Δω = b_0 u_c T the rate change one
@@ -739,7 +725,7 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
     fs = options.sample_rate_hz
     dt = 1.0 / fs
     n_steps = int(round(duration_s * fs)) + 1
-    Phi, Gam = exact_zoh(A, B, dt)
+    Phi, Gam = zoh(A, B, dt)
     gam = Gam[:, 0]
     if observer is not None:
         Ad, Bd, Cd, Dd, sensors = _sampled_controller(observer, K, C_spr, fs)
@@ -862,7 +848,7 @@ def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int,
     A_cl, B_cl, C_cl, D_cl = (np.asarray(m, float) for m in (cl.A, cl.B, cl.C, cl.D))
     dt = 1.0 / sample_rate_hz
     n_steps = int(round(duration_s * sample_rate_hz)) + 1
-    Phi, Gam = exact_zoh(A_cl, B_cl, dt)
+    Phi, Gam = zoh(A_cl, B_cl, dt)
     # The sampled trajectory z_k = Phi^k z_0 + (sum Phi^j) Gam r, by recursion (cheap, exact).
     z = np.zeros(A_cl.shape[0])
     traj = np.empty((n_steps, A_cl.shape[0]))
@@ -998,7 +984,7 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
     for c in cases:
         sys, A, B, C = _true_plant(params, c.n_true, c.design_modes, c.options.conditioner_filter)
         K, C_spr, Kx = _law(params, c.n_true, c.design_modes, c.controller)
-        Phi, Gam = exact_zoh(A, B, dt)
+        Phi, Gam = zoh(A, B, dt)
         part = dict(Phi=Phi, gam=Gam[:, 0], C=C, r=_reference(sys, Kx, step_ad, reference),
                     Kx=np.r_[Kx, np.zeros(A.shape[0] - Kx.size)], ideal=c.observer is None,
                     u_c=c.options.coulomb_friction_nm / chain.command_to_torque,

@@ -43,6 +43,7 @@ import scipy.linalg as sla
 from scipy.optimize import brentq
 
 from . import passivity, published
+from .linsys import pole_tolerance
 from .params import Testbed, testbed
 from .pd import pd_closed_loop, pole_table, table4_1_gains
 from .plant import plant
@@ -288,7 +289,7 @@ def modal_form(A, scaling: str = "eig") -> ModalForm:
     n = A.shape[0]
     _require_hurwitz(A)
     ev, V = np.linalg.eig(A)
-    tol = 1e-9 * max(1.0, np.abs(ev).max())
+    tol = pole_tolerance(ev)
     pairs = sorted((i for i in range(n) if ev[i].imag > tol), key=lambda i: abs(ev[i]))
     reals = sorted((i for i in range(n) if abs(ev[i].imag) <= tol), key=lambda i: abs(ev[i]))
     blocks, eigs = [], []

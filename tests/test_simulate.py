@@ -10,6 +10,7 @@ from beamlab.observers import pole_pairs
 from beamlab import observers as ob
 from beamlab import plant
 from beamlab import simulate as sm
+from beamlab import linsys
 from beamlab.pd import table4_1_gains
 from beamlab.plant import gain_chain
 
@@ -131,7 +132,7 @@ def test_exact_discretisation_conserves_energy(setup):
     """Controller off, no friction, no damping: ½Σ(q̇ᵢ² + ωᵢ²qᵢ²) is conserved by Φ = e^{AT}."""
     sys = plant(setup["p"], N_TRUE, damping=0.0, rigid_time_constant_s=math.inf)
     A = np.asarray(sys.A)
-    Phi, Gam = sm.exact_zoh(A, sys.B, 1 / 500.0)
+    Phi, Gam = linsys.zoh(A, sys.B, 1 / 500.0)
     stiff = -np.diag(A[1::2, 0::2])                   # ω_i² (0 for the rigid mode)
     x = np.random.default_rng(1).normal(size=A.shape[0])
 
@@ -335,7 +336,7 @@ def test_damped_components_are_window_independent_and_the_sampled_loops_poles(se
     starts = (1.0, 2.0, 3.0)
     fits = [sm.damped_components(r, "gauge0", t_from_s=t0) for t0 in starts]
     true = plant(p, N_TRUE, units="ad", normalisation="hub_angle")
-    Phi, Gam = sm.exact_zoh(np.asarray(true.A), np.asarray(true.B), 1 / 500.0)
+    Phi, Gam = linsys.zoh(np.asarray(true.A), np.asarray(true.B), 1 / 500.0)
     Kx = sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1)
     lam = np.log(np.linalg.eigvals(Phi - Gam @ Kx[None, :]).astype(complex)) * 500.0
     amplitudes = []
