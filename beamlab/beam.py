@@ -28,7 +28,8 @@ import numpy as np
 
 from .params import Testbed
 
-__all__ = ["Modes", "modes", "characteristic", "NORMALISATIONS", "HubInertiaSweep",
+__all__ = ["Modes", "modes", "characteristic", "characteristic_roots", "boundary_matrix",
+           "gauss_legendre", "mode_basis", "NORMALISATIONS", "HubInertiaSweep",
            "hub_inertia_sweep", "frequency_scale_hz"]
 
 #: Mode-shape scalings: ``"unit_modal_mass"`` makes every a_i = 1 (eq. 3.11, as Fig. 3.3 and
@@ -60,8 +61,22 @@ def characteristic(kl: np.ndarray, inertia_ratio: float) -> np.ndarray:
 
 
 @lru_cache(maxsize=256)
-def _roots(inertia_ratio: float, n: int) -> np.ndarray:
-    """The first ``n`` positive roots kL of :func:`characteristic` (cached: pure in μ, n)."""
+def characteristic_roots(inertia_ratio: float, n: int) -> np.ndarray:
+    """The first ``n`` positive roots kL of :func:`characteristic` (eq. 3.7; cached: pure in
+    μ, n).
+
+    Parameters
+    ----------
+    inertia_ratio : float
+        μ = I_h/(ρL³) [1]; 0 gives the pinned-free, ``inf`` the clamped-free roots.
+    n : int
+        How many roots (≥ 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        The roots kL [1], read-only.
+    """
     if n == 0:
         return np.zeros(0)
     # Root i lies between the clamped-free root (≈ (i − ½)π) and the pinned-free root
@@ -90,8 +105,23 @@ def _roots(inertia_ratio: float, n: int) -> np.ndarray:
     return out
 
 
-def _bc_matrix(kl: float, inertia_ratio: float) -> np.ndarray:
-    """Boundary conditions on (a, b, c, d), each row scaled to entries of order one."""
+def boundary_matrix(kl: float, inertia_ratio: float) -> np.ndarray:
+    """The boundary conditions (φ(0) = 0, the hub equation 3.2, φ''(L) = φ'''(L) = 0) on
+    the coefficients (a, b, c, d) of
+    :func:`mode_basis`, each row scaled to entries of order one.
+
+    Parameters
+    ----------
+    kl : float
+        A root kL [1] (see :func:`characteristic_roots`).
+    inertia_ratio : float
+        μ = I_h/(ρL³) [1] (``inf``: clamped).
+
+    Returns
+    -------
+    numpy.ndarray, shape (4, 4)
+        Singular at a root; its null vector is the mode's coefficients.
+    """
     e = np.exp(-kl)
     beta = inertia_ratio * kl**3
     g = 1.0 if np.isinf(inertia_ratio) else beta / (1.0 + beta)
@@ -105,16 +135,43 @@ def _bc_matrix(kl: float, inertia_ratio: float) -> np.ndarray:
 
 
 @lru_cache(maxsize=64)
-def _gauss_legendre(n_points: int) -> tuple[np.ndarray, np.ndarray]:
-    """Gauss–Legendre nodes and weights on [−1, 1] (cached: building them is O(n³))."""
+def gauss_legendre(n_points: int) -> tuple[np.ndarray, np.ndarray]:
+    """Gauss–Legendre nodes and weights on [−1, 1] (cached: building them is O(n³)).
+
+    Parameters
+    ----------
+    n_points : int
+        The number of nodes.
+
+    Returns
+    -------
+    nodes, weights : numpy.ndarray
+        Read-only arrays of ``n_points`` each.
+    """
     nodes, weights = np.polynomial.legendre.leggauss(n_points)
     nodes.setflags(write=False)
     weights.setflags(write=False)
     return nodes, weights
 
 
-def _basis(kl: np.ndarray, xi: np.ndarray, derivative: int) -> np.ndarray:
-    """d^m/dξ^m of [sin λξ, cos λξ, e^{−λξ}, e^{−λ(1−ξ)}] divided by λ^m; shape (4, n, nx)."""
+def mode_basis(kl: np.ndarray, xi: np.ndarray, derivative: int) -> np.ndarray:
+    """d^m/dξ^m of [sin λξ, cos λξ, e^{−λξ}, e^{−λ(1−ξ)}] divided by λ^m (the basis of the
+    mode shapes, the hyperbolic terms written as decaying exponentials for accuracy at
+    large λ).
+
+    Parameters
+    ----------
+    kl : numpy.ndarray, shape (n,)
+        The roots λ = kL [1].
+    xi : numpy.ndarray, shape (nx,)
+        Positions x/L [1].
+    derivative : int
+        The order m of the derivative in ξ.
+
+    Returns
+    -------
+    numpy.ndarray, shape (4, n, nx)
+    """
     lam = kl[:, None]
     arg = lam * xi[None, :]
     phase = derivative * np.pi / 2
@@ -155,7 +212,7 @@ class Modes:
 
     params: Testbed
     kl: np.ndarray
-    coefficients: np.ndarray  # (n_flex, 4) in the basis of _basis, normalised
+    coefficients: np.ndarray  # (n_flex, 4) in the basis of mode_basis, normalised
     rigid_scale: float        # φ_0(x) = rigid_scale · x
     modal_mass: np.ndarray
     normalisation: str
@@ -202,7 +259,7 @@ class Modes:
         out[0] = rigid
         if self.n_flex:
             flex_kl = self.kl[1:]
-            basis = _basis(flex_kl, x / L, derivative)            # (4, n, nx)
+            basis = mode_basis(flex_kl, x / L, derivative)            # (4, n, nx)
             scale = (flex_kl / L) ** derivative                   # d/dx = (λ/L)·d/d(λξ)
             out[1:] = np.einsum("jn,jnx->nx", self.coefficients.T, basis) * scale[:, None]
         return out
@@ -224,7 +281,7 @@ class Modes:
         quadrature: diagonal (= a_i) by orthogonality, identity for ``unit_modal_mass``."""
         L = self.params.length
         n_points = n_points or int(2 * self.kl[-1]) + 64
-        nodes, weights = _gauss_legendre(n_points)
+        nodes, weights = gauss_legendre(n_points)
         x = 0.5 * L * (nodes + 1.0)
         phi = self.shape(x)
         slope = self.slope_at_hub()
@@ -266,20 +323,20 @@ def modes(params: Testbed, n: int, normalisation: str = "unit_modal_mass") -> Mo
         raise ValueError(f"normalisation = {normalisation!r}: choose one of {NORMALISATIONS}")
     n = int(n)
     mu = _inertia_ratio(params)
-    kl_flex = _roots(mu, n)
+    kl_flex = characteristic_roots(mu, n)
     L = params.length
     hub = params.hub_inertia / params.mass_per_length       # I_h/ρ [m³]
 
     coeffs = np.empty((n, 4))
     for i, lam in enumerate(kl_flex):
         # The null vector of the boundary-condition matrix at the root (smallest singular).
-        coeffs[i] = np.linalg.svd(_bc_matrix(lam, mu))[2][-1]
+        coeffs[i] = np.linalg.svd(boundary_matrix(lam, mu))[2][-1]
 
     # Normalise with the weighted norm of eq. 3.11 (Gauss–Legendre on [0, L]).
-    nodes, weights = _gauss_legendre(int(2 * kl_flex[-1]) + 64)
+    nodes, weights = gauss_legendre(int(2 * kl_flex[-1]) + 64)
     xi = 0.5 * (nodes + 1.0)
-    phi = np.einsum("nj,jnx->nx", coeffs, _basis(kl_flex, xi, 0))
-    at_hub = lambda m: np.einsum("nj,jn->n", coeffs, _basis(kl_flex, np.zeros(1), m)[:, :, 0])
+    phi = np.einsum("nj,jnx->nx", coeffs, mode_basis(kl_flex, xi, 0))
+    at_hub = lambda m: np.einsum("nj,jn->n", coeffs, mode_basis(kl_flex, np.zeros(1), m)[:, :, 0])
     slope_direct, curvature = at_hub(1), at_hub(2)           # φ_ξ/λ and φ_ξξ/λ² at ξ = 0
     # A heavy hub makes φ'(0) a tiny difference of order-one numbers; the hub condition
     # φ_ξξ/λ² + β φ_ξ/λ = 0 gives it from the curvature to full relative precision.
@@ -287,7 +344,7 @@ def modes(params: Testbed, n: int, normalisation: str = "unit_modal_mass") -> Mo
     with np.errstate(divide="ignore", invalid="ignore"):
         slope_hub = np.where(beta > 1.0, -curvature / beta, slope_direct)
     slope = slope_hub * kl_flex / L                           # φ'(0) [1/m per unit amplitude]
-    tip = np.einsum("nj,jn->n", coeffs, _basis(kl_flex, np.ones(1), 0)[:, :, 0])
+    tip = np.einsum("nj,jn->n", coeffs, mode_basis(kl_flex, np.ones(1), 0)[:, :, 0])
     norm2 = (phi**2) @ (0.5 * L * weights) + hub * slope**2
 
     rigid_norm2 = L**3 / 3 + hub                              # φ_0 = x
@@ -342,7 +399,7 @@ def hub_inertia_sweep(params: Testbed, hub_inertia, n: int = 4) -> HubInertiaSwe
         raise ValueError(f"n = {n!r} flexible modes: must be a whole number ≥ 1")
     scale = frequency_scale_hz(params)
     rho_l3 = params.mass_per_length * params.length**3
-    kl = np.array([_roots(float(ih / rho_l3), int(n)) for ih in hub_inertia])
+    kl = np.array([characteristic_roots(float(ih / rho_l3), int(n)) for ih in hub_inertia])
     return HubInertiaSweep(hub_inertia=hub_inertia, freq_hz=scale * kl**2,
-                           pinned_hz=scale * _roots(0.0, int(n))**2,
-                           clamped_hz=scale * _roots(float("inf"), int(n))**2)
+                           pinned_hz=scale * characteristic_roots(0.0, int(n))**2,
+                           clamped_hz=scale * characteristic_roots(float("inf"), int(n))**2)

@@ -61,7 +61,7 @@ import numpy as np
 
 from .linsys import zoh
 from .params import Testbed
-from .pzt import lqr_design, pzt_model, _other
+from .pzt import lqr_design, paper_value, pzt_model
 
 __all__ = ["DriveTrainOptions", "SlewResult", "simulate", "deadzone", "linear_matrices",
            "first_frequency_hz", "CASES", "case_options", "friction_breakaway_gear_ratio",
@@ -229,9 +229,9 @@ def case_options(params: Testbed, case: str, use_pzt: bool, **kw) -> DriveTrainO
         raise ValueError(f"case = {case!r}: choose one of {CASES}")
     extra = {"none": {},
              "stiction": {"stiction": True,
-                          "added_friction_nm": _other(params, "added_friction")},
-             "backlash": {"backlash_rad": _other(params, "backlash")},
-             "compliance": {"compliance_rad_per_nm": _other(params, "compliance")}}[case]
+                          "added_friction_nm": paper_value(params, "added_friction")},
+             "backlash": {"backlash_rad": paper_value(params, "backlash")},
+             "compliance": {"compliance_rad_per_nm": paper_value(params, "compliance")}}[case]
     return DriveTrainOptions(use_pzt=use_pzt, **extra, **kw)
 
 
@@ -239,8 +239,8 @@ def friction_breakaway_gear_ratio(params: Testbed) -> float:
     """The smallest gear ratio at which the saturated motor (10 V, k_motor k_amp × 10 V =
     2.049 N m) can break the hub free of Table A's static friction plus the added friction of
     Figs 13–14: (μ_static + added) / (k_motor k_amp V_max). Above 1: a direct drive cannot."""
-    torque_max = params.amp_motor_gain_nm_per_v * _other(params, "command_voltage_max")
-    return (_other(params, "static_friction") + _other(params, "added_friction")) / torque_max
+    torque_max = params.amp_motor_gain_nm_per_v * paper_value(params, "command_voltage_max")
+    return (paper_value(params, "static_friction") + paper_value(params, "added_friction")) / torque_max
 
 
 def inertia_matched_gear_ratio(params: Testbed) -> float:
@@ -248,7 +248,7 @@ def inertia_matched_gear_ratio(params: Testbed) -> float:
     √(I_tot / I_motor) (I_tot: hub and beam about the spindle): a natural upper end of the
     ratios a designer would choose."""
     i_tot = pzt_model(params, 1, include_motor_inertia=False).J[0, 0]
-    return float(np.sqrt(i_tot / _other(params, "motor_inertia")))
+    return float(np.sqrt(i_tot / paper_value(params, "motor_inertia")))
 
 
 def rotor_spring_frequency_hz(params: Testbed, gear_ratio: float = 1.0,
@@ -257,13 +257,13 @@ def rotor_spring_frequency_hz(params: Testbed, gear_ratio: float = 1.0,
     √(k (1/(N² I_motor) + 1/I_tot)) / 2π [Hz], k = 1/compliance (default the paper's
     0.14 mrad/(N m)). About 480 Hz for a direct drive; a gear ratio brings it down among the
     beam modes."""
-    c = _other(params, "compliance") if compliance_rad_per_nm is None else compliance_rad_per_nm
+    c = paper_value(params, "compliance") if compliance_rad_per_nm is None else compliance_rad_per_nm
     if not np.isfinite(c) or c <= 0:
         raise ValueError(f"compliance_rad_per_nm = {c!r} rad/(N m): must be positive")
     if not np.isfinite(gear_ratio) or gear_ratio < 1:
         raise ValueError(f"gear_ratio = {gear_ratio!r}: must be ≥ 1")
     i_tot = pzt_model(params, 1, include_motor_inertia=False).J[0, 0]
-    i_rotor = gear_ratio**2 * _other(params, "motor_inertia")
+    i_rotor = gear_ratio**2 * paper_value(params, "motor_inertia")
     return float(np.sqrt((1.0 / c) * (1.0 / i_rotor + 1.0 / i_tot)) / (2 * np.pi))
 
 
@@ -310,7 +310,7 @@ def linear_matrices(params: Testbed, options: DriveTrainOptions) -> _Linear:
     N = float(options.gear_ratio)
     J, C, K, F = (np.array(a) for a in (model.J, model.C, model.K, model.F))
     n_pzt = len(model.pzt_ends)
-    i_motor = N**2 * _other(params, "motor_inertia")
+    i_motor = N**2 * paper_value(params, "motor_inertia")
     if options.motor_locked:
         i_motor = 1e9 * J[0, 0]
     if not two:
@@ -335,10 +335,10 @@ def linear_matrices(params: Testbed, options: DriveTrainOptions) -> _Linear:
     Ks = np.zeros((nz, nz))
     Ks[:2, :2] = [[1.0, -1.0], [-1.0, 1.0]]
     k = (1.0 / options.compliance_rad_per_nm if options.compliance_rad_per_nm > 0
-         else _other(params, "backlash_contact_stiffness"))
+         else paper_value(params, "backlash_contact_stiffness"))
     c = 0.0
     if options.backlash_rad > 0:
-        c = 2 * _other(params, "backlash_contact_damping_ratio") * np.sqrt(k * i_motor)
+        c = 2 * paper_value(params, "backlash_contact_damping_ratio") * np.sqrt(k * i_motor)
     B = np.zeros((nz, 4 + n_pzt))
     B[0, 0] = N                                       # motor torque on the rotor (geared)
     B[1, 1] = 1.0                                     # friction on the hub
@@ -461,19 +461,19 @@ def simulate(params: Testbed, options: DriveTrainOptions = DriveTrainOptions()) 
     friction = o.stiction or o.added_friction_nm > 0.0
     if o.stiction:
         base_s = (o.static_friction_nm if o.static_friction_nm is not None
-                  else _other(params, "static_friction"))
+                  else paper_value(params, "static_friction"))
         base_d = (o.dynamic_friction_nm if o.dynamic_friction_nm is not None
-                  else _other(params, "dynamic_friction"))
+                  else paper_value(params, "dynamic_friction"))
     else:
         base_s = base_d = 0.0
     mu_s = base_s + o.added_friction_nm if friction else 0.0
     mu_d = base_d + o.added_friction_nm if friction else 0.0
     gain = params.amp_motor_gain_nm_per_v
-    v_max = _other(params, "command_voltage_max")
-    deg = _other(params, "pd_gain_angle_unit")
-    kp = _other(params, "pd_proportional_gain") / deg      # V/deg → V/rad
-    kd = _other(params, "pd_derivative_gain") / deg        # V s/deg → V s/rad
-    ref = o.slew_rad if o.slew_rad is not None else _other(params, "slew_angle")
+    v_max = paper_value(params, "command_voltage_max")
+    deg = paper_value(params, "pd_gain_angle_unit")
+    kp = paper_value(params, "pd_proportional_gain") / deg      # V/deg → V/rad
+    kd = paper_value(params, "pd_derivative_gain") / deg        # V s/deg → V s/rad
+    ref = o.slew_rad if o.slew_rad is not None else paper_value(params, "slew_angle")
     n_pzt = lin.B.shape[1] - (4 if two else 3)
     if o.use_pzt and o.open_loop_torque_nm is None:
         design = lqr_design(pzt_model(params, o.design_modes), o.modal_weight, o.pzt_weight,
@@ -483,7 +483,7 @@ def simulate(params: Testbed, options: DriveTrainOptions = DriveTrainOptions()) 
         Kq = np.zeros((Kfull.shape[0], ns))          # PZT gains on the modal states only
         Kq[:, q0:q0 + nd] = Kfull[:, 1:1 + nd]
         Kq[:, nz + q0:nz + q0 + nd] = Kfull[:, nd + 2:nd + 2 + nd]
-        vp_max = _other(params, "pzt_voltage_limit")
+        vp_max = paper_value(params, "pzt_voltage_limit")
     else:
         Kq = None
     n_steps = int(round(o.duration_s / o.dt_s)) + 1

@@ -328,7 +328,7 @@ class SlewResponse:
 
 
 def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: float,
-                   loop_gain: float, compensator: ct.TransferFunction | None = None,
+                   loop_gain: float, compensator: ct.TransferFunction,
                    closed=True, deadband_v=0.0, saturation_v=None,
                    fringe_elongation_m: float = ILLUSTRATIVE_FRINGE_ELONGATION_M,
                    sine_sensor: bool = True, n_modes: int = 3, duration_s: float = 6.0,
@@ -355,8 +355,10 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
     kp_v_rad, kv_v_s_rad, loop_gain : float
         The position [V/rad], velocity [V s/rad] and fibre-loop [V s/rad; eq. 50's G(s)
         is in 1/s] gains (negative feedback of k G(s) s_f).
-    compensator : control.TransferFunction, optional
-        G(s); default eq. 50, (s + 2)/((s + 7)(s + 30)).
+    compensator : control.TransferFunction
+        G(s); the report's is eq. 50, (s + 2)/((s + 7)(s + 30)),
+        :func:`beamlab.phase_compensation.report_compensator` (a design: passed in, so that
+        this model module does not import the design module that imports it).
     fringe_elongation_m : float
         Elongation per 2π of fibre phase; α = 2π/this. Not printed: an illustrative default.
     n_modes : int
@@ -369,7 +371,6 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
         Keep every this many samples in the returned arrays (the simulation still steps at
         ``dt_s``), to keep large batches small.
     """
-    from .phase_compensation import report_compensator
     sat_in = math.inf if saturation_v is None else saturation_v
     slew, dead, closed, sat = np.broadcast_arrays(np.asarray(slew_rad, float),
                                                   np.asarray(deadband_v, float),
@@ -389,8 +390,10 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
     for name, v, unit in (("kp_v_rad", kp_v_rad, "V/rad"), ("kv_v_s_rad", kv_v_s_rad, "V s/rad"),
                           ("loop_gain", loop_gain, "V s/rad")):
         check_value(name, v, "real", unit)
-    G = report_compensator() if compensator is None else compensator
-    gss = ct.ss(G)
+    if not isinstance(compensator, (ct.TransferFunction, ct.StateSpace)):
+        raise ValueError(f"compensator = {compensator!r}: pass G(s) as a control system (the "
+                         "report's eq. 50: beamlab.phase_compensation.report_compensator())")
+    gss = ct.ss(compensator)
     plant = fibre_plant(params, n_modes)
     A, B = np.asarray(plant.A), np.asarray(plant.B)
     C = np.asarray(plant.C)

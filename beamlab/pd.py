@@ -32,7 +32,7 @@ from .tables import Table
 __all__ = ["RigidBodyPlant", "PDFamily", "rigid_body_plant", "pd_family", "minimum_omega_r",
            "pd_closed_loop", "RigidBodyDesign", "rigid_body_design", "table4_1_gains",
            "PDRootLocus", "pd_root_locus", "ModePole", "pole_table", "pole_table_view",
-           "pd_step_response"]
+           "pd_step_response", "pd_matrices"]
 
 
 @dataclass(frozen=True)
@@ -167,8 +167,25 @@ def _pd_rows(sys: ct.StateSpace) -> tuple[np.ndarray, np.ndarray]:
     return (C[sys.output_labels.index("hub_angle")], C[sys.output_labels.index("hub_rate")])
 
 
-def _pd_matrices(sys: ct.StateSpace, p, d) -> np.ndarray:
-    """A − B(p·C_hub + d·C_rate) for each gain pair, stacked (k, n, n) (eq. 4.29)."""
+def pd_matrices(sys: ct.StateSpace, p, d) -> np.ndarray:
+    """The PD loop's state matrices A − B(p·C_hub + d·C_rate), one per gain pair (eq. 4.29).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A :func:`beamlab.plant` with ``hub_angle`` and ``hub_rate`` outputs.
+    p, d : array_like, shape (k,)
+        The proportional and derivative gains (in the plant's units).
+
+    Returns
+    -------
+    numpy.ndarray, shape (k, n, n)
+
+    Raises
+    ------
+    ValueError
+        If the plant lacks the ``hub_angle`` or ``hub_rate`` output.
+    """
     c_hub, c_rate = _pd_rows(sys)
     gains = np.asarray(p, dtype=float)[:, None] * c_hub + np.asarray(d, dtype=float)[:, None] * c_rate
     return sys.A[None, :, :] - sys.B[None, :, :] @ gains[:, None, :]
@@ -254,7 +271,7 @@ def _refine(sys, rigid, zeta_r, w, p, d, ev, tracked, max_step):
             break
         mids = np.array([0.5 * (wl + wr) for wl, _, wr, _ in intervals])
         extra = pd_family(rigid, mids, zeta_r)
-        ev_mid = np.linalg.eigvals(_pd_matrices(sys, extra.p, extra.d))
+        ev_mid = np.linalg.eigvals(pd_matrices(sys, extra.p, extra.d))
         new_w.append(mids), new_p.append(extra.p), new_d.append(extra.d), new_ev.append(ev_mid)
         following = []
         for (wl, el, wr, er), wm, em in zip(intervals, mids, ev_mid):
@@ -315,7 +332,7 @@ def pd_root_locus(sys: ct.StateSpace, family: PDFamily, max_step: float | None =
     if max_step is not None and not (np.isfinite(max_step) and max_step > 0):
         raise ValueError(f"max_step = {max_step!r}: a relative pole step must be positive")
     p, d = np.asarray(family.p, float), np.asarray(family.d, float)
-    ev = np.linalg.eigvals(_pd_matrices(sys, p, d))
+    ev = np.linalg.eigvals(pd_matrices(sys, p, d))
     open_loop, branch_mode = _open_loop_order(np.linalg.eigvals(sys.A))
     tracked = track_branches(ev, open_loop)
     if max_step is not None and w.size > 1:

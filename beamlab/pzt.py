@@ -34,18 +34,38 @@ import control as ct
 import numpy as np
 from scipy.optimize import minimize_scalar
 
-from .beam import Modes, _basis, _bc_matrix, _gauss_legendre, _roots, modes
+from .beam import (Modes, boundary_matrix, characteristic_roots, gauss_legendre, mode_basis,
+                   modes)
 from .linsys import discrete_forced_response, is_complex, zoh
 from .params import Testbed
 
-__all__ = ["clamped_free_roots", "clamped_free_modes", "eq12_shape", "superposed_strain",
+__all__ = ["paper_value", "clamped_free_roots", "clamped_free_modes", "eq12_shape", "superposed_strain",
            "PlacementResult", "placement", "PztModel", "pzt_model", "LqrDesign", "lqr_design",
            "lqr_weights", "table_b_implied", "TableBImplied", "table_b_readings",
            "TableBReading", "TABLE_B_READING", "disturbance_signal",
            "DISTURBANCES", "linear_response", "LinearResponse"]
 
 
-def _other(params: Testbed, key: str) -> float:
+def paper_value(params: Testbed, key: str) -> float:
+    """One ``[other]`` value of the drive-train paper's testbed, as a float.
+
+    Parameters
+    ----------
+    params : Testbed
+        ``beamlab.testbed("rpi_pzt1994")`` (or a modified copy).
+    key : str
+        The name in ``data/rpi_pzt1994.toml`` ``[other]`` (e.g. ``"motor_inertia"``).
+
+    Returns
+    -------
+    float
+        The value, in the unit the data file states for it.
+
+    Raises
+    ------
+    ValueError
+        If the testbed has no such ``[other]`` value (another testbed's parameters).
+    """
     try:
         return float(params.other[key].value)
     except KeyError:
@@ -59,7 +79,7 @@ def clamped_free_roots(n: int) -> np.ndarray:
     (eq. 12 of the drive-train paper; the hub-inertia → ∞ limit of thesis eq. 3.7)."""
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
         raise ValueError(f"n = {n!r} modes: must be a whole number ≥ 1")
-    return np.array(_roots(float("inf"), int(n)))
+    return np.array(characteristic_roots(float("inf"), int(n)))
 
 
 @lru_cache(maxsize=32)
@@ -72,8 +92,8 @@ def clamped_free_modes(params: Testbed, n: int) -> Modes:
     ``freq_hz`` are the clamped-free frequencies :math:`\alpha_i^2\sqrt{EI/\rho A}` (eq. 13).
     """
     kl = clamped_free_roots(n)
-    coeffs = np.array([np.linalg.svd(_bc_matrix(lam, float("inf")))[2][-1] for lam in kl])
-    tip = np.einsum("nj,jn->n", coeffs, _basis(kl, np.ones(1), 0)[:, :, 0])
+    coeffs = np.array([np.linalg.svd(boundary_matrix(lam, float("inf")))[2][-1] for lam in kl])
+    tip = np.einsum("nj,jn->n", coeffs, mode_basis(kl, np.ones(1), 0)[:, :, 0])
     coeffs = coeffs / tip[:, None]
     L = params.length
     slope0 = np.zeros(n + 1)
@@ -249,10 +269,10 @@ def table_b_readings(params: Testbed) -> tuple[TableBReading, ...]:
     kl = clamped_free_roots(4)
     L, t, w = params.length, params.thickness, params.depth
     c = np.sqrt(params.youngs_modulus / params.density)       # √(E/ρ) [m/s]
-    t32 = _other(params, "thickness_printed_si")
+    t32 = paper_value(params, "thickness_printed_si")
     to_hz = 1.0 / (2 * np.pi)
     with_hub = modes(params, 4).freq_hz[1:]
-    clamp = modes(params.replace(hub_inertia=_other(params, "clamp_inertia")), 4).freq_hz[1:]
+    clamp = modes(params.replace(hub_inertia=paper_value(params, "clamp_inertia")), 4).freq_hz[1:]
     table = (
         ("clamped_free", "clamped-free, bending across t = 1/8 in (eq. 13 with I = w t^3/12)",
          kl**2 / L**2 * t / np.sqrt(12) * c * to_hz),
@@ -375,19 +395,19 @@ def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool 
     if isinstance(n_modes, bool) or not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
         raise ValueError(f"n_modes = {n_modes!r}: must be a whole number ≥ 1")
     n = int(n_modes)
-    zeta = _other(params, "modal_damping_ratio") if damping_ratio is None else damping_ratio
+    zeta = paper_value(params, "modal_damping_ratio") if damping_ratio is None else damping_ratio
     if not 0 <= zeta < 1:
         raise ValueError(f"damping_ratio = {zeta!r}: must lie in [0, 1)")
     L, rhoA, EI = params.length, params.mass_per_length, params.flexural_rigidity
-    R = _other(params, "hub_radius")
+    R = paper_value(params, "hub_radius")
     m = clamped_free_modes(params, n)
-    nodes, weights = _gauss_legendre(96)
+    nodes, weights = gauss_legendre(96)
     x = 0.5 * L * (nodes + 1.0)
     wq = 0.5 * L * weights
     psi = m.shape(x)[1:]
     psi2 = m.shape(x, 2)[1:]
     beam_inertia = rhoA * ((R + L) ** 3 - R**3) / 3.0
-    hub = params.hub_inertia + (_other(params, "motor_inertia") if include_motor_inertia else 0)
+    hub = params.hub_inertia + (paper_value(params, "motor_inertia") if include_motor_inertia else 0)
     J = np.zeros((n + 1, n + 1))
     J[0, 0] = hub + beam_inertia                                      # I_tot, eq. 23
     J[0, 1:] = J[1:, 0] = rhoA * (psi * (R + x)) @ wq                 # flexible momentum
@@ -396,12 +416,12 @@ def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool 
     K = np.zeros_like(J)
     K[1:, 1:] = np.diag(EI * (psi2**2) @ wq)                          # eq. 25
     C = np.zeros_like(J)
-    C[0, 0] = _other(params, "viscous_friction")                      # eq. 24, see Notes
+    C[0, 0] = paper_value(params, "viscous_friction")                      # eq. 24, see Notes
     omega = np.sqrt(np.diag(K)[1:] / np.diag(J)[1:])                  # eq. 20
     C[1:, 1:] = np.diag(2 * zeta * omega * np.diag(J)[1:])
-    ends = _patch_ends(_other_list(params, "pzt_positions"), _other(params, "pzt_patch_length"),
+    ends = _patch_ends(_other_list(params, "pzt_positions"), paper_value(params, "pzt_patch_length"),
                        L)
-    k_pzt = _other(params, "pzt_moment_per_volt")
+    k_pzt = paper_value(params, "pzt_moment_per_volt")
     F = np.zeros((n + 1, 2 + len(ends)))
     F[0, 0] = params.amp_motor_gain_nm_per_v                           # k_motor k_amp
     for j, (a, b) in enumerate(ends):
@@ -488,12 +508,12 @@ def lqr_weights(model: PztModel, modal_weight: float = 1.0, pzt_weight: float = 
             raise ValueError(f"{name} = {v!r}: must be a positive number")
     p = model.params
     n = model.n_modes
-    q = np.concatenate([[1.0 / _other(p, "lqr_hub_angle_scale") ** 2],
-                        np.full(n, modal_weight / _other(p, "lqr_modal_scale") ** 2),
+    q = np.concatenate([[1.0 / paper_value(p, "lqr_hub_angle_scale") ** 2],
+                        np.full(n, modal_weight / paper_value(p, "lqr_modal_scale") ** 2),
                         np.zeros(n + 1)])
-    r = [1.0 / _other(p, "command_voltage_max") ** 2]
+    r = [1.0 / paper_value(p, "command_voltage_max") ** 2]
     if use_pzt:
-        r += [pzt_weight / _other(p, "pzt_voltage_limit") ** 2] * len(model.pzt_ends)
+        r += [pzt_weight / paper_value(p, "pzt_voltage_limit") ** 2] * len(model.pzt_ends)
     return np.diag(q), np.diag(r)
 
 

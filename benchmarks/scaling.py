@@ -166,8 +166,8 @@ def time_call(fn: Callable[[], object], repeats: int = 7, *, min_total_s: float 
 
 
 def _clear_root_cache() -> None:
-    """Empty beamlab's cache of characteristic-equation roots, if it has one (private)."""
-    roots = getattr(beamlab.beam, "_roots", None)
+    """Empty beamlab's cache of characteristic-equation roots, if it has one."""
+    roots = getattr(beamlab.beam, "characteristic_roots", None)
     if hasattr(roots, "cache_clear"):
         roots.cache_clear()
 

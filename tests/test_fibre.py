@@ -7,7 +7,7 @@ from scipy.optimize import brentq
 
 import beamlab
 from beamlab import fibre
-from beamlab.phase_compensation import report_gains
+from beamlab.phase_compensation import report_compensator, report_gains
 
 P = beamlab.testbed("vt_fiber1989")
 
@@ -118,7 +118,7 @@ KP, KV, K = report_gains(P)
 
 def _slews(slew_deg, **kw):
     return fibre.simulate_slews(P, np.radians(slew_deg), kp_v_rad=KP, kv_v_s_rad=KV,
-                                loop_gain=K, duration_s=kw.pop("duration_s", 4.0),
+                                loop_gain=K, compensator=report_compensator(), duration_s=kw.pop("duration_s", 4.0),
                                 dt_s=kw.pop("dt_s", 1e-3), **kw)
 
 
@@ -162,3 +162,20 @@ def test_saturation_limits_the_motor_and_batch_shapes():
         _slews(1.0, saturation_v=0.0)
     with pytest.raises(ValueError, match="deadband_v"):
         _slews(1.0, deadband_v=-1.0)
+
+
+def test_fibre_does_not_import_the_design_module():
+    """The model module takes the compensator as an argument: no fibre ↔ phase_compensation
+    import cycle (phase_compensation imports fibre)."""
+    import ast
+    import inspect
+    tree = ast.parse(inspect.getsource(fibre))
+    imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
+    assert "phase_compensation" not in imported and "fibre" in {
+        n.module for n in ast.walk(ast.parse(inspect.getsource(
+            __import__("beamlab.phase_compensation", fromlist=["x"])))) if isinstance(n, ast.ImportFrom)}
+
+
+def test_simulate_slews_needs_a_compensator():
+    with pytest.raises(ValueError, match="compensator = 'eq50'"):
+        fibre.simulate_slews(P, 0.1, kp_v_rad=KP, kv_v_s_rad=KV, loop_gain=K, compensator="eq50")

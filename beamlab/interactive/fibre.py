@@ -15,7 +15,7 @@ import numpy as np
 from .. import live
 from ..fibre import ILLUSTRATIVE_FRINGE_ELONGATION_M, linear_range, simulate_slews
 from ..params import Testbed, testbed
-from ..phase_compensation import report_gains
+from ..phase_compensation import report_compensator, report_gains
 
 __all__ = ["SLEW_DEG", "DEADBAND_V", "SATURATION_V", "DURATION_S", "SlewView", "slew_grid", "slew_view_data",
            "SlewExplorer"]
@@ -68,7 +68,7 @@ def slew_grid(params: Testbed):
         kp, kv, k = report_gains(params)
         _GRIDS[params] = simulate_slews(
             params, np.radians(SLEW_DEG)[:, None, None, None], kp_v_rad=kp, kv_v_s_rad=kv,
-            loop_gain=k, closed=np.array([False, True])[None, :, None, None],
+            loop_gain=k, compensator=report_compensator(), closed=np.array([False, True])[None, :, None, None],
             deadband_v=DEADBAND_V[None, None, :, None],
             saturation_v=np.array(SATURATION_V)[None, None, None, :],
             duration_s=DURATION_S, dt_s=1e-3, record_every=20)
