@@ -26,7 +26,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from .params import Testbed
+from .params import Testbed, check_count
 
 __all__ = ["Modes", "modes", "characteristic", "characteristic_roots", "boundary_matrix",
            "gauss_legendre", "mode_basis", "NORMALISATIONS", "HubInertiaSweep",
@@ -317,8 +317,7 @@ def modes(params: Testbed, n: int, normalisation: str = "unit_modal_mass") -> Mo
     if not isinstance(params, Testbed):
         raise TypeError(f"params must be a beamlab Testbed (from beamlab.testbed), "
                         f"not {type(params).__name__}")
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n = {n!r} flexible modes: must be a whole number ≥ 1")
+    check_count("n", n, minimum=1, unit="flexible modes")
     if normalisation not in NORMALISATIONS:
         raise ValueError(f"normalisation = {normalisation!r}: choose one of {NORMALISATIONS}")
     n = int(n)
@@ -395,8 +394,7 @@ def hub_inertia_sweep(params: Testbed, hub_inertia, n: int = 4) -> HubInertiaSwe
     if hub_inertia.ndim != 1 or hub_inertia.size == 0 or np.any(~np.isfinite(hub_inertia)) \
             or np.any(hub_inertia < 0):
         raise ValueError("hub_inertia must be a non-empty 1-D array of finite values ≥ 0 kg m^2")
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n = {n!r} flexible modes: must be a whole number ≥ 1")
+    check_count("n", n, minimum=1, unit="flexible modes")
     scale = frequency_scale_hz(params)
     rho_l3 = params.mass_per_length * params.length**3
     kl = np.array([characteristic_roots(float(ih / rho_l3), int(n)) for ih in hub_inertia])

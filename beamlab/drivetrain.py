@@ -60,7 +60,7 @@ from functools import lru_cache
 import numpy as np
 
 from .linsys import zoh
-from .params import Testbed
+from .params import Testbed, check_count
 from .pzt import lqr_design, paper_value, pzt_model
 
 __all__ = ["DriveTrainOptions", "SlewResult", "simulate", "deadzone", "linear_matrices",
@@ -271,8 +271,7 @@ def gear_ratio_scan(params: Testbed, n: int = 9) -> np.ndarray:
     """The gear ratios the chapter scans where a verdict depends on the unprinted ratio:
     ``n`` ratios spaced geometrically from 1 (direct drive) to
     :func:`inertia_matched_gear_ratio` (rounded to 3 significant figures)."""
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
-        raise ValueError(f"n = {n!r} gear ratios: must be a whole number ≥ 2")
+    check_count("n", n, minimum=2, unit="gear ratios")
     top = inertia_matched_gear_ratio(params)
     return np.array([float(f"{v:.3g}") for v in np.geomspace(1.0, top, int(n))])
 

@@ -40,7 +40,7 @@ import control as ct
 import numpy as np
 
 from .beam import modes as _beam_modes
-from .params import Testbed, check_value
+from .params import Testbed, check_count, check_value
 from .linsys import zoh
 
 __all__ = ["QUADRATURE_PHASE_RAD", "ILLUSTRATIVE_FRINGE_ELONGATION_M", "intensity",
@@ -140,8 +140,7 @@ def clamped_modes(params: Testbed, n: int) -> ClampedModes:
     Built on :func:`beamlab.modes` with a clamping hub (its numerically stable shapes), scaled
     to C_n = 1 of eq. 23. M_rθ^n (eq. 30) by Gauss–Legendre quadrature.
     """
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n = {n!r} modes: must be a whole number ≥ 1")
+    check_count("n", n, minimum=1, unit="modes")
     m = _beam_modes(_clamped(params), int(n))
     L = params.length
     sign = np.sign(m.shape([0.0], 2)[1:, 0])
@@ -411,8 +410,7 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
     Phi, Gam = zoh(A_all, B_all, dt_s)
     gamma = 2 * math.pi / fringe_elongation_m * params.thickness / 2   # ΔΓ per rad of y'(l)
     n_steps = int(round(duration_s / dt_s)) + 1
-    if isinstance(record_every, bool) or not isinstance(record_every, int) or record_every < 1:
-        raise ValueError(f"record_every = {record_every!r}: must be a whole number ≥ 1")
+    check_count("record_every", record_every, minimum=1)
     kept = np.arange(0, n_steps, record_every)
     nb = slew.size
     X = np.zeros((nb, n + nc))

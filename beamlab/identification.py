@@ -34,6 +34,8 @@ import control as ct
 import numpy as np
 from scipy import optimize, signal
 
+from .params import check_count, check_value
+
 __all__ = ["PHASES", "SETTLE_RESIDUAL", "FrequencyResponseEstimate", "DecayFit", "IdentifiedMode",
            "Identification", "prbn", "multisine_lines", "multisine", "crest_factor",
            "frf_welch", "frf_periodic", "model_frf", "frf_error_db", "peak_height_error_db", "peak_frequencies",
@@ -273,9 +275,7 @@ def frf_periodic(u, y, period_samples: int, sample_rate_hz: float, lines=None, *
     u, y = _pair(u, y)
     n = _whole("period_samples", period_samples)
     fs = _positive("sample_rate_hz", sample_rate_hz, "Hz")
-    if isinstance(skip_periods, bool) or not isinstance(skip_periods, (int, np.integer)) \
-            or skip_periods < 0:
-        raise ValueError(f"skip_periods = {skip_periods!r}: must be a whole number ≥ 0")
+    check_count("skip_periods", skip_periods, minimum=0)
     total = u.size // n
     available = total - skip_periods
     p = available if n_periods is None else _whole("n_periods", n_periods)
@@ -801,14 +801,8 @@ def _band(f, band_hz) -> np.ndarray:
 
 
 def _whole(name: str, value) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 1:
-        raise ValueError(f"{name} = {value!r}: must be a whole number ≥ 1")
-    return int(value)
+    return check_count(name, value, minimum=1)
 
 
 def _positive(name: str, value, unit: str) -> float:
-    u = f" {unit}" if unit else ""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)) \
-            or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} = {value!r}{u}: must be a positive number")
-    return float(value)
+    return check_value(name, value, "positive", unit)

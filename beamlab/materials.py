@@ -28,7 +28,7 @@ import numpy as np
 
 from . import published
 from .beam import frequency_scale_hz, hub_inertia_sweep
-from .params import Testbed, check_value, testbed
+from .params import Testbed, check_count, check_value, testbed
 
 __all__ = [
     "STANDARD_GRAVITY",
@@ -67,13 +67,7 @@ _LIMITS = ("pinned", "clamped")
 
 def _positive(name: str, value, unit: str) -> float:
     """``value`` as a float, or ``ValueError`` naming the parameter, its value and unit."""
-    u = f" {unit}" if unit else ""
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise ValueError(f"{name} = {value!r}{u}: must be a number")
-    value = float(value)
-    if not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} = {value!r}{u}: must be a positive, finite number")
-    return value
+    return check_value(name, value, "positive", unit)
 
 
 def _mode_count(n_modes) -> int:
@@ -289,10 +283,8 @@ def hub_frequencies_hz(material_key, thickness_m: float, length_m: float,
     """
     p = beam_testbed(material_key, thickness_m, length_m, base)
     ih = p.hub_inertia if hub_inertia is None else hub_inertia
-    if isinstance(ih, bool) or not isinstance(ih, (int, float, np.integer, np.floating)) \
-            or not math.isfinite(ih) or ih < 0:
-        raise ValueError(f"hub_inertia = {ih!r} kg m^2: must be a finite number ≥ 0")
-    return hub_inertia_sweep(p, [float(ih)], _mode_count(n_modes)).freq_hz[0]
+    ih = check_value("hub_inertia", ih, "nonnegative", "kg m^2")
+    return hub_inertia_sweep(p, [ih], _mode_count(n_modes)).freq_hz[0]
 
 
 def beam_mass_kg(material_key, thickness_m: float, length_m: float, depth_m: float) -> float:
@@ -323,9 +315,8 @@ def self_weight_sag_m(material_key, length_m: float, depth_m: float,
 def _limit_index(limit: str, mode: int) -> tuple[int, int]:
     if limit not in _LIMITS:
         raise ValueError(f"limit = {limit!r}: choose 'pinned' or 'clamped'")
-    if isinstance(mode, bool) or not isinstance(mode, (int, np.integer)) or mode < 1:
-        raise ValueError(f"mode = {mode!r}: must be a flexible mode number ≥ 1")
-    return _LIMITS.index(limit), int(mode)
+    return _LIMITS.index(limit), check_count("mode", mode, minimum=1,
+                                             rule="must be a flexible mode number ≥ 1")
 
 
 def thickness_for_frequency_m(material_key, length_m: float, mode: int, freq_hz: float,

@@ -46,7 +46,7 @@ import scipy.linalg as sla
 from scipy.signal import place_poles
 
 from .linsys import modal_frequency_response, pole_tolerance
-from .params import Testbed
+from .params import Testbed, check_count
 from .pd import pd_closed_loop, table4_1_gains
 from .plant import plant, split_modes
 from .spr import coupled_spr, decoupled_spr, feedback_gains, table4_3_weights
@@ -385,9 +385,8 @@ def _check_loop_inputs(plant_true: ct.StateSpace, k1, observer, K_pd, C_spr):
         raise ValueError(f"observer = {type(observer).__name__}: pass the result of "
                          "place_observer, lqe_observer or reduced_order_observer")
     n1 = observer.design.nstates
-    if isinstance(k1, bool) or not isinstance(k1, (int, np.integer)) or 2 * (k1 + 1) != n1:
-        raise ValueError(f"k1 = {k1!r}: the observer's design model has {n1} states, "
-                         f"i.e. k1 = {n1 // 2 - 1}")
+    check_count("k1", k1, minimum=n1 / 2 - 1, maximum=n1 / 2 - 1,        # 2 (k1 + 1) = n1
+                rule=f"the observer's design model has {n1} states, i.e. k1 = {n1 // 2 - 1}")
     if plant_true.nstates < n1:
         raise ValueError(f"plant_true has {plant_true.nstates} states, fewer than the design "
                          f"model's {n1}")
@@ -611,8 +610,8 @@ def design_setup(params: Testbed, k2: int, spr: str = "coupled") -> dict:
     ValueError
         If k2 is not a whole number from 0 to 4.
     """
-    if isinstance(k2, bool) or not isinstance(k2, (int, np.integer)) or not 0 <= k2 <= 4:
-        raise ValueError(f"k2 = {k2!r} unmodelled modes: choose a whole number from 0 to 4")
+    check_count("k2", k2, minimum=0, maximum=4, unit="unmodelled modes",
+                rule="choose a whole number from 0 to 4")
     n = DESIGN_FLEX + int(k2)
     measured = list(params.measured_damping_ratio)
     damping = None if n <= len(measured) else measured + [min(measured)] * (n - len(measured))
@@ -697,9 +696,7 @@ def thesis_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio:
         return lqe_observer(s["design"], 1.0, float(noise_ratio))
     x = _check_speed(speed)
     if kind == "place":
-        if isinstance(place_maxiter, bool) or not isinstance(place_maxiter, (int, np.integer)) \
-                or place_maxiter < 1:
-            raise ValueError(f"place_maxiter = {place_maxiter!r}: a whole number ≥ 1")
+        check_count("place_maxiter", place_maxiter, minimum=1, rule="a whole number ≥ 1")
         return _placed(params, float(f"{x:.6g}"), int(place_maxiter))
     return reduced_order_observer(s["design"], pole_pairs(x * s["flex_rad_s"], OBSERVER_ZETA))
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 import tomllib
 import types
 from dataclasses import dataclass, field
@@ -94,12 +95,11 @@ def check_value(name: str, value: Any, kind: str, unit: str, where: str = "") ->
     """Validate one value; return it normalised (floats, tuples) or raise ValueError naming
     ``name``, the value and ``unit``. ``kind``: positive, nonnegative, real, fraction, int,
     or a ``*_list`` of those (see :data:`SCHEMA`). Used for every parameter in the package."""
-    u = "" if unit == "1" else f" {unit}"
+    u = "" if unit in ("1", "") else f" {unit}"
     prefix = f"{where}{name} = {value!r}{u}"
     if kind == "int":
-        if isinstance(value, bool) or not isinstance(value, int) or value <= 0:
-            raise ValueError(f"{prefix}: must be a positive whole number")
-        return value
+        return check_count(name, value, minimum=1, unit=unit, where=where,
+                           rule="must be a positive whole number")
     if kind.endswith("_list"):
         if isinstance(value, (str, bytes)) or not hasattr(value, "__iter__"):
             raise ValueError(f"{prefix}: must be a list of numbers")
@@ -112,7 +112,7 @@ def check_value(name: str, value: Any, kind: str, unit: str, where: str = "") ->
                          "position_list": "nonnegative"}[kind]
             out.append(check_value(f"{name}[{i}]", item, item_kind, unit, where))
         return tuple(out)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise ValueError(f"{prefix}: must be a number, not {type(value).__name__}")
     value = float(value)
     if not math.isfinite(value):
@@ -124,6 +124,48 @@ def check_value(name: str, value: Any, kind: str, unit: str, where: str = "") ->
     if kind == "fraction" and not 0 <= value < 1:
         raise ValueError(f"{prefix}: a damping ratio must lie in [0, 1)")
     return value
+
+
+def check_count(name: str, value: Any, *, minimum: float = 0, maximum: float | None = None,
+                unit: str = "", rule: str = "", where: str = "") -> int:
+    """Validate a whole number (a count, an order, an index) and return it as an ``int``.
+
+    Python and numpy integers are accepted, ``bool`` is not.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, for the message.
+    value
+        The value to check.
+    minimum, maximum : float, optional
+        The allowed range, inclusive (no upper limit by default).
+    unit : str
+        What the number counts (e.g. ``"flexible modes"``), printed after the value.
+    rule : str
+        The message's rule; by default "must be a whole number ≥ minimum" (or "from minimum
+        to maximum").
+    where : str
+        A prefix for the message (e.g. the data file).
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ValueError
+        Naming ``name``, the value, ``unit`` and the rule, if ``value`` is not a whole number
+        in the range.
+    """
+    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum \
+            or (maximum is not None and value > maximum):
+        if not rule:
+            rule = (f"must be a whole number ≥ {minimum:g}" if maximum is None
+                    else f"must be a whole number from {minimum:g} to {maximum:g}")
+        u = "" if unit in ("1", "") else f" {unit}"
+        raise ValueError(f"{where}{name} = {value!r}{u}: {rule}")
+    return int(value)
 
 
 @dataclass(frozen=True, eq=False)

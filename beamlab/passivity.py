@@ -35,6 +35,8 @@ import control as ct
 import numpy as np
 import scipy.linalg as sla
 
+from .params import check_count
+
 __all__ = ["PRFrequencyResult", "PRSynthesis", "LureResult", "frequency_grid",
            "pr_frequency_test", "synthesize_pr_output", "lure_test", "drop_hub_angle_state",
            "feedback_abscissa"]
@@ -92,8 +94,7 @@ def frequency_grid(sys, f_min_hz: float = 0.01, f_max_hz: float | None = None,
     if not (isinstance(f_min_hz, (int, float)) and math.isfinite(f_min_hz) and f_min_hz > 0):
         raise ValueError(f"f_min_hz = {f_min_hz!r} Hz: must be a positive number")
     for name, value, low in (("n_per_decade", n_per_decade, 1), ("n_per_mode", n_per_mode, 0)):
-        if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < low:
-            raise ValueError(f"{name} = {value!r}: must be a whole number ≥ {low}")
+        check_count(name, value, minimum=low)
     poles = np.asarray(sys.poles(), dtype=complex)
     w_min = 2 * np.pi * f_min_hz
     if f_max_hz is None:

@@ -27,6 +27,7 @@ from scipy.optimize import linear_sum_assignment
 
 from . import published
 from .linsys import is_complex, modal_step_response, track_branches
+from .params import check_count
 from .tables import Table
 
 __all__ = ["RigidBodyPlant", "PDFamily", "rigid_body_plant", "pd_family", "minimum_omega_r",
@@ -446,9 +447,8 @@ def pole_table(sys_or_A, n_flex: int) -> list[ModePole]:
         raise ValueError(f"sys_or_A has shape {A.shape}: the state matrix must be square")
     if not np.all(np.isfinite(A)):
         raise ValueError("sys_or_A has non-finite entries (NaN or inf)")
-    if isinstance(n_flex, bool) or not isinstance(n_flex, (int, np.integer)) or n_flex < 0:
-        raise ValueError(f"n_flex = {n_flex!r} flexible modes: must be a whole number ≥ 0")
-    return _label_poles(np.linalg.eigvals(A), int(n_flex))
+    n_flex = check_count("n_flex", n_flex, minimum=0, unit="flexible modes")
+    return _label_poles(np.linalg.eigvals(A), n_flex)
 
 
 _TABLE4_2_COLUMNS = {"ol": ("f_ol_hz", "zeta_ol", "tau_ol_s"),

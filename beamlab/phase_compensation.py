@@ -37,7 +37,7 @@ import numpy as np
 
 from . import published
 from .linsys import is_complex, track_branches
-from .params import Testbed, check_value
+from .params import Testbed, check_count, check_value
 
 __all__ = ["report_factors", "report_tf", "report_compensator", "wrap_deg", "READINGS",
            "DepartureAngles", "departure_angles", "required_phase", "compensator_phase",
@@ -905,8 +905,7 @@ def damping_scan(loop, mode_poles, *, gain_sign: int = 1, n_gains: int = 1201,
     ValueError
         If a mode pole is not a pole of the loop, or the open loop is unstable.
     """
-    if isinstance(n_gains, bool) or not isinstance(n_gains, int) or n_gains < 3:
-        raise ValueError(f"n_gains = {n_gains!r}: a whole number ≥ 3")
+    check_count("n_gains", n_gains, minimum=3, rule="a whole number ≥ 3")
     ss = _as_state_space(loop)
     limit = stability_limit(ss, gain_sign=gain_sign, k_max=k_max)
     end = k_max if math.isinf(limit) else limit * (1 - 1e-7)

@@ -17,7 +17,7 @@ import control as ct
 import numpy as np
 
 from .beam import Modes, modes as _modes
-from .params import Testbed
+from .params import Testbed, check_count
 
 __all__ = ["GainChain", "ModalSplit", "gain_chain", "plant", "split_modes",
            "infer_amp_motor_gain", "state_names"]
@@ -160,8 +160,7 @@ def plant(params: Testbed, n_flex: int, *, frequencies: str = "measured", dampin
     control.StateSpace
         With named states ``q0, q0_dot, …``, input ``torque`` or ``command`` and named outputs.
     """
-    if isinstance(n_flex, bool) or not isinstance(n_flex, (int, np.integer)) or n_flex < 1:
-        raise ValueError(f"n_flex = {n_flex!r} flexible modes: must be a whole number ≥ 1")
+    check_count("n_flex", n_flex, minimum=1, unit="flexible modes")
     if frequencies not in ("measured", "calculated"):
         raise ValueError(f"frequencies = {frequencies!r}: choose 'measured' or 'calculated'")
     if units not in ("si", "ad"):
@@ -274,10 +273,9 @@ def split_modes(sys: ct.StateSpace, n_modelled: int) -> ModalSplit:
         k_1 of eq. 4.44, flexible modes kept in the design model (≥ 1, < the plant's modes).
     """
     n_flex = sys.nstates // 2 - 1
-    if isinstance(n_modelled, bool) or not isinstance(n_modelled, (int, np.integer)) \
-            or not 1 <= n_modelled < n_flex:
-        raise ValueError(f"n_modelled = {n_modelled!r}: must be a whole number from 1 to "
-                         f"{n_flex - 1} (the plant has {n_flex} flexible modes)")
+    check_count("n_modelled", n_modelled, minimum=1, maximum=n_flex - 1,
+                rule=f"must be a whole number from 1 to {n_flex - 1} (the plant has {n_flex} "
+                     "flexible modes)")
     k = 2 * (n_modelled + 1)
     A, B, C, D = sys.A, sys.B, sys.C, sys.D
     names = sys.state_labels

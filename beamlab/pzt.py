@@ -37,7 +37,7 @@ from scipy.optimize import minimize_scalar
 from .beam import (Modes, boundary_matrix, characteristic_roots, gauss_legendre, mode_basis,
                    modes)
 from .linsys import discrete_forced_response, is_complex, zoh
-from .params import Testbed
+from .params import Testbed, check_count
 
 __all__ = ["paper_value", "clamped_free_roots", "clamped_free_modes", "eq12_shape", "superposed_strain",
            "PlacementResult", "placement", "PztModel", "pzt_model", "LqrDesign", "lqr_design",
@@ -77,8 +77,7 @@ def paper_value(params: Testbed, key: str) -> float:
 def clamped_free_roots(n: int) -> np.ndarray:
     r"""The first ``n`` roots :math:`\alpha_i l` of :math:`1 + \cos\alpha l\cosh\alpha l = 0`
     (eq. 12 of the drive-train paper; the hub-inertia → ∞ limit of thesis eq. 3.7)."""
-    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 1:
-        raise ValueError(f"n = {n!r} modes: must be a whole number ≥ 1")
+    check_count("n", n, minimum=1, unit="modes")
     return np.array(characteristic_roots(float("inf"), int(n)))
 
 
@@ -392,9 +391,7 @@ def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool 
     whatever the speed. Eq. 24's printed sum would add 9.6 % to the hub damping.
     I_tot = I_hub + ρA[(R+l)³ − R³]/3 (Table C's beam moment about the spindle).
     """
-    if isinstance(n_modes, bool) or not isinstance(n_modes, (int, np.integer)) or n_modes < 1:
-        raise ValueError(f"n_modes = {n_modes!r}: must be a whole number ≥ 1")
-    n = int(n_modes)
+    n = check_count("n_modes", n_modes, minimum=1)
     zeta = paper_value(params, "modal_damping_ratio") if damping_ratio is None else damping_ratio
     if not 0 <= zeta < 1:
         raise ValueError(f"damping_ratio = {zeta!r}: must lie in [0, 1)")

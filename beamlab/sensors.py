@@ -29,7 +29,7 @@ from scipy.optimize import brentq
 from scipy.special import binom
 
 from .beam import Modes
-from .params import Testbed
+from .params import Testbed, check_count, check_value
 
 __all__ = ["strain_gauge_gain", "linear_strain", "nonlinear_strain", "nonlinear_strain_series",
            "linear_strain_relative_error", "gauge_voltage", "curvature", "relative_slope",
@@ -38,10 +38,7 @@ __all__ = ["strain_gauge_gain", "linear_strain", "nonlinear_strain", "nonlinear_
 
 
 def _positive(value, name: str, unit: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) \
-            or not math.isfinite(value) or value <= 0:
-        raise ValueError(f"{name} = {value!r} {unit}: must be a positive number")
-    return float(value)
+    return check_value(name, value, "positive", unit)
 
 
 def strain_gauge_gain(params: Testbed) -> float:
@@ -91,10 +88,9 @@ def nonlinear_strain_series(curvature_per_m, slope, half_depth_m: float,
     2 the thesis's (d/2)w''(1 − (3/2)w'²) of eq. 3.53, 4 adds + (15/8)w'⁴, and so on. The
     series converges for |w'| < 1.
     """
-    if isinstance(order, bool) or not isinstance(order, (int, np.integer)) or order < 0 \
-            or order % 2:
-        raise ValueError(f"order = {order!r}: the highest power of w' kept must be an even "
-                         "whole number ≥ 0")
+    rule = "the highest power of w' kept must be an even whole number ≥ 0"
+    if check_count("order", order, minimum=0, rule=rule) % 2:
+        raise ValueError(f"order = {order!r}: {rule}")
     u = np.asarray(slope, dtype=float) ** 2
     factor = sum(binom(-1.5, k) * u**k for k in range(order // 2 + 1))
     return linear_strain(curvature_per_m, half_depth_m) * factor
@@ -155,10 +151,8 @@ def gauge_rate_row(m: Modes, x_m: float, n_flex: int, gain: float = 1.0) -> np.n
 
 
 def _curvatures(m: Modes, x_m: float, n_flex: int) -> np.ndarray:
-    if isinstance(n_flex, bool) or not isinstance(n_flex, (int, np.integer)) \
-            or not 1 <= n_flex <= m.n_flex:
-        raise ValueError(f"n_flex = {n_flex!r}: must be a whole number from 1 to {m.n_flex} "
-                         "(the modes computed)")
+    check_count("n_flex", n_flex, minimum=1, maximum=m.n_flex,
+                rule=f"must be a whole number from 1 to {m.n_flex} (the modes computed)")
     L = m.params.length
     if not (isinstance(x_m, (int, float, np.floating)) and 0 <= x_m <= L):
         raise ValueError(f"x_m = {x_m!r} m: a gauge must lie on the beam, 0 to {L} m from "
@@ -264,9 +258,7 @@ def positive_real_limit(m: Modes, n_flex: int) -> GaugeLimit:
     wavelength and refined with ``scipy.optimize.brentq``. The free tip, where every
     curvature vanishes (φ''(L) = 0), is not a sign change.
     """
-    if isinstance(n_flex, bool) or not isinstance(n_flex, (int, np.integer)) \
-            or not 1 <= n_flex <= m.n_flex:
-        raise ValueError(f"n_flex = {n_flex!r}: must be a whole number from 1 to {m.n_flex}")
+    check_count("n_flex", n_flex, minimum=1, maximum=m.n_flex)
     L = m.params.length
     # ≥ 40 points per half wavelength π/k of the highest mode.
     n_pts = max(2001, int(40 * m.kl[n_flex]) + 1)

@@ -50,7 +50,7 @@ import scipy.signal as sig
 
 from .linsys import is_complex, zoh
 from .observers import FullStateObserver, ReducedOrderObserver
-from .params import Testbed, check_value
+from .params import Testbed, check_count, check_value
 from .pd import table4_1_gains
 from .plant import gain_chain, plant
 
@@ -367,8 +367,7 @@ def damped_components(response: "StepResponse", signal: str = "gauge0", *,
     y = response._signal(signal)
     t = response.t_s
     t_to = t[-1] if t_to_s is None else float(t_to_s)
-    if isinstance(every, bool) or not isinstance(every, (int, np.integer)) or every < 1:
-        raise ValueError(f"every = {every!r}: a whole number of samples ≥ 1")
+    check_count("every", every, minimum=1, rule="a whole number of samples ≥ 1")
     if not 0 < rel_tol < 1:
         raise ValueError(f"rel_tol = {rel_tol!r}: must lie in (0, 1)")
     if not (t[0] <= t_from_s < t_to <= t[-1]):
@@ -505,9 +504,7 @@ def controller_state_space(observer, K, C_spr=None) -> ct.StateSpace:
 def discretise_controller(observer, K, C_spr=None, fs: float = 500.0) -> ct.StateSpace:
     """The compensator of :func:`controller_state_space` in discrete form by the bilinear
     Tustin transformation at ``fs`` [Hz] (thesis §5: Tustin, 500 Hz), ``control.c2d``."""
-    if isinstance(fs, bool) or not isinstance(fs, (int, float, np.floating)) \
-            or not math.isfinite(fs) or fs <= 0:
-        raise ValueError(f"fs = {fs!r} Hz: must be a positive number")
+    check_value("fs", fs, "positive", "Hz")
     return ct.c2d(controller_state_space(observer, K, C_spr), 1.0 / fs, method="tustin")
 
 
@@ -626,11 +623,12 @@ def design_gains(params: Testbed, design_modes: int, controller: str = "pd") -> 
 # --- the simulation ---------------------------------------------------------------------------
 
 def _check_modes(n_true, design_modes) -> None:
-    if isinstance(n_true, bool) or not isinstance(n_true, (int, np.integer)) \
-            or not isinstance(design_modes, (int, np.integer)) or isinstance(design_modes, bool) \
-            or not 1 <= design_modes <= n_true:
+    try:
+        check_count("n_true", n_true, minimum=1)
+        check_count("design_modes", design_modes, minimum=1, maximum=n_true)
+    except ValueError:
         raise ValueError(f"n_true = {n_true!r}, design_modes = {design_modes!r}: need whole "
-                         "numbers with 1 ≤ design_modes ≤ n_true")
+                         "numbers with 1 ≤ design_modes ≤ n_true") from None
 
 
 def _true_plant(params, n_true, design_modes, conditioner: bool):

@@ -44,7 +44,7 @@ from scipy.optimize import brentq
 
 from . import passivity, published
 from .linsys import pole_tolerance
-from .params import Testbed, testbed
+from .params import Testbed, check_count, testbed
 from .pd import pd_closed_loop, pole_table, table4_1_gains
 from .plant import plant
 
@@ -182,8 +182,7 @@ def table4_3_weights(design: str = "coupled", n_flex: int = THESIS_DESIGN_FLEX,
         :func:`alpha0_inferred`.
     """
     rel = _table4_3_relative(design)
-    if isinstance(n_flex, bool) or not isinstance(n_flex, (int, np.integer)) or n_flex < 1:
-        raise ValueError(f"n_flex = {n_flex!r} flexible modes: must be a whole number ≥ 1")
+    check_count("n_flex", n_flex, minimum=1, unit="flexible modes")
     extra = np.full(max(0, n_flex + 1 - rel.size), rel.min())
     return SPRWeights.from_relative(np.concatenate([rel, extra])[:n_flex + 1], alpha0)
 

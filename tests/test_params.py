@@ -5,10 +5,11 @@ import dataclasses
 import math
 import re
 
+import numpy as np
 import pytest
 
 import beamlab
-from beamlab.params import SCHEMA, TESTBEDS, DataFileError, load_testbed_file
+from beamlab.params import SCHEMA, TESTBEDS, DataFileError, check_value, load_testbed_file
 
 
 # --- the shipped parameter sets ------------------------------------------------------------
@@ -220,3 +221,37 @@ def test_missing_data_file(tmp_path):
     with pytest.raises(DataFileError, match="absent.toml"):
         load_testbed_file(path)
     assert issubclass(DataFileError, ValueError)
+
+
+def test_check_count_names_the_parameter_its_value_and_rule():
+    from beamlab.params import check_count
+    assert check_count("n", np.int64(3), minimum=1) == 3 and type(check_count("n", 3)) is int
+    with pytest.raises(ValueError, match=r"^n = True flexible modes: must be a whole number ≥ 1$"):
+        check_count("n", True, minimum=1, unit="flexible modes")
+    with pytest.raises(ValueError, match=r"^k = 2\.0: must be a whole number ≥ 0$"):
+        check_count("k", 2.0)
+    with pytest.raises(ValueError, match=r"^k2 = 5: must be a whole number from 0 to 4$"):
+        check_count("k2", 5, minimum=0, maximum=4)
+    with pytest.raises(ValueError, match=r"^order = -2: even$"):
+        check_count("order", -2, rule="even")
+
+
+def test_core_count_checks_keep_their_messages():
+    """The core modules' count checks (now params.check_count) name the parameter, the value,
+    what it counts and the rule as before; numpy integers pass."""
+    from beamlab import beam, drivetrain, pzt
+    p = beamlab.testbed()
+    with pytest.raises(ValueError, match=r"^n = 0 flexible modes: must be a whole number ≥ 1$"):
+        beam.modes(p, 0)
+    assert beam.modes(p, np.int64(2)).n_flex == 2
+    with pytest.raises(ValueError, match=r"^n = 1 gear ratios: must be a whole number ≥ 2$"):
+        drivetrain.gear_ratio_scan(beamlab.testbed("rpi_pzt1994"), 1)
+    with pytest.raises(ValueError, match=r"^n = False modes: must be a whole number ≥ 1$"):
+        pzt.clamped_free_roots(False)
+
+
+def test_check_value_accepts_numpy_scalars():
+    assert check_value("x", np.float32(0.5), "positive", "m") == pytest.approx(0.5)
+    assert check_value("x", np.int64(2), "real", "m") == 2.0
+    with pytest.raises(ValueError, match=r"^x = -1\.0 m: must be positive$"):
+        check_value("x", -1.0, "positive", "m")
