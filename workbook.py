@@ -37,6 +37,7 @@ if sys.version_info < MIN_PYTHON:
     )
 
 import argparse
+import ast
 import hashlib
 import json
 import os
@@ -54,6 +55,7 @@ PYPROJECT = ROOT / "pyproject.toml"
 NOTEBOOKS = ROOT / "notebooks"
 INDEX_NOTEBOOK = "00_index.ipynb"
 SANITIZE_CFG = ROOT / "tests" / "nbval_sanitize.cfg"
+LABSERVER = ROOT / "beamlab" / "labserver.py"
 STAMP = VENV / "beamlab-install.sha256"
 
 # JupyterLab settings: no "be notified about news?" prompt, no update check.
@@ -187,6 +189,18 @@ def free_port(first, tries=50):
     sys.exit("[workbook] no free port in %d-%d on 127.0.0.1; try --port" % (first, first + tries - 1))
 
 
+def labserver_arg():
+    """The JupyterLab option selecting beamlab.labserver.NoDelayConnection: the string
+    ``SERVER_ARG`` of beamlab/labserver.py, read from its text (this script runs before the
+    environment that can import beamlab exists)."""
+    tree = ast.parse(LABSERVER.read_text(encoding="utf-8"))
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) == "SERVER_ARG"
+                                                for t in node.targets):
+            return ast.literal_eval(node.value)
+    sys.exit("[workbook] %s defines no SERVER_ARG" % LABSERVER)
+
+
 def lab_command(port, no_browser):
     """The JupyterLab command line (the token is passed in the environment)."""
     cmd = [
@@ -198,8 +212,7 @@ def lab_command(port, no_browser):
         "--LabApp.default_url=/lab/tree/%s" % INDEX_NOTEBOOK,
         # TCP_NODELAY on kernel websockets: ~35 ms less per widget round trip
         # (see beamlab/labserver.py).
-        "--ServerApp.kernel_websocket_connection_class="
-        "beamlab.labserver.NoDelayConnection",
+        labserver_arg(),
     ]
     if no_browser:
         cmd.append("--no-browser")

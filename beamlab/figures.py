@@ -13,11 +13,11 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 
-from .beam import HubInertiaSweep, Modes
+from .beam import Modes
 from .params import Testbed
 
 __all__ = ["STYLE", "use_style", "style", "new_figure", "plot_mode_shapes",
-           "plot_mode_shape_grid", "plot_frequency_sweep", "draw_testbed_diagram",
+           "plot_mode_shape_grid", "draw_testbed_diagram",
            "MODE_COLOURS", "CONTROLLER_COLOURS"]
 
 #: The workbook's matplotlib settings (serif text like a textbook, light grid, no top/right
@@ -113,34 +113,6 @@ def plot_mode_shape_grid(m: Modes, axes, modes=(0, 1, 2, 3)) -> list:
         ax.set_title("rigid-body mode" if i == 0 else
                      f"flexible mode {i} ({m.freq_hz[i]:.2f} Hz)")
     return lines
-
-
-def plot_frequency_sweep(sweep: HubInertiaSweep, ax: Axes, modes=(1, 2, 3, 4),
-                         marker_inertia: float | None = None) -> dict:
-    """Frequencies against hub inertia (log x) with the pinned and clamped limits dashed.
-
-    Returns a dict of artists: ``lines`` (one per mode), ``limits`` and ``marker`` (the
-    current hub inertia, a vertical line) for in-place updates.
-    """
-    artists = {"lines": [], "limits": [], "marker": None}
-    for i in modes:
-        colour = MODE_COLOURS[i % len(MODE_COLOURS)]
-        artists["lines"] += ax.plot(sweep.hub_inertia, sweep.freq_hz[:, i - 1], color=colour,
-                                    label=f"mode {i}")
-        artists["limits"].append(ax.axhline(sweep.pinned_hz[i - 1], color=colour, ls=":",
-                                            lw=1.0))
-        artists["limits"].append(ax.axhline(sweep.clamped_hz[i - 1], color=colour, ls="--",
-                                            lw=1.0))
-    ax.plot([], [], color="0.4", ls=":", lw=1.0, label="pinned-free limit ($I_h = 0$)")
-    ax.plot([], [], color="0.4", ls="--", lw=1.0, label=r"clamped-free limit ($I_h\to\infty$)")
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlim(sweep.hub_inertia[0], sweep.hub_inertia[-1])
-    ax.set_xlabel(r"hub inertia $I_h$ (kg m$^2$)")
-    ax.set_ylabel("natural frequency (Hz)")
-    if marker_inertia is not None:
-        artists["marker"] = ax.axvline(marker_inertia, color="0.2", lw=1.0)
-    return artists
 
 
 def figure_to_png(fig: Figure) -> bytes:

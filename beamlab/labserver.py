@@ -7,8 +7,10 @@ Measured here on a widget echo in JupyterLab with headless Chromium: 48 ms media
 without, 13 ms with TCP_NODELAY. Every slider in the workbook pays this twice otherwise.
 
 It is switched on by the configurable connection class (no patching of jupyter_server):
-``--ServerApp.kernel_websocket_connection_class=beamlab.labserver.NoDelayConnection``, which
-``workbook.py open`` passes (and the browser test and benchmark).
+``--ServerApp.kernel_websocket_connection_class=beamlab.labserver.NoDelayConnection``, the
+string :data:`SERVER_ARG`: ``tests/labdriver.py`` (the browser test and benchmark) imports it,
+and ``workbook.py open`` reads it from this file's text (it runs before the environment that
+can import beamlab exists), so the option is written once.
 """
 from __future__ import annotations
 
@@ -16,7 +18,8 @@ from jupyter_server.services.kernels.connection.channels import ZMQChannelsWebso
 
 __all__ = ["NoDelayConnection", "SERVER_ARG"]
 
-#: The command-line option that selects this connection class.
+#: The command-line option that selects this connection class (one string literal: workbook.py
+#: reads it with ``ast.literal_eval``).
 SERVER_ARG = ("--ServerApp.kernel_websocket_connection_class="
               "beamlab.labserver.NoDelayConnection")
 

@@ -53,7 +53,7 @@ __all__ = ["DESIGNS", "SCALINGS", "EXTRA_MODE_RULE", "THESIS_DESIGN_FLEX", "THES
            "infer_alpha0", "ALPHA0_QUANTITIES", "alpha0_rounding_range",
            "overdamping_factor", "thesis_pd_system", "modal_form", "coupled_spr", "decoupled_spr",
            "spr_design", "thesis_spr_design", "spr_output", "spr_closed_loop", "feedback_gains",
-           "spr_pr_test", "spr_output_zeros", "ModeSummary", "closed_loop_modes",
+           "spr_pr_test", "spr_output_zeros", "ModeSummary",
            "mode_summary"]
 
 #: The two designs of §4.5: on Σ_pd itself (4.30, 4.41) or in its real modal basis (4.31–4.43).
@@ -549,12 +549,6 @@ class ModeSummary:
     poles: tuple
     stable: bool
     missing: tuple
-
-
-def closed_loop_modes(sys_or_A, n_flex: int | None = None) -> list:
-    """The closed-loop poles labelled by mode: :func:`beamlab.pd.pole_table`."""
-    A = np.asarray(sys_or_A.A if isinstance(sys_or_A, ct.StateSpace) else sys_or_A)
-    return pole_table(A, A.shape[0] // 2 - 1 if n_flex is None else n_flex)
 
 
 def mode_summary(sys_or_A, n_flex: int | None = None) -> ModeSummary:

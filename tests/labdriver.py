@@ -23,6 +23,8 @@ import urllib.request
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from beamlab.labserver import SERVER_ARG
+
 ROOT = Path(__file__).resolve().parent.parent
 NOTEBOOKS = ROOT / "notebooks"
 CHROMIUM = "/usr/bin/chromium"
@@ -98,7 +100,7 @@ def running_lab(notebook_dir: Path = NOTEBOOKS, python: str = sys.executable,
            "--LabApp.expose_app_in_browser=True", f"--ServerApp.root_dir={notebook_dir}",
            f"--LabServerApp.app_settings_dir={settings}",
            # TCP_NODELAY on kernel websockets, as `workbook.py open` (beamlab/labserver.py)
-           "--ServerApp.kernel_websocket_connection_class=beamlab.labserver.NoDelayConnection"]
+           SERVER_ARG]
     if os.geteuid() == 0:
         cmd.append("--allow-root")
     cmd += list(extra_args)
