@@ -16,7 +16,39 @@ from functools import lru_cache
 
 from .params import DATA_DIR, DataFileError
 
-__all__ = ["PublishedTable", "load", "half_unit"]
+__all__ = ["SOURCES", "source", "PublishedTable", "load", "half_unit"]
+
+#: The three seed documents (OCR text in ``/work/shared/seeds/``, indexed in its README), by
+#: the testbed key of ``data/params``: the file name every ledger row's ``source`` starts with.
+SOURCES: dict[str, str] = {
+    "hughes1992": "000_53b84f25f8cb6385.txt",      # the thesis (slewing beam, SPR, observers)
+    "vt_fiber1989": "001_be06fe2759450d1f.txt",    # the fibre report (COFS-I, phase compensation)
+    "rpi_pzt1994": "002_eccb25d21cd0a600.txt",     # the drive-train paper (PZT, LQR, friction)
+}
+
+
+def source(testbed: str) -> str:
+    """The seed file name of ``testbed``'s document (:data:`SOURCES`).
+
+    Parameters
+    ----------
+    testbed : str
+        A key of :data:`SOURCES`.
+
+    Returns
+    -------
+    str
+
+    Raises
+    ------
+    KeyError
+        For an unknown testbed, naming the known ones.
+    """
+    try:
+        return SOURCES[testbed]
+    except KeyError:
+        raise KeyError(f"testbed = {testbed!r}: no seed document; known: "
+                       f"{', '.join(SOURCES)}") from None
 
 PUBLISHED_DIR = DATA_DIR / "published"
 

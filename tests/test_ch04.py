@@ -11,7 +11,7 @@ import beamlab
 from beamlab import identification as ident
 from beamlab import labdata, published
 from beamlab.exercises import ch04
-from beamlab.fidelity import identification as fid
+from beamlab.ledger import identification as identification_rows
 from beamlab.interactive.identification import IdentificationExplorer
 
 P = beamlab.testbed("hughes1992")
@@ -126,7 +126,7 @@ def test_missing_and_corrupt_files(tmp_path):
 
 def test_ledger_rows_as_declared():
     """Every identification row is a self-test on the synthetic lab data, and holds."""
-    rows = fid.rows()
+    rows = identification_rows.rows()
     assert len(rows) == 13 and all(r.as_expected for r in rows)
     assert all("synthetic lab data" in r.source for r in rows)
     assert all(r.kind == "self_test" and r.expected == "match" and r.note for r in rows)
@@ -137,10 +137,10 @@ def test_plain_fit_is_exact_without_friction_and_biased_with_it():
     by the friction (same noise seed); there the plain exponential recovers ζ_1 to 1 %, on
     the lab record it reads more than 10 % too much."""
     zeta1 = P.measured_damping_ratio[0]
-    row = {r.id: r for r in fid.rows()}["hughes1992.ident.zeta_plain_no_friction.1"]
-    quiet = fid.frictionless_mode1_plain_fit()
+    row = {r.id: r for r in identification_rows.rows()}["hughes1992.ident.zeta_plain_no_friction.1"]
+    quiet = identification_rows.frictionless_mode1_plain_fit()
     assert row.computed == quiet.damping_ratio == pytest.approx(zeta1, rel=0.01)
-    with_friction = fid.lab_identification(True, False).damping_ratio[0]
+    with_friction = identification_rows.lab_identification(True, False).damping_ratio[0]
     assert with_friction > 1.10 * zeta1
     assert f"{with_friction:.4f}" in row.note
 
@@ -156,7 +156,7 @@ def test_band_pass_no_longer_biases_the_coulomb_fit(lab):
         zeta = P.measured_damping_ratio[i - 1]
         fit = ident.decay_envelope(*args, bandpass=True, coulomb=True)
         assert fit.damping_ratio == pytest.approx(zeta, rel=0.01)
-        assert fit.damping_ratio == fid.lab_identification(True, True).damping_ratio[i - 1]
+        assert fit.damping_ratio == identification_rows.lab_identification(True, True).damping_ratio[i - 1]
         if i == 1:
             early = ident.decay_envelope(*args, bandpass=True, coulomb=True,
                                          settle_s=3 / (math.pi * 0.4 * f))
@@ -167,7 +167,7 @@ def test_identification_struggles_where_the_chapter_says(lab):
     """Without the friction model modes 1-2 read too much damping; the hub angle without
     the band pass cannot give mode 4's damping; PRBN's Bode is worse than the multisine's
     at mode 1's peak (window and friction)."""
-    plain = fid.lab_identification(True, False)
+    plain = identification_rows.lab_identification(True, False)
     assert plain.damping_ratio[0] > 1.08 * P.measured_damping_ratio[0]
     d4 = lab.dwell[3]
     args = (d4.t_s, d4.signal("hub_angle"), d4.meta["t_off_s"], d4.meta["dwell_freq_hz"])

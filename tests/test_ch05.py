@@ -12,7 +12,7 @@ import pytest
 import beamlab
 from beamlab import published
 from beamlab.exercises import ch05
-from beamlab.fidelity import pd as fidelity_pd
+from beamlab.ledger import pd as pd_rows
 from beamlab.interactive.pd import (CLOSE_UP, STEP_DEG, HubPDExplorer, design_locus,
                                     pd_view_data, plot_root_locus)
 from beamlab.pd import (pd_closed_loop, pd_family, pole_table, rigid_body_design,
@@ -224,7 +224,7 @@ def test_plot_root_locus_returns_its_artists():
 # --- ledger ----------------------------------------------------------------------------------------
 
 def test_ledger_rows_are_as_declared():
-    rows = fidelity_pd.rows()
+    rows = pd_rows.rows()
     ids = {r.id for r in rows}
     for i in range(1, N_FLEX + 1):
         assert {f"hughes1992.table4_2.f_pd_hz.{i}", f"hughes1992.table4_2.zeta_pd.{i}",
@@ -248,7 +248,7 @@ def test_text_claim_rows_follow_the_published_file(published_dir, root_dir):
         fh.write("pd_mode1_damping_ratio,0.5,1 (test)\n"
                  "pd_mode1_freq_hz,1.1,Hz (test)\n"
                  "pd_slowest_real_time_constant_s,1.85,s (test)\n")
-    rows = {r.id: r for r in fidelity_pd.rows()}
+    rows = {r.id: r for r in pd_rows.rows()}
     assert rows["hughes1992.text.pd_mode1_damping_ratio"].expected == "mismatch"
     assert rows["hughes1992.text.pd_slowest_real_time_constant_s"].expected == "mismatch"
     assert rows["hughes1992.text.pd_mode1_freq_hz"].expected == "match"
@@ -261,7 +261,7 @@ def test_text_claims_are_tried_on_every_reading_before_not_reproducible():
     step-response times); '1.1 Hz' and 'six' are predictions that hold."""
     import control as ct
     from beamlab.pd import pd_step_response
-    rows = {r.id: r for r in fidelity_pd.rows() if r.id.startswith("hughes1992.text.pd")}
+    rows = {r.id: r for r in pd_rows.rows() if r.id.startswith("hughes1992.text.pd")}
     for key in ("pd_mode1_damping_ratio", "pd_slowest_real_time_constant_s",
                 "pd_mode2_damping_peak_gain"):
         r = rows[f"hughes1992.text.{key}"]

@@ -13,7 +13,7 @@ import pytest
 
 import beamlab
 from beamlab.exercises import ch08
-from beamlab.fidelity import simulation as fsim
+from beamlab.ledger import simulation as simulation_rows
 from beamlab.interactive.steps import (CLOSEUP_FROM_S, FRICTION_NM, OBSERVERS, StepExplorer,
                                        friction_dead_band_deg, half_count_time_s, is_settling,
                                        observer_for, step_run, steps_view_data)
@@ -269,18 +269,18 @@ def test_quantised_friction_runs_as_section_8_6_says():
 
 @pytest.fixture(scope="module")
 def sec5_rows():
-    return {r.id: r for r in fsim.rows()}
+    return {r.id: r for r in simulation_rows.rows()}
 
 
 def test_rise_time_rows_hold_only_as_the_settling_time(sec5_rows):
     """'approximately 1.8 s' is the 2 % settling time of the printed design; the literal 0-90 %
     rise time is 1.2 s; the D/A never saturates (peak command < 2047 AD)."""
-    runs = fsim.simulated_runs(P)
+    runs = simulation_rows.simulated_runs(P)
     arc = 1e3 * P.length * math.radians(45.0)
     for c in ("pd", "pd+spr"):
         for sig in ("hub", "tip"):
             row = sec5_rows[f"hughes1992.sec5_1.rise_time_s.{sig}.{c.replace('+', '_')}"]
-            m = step_metrics(runs[(c, fsim.THESIS_SIM_TRUE_MODES)], sig,
+            m = step_metrics(runs[(c, simulation_rows.THESIS_SIM_TRUE_MODES)], sig,
                              target=arc if sig == "tip" else None)
             assert row.kind == "reading" and row.ok and "read" in row.note
             assert row.computed == m.settling_2pct_s

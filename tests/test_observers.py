@@ -277,11 +277,11 @@ def test_stable_loops_can_have_right_half_plane_zeros(kind, speed, spr):
 def test_sec5_2_rows_are_undetermined_over_the_scan():
     """The five rows of §5.2 are undetermined; their ranges are the scan's, computed, and the
     decoupled row's printed zero lies outside every stable reduced-order design's count."""
-    from beamlab.fidelity import observers as fo
+    from beamlab.ledger import observers as observer_rows
     p = beamlab.testbed("hughes1992")
     scan = ob.ledger_scan(p)
-    rows = {r.id: r for r in fo.rows()}
-    ranks = fo.stated_ranks()
+    rows = {r.id: r for r in observer_rows.rows()}
+    ranks = observer_rows.stated_ranks()
     for kind in ob.OBSERVER_KINDS:
         r = rows[f"hughes1992.sec5_2.distortion_rank.{kind}"]
         assert r.kind == "undetermined" and r.as_expected
@@ -297,10 +297,10 @@ def test_sec5_2_rows_are_undetermined_over_the_scan():
     assert not rows["hughes1992.sec5_2.rhp_zeros.decoupled"].ok
     assert rows["hughes1992.sec5_2.rhp_zeros.coupled"].ok
     # the stated designs' distortions, ranked as the thesis ranks them
-    d = fo.stated_designs()
+    d = observer_rows.stated_designs()
     assert d["reduced"].distortion < d["place"].distortion < d["lqe"].distortion
     # by the figure of merit of eq. 4.66 the stated LQE beats the stated pole placement
-    assert fo.stated_ranks("figure_of_merit") == {"reduced": 1, "lqe": 2, "place": 3}
+    assert observer_rows.stated_ranks("figure_of_merit") == {"reduced": 1, "lqe": 2, "place": 3}
 
 
 def test_scan_refuses_a_bad_grid():

@@ -194,7 +194,7 @@ def test_deflected_shape_is_the_tip_minus_the_rigid_line(setup):
 def test_gauge0_bode_attenuation_is_the_damping_ratio_gain(setup):
     """At an isolated mode the closed-loop peak gain is ∝ 1/ζ (§5.3): the PD / PD+SPR peak
     ratio at modes 2 and 3 equals the PD+SPR / PD damping ratio to within 15 %."""
-    from beamlab.fidelity.simulation import bode_attenuation
+    from beamlab.ledger.simulation import bode_attenuation
     att = bode_attenuation(setup["p"])
     p = setup["p"]
     model = plant(p, N_TRUE, units="ad", normalisation="hub_angle")

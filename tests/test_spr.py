@@ -5,7 +5,7 @@ import pytest
 import beamlab
 from beamlab import observers as ob
 from beamlab import passivity, published, spr
-from beamlab.fidelity import spr as fidelity_spr
+from beamlab.ledger import spr as spr_rows
 from beamlab.pd import pd_closed_loop, table4_1_gains
 
 P = beamlab.testbed("hughes1992")
@@ -218,7 +218,7 @@ def test_thesis_coupled_design_reproduces_table4_2():
 def test_ledger_rows_have_their_declared_verdicts():
     """Every row as declared; only modes 4-5 (outside the design model) are undetermined,
     with the range over the ideal-state loop and the observers of the ledger's scan."""
-    rows = fidelity_spr.rows()
+    rows = spr_rows.rows()
     assert all(r.as_expected for r in rows), [r.id for r in rows if not r.as_expected]
     inferred = [r for r in rows if r.id.endswith(".inferred")]
     assert len(inferred) == 1 and "INFERRED" in inferred[0].note
@@ -230,7 +230,7 @@ def test_ledger_rows_have_their_declared_verdicts():
     for (quantity, col) in (("freq_hz", "f_spr_hz"), ("damping", "zeta_spr"), ("tau_s", "tau_spr_s")):
         for m in (4, 5):
             r = undetermined[f"hughes1992.table4_2.{col}.{m}"]
-            ranges = fidelity_spr.observer_ranges(quantity, m)
+            ranges = spr_rows.observer_ranges(quantity, m)
             assert r.range_computed == pytest.approx(ranges["all"])
             assert r.computed == pytest.approx(ranges["ideal"][0])
             assert "tried" in r.note or quantity != "tau_s"

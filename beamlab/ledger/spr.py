@@ -20,9 +20,11 @@ import numpy as np
 from .. import published
 from ..observers import OBSERVER_KINDS, evaluate_design, ledger_scan
 from ..params import testbed
-from ..reproduce import THESIS, Row
+from . import Row
 from ..spr import mode_summary, spr_closed_loop, thesis_pd_system, thesis_spr_design
 
+
+THESIS = published.source("hughes1992")
 __all__ = ["rows", "UNMODELLED", "observer_ranges", "joint_matches"]
 
 _SRC = f"{THESIS} Table 4.2, PD + SPR column"

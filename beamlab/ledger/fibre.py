@@ -23,11 +23,11 @@ from ..phase_compensation import (DAMPING_READINGS, compensator_phase, cofs_actu
                                   report_damping_scan, report_design, report_factors,
                                   report_tf, required_phase, slewing_beam_damping_scan,
                                   velocity_gain_scan, wrap_deg)
-from ..reproduce import Row
+from . import Row
 
 __all__ = ["rows", "SEED"]
 
-SEED = "001_be06fe2759450d1f.txt"
+SEED = published.source("vt_fiber1989")
 
 
 def _near(published_deg: float, computed_deg) -> float:

@@ -17,8 +17,10 @@ from __future__ import annotations
 from .. import published
 from ..observers import (OBSERVER_KINDS, STATED_DESIGNS, evaluate_design, ledger_scan)
 from ..params import testbed
-from ..reproduce import THESIS, Row
+from . import Row
 
+
+THESIS = published.source("hughes1992")
 __all__ = ["rows", "stated_designs", "stated_ranks"]
 
 _NAMES = {"reduced": "reduced-order Luenberger", "place": "pole-placement", "lqe": "LQE"}

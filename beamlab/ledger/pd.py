@@ -28,8 +28,10 @@ from ..params import testbed
 from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pd_step_response, pole_table,
                   rigid_body_plant, table4_1_gains)
 from ..plant import plant
-from ..reproduce import THESIS, Row
+from . import Row
 
+
+THESIS = published.source("hughes1992")
 __all__ = ["rows", "N_FLEX"]
 
 #: Flexible modes in the plant: the five of Table 4.2.

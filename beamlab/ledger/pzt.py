@@ -25,11 +25,11 @@ from .. import published
 from ..drivetrain import friction_breakaway_gear_ratio, gear_scan, rotor_spring_frequency_hz
 from ..params import testbed
 from ..pzt import TABLE_B_READING, clamped_free_roots, placement, table_b_readings
-from ..reproduce import Row
+from . import Row
 
 __all__ = ["rows", "SEED", "TABLE_C_PRINTED_SI"]
 
-SEED = "002_eccb25d21cd0a600.txt"
+SEED = published.source("rpi_pzt1994")
 
 #: Table C's SI column as printed, for the inputs of the Table B reading: the data file's
 #: key, the printed string and the factor to SI ("~32 mm", "70 GPa", "2.7 Mg/m³"). Their

@@ -21,8 +21,10 @@ from functools import lru_cache
 from .. import identification as ident
 from .. import labdata, published
 from ..params import testbed
-from ..reproduce import THESIS, Row
+from . import Row
 
+
+THESIS = published.source("hughes1992")
 __all__ = ["rows", "lab_identification", "frictionless_mode1_plain_fit"]
 
 _SOURCE = (f"{THESIS} Table 3.1 (measured), via the synthetic lab data of data/lab")

@@ -23,11 +23,13 @@ import numpy as np
 
 from .. import published
 from ..params import testbed
-from ..reproduce import THESIS, Row
+from . import Row
 from ..simulate import (AD_FULL_SCALE, DECAY_FROM_S, DESIGN_MODES, closed_loop_system,
                         component_near, damped_components, gauge0_frequency_response,
                         mode_peaks, simulate_step, step_metrics)
 
+
+THESIS = published.source("hughes1992")
 __all__ = ["rows", "DESIGN_MODES", "THESIS_SIM_TRUE_MODES", "N_TRUE_SCANNED",
            "FIG5_3_WINDOW_S", "MODE_BANDS_HZ", "bode_attenuation", "mode_decay",
            "slowest_mode_decay", "simulated_runs"]
