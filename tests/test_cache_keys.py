@@ -89,15 +89,16 @@ CALLS = {
     "beamlab.interactive.pd._plant": ("hughes1992", (5,)),
     "beamlab.interactive.sensors.gauge_model": ("hughes1992", (5,)),
     "beamlab.observers.design_setup": ("hughes1992", (2,)),
+    "beamlab.thesis.design_setup": ("hughes1992", (2,)),
     "beamlab.drivetrain.simulate": ("rpi_pzt1994", ()),
 }
 #: Cached functions whose call is costly; their cache key is the same (params, ...) tuple, so
 #: the key tests above cover them, and here they are only required to be listed.
 LISTED_ONLY = {
     "beamlab.interactive.pzt._response", "beamlab.interactive.pd._design_locus",
-    "beamlab.interactive.pd._locus_series", "beamlab.interactive.steps.precompute_runs",
-    "beamlab.interactive.steps.step_run", "beamlab.observers._placed",
-    "beamlab.observers.ledger_scan", "beamlab.interactive.observers._ideal_response",
+    "beamlab.interactive.pd._locus_series", "beamlab.thesis.precompute_runs",
+    "beamlab.observers._placed",
+    "beamlab.observers.ledger_scan", "beamlab.thesis.ideal_response",
     "beamlab.drivetrain.gear_scan",
 }
 

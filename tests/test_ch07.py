@@ -10,7 +10,7 @@ import pytest
 import beamlab
 import beamlab.observers
 from beamlab.exercises import ch07
-from beamlab.interactive.observers import (FREQ_HZ, K1, ObserverExplorer, design_setup,
+from beamlab.interactive.observers import (FREQ_HZ, DESIGN_FLEX, ObserverExplorer, design_setup,
                                            make_observer, observer_view_data, speed_grid)
 from beamlab.observers import max_relative_distortion, synthesized_output_tf
 
@@ -48,7 +48,7 @@ def test_unmodelled_modes_distort_and_status_reports(explorer):
     assert f"{100 * v.distortion:.1f} %" in w.text
     # independent: the distortion from synthesized_output_tf directly (to round-off)
     s = design_setup(P, 2)
-    r = synthesized_output_tf(s["full"], K1, make_observer(P, "place", 1.5), s["K"],
+    r = synthesized_output_tf(s["full"], DESIGN_FLEX, make_observer(P, "place", 1.5), s["K"],
                               s["C_spr"], 2 * np.pi * FREQ_HZ)
     assert v.distortion == pytest.approx(max_relative_distortion(r, 0.5, 20.0), rel=1e-8)
 
@@ -76,7 +76,7 @@ def test_lqe_noise_slider_and_k2_four(explorer):
     assert np.max(np.abs(_y(w, "actual_mag") - a)) > 0.5
     w.set_value("k2", 4)
     assert "closed loop" in w.text
-    assert design_setup(P, 4)["full"].nstates == 2 * (K1 + 4 + 1)
+    assert design_setup(P, 4)["full"].nstates == 2 * (DESIGN_FLEX + 4 + 1)
 
 
 def test_invalid_design_is_status_not_traceback(explorer):
@@ -92,7 +92,7 @@ def test_invalid_design_is_status_not_traceback(explorer):
 def test_checks():
     # Exercise 7.1 asks for k1 = 5; the chapter's k1 = 3 observer (6 states) is printed above it
     n3 = make_observer(P, "reduced", 0.5).A_ro.shape[0]
-    n = n3 + 2 * (ch07.REDUCED_ORDER_K1 - K1)        # two states more per modelled mode
+    n = n3 + 2 * (ch07.REDUCED_ORDER_K1 - DESIGN_FLEX)        # two states more per modelled mode
     assert ch07.check_reduced_order_states(n).ok is True
     r = ch07.check_reduced_order_states(2 * (ch07.REDUCED_ORDER_K1 + 1))
     assert r.ok is False and "full-order" in r.message
@@ -120,7 +120,7 @@ def test_checks():
     assert unstable == ["lqe"]
     # the crossing pole is mode 6's, the mode the solution names
     s3 = design_setup(P, k2)
-    loop = beamlab.observers.observer_closed_loop(s3["full"], K1, make_observer(P, "lqe"),
+    loop = beamlab.observers.observer_closed_loop(s3["full"], DESIGN_FLEX, make_observer(P, "lqe"),
                                                   s3["K"], s3["C_spr"])
     poles = beamlab.observers.unmodelled_mode_poles(loop.A, (4, 5, 6))
     assert poles[6].real > 0 and poles[4].real < 0 and poles[5].real < 0
@@ -138,7 +138,7 @@ def test_checks():
 def test_fast_response_equals_synthesized_output_tf(kind, speed):
     """The explorer's modal evaluation equals control.frequency_response (eqs 4.53, 4.62)."""
     s = design_setup(P, 2)
-    r = synthesized_output_tf(s["full"], K1, make_observer(P, kind, speed), s["K"], s["C_spr"],
+    r = synthesized_output_tf(s["full"], DESIGN_FLEX, make_observer(P, kind, speed), s["K"], s["C_spr"],
                               2 * np.pi * FREQ_HZ)
     v = observer_view_data(P, kind, speed, k2=2)
     assert np.allclose(v.actual_mag_db, 20 * np.log10(np.abs(r.actual)), atol=1e-8)
@@ -151,7 +151,7 @@ def test_fom_frequency_check():
     """Exercise 7.5: the infimum of Re T for the stated pole placement lies at mode 4, outside
     the working band; the in-band minimum and rad/s are named slips."""
     s = design_setup(P, 2)
-    r = synthesized_output_tf(s["full"], K1, beamlab.observers.thesis_observer(P, "place", 1.5),
+    r = synthesized_output_tf(s["full"], DESIGN_FLEX, beamlab.observers.thesis_observer(P, "place", 1.5),
                               s["K"], s["C_spr"], 2 * np.pi * FREQ_HZ)
     f = FREQ_HZ[np.argmin(r.actual.real)]
     assert f == pytest.approx(P.measured_freq_hz[3], rel=0.03)      # mode 4, 35.4 Hz

@@ -57,7 +57,7 @@ def test_closeup_toggle_switches_signal(explorer):
     assert x[0] >= CLOSEUP_FROM_S - 1e-9 and x[0] < CLOSEUP_FROM_S + 0.01
     assert x[-1] == pytest.approx(6.0)
     w.set_value("closeup", "tip")
-    r = step_run(P, "ideal", False, False, int(round(w.values["n_true"])), "pd")
+    r = step_run(P, "ideal", quantise=False, friction=False, n_true=int(round(w.values["n_true"])), controller="pd")
     arc_mm = 1e3 * P.length * math.radians(45.0)
     assert _y(w, "close_pd")[-1] == pytest.approx(1e3 * (r.tip_mm[-1] - arc_mm), abs=1e-2)
     assert "µm" in w.titles["3"]
@@ -67,13 +67,13 @@ def test_closeup_toggle_switches_signal(explorer):
 def test_every_setting_is_prepared(explorer, monkeypatch):
     """The constructor prepared every setting (speed itself is measured in benchmarks/): no
     move simulates anything, whatever the path through the controls."""
+    from beamlab import thesis
     from beamlab.interactive import steps
     assert set(explorer._outputs) == set(steps.settings())
 
     def refuse(*args, **kwargs):
         raise AssertionError("a move ran a simulation")
-    monkeypatch.setattr(steps, "simulate_step", refuse)
-    monkeypatch.setattr(steps, "simulate_steps", refuse)
+    monkeypatch.setattr(thesis, "simulate_steps", refuse)    # the step runs are made there
     w = explorer.widget
     for name, value in (("observer", "lqe"), ("quantise", True), ("friction", True),
                         ("n_true", 3), ("observer", "place"), ("n_true", 6),
@@ -174,7 +174,7 @@ def test_discrete_follows_continuous_at_500_hz_and_departs_at_low_rates():
 def test_dead_band_prediction_matches_the_simulation():
     """u = G_ψ(0)Δψ within ±u_c: the band predicts where the hub sticks, for each observer."""
     for obs in ("ideal", "reduced"):
-        r = step_run(P, obs, False, True, 5, "pd")
+        r = step_run(P, obs, quantise=False, friction=True, n_true=5, controller="pd")
         band = friction_dead_band_deg(P, FRICTION_NM, observer_for(P, obs), "pd")
         assert 45.0 - r.steady_state() == pytest.approx(band, rel=0.02)
     with pytest.raises(ValueError, match="coulomb_friction_nm"):
@@ -185,12 +185,12 @@ def test_bad_choices_raise_named_errors():
     with pytest.raises(ValueError, match="observer"):
         observer_for(P, "kalman")
     with pytest.raises(ValueError, match="n_true"):
-        step_run(P, "ideal", False, False, 9, "pd")
+        step_run(P, "ideal", quantise=False, friction=False, n_true=9, controller="pd")
     assert set(OBSERVERS) == {"ideal", "reduced", "place", "lqe"}
 
 
 def test_checks_accept_the_solutions_and_name_slips():
-    r = step_run(P, "ideal", False, False, 5, "pd")
+    r = step_run(P, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
     m = step_metrics(r)
     # 8.1: the delay time (to 50 %)
     assert ch08.check_delay_time(r.rise_time_s(0.5, "hub")).ok is True
@@ -220,16 +220,16 @@ def test_checks_accept_the_solutions_and_name_slips():
     assert "time constant" in ch08.check_half_count_time(c4.time_constant_s).message
     assert "whole gauge" in ch08.check_half_count_time(half_count_time_s(r)).message
     assert "12-bit" in ch08.check_half_count_time(
-        half_count_time_s(step_run(P, "ideal", True, False, 5, "pd"))).message
+        half_count_time_s(step_run(P, "ideal", quantise=True, friction=False, n_true=5, controller="pd"))).message
     assert ch08.check_half_count_time(1.5 * crossing).ok is False
     # 8.5: the pole-placement observer's friction error
-    rp = step_run(P, "place", False, True, 5, "pd")
+    rp = step_run(P, "place", quantise=False, friction=True, n_true=5, controller="pd")
     assert ch08.check_friction_error(45.0 - rp.steady_state()).ok is True
     band = friction_dead_band_deg(P, FRICTION_NM, observer_for(P, "place"), "pd")
     assert ch08.check_friction_error(band).ok is True                # the band's edge
     ideal_band = friction_dead_band_deg(P, FRICTION_NM, None, "pd")
     assert "ideal observer" in ch08.check_friction_error(ideal_band).message
-    rr = step_run(P, "reduced", False, True, 5, "pd")
+    rr = step_run(P, "reduced", quantise=False, friction=True, n_true=5, controller="pd")
     assert "reduced-order" in ch08.check_friction_error(45.0 - rr.steady_state()).message
     assert "sign" in ch08.check_friction_error(rp.steady_state() - 45.0).message
 
@@ -237,7 +237,7 @@ def test_checks_accept_the_solutions_and_name_slips():
 def test_halving_the_settling_band_costs_tau0_ln2():
     """Exercise 8.2's solution: the hub creeps in along the slowest real pole, so the 1 %
     settling time exceeds the 2 % one by about τ_0 ln 2 (τ_0 that pole's time constant)."""
-    r = step_run(P, "ideal", False, False, 5, "pd")
+    r = step_run(P, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
     one = ct.step_info(r.hub_angle_deg, r.t_s, final_output=45.0,
                        SettlingTimeThreshold=0.01)["SettlingTime"]
     cl = pd_closed_loop(beamlab.plant(P, 5, units="ad", normalisation="hub_angle"),
@@ -249,7 +249,7 @@ def test_halving_the_settling_band_costs_tau0_ln2():
 
 def test_pole_placement_friction_error_lies_between_the_ideal_and_reduced_ones():
     """Exercise 8.5's solution: each observer widens the stick band by its own amount."""
-    err = {o: 45.0 - step_run(P, o, False, True, 5, "pd").steady_state()
+    err = {o: 45.0 - step_run(P, o, quantise=False, friction=True, n_true=5, controller="pd").steady_state()
            for o in ("ideal", "place", "reduced")}
     assert err["ideal"] < err["place"] < err["reduced"]
 
@@ -258,10 +258,10 @@ def test_quantised_friction_runs_as_section_8_6_says():
     """§8.6: with 12-bit converters and friction the ideal loop barely moves, the reduced-order
     loop keeps hunting (gauge #0 swings by several counts after 5 s, the hub stops elsewhere)."""
     for c in ("pd", "pd+spr"):
-        moved = {o: step_run(P, o, True, True, 5, c).steady_state()
-                 - step_run(P, o, False, True, 5, c).steady_state() for o in ("ideal", "reduced")}
+        moved = {o: step_run(P, o, quantise=True, friction=True, n_true=5, controller=c).steady_state()
+                 - step_run(P, o, quantise=False, friction=True, n_true=5, controller=c).steady_state() for o in ("ideal", "reduced")}
         assert abs(moved["ideal"]) < 0.01 and abs(moved["reduced"]) > 0.1
-        rq = step_run(P, "reduced", True, True, 5, c)
+        rq = step_run(P, "reduced", quantise=True, friction=True, n_true=5, controller=c)
         assert np.max(np.abs(rq.gauge0_ad[rq.t_s >= 5.0])) >= 5
 
 

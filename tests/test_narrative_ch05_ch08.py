@@ -105,7 +105,7 @@ def typed_ch08():
     f2, f4 = P.measured_freq_hz[1], P.measured_freq_hz[3]
     lqe_hz = np.max(np.abs(np.asarray(observer_for(P, "lqe").poles))) / (2 * np.pi)
     ideal_band = friction_dead_band_deg(P, FRICTION_NM, None, "pd")
-    reduced = step_run(P, "reduced", False, True, 5, "pd")
+    reduced = step_run(P, "reduced", quantise=False, friction=True, n_true=5, controller="pd")
     return [
         ("the continuous gauge #0 peak", f"{round(peak, -2):.0f}", f"{peak:.0f}"),
         ("500 Hz over mode 2", f"{500 / f2:.0f}", f"{500 / f2:.0f}"),

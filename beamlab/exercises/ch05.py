@@ -11,13 +11,15 @@ from ..params import testbed
 from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pole_table, rigid_body_design,
                   rigid_body_plant, table4_1_gains)
 from ..plant import plant
+from ..thesis import PLANT_FLEX
 from . import CheckResult, check_number, near
 
 __all__ = ["check_minimum_omega_r", "check_design_omega_r", "check_faster_design_time_constant",
            "faster_design_poles", "FASTER_DESIGN_HZ",
            "check_mode2_peak_damping", "check_mode1_real_axis"]
 
-N_FLEX = 5
+#: Flexible modes of the plant (:data:`beamlab.thesis.PLANT_FLEX`).
+N_FLEX = PLANT_FLEX
 #: Exercise 5.3's member of the design family [Hz]: a faster design than Table 4.1's.
 FASTER_DESIGN_HZ = 1.0
 #: The ω_r range searched [rad/s]: the family's start (eq. 4.23) to 4 Hz.

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..interactive.observers import K1, SENSORS, observer_view_data, speed_grid
-from ..observers import (DISTORTION_BAND_HZ, FREQ_HZ, design_setup, evaluate_design,
+from ..observers import (DISTORTION_BAND_HZ, FREQ_HZ, evaluate_design,
                          synthesized_output_tf, thesis_observer)
 from ..params import testbed
+from ..thesis import DESIGN_FLEX, SENSORS, design_setup, observer_view_data, speed_grid
 from ..spr import mode_summary, spr_closed_loop, thesis_pd_system, thesis_spr_design
 from . import CheckResult, check_choice, check_number, near, not_done, pending
 
@@ -28,14 +28,14 @@ def check_reduced_order_states(n_states) -> CheckResult:
     design model with k_1 = :data:`REDUCED_ORDER_K1` flexible modes and the two sensors."""
     full = 2 * (REDUCED_ORDER_K1 + 1)
     expected = full - len(SENSORS)
-    chapter = 2 * (K1 + 1) - len(SENSORS)
+    chapter = 2 * (DESIGN_FLEX + 1) - len(SENSORS)
     return check_number("Exercise 7.1", n_states, expected, rtol=0, atol=0.01,
                         hint="the design model has 2(k₁ + 1) states; each independent sensor "
                              "gives one of them (a combination) directly, eq. 4.68.",
                         mistakes=[(full, "the full-order observer's count: the reduced-order "
                                          "one does not re-estimate what the sensors measure.",
                                    1e-4),
-                                  (chapter, f"that is the count for the chapter's k₁ = {K1}; "
+                                  (chapter, f"that is the count for the chapter's k₁ = {DESIGN_FLEX}; "
                                             f"the exercise models k₁ = {REDUCED_ORDER_K1} "
                                             "flexible modes.", 1e-4)])
 
@@ -74,7 +74,7 @@ def _first_unstable_reduced(k2: int = 2):
 def check_spillover_speed(speed) -> CheckResult:
     """Exercise 7.3: the slowest reduced-order speed on the slider's grid that is unstable, k_2 = 2."""
     ex = "Exercise 7.3"
-    hint = ("loop over beamlab.interactive.observers.speed_grid() with "
+    hint = ("loop over beamlab.thesis.speed_grid() with "
             "observer_view_data(p, 'reduced', s, k2=2) and stop at the first .stable == False.")
     if not_done(speed):
         return pending(ex, hint)
@@ -146,7 +146,7 @@ def check_fom_frequency(freq_hz) -> CheckResult:
     """
     p = _thesis()
     s = design_setup(p, 2)
-    r = synthesized_output_tf(s["full"], K1, thesis_observer(p, "place", 1.5), s["K"],
+    r = synthesized_output_tf(s["full"], DESIGN_FLEX, thesis_observer(p, "place", 1.5), s["K"],
                               s["C_spr"], 2 * np.pi * FREQ_HZ)
     expected = float(FREQ_HZ[np.argmin(r.actual.real)])
     lo, hi = DISTORTION_BAND_HZ

@@ -1,6 +1,6 @@
 """Self-checks for chapter 8, step responses (thesis §§5.1, 5.3). Every expected value is
 computed here, from the parameters and beamlab's own simulations (the cached runs of
-:func:`beamlab.interactive.steps.step_run`, so a check costs nothing after the notebook)."""
+:func:`beamlab.thesis.step_run`, so a check costs nothing after the notebook)."""
 from __future__ import annotations
 
 import math
@@ -10,10 +10,11 @@ import control as ct
 import numpy as np
 
 from .. import published
-from ..interactive.steps import FRICTION_NM, friction_dead_band_deg, observer_for, step_run
 from ..params import testbed
 from ..simulate import (closed_loop_system, component_near, damped_components,
                         half_count_time_s, step_metrics)
+from ..thesis import FRICTION_NM, friction_dead_band_deg, step_run
+from ..thesis import step_observer as observer_for
 from . import CheckResult, check_number, near, not_done, pending
 
 __all__ = ["check_delay_time", "check_settling_time", "check_residual_frequency",
@@ -28,7 +29,7 @@ SETTLING_BAND = 0.01
 #: Exercise 8.4's threshold [AD units]: half an A/D count, below which a 12-bit reading of a
 #: signal that oscillates about zero no longer changes.
 HALF_COUNT_AD = 0.5
-#: Exercise 8.5's observer (a key of beamlab.interactive.steps.OBSERVERS).
+#: Exercise 8.5's observer (one of beamlab.thesis.STEP_OBSERVERS).
 FRICTION_OBSERVER = "place"
 #: Where Exercise 8.3 takes the residual's spectrum from [s].
 RESIDUAL_FROM_S = 4.0
@@ -44,9 +45,10 @@ def check_delay_time(delay_time_s) -> CheckResult:
     """Exercise 8.1: the hub's delay time [s], the time to reach half the step (0–50 %), PD,
     ideal observer, 5 true modes, 500 Hz, within 1 %."""
     p = _thesis()
-    r = step_run(p, "ideal", False, False, 5, "pd")
+    r = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
     expected = r.rise_time_s(DELAY_LEVEL, "hub")
-    hint = ("step_run(p, 'ideal', False, False, 5, 'pd').rise_time_s(0.5, 'hub'): the first "
+    hint = ("step_run(p, 'ideal', quantise=False, friction=False, n_true=5, "
+            "controller='pd').rise_time_s(0.5, 'hub'): the first "
             "time the hub reaches 0.5 × 45° = 22.5°.")
     m = step_metrics(r, "hub")
     return check_number("Exercise 8.1", delay_time_s, expected, unit="s", rtol=0.01, hint=hint,
@@ -62,10 +64,11 @@ def check_settling_time(settling_s) -> CheckResult:
     """Exercise 8.2: the hub's 1 % settling time [s], PD, ideal observer, 5 true modes, 500 Hz
     (``control.step_info``, ``SettlingTimeThreshold=0.01``), to the sample (2 ms)."""
     p = _thesis()
-    r = step_run(p, "ideal", False, False, 5, "pd")
+    r = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
     expected = _settling_time_s(r, SETTLING_BAND)
     m = step_metrics(r, "hub")
-    spr = _settling_time_s(step_run(p, "ideal", False, False, 5, "pd+spr"), SETTLING_BAND)
+    spr = _settling_time_s(step_run(p, "ideal", quantise=False, friction=False, n_true=5,
+                                    controller="pd+spr"), SETTLING_BAND)
     thesis = published.load("hughes1992_text").value("quantity", "step_rise_time_s", "value")
     hint = ("control.step_info(r.hub_angle_deg, r.t_s, final_output=45.0, "
             "SettlingTimeThreshold=0.01)['SettlingTime']: the first sample after the hub last "
@@ -109,7 +112,8 @@ def ringing_mode(params=None, n_true: int = 5) -> tuple[int, float, float]:
     number, frequency of gauge #0's residual [Hz] by :func:`residual_frequency_hz`, damping
     ratio of the closed-loop pole nearest to it)."""
     p = params or _thesis()
-    f = residual_frequency_hz(step_run(p, "ideal", False, False, n_true, "pd"))
+    f = residual_frequency_hz(step_run(p, "ideal", quantise=False, friction=False,
+                                       n_true=n_true, controller="pd"))
     cl = closed_loop_system(p, n_true=n_true, design_modes=3, controller="pd")
     lam = np.linalg.eigvals(np.asarray(cl.A, float))
     osc = lam[lam.imag > 1e-6]
@@ -147,7 +151,7 @@ def mode4_decay(params=None, controller: str = "pd"):
     (ideal observer, 5 true modes, ``controller``), by the matrix pencil of
     :func:`beamlab.simulate.damped_components`."""
     p = params or _thesis()
-    r = step_run(p, "ideal", False, False, 5, controller)
+    r = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller=controller)
     return component_near(damped_components(r, "gauge0"), float(p.measured_freq_hz[3]))
 
 
@@ -171,8 +175,8 @@ def check_half_count_time(t_s) -> CheckResult:
     p = _thesis()
     expected = mode4_half_count_time_s()
     comp = _thesis_mode4("pd")
-    r = step_run(p, "ideal", False, False, 5, "pd")
-    rq = step_run(p, "ideal", True, False, 5, "pd")
+    r = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
+    rq = step_run(p, "ideal", quantise=True, friction=False, n_true=5, controller="pd")
     hint = ("c = component_near(damped_components(r, 'gauge0'), 35.4) gives the envelope "
             "c.envelope(t) = A e^(−(t − t_ref)/τ); solve A e^(−(t − t_ref)/τ) = 0.5 for t. Or "
             "fit a straight line to the log of the band-passed envelope around 35.4 Hz "
@@ -194,10 +198,11 @@ def check_friction_error(error_deg) -> CheckResult:
     (1.5×), friction FRICTION_NM, 5 true modes (read from the simulation or predicted by the
     stick band), within 1 %."""
     p = _thesis()
-    r = step_run(p, FRICTION_OBSERVER, False, True, 5, "pd")
+    r = step_run(p, FRICTION_OBSERVER, quantise=False, friction=True, n_true=5, controller="pd")
     simulated = r.step_deg - r.steady_state("hub")
     band = friction_dead_band_deg(p, FRICTION_NM, observer_for(p, FRICTION_OBSERVER), "pd")
-    hint = ("45 − step_run(p, 'place', False, True, 5, 'pd').steady_state('hub'), or the stick "
+    hint = ("45 − step_run(p, 'place', quantise=False, friction=True, n_true=5, "
+            "controller='pd').steady_state('hub'), or the stick "
             "band friction_dead_band_deg(p, FRICTION_NM, observer_for(p, 'place')).")
     res = check_number("Exercise 8.5", error_deg, simulated, unit="deg", rtol=0.01, hint=hint)
     if res.ok is False and near(error_deg, band, 0.01):
@@ -210,7 +215,8 @@ def check_friction_error(error_deg) -> CheckResult:
                   ("reduced", "that is the reduced-order observer's of §8.6; the exercise "
                               "asks for the pole-placement observer's")]
         for obs, meaning in others:
-            sim = r.step_deg - step_run(p, obs, False, True, 5, "pd").steady_state("hub")
+            sim = r.step_deg - step_run(p, obs, quantise=False, friction=True, n_true=5,
+                                        controller="pd").steady_state("hub")
             edge = friction_dead_band_deg(p, FRICTION_NM, observer_for(p, obs), "pd")
             if near(error_deg, sim, 0.02) or near(error_deg, edge, 0.02):
                 return CheckResult(res.exercise, False, meaning + ".", hint)

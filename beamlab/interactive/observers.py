@@ -6,7 +6,8 @@ the design model from the hub angle and strain gauge #0, the PD law of Table 4.1
 estimate, and the coupled SPR row of Table 4.3 forms the synthesized output (eq. 4.48).
 
 The thesis prints neither its observer poles nor its noise intensities (§5.2: "designed
-through trial and error"), so both are the student's here:
+through trial and error"), so both are the student's here (the computations, shared with the
+checks of ``beamlab.exercises.ch07``, are in :mod:`beamlab.thesis`):
 
 * pole placement and reduced order: observer poles in pairs of damping ratio
   :data:`OBSERVER_ZETA` at ``speed`` × the design modes' natural frequencies (measured,
@@ -16,62 +17,29 @@ through trial and error"), so both are the student's here:
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import lru_cache
-
-import control as ct
-import numpy as np
-
 from .. import live
-from ..observers import (DESIGN_FLEX, DISTORTION_BAND_HZ, FREQ_HZ, OBSERVER_KINDS,
-                         OBSERVER_ZETA, RIGID_REFERENCE_HZ, SENSORS, STATED_DESIGNS,
-                         SynthesizedResponse, design_setup, max_relative_distortion,
-                         modal_response, synthesized_output_tf, thesis_observer)
+from ..observers import (DISTORTION_BAND_HZ, FREQ_HZ, OBSERVER_KINDS, OBSERVER_ZETA,
+                         RIGID_REFERENCE_HZ, thesis_observer)
 from ..params import Testbed, testbed
+from ..thesis import (DESIGN_FLEX, FAST_PLACE_MAXITER, SENSORS, SPEED_RANGE, SPEED_STEP_DECADES,
+                      STATED_DESIGNS, ObserverView, design_setup, observer_view_data,
+                      speed_grid)
 
-__all__ = ["K1", "SENSORS", "OBSERVER_KINDS", "OBSERVER_ZETA", "RIGID_REFERENCE_HZ",
+__all__ = ["DESIGN_FLEX", "SENSORS", "OBSERVER_KINDS", "OBSERVER_ZETA", "RIGID_REFERENCE_HZ",
            "SPEED_RANGE", "SPEED_STEP_DECADES", "NOISE_RANGE", "EXTRA_MODE_DAMPING",
            "DISTORTION_BAND_HZ", "FREQ_HZ", "STATED_DESIGNS", "EXPLORER_PLACE_MAXITER",
            "ObserverView", "design_setup", "make_observer", "speed_grid", "observer_view_data",
            "ObserverExplorer"]
 
-#: Flexible modes of the design model (§4.1: "a four mode plant model (eight states)");
-#: :data:`beamlab.observers.DESIGN_FLEX`.
-K1 = DESIGN_FLEX
-#: Observer speed, multiple of the design modes' frequencies (log slider).
-SPEED_RANGE = (0.3, 10.0)
-#: The speed slider's step [decades]; the place gains on this grid are computed once.
-SPEED_STEP_DECADES = 0.02
 #: LQE sensor-to-process noise intensity ratio (log slider).
 NOISE_RANGE = (1e-8, 1e2)
 #: Damping ratio given to a fourth unmodelled mode (mode 7), which Table 3.1 does not measure:
 #: the smallest measured ratio, a stated choice.
 EXTRA_MODE_DAMPING = "smallest measured ratio"
-#: Sweeps of the YT pole placement behind the explorer and its figures (≈ 8 ms against
-#: ≈ 130 ms for the accurate :data:`beamlab.observers.PLACE_MAXITER`). They place the same
-#: poles with a slightly different L; ``tests/test_observers.py`` checks on the ledger's grid
-#: that stability and zeros agree and the distortion to 1e-4 wherever it is below 100 %. The
-#: ledger and chapter 7's scan use the accurate setting.
-EXPLORER_PLACE_MAXITER = 3
-
-
-@dataclass(frozen=True)
-class ObserverView:
-    """One observer design on one plant: ideal vs actual r → ŷ_spr (eqs 4.53, 4.62)."""
-
-    kind: str
-    k2: int
-    speed: float
-    noise_ratio: float
-    freq_hz: np.ndarray
-    ideal_mag_db: np.ndarray
-    ideal_phase_deg: np.ndarray
-    actual_mag_db: np.ndarray
-    actual_phase_deg: np.ndarray
-    stable: bool
-    max_closed_loop_real: float      # rightmost closed-loop pole's real part [rad/s]
-    distortion: float                # max |actual/ideal − 1| in DISTORTION_BAND_HZ
-    figure_of_merit_normalised: float
+#: Sweeps of the YT pole placement behind the explorer and its figures:
+#: :data:`beamlab.thesis.FAST_PLACE_MAXITER` (≈ 8 ms against ≈ 130 ms for the accurate
+#: :data:`beamlab.observers.PLACE_MAXITER`, which the ledger and chapter 7's scan use).
+EXPLORER_PLACE_MAXITER = FAST_PLACE_MAXITER
 
 
 def make_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
@@ -86,53 +54,6 @@ def make_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: f
         raise ValueError(f"spr = {spr!r}: choose 'coupled' or 'decoupled'")
     return thesis_observer(params, kind, speed, noise_ratio,
                            place_maxiter=EXPLORER_PLACE_MAXITER)
-
-
-def speed_grid() -> np.ndarray:
-    """The speed slider's positions (its browser steps of SPEED_STEP_DECADES)."""
-    lo, hi = np.log10(SPEED_RANGE)
-    k = np.arange(int(np.floor((hi - lo) / SPEED_STEP_DECADES + 1e-9)) + 1)
-    return 10 ** (lo + SPEED_STEP_DECADES * k)
-
-
-@lru_cache(maxsize=16)
-def _ideal_response(params: Testbed, k2: int, spr: str, f_bytes: bytes) -> np.ndarray:
-    """Eq. 4.53 on the grid (it does not depend on the observer: cached per k₂)."""
-    s = design_setup(params, k2, spr)
-    A = np.asarray(s["design"].A) - np.asarray(s["design"].B) @ s["K"][None, :]
-    sys = ct.ss(A, s["design"].B, s["C_spr"][None, :], 0)
-    return modal_response(sys, 2 * np.pi * np.frombuffer(f_bytes))
-
-
-def observer_view_data(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
-                       k2: int = 2, spr: str = "coupled", freq_hz=None) -> ObserverView:
-    """Ideal vs actual r → ŷ_spr for one observer on the plant with ``k2`` unmodelled modes."""
-    s = design_setup(params, int(k2), spr)
-    f = FREQ_HZ if freq_hz is None else np.asarray(freq_hz, float)
-    obs = make_observer(params, kind, speed, noise_ratio, spr)
-    # synthesized_output_tf builds the loop (evaluated here at one frequency only); the grid
-    # is then evaluated by _modal_response, ~20× faster than control.frequency_response's
-    # one linear solve per frequency, so that a slider move stays within the kernel budget.
-    r1 = synthesized_output_tf(s["full"], K1, obs, s["K"], s["C_spr"], [1.0])
-    w = 2 * np.pi * f
-    actual = modal_response(r1.closed_loop, w)
-    ideal = _ideal_response(params, int(k2), spr, f.tobytes()) if freq_hz is None \
-        else modal_response(r1.ideal_sys, w)
-    fom = float(np.min(actual.real))
-    r = SynthesizedResponse(w, actual, ideal, r1.closed_loop, r1.ideal_sys, fom,
-                            fom / float(np.max(np.abs(ideal))), r1.closed_loop_poles)
-    lo, hi = DISTORTION_BAND_HZ
-
-    def db(h):
-        return 20 * np.log10(np.abs(h))
-
-    def deg(h):
-        return np.degrees(np.unwrap(np.angle(h)))
-
-    return ObserverView(kind, int(k2), float(speed), float(noise_ratio), f, db(r.ideal),
-                        deg(r.ideal), db(r.actual), deg(r.actual), r.stable,
-                        float(np.max(r.closed_loop_poles.real)),
-                        max_relative_distortion(r, lo, hi), r.figure_of_merit_normalised)
 
 
 _NAMES = {"place": "pole placement", "lqe": "LQE (Kalman)", "reduced": "reduced order"}
@@ -228,7 +149,7 @@ class ObserverExplorer:
                 "actual_phase": live.line(v.freq_hz, v.actual_phase_deg, panel=1,
                                           color=colour, width=2.0, label="actual"),
             },
-            "titles": {0: f"{_NAMES[kind]}: r → synthesized output, k₁ = {K1}, k₂ = {k2}"},
+            "titles": {0: f"{_NAMES[kind]}: r → synthesized output, k₁ = {DESIGN_FLEX}, k₂ = {k2}"},
             "text": (f"closed loop {'stable' if v.stable else 'UNSTABLE'} · max distortion "
                      f"0.5–20 Hz = {100 * v.distortion:.1f} % · {_NAMES[kind]}, {setting}; "
                      f"dotted: the 0.5–20 Hz band{note}"),

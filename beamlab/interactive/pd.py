@@ -20,8 +20,9 @@ from .. import figures, live
 from ..params import Testbed
 from ..pd import (ModePole, PDRootLocus, _pd_matrices, minimum_omega_r, pd_family,
                   pd_root_locus, pd_step_response, pole_table, rigid_body_design,
-                  rigid_body_plant, table4_1_gains)
+                  rigid_body_plant)
 from ..plant import gain_chain, plant
+from ..thesis import table4_1_gains
 
 __all__ = ["DESIGN_BAND_HZ", "OMEGA_R_MAX_HZ", "MARKER_STEP_HZ", "STEP_DEG", "CLOSE_UP",
            "WIDE_VIEW", "PDView", "pd_view_data", "design_locus", "plot_root_locus",

@@ -22,8 +22,8 @@ import numpy as np
 
 from .. import figures, live, passivity, published, spr
 from ..params import Testbed, testbed
-from ..pd import table4_1_gains
 from ..plant import plant
+from ..thesis import DESIGN_FLEX, PLANT_FLEX, table4_1_gains
 
 __all__ = ["ALPHA0_RANGE", "RELATIVE_RANGE", "PRESETS", "SPRView", "SPRContext",
            "spr_context", "spr_view_data", "SPRExplorer"]
@@ -64,12 +64,12 @@ class SPRContext:
     thesis_tau0_s: float
 
 
-def spr_context(params: Testbed | None = None, n_flex: int = spr.THESIS_PLANT_FLEX
+def spr_context(params: Testbed | None = None, n_flex: int = PLANT_FLEX
                 ) -> SPRContext:
     """Precompute the weight-independent parts of the chapter-6 view (about 0.1 s)."""
     p = testbed("hughes1992") if params is None else params
     sys_pd = spr.thesis_pd_system(p, n_flex)
-    n_d = 2 * (spr.THESIS_DESIGN_FLEX + 1)
+    n_d = 2 * (DESIGN_FLEX + 1)
     A, B = np.asarray(sys_pd.A), np.asarray(sys_pd.B)
     design_model = ct.ss(A[:n_d, :n_d], B[:n_d], np.eye(n_d), np.zeros((n_d, 1)))
     full = ct.ss(A, B, np.eye(A.shape[0]), np.zeros((A.shape[0], 1)))
@@ -121,7 +121,7 @@ def _weights(model: str, alpha0: float, relative) -> spr.SPRWeights:
     rel = [1.0, *(float(r) for r in relative)]
     if model == "full":
         # Modes 4-5 are not in Table 4.3: EXTRA_MODE_RULE gives them α_0 (relative 1).
-        rel += [1.0] * (spr.THESIS_PLANT_FLEX - spr.THESIS_DESIGN_FLEX)
+        rel += [1.0] * (PLANT_FLEX - DESIGN_FLEX)
     elif model != "thesis":
         raise ValueError(f"model = {model!r}: choose 'thesis' (modes 0–3) or 'full' (0–5)")
     return spr.SPRWeights.from_relative(rel, alpha0)
@@ -208,7 +208,7 @@ class SPRExplorer:
         self.ctx = spr_context(self.params)
         self.view: SPRView | None = None
         self.alpha0 = spr.alpha0_inferred(self.params)
-        self.table = {k: spr.table4_3_weights(k, spr.THESIS_DESIGN_FLEX).relative[1:]
+        self.table = {k: spr.table4_3_weights(k, DESIGN_FLEX).relative[1:]
                       for k in spr.DESIGNS}
         ctx, n = self.ctx, self.ctx.n_flex
         x = np.arange(1, n + 1, dtype=float)
@@ -319,7 +319,7 @@ class SPRExplorer:
         # An overdamped mode (its pair split into two real poles) is drawn at ζ = 1.
         zeta = np.array([m.damping_ratio.get(i, 1.0) for i in range(1, n + 1)])
         colours = [figures.MODE_COLOURS[i] for i in range(1, n + 1)]
-        outside = (np.array([spr.THESIS_DESIGN_FLEX + 0.5]) if view.design is not None
+        outside = (np.array([DESIGN_FLEX + 0.5]) if view.design is not None
                    and view.design.n_design_flex < n else np.array([]))
         series = {
             "outside": live.rect(outside, outside * 0 + n + 0.5, outside * 0 + ZETA_AXIS[0],

@@ -5,7 +5,7 @@ r"""Chapter 8's exploration: the 45° hub step, PD vs PD + SPR (thesis §§5.1, 
 (500 Hz, true plant of ``n_true`` flexible modes, the 3-mode design model of Table 4.1's PD
 law and Table 4.3's coupled SPR row) for both controllers, with one of the observers of
 chapter 7 (:data:`OBSERVERS`: the ideal observer of §5.1, or the stated designs
-:data:`beamlab.interactive.observers.STATED_DESIGNS`), and optionally the 12-bit A/D–D/A
+:data:`beamlab.thesis.STATED_DESIGNS`), and optionally the 12-bit A/D–D/A
 rounding and hub Coulomb friction of :class:`beamlab.simulate.SimulationOptions`.
 :class:`StepExplorer` shows it in a :class:`beamlab.live.LiveFigure`, with the step metrics
 (:func:`beamlab.simulate.step_metrics`), the envelope time constant of each flexible mode in
@@ -17,49 +17,41 @@ Cost: one 6 s simulation is a Python loop of 3001 samples, 20–180 ms (more wit
 quantisation or friction). So the explorer's constructor runs all 64 settings × 2 controllers
 at once with :func:`beamlab.simulate.simulate_steps` (≈ 1 s: one pass over the samples for
 all 128 runs, :func:`precompute_runs`) and prepares every figure update; a move then costs
-only the drawing. :func:`step_run` serves from that table and simulates what is not in it.
+only the drawing. :func:`step_run` always serves from that table (the step runs, shared with
+the checks of ``beamlab.exercises.ch08``, are in :mod:`beamlab.thesis`).
 
-The friction torque is a workbook **choice** (:data:`FRICTION_NM`): the thesis prints none.
+The friction torque is a workbook **choice** (:data:`beamlab.thesis.FRICTION_NM`): the thesis
+prints none.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
 from .. import live
 from ..figures import CONTROLLER_COLOURS
 from ..params import Testbed, testbed
-from ..plant import gain_chain, plant
-from ..simulate import DESIGN_MODES, SimulationOptions, StepCase, StepResponse, \
-    component_near, controller_state_space, damped_components, design_gains, \
-    half_count_time_s, simulate_step, simulate_steps, step_metrics
-from .observers import STATED_DESIGNS, make_observer
+from ..simulate import StepResponse, component_near, damped_components, half_count_time_s, \
+    step_metrics
+from ..thesis import (CONTROLLERS, DEFAULT_N_TRUE, DURATION_S, FRICTION_NM, N_TRUE_RANGE,
+                      STEP_DEG, STEP_OBSERVERS, friction_dead_band_deg, precompute_runs,
+                      step_observer, step_run)
+from ..thesis import step_settings as settings
 
 __all__ = ["OBSERVERS", "CONTROLLERS", "FRICTION_NM", "N_TRUE_RANGE", "DEFAULT_N_TRUE",
            "STEP_DEG", "DURATION_S", "StepView", "observer_for", "step_run", "precompute_runs",
            "settings", "is_settling", "CLOSEUP_FROM_S", "half_count_time_s",
            "friction_dead_band_deg", "steps_view_data", "StepExplorer"]
 
-#: The explorer's observer choices: value → label. "ideal" is §5.1's (the law reads the true
-#: design-mode states); the others are chapter 7's stated designs (the thesis prints none).
+#: The explorer's observer choices: value → label (:data:`beamlab.thesis.STEP_OBSERVERS`).
+#: "ideal" is §5.1's (the law reads the true design-mode states); the others are the stated
+#: designs of :data:`beamlab.thesis.STATED_DESIGNS` (the thesis prints none).
 OBSERVERS = {"ideal": "ideal observer (§5.1)",
              "reduced": "reduced order, poles 0.5×",
              "place": "pole placement, poles 1.5×",
              "lqe": "LQE, noise ratio 1e-4"}
-CONTROLLERS = ("pd", "pd+spr")
-#: Hub Coulomb friction τ_c [N·m] of the friction toggle — a workbook CHOICE (the thesis
-#: prints no friction torque): a round value with which the reduced-order loop of §5.3 stops
-#: short of 45° by about the error of Fig. 5.10 (43.1–43.45°); §8.6 of chapter 8 prints how far.
-FRICTION_NM = 0.005
-#: Flexible modes of the true plant (Table 3.1 measures the damping of six).
-N_TRUE_RANGE = (3, 6)
-#: Table 3.1's five modes, as the ledger rows of §5.1.
-DEFAULT_N_TRUE = 5
-STEP_DEG = 45.0
-DURATION_S = 6.0
 #: The close-up starts where Fig. 5.3's does (its time axis begins at 3.8 s).
 CLOSEUP_FROM_S = 3.8
 
@@ -70,63 +62,9 @@ _LABELS = {"pd": "PD", "pd+spr": "PD + SPR"}
 # (250 Hz: mode 4, 35 Hz, gets 7). A move then sends ~3500 points (~55 kB) instead of 18000.
 _EVERY_GAUGE, _EVERY_SMOOTH, _EVERY_CLOSE = 6, 10, 2
 
-
-def observer_for(params: Testbed, name: str):
-    """The observer called ``name`` in :data:`OBSERVERS` (``None`` for ``"ideal"``)."""
-    if name not in OBSERVERS:
-        raise ValueError(f"observer = {name!r}: choose one of {', '.join(OBSERVERS)}")
-    if name == "ideal":
-        return None
-    _, kind, speed, noise = next(d for d in STATED_DESIGNS if d[1] == name)
-    return make_observer(params, kind, speed, noise)
-
-
-def _options(quantise: bool, friction: bool) -> SimulationOptions:
-    return SimulationOptions(quantise=bool(quantise),
-                             coulomb_friction_nm=FRICTION_NM if friction else 0.0)
-
-
-def settings() -> list[tuple]:
-    """Every setting of the explorer: (observer, quantise, friction, n_true)."""
-    return [(o, q, f, n) for o in OBSERVERS for q in (False, True) for f in (False, True)
-            for n in range(N_TRUE_RANGE[0], N_TRUE_RANGE[1] + 1)]
-
-
-@lru_cache(maxsize=4)
-def precompute_runs(params: Testbed) -> dict:
-    """Every setting × controller, ``{(observer, quantise, friction, n_true, controller):
-    StepResponse}``, from one :func:`beamlab.simulate.simulate_steps` call (≈ 1 s)."""
-    observers = {name: observer_for(params, name) for name in OBSERVERS}
-    keys = [(*s, c) for s in settings() for c in CONTROLLERS]
-    cases = [StepCase(n_true=n, design_modes=DESIGN_MODES, observer=observers[o],
-                      options=_options(q, f), controller=c) for o, q, f, n, c in keys]
-    runs = simulate_steps(params, cases, step_deg=STEP_DEG, duration_s=DURATION_S)
-    return dict(zip(keys, runs))
-
-
-@lru_cache(maxsize=256)
-def step_run(params: Testbed, observer: str = "ideal", quantise: bool = False,
-             friction: bool = False, n_true: int = DEFAULT_N_TRUE,
-             controller: str = "pd") -> StepResponse:
-    """One 45° step, 6 s at 500 Hz, cached: from :func:`precompute_runs` when that table has
-    been made, else by :func:`beamlab.simulate.simulate_step` (the same numbers).
-
-    ``friction`` switches on :data:`FRICTION_NM`; ``observer`` names one of :data:`OBSERVERS`.
-    """
-    if isinstance(n_true, bool) or not isinstance(n_true, (int, np.integer)) \
-            or not N_TRUE_RANGE[0] <= n_true <= N_TRUE_RANGE[1]:
-        raise ValueError(f"n_true = {n_true!r} flexible modes: choose a whole number from "
-                         f"{N_TRUE_RANGE[0]} to {N_TRUE_RANGE[1]}")
-    if precompute_runs.cache_info().currsize:
-        table = precompute_runs(params)
-        key = (observer, bool(quantise), bool(friction), int(n_true), controller)
-        if key in table:
-            return table[key]
-    with np.errstate(over="ignore", invalid="ignore"):     # an unstable loop may overflow
-        return simulate_step(params, n_true=int(n_true), design_modes=DESIGN_MODES,
-                             observer=observer_for(params, observer),
-                             options=_options(quantise, friction), step_deg=STEP_DEG,
-                             duration_s=DURATION_S, controller=controller)
+#: The observer called ``name`` in :data:`OBSERVERS` (``None`` for ``"ideal"``):
+#: :func:`beamlab.thesis.step_observer`.
+observer_for = step_observer
 
 
 def is_settling(response: StepResponse) -> bool:
@@ -140,45 +78,6 @@ def is_settling(response: StepResponse) -> bool:
     early = np.max(np.abs(g[t <= 2.0]))
     late = np.max(np.abs(g[t >= t[-1] - 1.0]))
     return bool(late <= 0.5 * early)
-
-
-def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, observer=None,
-                           controller: str = "pd", design_modes: int = DESIGN_MODES) -> float:
-    r"""Half-width [deg] of the band of hub angles around the reference in which a hub at
-    rest stays stuck under Coulomb friction τ_c (the stick rule of
-    :func:`beamlab.simulate.simulate_step`: stuck while the motor command is within
-    :math:`u_c = \tau_c / (k_{da}k_ak_m)`).
-
-    At rest (hub still, flexible modes decayed) the compensator's command is its DC gain from
-    the hub-angle reading times the hub's error, :math:`u = G_\psi(0)\,\Delta\psi` — for the
-    ideal observer :math:`K_0/c_{\psi,0}` (the law's rigid-mode gain over the hub angle's
-    rigid-mode row); with an observer, ``control.dcgain`` of
-    :func:`beamlab.simulate.controller_state_space`, which includes what the observer makes of
-    a hub that does not move although a torque is commanded. So
-    :math:`|\Delta\psi| \le u_c/|G_\psi(0)|`.
-    """
-    if not (isinstance(coulomb_friction_nm, (int, float)) and math.isfinite(coulomb_friction_nm)
-            and coulomb_friction_nm >= 0):
-        raise ValueError(f"coulomb_friction_nm = {coulomb_friction_nm!r} N·m: must be a "
-                         "nonnegative number")
-    chain = gain_chain(params)
-    K, C_spr = design_gains(params, design_modes, controller)
-    if observer is None:
-        n1 = 2 * (design_modes + 1)
-        k = np.ravel(K) + (0 if C_spr is None else np.ravel(C_spr)[:n1])
-        c_hub = float(np.asarray(plant(params, design_modes, units="ad",
-                                       normalisation="hub_angle",
-                                       outputs=["hub_angle"]).C)[0, 0])
-        g_hub = k[0] / c_hub
-    else:
-        ctrl = controller_state_space(observer, K, C_spr)
-        A = np.asarray(ctrl.A, float)
-        if np.min(np.abs(np.linalg.eigvals(A))) < 1e-9:
-            raise ValueError("the compensator has a pole at s = 0: no finite DC gain")
-        g = np.asarray(ctrl.dcgain(), float).ravel()
-        g_hub = g[list(ctrl.input_labels).index("hub_angle")]
-    u_c = coulomb_friction_nm / chain.command_to_torque           # AD units of command
-    return math.degrees(u_c / abs(g_hub) / chain.angle_to_ad)
 
 
 @dataclass(frozen=True, eq=False)
@@ -226,7 +125,7 @@ def _decay_taus(params: Testbed, response: StepResponse) -> dict:
     return out
 
 
-def steps_view_data(params: Testbed, observer: str = "ideal", quantise: bool = False,
+def steps_view_data(params: Testbed, observer: str = "ideal", *, quantise: bool = False,
                     friction: bool = False, n_true: int = DEFAULT_N_TRUE) -> StepView:
     """Both controllers' 45° steps for one setting, with their step metrics, the envelope
     time constants of the flexible modes, the half-count time and the final hub angles (pure
@@ -234,7 +133,8 @@ def steps_view_data(params: Testbed, observer: str = "ideal", quantise: bool = F
     n_true = int(round(float(n_true)))
     runs, ok, met, rise, taus, half, final = {}, {}, {}, {}, {}, {}, {}
     for c in CONTROLLERS:
-        r = step_run(params, observer, bool(quantise), bool(friction), n_true, c)
+        r = step_run(params, observer, quantise=bool(quantise), friction=bool(friction),
+                     n_true=n_true, controller=c)
         runs[c], ok[c] = r, is_settling(r)
         met[c] = step_metrics(r, "hub") if ok[c] else None
         rise[c] = met[c].rise_0_90_s if ok[c] else math.nan
@@ -308,15 +208,19 @@ class StepExplorer:
         figure update (≈ 0.3 s for all 64), so that every move costs only the drawing."""
         precompute_runs(self.params)
         for s in settings():
-            self._outputs[s] = (self.update(*s), self.view)
+            self._outputs[s] = (self._update_setting(s), self.view)
         default = ("ideal", False, False, DEFAULT_N_TRUE)
         self.view = self._outputs[default][1]
+
+    def _update_setting(self, setting: tuple) -> dict:
+        observer, quantise, friction, n_true = setting
+        return self.update(observer, quantise=quantise, friction=friction, n_true=n_true)
 
     def _on_change(self, values: dict) -> dict:
         n_true = int(round(float(values["n_true"])))
         key = (values["observer"], bool(values["quantise"]), bool(values["friction"]), n_true)
         if key not in self._outputs:
-            self._outputs[key] = (self.update(*key), self.view)
+            self._outputs[key] = (self._update_setting(key), self.view)
         base, self.view = self._outputs[key]
         out = dict(base)
         out["series"] = dict(base["series"], **self._closeup(values["closeup"]))
@@ -346,10 +250,11 @@ class StepExplorer:
                                           label=_LABELS[c])
         return out
 
-    def update(self, observer: str, quantise: bool, friction: bool, n_true) -> dict:
+    def update(self, observer: str, *, quantise: bool, friction: bool, n_true) -> dict:
         """Show one setting (the close-up is added by the callback)."""
         try:
-            v = steps_view_data(self.params, observer, quantise, friction, n_true)
+            v = steps_view_data(self.params, observer, quantise=quantise, friction=friction,
+                                n_true=n_true)
         except ValueError as err:
             self.view = None
             return {"series": {}, "titles": {}, "status": f"cannot simulate: {err}", "text": ""}

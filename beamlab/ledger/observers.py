@@ -3,7 +3,7 @@ three observers' distortion and the right-half-plane zeros of the two SPR rows.
 
 The thesis prints neither observer poles nor noise intensities ("each observer was designed
 through trial and error", §5.2), so every row here is ``undetermined``: ``computed`` is the
-value for the stated choices of chapter 7 (:data:`beamlab.observers.STATED_DESIGNS`: pole
+value for the stated choices of chapter 7 (:data:`beamlab.thesis.STATED_DESIGNS`: pole
 placement at 1.5×, LQE at noise ratio 1e-4, reduced order at 0.5× the design modes'
 frequencies, accurate pole placement), and ``range_computed`` the range over the ledger's
 scan (:func:`beamlab.observers.ledger_scan`: speeds 0.3–9.5× in steps of 0.1 decade, LQE
@@ -15,8 +15,9 @@ are read from ``data/published/hughes1992_text.csv`` (``observer_distortion_rank
 from __future__ import annotations
 
 from .. import published
-from ..observers import (OBSERVER_KINDS, STATED_DESIGNS, evaluate_design, ledger_scan)
+from ..observers import OBSERVER_KINDS, evaluate_design, ledger_scan
 from ..params import testbed
+from ..thesis import STATED_DESIGNS
 from . import Row
 
 

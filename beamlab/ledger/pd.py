@@ -28,14 +28,15 @@ from ..params import testbed
 from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pd_step_response, pole_table,
                   rigid_body_plant, table4_1_gains)
 from ..plant import plant
+from ..thesis import PLANT_FLEX
 from . import Row
 
 
 THESIS = published.source("hughes1992")
 __all__ = ["rows", "N_FLEX"]
 
-#: Flexible modes in the plant: the five of Table 4.2.
-N_FLEX = 5
+#: Flexible modes in the plant: the five of Table 4.2 (:data:`beamlab.thesis.PLANT_FLEX`).
+N_FLEX = PLANT_FLEX
 
 _PREDICTION = ("a prediction: k_a k_m was inferred from Table 4.1 at zeta_r = 1 "
                "(data/hughes1992.toml), Table 4.2 was not used")

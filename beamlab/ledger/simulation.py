@@ -24,9 +24,11 @@ import numpy as np
 from .. import published
 from ..params import testbed
 from . import Row
-from ..simulate import (AD_FULL_SCALE, DECAY_FROM_S, DESIGN_MODES, closed_loop_system,
+from ..simulate import (AD_FULL_SCALE, DECAY_FROM_S, closed_loop_system,
                         component_near, damped_components, gauge0_frequency_response,
                         mode_peaks, simulate_step, step_metrics)
+from ..thesis import CONTROLLERS
+from ..thesis import DESIGN_FLEX as DESIGN_MODES
 
 
 THESIS = published.source("hughes1992")
@@ -45,7 +47,7 @@ FIG5_3_WINDOW_S = (3.8, 5.0)
 #: Bands around the closed-loop modes 2 and 3 (6.8 and 17.8 Hz) for the peak gains.
 MODE_BANDS_HZ = ((5.0, 9.0), (14.0, 22.0))
 
-_CONTROLLERS = ("pd", "pd+spr")
+_CONTROLLERS = CONTROLLERS
 
 
 def bode_attenuation(params=None, n_true: int = 5) -> np.ndarray:
