@@ -18,7 +18,7 @@ from matplotlib.axes import Axes
 
 from .. import figures, live
 from ..params import Testbed
-from ..pd import (ModePole, PDRootLocus, _pd_matrices, minimum_omega_r, pd_family,
+from ..pd import (ModePole, PDRootLocus, minimum_omega_r, pd_closed_loop, pd_family,
                   pd_root_locus, pd_step_response, pole_table, rigid_body_design,
                   rigid_body_plant)
 from ..plant import gain_chain, plant
@@ -130,7 +130,7 @@ def pd_view_data(params: Testbed, omega_r_hz: float, zeta_r: float = 1.0, n_flex
     w = 2 * np.pi * omega_r_hz
     p = w**2 / rigid.a                              # eq. 4.19
     d = (2 * zeta_r * w - rigid.b) / rigid.a        # eq. 4.20, even if negative
-    A = _pd_matrices(sys, [p], [d])[0]             # the same A_pd as the locus (4.29)
+    A = np.asarray(pd_closed_loop(sys, p, d).A)    # the same A_pd as the locus (4.29)
     ev = np.linalg.eigvals(A)
     poles = tuple(pole_table(A, n_flex))
     stable = bool(np.all(ev.real < 0))
