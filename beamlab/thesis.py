@@ -46,7 +46,7 @@ from .params import Testbed
 from .pd import table4_1_gains
 from .plant import gain_chain, plant
 from .simulate import (SimulationOptions, StepCase, StepResponse, controller_state_space,
-                       design_gains, simulate_steps)
+                       design_gains, simulate_step, simulate_steps)
 from .spr import SPRWeights, table4_3_weights
 
 __all__ = ["PLANT_FLEX", "DESIGN_FLEX", "SENSORS", "SPR_DESIGN", "table4_1_gains",
@@ -359,11 +359,14 @@ def precompute_runs(params: Testbed) -> Mapping:
     return MappingProxyType(dict(zip(keys, runs)))
 
 
+@lru_cache(maxsize=256)
 def step_run(params: Testbed, observer: str = "ideal", *, quantise: bool = False,
              friction: bool = False, n_true: int = DEFAULT_N_TRUE,
              controller: str = "pd") -> StepResponse:
-    """One 45° step, 6 s at 500 Hz: always the entry of :func:`precompute_runs` (the first
-    call makes the table, ≈ 1 s), so that a result never depends on what ran before.
+    """One 45° step, 6 s at 500 Hz, by :func:`beamlab.simulate.simulate_step` (cached; with
+    the modal states, which :func:`beamlab.animation.slew_animation_html` draws). It never
+    reads :func:`precompute_runs`, so a result does not depend on what ran before; a caller
+    that wants the table (the chapter-8 explorer) asks for it explicitly.
 
     Parameters
     ----------
@@ -389,12 +392,13 @@ def step_run(params: Testbed, observer: str = "ideal", *, quantise: bool = False
             or not N_TRUE_RANGE[0] <= n_true <= N_TRUE_RANGE[1]:
         raise ValueError(f"n_true = {n_true!r} flexible modes: choose a whole number from "
                          f"{N_TRUE_RANGE[0]} to {N_TRUE_RANGE[1]}")
-    if observer not in STEP_OBSERVERS:
-        raise ValueError(f"observer = {observer!r}: choose one of {', '.join(STEP_OBSERVERS)}")
     if controller not in CONTROLLERS:
         raise ValueError(f"controller = {controller!r}: choose one of {', '.join(CONTROLLERS)}")
-    return precompute_runs(params)[(observer, bool(quantise), bool(friction), int(n_true),
-                                    controller)]
+    with np.errstate(over="ignore", invalid="ignore"):     # an unstable loop may overflow
+        return simulate_step(params, n_true=int(n_true), design_modes=DESIGN_FLEX,
+                             observer=step_observer(params, observer),
+                             options=step_options(quantise=quantise, friction=friction),
+                             step_deg=STEP_DEG, duration_s=DURATION_S, controller=controller)
 
 
 def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, observer=None,

@@ -97,6 +97,7 @@ CALLS = {
 LISTED_ONLY = {
     "beamlab.interactive.pzt._response", "beamlab.interactive.pd._design_locus",
     "beamlab.interactive.pd._locus_series", "beamlab.thesis.precompute_runs",
+    "beamlab.thesis.step_run",
     "beamlab.observers._placed",
     "beamlab.observers.ledger_scan", "beamlab.thesis.ideal_response",
     "beamlab.drivetrain.gear_scan",

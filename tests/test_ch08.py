@@ -73,7 +73,8 @@ def test_every_setting_is_prepared(explorer, monkeypatch):
 
     def refuse(*args, **kwargs):
         raise AssertionError("a move ran a simulation")
-    monkeypatch.setattr(thesis, "simulate_steps", refuse)    # the step runs are made there
+    monkeypatch.setattr(thesis, "simulate_step", refuse)     # the step runs are made there
+    monkeypatch.setattr(thesis, "simulate_steps", refuse)
     w = explorer.widget
     for name, value in (("observer", "lqe"), ("quantise", True), ("friction", True),
                         ("n_true", 3), ("observer", "place"), ("n_true", 6),

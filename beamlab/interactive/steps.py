@@ -17,8 +17,9 @@ Cost: one 6 s simulation is a Python loop of 3001 samples, 20–180 ms (more wit
 quantisation or friction). So the explorer's constructor runs all 64 settings × 2 controllers
 at once with :func:`beamlab.simulate.simulate_steps` (≈ 1 s: one pass over the samples for
 all 128 runs, :func:`precompute_runs`) and prepares every figure update; a move then costs
-only the drawing. :func:`step_run` always serves from that table (the step runs, shared with
-the checks of ``beamlab.exercises.ch08``, are in :mod:`beamlab.thesis`).
+only the drawing. The explorer reads its steps from that table, explicitly;
+:func:`step_run` (shared with the checks of ``beamlab.exercises.ch08``, in
+:mod:`beamlab.thesis`) never does, so its result does not depend on whether the explorer ran.
 
 The friction torque is a workbook **choice** (:data:`beamlab.thesis.FRICTION_NM`): the thesis
 prints none.
@@ -27,6 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Mapping
 
 import numpy as np
 
@@ -126,15 +128,23 @@ def _decay_taus(params: Testbed, response: StepResponse) -> dict:
 
 
 def steps_view_data(params: Testbed, observer: str = "ideal", *, quantise: bool = False,
-                    friction: bool = False, n_true: int = DEFAULT_N_TRUE) -> StepView:
+                    friction: bool = False, n_true: int = DEFAULT_N_TRUE,
+                    runs: Mapping | None = None) -> StepView:
     """Both controllers' 45° steps for one setting, with their step metrics, the envelope
-    time constants of the flexible modes, the half-count time and the final hub angles (pure
-    apart from the cache of :func:`step_run`)."""
+    time constants of the flexible modes, the half-count time and the final hub angles.
+
+    ``runs`` (keyword-only): a table of :func:`precompute_runs` to read the steps from (the
+    explorer's); by default they are simulated by :func:`step_run` (cached)."""
     n_true = int(round(float(n_true)))
+    table = runs
     runs, ok, met, rise, taus, half, final = {}, {}, {}, {}, {}, {}, {}
     for c in CONTROLLERS:
-        r = step_run(params, observer, quantise=bool(quantise), friction=bool(friction),
-                     n_true=n_true, controller=c)
+        key = (observer, bool(quantise), bool(friction), n_true, c)
+        if table is not None and key in table:
+            r = table[key]
+        else:
+            r = step_run(params, observer, quantise=bool(quantise), friction=bool(friction),
+                         n_true=n_true, controller=c)
         runs[c], ok[c] = r, is_settling(r)
         met[c] = step_metrics(r, "hub") if ok[c] else None
         rise[c] = met[c].rise_0_90_s if ok[c] else math.nan
@@ -170,6 +180,7 @@ class StepExplorer:
         self.params = testbed("hughes1992") if params is None else params
         self._arc_mm = 1e3 * self.params.length * math.radians(STEP_DEG)
         self.view = None
+        self._runs = None          # precompute_runs(params), made by _warm
         # setting -> (figure changes, StepView): a setting seen once redraws from here.
         self._outputs: dict = {}
         self._warm()
@@ -206,7 +217,7 @@ class StepExplorer:
     def _warm(self) -> None:
         """Simulate every setting at once (:func:`precompute_runs`, ≈ 1 s) and prepare its
         figure update (≈ 0.3 s for all 64), so that every move costs only the drawing."""
-        precompute_runs(self.params)
+        self._runs = precompute_runs(self.params)
         for s in settings():
             self._outputs[s] = (self._update_setting(s), self.view)
         default = ("ideal", False, False, DEFAULT_N_TRUE)
@@ -254,7 +265,7 @@ class StepExplorer:
         """Show one setting (the close-up is added by the callback)."""
         try:
             v = steps_view_data(self.params, observer, quantise=quantise, friction=friction,
-                                n_true=n_true)
+                                n_true=n_true, runs=self._runs)
         except ValueError as err:
             self.view = None
             return {"series": {}, "titles": {}, "status": f"cannot simulate: {err}", "text": ""}
