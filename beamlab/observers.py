@@ -31,7 +31,7 @@ hub angle and gauge #0 as sensors, Table 4.1's PD law, Table 4.3's SPR rows) and
 observers over their unprinted choices (:func:`observer_scan`): the distortion of the
 synthesized output, the figure of merit of eq. 4.66, the right-half-plane zeros of both SPR
 rows and the closed-loop damping of the unmodelled modes 4–5 under PD + SPR on the estimate.
-Chapter 7 and the ledger (``beamlab.fidelity``) both read it from here.
+Chapter 7 and the ledger (``beamlab.ledger``) both read it from here.
 """
 from __future__ import annotations
 

@@ -160,14 +160,11 @@ def _cycles(deps: dict[str, set[str]]) -> list[list[str]]:
 #: Import cycles inside the core, which the core's own refactor (issue 11, in parallel) removes;
 #: listed so that this test guards everything else now. The test below fails when an entry is
 #: no longer a cycle, so the list cannot go stale: remove entries as they go.
-CORE_CYCLES_PENDING = [["beamlab.fibre", "beamlab.phase_compensation"]]
-
-
 def test_no_import_cycles():
     """No module imports itself through others. Every submodule imports the package
     ``beamlab`` implicitly, so the package itself is left out."""
     deps = {m: {t for t in ts if t != "beamlab"} for m, ts in graph().items() if m != "beamlab"}
-    assert _cycles(deps) == CORE_CYCLES_PENDING
+    assert _cycles(deps) == []
 
 
 def test_cycle_check_catches_a_cycle():
@@ -205,14 +202,9 @@ def _private_uses(module: str, source: str | None = None) -> list[str]:
 #: Private imports inside the core, which the core's own refactor (issue 11, in parallel)
 #: removes (pzt → beam, drivetrain → pzt, phase_compensation → pd); listed so that this test
 #: guards everything else now. The test fails when an entry is fixed: remove entries as they go.
-CORE_PRIVATE_PENDING = {"beamlab.pzt", "beamlab.drivetrain", "beamlab.phase_compensation"}
-
-
 def test_no_cross_module_private_imports():
-    bad = [b for m in MODULES if m not in CORE_PRIVATE_PENDING for b in _private_uses(m)]
+    bad = [b for m in MODULES for b in _private_uses(m)]
     assert bad == []
-    still = {m for m in CORE_PRIVATE_PENDING if _private_uses(m)}
-    assert still == CORE_PRIVATE_PENDING, "remove the fixed modules from CORE_PRIVATE_PENDING"
 
 
 def test_private_check_catches_both_forms():
