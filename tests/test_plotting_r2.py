@@ -90,3 +90,105 @@ def test_weight_sensitivity_plot_draws_one_line_per_mode_and_design():
     with pytest.raises(ValueError, match="ratios"):
         spr_weighting.weight_sensitivity_plot(factors[:-1], ratios)
     _close(out[spr.DESIGNS[0]][0])
+
+
+# ---- chapter 8 -------------------------------------------------------------------------------
+
+from beamlab.plotting import step_runs  # noqa: E402
+from beamlab.simulate import component_near, damped_components  # noqa: E402
+from beamlab.thesis import step_run  # noqa: E402
+
+CONTROLLERS = ("pd", "pd+spr")
+
+
+@pytest.fixture(scope="module")
+def runs(p):
+    """n true modes → controller → the ideal-observer 45° step (cached by step_run)."""
+    return {n: {c: step_run(p, "ideal", quantise=False, friction=False, n_true=n, controller=c)
+                for c in CONTROLLERS} for n in (3, 5)}
+
+
+def test_step_response_plot_draws_each_signal_of_each_run(runs):
+    out = step_runs.step_response_plot(runs[5])
+    assert len(out["hub"]) == len(out["gauge0"]) == len(out["tip"]) == 2
+    for line, c in zip(out["gauge0"], CONTROLLERS):
+        assert np.array_equal(line.get_xdata(), runs[5][c].t_s)
+        assert np.array_equal(line.get_ydata(), runs[5][c].gauge0_ad)
+        assert line.get_label() == step_runs.CONTROLLER_LABELS[c]
+    assert np.array_equal(out["tip"][1].get_ydata(), runs[5]["pd+spr"].tip_mm)
+    assert out["hub"][0].axes.figure.get_suptitle()
+    with pytest.raises(ValueError, match="controller 'lqr'"):
+        step_runs.step_response_plot({"lqr": runs[5]["pd"]})
+    _close(out["hub"][0])
+
+
+def test_step_close_up_plot_draws_the_window_only(runs, p):
+    arc_mm = 1e3 * p.length * np.pi / 4
+    out = step_runs.step_close_up_plot(runs, window_s=(3.8, 5.0), arc_mm=arc_mm, fig_axis_ad=40.0)
+    assert set(out["gauge0"]) == {3, 5} and len(out["axis"]) == 4
+    r = runs[3]["pd"]
+    sel = (r.t_s >= 3.8) & (r.t_s <= 5.0)
+    assert np.array_equal(out["gauge0"][3][0].get_ydata(), r.gauge0_ad[sel])
+    assert np.allclose(out["tip"][3][0].get_ydata(), 1e3 * (r.tip_mm[sel] - arc_mm))
+    with pytest.raises(ValueError, match="window_s"):
+        step_runs.step_close_up_plot(runs, window_s=(5.0, 3.8), arc_mm=arc_mm, fig_axis_ad=40.0)
+    _close(out["axis"][0])
+
+
+def test_envelope_plot_draws_one_envelope_per_flexible_mode(runs, p):
+    t_env = np.linspace(1.0, 6.0, 50)
+    env = {n: {c: [component_near(damped_components(r, "gauge0"),
+                                  p.measured_freq_hz[m - 1]).envelope(t_env)
+                   for m in range(2, n + 1)] for c, r in rn.items()} for n, rn in runs.items()}
+    out = step_runs.envelope_plot(runs, env, t_env_s=t_env, window_s=(3.8, 5.0))
+    assert [len(out["envelopes"][n]) for n in (3, 5)] == [2 * 2, 2 * 4]
+    assert np.array_equal(out["envelopes"][5][-1].get_ydata(), env[5]["pd+spr"][-1])
+    assert np.array_equal(out["signal"][3][0].get_ydata(),
+                          np.abs(runs[3]["pd"].gauge0_ad[runs[3]["pd"].t_s >= 1.0]))
+    with pytest.raises(ValueError, match="envelopes"):
+        step_runs.envelope_plot(runs, env, t_env_s=t_env[:-1], window_s=(3.8, 5.0))
+    _close(out["signal"][3][0])
+
+
+def test_sample_rate_plot_draws_differences_and_marks_unstable_rates(runs):
+    r = runs[5]["pd"]
+    t = {500.0: r.t_s, 50.0: r.t_s}
+    d = {500.0: 1e-3 * r.hub_angle_deg, 50.0: 1e-2 * r.hub_angle_deg}
+    out = step_runs.sample_rate_plot(t, d, {500.0: (0.01, 1.0), 50.0: (0.1, 10.0)},
+                                     unstable_hz=[25.0], colours={500.0: "#1f5fa8"})
+    assert len(out["difference"]) == 2 and len(out["unstable"]) == 1
+    assert np.array_equal(out["difference"][1].get_ydata(), d[50.0])
+    assert np.allclose(out["gauge0"][0].get_ydata(), [0.01, 0.1])
+    with pytest.raises(ValueError, match="hub_difference_deg"):
+        step_runs.sample_rate_plot(t, {500.0: d[500.0]}, {})
+    _close(out["hub"][0])
+
+
+def test_friction_plot_draws_the_runs_and_the_stick_bands(p):
+    fr = {obs: {c: step_run(p, obs, quantise=False, friction=True, n_true=5, controller=c)
+                for c in CONTROLLERS} for obs in ("ideal",)}
+    bands = {"ideal": {"pd": 0.5, "pd+spr": 0.4}}
+    out = step_runs.friction_plot(fr, bands, observer_names={"ideal": "ideal observer"},
+                                  friction_nm=0.1)
+    assert len(out["hub"]["ideal"]) == 2
+    assert out["band"]["ideal"][1].get_ydata()[0] == pytest.approx(45.0 - 0.4)
+    r = fr["ideal"]["pd"]
+    assert np.array_equal(out["hub"]["ideal"][0].get_ydata(), r.hub_angle_deg[r.t_s >= 1.5])
+    with pytest.raises(ValueError, match="negative"):
+        step_runs.friction_plot(fr, {"ideal": {"pd": -1.0, "pd+spr": 0.4}},
+                                observer_names={"ideal": "x"}, friction_nm=0.1)
+    _close(out["hub"]["ideal"][0])
+
+
+def test_gauge0_frequency_plot_draws_linear_and_db(p):
+    from beamlab.simulate import gauge0_frequency_response
+    f_hz = np.logspace(0, 2, 201)
+    mag = {c: np.abs(gauge0_frequency_response(p, f_hz, n_true=5, design_modes=3,
+                                               controller=c).complex).ravel() for c in CONTROLLERS}
+    out = step_runs.gauge0_frequency_plot(f_hz, mag, mode_freq_hz={2: 7.0, 3: 20.0})
+    assert len(out["linear"]) == len(out["db"]) == 2
+    assert np.array_equal(out["linear"][1].get_ydata(), mag["pd+spr"])
+    assert np.allclose(out["db"][0].get_ydata(), 20 * np.log10(mag["pd"]))
+    with pytest.raises(ValueError, match="magnitude"):
+        step_runs.gauge0_frequency_plot(f_hz, {"pd": -mag["pd"]}, mode_freq_hz={})
+    _close(out["linear"][0])
