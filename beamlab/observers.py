@@ -26,40 +26,28 @@ functions of eq. 4.62, which it equals.
 The thesis does not print its observer poles or noise intensities ("each observer was
 designed through trial and error", §5.2); every choice here is the caller's.
 
-The last part of the module sets up the thesis's observer problem (k_1 = 3 design modes, the
-hub angle and gauge #0 as sensors, Table 4.1's PD law, Table 4.3's SPR rows) and scans the
-observers over their unprinted choices (:func:`observer_scan`): the distortion of the
-synthesized output, the figure of merit of eq. 4.66, the right-half-plane zeros of both SPR
-rows and the closed-loop damping of the unmodelled modes 4–5 under PD + SPR on the estimate.
-Chapter 7 and the ledger (``beamlab.ledger``) both read it from here.
+The thesis's observer problem (k_1 = 3 design modes, the hub angle and gauge #0 as sensors,
+Table 4.1's PD law, Table 4.3's SPR rows) and the scan over its unprinted choices are the
+published design's, in :mod:`beamlab.thesis` (``design_setup``, ``thesis_observer``,
+``observer_scan``); this module is generic: every design model, pole and gain is an argument.
 """
 from __future__ import annotations
 
 import warnings
 from collections import Counter
 from dataclasses import dataclass
-from functools import lru_cache
 
 import control as ct
 import numpy as np
 import scipy.linalg as sla
-from scipy.signal import place_poles
 
 from .linsys import modal_frequency_response, pole_tolerance
-from .params import Testbed, check_count
-from .pd import pd_closed_loop, table4_1_gains
-from .plant import plant, split_modes
-from .spr import coupled_spr, decoupled_spr, feedback_gains, table4_3_weights
+from .params import check_count
 
 __all__ = ["FullStateObserver", "ReducedOrderObserver", "SynthesizedResponse", "pole_pairs",
            "place_observer", "lqe_observer", "reduced_order_observer", "observer_closed_loop",
            "synthesized_output_tf", "max_relative_distortion", "rhp_zero_count",
-           "modal_response", "unmodelled_mode_poles",
-           # the thesis's observer problem and the scan over its unprinted choices
-           "DESIGN_FLEX", "SENSORS", "OBSERVER_KINDS", "OBSERVER_ZETA", "RIGID_REFERENCE_HZ",
-           "DISTORTION_BAND_HZ", "FREQ_HZ", "STATED_DESIGNS", "PLACE_MAXITER", "SCAN_K2",
-           "SCAN_SPEEDS", "SCAN_NOISE_RATIOS", "design_setup", "thesis_observer",
-           "ObserverDesign", "ObserverScan", "evaluate_design", "observer_scan", "ledger_scan"]
+           "modal_response", "unmodelled_mode_poles", "observer_state_space", "OBSERVER_KINDS"]
 
 
 def pole_pairs(omega_rad_s, zeta: float) -> list[complex]:
@@ -143,7 +131,7 @@ def _real_block_diag(ev: np.ndarray) -> np.ndarray:
     return sla.block_diag(*blocks)
 
 
-def _observer_ss(A, B, C, D, design: ct.StateSpace, states, name: str) -> ct.StateSpace:
+def observer_state_space(A, B, C, D, design: ct.StateSpace, states, name: str) -> ct.StateSpace:
     u_name = design.input_labels[0]
     return ct.ss(A, B, C, D, states=states, inputs=[u_name] + list(design.output_labels),
                  outputs=[f"{s}_hat" for s in design.state_labels], name=name)
@@ -220,7 +208,7 @@ def place_observer(design: ct.StateSpace, poles) -> FullStateObserver:
     if far > 1e-6:
         raise ValueError(f"pole placement missed the requested poles by {far:.2g} (relative): "
                          "the design model may not be observable from these sensors")
-    sys = _observer_ss(A_o, np.hstack([B, L]), np.eye(A.shape[0]),
+    sys = observer_state_space(A_o, np.hstack([B, L]), np.eye(A.shape[0]),
                        np.zeros((A.shape[0], 1 + C.shape[0])), design,
                        [f"{s}_hat" for s in design.state_labels], "place_observer")
     return FullStateObserver("place", design, L, sys, got)
@@ -265,7 +253,7 @@ def lqe_observer(design: ct.StateSpace, process_noise, sensor_noise) -> FullStat
     L, P, _ = ct.lqe(A, B * np.sqrt(float(q)), C, np.eye(1), np.diag(r))
     L = np.asarray(L)
     A_o = A - L @ C
-    sys = _observer_ss(A_o, np.hstack([B, L]), np.eye(A.shape[0]),
+    sys = observer_state_space(A_o, np.hstack([B, L]), np.eye(A.shape[0]),
                        np.zeros((A.shape[0], 1 + C.shape[0])), design,
                        [f"{s}_hat" for s in design.state_labels], "lqe_observer")
     return FullStateObserver("lqe", design, L, sys, np.linalg.eigvals(A_o), np.asarray(P))
@@ -337,7 +325,7 @@ def reduced_order_observer(design: ct.StateSpace, poles, G=None) -> ReducedOrder
     M = np.linalg.inv(CT)
     E = T @ B
     M_y, M_z = M[:, :p], M[:, p:]
-    sys = _observer_ss(A_ro, np.hstack([E, G]), M_z, np.hstack([np.zeros((n, 1)), M_y]),
+    sys = observer_state_space(A_ro, np.hstack([E, G]), M_z, np.hstack([np.zeros((n, 1)), M_y]),
                        design, [f"z{i}" for i in range(n - p)], "reduced_order_observer")
     return ReducedOrderObserver(design, A_ro, G, T, E, M, sys, np.linalg.eigvals(A_ro))
 
@@ -555,389 +543,22 @@ def unmodelled_mode_poles(A_cl, modes, *, min_participation: float = 0.5) -> dic
     return out
 
 
-# --- the thesis's observer problem (§§4.6, 5.2) and the scan over its unprinted choices -----
+# --- shared settings of the observer problems -----------------------------------------------
 
-#: Flexible modes of the design model (§4.1: "a four mode plant model (eight states)").
-DESIGN_FLEX = 3
-#: The testbed's sensors (AD units), what every observer reads.
-SENSORS = ("hub_angle", "gauge0")
 OBSERVER_KINDS = ("place", "lqe", "reduced")
-#: Damping ratio of every observer pole pair (a choice: the thesis prints none).
-OBSERVER_ZETA = 0.7
-#: Reference frequency [Hz] of the full-order observer's rigid-body pair (the rigid mode has
-#: no natural frequency of its own; a choice).
-RIGID_REFERENCE_HZ = 2.0
-#: The band where the distortion is judged [Hz] (the thesis's bandwidth of interest).
-DISTORTION_BAND_HZ = (0.5, 20.0)
-#: The frequency grid of the responses [Hz], 0.1–1000 Hz as Figs 5.4–5.6.
-FREQ_HZ = np.logspace(-1, 3, 401)
-#: The stated observer choices of chapter 7 and of the ledger rows (the thesis prints none):
-#: label, kind, speed (× the design modes' frequencies), LQE noise ratio.
-STATED_DESIGNS = (("pole placement, poles 1.5x", "place", 1.5, 1e-4),
-                  ("LQE, noise ratio 1e-4", "lqe", 1.0, 1e-4),
-                  ("reduced order, poles 0.5x", "reduced", 0.5, 1e-4))
-#: Sweeps of scipy's YT pole placement (its default, as ``control.place``): with two sensors
-#: the poles leave L free, and YT spends the freedom on robustness; fewer sweeps (the
-#: explorer's 3) give a slightly different L for the same poles.
-PLACE_MAXITER = 30
-#: Unmodelled modes in the scans (modes 4–5 of Table 3.1, the ones Table 4.2 lists).
-SCAN_K2 = 2
-#: The ledger's scan grid: speeds 0.3–9.5 × the design modes' frequencies in steps of 0.1
-#: decade (every fifth position of chapter 7's slider) ...
-SCAN_SPEEDS = 10 ** (np.log10(0.3) + 0.1 * np.arange(16))
-#: ... and LQE sensor-to-process noise ratios 1e-8–1e2 in steps of 0.5 decade.
-SCAN_NOISE_RATIOS = np.logspace(-8, 2, 21)
 
 
-def _sensor_model(sys: ct.StateSpace) -> ct.StateSpace:
-    idx = [list(sys.output_labels).index(s) for s in SENSORS]
-    return ct.ss(sys.A, sys.B, np.asarray(sys.C)[idx], np.zeros((len(idx), 1)),
-                 states=sys.state_labels, inputs=sys.input_labels, outputs=list(SENSORS))
+# --- compatibility: names now defined in beamlab.thesis ------------------------------------
+
+#: The thesis's names that used to be defined here and that the chapter notebooks (and the
+#: narrative tests) still read from this module; they are defined in :mod:`beamlab.thesis`
+#: only and are looked up there when asked for (PEP 562). Pending: once the notebooks import
+#: them from ``beamlab.thesis``, this goes (``tests/test_layers.py`` lists the dependency).
+THESIS_REEXPORTS = ('DESIGN_FLEX', 'SENSORS', 'OBSERVER_ZETA', 'RIGID_REFERENCE_HZ', 'DISTORTION_BAND_HZ', 'FREQ_HZ', 'STATED_DESIGNS', 'PLACE_MAXITER', 'SCAN_K2', 'SCAN_SPEEDS', 'SCAN_NOISE_RATIOS', 'design_setup', 'thesis_observer', 'ObserverDesign', 'ObserverScan', 'evaluate_design', 'observer_scan', 'ledger_scan')
 
 
-@lru_cache(maxsize=16)
-def design_setup(params: Testbed, k2: int, spr: str = "coupled") -> dict:
-    """The pieces of the thesis's observer problem that depend on k_2 only (cached).
-
-    ``full``: the plant with k_1 + k_2 flexible modes (AD units, hub-angle normalisation;
-    a mode beyond Table 3.1's measured damping gets the smallest measured ratio); ``design``:
-    its k_1 = 3 design model with the two sensors; ``K``: Table 4.1's PD row (eq. 4.47);
-    ``C_spr``: Table 4.3's ``spr`` row (coupled, eq. 4.41, or decoupled, eq. 4.43) on the
-    design states; ``flex_rad_s``: the design modes' measured frequencies.
-
-    Raises
-    ------
-    ValueError
-        If k2 is not a whole number from 0 to 4.
-    """
-    check_count("k2", k2, minimum=0, maximum=4, unit="unmodelled modes",
-                rule="choose a whole number from 0 to 4")
-    n = DESIGN_FLEX + int(k2)
-    measured = list(params.measured_damping_ratio)
-    damping = None if n <= len(measured) else measured + [min(measured)] * (n - len(measured))
-    full = plant(params, n, units="ad", normalisation="hub_angle", damping=damping)
-    modelled = split_modes(full, DESIGN_FLEX).modelled if k2 else full
-    kp, kd = table4_1_gains()
-    K = feedback_gains(modelled, kp, kd)
-    sys_pd = pd_closed_loop(modelled, kp, kd)
-    w = table4_3_weights(spr, DESIGN_FLEX)
-    c_spr = (coupled_spr(sys_pd, w) if spr == "coupled" else decoupled_spr(sys_pd, w)).C
-    return dict(full=full, design=_sensor_model(modelled), K=K, C_spr=np.asarray(c_spr),
-                flex_rad_s=2 * np.pi * np.asarray(params.measured_freq_hz[:DESIGN_FLEX]))
-
-
-def _check_speed(speed) -> float:
-    try:
-        x = float(speed)
-    except (TypeError, ValueError):
-        x = float("nan")
-    if not np.isfinite(x) or x <= 0:
-        raise ValueError(f"speed = {speed!r} × the design modes' frequencies: must be "
-                         "positive and finite")
-    return x
-
-
-@lru_cache(maxsize=1024)
-def _placed(params: Testbed, speed: float, maxiter: int) -> FullStateObserver:
-    d = design_setup(params, 0)["design"]
-    A, B, C = (np.asarray(m, float) for m in (d.A, d.B, d.C))
-    poles = np.asarray(pole_pairs(np.r_[speed * 2 * np.pi * RIGID_REFERENCE_HZ,
-                                        speed * design_setup(params, 0)["flex_rad_s"]],
-                                  OBSERVER_ZETA))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")         # YT's robustness objective, not the poles
-        L = place_poles(A.T, C.T, poles, method="YT", maxiter=maxiter).gain_matrix.T
-    A_o = A - L @ C
-    got = np.linalg.eigvals(A_o)
-    far = max(np.min(np.abs(got - p)) / abs(p) for p in poles)
-    if far > 1e-6:
-        raise ValueError(f"pole placement at speed = {speed:g} × the mode frequencies missed "
-                         f"the poles by {far:.2g} (relative): the gains are too large")
-    n = A.shape[0]
-    sys = _observer_ss(A_o, np.hstack([B, L]), np.eye(n), np.zeros((n, 1 + C.shape[0])), d,
-                       [f"{x}_hat" for x in d.state_labels], "place_observer")
-    return FullStateObserver("place", d, L, sys, got)
-
-
-def thesis_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
-                    *, place_maxiter: int = PLACE_MAXITER):
-    """An observer of ``kind`` for the thesis's k_1 = 3 design model (hub angle, gauge #0).
-
-    Pole placement and reduced order put pole pairs of damping ratio :data:`OBSERVER_ZETA` at
-    ``speed`` × the design modes' measured frequencies (the full-order observer's extra
-    rigid-body pair at ``speed`` × :data:`RIGID_REFERENCE_HZ`); the LQE takes unit process
-    noise on the command and ``noise_ratio`` on each sensor. The thesis prints none of this.
-
-    Parameters
-    ----------
-    params : Testbed
-    kind : {"place", "lqe", "reduced"}
-    speed : float
-        Multiple of the design modes' frequencies (place, reduced; ignored by the LQE).
-    noise_ratio : float
-        Sensor-to-process noise intensity ratio (LQE only).
-    place_maxiter : int, keyword-only
-        Sweeps of the YT placement (cached per speed); the default is the accurate setting.
-
-    Returns
-    -------
-    FullStateObserver or ReducedOrderObserver
-
-    Raises
-    ------
-    ValueError
-        For an unknown kind, a speed or noise ratio that is not positive, a placement that
-        misses its poles or a singular reduced-order [C_1; T].
-    """
-    if kind not in OBSERVER_KINDS:
-        raise ValueError(f"kind = {kind!r}: choose one of {OBSERVER_KINDS}")
-    s = design_setup(params, 0)
-    if kind == "lqe":
-        return lqe_observer(s["design"], 1.0, float(noise_ratio))
-    x = _check_speed(speed)
-    if kind == "place":
-        check_count("place_maxiter", place_maxiter, minimum=1, rule="a whole number ≥ 1")
-        return _placed(params, float(f"{x:.6g}"), int(place_maxiter))
-    return reduced_order_observer(s["design"], pole_pairs(x * s["flex_rad_s"], OBSERVER_ZETA))
-
-
-@dataclass(frozen=True)
-class ObserverDesign:
-    """One observer design of the scan, with k_2 unmodelled modes in the true plant.
-
-    ``setting`` is the speed (× the design modes' frequencies; place, reduced) or the LQE
-    noise ratio. ``stable``: the loop of eq. 4.62 (plant + observer + PD on the estimate),
-    in which T(s) = r → ŷ_spr is measured, is stable; ``distortion`` is max |T/T_ideal − 1|
-    in :data:`DISTORTION_BAND_HZ` and ``figure_of_merit`` eq. 4.66 normalised by
-    max |T_ideal| (both for the coupled row, on :data:`FREQ_HZ`); ``rhp_zeros_coupled`` and
-    ``rhp_zeros_decoupled`` count the right-half-plane zeros of T for each of Table 4.3's
-    rows. ``spr_loop_stable``: the PD + SPR loop closed on the estimate (coupled row, eq.
-    4.42) is stable; ``spr_freq_hz`` and ``spr_damping`` are its modes 4 and 5 (the
-    unmodelled ones), keyed by mode number (NaN where a mode could not be told apart).
-    """
-
-    kind: str
-    setting: float
-    stable: bool
-    distortion: float
-    figure_of_merit: float
-    rhp_zeros_coupled: int
-    rhp_zeros_decoupled: int
-    spr_loop_stable: bool
-    spr_freq_hz: tuple[tuple[int, float], ...]
-    spr_damping: tuple[tuple[int, float], ...]
-
-    def rhp_zeros(self, spr: str) -> int:
-        """Right-half-plane zeros of T for the ``spr`` row ("coupled" or "decoupled")."""
-        if spr not in ("coupled", "decoupled"):
-            raise ValueError(f"spr = {spr!r}: choose 'coupled' or 'decoupled'")
-        return self.rhp_zeros_coupled if spr == "coupled" else self.rhp_zeros_decoupled
-
-    def spr_mode(self, quantity: str, mode: int) -> float:
-        """``"freq_hz"``, ``"damping"`` or ``"tau_s"`` (1/(ζω)) of unmodelled mode 4 or 5
-        under PD + SPR on the estimate."""
-        f, z = dict(self.spr_freq_hz)[mode], dict(self.spr_damping)[mode]
-        if quantity == "freq_hz":
-            return f
-        if quantity == "damping":
-            return z
-        if quantity == "tau_s":
-            return 1.0 / (z * 2 * np.pi * f)
-        raise ValueError(f"quantity = {quantity!r}: choose 'freq_hz', 'damping' or 'tau_s'")
-
-
-def evaluate_design(params: Testbed, kind: str, setting: float, *, k2: int = SCAN_K2,
-                    place_maxiter: int = PLACE_MAXITER) -> ObserverDesign:
-    """The numbers of :class:`ObserverDesign` for one observer (``setting``: speed or, for
-    the LQE, noise ratio), on the plant with ``k2`` unmodelled modes.
-
-    Raises
-    ------
-    ValueError
-        Where :func:`thesis_observer` cannot build the observer.
-    """
-    o = (thesis_observer(params, "lqe", noise_ratio=setting) if kind == "lqe"
-         else thesis_observer(params, kind, setting, place_maxiter=place_maxiter))
-    sc, sd = design_setup(params, int(k2), "coupled"), design_setup(params, int(k2), "decoupled")
-    loop_c = observer_closed_loop(sc["full"], DESIGN_FLEX, o, sc["K"], sc["C_spr"])
-    loop_d = observer_closed_loop(sd["full"], DESIGN_FLEX, o, sd["K"], sd["C_spr"])
-    w = 2 * np.pi * FREQ_HZ
-    actual = modal_response(loop_c, w)
-    A1, B1 = np.asarray(sc["design"].A), np.asarray(sc["design"].B)
-    ideal = modal_response(ct.ss(A1 - B1 @ sc["K"][None, :], B1, sc["C_spr"][None, :], 0), w)
-    lo, hi = DISTORTION_BAND_HZ
-    band = (FREQ_HZ >= lo) & (FREQ_HZ <= hi)
-    spr_loop = observer_closed_loop(sc["full"], DESIGN_FLEX, o, sc["K"] + sc["C_spr"],
-                                    sc["C_spr"])
-    A_spr = np.asarray(spr_loop.A)
-    modes = [DESIGN_FLEX + 1 + j for j in range(int(k2))]
-    poles = unmodelled_mode_poles(A_spr, modes)
-    return ObserverDesign(
-        kind, float(setting),
-        bool(np.all(np.linalg.eigvals(np.asarray(loop_c.A)).real < 0)),
-        float(np.max(np.abs(actual[band] / ideal[band] - 1))),
-        float(np.min(actual.real) / np.max(np.abs(ideal))),
-        rhp_zero_count(loop_c), rhp_zero_count(loop_d),
-        bool(np.all(np.linalg.eigvals(A_spr).real < 0)),
-        tuple((m, abs(s) / (2 * np.pi)) for m, s in poles.items()),
-        tuple((m, -s.real / abs(s)) for m, s in poles.items()))
-
-
-def _rank_range(values: dict, kind: str, larger_is_better: bool) -> tuple[int, int]:
-    sign = -1.0 if larger_is_better else 1.0
-    own = sign * np.asarray(values[kind])
-    lo = hi = 1
-    for other, v in values.items():
-        if other == kind:
-            continue
-        v = sign * np.asarray(v)
-        lo += int(v.max() < own.min())         # even its worst beats our best
-        hi += int(v.min() < own.max())         # its best beats our worst
-    return lo, hi
-
-
-@dataclass(frozen=True)
-class ObserverScan:
-    """Every observer design scanned (:func:`observer_scan`): ``designs`` in scan order,
-    ``failed`` the (kind, setting) pairs no observer could be built for, ``k2`` the
-    unmodelled modes, ``speeds`` and ``noise_ratios`` the grids."""
-
-    designs: tuple[ObserverDesign, ...]
-    failed: tuple[tuple[str, float], ...]
-    k2: int
-    speeds: tuple[float, ...]
-    noise_ratios: tuple[float, ...]
-
-    def of_kind(self, kind: str, *, stable: bool = True, loop: str = "pd") -> list:
-        """The designs of ``kind`` (``stable=True``: only those whose ``loop`` is stable:
-        ``"pd"``, the loop of eq. 4.62, or ``"spr"``, PD + SPR on the estimate)."""
-        if kind not in OBSERVER_KINDS:
-            raise ValueError(f"kind = {kind!r}: choose one of {OBSERVER_KINDS}")
-        if loop not in ("pd", "spr"):
-            raise ValueError(f"loop = {loop!r}: choose 'pd' or 'spr'")
-        ok = (lambda d: d.stable) if loop == "pd" else (lambda d: d.spr_loop_stable)
-        return [d for d in self.designs if d.kind == kind and (ok(d) or not stable)]
-
-    def best(self, kind: str, by: str = "distortion") -> ObserverDesign:
-        """The stable design of ``kind`` that distorts least (``by="distortion"``) or has
-        the largest figure of merit (``by="figure_of_merit"``, eq. 4.66)."""
-        d = self.of_kind(kind)
-        if by == "distortion":
-            return min(d, key=lambda x: x.distortion)
-        if by == "figure_of_merit":
-            return max(d, key=lambda x: x.figure_of_merit)
-        raise ValueError(f"by = {by!r}: choose 'distortion' or 'figure_of_merit'")
-
-    def rank_range(self, kind: str, by: str = "distortion") -> tuple[int, int]:
-        """The best and worst rank (1 = least distortion, or largest figure of merit) that
-        ``kind`` can take when each kind takes any of its stable designs."""
-        if by not in ("distortion", "figure_of_merit"):
-            raise ValueError(f"by = {by!r}: choose 'distortion' or 'figure_of_merit'")
-        values = {k: [getattr(d, by) for d in self.of_kind(k)] for k in OBSERVER_KINDS}
-        return _rank_range(values, kind, by == "figure_of_merit")
-
-    def order_fraction(self, order=("reduced", "place", "lqe"), by: str = "distortion") -> float:
-        """The share of the triples (one stable design of each kind) ranked in ``order``
-        (best first): the thesis's order is reduced order, pole placement, LQE (§5.2)."""
-        sign = -1.0 if by == "figure_of_merit" else 1.0
-        a, b, c = (np.sort(sign * np.array([getattr(d, by) for d in self.of_kind(k)]))
-                   for k in order)
-        # for each middle value m: (#a < m) × (#c > m)
-        n = np.sum(np.searchsorted(a, b, side="left") * (c.size - np.searchsorted(c, b, "right")))
-        return float(n) / (a.size * b.size * c.size)
-
-    def settings_text(self, kind: str, designs) -> str:
-        """The settings of ``designs`` (of ``kind``) as runs of neighbouring grid points,
-        e.g. ``"0.3-0.754x, 4.75x"`` (speeds) or ``"noise ratio 1e-08-0.1"`` (LQE); ``"none"``
-        when there are none."""
-        grid = self.noise_ratios if kind == "lqe" else self.speeds
-        chosen = [d.setting for d in designs if d.kind == kind]
-        idx = [i for i, x in enumerate(grid) if any(abs(x - c) <= 1e-9 * x for c in chosen)]
-        unit = "" if kind == "lqe" else "x"
-        runs, start = [], None
-        for j, i in enumerate(idx):
-            if start is None:
-                start = i
-            if j + 1 == len(idx) or idx[j + 1] != i + 1:
-                runs.append(f"{grid[start]:.3g}{unit}" if start == i
-                            else f"{grid[start]:.3g}-{grid[i]:.3g}{unit}")
-                start = None
-        if not runs:
-            return "none"
-        return ("noise ratio " if kind == "lqe" else "") + ", ".join(runs)
-
-    def rhp_zero_range(self, spr: str, kinds=OBSERVER_KINDS) -> tuple[int, int]:
-        """(min, max) right-half-plane zeros of T for the ``spr`` row over the stable designs
-        of ``kinds``."""
-        n = [d.rhp_zeros(spr) for k in kinds for d in self.of_kind(k)]
-        return min(n), max(n)
-
-    def spr_mode_range(self, quantity: str, mode: int, kinds=OBSERVER_KINDS
-                       ) -> tuple[float, float]:
-        """(min, max) of an unmodelled mode's ``quantity`` (see
-        :meth:`ObserverDesign.spr_mode`) under PD + SPR on the estimate, over the designs of
-        ``kinds`` whose PD + SPR loop is stable (NaNs skipped)."""
-        v = np.array([d.spr_mode(quantity, mode) for k in kinds
-                      for d in self.of_kind(k, loop="spr")])
-        v = v[np.isfinite(v)]
-        return float(v.min()), float(v.max())
-
-
-def observer_scan(params: Testbed, *, speeds=None, noise_ratios=None, k2: int = SCAN_K2,
-                  place_maxiter: int = PLACE_MAXITER, progress=None) -> ObserverScan:
-    """Every observer on a grid of its unprinted choices (:func:`evaluate_design`).
-
-    Pole placement and reduced order over ``speeds`` (default :data:`SCAN_SPEEDS`), the LQE
-    over ``noise_ratios`` (default :data:`SCAN_NOISE_RATIOS`); ζ_o, the rigid-body reference,
-    the reduced-order G and the LQE's process noise stay as :func:`thesis_observer` sets them.
-
-    Parameters
-    ----------
-    params : Testbed
-    speeds, noise_ratios : sequence of float, optional, keyword-only
-    k2 : int
-        Unmodelled modes in the true plant (default 2, modes 4–5).
-    place_maxiter : int
-        As for :func:`thesis_observer`.
-    progress : None, True or callable
-        ``True`` shows a progress bar (:func:`beamlab.progress.progress_bar`); a callable
-        is called as ``progress(done)`` after each design.
-
-    Returns
-    -------
-    ObserverScan
-
-    Raises
-    ------
-    ValueError
-        For an empty or non-positive grid.
-    """
-    from .progress import progress_bar
-    grids = {}
-    for name, g, default in (("speeds", speeds, SCAN_SPEEDS),
-                             ("noise_ratios", noise_ratios, SCAN_NOISE_RATIOS)):
-        v = np.atleast_1d(np.asarray(default if g is None else g, dtype=float))
-        if v.size == 0 or not np.all(np.isfinite(v)) or np.any(v <= 0):
-            raise ValueError(f"{name} = {g!r}: a non-empty grid of positive numbers is needed")
-        grids[name] = tuple(float(x) for x in v)
-    plan = ([("place", x) for x in grids["speeds"]]
-            + [("lqe", x) for x in grids["noise_ratios"]]
-            + [("reduced", x) for x in grids["speeds"]])
-    report = progress_bar(len(plan), "observer designs") if progress is True else progress
-    designs, failed = [], []
-    for i, (kind, x) in enumerate(plan):
-        try:
-            designs.append(evaluate_design(params, kind, x, k2=k2, place_maxiter=place_maxiter))
-        except ValueError:          # an unreachable placement or a singular [C_1; T]
-            failed.append((kind, x))
-        if report is not None:
-            report(i + 1)
-    return ObserverScan(tuple(designs), tuple(failed), int(k2), grids["speeds"],
-                        grids["noise_ratios"])
-
-
-@lru_cache(maxsize=4)
-def ledger_scan(params: Testbed) -> ObserverScan:
-    """:func:`observer_scan` on the ledger's grid (:data:`SCAN_SPEEDS`,
-    :data:`SCAN_NOISE_RATIOS`, k_2 = 2, accurate placement), cached."""
-    return observer_scan(params)
+def __getattr__(name: str):
+    if name in THESIS_REEXPORTS:
+        from . import thesis
+        return getattr(thesis, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

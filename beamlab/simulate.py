@@ -59,7 +59,7 @@ __all__ = ["SimulationOptions", "StepResponse", "controller_state_space",
            "simulate_continuous_step", "closed_loop_system", "deflected_shape",
            "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "StepCase",
            "simulate_steps", "AD_FULL_SCALE", "CONDITIONER_FREQ_HZ",
-           "CONDITIONER_DAMPING", "DESIGN_MODES", "StepMetrics", "step_metrics",
+           "CONDITIONER_DAMPING", "StepMetrics", "step_metrics",
            "DampedComponent", "damped_components", "component_near", "DECAY_FROM_S",
            "half_count_time_s"]
 
@@ -72,8 +72,6 @@ CONDITIONER_DAMPING = 1.0
 
 SENSORS = ("hub_angle", "gauge0")
 
-#: Flexible modes of the thesis's design model (§4.1: "a four mode plant model (eight states)").
-DESIGN_MODES = 3
 #: Where :func:`damped_components` starts reading a step's residual by default [s]: after the
 #: manoeuvre (the hub is within 10 % of the step by about 1.2 s). Any later start gives the
 #: same decay rates (the response after the step is a sum of damped exponentials).
@@ -606,18 +604,13 @@ def design_gains(params: Testbed, design_modes: int, controller: str = "pd") -> 
     ``C_spr`` is None for ``"pd"``. Both are in controller (AD) units on the design model of
     ``design_modes`` flexible modes (hub-angle normalisation).
     """
-    from .spr import coupled_spr, feedback_gains, table4_3_weights
-    from .pd import pd_closed_loop
+    from .spr import pd_spr_gains, table4_3_weights
     if controller not in ("pd", "pd+spr"):
         raise ValueError(f"controller = {controller!r}: choose 'pd' or 'pd+spr'")
     model = plant(params, design_modes, units="ad", normalisation="hub_angle")
     kp, kd = table4_1_gains()
-    K = feedback_gains(model, kp, kd)
-    if controller == "pd":
-        return K, None
-    c = coupled_spr(pd_closed_loop(model, kp, kd),
-                    table4_3_weights("coupled", design_modes)).C
-    return K, np.asarray(c, float)
+    weights = None if controller == "pd" else table4_3_weights("coupled", design_modes)
+    return pd_spr_gains(model, kp, kd, weights, "coupled")
 
 
 # --- the simulation ---------------------------------------------------------------------------

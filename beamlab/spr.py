@@ -21,7 +21,7 @@ block diagonal, :math:`\hat B = M^{-1}B`, one Lyapunov equation per block, and
 Choices this module makes where the thesis is silent (each documented where it is made):
 
 * the absolute scale :math:`\alpha_0` is not printed; it is inferred once from Table 4.2
-  (:func:`infer_alpha0`, recorded in ``data/hughes1992.toml`` ``[other] spr_alpha0``);
+  (:func:`beamlab.thesis.infer_alpha0`, recorded in ``data/hughes1992.toml`` ``[other] spr_alpha0``);
 * the design model is the thesis's "four mode plant model (eight states)" (§4.1): modes 0–3,
   the four weights of Table 4.3; the synthesized row is zero on the states of the modes left
   out (:data:`EXTRA_MODE_RULE` gives the weight used when a design model includes more modes);
@@ -40,20 +40,16 @@ from functools import lru_cache
 import control as ct
 import numpy as np
 import scipy.linalg as sla
-from scipy.optimize import brentq
 
 from . import passivity, published
 from .linsys import pole_tolerance
 from .params import Testbed, check_count, testbed
-from .pd import pd_closed_loop, pole_table, table4_1_gains
-from .plant import plant
+from .pd import pd_closed_loop, pole_table
 
-__all__ = ["DESIGNS", "SCALINGS", "EXTRA_MODE_RULE", "THESIS_DESIGN_FLEX", "THESIS_PLANT_FLEX",
-           "SPRWeights", "ModalForm", "SPRDesign", "table4_3_weights", "alpha0_inferred",
-           "infer_alpha0", "ALPHA0_QUANTITIES", "alpha0_rounding_range",
-           "overdamping_factor", "thesis_pd_system", "modal_form", "coupled_spr", "decoupled_spr",
-           "spr_design", "thesis_spr_design", "spr_output", "spr_closed_loop", "feedback_gains",
-           "spr_pr_test", "spr_output_zeros", "ModeSummary",
+__all__ = ["DESIGNS", "SCALINGS", "EXTRA_MODE_RULE", "SPRWeights", "ModalForm", "SPRDesign",
+           "table4_3_weights", "alpha0_inferred", "overdamping_factor", "modal_form",
+           "coupled_spr", "decoupled_spr", "spr_design", "spr_output", "spr_closed_loop",
+           "feedback_gains", "pd_spr_gains", "spr_pr_test", "spr_output_zeros", "ModeSummary",
            "mode_summary"]
 
 #: The two designs of §4.5: on Σ_pd itself (4.30, 4.41) or in its real modal basis (4.31–4.43).
@@ -66,12 +62,6 @@ SCALINGS = ("eig", "own_mode")
 #: be positive definite, so it needs a weight; it gets the smallest relative weight printed
 #: in either row of Table 4.3, which is 1 (= α_0, the rigid-body mode's weight).
 EXTRA_MODE_RULE = "smallest printed relative weight (1, i.e. alpha_0)"
-
-#: Modes of the thesis's SPR design model (§4.1: "a four mode plant model (eight states)").
-THESIS_DESIGN_FLEX = 3
-
-#: Flexible modes of the plant the workbook closes the loops around (Table 4.2 lists 0–5).
-THESIS_PLANT_FLEX = 5
 
 
 # --- weights (eq. 4.35, Table 4.3) -----------------------------------------------------------
@@ -165,7 +155,7 @@ def _table4_3_relative(design: str) -> np.ndarray:
     return np.array([t.value("design", design, c) for c in cols])
 
 
-def table4_3_weights(design: str = "coupled", n_flex: int = THESIS_DESIGN_FLEX,
+def table4_3_weights(design: str = "coupled", n_flex: int | None = None,
                      alpha0: float | None = None) -> SPRWeights:
     """The Lyapunov weights of Table 4.3 for modes 0..``n_flex``, absolute.
 
@@ -173,15 +163,17 @@ def table4_3_weights(design: str = "coupled", n_flex: int = THESIS_DESIGN_FLEX,
     ----------
     design : {"coupled", "decoupled"}
         The row of Table 4.3.
-    n_flex : int
-        Flexible modes of the design model; the table gives modes 0–3 (the thesis's
-        four-mode design model). Modes beyond get the weight of :data:`EXTRA_MODE_RULE`
+    n_flex : int, optional
+        Flexible modes of the design model; default the modes the table prints (0–3, the
+        thesis's four-mode design model). Modes beyond get the weight of :data:`EXTRA_MODE_RULE`
         (α_0 times the smallest printed relative weight, 1); fewer modes take the first ones.
     alpha0 : float, optional
         The absolute scale α_0 (controller units); default the inferred
         :func:`alpha0_inferred`.
     """
     rel = _table4_3_relative(design)
+    if n_flex is None:
+        n_flex = rel.size - 1
     check_count("n_flex", n_flex, minimum=1, unit="flexible modes")
     extra = np.full(max(0, n_flex + 1 - rel.size), rel.min())
     return SPRWeights.from_relative(np.concatenate([rel, extra])[:n_flex + 1], alpha0)
@@ -194,25 +186,6 @@ def alpha0_inferred(params: Testbed | None = None) -> float:
         raise ValueError(f"testbed {p.name!r} has no [other] spr_alpha0: the SPR weight "
                          "scale is inferred for the thesis testbed only")
     return float(p.other["spr_alpha0"].value)
-
-
-# --- the PD-compensated plant Σ_pd of the thesis (eqs 4.28–4.29, Table 4.1) -------------
-
-def thesis_pd_system(params: Testbed | None = None,
-                     n_flex: int = THESIS_PLANT_FLEX) -> ct.StateSpace:
-    """Σ_pd of eqs 4.28–4.29: the thesis plant in controller units with Table 4.1's PD gains.
-
-    The plant is ``beamlab.plant(params, n_flex, units="ad", normalisation="hub_angle")`` (the
-    form of eqs 3.23, 4.25–4.27), the PD gains those of Table 4.1.
-    """
-    p = testbed("hughes1992") if params is None else params
-    return _thesis_pd_system(p, n_flex)
-
-
-@lru_cache(maxsize=8)
-def _thesis_pd_system(params: Testbed, n_flex: int) -> ct.StateSpace:
-    kp, kd = table4_1_gains()
-    return pd_closed_loop(plant(params, n_flex, units="ad", normalisation="hub_angle"), kp, kd)
 
 
 # --- the real modal form of A_pd (eqs 4.31, 4.35) -------------------------------------------
@@ -449,15 +422,6 @@ def spr_design(sys_pd: ct.StateSpace, weights: SPRWeights, design: str = "couple
     raise ValueError(f"design = {design!r}: choose 'coupled' or 'decoupled'")
 
 
-def thesis_spr_design(design: str = "coupled", params: Testbed | None = None,
-                      n_flex: int = THESIS_PLANT_FLEX, n_design_flex: int = THESIS_DESIGN_FLEX,
-                      alpha0: float | None = None, scaling: str = "eig") -> SPRDesign:
-    """The thesis's SPR design: Table 4.3's weights on the four-mode design model (§4.1),
-    around Σ_pd of Table 4.1 with ``n_flex`` flexible modes (default 5, as Table 4.2)."""
-    sys_pd = thesis_pd_system(params, n_flex)
-    return spr_design(sys_pd, table4_3_weights(design, n_design_flex, alpha0), design, scaling)
-
-
 # --- what the design gives ------------------------------------------------------------------
 
 def spr_output(design: SPRDesign, model: str = "full") -> ct.StateSpace:
@@ -509,6 +473,40 @@ def feedback_gains(sys: ct.StateSpace, p: float, d: float,
             raise ValueError(f"the design has {design.C.size} states, the plant {K.size}")
         K = K + design.C
     return K
+
+
+def pd_spr_gains(model: ct.StateSpace, p: float, d: float, weights: SPRWeights | None = None,
+                 design: str = "coupled") -> tuple[np.ndarray, np.ndarray | None]:
+    r"""The PD row and the SPR row of the two-loop law on a design model (eqs 4.25, 4.40–4.43).
+
+    :math:`K_{pd} = p\,B_{shift}^T + d\,B^T` (:func:`feedback_gains`) and, with ``weights``,
+    the synthesized row :math:`C_{spr}` of ``design`` (:func:`spr_design`) around
+    :math:`\Sigma_{pd}` = ``model`` closed by that PD law (:func:`beamlab.pd.pd_closed_loop`).
+
+    Parameters
+    ----------
+    model : control.StateSpace
+        The design model (hub-angle normalisation, with ``hub_angle`` and ``hub_rate`` outputs).
+    p, d : float
+        The PD gains (controller units).
+    weights : SPRWeights, optional
+        The Lyapunov weights; None: the PD law alone.
+    design : {"coupled", "decoupled"}
+
+    Returns
+    -------
+    tuple
+        ``(K, C_spr)`` on the model's states; ``C_spr`` is None without weights.
+
+    Raises
+    ------
+    ValueError
+        For a model without the hub outputs, a PD loop that is not stable or an unknown design.
+    """
+    K = feedback_gains(model, p, d)
+    if weights is None:
+        return K, None
+    return K, np.asarray(spr_design(pd_closed_loop(model, p, d), weights, design).C, float)
 
 
 def spr_pr_test(design: SPRDesign, model: str = "design", omega_rad_s=None):
@@ -573,110 +571,6 @@ def mode_summary(sys_or_A, n_flex: int | None = None) -> ModeSummary:
                        tuple(m for m in range(1, n + 1) if m not in f))
 
 
-# --- the one inference --------------------------------------------------------------------
-
-#: What :func:`infer_alpha0` can match: Table 4.2's PD + SPR damping ratio of a flexible mode
-#: (column ``zeta_spr``) or time constant of any mode (``tau_spr_s``; mode 0's slowest pole).
-ALPHA0_QUANTITIES = {"damping_ratio": "zeta_spr", "time_constant_s": "tau_spr_s"}
-
-
-def infer_alpha0(params: Testbed | None = None, mode: int = 2,
-                 target: float | None = None, *, quantity: str = "damping_ratio") -> float:
-    r"""α_0 from one published number: Table 4.2's PD + SPR damping ratio of ``mode`` (2).
-
-    With the coupled design of Table 4.3's relative weights on the four-mode design model
-    around Σ_pd (Table 4.1, five flexible modes), the damping ratio of mode 2 rises with α_0
-    from its PD value 0.066 (α_0 → 0); the α_0 giving the printed 0.133 is found by root
-    finding. Mode 2's damping is the most informative of Table 4.2's SPR column: the SPR loop
-    moves it most (×2) and it is printed to three digits, so its rounding fixes α_0 most
-    tightly (:func:`alpha0_rounding_range` gives the band for any candidate number). This is
-    the one value recorded in ``data/hughes1992.toml``; everything else is a prediction.
-
-    Parameters
-    ----------
-    params : Testbed, optional
-        The thesis testbed (default ``hughes1992``).
-    mode : int
-        Table 4.2's mode whose PD + SPR number is matched (default 2).
-    target : float, optional
-        The value to match (damping ratio, or time constant in s); default Table 4.2's
-        printed one.
-    quantity : {"damping_ratio", "time_constant_s"}, keyword-only
-        Which of Table 4.2's columns (:data:`ALPHA0_QUANTITIES`); mode 0 has only a time
-        constant.
-
-    Returns
-    -------
-    float
-        α_0 in controller units.
-
-    Raises
-    ------
-    ValueError
-        For an unknown quantity, a mode the quantity does not exist for, or a target that no
-        α_0 in 10⁻³ … 10 reaches.
-    """
-    if quantity not in ALPHA0_QUANTITIES:
-        raise ValueError(f"quantity = {quantity!r}: choose one of {tuple(ALPHA0_QUANTITIES)}")
-    if quantity == "damping_ratio" and mode == 0:
-        raise ValueError("mode = 0 has no damping ratio in Table 4.2 (two real poles): use "
-                         "quantity='time_constant_s'")
-    p = testbed("hughes1992") if params is None else params
-    if target is None:
-        target = published.load("hughes1992_table4_2").value("mode", mode,
-                                                            ALPHA0_QUANTITIES[quantity])
-    sys_pd = thesis_pd_system(p)
-    rel = table4_3_weights("coupled", THESIS_DESIGN_FLEX, alpha0=1.0)
-
-    def excess(log_a0: float) -> float:
-        s = mode_summary(spr_closed_loop(coupled_spr(sys_pd, rel.scaled(10.0 ** log_a0))).A,
-                         sys_pd.nstates // 2 - 1)
-        return getattr(s, quantity)[mode] - target
-
-    lo, hi = -3.0, 1.0
-    if quantity == "damping_ratio":
-        hi = 0.0                     # as recorded; ζ_3 peaks and falls again at large α_0
-    if excess(lo) * excess(hi) > 0:
-        unit = " s" if quantity == "time_constant_s" else ""
-        raise ValueError(f"target = {target:g}{unit} ({quantity} of mode {mode}): no alpha_0 "
-                         f"from {10 ** lo:g} to {10 ** hi:g} gives it")
-    return float(10.0 ** brentq(excess, lo, hi, xtol=1e-10))
-
-
-def alpha0_rounding_range(params: Testbed | None = None, mode: int = 2, *,
-                          quantity: str = "damping_ratio") -> tuple[float, float]:
-    """The α_0 allowed by the printed rounding of one Table 4.2 PD + SPR number.
-
-    The printed value ± half a unit of its last digit (:func:`beamlab.published.half_unit`)
-    is matched as in :func:`infer_alpha0`; the more digits a number has and the more the SPR
-    loop moves it, the tighter the band.
-
-    Parameters
-    ----------
-    params : Testbed, optional
-    mode : int
-    quantity : {"damping_ratio", "time_constant_s"}, keyword-only
-
-    Returns
-    -------
-    (float, float)
-        The smallest and largest α_0 (controller units).
-
-    Raises
-    ------
-    ValueError
-        As :func:`infer_alpha0`.
-    """
-    if quantity not in ALPHA0_QUANTITIES:
-        raise ValueError(f"quantity = {quantity!r}: choose one of {tuple(ALPHA0_QUANTITIES)}")
-    printed = published.load("hughes1992_table4_2").text("mode", mode,
-                                                         ALPHA0_QUANTITIES[quantity])
-    h = published.half_unit(printed)
-    ends = [infer_alpha0(params, mode, float(printed) + s * h, quantity=quantity)
-            for s in (-1, 1)]
-    return min(ends), max(ends)
-
-
 def overdamping_factor(sys_pd: ct.StateSpace, weights: SPRWeights, index: int,
                        design: str = "coupled", *, scaling: str = "eig",
                        factor_max: float = 100.0, rtol: float = 1e-4) -> float | None:
@@ -734,3 +628,19 @@ def overdamping_factor(sys_pd: ct.StateSpace, weights: SPRWeights, index: int,
         mid = 0.5 * (lo + hi)
         lo, hi = (lo, mid) if overdamped(float(np.exp(mid))) else (mid, hi)
     return float(np.exp(hi))
+
+
+# --- compatibility: names now defined in beamlab.thesis ------------------------------------
+
+#: The thesis's names that used to be defined here and that the chapter notebooks (and the
+#: narrative tests) still read from this module; they are defined in :mod:`beamlab.thesis`
+#: only and are looked up there when asked for (PEP 562). Pending: once the notebooks import
+#: them from ``beamlab.thesis``, this goes (``tests/test_layers.py`` lists the dependency).
+THESIS_REEXPORTS = ('thesis_pd_system', 'thesis_spr_design', 'infer_alpha0', 'alpha0_rounding_range', 'ALPHA0_QUANTITIES')
+
+
+def __getattr__(name: str):
+    if name in THESIS_REEXPORTS:
+        from . import thesis
+        return getattr(thesis, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -22,10 +22,11 @@ This is the *published-design* layer: built on the core modules (``beam``, ``pla
 (``beamlab.interactive``, ``beamlab.exercises``, ``beamlab.ledger``), which never import
 each other (``tests/test_layers.py``).
 
-Several of these values are still also defined in the core (``spr.THESIS_DESIGN_FLEX``,
-``spr.THESIS_PLANT_FLEX``, ``observers.DESIGN_FLEX``, ``observers.STATED_DESIGNS``,
-``simulate.DESIGN_MODES``); ``tests/test_layers.py`` checks that they agree with this module
-until the core's copies are removed.
+The core defines none of these: its functions take the sizes, gains and weights as arguments.
+The thesis's controller (Table 4.1's PD row and Table 4.3's SPR row on the design states) is
+assembled in :func:`controller_gains` alone, on the core's :func:`beamlab.spr.pd_spr_gains`;
+Σ_pd and the SPR design of chapter 6 are :func:`thesis_pd_system` and
+:func:`thesis_spr_design`, and the one inferred value, α_0, is :func:`infer_alpha0`'s.
 """
 from __future__ import annotations
 
@@ -38,16 +39,23 @@ from typing import Mapping
 import control as ct
 import numpy as np
 
-from . import observers as core_observers
-from .observers import (DISTORTION_BAND_HZ, FREQ_HZ, OBSERVER_KINDS, PLACE_MAXITER, SENSORS,
-                        SynthesizedResponse, max_relative_distortion, modal_response,
-                        synthesized_output_tf, thesis_observer)
-from .params import Testbed
-from .pd import table4_1_gains
-from .plant import gain_chain, plant
+import warnings
+
+from scipy.optimize import brentq
+from scipy.signal import place_poles
+
+from . import published
+from .observers import (OBSERVER_KINDS, FullStateObserver, SynthesizedResponse, lqe_observer,
+                        max_relative_distortion, modal_response, observer_closed_loop,
+                        observer_state_space, pole_pairs, reduced_order_observer,
+                        rhp_zero_count, synthesized_output_tf, unmodelled_mode_poles)
+from .params import Testbed, check_count, testbed
+from .pd import pd_closed_loop, table4_1_gains
+from .plant import gain_chain, plant, split_modes
 from .simulate import (SimulationOptions, StepCase, StepResponse, controller_state_space,
-                       design_gains, simulate_step, simulate_steps)
-from .spr import SPRWeights, table4_3_weights
+                       simulate_step, simulate_steps)
+from .spr import (DESIGNS, SPRDesign, SPRWeights, coupled_spr, mode_summary, pd_spr_gains,
+                  spr_closed_loop, spr_design, table4_3_weights)
 
 __all__ = ["PLANT_FLEX", "DESIGN_FLEX", "SENSORS", "SPR_DESIGN", "table4_1_gains",
            "spr_weights", "controller_gains", "STATED_DESIGNS", "StatedObserver",
@@ -92,15 +100,24 @@ def spr_weights(design: str = SPR_DESIGN, *, alpha0: float | None = None) -> SPR
     return table4_3_weights(design, DESIGN_FLEX, alpha0)
 
 
-def controller_gains(params: Testbed, controller: str = "pd") -> tuple[np.ndarray, np.ndarray | None]:
-    """(K_pd, C_spr) of the thesis's controller on the :data:`DESIGN_FLEX`-mode design model
-    (Table 4.1, eq. 4.25; Table 4.3's :data:`SPR_DESIGN` row, eqs 4.38–4.41), as
-    :func:`beamlab.simulate.design_gains`.
+def controller_gains(params: Testbed, controller: str = "pd", *, spr: str = SPR_DESIGN,
+                     model=None) -> tuple[np.ndarray, np.ndarray | None]:
+    """(K_pd, C_spr) of the thesis's controller: Table 4.1's PD row (eq. 4.25) and, for
+    ``"pd+spr"``, Table 4.3's ``spr`` row (eqs 4.38–4.43) on the design states.
+
+    The one place the thesis's controller is assembled (:func:`beamlab.spr.pd_spr_gains`):
+    the observers' set-up (:func:`design_setup`), the step runs (:func:`step_run`,
+    :func:`precompute_runs`) and the stick band (:func:`friction_dead_band_deg`) read it.
 
     Parameters
     ----------
     params : Testbed
     controller : {"pd", "pd+spr"}
+    spr : {"coupled", "decoupled"}, keyword-only
+        Table 4.3's row (default :data:`SPR_DESIGN`).
+    model : control.StateSpace, optional, keyword-only
+        The design model (default: the :data:`DESIGN_FLEX`-mode plant, AD units, hub-angle
+        normalisation).
 
     Returns
     -------
@@ -110,9 +127,153 @@ def controller_gains(params: Testbed, controller: str = "pd") -> tuple[np.ndarra
     Raises
     ------
     ValueError
-        For an unknown controller.
+        For an unknown controller or SPR row.
     """
-    return design_gains(params, DESIGN_FLEX, controller)
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller = {controller!r}: choose one of {', '.join(CONTROLLERS)}")
+    if spr not in DESIGNS:
+        raise ValueError(f"spr = {spr!r}: choose 'coupled' or 'decoupled' (Table 4.3)")
+    if model is None:
+        model = plant(params, DESIGN_FLEX, units="ad", normalisation="hub_angle")
+    kp, kd = table4_1_gains()
+    weights = None if controller == "pd" else table4_3_weights(spr, DESIGN_FLEX)
+    return pd_spr_gains(model, kp, kd, weights, spr)
+
+
+# --- the PD-compensated plant Σ_pd of the thesis (eqs 4.28–4.29, Table 4.1) -------------
+
+def thesis_pd_system(params: Testbed | None = None,
+                     n_flex: int = PLANT_FLEX) -> ct.StateSpace:
+    """Σ_pd of eqs 4.28–4.29: the thesis plant in controller units with Table 4.1's PD gains.
+
+    The plant is ``beamlab.plant(params, n_flex, units="ad", normalisation="hub_angle")`` (the
+    form of eqs 3.23, 4.25–4.27), the PD gains those of Table 4.1.
+    """
+    p = testbed("hughes1992") if params is None else params
+    return _thesis_pd_system(p, n_flex)
+
+
+@lru_cache(maxsize=8)
+def _thesis_pd_system(params: Testbed, n_flex: int) -> ct.StateSpace:
+    kp, kd = table4_1_gains()
+    return pd_closed_loop(plant(params, n_flex, units="ad", normalisation="hub_angle"), kp, kd)
+
+
+
+def thesis_spr_design(design: str = "coupled", params: Testbed | None = None,
+                      n_flex: int = PLANT_FLEX, n_design_flex: int = DESIGN_FLEX,
+                      alpha0: float | None = None, scaling: str = "eig") -> SPRDesign:
+    """The thesis's SPR design: Table 4.3's weights on the four-mode design model (§4.1),
+    around Σ_pd of Table 4.1 with ``n_flex`` flexible modes (default 5, as Table 4.2)."""
+    sys_pd = thesis_pd_system(params, n_flex)
+    return spr_design(sys_pd, table4_3_weights(design, n_design_flex, alpha0), design, scaling)
+
+
+
+# --- the one inference (α_0 of Table 4.3, from Table 4.2) --------------------------------------------------------------------
+
+#: What :func:`infer_alpha0` can match: Table 4.2's PD + SPR damping ratio of a flexible mode
+#: (column ``zeta_spr``) or time constant of any mode (``tau_spr_s``; mode 0's slowest pole).
+ALPHA0_QUANTITIES = {"damping_ratio": "zeta_spr", "time_constant_s": "tau_spr_s"}
+
+
+def infer_alpha0(params: Testbed | None = None, mode: int = 2,
+                 target: float | None = None, *, quantity: str = "damping_ratio") -> float:
+    r"""α_0 from one published number: Table 4.2's PD + SPR damping ratio of ``mode`` (2).
+
+    With the coupled design of Table 4.3's relative weights on the four-mode design model
+    around Σ_pd (Table 4.1, five flexible modes), the damping ratio of mode 2 rises with α_0
+    from its PD value 0.066 (α_0 → 0); the α_0 giving the printed 0.133 is found by root
+    finding. Mode 2's damping is the most informative of Table 4.2's SPR column: the SPR loop
+    moves it most (×2) and it is printed to three digits, so its rounding fixes α_0 most
+    tightly (:func:`alpha0_rounding_range` gives the band for any candidate number). This is
+    the one value recorded in ``data/hughes1992.toml``; everything else is a prediction.
+
+    Parameters
+    ----------
+    params : Testbed, optional
+        The thesis testbed (default ``hughes1992``).
+    mode : int
+        Table 4.2's mode whose PD + SPR number is matched (default 2).
+    target : float, optional
+        The value to match (damping ratio, or time constant in s); default Table 4.2's
+        printed one.
+    quantity : {"damping_ratio", "time_constant_s"}, keyword-only
+        Which of Table 4.2's columns (:data:`ALPHA0_QUANTITIES`); mode 0 has only a time
+        constant.
+
+    Returns
+    -------
+    float
+        α_0 in controller units.
+
+    Raises
+    ------
+    ValueError
+        For an unknown quantity, a mode the quantity does not exist for, or a target that no
+        α_0 in 10⁻³ … 10 reaches.
+    """
+    if quantity not in ALPHA0_QUANTITIES:
+        raise ValueError(f"quantity = {quantity!r}: choose one of {tuple(ALPHA0_QUANTITIES)}")
+    if quantity == "damping_ratio" and mode == 0:
+        raise ValueError("mode = 0 has no damping ratio in Table 4.2 (two real poles): use "
+                         "quantity='time_constant_s'")
+    p = testbed("hughes1992") if params is None else params
+    if target is None:
+        target = published.load("hughes1992_table4_2").value("mode", mode,
+                                                            ALPHA0_QUANTITIES[quantity])
+    sys_pd = thesis_pd_system(p)
+    rel = table4_3_weights("coupled", DESIGN_FLEX, alpha0=1.0)
+
+    def excess(log_a0: float) -> float:
+        s = mode_summary(spr_closed_loop(coupled_spr(sys_pd, rel.scaled(10.0 ** log_a0))).A,
+                         sys_pd.nstates // 2 - 1)
+        return getattr(s, quantity)[mode] - target
+
+    lo, hi = -3.0, 1.0
+    if quantity == "damping_ratio":
+        hi = 0.0                     # as recorded; ζ_3 peaks and falls again at large α_0
+    if excess(lo) * excess(hi) > 0:
+        unit = " s" if quantity == "time_constant_s" else ""
+        raise ValueError(f"target = {target:g}{unit} ({quantity} of mode {mode}): no alpha_0 "
+                         f"from {10 ** lo:g} to {10 ** hi:g} gives it")
+    return float(10.0 ** brentq(excess, lo, hi, xtol=1e-10))
+
+
+def alpha0_rounding_range(params: Testbed | None = None, mode: int = 2, *,
+                          quantity: str = "damping_ratio") -> tuple[float, float]:
+    """The α_0 allowed by the printed rounding of one Table 4.2 PD + SPR number.
+
+    The printed value ± half a unit of its last digit (:func:`beamlab.published.half_unit`)
+    is matched as in :func:`infer_alpha0`; the more digits a number has and the more the SPR
+    loop moves it, the tighter the band.
+
+    Parameters
+    ----------
+    params : Testbed, optional
+    mode : int
+    quantity : {"damping_ratio", "time_constant_s"}, keyword-only
+
+    Returns
+    -------
+    (float, float)
+        The smallest and largest α_0 (controller units).
+
+    Raises
+    ------
+    ValueError
+        As :func:`infer_alpha0`.
+    """
+    if quantity not in ALPHA0_QUANTITIES:
+        raise ValueError(f"quantity = {quantity!r}: choose one of {tuple(ALPHA0_QUANTITIES)}")
+    printed = published.load("hughes1992_table4_2").text("mode", mode,
+                                                         ALPHA0_QUANTITIES[quantity])
+    h = published.half_unit(printed)
+    ends = [infer_alpha0(params, mode, float(printed) + s * h, quantity=quantity)
+            for s in (-1, 1)]
+    return min(ends), max(ends)
+
+
 
 
 # --- the stated observers (§§4.6, 5.2; the thesis prints none) -------------------------------
@@ -122,6 +283,399 @@ def controller_gains(params: Testbed, controller: str = "pd") -> tuple[np.ndarra
 STATED_DESIGNS = (("pole placement, poles 1.5x", "place", 1.5, 1e-4),
                   ("LQE, noise ratio 1e-4", "lqe", 1.0, 1e-4),
                   ("reduced order, poles 0.5x", "reduced", 0.5, 1e-4))
+
+# --- the observer problem (§§4.6, 5.2) and the scan over its unprinted choices ---------------
+
+#: The testbed's sensors (AD units), what every observer reads.
+SENSORS = ("hub_angle", "gauge0")
+#: Damping ratio of every observer pole pair (a choice: the thesis prints none).
+OBSERVER_ZETA = 0.7
+#: Reference frequency [Hz] of the full-order observer's rigid-body pair (the rigid mode has
+#: no natural frequency of its own; a choice).
+RIGID_REFERENCE_HZ = 2.0
+#: The band where the distortion is judged [Hz] (the thesis's bandwidth of interest).
+DISTORTION_BAND_HZ = (0.5, 20.0)
+#: The frequency grid of the responses [Hz], 0.1–1000 Hz as Figs 5.4–5.6.
+FREQ_HZ = np.logspace(-1, 3, 401)
+#: Sweeps of scipy's YT pole placement (its default, as ``control.place``): with two sensors
+#: the poles leave L free, and YT spends the freedom on robustness; fewer sweeps (the
+#: explorer's 3) give a slightly different L for the same poles.
+PLACE_MAXITER = 30
+#: Unmodelled modes in the scans (modes 4–5 of Table 3.1, the ones Table 4.2 lists).
+SCAN_K2 = 2
+#: The ledger's scan grid: speeds 0.3–9.5 × the design modes' frequencies in steps of 0.1
+#: decade (every fifth position of chapter 7's slider) ...
+SCAN_SPEEDS = 10 ** (np.log10(0.3) + 0.1 * np.arange(16))
+#: ... and LQE sensor-to-process noise ratios 1e-8–1e2 in steps of 0.5 decade.
+SCAN_NOISE_RATIOS = np.logspace(-8, 2, 21)
+
+
+def _sensor_model(sys: ct.StateSpace) -> ct.StateSpace:
+    idx = [list(sys.output_labels).index(s) for s in SENSORS]
+    return ct.ss(sys.A, sys.B, np.asarray(sys.C)[idx], np.zeros((len(idx), 1)),
+                 states=sys.state_labels, inputs=sys.input_labels, outputs=list(SENSORS))
+
+
+@lru_cache(maxsize=16)
+def design_setup(params: Testbed, k2: int, spr: str = SPR_DESIGN) -> Mapping:
+    """The pieces of the thesis's observer problem that depend on k_2 only (cached, read-only).
+
+    ``full``: the plant with :data:`DESIGN_FLEX` + k_2 flexible modes (AD units, hub-angle
+    normalisation; a mode beyond Table 3.1's measured damping gets the smallest measured
+    ratio); ``design``: its design model with the two sensors; ``K``: Table 4.1's PD row
+    (eq. 4.47) and ``C_spr``: Table 4.3's ``spr`` row (coupled, eq. 4.41, or decoupled, eq.
+    4.43) on the design states, both from :func:`controller_gains` on that design model;
+    ``flex_rad_s``: the design modes' measured frequencies [rad/s]. A mapping proxy whose
+    arrays are read-only.
+
+    Parameters
+    ----------
+    params : Testbed
+    k2 : int
+        Unmodelled modes in the true plant, 0–4.
+    spr : {"coupled", "decoupled"}
+
+    Returns
+    -------
+    Mapping
+        Read-only ``{"full", "design", "K", "C_spr", "flex_rad_s"}``.
+
+    Raises
+    ------
+    ValueError
+        If k2 is not a whole number from 0 to 4, or for an unknown SPR row.
+    """
+    check_count("k2", k2, minimum=0, maximum=4, unit="unmodelled modes",
+                rule="choose a whole number from 0 to 4")
+    n = DESIGN_FLEX + int(k2)
+    measured = list(params.measured_damping_ratio)
+    damping = None if n <= len(measured) else measured + [min(measured)] * (n - len(measured))
+    full = plant(params, n, units="ad", normalisation="hub_angle", damping=damping)
+    modelled = split_modes(full, DESIGN_FLEX).modelled if k2 else full
+    K, c_spr = controller_gains(params, "pd+spr", spr=spr, model=modelled)
+    out = dict(full=full, design=_sensor_model(modelled), K=K, C_spr=c_spr,
+               flex_rad_s=2 * np.pi * np.asarray(params.measured_freq_hz[:DESIGN_FLEX]))
+    for value in out.values():
+        if isinstance(value, np.ndarray):
+            value.setflags(write=False)
+    return MappingProxyType(out)
+
+
+def _check_speed(speed) -> float:
+    try:
+        x = float(speed)
+    except (TypeError, ValueError):
+        x = float("nan")
+    if not np.isfinite(x) or x <= 0:
+        raise ValueError(f"speed = {speed!r} × the design modes' frequencies: must be "
+                         "positive and finite")
+    return x
+
+
+@lru_cache(maxsize=1024)
+def _placed(params: Testbed, speed: float, maxiter: int) -> FullStateObserver:
+    d = design_setup(params, 0)["design"]
+    A, B, C = (np.asarray(m, float) for m in (d.A, d.B, d.C))
+    poles = np.asarray(pole_pairs(np.r_[speed * 2 * np.pi * RIGID_REFERENCE_HZ,
+                                        speed * design_setup(params, 0)["flex_rad_s"]],
+                                  OBSERVER_ZETA))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")         # YT's robustness objective, not the poles
+        L = place_poles(A.T, C.T, poles, method="YT", maxiter=maxiter).gain_matrix.T
+    A_o = A - L @ C
+    got = np.linalg.eigvals(A_o)
+    far = max(np.min(np.abs(got - p)) / abs(p) for p in poles)
+    if far > 1e-6:
+        raise ValueError(f"pole placement at speed = {speed:g} × the mode frequencies missed "
+                         f"the poles by {far:.2g} (relative): the gains are too large")
+    n = A.shape[0]
+    sys = observer_state_space(A_o, np.hstack([B, L]), np.eye(n), np.zeros((n, 1 + C.shape[0])), d,
+                       [f"{x}_hat" for x in d.state_labels], "place_observer")
+    return FullStateObserver("place", d, L, sys, got)
+
+
+def thesis_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
+                    *, place_maxiter: int = PLACE_MAXITER):
+    """An observer of ``kind`` for the thesis's k_1 = 3 design model (hub angle, gauge #0).
+
+    Pole placement and reduced order put pole pairs of damping ratio :data:`OBSERVER_ZETA` at
+    ``speed`` × the design modes' measured frequencies (the full-order observer's extra
+    rigid-body pair at ``speed`` × :data:`RIGID_REFERENCE_HZ`); the LQE takes unit process
+    noise on the command and ``noise_ratio`` on each sensor. The thesis prints none of this.
+
+    Parameters
+    ----------
+    params : Testbed
+    kind : {"place", "lqe", "reduced"}
+    speed : float
+        Multiple of the design modes' frequencies (place, reduced; ignored by the LQE).
+    noise_ratio : float
+        Sensor-to-process noise intensity ratio (LQE only).
+    place_maxiter : int, keyword-only
+        Sweeps of the YT placement (cached per speed); the default is the accurate setting.
+
+    Returns
+    -------
+    FullStateObserver or ReducedOrderObserver
+
+    Raises
+    ------
+    ValueError
+        For an unknown kind, a speed or noise ratio that is not positive, a placement that
+        misses its poles or a singular reduced-order [C_1; T].
+    """
+    if kind not in OBSERVER_KINDS:
+        raise ValueError(f"kind = {kind!r}: choose one of {OBSERVER_KINDS}")
+    s = design_setup(params, 0)
+    if kind == "lqe":
+        return lqe_observer(s["design"], 1.0, float(noise_ratio))
+    x = _check_speed(speed)
+    if kind == "place":
+        check_count("place_maxiter", place_maxiter, minimum=1, rule="a whole number ≥ 1")
+        return _placed(params, float(f"{x:.6g}"), int(place_maxiter))
+    return reduced_order_observer(s["design"], pole_pairs(x * s["flex_rad_s"], OBSERVER_ZETA))
+
+
+@dataclass(frozen=True)
+class ObserverDesign:
+    """One observer design of the scan, with k_2 unmodelled modes in the true plant.
+
+    ``setting`` is the speed (× the design modes' frequencies; place, reduced) or the LQE
+    noise ratio. ``stable``: the loop of eq. 4.62 (plant + observer + PD on the estimate),
+    in which T(s) = r → ŷ_spr is measured, is stable; ``distortion`` is max |T/T_ideal − 1|
+    in :data:`DISTORTION_BAND_HZ` and ``figure_of_merit`` eq. 4.66 normalised by
+    max |T_ideal| (both for the coupled row, on :data:`FREQ_HZ`); ``rhp_zeros_coupled`` and
+    ``rhp_zeros_decoupled`` count the right-half-plane zeros of T for each of Table 4.3's
+    rows. ``spr_loop_stable``: the PD + SPR loop closed on the estimate (coupled row, eq.
+    4.42) is stable; ``spr_freq_hz`` and ``spr_damping`` are its modes 4 and 5 (the
+    unmodelled ones), keyed by mode number (NaN where a mode could not be told apart).
+    """
+
+    kind: str
+    setting: float
+    stable: bool
+    distortion: float
+    figure_of_merit: float
+    rhp_zeros_coupled: int
+    rhp_zeros_decoupled: int
+    spr_loop_stable: bool
+    spr_freq_hz: tuple[tuple[int, float], ...]
+    spr_damping: tuple[tuple[int, float], ...]
+
+    def rhp_zeros(self, spr: str) -> int:
+        """Right-half-plane zeros of T for the ``spr`` row ("coupled" or "decoupled")."""
+        if spr not in ("coupled", "decoupled"):
+            raise ValueError(f"spr = {spr!r}: choose 'coupled' or 'decoupled'")
+        return self.rhp_zeros_coupled if spr == "coupled" else self.rhp_zeros_decoupled
+
+    def spr_mode(self, quantity: str, mode: int) -> float:
+        """``"freq_hz"``, ``"damping"`` or ``"tau_s"`` (1/(ζω)) of unmodelled mode 4 or 5
+        under PD + SPR on the estimate."""
+        f, z = dict(self.spr_freq_hz)[mode], dict(self.spr_damping)[mode]
+        if quantity == "freq_hz":
+            return f
+        if quantity == "damping":
+            return z
+        if quantity == "tau_s":
+            return 1.0 / (z * 2 * np.pi * f)
+        raise ValueError(f"quantity = {quantity!r}: choose 'freq_hz', 'damping' or 'tau_s'")
+
+
+def evaluate_design(params: Testbed, kind: str, setting: float, *, k2: int = SCAN_K2,
+                    place_maxiter: int = PLACE_MAXITER) -> ObserverDesign:
+    """The numbers of :class:`ObserverDesign` for one observer (``setting``: speed or, for
+    the LQE, noise ratio), on the plant with ``k2`` unmodelled modes.
+
+    Raises
+    ------
+    ValueError
+        Where :func:`thesis_observer` cannot build the observer.
+    """
+    o = (thesis_observer(params, "lqe", noise_ratio=setting) if kind == "lqe"
+         else thesis_observer(params, kind, setting, place_maxiter=place_maxiter))
+    sc, sd = design_setup(params, int(k2), "coupled"), design_setup(params, int(k2), "decoupled")
+    loop_c = observer_closed_loop(sc["full"], DESIGN_FLEX, o, sc["K"], sc["C_spr"])
+    loop_d = observer_closed_loop(sd["full"], DESIGN_FLEX, o, sd["K"], sd["C_spr"])
+    w = 2 * np.pi * FREQ_HZ
+    actual = modal_response(loop_c, w)
+    A1, B1 = np.asarray(sc["design"].A), np.asarray(sc["design"].B)
+    ideal = modal_response(ct.ss(A1 - B1 @ sc["K"][None, :], B1, sc["C_spr"][None, :], 0), w)
+    lo, hi = DISTORTION_BAND_HZ
+    band = (FREQ_HZ >= lo) & (FREQ_HZ <= hi)
+    spr_loop = observer_closed_loop(sc["full"], DESIGN_FLEX, o, sc["K"] + sc["C_spr"],
+                                    sc["C_spr"])
+    A_spr = np.asarray(spr_loop.A)
+    modes = [DESIGN_FLEX + 1 + j for j in range(int(k2))]
+    poles = unmodelled_mode_poles(A_spr, modes)
+    return ObserverDesign(
+        kind, float(setting),
+        bool(np.all(np.linalg.eigvals(np.asarray(loop_c.A)).real < 0)),
+        float(np.max(np.abs(actual[band] / ideal[band] - 1))),
+        float(np.min(actual.real) / np.max(np.abs(ideal))),
+        rhp_zero_count(loop_c), rhp_zero_count(loop_d),
+        bool(np.all(np.linalg.eigvals(A_spr).real < 0)),
+        tuple((m, abs(s) / (2 * np.pi)) for m, s in poles.items()),
+        tuple((m, -s.real / abs(s)) for m, s in poles.items()))
+
+
+def _rank_range(values: dict, kind: str, larger_is_better: bool) -> tuple[int, int]:
+    sign = -1.0 if larger_is_better else 1.0
+    own = sign * np.asarray(values[kind])
+    lo = hi = 1
+    for other, v in values.items():
+        if other == kind:
+            continue
+        v = sign * np.asarray(v)
+        lo += int(v.max() < own.min())         # even its worst beats our best
+        hi += int(v.min() < own.max())         # its best beats our worst
+    return lo, hi
+
+
+@dataclass(frozen=True)
+class ObserverScan:
+    """Every observer design scanned (:func:`observer_scan`): ``designs`` in scan order,
+    ``failed`` the (kind, setting) pairs no observer could be built for, ``k2`` the
+    unmodelled modes, ``speeds`` and ``noise_ratios`` the grids."""
+
+    designs: tuple[ObserverDesign, ...]
+    failed: tuple[tuple[str, float], ...]
+    k2: int
+    speeds: tuple[float, ...]
+    noise_ratios: tuple[float, ...]
+
+    def of_kind(self, kind: str, *, stable: bool = True, loop: str = "pd") -> list:
+        """The designs of ``kind`` (``stable=True``: only those whose ``loop`` is stable:
+        ``"pd"``, the loop of eq. 4.62, or ``"spr"``, PD + SPR on the estimate)."""
+        if kind not in OBSERVER_KINDS:
+            raise ValueError(f"kind = {kind!r}: choose one of {OBSERVER_KINDS}")
+        if loop not in ("pd", "spr"):
+            raise ValueError(f"loop = {loop!r}: choose 'pd' or 'spr'")
+        ok = (lambda d: d.stable) if loop == "pd" else (lambda d: d.spr_loop_stable)
+        return [d for d in self.designs if d.kind == kind and (ok(d) or not stable)]
+
+    def best(self, kind: str, by: str = "distortion") -> ObserverDesign:
+        """The stable design of ``kind`` that distorts least (``by="distortion"``) or has
+        the largest figure of merit (``by="figure_of_merit"``, eq. 4.66)."""
+        d = self.of_kind(kind)
+        if by == "distortion":
+            return min(d, key=lambda x: x.distortion)
+        if by == "figure_of_merit":
+            return max(d, key=lambda x: x.figure_of_merit)
+        raise ValueError(f"by = {by!r}: choose 'distortion' or 'figure_of_merit'")
+
+    def rank_range(self, kind: str, by: str = "distortion") -> tuple[int, int]:
+        """The best and worst rank (1 = least distortion, or largest figure of merit) that
+        ``kind`` can take when each kind takes any of its stable designs."""
+        if by not in ("distortion", "figure_of_merit"):
+            raise ValueError(f"by = {by!r}: choose 'distortion' or 'figure_of_merit'")
+        values = {k: [getattr(d, by) for d in self.of_kind(k)] for k in OBSERVER_KINDS}
+        return _rank_range(values, kind, by == "figure_of_merit")
+
+    def order_fraction(self, order=("reduced", "place", "lqe"), by: str = "distortion") -> float:
+        """The share of the triples (one stable design of each kind) ranked in ``order``
+        (best first): the thesis's order is reduced order, pole placement, LQE (§5.2)."""
+        sign = -1.0 if by == "figure_of_merit" else 1.0
+        a, b, c = (np.sort(sign * np.array([getattr(d, by) for d in self.of_kind(k)]))
+                   for k in order)
+        # for each middle value m: (#a < m) × (#c > m)
+        n = np.sum(np.searchsorted(a, b, side="left") * (c.size - np.searchsorted(c, b, "right")))
+        return float(n) / (a.size * b.size * c.size)
+
+    def settings_text(self, kind: str, designs) -> str:
+        """The settings of ``designs`` (of ``kind``) as runs of neighbouring grid points,
+        e.g. ``"0.3-0.754x, 4.75x"`` (speeds) or ``"noise ratio 1e-08-0.1"`` (LQE); ``"none"``
+        when there are none."""
+        grid = self.noise_ratios if kind == "lqe" else self.speeds
+        chosen = [d.setting for d in designs if d.kind == kind]
+        idx = [i for i, x in enumerate(grid) if any(abs(x - c) <= 1e-9 * x for c in chosen)]
+        unit = "" if kind == "lqe" else "x"
+        runs, start = [], None
+        for j, i in enumerate(idx):
+            if start is None:
+                start = i
+            if j + 1 == len(idx) or idx[j + 1] != i + 1:
+                runs.append(f"{grid[start]:.3g}{unit}" if start == i
+                            else f"{grid[start]:.3g}-{grid[i]:.3g}{unit}")
+                start = None
+        if not runs:
+            return "none"
+        return ("noise ratio " if kind == "lqe" else "") + ", ".join(runs)
+
+    def rhp_zero_range(self, spr: str, kinds=OBSERVER_KINDS) -> tuple[int, int]:
+        """(min, max) right-half-plane zeros of T for the ``spr`` row over the stable designs
+        of ``kinds``."""
+        n = [d.rhp_zeros(spr) for k in kinds for d in self.of_kind(k)]
+        return min(n), max(n)
+
+    def spr_mode_range(self, quantity: str, mode: int, kinds=OBSERVER_KINDS
+                       ) -> tuple[float, float]:
+        """(min, max) of an unmodelled mode's ``quantity`` (see
+        :meth:`ObserverDesign.spr_mode`) under PD + SPR on the estimate, over the designs of
+        ``kinds`` whose PD + SPR loop is stable (NaNs skipped)."""
+        v = np.array([d.spr_mode(quantity, mode) for k in kinds
+                      for d in self.of_kind(k, loop="spr")])
+        v = v[np.isfinite(v)]
+        return float(v.min()), float(v.max())
+
+
+def observer_scan(params: Testbed, *, speeds=None, noise_ratios=None, k2: int = SCAN_K2,
+                  place_maxiter: int = PLACE_MAXITER, progress=None) -> ObserverScan:
+    """Every observer on a grid of its unprinted choices (:func:`evaluate_design`).
+
+    Pole placement and reduced order over ``speeds`` (default :data:`SCAN_SPEEDS`), the LQE
+    over ``noise_ratios`` (default :data:`SCAN_NOISE_RATIOS`); ζ_o, the rigid-body reference,
+    the reduced-order G and the LQE's process noise stay as :func:`thesis_observer` sets them.
+
+    Parameters
+    ----------
+    params : Testbed
+    speeds, noise_ratios : sequence of float, optional, keyword-only
+    k2 : int
+        Unmodelled modes in the true plant (default 2, modes 4–5).
+    place_maxiter : int
+        As for :func:`thesis_observer`.
+    progress : None, True or callable
+        ``True`` shows a progress bar (:func:`beamlab.progress.progress_bar`); a callable
+        is called as ``progress(done)`` after each design.
+
+    Returns
+    -------
+    ObserverScan
+
+    Raises
+    ------
+    ValueError
+        For an empty or non-positive grid.
+    """
+    from .progress import progress_bar
+    grids = {}
+    for name, g, default in (("speeds", speeds, SCAN_SPEEDS),
+                             ("noise_ratios", noise_ratios, SCAN_NOISE_RATIOS)):
+        v = np.atleast_1d(np.asarray(default if g is None else g, dtype=float))
+        if v.size == 0 or not np.all(np.isfinite(v)) or np.any(v <= 0):
+            raise ValueError(f"{name} = {g!r}: a non-empty grid of positive numbers is needed")
+        grids[name] = tuple(float(x) for x in v)
+    plan = ([("place", x) for x in grids["speeds"]]
+            + [("lqe", x) for x in grids["noise_ratios"]]
+            + [("reduced", x) for x in grids["speeds"]])
+    report = progress_bar(len(plan), "observer designs") if progress is True else progress
+    designs, failed = [], []
+    for i, (kind, x) in enumerate(plan):
+        try:
+            designs.append(evaluate_design(params, kind, x, k2=k2, place_maxiter=place_maxiter))
+        except ValueError:          # an unreachable placement or a singular [C_1; T]
+            failed.append((kind, x))
+        if report is not None:
+            report(i + 1)
+    return ObserverScan(tuple(designs), tuple(failed), int(k2), grids["speeds"],
+                        grids["noise_ratios"])
+
+
+@lru_cache(maxsize=4)
+def ledger_scan(params: Testbed) -> ObserverScan:
+    """:func:`observer_scan` on the ledger's grid (:data:`SCAN_SPEEDS`,
+    :data:`SCAN_NOISE_RATIOS`, k_2 = 2, accurate placement), cached."""
+    return observer_scan(params)
 
 
 @dataclass(frozen=True)
@@ -144,43 +698,6 @@ STATED_OBSERVERS: Mapping[str, StatedObserver] = MappingProxyType(
 #: ledger and chapter 7's scan use). They place the same poles with a slightly different L;
 #: ``tests/test_observers.py`` checks on the ledger's grid that stability and zeros agree.
 FAST_PLACE_MAXITER = 3
-
-
-@lru_cache(maxsize=16)
-def design_setup(params: Testbed, k2: int, spr: str = SPR_DESIGN) -> Mapping:
-    """The pieces of the thesis's observer problem that depend on k_2 only (cached, read-only).
-
-    As :func:`beamlab.observers.design_setup`, but immutable: a mapping proxy whose arrays
-    are read-only copies. ``full``: the plant with :data:`DESIGN_FLEX` + k_2 flexible modes
-    (AD units, hub-angle normalisation); ``design``: its design model with the two sensors;
-    ``K``: Table 4.1's PD row (eq. 4.47); ``C_spr``: Table 4.3's ``spr`` row on the design
-    states; ``flex_rad_s``: the design modes' measured frequencies [rad/s].
-
-    Parameters
-    ----------
-    params : Testbed
-    k2 : int
-        Unmodelled modes in the true plant, 0–4.
-    spr : {"coupled", "decoupled"}
-
-    Returns
-    -------
-    Mapping
-        Read-only ``{"full", "design", "K", "C_spr", "flex_rad_s"}``.
-
-    Raises
-    ------
-    ValueError
-        If k2 is not a whole number from 0 to 4.
-    """
-    s = core_observers.design_setup(params, k2, spr)
-    out = {}
-    for key, value in s.items():
-        if isinstance(value, np.ndarray):
-            value = value.copy()
-            value.setflags(write=False)
-        out[key] = value
-    return MappingProxyType(out)
 
 
 #: Chapter 7's observer speed range [× the design modes' frequencies] (its log slider) ...
@@ -441,7 +958,8 @@ def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, observer
         raise ValueError(f"coulomb_friction_nm = {coulomb_friction_nm!r} N·m: must be a "
                          "nonnegative number")
     chain = gain_chain(params)
-    K, C_spr = design_gains(params, design_modes, controller)
+    K, C_spr = controller_gains(params, controller, model=plant(
+        params, design_modes, units="ad", normalisation="hub_angle"))
     if observer is None:
         n1 = 2 * (design_modes + 1)
         k = np.ravel(K) + (0 if C_spr is None else np.ravel(C_spr)[:n1])

@@ -83,12 +83,11 @@ CALLS = {
     "beamlab.pzt.clamped_free_modes": ("rpi_pzt1994", (3,)),
     "beamlab.pzt.pzt_model": ("rpi_pzt1994", ()),
     "beamlab.fibre.clamped_modes": ("vt_fiber1989", (3,)),
-    "beamlab.spr._thesis_pd_system": ("hughes1992", (5,)),
+    "beamlab.thesis._thesis_pd_system": ("hughes1992", (5,)),
     "beamlab.interactive.pzt._design": ("rpi_pzt1994", (1.0, 1.0, True)),
     "beamlab.interactive.modes._limit_shapes": ("hughes1992", (3, 50)),
     "beamlab.interactive.pd._plant": ("hughes1992", (5,)),
     "beamlab.interactive.sensors.gauge_model": ("hughes1992", (5,)),
-    "beamlab.observers.design_setup": ("hughes1992", (2,)),
     "beamlab.thesis.design_setup": ("hughes1992", (2,)),
     "beamlab.drivetrain.simulate": ("rpi_pzt1994", ()),
 }
@@ -98,8 +97,8 @@ LISTED_ONLY = {
     "beamlab.interactive.pzt._response", "beamlab.interactive.pd._design_locus",
     "beamlab.interactive.pd._locus_series", "beamlab.thesis.precompute_runs",
     "beamlab.thesis.step_run",
-    "beamlab.observers._placed",
-    "beamlab.observers.ledger_scan", "beamlab.thesis.ideal_response",
+    "beamlab.thesis._placed",
+    "beamlab.thesis.ledger_scan", "beamlab.thesis.ideal_response",
     "beamlab.drivetrain.gear_scan",
 }
 

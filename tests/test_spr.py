@@ -4,13 +4,13 @@ import pytest
 
 import beamlab
 from beamlab import observers as ob
-from beamlab import passivity, published, spr
+from beamlab import passivity, published, spr, thesis
 from beamlab.ledger import spr as spr_rows
 from beamlab.pd import pd_closed_loop, table4_1_gains
 
 P = beamlab.testbed("hughes1992")
 SYS_PD = spr.thesis_pd_system(P)
-N_D = 2 * (spr.THESIS_DESIGN_FLEX + 1)
+N_D = 2 * (thesis.DESIGN_FLEX + 1)
 
 
 def _random_weights(rng, n_modes):

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.linalg as sla
 
-from .. import spr
+from .. import spr, thesis
 from . import CheckResult, check_array, check_number, not_done, pending
 
 __all__ = ["check_alpha0", "check_coupled_row", "check_mode3_doubling",
@@ -15,8 +15,8 @@ __all__ = ["check_alpha0", "check_coupled_row", "check_mode3_doubling",
 def check_alpha0(alpha0) -> CheckResult:
     """Exercise 6.1: α_0 for which the coupled design (Table 4.3's relative weights) gives
     mode 0 Table 4.2's PD + SPR time constant, 0.40 s (its slowest real pole)."""
-    expected = spr.infer_alpha0(mode=0, quantity="time_constant_s")
-    recorded = spr.infer_alpha0()
+    expected = thesis.infer_alpha0(mode=0, quantity="time_constant_s")
+    recorded = thesis.infer_alpha0()
     return check_number("Exercise 6.1", alpha0, expected, rtol=2e-3,
                         hint="scale spr.table4_3_weights('coupled', alpha0=1.0) by a trial "
                              "alpha_0 (.scaled(a)), design with spr.coupled_spr(sys_pd, w), "
@@ -35,7 +35,7 @@ def check_alpha0(alpha0) -> CheckResult:
 def check_coupled_row(c_row) -> CheckResult:
     """Exercise 6.2: C_spr = BᵀP of eq. 4.41 on the eight-state design model (Table 4.3
     coupled weights), solved with ``scipy.linalg.solve_continuous_lyapunov``."""
-    d = spr.thesis_spr_design("coupled")
+    d = thesis.thesis_spr_design("coupled")
     n = d.n_design_states
     expected = d.C[:n]
     hint = ("sys_pd = spr.thesis_pd_system(); A = sys_pd.A[:8, :8], B = sys_pd.B[:8]; "
@@ -93,8 +93,8 @@ def check_mode3_doubling(weights) -> CheckResult:
         w = spr.SPRWeights.from_relative([1.0, *rel])
     except (TypeError, ValueError) as exc:
         return CheckResult(ex, False, f"{exc}.", hint)
-    sys_pd = spr.thesis_pd_system()
-    ref = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design("coupled")))
+    sys_pd = thesis.thesis_pd_system()
+    ref = spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design("coupled")))
     try:
         got = spr.mode_summary(spr.spr_closed_loop(spr.coupled_spr(sys_pd, w)))
     except ValueError as exc:
@@ -122,11 +122,11 @@ def check_spillover_phase(phase_deg) -> CheckResult:
     """Exercise 6.4: the lowest phase [deg] of r → C_sprd x for the thesis's decoupled row
     (Table 4.3, unit-length eigenvectors, ``scaling="eig"``) on the five-mode Σ_pd (modes 4–5
     outside the design model)."""
-    d = spr.thesis_spr_design("decoupled")
+    d = thesis.thesis_spr_design("decoupled")
     expected = spr.spr_pr_test(d, "full").phase_min_deg
     ideal = spr.spr_pr_test(d, "design").phase_min_deg
-    coupled = spr.spr_pr_test(spr.thesis_spr_design("coupled"), "full").phase_min_deg
-    own = spr.spr_pr_test(spr.thesis_spr_design("decoupled", scaling="own_mode"),
+    coupled = spr.spr_pr_test(thesis.thesis_spr_design("coupled"), "full").phase_min_deg
+    own = spr.spr_pr_test(thesis.thesis_spr_design("decoupled", scaling="own_mode"),
                           "full").phase_min_deg
     return check_number("Exercise 6.4", phase_deg, expected, unit="deg", atol=0.5,
                         hint="spr.spr_pr_test(spr.thesis_spr_design('decoupled'), 'full') "

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..observers import (DISTORTION_BAND_HZ, FREQ_HZ, evaluate_design,
-                         synthesized_output_tf, thesis_observer)
+from ..observers import synthesized_output_tf
 from ..params import testbed
-from ..thesis import DESIGN_FLEX, SENSORS, design_setup, observer_view_data, speed_grid
-from ..spr import mode_summary, spr_closed_loop, thesis_pd_system, thesis_spr_design
+from ..spr import mode_summary, spr_closed_loop
+from ..thesis import (DESIGN_FLEX, DISTORTION_BAND_HZ, FREQ_HZ, SENSORS, design_setup,
+                      evaluate_design, observer_view_data, speed_grid, thesis_observer,
+                      thesis_pd_system, thesis_spr_design)
 from . import CheckResult, check_choice, check_number, near, not_done, pending
 
 __all__ = ["check_reduced_order_states", "check_place_distortion", "check_spillover_speed",

@@ -18,34 +18,32 @@ checks of ``beamlab.exercises.ch07``, are in :mod:`beamlab.thesis`):
 from __future__ import annotations
 
 from .. import live
-from ..observers import (DISTORTION_BAND_HZ, FREQ_HZ, OBSERVER_KINDS, OBSERVER_ZETA,
-                         RIGID_REFERENCE_HZ, thesis_observer)
+from ..observers import OBSERVER_KINDS
 from ..params import Testbed, testbed
+from ..thesis import (DISTORTION_BAND_HZ, FREQ_HZ, OBSERVER_ZETA, RIGID_REFERENCE_HZ,
+                      thesis_observer)
 from ..thesis import (DESIGN_FLEX, FAST_PLACE_MAXITER, SENSORS, SPEED_RANGE, SPEED_STEP_DECADES,
                       STATED_DESIGNS, ObserverView, design_setup, observer_view_data,
                       speed_grid)
 
 __all__ = ["DESIGN_FLEX", "SENSORS", "OBSERVER_KINDS", "OBSERVER_ZETA", "RIGID_REFERENCE_HZ",
-           "SPEED_RANGE", "SPEED_STEP_DECADES", "NOISE_RANGE", "EXTRA_MODE_DAMPING",
+           "SPEED_RANGE", "SPEED_STEP_DECADES", "NOISE_RANGE",
            "DISTORTION_BAND_HZ", "FREQ_HZ", "STATED_DESIGNS", "EXPLORER_PLACE_MAXITER",
            "ObserverView", "design_setup", "make_observer", "speed_grid", "observer_view_data",
            "ObserverExplorer"]
 
 #: LQE sensor-to-process noise intensity ratio (log slider).
 NOISE_RANGE = (1e-8, 1e2)
-#: Damping ratio given to a fourth unmodelled mode (mode 7), which Table 3.1 does not measure:
-#: the smallest measured ratio, a stated choice.
-EXTRA_MODE_DAMPING = "smallest measured ratio"
 #: Sweeps of the YT pole placement behind the explorer and its figures:
 #: :data:`beamlab.thesis.FAST_PLACE_MAXITER` (≈ 8 ms against ≈ 130 ms for the accurate
-#: :data:`beamlab.observers.PLACE_MAXITER`, which the ledger and chapter 7's scan use).
+#: :data:`beamlab.thesis.PLACE_MAXITER`, which the ledger and chapter 7's scan use).
 EXPLORER_PLACE_MAXITER = FAST_PLACE_MAXITER
 
 
 def make_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
                   spr: str = "coupled"):
     """The explorer's observer of ``kind`` for the k_1 = 3 design model
-    (:func:`beamlab.observers.thesis_observer` with :data:`EXPLORER_PLACE_MAXITER`).
+    (:func:`beamlab.thesis.thesis_observer` with :data:`EXPLORER_PLACE_MAXITER`).
 
     ``spr`` is accepted for the callers that name the SPR row; the observer does not depend
     on it (it estimates the design model's state, whatever row is formed from it).

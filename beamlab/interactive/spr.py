@@ -23,7 +23,7 @@ import numpy as np
 from .. import figures, live, passivity, published, spr
 from ..params import Testbed, testbed
 from ..plant import plant
-from ..thesis import DESIGN_FLEX, PLANT_FLEX, table4_1_gains
+from ..thesis import DESIGN_FLEX, PLANT_FLEX, table4_1_gains, thesis_pd_system
 
 __all__ = ["ALPHA0_RANGE", "RELATIVE_RANGE", "PRESETS", "SPRView", "SPRContext",
            "spr_context", "spr_view_data", "SPRExplorer"]
@@ -68,7 +68,7 @@ def spr_context(params: Testbed | None = None, n_flex: int = PLANT_FLEX
                 ) -> SPRContext:
     """Precompute the weight-independent parts of the chapter-6 view (about 0.1 s)."""
     p = testbed("hughes1992") if params is None else params
-    sys_pd = spr.thesis_pd_system(p, n_flex)
+    sys_pd = thesis_pd_system(p, n_flex)
     n_d = 2 * (DESIGN_FLEX + 1)
     A, B = np.asarray(sys_pd.A), np.asarray(sys_pd.B)
     design_model = ct.ss(A[:n_d, :n_d], B[:n_d], np.eye(n_d), np.zeros((n_d, 1)))

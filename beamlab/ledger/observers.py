@@ -6,7 +6,7 @@ through trial and error", §5.2), so every row here is ``undetermined``: ``compu
 value for the stated choices of chapter 7 (:data:`beamlab.thesis.STATED_DESIGNS`: pole
 placement at 1.5×, LQE at noise ratio 1e-4, reduced order at 0.5× the design modes'
 frequencies, accurate pole placement), and ``range_computed`` the range over the ledger's
-scan (:func:`beamlab.observers.ledger_scan`: speeds 0.3–9.5× in steps of 0.1 decade, LQE
+scan (:func:`beamlab.thesis.ledger_scan`: speeds 0.3–9.5× in steps of 0.1 decade, LQE
 noise ratios 1e-8–1e2 in steps of 0.5 decade; ζ_o = 0.7, the reduced-order G and the LQE's
 process noise fixed), on the k_1 = 3 design model with k_2 = 2 unmodelled modes. The claims
 are read from ``data/published/hughes1992_text.csv`` (``observer_distortion_rank_*``,
@@ -15,9 +15,9 @@ are read from ``data/published/hughes1992_text.csv`` (``observer_distortion_rank
 from __future__ import annotations
 
 from .. import published
-from ..observers import OBSERVER_KINDS, evaluate_design, ledger_scan
+from ..observers import OBSERVER_KINDS
 from ..params import testbed
-from ..thesis import STATED_DESIGNS
+from ..thesis import STATED_DESIGNS, evaluate_design, ledger_scan
 from . import Row
 
 
@@ -29,7 +29,7 @@ _SHORT = {"reduced": "reduced", "place": "place", "lqe": "LQE"}
 
 
 def stated_designs(params=None) -> dict:
-    """:class:`beamlab.observers.ObserverDesign` of each stated design, by kind (accurate
+    """:class:`beamlab.thesis.ObserverDesign` of each stated design, by kind (accurate
     placement, k_2 = 2)."""
     p = params or testbed("hughes1992")
     return {kind: evaluate_design(p, kind, noise if kind == "lqe" else speed)

@@ -159,7 +159,8 @@ def _text_claims(sys, poles) -> list[Row]:
     alt_poles = {k: _poles(s, kp, kd, s.nstates // 2 - 1) for k, s in alt.items()}
 
     # mode 1's damping ratio "close to 1/2"
-    from ..spr import mode_summary, spr_closed_loop, thesis_spr_design
+    from ..spr import mode_summary, spr_closed_loop
+    from ..thesis import thesis_spr_design
     z1_spr = mode_summary(spr_closed_loop(thesis_spr_design("coupled", params)).A
                           ).damping_ratio[1]
     design_w = float(np.sqrt(rigid.a * kp))

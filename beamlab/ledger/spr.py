@@ -2,7 +2,7 @@
 
 The design is the coupled one of eq. 4.30 with Table 4.3's relative weights on the thesis's
 four-mode design model (modes 0–3, §4.1), around the PD loop of Table 4.1 on the plant with
-five flexible modes (:func:`beamlab.spr.thesis_spr_design`). Its one unprinted number, the
+five flexible modes (:func:`beamlab.thesis.thesis_spr_design`). Its one unprinted number, the
 weight scale α_0, was inferred from mode 2's damping ratio (``data/hughes1992.toml`` [other]
 spr_alpha0): that row is ``fitted``. Modes 1–3 are predictions of the ideal-state loop.
 
@@ -10,7 +10,7 @@ Modes 4–5 lie outside the design model: the SPR row is zero on their states, a
 reaches them only through the observer that estimates modes 0–3 (the law acts on the
 estimate, eq. 4.46), which the thesis does not print. Their rows are ``undetermined``:
 ``computed`` is the ideal-state loop's value, ``range_computed`` the range over it and over
-every observer of the ledger's scan (:func:`beamlab.observers.ledger_scan`) whose PD + SPR
+every observer of the ledger's scan (:func:`beamlab.thesis.ledger_scan`) whose PD + SPR
 loop, closed on the estimate with k_2 = 2 unmodelled modes, is stable.
 """
 from __future__ import annotations
@@ -18,10 +18,11 @@ from __future__ import annotations
 import numpy as np
 
 from .. import published
-from ..observers import OBSERVER_KINDS, evaluate_design, ledger_scan
+from ..observers import OBSERVER_KINDS
 from ..params import testbed
 from . import Row
-from ..spr import mode_summary, spr_closed_loop, thesis_pd_system, thesis_spr_design
+from ..spr import mode_summary, spr_closed_loop
+from ..thesis import evaluate_design, ledger_scan, thesis_pd_system, thesis_spr_design
 
 
 THESIS = published.source("hughes1992")
@@ -32,7 +33,7 @@ _SRC = f"{THESIS} Table 4.2, PD + SPR column"
 #: The modes of Table 4.2 outside the four-mode design model.
 UNMODELLED = (4, 5)
 
-#: quantity of :meth:`beamlab.observers.ObserverDesign.spr_mode` → Table 4.2's column, the
+#: quantity of :meth:`beamlab.thesis.ObserverDesign.spr_mode` → Table 4.2's column, the
 #: rows' relative tolerance, unit and name.
 _QUANTITIES = {"freq_hz": ("f_spr_hz", 0.005, "Hz", "f", "natural frequency"),
                "damping": ("zeta_spr", 0.05, "1", "zeta", "damping ratio"),
