@@ -38,3 +38,109 @@ def test_testbed_diagram_plot_draws_the_loop():
 def test_testbed_diagram_plot_rejects_a_non_testbed():
     with pytest.raises(TypeError, match="params must be a beamlab Testbed"):
         testbed_plots.testbed_diagram_plot({"length": 1.0})
+
+
+# --- chapter 9 ---------------------------------------------------------------------------------
+
+from beamlab import fibre  # noqa: E402
+from beamlab import phase_compensation as pc  # noqa: E402
+from beamlab.plotting import fibre as fplot  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def vt():
+    return beamlab.testbed("vt_fiber1989")
+
+
+def test_fibre_response_plot_draws_eqs_6_and_12():
+    gamma = np.linspace(0, 4 * np.pi, 81)
+    dg = np.linspace(-2 * np.pi, 2 * np.pi, 81)
+    quad = np.radians([270, 630])
+    data = fplot.FibreResponse(gamma, fibre.intensity(gamma), quad, fibre.intensity(quad), dg,
+                               fibre.fibre_output(dg), linear_output=0.5 * dg,
+                               linear_range_rad=fibre.linear_range(0.05))
+    out = fplot.fibre_response_plot(data)
+    a0, a1 = out["axes"]
+    assert len(a0.lines) == 2 and len(a1.lines) == 2
+    np.testing.assert_allclose(out["intensity"].get_xdata(), np.degrees(gamma))
+    np.testing.assert_array_equal(out["intensity"].get_ydata(), data.intensity)
+    np.testing.assert_allclose(out["quadrature"].get_xdata(), [270, 630])
+    np.testing.assert_array_equal(out["output"].get_ydata(), data.output)
+    np.testing.assert_array_equal(out["linear"].get_ydata(), 0.5 * dg)
+    labels = [t.get_text() for t in a1.get_legend().get_texts()]
+    assert labels == ["5 % linear range (Exercise 9.1)", "eq. 12: (I_p/2) sin ΔΓ",
+                      "linear approximation K ∫ε dz"]
+    assert a0.get_xlabel() == "optical phase Γ (deg)" and a1.get_ylabel() == "I_f / I_p"
+    with pytest.raises(TypeError, match="FibreResponse"):
+        fplot.fibre_response_plot({"gamma_rad": gamma})
+    with pytest.raises(ValueError, match="shape"):
+        fplot.fibre_response_plot(data, axes=[a0])
+
+
+def test_root_locus_plot_draws_every_branch(vt):
+    kp, kv, k_fibre = pc.report_gains(vt)
+    loop3 = pc.loop_system(vt, 3, kp, kv)
+    gains = np.r_[0, np.logspace(0, 3.6, 50)]
+    up, down = pc.root_locus(loop3, gains), pc.root_locus(loop3, -gains)
+    marked = pc.fibre_compensated_poles(vt, 3, kp, kv, k_fibre)
+    zeros = np.array([-1.0 + 2.0j])
+    out = fplot.root_locus_plot([fplot.Locus(up), fplot.Locus(down, "#c0392b", "k < 0")],
+                                zeros=zeros, marked_poles=marked, marked_label="marked",
+                                xlim=(-12, 4), ylim=(0, 45), title="t")
+    assert [len(b) for b in out["branches"]] == [up.poles.shape[1], down.poles.shape[1]]
+    for j, line in enumerate(out["branches"][0]):
+        np.testing.assert_array_equal(line.get_xdata(), up.poles[:, j].real)
+        np.testing.assert_array_equal(line.get_ydata(), up.poles[:, j].imag)
+    np.testing.assert_array_equal(out["open_loop"][1].get_xdata(), down.poles[0].real)
+    np.testing.assert_array_equal(out["marked"].get_ydata(), np.asarray(marked).imag)
+    np.testing.assert_array_equal(out["zeros"].get_xdata(), [-1.0])
+    labels = [t.get_text() for t in out["ax"].get_legend().get_texts()]
+    assert labels == ["k > 0", "open-loop poles", "k < 0", "zeros", "marked"]
+    assert out["ax"].get_xlim() == (-12, 4) and out["ax"].get_title() == "t"
+    assert out["ax"].get_xlabel() == "Re s (1/s)" and out["ax"].get_ylabel() == "Im s (rad/s)"
+    with pytest.raises(ValueError, match="empty"):
+        fplot.root_locus_plot([])
+    with pytest.raises(TypeError, match="Locus"):
+        fplot.root_locus_plot([up])
+
+
+@pytest.fixture(scope="module")
+def damping_scans(vt):
+    return (("model", pc.report_damping_scan(vt, 3, n_gains=121)),
+            ("eq. 9", pc.slewing_beam_damping_scan(reading="33", compensator=50)))
+
+
+def test_damping_scan_plot_draws_both_readings(damping_scans):
+    out = fplot.damping_scan_plot(damping_scans, printed=(16.0, 28.0),
+                                  ratio_band=(27.5 / 16.5, 28.5 / 15.5))
+    assert out["axes"].shape == (2, 3)
+    assert len(out["change"]) == 2 * 2 * 2 and len(out["ratio"]) == 2 * 2
+    for (reading, name, m), line in out["change"].items():
+        s = dict(damping_scans)[name]
+        np.testing.assert_array_equal(line.get_xdata(), s.gains / s.stability_limit)
+        np.testing.assert_array_equal(line.get_ydata(), s.change(reading)[:, m - 1])
+    for (reading, name), line in out["ratio"].items():
+        np.testing.assert_array_equal(line.get_ydata(), dict(damping_scans)[name].ratio(reading))
+    assert out["axes"][1, 0].get_ylabel() == "damping change (% of itself)"
+    with pytest.raises(ValueError, match="reading"):
+        fplot.damping_scan_plot(damping_scans, printed=(16, 28), ratio_band=(1, 2),
+                                readings=("percent",))
+    with pytest.raises(TypeError, match="DampingScan"):
+        fplot.damping_scan_plot([("x", 1.0)], printed=(16, 28), ratio_band=(1, 2))
+
+
+def test_slew_plot_draws_fibre_and_tip(vt):
+    from beamlab.interactive.fibre import slew_view_data
+    views = [slew_view_data(vt, 1.0, 0.0), slew_view_data(vt, 5.0, 2.0)]
+    out = fplot.slew_plot(views, ["a", "b"], fibre_band=0.3)
+    assert out["axes"].shape == (2, 2) and len(out["fibre"]) == 2 and len(out["tip"]) == 2
+    for v, (fo, fc), (to, tc, target) in zip(views, out["fibre"], out["tip"]):
+        np.testing.assert_array_equal(fo.get_xdata(), v.t_s)
+        np.testing.assert_array_equal(fc.get_ydata(), v.fibre_closed)
+        np.testing.assert_array_equal(to.get_ydata(), 1e3 * v.tip_open_m)
+        np.testing.assert_array_equal(tc.get_ydata(), 1e3 * v.tip_closed_m)
+        assert target.get_ydata()[0] == pytest.approx(1e3 * v.tip_target_m)
+    assert out["axes"][1, 0].get_ylabel() == "tip position (mm)"
+    assert [a.get_title() for a in out["axes"][0]] == ["a", "b"]
+    with pytest.raises(ValueError, match="titles"):
+        fplot.slew_plot(views, ["a"], fibre_band=0.3)
