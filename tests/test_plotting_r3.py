@@ -144,3 +144,91 @@ def test_slew_plot_draws_fibre_and_tip(vt):
     assert [a.get_title() for a in out["axes"][0]] == ["a", "b"]
     with pytest.raises(ValueError, match="titles"):
         fplot.slew_plot(views, ["a"], fibre_band=0.3)
+
+
+# --- chapter 10 --------------------------------------------------------------------------------
+
+from beamlab import drivetrain as dt  # noqa: E402
+from beamlab import pzt  # noqa: E402
+from beamlab.plotting import drivetrain as dt_plot  # noqa: E402
+from beamlab.plotting import pzt as pzt_plot  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def rpi():
+    return beamlab.testbed("rpi_pzt1994")
+
+
+def test_modal_strain_plot_draws_modes_superposition_and_sites(rpi):
+    x = np.linspace(0.0, rpi.length, 101)
+    panels = []
+    for n in (3, 4):
+        res = pzt.placement(rpi, n)
+        panels.append(pzt_plot.ModalStrain(
+            x, 0.5 * rpi.thickness * pzt.clamped_free_modes(rpi, n).shape(x, 2)[1:n + 1],
+            pzt.superposed_strain(rpi, n, x), res.x_m, res.strain))
+    actual = [0.0254, 0.3269]
+    out = pzt_plot.modal_strain_plot(panels, actual_x_m=actual)
+    assert [len(m) for m in out["modes"]] == [3, 4]
+    assert [len(a) for a in out["actual"]] == [2, 2]
+    for d, lines, sup, sites in zip(panels, out["modes"], out["superposed"], out["sites"]):
+        np.testing.assert_allclose(lines[0].get_xdata(), 100 * x)
+        np.testing.assert_allclose(lines[-1].get_ydata(), 1e3 * d.modal_strain[-1])
+        np.testing.assert_allclose(sup.get_ydata(), 1e3 * np.abs(d.superposed))
+        np.testing.assert_allclose(sites.get_xdata(), 100 * d.sites_x_m)
+    assert out["axes"][1].get_title() == "modes 1–4 (cf. Fig. 10)"
+    assert out["actual"][0][1].get_xdata()[0] == pytest.approx(32.69)
+    with pytest.raises(TypeError, match="ModalStrain"):
+        pzt_plot.modal_strain_plot([x])
+
+
+def test_lqr_disturbance_plot_draws_both_loops(rpi):
+    from beamlab.interactive.pzt import lqr_view_data
+    kinds = ("step", "sine", "square", "step+sine")
+    views = [lqr_view_data(rpi, 1.0, 1.0, kind, 10.0) for kind in kinds]
+    out = pzt_plot.lqr_disturbance_plot(views, list(kinds), suptitle="s")
+    assert out["axes"].shape == (2, 2) and len(out["with"]) == len(out["without"]) == 4
+    for v, w, wo in zip(views, out["with"], out["without"]):
+        np.testing.assert_array_equal(w.get_xdata(), v.with_pzt.t)
+        np.testing.assert_array_equal(w.get_ydata(), 1e3 * v.with_pzt.tip_m)
+        np.testing.assert_array_equal(wo.get_ydata(), 1e3 * v.without_pzt.tip_m)
+    assert out["axes"][1, 0].get_xlabel() == "time t (s)"
+    assert out["axes"][0, 0].get_ylabel() == "tip deflection (mm)"
+    with pytest.raises(ValueError, match="titles"):
+        pzt_plot.lqr_disturbance_plot(views, ["a"])
+
+
+def test_drivetrain_slew_plot_draws_error_and_strain(rpi):
+    runs = {("none", u): dt.simulate(rpi, dt.case_options(rpi, "none", u, duration_s=1.0))
+            for u in (False, True)}
+    out = dt_plot.drivetrain_slew_plot(runs, ["none"], {"none": "t"}, every=2)
+    assert out["axes"].shape == (1, 2) and len(out["error"]) == len(out["strain"]) == 2
+    for use in (False, True):
+        r = runs["none", use]
+        np.testing.assert_array_equal(out["error"]["none", use].get_xdata(), r.t[::2])
+        np.testing.assert_allclose(out["error"]["none", use].get_ydata(),
+                                   90.0 - np.degrees(r.tip_angle_rad[::2]))
+        np.testing.assert_allclose(out["strain"]["none", use].get_ydata(), 1e6 * r.strain1[::2])
+    assert out["axes"][0, 1].get_ylabel() == "strain at x₁ (µε)"
+    with pytest.raises(ValueError, match="every"):
+        dt_plot.drivetrain_slew_plot(runs, ["none"], {"none": "t"}, every=0)
+    with pytest.raises(KeyError, match="backlash"):
+        dt_plot.drivetrain_slew_plot(runs, ["backlash"], {"backlash": "t"})
+
+
+def test_gear_scan_plot_draws_the_three_verdicts(rpi):
+    scan = dt.gear_scan(rpi, n=3, duration_s=1.0)
+    N = scan.gear_ratio
+    rotor = np.array([dt.rotor_spring_frequency_hz(rpi, n) for n in N])
+    out = dt_plot.gear_scan_plot(scan, rotor_spring_hz=rotor, breakaway_gear_ratio=2.0,
+                                 beam_modes_hz=[1.0, 5.0, 15.0], nyquist_hz=250.0)
+    np.testing.assert_array_equal(out["friction"].get_xdata(), N)
+    np.testing.assert_array_equal(out["rotor"].get_ydata(), rotor)
+    np.testing.assert_allclose(out["residual_compliance_pzt"].get_ydata(),
+                               1e6 * scan.residual_compliance_pzt)
+    assert len(out["modes"]) == 3 and out["nyquist"].get_ydata()[0] == 250.0
+    labels = [t.get_text() for t in out["axes"][1].get_legend().get_texts()]
+    assert labels[-1] == "Nyquist (500 Hz sampling)"
+    with pytest.raises(ValueError, match="rotor_spring_hz"):
+        dt_plot.gear_scan_plot(scan, rotor_spring_hz=rotor[:2], breakaway_gear_ratio=2.0,
+                               beam_modes_hz=[], nyquist_hz=250.0)
