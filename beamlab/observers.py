@@ -546,19 +546,3 @@ def unmodelled_mode_poles(A_cl, modes, *, min_participation: float = 0.5) -> dic
 # --- shared settings of the observer problems -----------------------------------------------
 
 OBSERVER_KINDS = ("place", "lqe", "reduced")
-
-
-# --- compatibility: names now defined in beamlab.thesis ------------------------------------
-
-#: The thesis's names that used to be defined here and that the chapter notebooks (and the
-#: narrative tests) still read from this module; they are defined in :mod:`beamlab.thesis`
-#: only and are looked up there when asked for (PEP 562). Pending: once the notebooks import
-#: them from ``beamlab.thesis``, this goes (``tests/test_layers.py`` lists the dependency).
-THESIS_REEXPORTS = ('DESIGN_FLEX', 'SENSORS', 'OBSERVER_ZETA', 'RIGID_REFERENCE_HZ', 'DISTORTION_BAND_HZ', 'FREQ_HZ', 'STATED_DESIGNS', 'PLACE_MAXITER', 'SCAN_K2', 'SCAN_SPEEDS', 'SCAN_NOISE_RATIOS', 'design_setup', 'thesis_observer', 'ObserverDesign', 'ObserverScan', 'evaluate_design', 'observer_scan', 'ledger_scan')
-
-
-def __getattr__(name: str):
-    if name in THESIS_REEXPORTS:
-        from . import thesis
-        return getattr(thesis, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

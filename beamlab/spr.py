@@ -628,19 +628,3 @@ def overdamping_factor(sys_pd: ct.StateSpace, weights: SPRWeights, index: int,
         mid = 0.5 * (lo + hi)
         lo, hi = (lo, mid) if overdamped(float(np.exp(mid))) else (mid, hi)
     return float(np.exp(hi))
-
-
-# --- compatibility: names now defined in beamlab.thesis ------------------------------------
-
-#: The thesis's names that used to be defined here and that the chapter notebooks (and the
-#: narrative tests) still read from this module; they are defined in :mod:`beamlab.thesis`
-#: only and are looked up there when asked for (PEP 562). Pending: once the notebooks import
-#: them from ``beamlab.thesis``, this goes (``tests/test_layers.py`` lists the dependency).
-THESIS_REEXPORTS = ('thesis_pd_system', 'thesis_spr_design', 'infer_alpha0', 'alpha0_rounding_range', 'ALPHA0_QUANTITIES')
-
-
-def __getattr__(name: str):
-    if name in THESIS_REEXPORTS:
-        from . import thesis
-        return getattr(thesis, name)
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

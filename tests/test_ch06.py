@@ -8,7 +8,7 @@ import pytest
 import scipy.linalg as sla
 from scipy.optimize import brentq
 
-from beamlab import published, spr
+from beamlab import published, spr, thesis
 from beamlab.exercises import ch06
 from beamlab.interactive.spr import (ALPHA0_RANGE, RELATIVE_RANGE, SPRExplorer, spr_context,
                                      spr_view_data)
@@ -23,7 +23,7 @@ def explorer():
 
 def test_check_alpha0_against_an_independent_root_find():
     """Exercise 6.1 matches mode 0's printed τ0 = 0.40 s (not the recorded ζ2 inference)."""
-    sys_pd = spr.thesis_pd_system()
+    sys_pd = thesis.thesis_pd_system()
     unit = spr.table4_3_weights("coupled", alpha0=1.0)
     tau0 = published.load("hughes1992_table4_2").value("mode", 0, "tau_spr_s")
 
@@ -44,7 +44,7 @@ def test_check_alpha0_against_an_independent_root_find():
 
 
 def test_check_coupled_row_and_its_slips():
-    sys_pd = spr.thesis_pd_system()
+    sys_pd = thesis.thesis_pd_system()
     A, B = sys_pd.A[:8, :8], sys_pd.B[:8]
     L = spr.table4_3_weights("coupled").L
     C = B.T @ sla.solve_continuous_lyapunov(A.T, -L)
@@ -73,13 +73,13 @@ def test_check_mode3_doubling_computes_the_closed_loop():
 
 def test_check_spillover_phase():
     """Exercise 6.4 asks for the decoupled row on the full Σ_pd; §6.5 printed the coupled one."""
-    d = spr.thesis_spr_design("decoupled")
+    d = thesis.thesis_spr_design("decoupled")
     low = spr.spr_pr_test(d, "full").phase_min_deg
     assert low < -90
     assert ch06.check_spillover_phase(low).ok is True
     ideal = ch06.check_spillover_phase(spr.spr_pr_test(d, "design").phase_min_deg)
     assert ideal.ok is False and "design model" in ideal.message
-    coupled = spr.spr_pr_test(spr.thesis_spr_design("coupled"), "full").phase_min_deg
+    coupled = spr.spr_pr_test(thesis.thesis_spr_design("coupled"), "full").phase_min_deg
     assert abs(coupled - low) > 1.0                  # not the number §6.5 prints
     assert "coupled row" in ch06.check_spillover_phase(coupled).message
     assert "radians" in ch06.check_spillover_phase(np.radians(low)).message
@@ -93,14 +93,14 @@ def test_explorer_opens_on_the_table4_3_coupled_design(explorer):
     assert w.last_error is None and w.status == ""
     assert w.values["preset"] == "coupled" and w.values["alpha0"] == pytest.approx(
         spr.alpha0_inferred())
-    s = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design("coupled")))
+    s = spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design("coupled")))
     np.testing.assert_allclose(w.series["zeta"]["y"], [s.damping_ratio[i] for i in range(1, 6)],
                                rtol=1e-5)
     t = published.load("hughes1992_table4_2")
     np.testing.assert_allclose(w.base_series["zeta_thesis"]["y"],
                                [t.value("mode", i, "zeta_spr") for i in range(1, 6)])
     # The gain row: bars of |C_spr| for the 8 design states, "0" for the 4 left out.
-    C = spr.thesis_spr_design("coupled").C
+    C = thesis.thesis_spr_design("coupled").C
     heights = sorted(w.series["gains_pos"]["y2"] + w.series["gains_neg"]["y2"])
     np.testing.assert_allclose(heights, sorted(np.abs(C[:8])), rtol=1e-5)
     assert w.series["gains_zero"]["x"] == [8.0, 9.0, 10.0, 11.0]
@@ -125,7 +125,7 @@ def test_slider_moves_change_the_design_and_the_preset(explorer):
     w.set_value("r3", 240.0)
     assert w.last_error is None and w.values["preset"] == "custom"
     weights = spr.SPRWeights.from_relative([1, 20, 60, 240])
-    s = spr.mode_summary(spr.spr_closed_loop(spr.coupled_spr(spr.thesis_pd_system(), weights)))
+    s = spr.mode_summary(spr.spr_closed_loop(spr.coupled_spr(thesis.thesis_pd_system(), weights)))
     assert w.series["zeta"]["y"][2] == pytest.approx(s.damping_ratio[3], rel=1e-5)
     assert f"{s.damping_ratio[3]:.3g}" in w.text
     assert w.kernel_ms < 50          # generous here; the browser timing checks 15 ms
@@ -136,7 +136,7 @@ def test_presets_move_the_controls(explorer):
     w.set_value("preset", "decoupled")
     assert w.values["design"] == "decoupled"
     assert [w.values[f"r{i}"] for i in (1, 2, 3)] == [1.0, 26.0, 6.0]
-    d = spr.thesis_spr_design("decoupled")
+    d = thesis.thesis_spr_design("decoupled")
     s = spr.mode_summary(spr.spr_closed_loop(d))
     np.testing.assert_allclose(w.series["zeta"]["y"], [s.damping_ratio[i] for i in range(1, 6)],
                                rtol=1e-5)
@@ -190,7 +190,7 @@ def test_checks_explain_the_expected_mistakes():
     """α_0 divided by 20 and the design model's phase are recognised and explained."""
     from beamlab import spr
     from beamlab.exercises import ch06
-    e = spr.infer_alpha0(mode=0, quantity="time_constant_s")
+    e = thesis.infer_alpha0(mode=0, quantity="time_constant_s")
     assert "divided by" in ch06.check_alpha0(e / 20).message
-    ideal = spr.spr_pr_test(spr.thesis_spr_design("decoupled"), "design").phase_min_deg
+    ideal = spr.spr_pr_test(thesis.thesis_spr_design("decoupled"), "design").phase_min_deg
     assert "design model's phase" in ch06.check_spillover_phase(ideal + 0.3).message

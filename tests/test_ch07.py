@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import beamlab
+from beamlab import thesis
 import beamlab.observers
 from beamlab.exercises import ch07
 from beamlab.interactive.observers import (FREQ_HZ, DESIGN_FLEX, ObserverExplorer, design_setup,
@@ -151,7 +152,7 @@ def test_fom_frequency_check():
     """Exercise 7.5: the infimum of Re T for the stated pole placement lies at mode 4, outside
     the working band; the in-band minimum and rad/s are named slips."""
     s = design_setup(P, 2)
-    r = synthesized_output_tf(s["full"], DESIGN_FLEX, beamlab.observers.thesis_observer(P, "place", 1.5),
+    r = synthesized_output_tf(s["full"], DESIGN_FLEX, thesis.thesis_observer(P, "place", 1.5),
                               s["K"], s["C_spr"], 2 * np.pi * FREQ_HZ)
     f = FREQ_HZ[np.argmin(r.actual.real)]
     assert f == pytest.approx(P.measured_freq_hz[3], rel=0.03)      # mode 4, 35.4 Hz
@@ -170,12 +171,12 @@ def test_zeta4_with_observer_check():
     """Exercise 7.6: ζ₄ under PD + SPR on the stated reduced-order estimate; the ideal-state
     value and the PD value are named slips."""
     from beamlab import spr
-    from beamlab.observers import evaluate_design
+    from beamlab.thesis import evaluate_design
     z = evaluate_design(P, "reduced", 0.5).spr_mode("damping", 4)
     assert ch07.check_zeta4_with_observer(z).ok is True
     assert ch07.check_zeta4_with_observer(z * 1.003).ok is True
     assert ch07.check_zeta4_with_observer(z * 1.008).ok is False     # not to 0.5 %
-    ideal = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design())).damping_ratio[4]
+    ideal = spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design())).damping_ratio[4]
     assert "ideal-state" in ch07.check_zeta4_with_observer(ideal).message
     assert "percentage" in ch07.check_zeta4_with_observer(100 * z).message
     assert ch07.check_zeta4_with_observer(z * 1.05).ok is False

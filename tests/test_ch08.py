@@ -20,7 +20,8 @@ from beamlab.interactive.steps import (CLOSEUP_FROM_S, FRICTION_NM, OBSERVERS, S
 from beamlab.pd import pd_closed_loop, table4_1_gains
 from beamlab.simulate import (SimulationOptions, closed_loop_system, simulate_continuous_step,
                               simulate_step, step_metrics)
-from beamlab.spr import spr_closed_loop, thesis_spr_design
+from beamlab.spr import spr_closed_loop
+from beamlab.thesis import thesis_spr_design
 
 P = beamlab.testbed("hughes1992")
 

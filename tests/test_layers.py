@@ -89,29 +89,8 @@ def imports(module: str, source: str | None = None) -> list[tuple[str, list[str]
     return [(t, n, line) for t, n, line in out if t in MODULES]
 
 
-#: Pending (issue 11): the core modules whose PEP 562 ``__getattr__`` looks up, in
-#: ``beamlab.thesis``, the names the chapter notebooks still import from them
-#: (``THESIS_REEXPORTS``). The one dependency against the direction, left out of the graph
-#: until the notebooks import from ``beamlab.thesis``; the test below fails when an entry is
-#: gone, so the list cannot go stale.
-PENDING_REEXPORTS = {("beamlab.spr", "beamlab.thesis"), ("beamlab.observers", "beamlab.thesis")}
-
-
 def graph() -> dict[str, set[str]]:
-    return {m: {t for t, _, _ in imports(m) if t != m and (m, t) not in PENDING_REEXPORTS}
-            for m in MODULES}
-
-
-def test_pending_reexports_are_only_lookups():
-    """Each pending entry is still there, and is the lazy look-up only (one import of thesis,
-    inside ``__getattr__``)."""
-    for m, t in sorted(PENDING_REEXPORTS):
-        tree = ast.parse(MODULES[m].read_text())
-        hits = [line for target, _, line in imports(m) if target == t]
-        assert len(hits) == 1, (m, hits)
-        getattr_fn = next(n for n in tree.body
-                          if isinstance(n, ast.FunctionDef) and n.name == "__getattr__")
-        assert getattr_fn.lineno <= hits[0] <= getattr_fn.end_lineno
+    return {m: {t for t, _, _ in imports(m) if t != m} for m in MODULES}
 
 
 def test_the_walk_finds_the_layers():

@@ -21,6 +21,7 @@ import numpy as np
 import pytest
 
 import beamlab
+from beamlab import thesis
 from beamlab import observers as ob
 from beamlab import published, spr
 from beamlab.exercises import ch07
@@ -96,8 +97,8 @@ def _printed_by_the_thesis() -> set[float]:
 #: Workbook choices the chapters state (not results): observer pole damping and the rigid-body
 #: reference, the distortion band, the speed and noise grids, the stated designs' settings,
 #: Exercise 7.2's speed, chapter 6's gain scan (0.01 to 10^4) and the explorer's factor 100.
-CHOICES = {ob.OBSERVER_ZETA, ob.RIGID_REFERENCE_HZ, *ob.DISTORTION_BAND_HZ, *SPEED_RANGE,
-           *NOISE_RANGE, *(d[2] for d in ob.STATED_DESIGNS), *(d[3] for d in ob.STATED_DESIGNS),
+CHOICES = {thesis.OBSERVER_ZETA, thesis.RIGID_REFERENCE_HZ, *thesis.DISTORTION_BAND_HZ, *SPEED_RANGE,
+           *NOISE_RANGE, *(d[2] for d in thesis.STATED_DESIGNS), *(d[3] for d in thesis.STATED_DESIGNS),
            2.0, 0.01, 100.0}
 #: Percentages a question states: Exercise 6.3's "within 10 %", Exercise 7.6's precision.
 PERCENT_CHOICES = {CH06: {10.0}, CH07: {0.5}}
@@ -139,25 +140,25 @@ def test_the_scanner_sees_a_typed_result():
 
 def _ch06_moved() -> list[tuple[str, str]]:
     """(as the prose typed it, as a cell now prints it) for chapter 6, computed here."""
-    sys_pd = spr.thesis_pd_system()
+    sys_pd = thesis.thesis_pd_system()
     pd_rows = {r.mode: r for r in spr.mode_summary(sys_pd).poles}
     a0 = spr.alpha0_inferred()
-    a3 = spr.infer_alpha0(mode=3)
-    band = {m: spr.alpha0_rounding_range(mode=m, quantity=q)
+    a3 = thesis.infer_alpha0(mode=3)
+    band = {m: thesis.alpha0_rounding_range(mode=m, quantity=q)
             for m, q in ((2, "damping_ratio"), (3, "damping_ratio"), (0, "time_constant_s"))}
     half = {m: 100 * (hi - lo) / (hi + lo) for m, (lo, hi) in band.items()}
-    cl = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design("coupled")))
+    cl = spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design("coupled")))
     t42 = published.load("hughes1992_table4_2")
 
     def off(m, q, col):
         return 100 * abs(getattr(cl, q)[m] / t42.value("mode", m, col) - 1)
 
     pdm = spr.mode_summary(sys_pd)
-    gains = {i: [100 * (spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design(
+    gains = {i: [100 * (spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design(
         "decoupled", scaling=sc))).damping_ratio[i] / pdm.damping_ratio[i] - 1)
         for sc in spr.SCALINGS] for i in (2, 3)}
     limit = spr.overdamping_factor(sys_pd, spr.table4_3_weights("decoupled"), 1, "decoupled")
-    spill = spr.spr_pr_test(spr.thesis_spr_design("coupled"), "full")
+    spill = spr.spr_pr_test(thesis.thesis_spr_design("coupled"), "full")
     return [
         ('"0b" at 0.035 s', f"{pd_rows['0b'].time_constant_s:.4f}"),
         ("to ±0.8 %", f"±{half[2]:4.1f} %"),
@@ -222,24 +223,24 @@ def _all_numbers(text: str) -> np.ndarray:
 
 def _answers():
     """(notebook, check, answer, rtol, atol) for the numeric exercises, computed here."""
-    s2 = ob.design_setup(P, 2)
-    r = ob.synthesized_output_tf(s2["full"], 3, ob.thesis_observer(P, "place", 1.5), s2["K"],
-                                 s2["C_spr"], 2 * np.pi * ob.FREQ_HZ)
+    s2 = thesis.design_setup(P, 2)
+    r = ob.synthesized_output_tf(s2["full"], 3, thesis.thesis_observer(P, "place", 1.5), s2["K"],
+                                 s2["C_spr"], 2 * np.pi * thesis.FREQ_HZ)
     distortion = observer_view_data(P, "place", 2.0, k2=2).distortion
     first_unstable = next(float(s) for s in speed_grid()
                           if not observer_view_data(P, "reduced", float(s), k2=2).stable)
     return [
-        (CH06, "ch06.check_alpha0(", spr.infer_alpha0(mode=0, quantity="time_constant_s"),
+        (CH06, "ch06.check_alpha0(", thesis.infer_alpha0(mode=0, quantity="time_constant_s"),
          2e-3, 0.0),
         (CH06, "ch06.check_spillover_phase(",
-         spr.spr_pr_test(spr.thesis_spr_design("decoupled"), "full").phase_min_deg, 0.0, 0.5),
+         spr.spr_pr_test(thesis.thesis_spr_design("decoupled"), "full").phase_min_deg, 0.0, 0.5),
         (CH07, "ch07.check_place_distortion(", distortion, 1e-3, 0.0),
         (CH07, "ch07.check_place_distortion(", 100 * distortion, 1e-3, 0.0),   # as a percentage
         (CH07, "ch07.check_spillover_speed(", first_unstable, 1e-3, 0.0),
-        (CH07, "ch07.check_fom_frequency(", float(ob.FREQ_HZ[np.argmin(r.actual.real)]),
+        (CH07, "ch07.check_fom_frequency(", float(thesis.FREQ_HZ[np.argmin(r.actual.real)]),
          1e-3, 0.0),
         (CH07, "ch07.check_zeta4_with_observer(",
-         ob.evaluate_design(P, "reduced", 0.5).spr_mode("damping", 4), 5e-3, 0.0),
+         thesis.evaluate_design(P, "reduced", 0.5).spr_mode("damping", 4), 5e-3, 0.0),
     ]
 
 
@@ -267,8 +268,8 @@ def test_the_answer_scan_sees_what_chapter_6_prints():
     phase, the answers of Exercises 6.1 and 6.4 before they were changed; the scan finds both."""
     nb = _load(CH06)
     for check, old_answer, rtol, atol in (
-            ("ch06.check_alpha0(", spr.infer_alpha0(), 2e-3, 0.0),
+            ("ch06.check_alpha0(", thesis.infer_alpha0(), 2e-3, 0.0),
             ("ch06.check_spillover_phase(",
-             spr.spr_pr_test(spr.thesis_spr_design("coupled"), "full").phase_min_deg, 0.0, 0.5)):
+             spr.spr_pr_test(thesis.thesis_spr_design("coupled"), "full").phase_min_deg, 0.0, 0.5)):
         numbers = _all_numbers(_text_above(nb, check))
         assert np.any(np.abs(numbers - old_answer) <= atol + rtol * abs(old_answer)), check

@@ -5,6 +5,7 @@ import pytest
 from scipy.linalg import expm
 
 import beamlab
+from beamlab import thesis
 from beamlab.observers import pole_pairs
 from beamlab import observers as ob
 from beamlab import plant, split_modes
@@ -213,9 +214,9 @@ def test_explorer_placement_agrees_with_the_accurate_one():
     the distortion to 1e-4 wherever it is below 100 % (to 5 % where it is 400-1000 %, at
     0.38-0.48x), so the slider's setting changes no verdict of chapter 7 or the ledger."""
     p = beamlab.testbed("hughes1992")
-    for x in ob.SCAN_SPEEDS:
-        fast = ob.evaluate_design(p, "place", x, place_maxiter=3)
-        accurate = ob.evaluate_design(p, "place", x)
+    for x in thesis.SCAN_SPEEDS:
+        fast = thesis.evaluate_design(p, "place", x, place_maxiter=3)
+        accurate = thesis.evaluate_design(p, "place", x)
         assert fast.stable == accurate.stable and fast.spr_loop_stable == accurate.spr_loop_stable
         rel = 1e-4 if accurate.distortion < 1.0 else 5e-2
         assert fast.distortion == pytest.approx(accurate.distortion, rel=rel)
@@ -226,7 +227,7 @@ def test_explorer_placement_agrees_with_the_accurate_one():
 
 
 def _design(kind, x, dist, fom=-0.1, stable=True):
-    return ob.ObserverDesign(kind, x, stable, dist, fom, 0, 0, True, ((4, 35.4),),
+    return thesis.ObserverDesign(kind, x, stable, dist, fom, 0, 0, True, ((4, 35.4),),
                              ((4, 0.003),))
 
 
@@ -237,7 +238,7 @@ def test_rank_range_and_order_fraction_arithmetic():
     designs = (_design("reduced", 0.3, 1.0), _design("reduced", 0.5, 5.0),
                _design("place", 1.0, 2.0), _design("place", 2.0, 3.0),
                _design("lqe", 1.0, 4.0), _design("lqe", 2.0, 0.5, stable=False))
-    scan = ob.ObserverScan(designs, (), 2, (0.3, 0.5, 1.0, 2.0), (1.0, 2.0))
+    scan = thesis.ObserverScan(designs, (), 2, (0.3, 0.5, 1.0, 2.0), (1.0, 2.0))
     assert scan.rank_range("reduced") == (1, 3)
     assert scan.rank_range("place") == (1, 2)
     assert scan.rank_range("lqe") == (2, 3)
@@ -264,14 +265,14 @@ def test_stable_loops_can_have_right_half_plane_zeros(kind, speed, spr):
     order observer gives the coupled row two, a fast pole placement the decoupled row two,
     in stable loops; the stated reduced-order 0.5x gives the decoupled row none."""
     p = beamlab.testbed("hughes1992")
-    s = ob.design_setup(p, 2, spr)
-    o = ob.thesis_observer(p, kind, speed)
+    s = thesis.design_setup(p, 2, spr)
+    o = thesis.thesis_observer(p, kind, speed)
     loop = ob.observer_closed_loop(s["full"], 3, o, s["K"], s["C_spr"])
     assert np.all(np.linalg.eigvals(np.asarray(loop.A)).real < 0)
     n = ob.rhp_zero_count(loop)
     assert n == _rhp_zeros_from_the_numerator(loop)
     assert n == (0 if (kind, speed) == ("reduced", 0.5) else 2)
-    assert ob.evaluate_design(p, kind, speed).rhp_zeros(spr) == n
+    assert thesis.evaluate_design(p, kind, speed).rhp_zeros(spr) == n
 
 
 def test_sec5_2_rows_are_undetermined_over_the_scan():
@@ -279,7 +280,7 @@ def test_sec5_2_rows_are_undetermined_over_the_scan():
     decoupled row's printed zero lies outside every stable reduced-order design's count."""
     from beamlab.ledger import observers as observer_rows
     p = beamlab.testbed("hughes1992")
-    scan = ob.ledger_scan(p)
+    scan = thesis.ledger_scan(p)
     rows = {r.id: r for r in observer_rows.rows()}
     ranks = observer_rows.stated_ranks()
     for kind in ob.OBSERVER_KINDS:
@@ -306,10 +307,10 @@ def test_sec5_2_rows_are_undetermined_over_the_scan():
 def test_scan_refuses_a_bad_grid():
     p = beamlab.testbed("hughes1992")
     with pytest.raises(ValueError, match="speeds"):
-        ob.observer_scan(p, speeds=[])
+        thesis.observer_scan(p, speeds=[])
     with pytest.raises(ValueError, match="noise_ratios"):
-        ob.observer_scan(p, noise_ratios=[1.0, -1.0])
+        thesis.observer_scan(p, noise_ratios=[1.0, -1.0])
     with pytest.raises(ValueError, match="speed"):
-        ob.thesis_observer(p, "place", 0.0)
+        thesis.thesis_observer(p, "place", 0.0)
     with pytest.raises(ValueError, match="kind"):
-        ob.thesis_observer(p, "kalman")
+        thesis.thesis_observer(p, "kalman")

@@ -12,6 +12,7 @@ from matplotlib.container import BarContainer
 from matplotlib.lines import Line2D
 
 import beamlab
+from beamlab import thesis
 from beamlab import passivity, published, spr
 from beamlab.figures import new_figure
 from beamlab.plotting import spr_weighting
@@ -29,13 +30,13 @@ def p():
 
 @pytest.fixture(scope="module")
 def coupled():
-    return spr.thesis_spr_design("coupled")
+    return thesis.thesis_spr_design("coupled")
 
 
 # ---- chapter 6 -------------------------------------------------------------------------------
 
 def test_table4_2_damping_plot_draws_the_bars_and_the_printed_values(p, coupled):
-    sys_pd = spr.thesis_pd_system(p)
+    sys_pd = thesis.thesis_pd_system(p)
     modes = np.arange(1, 6)
     damping = {label: [s.damping_ratio[i] for i in modes] for s, label in (
         (spr.mode_summary(beamlab.plant(p, 5, units="ad", normalisation="hub_angle"), 5), "open"),

@@ -9,7 +9,7 @@ from beamlab.ledger import spr as spr_rows
 from beamlab.pd import pd_closed_loop, table4_1_gains
 
 P = beamlab.testbed("hughes1992")
-SYS_PD = spr.thesis_pd_system(P)
+SYS_PD = thesis.thesis_pd_system(P)
 N_D = 2 * (thesis.DESIGN_FLEX + 1)
 
 
@@ -44,7 +44,7 @@ def test_extra_modes_get_the_smallest_printed_weight():
 
 def test_alpha0_is_the_recorded_inference():
     """infer_alpha0 recomputes the value in data/hughes1992.toml (to its 4 digits)."""
-    assert spr.infer_alpha0(P) == pytest.approx(spr.alpha0_inferred(P), rel=2e-4)
+    assert thesis.infer_alpha0(P) == pytest.approx(spr.alpha0_inferred(P), rel=2e-4)
     assert P.other["spr_alpha0"].source == "inferred"
     assert "0.133" in P.other["spr_alpha0"].inferred
 
@@ -81,7 +81,7 @@ def test_table4_3_bad_design_name():
 
 def test_coupled_row_solves_the_lyapunov_equation():
     """A_pdᵀP + PA_pd = −L, P = Pᵀ > 0, C_spr = BᵀP on the design model; zero beyond it."""
-    d = spr.thesis_spr_design("coupled")
+    d = thesis.thesis_spr_design("coupled")
     A, B = SYS_PD.A[:N_D, :N_D], SYS_PD.B[:N_D]
     res = A.T @ d.P + d.P @ A + d.L
     # Rounding scale of the products: ‖A‖‖P‖ (A's entries reach 1.3e4 (rad/s)²).
@@ -94,7 +94,7 @@ def test_coupled_row_solves_the_lyapunov_equation():
 
 def test_decoupled_row_solves_the_equivalent_lyapunov_equation():
     """P = M⁻ᵀP̂M⁻¹ solves A_pdᵀP + PA_pd = −M⁻ᵀL̂M⁻¹ and C_sprd = BᵀP (eq. 4.43)."""
-    d = spr.thesis_spr_design("decoupled")
+    d = thesis.thesis_spr_design("decoupled")
     A, B = SYS_PD.A[:N_D, :N_D], SYS_PD.B[:N_D]
     res = A.T @ d.P + d.P @ A + d.L
     assert np.linalg.norm(res) < 1e-10 * np.linalg.norm(A) * np.linalg.norm(d.P)
@@ -160,7 +160,7 @@ def test_synthesized_output_is_pr_for_any_positive_weights(design):
     """r → C_spr x is PR on the design model for random positive weights (seeded), and the
     closed loop of the design model is stable (passivity theorem)."""
     rng = np.random.default_rng(6)
-    omega = passivity.frequency_grid(spr.spr_output(spr.thesis_spr_design(design), "design"))
+    omega = passivity.frequency_grid(spr.spr_output(thesis.thesis_spr_design(design), "design"))
     for _ in range(6):
         for n_modes in (4, 6):
             d = spr.spr_design(SYS_PD, _random_weights(rng, n_modes), design)
@@ -174,7 +174,7 @@ def test_synthesized_output_is_pr_for_any_positive_weights(design):
 
 def test_thesis_output_on_the_full_plant_is_not_pr():
     """Modes 4–5, left out of the design model, push the phase beyond −90° near 35 Hz."""
-    res = spr.spr_pr_test(spr.thesis_spr_design("coupled"), "full")
+    res = spr.spr_pr_test(thesis.thesis_spr_design("coupled"), "full")
     assert not res.ok and res.phase_min_deg < -90
     assert 30 < res.omega_at_min_rad_s / (2 * np.pi) < 40
     full = spr.spr_design(SYS_PD, spr.table4_3_weights("coupled", n_flex=5))
@@ -184,9 +184,9 @@ def test_thesis_output_on_the_full_plant_is_not_pr():
 @pytest.mark.parametrize("design", spr.DESIGNS)
 def test_output_zeros_are_minimum_phase_on_the_design_model(design):
     """An SPR output is minimum phase: all zeros of r → C_spr x in the open left half plane."""
-    z = spr.spr_output_zeros(spr.thesis_spr_design(design), "design")
+    z = spr.spr_output_zeros(thesis.thesis_spr_design(design), "design")
     assert z.size == N_D - 1 and z[0].real == max(z.real) and np.all(z.real < 0)
-    zf = spr.spr_output_zeros(spr.thesis_spr_design(design), "full")
+    zf = spr.spr_output_zeros(thesis.thesis_spr_design(design), "full")
     assert zf.size == SYS_PD.nstates - 1
 
 
@@ -194,7 +194,7 @@ def test_output_zeros_are_minimum_phase_on_the_design_model(design):
 
 def test_closed_loop_is_the_combined_law():
     """A_cl = A − B(p·B_shiftᵀ + d·Bᵀ + C_spr) from the open-loop plant."""
-    d = spr.thesis_spr_design("coupled")
+    d = thesis.thesis_spr_design("coupled")
     g = beamlab.plant(P, 5, units="ad", normalisation="hub_angle")
     K = spr.feedback_gains(g, *table4_1_gains(), d)
     cl = spr.spr_closed_loop(d)
@@ -207,7 +207,7 @@ def test_closed_loop_is_the_combined_law():
 
 def test_thesis_coupled_design_reproduces_table4_2():
     """The ledger's match rows hold (frequencies ±0.5 %, damping ±5 %, τ_0 ±0.02 s)."""
-    s = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design("coupled")))
+    s = spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design("coupled")))
     t = published.load("hughes1992_table4_2")
     for i in (1, 2, 3):
         assert s.freq_hz[i] == pytest.approx(t.value("mode", i, "f_spr_hz"), rel=0.005)
@@ -240,8 +240,8 @@ def test_ledger_rows_have_their_declared_verdicts():
 def stated_reduced_loop():
     """PD + SPR closed on the stated reduced-order observer's estimate (0.5x), built here
     from the pieces: plant with modes 0-5, observer, u = r − (K_pd + C_spr) x̂."""
-    s = ob.design_setup(P, 2)
-    o = ob.thesis_observer(P, "reduced", 0.5)
+    s = thesis.design_setup(P, 2)
+    o = thesis.thesis_observer(P, "reduced", 0.5)
     return ob.observer_closed_loop(s["full"], 3, o, s["K"] + s["C_spr"], s["C_spr"])
 
 
@@ -251,7 +251,7 @@ def test_the_stated_reduced_order_observer_raises_zeta4_and_zeta5(stated_reduced
     ideal-state loop's values (and the loop is stable)."""
     A = np.asarray(stated_reduced_loop.A)
     assert np.all(np.linalg.eigvals(A).real < 0)
-    ideal = spr.mode_summary(spr.spr_closed_loop(spr.thesis_spr_design("coupled")))
+    ideal = spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design("coupled")))
     poles = ob.unmodelled_mode_poles(A, (4, 5))
     t = published.load("hughes1992_table4_2")
     for m in (4, 5):
@@ -259,7 +259,7 @@ def test_the_stated_reduced_order_observer_raises_zeta4_and_zeta5(stated_reduced
         assert zeta > 1.3 * ideal.damping_ratio[m] > t.value("mode", m, "zeta_spr")
         # the pole found is mode m's: within 1 % of its frequency
         assert abs(poles[m]) / (2 * np.pi) == pytest.approx(ideal.freq_hz[m], rel=0.01)
-    d = ob.evaluate_design(P, "reduced", 0.5)
+    d = thesis.evaluate_design(P, "reduced", 0.5)
     assert d.spr_mode("damping", 4) == pytest.approx(-poles[4].real / abs(poles[4]), rel=1e-9)
 
 
@@ -267,7 +267,7 @@ def test_an_lqe_that_ignores_the_sensors_leaves_modes_4_5_undamped_by_the_loop()
     """At a large sensor-noise ratio L -> 0: the law acts on a simulation of modes 0-3, so
     modes 4-5 get no feedback and keep about their open-loop damping (Table 3.1) -- which is
     how an observer can lower them below the ideal-state loop's values."""
-    d = ob.evaluate_design(P, "lqe", 1e4)
+    d = thesis.evaluate_design(P, "lqe", 1e4)
     measured = P.measured_damping_ratio
     for m in (4, 5):
         assert d.spr_mode("damping", m) == pytest.approx(measured[m - 1], rel=0.03)
@@ -320,14 +320,14 @@ def test_design_model_larger_than_the_plant_is_refused():
     with pytest.raises(ValueError, match="scaling"):
         spr.modal_form(small.A, "unit")
     with pytest.raises(ValueError, match="model"):
-        spr.spr_output(spr.thesis_spr_design(), "half")
+        spr.spr_output(thesis.thesis_spr_design(), "half")
 
 
 # --- the inference and its alternatives (chapter 6, §6.3 and Exercise 6.1) ------------------
 
 def test_alpha0_from_the_time_constant_matches_tau0_and_differs_from_the_recorded_one():
-    a_tau = spr.infer_alpha0(mode=0, quantity="time_constant_s")
-    d = spr.coupled_spr(spr.thesis_pd_system(), spr.table4_3_weights("coupled", alpha0=a_tau))
+    a_tau = thesis.infer_alpha0(mode=0, quantity="time_constant_s")
+    d = spr.coupled_spr(thesis.thesis_pd_system(), spr.table4_3_weights("coupled", alpha0=a_tau))
     tau0 = spr.mode_summary(spr.spr_closed_loop(d)).time_constant_s[0]
     assert tau0 == pytest.approx(published.load("hughes1992_table4_2").value(
         "mode", 0, "tau_spr_s"), rel=1e-8)
@@ -337,27 +337,27 @@ def test_alpha0_from_the_time_constant_matches_tau0_and_differs_from_the_recorde
 def test_alpha0_rounding_ranges_bracket_their_inference_and_order_by_information():
     width = {}
     for mode, q in ((2, "damping_ratio"), (3, "damping_ratio"), (0, "time_constant_s")):
-        lo, hi = spr.alpha0_rounding_range(mode=mode, quantity=q)
-        assert lo < spr.infer_alpha0(mode=mode, quantity=q) < hi
+        lo, hi = thesis.alpha0_rounding_range(mode=mode, quantity=q)
+        assert lo < thesis.infer_alpha0(mode=mode, quantity=q) < hi
         width[mode] = hi / lo - 1
-    assert spr.alpha0_rounding_range() == pytest.approx(
-        (spr.infer_alpha0(target=0.1325), spr.infer_alpha0(target=0.1335)), rel=1e-9)
+    assert thesis.alpha0_rounding_range() == pytest.approx(
+        (thesis.infer_alpha0(target=0.1325), thesis.infer_alpha0(target=0.1335)), rel=1e-9)
     assert width[2] < width[3] < width[0]             # zeta_2 fixes alpha_0 most tightly
 
 
 def test_alpha0_inference_refuses_bad_requests():
     with pytest.raises(ValueError, match="quantity"):
-        spr.infer_alpha0(quantity="frequency")
+        thesis.infer_alpha0(quantity="frequency")
     with pytest.raises(ValueError, match="mode = 0"):
-        spr.infer_alpha0(mode=0)
+        thesis.infer_alpha0(mode=0)
     with pytest.raises(ValueError, match="target = 0.9"):
-        spr.infer_alpha0(target=0.9)
+        thesis.infer_alpha0(target=0.9)
     with pytest.raises(ValueError, match="quantity"):
-        spr.alpha0_rounding_range(quantity="zeta")
+        thesis.alpha0_rounding_range(quantity="zeta")
 
 
 def test_overdamping_factor_is_where_mode_1_leaves_the_summary():
-    sys_pd = spr.thesis_pd_system()
+    sys_pd = thesis.thesis_pd_system()
     w = spr.table4_3_weights("decoupled")
     f = spr.overdamping_factor(sys_pd, w, 1, "decoupled")
     assert 1 < f < 10

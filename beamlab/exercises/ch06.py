@@ -38,7 +38,7 @@ def check_coupled_row(c_row) -> CheckResult:
     d = thesis.thesis_spr_design("coupled")
     n = d.n_design_states
     expected = d.C[:n]
-    hint = ("sys_pd = spr.thesis_pd_system(); A = sys_pd.A[:8, :8], B = sys_pd.B[:8]; "
+    hint = ("sys_pd = thesis.thesis_pd_system(); A = sys_pd.A[:8, :8], B = sys_pd.B[:8]; "
             "L = spr.table4_3_weights('coupled').L; scipy's solve_continuous_lyapunov(a, q) "
             "solves a X + X aᵀ = q, so pass a = Aᵀ and q = −L; then C = Bᵀ P.")
     if not_done(c_row):
@@ -129,7 +129,7 @@ def check_spillover_phase(phase_deg) -> CheckResult:
     own = spr.spr_pr_test(thesis.thesis_spr_design("decoupled", scaling="own_mode"),
                           "full").phase_min_deg
     return check_number("Exercise 6.4", phase_deg, expected, unit="deg", atol=0.5,
-                        hint="spr.spr_pr_test(spr.thesis_spr_design('decoupled'), 'full') "
+                        hint="spr.spr_pr_test(thesis.thesis_spr_design('decoupled'), 'full') "
                              "evaluates the output on the whole Σ_pd (its phase_min_deg), or "
                              "use control.frequency_response of spr.spr_output(d, 'full') on "
                              "a fine grid around 35 Hz.",

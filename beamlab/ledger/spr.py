@@ -141,7 +141,7 @@ def rows() -> list[Row]:
         "PD + SPR damping ratio of mode 2 (coupled design, eq. 4.30)", "1",
         t.value("mode", 2, "zeta_spr"), s.damping_ratio[2], 0.05, "rel",
         note="INFERRED, not a reproduction: this number fixed the weight scale alpha_0 "
-             "(data/hughes1992.toml [other] spr_alpha0, beamlab.spr.infer_alpha0), so it "
+             "(data/hughes1992.toml [other] spr_alpha0, beamlab.thesis.infer_alpha0), so it "
              "matches by construction and cannot fail",
         kind="fitted", fitted_to="hughes1992.spr_alpha0")]
 
