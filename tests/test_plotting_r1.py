@@ -119,3 +119,86 @@ def test_pd_family_trends_plot(ch05):
     _png(out["figure"])
     with pytest.raises(ValueError, match="axes"):
         hub_pd.pd_family_trends_plot(trends, axes=out["figure"].axes[:2])
+
+
+# --- chapter 3 -------------------------------------------------------------------------------
+
+from beamlab import passivity as pv, sensors  # noqa: E402
+from beamlab.plotting import positive_real  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def plant5(params):
+    return beamlab.plant(params, 5, units="ad", gauge_positions=[params.gauge_positions[0], 0.1])
+
+
+def test_strain_law_error_plot(params):
+    slope = np.linspace(1e-3, 0.4, 50)
+    exact = sensors.nonlinear_strain(1.0, slope, params.gauge_half_depth)
+    lin = sensors.linear_strain_relative_error(slope)
+    series = {k: np.abs(sensors.nonlinear_strain_series(1.0, slope, params.gauge_half_depth, k)
+                        / exact - 1) for k in (2, 4)}
+    out = positive_real.strain_law_error_plot(slope, lin, series)
+    np.testing.assert_array_equal(out["linear"].get_ydata(), 100 * lin)
+    assert len(out["series"]) == 2
+    np.testing.assert_array_equal(out["series"][1].get_ydata(), 100 * series[4])
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="linear_error"):
+        positive_real.strain_law_error_plot(slope, lin[:-1], series)
+
+
+def test_pr_bode_plot(plant5):
+    omega = pv.frequency_grid(plant5, f_min_hz=0.1, f_max_hz=100.0)
+    tests = [(label, pv.pr_frequency_test(plant5, omega, output=out))
+             for out, label in (("hub_rate", "hub rate"), ("gauge1_rate", "gauge at 100 mm"))]
+    out = positive_real.pr_bode_plot(tests)
+    assert len(out["magnitude"]) == len(out["phase"]) == 2
+    np.testing.assert_array_equal(out["magnitude"][0].get_ydata(), np.abs(tests[0][1].response))
+    np.testing.assert_allclose(out["phase"][1].get_xdata(), omega / (2 * np.pi))
+    assert [ln.get_color() for ln in out["magnitude"]] == [figures.MODE_COLOURS[3],
+                                                          positive_real.NOT_PR_COLOUR]
+    assert "not positive real" in out["figure"].axes[3].get_title()
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="PRFrequencyResult"):
+        positive_real.pr_bode_plot([("x", np.ones(3))])
+
+
+def test_pr_nyquist_plot(plant5):
+    omega = pv.frequency_grid(plant5, f_min_hz=0.1, f_max_hz=100.0)
+    T = pv.pr_frequency_test(plant5, omega, output="gauge0_rate").response
+    panel = positive_real.NyquistPanel("gauge #0", T, np.array([1.0, -0.5, 0.2, 0.1, 0.05]))
+    out = positive_real.pr_nyquist_plot([panel, panel])
+    assert len(out["curves"]) == 2 and [len(d) for d in out["dots"]] == [5, 5]
+    np.testing.assert_array_equal(out["curves"][0].get_xdata(), T.real)
+    assert out["dots"][0][1].get_xdata()[0] == -0.5
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="panels"):
+        positive_real.pr_nyquist_plot([])
+
+
+def test_curvature_sign_plot(params):
+    m = beamlab.modes(params, 6)
+    xs = np.linspace(0.0, 0.35, 101)
+    curv = m.shape(xs, 2)[1:6]
+    ratio = curv / curv[:, :1]
+    out = positive_real.curvature_sign_plot(xs, ratio, limit_x_m=0.05,
+                                            gauge_x_m=params.gauge_positions[0])
+    assert len(out["lines"]) == 5
+    np.testing.assert_allclose(out["lines"][2].get_xdata(), 1e3 * xs)
+    np.testing.assert_array_equal(out["lines"][2].get_ydata(), ratio[2])
+    assert out["limit"].get_xdata()[0] == pytest.approx(50.0)
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="curvature_ratio"):
+        positive_real.curvature_sign_plot(xs[:-1], ratio, limit_x_m=0.05, gauge_x_m=0.0065)
+
+
+def test_feedback_abscissa_plot(params):
+    loop = pv.drop_hub_angle_state(beamlab.plant(params, 5, units="ad", outputs=["hub_rate"]))
+    gains = np.logspace(-3, 2, 21)
+    a = pv.feedback_abscissa(loop, gains, output="hub_rate")
+    out = positive_real.feedback_abscissa_plot(gains, [("hub rate (PR)", "C0", a)])
+    np.testing.assert_array_equal(out["lines"][0].get_ydata(), a)
+    assert out["figure"].axes[0].get_yscale() == "symlog"
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="gains"):
+        positive_real.feedback_abscissa_plot(gains[:-1], [("x", "C0", a)])
