@@ -202,3 +202,78 @@ def test_feedback_abscissa_plot(params):
     _png(out["figure"])
     with pytest.raises(ValueError, match="gains"):
         positive_real.feedback_abscissa_plot(gains[:-1], [("x", "C0", a)])
+
+
+# --- chapter 4 -------------------------------------------------------------------------------
+
+from beamlab import identification as ident, labdata  # noqa: E402
+from beamlab.plotting import identification as id_plots  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def lab():
+    return labdata.load_lab()
+
+
+def test_excitation_plot(lab):
+    fs = lab.prbn.sample_rate_hz
+    n = 1024
+    u = lab.prbn.signal("command")[:n]
+    f = np.fft.rfftfreq(n, 1 / fs)
+    power = (np.abs(np.fft.rfft(u)) ** 2 / n**2 * 2)[1:]
+    panel = id_plots.ExcitationPanel("PRBN", np.arange(100) / fs, u[:100], np.abs(u).max(),
+                                     ident.crest_factor(u), f[1:], power)
+    out = id_plots.excitation_plot([panel, panel], band_hz=(0.5, 40.0))
+    assert len(out["signals"]) == len(out["spectra"]) == 2
+    np.testing.assert_array_equal(out["signals"][0].get_ydata(), u[:100])
+    np.testing.assert_array_equal(out["spectra"][1].get_ydata(), power)
+    assert "crest factor" in out["figure"].axes[0].get_title()
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="panels"):
+        id_plots.excitation_plot([], band_hz=(0.5, 40.0))
+
+
+def test_frf_estimates_plot(lab, params):
+    fs = lab.prbn.sample_rate_hz
+    truth = labdata.true_plant(params)
+    ests = {r.name: ident.lab_frf(r) for r in (lab.prbn, lab.multisine_random,
+                                                lab.multisine_crest)}
+    ref = ests["multisine_random"]
+    true_mag = np.abs(ident.model_frf(truth, ref.freq_hz, "gauge0", dt_s=1 / fs))
+    f0 = params.measured_freq_hz[0]
+    fz = np.linspace(f0 - 0.6, f0 + 0.6, 50)
+    zoom = id_plots.FRFZoom(1, f0, 0.6, fz,
+                            np.abs(ident.model_frf(truth, fz, "gauge0", dt_s=1 / fs)))
+    out = id_plots.frf_estimates_plot(ests, true_magnitude=true_mag, zooms=[zoom],
+                                      duration_s=10.0)
+    np.testing.assert_array_equal(out["bode"]["prbn"].get_ydata(), ests["prbn"].magnitude)
+    np.testing.assert_array_equal(out["true"].get_ydata(), true_mag)
+    assert set(out["zooms"][0]) == {"prbn", "multisine_random", "multisine_crest", "true"}
+    x = out["zooms"][0]["prbn"].get_xdata()
+    assert x.size > 0 and np.all(np.abs(x - f0) <= 0.6)
+    assert len(out["figure"].axes) == 2
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="true_magnitude"):
+        id_plots.frf_estimates_plot(ests, true_magnitude=true_mag[:-1], zooms=[],
+                                    duration_s=10.0)
+
+
+def test_decay_plots(lab):
+    d1 = lab.dwell[0]
+    t_off = float(d1.meta["t_off_s"])
+    f_dwell = float(d1.meta["dwell_freq_hz"])
+    plain, coul = ident.decay_fits(d1.t_s, d1.signal("gauge0"), t_off, f_dwell, bandpass=True)
+    out = id_plots.decay_fit_plot(plain, coul, plain, zeta_lab=0.0229)
+    np.testing.assert_array_equal(out["signal"].get_ydata(), plain.signal)
+    np.testing.assert_allclose(out["envelope"].get_xdata(), plain.t_s - t_off)
+    tf = np.linspace(*coul.fit_window_s, 200)
+    np.testing.assert_array_equal(out["coulomb_fit"].get_ydata(), coul.fitted_envelope(tf))
+    assert f"{plain.damping_ratio:.4f}" in out["fit"].get_label()
+    _png(out["figure"])
+    out = id_plots.band_pass_decay_plot([("a", plain), ("b", coul)], title="two fits")
+    assert len(out["envelopes"]) == len(out["fits"]) == 2
+    np.testing.assert_array_equal(out["envelopes"][1].get_ydata(), coul.envelope)
+    assert out["figure"].get_suptitle() == "two fits"
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="DecayFit"):
+        id_plots.band_pass_decay_plot([("a", 1.0)], title="x")
