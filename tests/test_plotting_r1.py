@@ -277,3 +277,56 @@ def test_decay_plots(lab):
     _png(out["figure"])
     with pytest.raises(ValueError, match="DecayFit"):
         id_plots.band_pass_decay_plot([("a", 1.0)], title="x")
+
+
+# --- chapter 2 -------------------------------------------------------------------------------
+
+from beamlab.beam import characteristic  # noqa: E402
+from beamlab.plotting import mode_shapes  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def modes9(params):
+    return beamlab.modes(params, 9)
+
+
+def test_characteristic_plot(params, modes9):
+    kl = np.linspace(1e-3, 12.0, 200)
+    mu = params.hub_inertia / (params.mass_per_length * params.length**3)
+    roots = modes9.kl[1:][modes9.kl[1:] <= 12.0]
+    curves = mode_shapes.CharacteristicCurves(kl, characteristic(kl, mu), characteristic(kl, 0.0),
+                                              characteristic(kl, np.inf), roots,
+                                              params.hub_inertia)
+    out = mode_shapes.characteristic_plot(curves)
+    np.testing.assert_array_equal(out["testbed"].get_ydata(), curves.testbed)
+    np.testing.assert_array_equal(out["clamped"].get_ydata(), curves.clamped)
+    np.testing.assert_array_equal(out["roots"].get_xdata(), roots)
+    np.testing.assert_allclose(characteristic(roots, mu), 0.0, atol=1e-8)   # they are roots
+    assert len(out["legend"].get_texts()) == 4
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="curves.pinned"):
+        mode_shapes.characteristic_plot(mode_shapes.CharacteristicCurves(
+            kl, curves.testbed, curves.pinned[:-1], curves.clamped, roots, 0.0))
+
+
+def test_mode_shape_grid_plot(modes9):
+    out = mode_shapes.mode_shape_grid_plot(modes9)
+    assert len(out["lines"]) == 4 and len(out["figure"].axes) == 4
+    x = out["lines"][2].get_xdata()
+    np.testing.assert_allclose(out["lines"][2].get_ydata(), modes9.shape(x)[2])
+    assert "Fig. 3.3" in out["figure"].get_suptitle()
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="shown mode 12"):
+        mode_shapes.mode_shape_grid_plot(modes9, shown=(0, 12))
+
+
+def test_modal_curvature_plot(params, modes9):
+    x0 = params.gauge_positions[0]
+    out = mode_shapes.modal_curvature_plot(modes9, gauge_x_m=x0)
+    assert len(out["lines"]) == 4
+    x = out["lines"][0].get_xdata()
+    np.testing.assert_allclose(out["lines"][0].get_ydata(), modes9.shape(x, 2)[1])
+    assert out["gauge"].get_xdata()[0] == x0
+    _png(out["figure"])
+    with pytest.raises(ValueError, match="gauge_x_m"):
+        mode_shapes.modal_curvature_plot(modes9, gauge_x_m=-1.0)

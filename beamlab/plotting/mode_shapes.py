@@ -1,0 +1,177 @@
+"""Chapter 2's figures: the characteristic equation (eq. 3.7), the normal modes (thesis Fig. 3.3)
+and their curvatures (what a strain gauge reads, eqs 3.56-3.60).
+
+Every function draws what the chapter computed (:class:`CharacteristicCurves`, a
+:class:`beamlab.beam.Modes`) and returns its artists; none solves for a mode.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import figures
+from ..beam import Modes
+
+__all__ = ["CharacteristicCurves", "characteristic_plot", "mode_shape_grid_plot",
+           "modal_curvature_plot"]
+
+
+@dataclass(frozen=True)
+class CharacteristicCurves:
+    """Eq. 3.7 (bounded form, :func:`beamlab.beam.characteristic`) on a grid of kL.
+
+    Attributes
+    ----------
+    kl : ndarray
+        Dimensionless wavenumbers kL.
+    testbed, pinned, clamped : ndarray
+        Eq. 3.7 at ``kl`` for the testbed's hub, I_h = 0 and I_h → ∞.
+    roots_kl : ndarray
+        The testbed's roots k_iL within the grid.
+    hub_inertia_kg_m2 : float
+        The testbed's hub inertia I_h [kg m²] (in the legend).
+    """
+
+    kl: np.ndarray
+    testbed: np.ndarray
+    pinned: np.ndarray
+    clamped: np.ndarray
+    roots_kl: np.ndarray
+    hub_inertia_kg_m2: float
+
+
+def characteristic_plot(curves: CharacteristicCurves, ax=None, *,
+                        title: str = "Characteristic equation 3.7 and its roots",
+                        figure_legend: bool = True) -> dict:
+    """Eq. 3.7 against kL for the testbed's hub and the two limits, with the roots.
+
+    Parameters
+    ----------
+    curves : CharacteristicCurves
+        What the chapter evaluated.
+    ax : Axes, optional
+        A new figure (7.0 × 3.2 in) when None.
+    title : str
+        The axes' title.
+    figure_legend : bool
+        One legend below the axes for the whole figure (else a legend in the axes).
+
+    Returns
+    -------
+    dict
+        ``{"figure", "testbed", "pinned", "clamped", "roots"}`` (Line2D each) and ``"legend"``.
+
+    Raises
+    ------
+    ValueError
+        If a curve does not have the shape of ``curves.kl``.
+    """
+    kl = np.asarray(curves.kl, dtype=float)
+    for name in ("testbed", "pinned", "clamped"):
+        if np.shape(getattr(curves, name)) != kl.shape:
+            raise ValueError(f"curves.{name} must have the shape of curves.kl {kl.shape}, got "
+                             f"{np.shape(getattr(curves, name))}")
+    if ax is None:
+        fig, ax = figures.new_figure(figsize=(7.0, 3.2))
+    else:
+        fig = ax.figure
+    out = {
+        "figure": fig,
+        "pinned": ax.plot(kl, curves.pinned, ls=":", color="0.4",
+                          label=r"pinned-free, $I_h = 0$")[0],
+        "clamped": ax.plot(kl, curves.clamped, ls="--", color="0.4",
+                           label=r"clamped-free, $I_h \to \infty$")[0],
+        "testbed": ax.plot(kl, curves.testbed, color=figures.MODE_COLOURS[1],
+                           label=f"thesis hub, $I_h$ = {curves.hub_inertia_kg_m2:g} kg m$^2$")[0],
+    }
+    roots = np.asarray(curves.roots_kl, dtype=float)
+    out["roots"] = ax.plot(roots, np.zeros_like(roots), "o", color=figures.MODE_COLOURS[2],
+                           label="roots $k_iL$")[0]
+    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
+    ax.set_xlim(0, kl.max())
+    ax.set_xlabel("dimensionless wavenumber $kL$")
+    ax.set_ylabel(r"eq. 3.7 $/\,[\cosh kL\,(1 + I_h k^3/\rho)]$")
+    ax.set_title(title)
+    out["legend"] = (fig.legend(loc="outside lower center", ncols=4) if figure_legend
+                     else ax.legend())
+    return out
+
+
+def mode_shape_grid_plot(modes: Modes, axes=None, *, shown=(0, 1, 2, 3)) -> dict:
+    """Thesis Fig. 3.3: one panel per normal mode, scaled to unit modal mass.
+
+    Parameters
+    ----------
+    modes : Modes
+        From :func:`beamlab.modes`.
+    axes : sequence of Axes, optional
+        One per shown mode; a new 2×2 figure with a shared x axis when None.
+    shown : sequence of int
+        The mode numbers drawn (0 = rigid body).
+
+    Returns
+    -------
+    dict
+        ``{"figure", "lines": [Line2D per mode]}``.
+
+    Raises
+    ------
+    ValueError
+        If ``axes`` has fewer Axes than ``shown`` modes, or a mode is not in ``modes``.
+    """
+    shown = tuple(shown)
+    for i in shown:
+        if not 0 <= i < len(modes.freq_hz):
+            raise ValueError(f"shown mode {i} is not among the {len(modes.freq_hz)} modes computed")
+    if axes is None:
+        fig, axes = figures.new_figure(2, 2, figsize=(7.6, 5.0), sharex=True)
+    axes = np.ravel(axes)
+    if axes.size < len(shown):
+        raise ValueError(f"axes must hold at least {len(shown)} Axes, got {axes.size}")
+    fig = axes[0].figure
+    lines = figures.plot_mode_shape_grid(modes, axes, modes=shown)
+    fig.suptitle("First four normal modes, scaled to unit modal mass (cf. thesis Fig. 3.3)")
+    return {"figure": fig, "lines": lines}
+
+
+def modal_curvature_plot(modes: Modes, ax=None, *, gauge_x_m: float,
+                         shown=(1, 2, 3, 4)) -> dict:
+    """Modal curvatures φ_i''(x) along the beam, with a strain gauge's position (eq. 3.56).
+
+    Parameters
+    ----------
+    modes : Modes
+        From :func:`beamlab.modes`.
+    ax : Axes, optional
+        A new figure (7.0 × 3.2 in) when None.
+    gauge_x_m : float
+        The gauge's distance from the hub [m], a dashed line.
+    shown : sequence of int
+        The mode numbers drawn.
+
+    Returns
+    -------
+    dict
+        ``{"figure", "lines": [Line2D per mode], "gauge": Line2D}``.
+
+    Raises
+    ------
+    ValueError
+        If ``gauge_x_m`` is not on the beam.
+    """
+    length_m = modes.params.length
+    if not 0.0 <= gauge_x_m <= length_m:
+        raise ValueError(f"gauge_x_m must lie on the beam, 0 ... {length_m:g} m; got "
+                         f"{gauge_x_m!r} m")
+    if ax is None:
+        fig, ax = figures.new_figure(figsize=(7.0, 3.2))
+    else:
+        fig = ax.figure
+    lines = figures.plot_mode_shapes(modes, ax, modes=tuple(shown), derivative=2)
+    gauge = ax.axvline(gauge_x_m, color="0.3", lw=0.8, ls="--")
+    ax.annotate("gauge #0", (gauge_x_m, 0), xytext=(0.08, 0.9),
+                textcoords="axes fraction", arrowprops={"arrowstyle": "->", "color": "0.3"})
+    ax.set_title("Modal curvatures $\\phi_i''(x)$: what a strain gauge at $x$ measures")
+    ax.legend(loc="upper right")
+    return {"figure": fig, "lines": lines, "gauge": gauge}
