@@ -270,7 +270,7 @@ class PDFamilyTrends:
 
 
 def pd_family_trends_plot(trends: PDFamilyTrends, axes=None) -> dict:
-    """Four panels against ω_r: rigid-body speed, ζ₁, mode 1's pole speed, mode 2's damping gain.
+    """Four panels against ω_r: rigid-body speed, ζ₁, mode 1's pole speed, mode 2's damping.
 
     Parameters
     ----------
@@ -312,7 +312,7 @@ def pd_family_trends_plot(trends: PDFamilyTrends, axes=None) -> dict:
         ax.set_xscale("log")
     for ax in (a2, a3):
         ax.set_xlabel(r"rigid-body pole frequency $\omega_r$ (Hz)")
-    text = a0.text(trends.design_omega_r_hz * 1.08, 0.9 * np.max(trends.slowest_real_pole_rad_s),
-                   "Table 4.1", fontsize=9, color="0.3")
+    top = 0.9 * np.max(trends.slowest_real_pole_rad_s)
+    text = a0.text(trends.design_omega_r_hz * 1.08, top, "Table 4.1", fontsize=9, color="0.3")
     fig.suptitle("Along the family: dashed, the Table 4.1 design; shaded, mode 1 on the real axis")
     return {"figure": fig, "lines": lines, "text": text}
