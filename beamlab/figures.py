@@ -123,36 +123,6 @@ def figure_to_png(fig: Figure) -> bytes:
     return buf.getvalue()
 
 
-def plot_characteristic(params, ax: Axes, kl_max: float = 12.0, n_points: int = 1200) -> dict:
-    """Eq. 3.7 (bounded form) against kL for the testbed's hub and the two limits.
-
-    Returns ``{"testbed": Line2D, "pinned": Line2D, "clamped": Line2D, "roots": Line2D}``.
-    """
-    from .beam import characteristic, modes
-
-    kl = np.linspace(1e-3, kl_max, n_points)
-    mu = params.hub_inertia / (params.mass_per_length * params.length**3)
-    out = {
-        "pinned": ax.plot(kl, characteristic(kl, 0.0), ls=":", color="0.4",
-                          label=r"pinned-free, $I_h = 0$")[0],
-        "clamped": ax.plot(kl, characteristic(kl, np.inf), ls="--", color="0.4",
-                           label=r"clamped-free, $I_h \to \infty$")[0],
-        "testbed": ax.plot(kl, characteristic(kl, mu), color=MODE_COLOURS[1],
-                           label=f"thesis hub, $I_h$ = {params.hub_inertia:g} kg m$^2$")[0],
-    }
-    m = modes(params, int(kl_max / np.pi) + 1)
-    roots = m.kl[1:][m.kl[1:] <= kl_max]
-    out["roots"] = ax.plot(roots, np.zeros_like(roots), "o", color=MODE_COLOURS[2],
-                           label="roots $k_iL$")[0]
-    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
-    ax.set_xlim(0, kl_max)
-    ax.set_xlabel("dimensionless wavenumber $kL$")
-    ax.set_ylabel(r"eq. 3.7 $/\,[\cosh kL\,(1 + I_h k^3/\rho)]$")
-    return out
-
-
-# --- static block diagram (thesis Fig. 3.2) -------------------------------------------------
-
 def _box(ax, x, y, w, h, title, detail="", colour="#eef3fa", edge="#1f5fa8", gap=0.06):
     ax.add_patch(FancyBboxPatch((x, y), w, h, boxstyle="round,pad=0.02,rounding_size=0.08",
                                 fc=colour, ec=edge, lw=1.2, zorder=2))

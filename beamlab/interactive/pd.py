@@ -22,6 +22,7 @@ from ..pd import (ModePole, PDRootLocus, pd_matrices, minimum_omega_r, pd_family
                   pd_root_locus, pd_step_response, pole_table, rigid_body_design,
                   rigid_body_plant)
 from ..plant import gain_chain, plant
+from ..plotting.hub_pd import mode_polyline, pd_root_locus_plot
 from ..thesis import table4_1_gains
 
 __all__ = ["DESIGN_BAND_HZ", "OMEGA_R_MAX_HZ", "MARKER_STEP_HZ", "STEP_DEG", "CLOSE_UP",
@@ -155,82 +156,24 @@ def pd_view_data(params: Testbed, omega_r_hz: float, zeta_r: float = 1.0, n_flex
 # --- static figure --------------------------------------------------------------------------
 
 def plot_root_locus(locus: PDRootLocus, ax: Axes, modes=None, xlim=None, ylim=None,
-                    markers=None, open_loop: bool = True, marker_size: float = 2.2,
-                    **line_kw) -> dict:
-    """Draw a PD root locus (Fig. 4.4): one colour per mode, × at the open-loop poles.
+                    markers=None, open_loop: bool = True, marker_size: float = 2.2) -> dict:
+    """Draw a PD root locus (Fig. 4.4) on ``ax``: :func:`beamlab.plotting.hub_pd.pd_root_locus_plot`.
 
     Parameters
     ----------
     locus : PDRootLocus
-        From :func:`beamlab.pd.pd_root_locus` (or :func:`design_locus`).
     ax : matplotlib Axes
-    modes : sequence of int, optional
-        The modes to draw (default all). A pole's colour is its Table 4.2 label
-        (``locus.modes``): a complex pair by frequency order, a real pole by its branch.
-    xlim, ylim : (float, float), optional
-        Real and imaginary axis limits [1/s].
-    markers : array_like, optional
-        ω_r values [rad/s] of locus rows to mark with dots (e.g. equal steps of ω_r): their
-        spacing shows how fast the poles move, the thesis's measure of sensitivity.
-    open_loop : bool
-        Mark the open-loop poles with ×.
+    modes, xlim, ylim, markers, open_loop, marker_size
+        As for :func:`beamlab.plotting.hub_pd.pd_root_locus_plot`.
 
     Returns
     -------
     dict
         ``{"lines": [...], "dots": [...], "open_loop": Line2D or None}``.
     """
-    modes = range(locus.n_flex + 1) if modes is None else modes
-    out = {"lines": [], "dots": [], "open_loop": None}
-    rows = None
-    if markers is not None:
-        rows = np.isin(locus.omega_r_rad_s, np.asarray(markers, dtype=float))
-    for m in modes:
-        colour = figures.MODE_COLOURS[m % len(figures.MODE_COLOURS)]
-        x, y = _mode_polyline(locus, m)
-        kw = {"color": colour, "lw": 1.2, "label": "rigid body (0)" if m == 0 else f"mode {m}"}
-        kw.update(line_kw)
-        out["lines"] += ax.plot(x, y, **kw)
-        if rows is not None:
-            sel = (locus.modes == m) & rows[:, None]
-            out["dots"] += ax.plot(locus.poles.real[sel], locus.poles.imag[sel], "o",
-                                   color=colour, ms=marker_size, mew=0)
-    if open_loop:
-        ol = locus.open_loop_poles
-        out["open_loop"] = ax.plot(ol.real, ol.imag, "x", color="0.1", ms=6, mew=1.3,
-                                   label="open-loop poles")[0]
-    ax.axhline(0.0, color="0.6", lw=0.7, zorder=0)
-    ax.axvline(0.0, color="0.6", lw=0.7, zorder=0)
-    if xlim is not None:
-        ax.set_xlim(*xlim)
-    if ylim is not None:
-        ax.set_ylim(*ylim)
-    ax.set_xlabel("real part (1/s)")
-    ax.set_ylabel("imaginary part (rad/s)")
-    return out
+    return pd_root_locus_plot(locus, ax, modes=modes, xlim=xlim, ylim=ylim, markers=markers,
+                              open_loop=open_loop, marker_size=marker_size)
 
-
-def _mode_polyline(locus: PDRootLocus, mode: int) -> tuple[np.ndarray, np.ndarray]:
-    """Every branch's stretches labelled ``mode``, as one polyline broken by NaN.
-
-    A stretch keeps the next pole after it, so a branch that changes label (a pole leaving
-    the real axis in a new pair) stays joined."""
-    xs, ys = [], []
-    nan = np.array([np.nan])
-    for j in range(locus.poles.shape[1]):
-        sel = locus.modes[:, j] == mode
-        if not sel.any():
-            continue
-        keep = sel | np.concatenate([[False], sel[:-1]])       # plus the following pole
-        z = np.where(keep, locus.poles[:, j], np.nan)
-        xs += [z.real, nan]
-        ys += [z.imag, nan]
-    if not xs:
-        return np.array([]), np.array([])
-    return np.concatenate(xs), np.concatenate(ys)
-
-
-# --- the explorer ---------------------------------------------------------------------------
 
 _INK = "#222222"
 _DESIGN = "#595959"
@@ -377,7 +320,7 @@ def _locus_series(params: Testbed, n_flex: int, zeta_r: float) -> dict:
     for k, (xlim, ylim) in enumerate((CLOSE_UP, WIDE_VIEW)):
         for m in range(n_flex + 1):
             colour = figures.MODE_COLOURS[m]
-            x, y = _clip_polyline(*_mode_polyline(locus, m), xlim, ylim)
+            x, y = _clip_polyline(*mode_polyline(locus, m), xlim, ylim)
             # Label in the wider view only, and only the modes that show there.
             shown = k == 1 and bool(np.isfinite(x).any())
             label = None if not shown else ("rigid body (0)" if m == 0 else f"mode {m}")
