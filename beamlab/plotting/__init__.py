@@ -12,3 +12,50 @@ The modules, one per topic: :mod:`~beamlab.plotting.testbed` (chapter 1), ``mode
 ``step_runs`` (8), ``fibre`` (9), ``pzt`` and ``drivetrain`` (10). Chapter 7's figures are still
 drawn in its cells.
 """
+from __future__ import annotations
+
+import numpy as np
+
+from .. import figures
+
+__all__ = ["figure_and_axes"]
+
+
+def figure_and_axes(axes=None, nrows: int = 1, ncols: int = 1, *, figsize=(6.4, 3.6), **kwargs):
+    """The figure and axes a plotting function draws on: new ones, or the caller's.
+
+    Parameters
+    ----------
+    axes : Axes or array of Axes, optional
+        The caller's axes (any nesting), ``nrows * ncols`` of them; a new figure from
+        :func:`beamlab.figures.new_figure` when None.
+    nrows, ncols : int
+        The grid the figure needs.
+    figsize : (float, float), keyword-only
+        Size [in] of a new figure.
+    **kwargs
+        Passed to ``Figure.subplots`` for a new figure (``sharex``, ``gridspec_kw``, ...).
+
+    Returns
+    -------
+    (Figure, Axes or ndarray of Axes)
+        Squeezed as ``Figure.subplots`` squeezes: one Axes for 1 × 1, a 1-D array for one row
+        or column, else an ``(nrows, ncols)`` array.
+
+    Raises
+    ------
+    ValueError
+        If ``axes`` does not hold ``nrows * ncols`` Axes.
+    """
+    if axes is None:
+        return figures.new_figure(nrows, ncols, figsize=figsize, **kwargs)
+    a = np.asarray(axes, dtype=object)
+    if a.size != nrows * ncols:
+        raise ValueError(f"axes must hold {nrows * ncols} Axes, got {a.size}")
+    first = a.flat[0]
+    if nrows == 1 and ncols == 1:
+        return first.figure, first
+    if nrows == 1 or ncols == 1:
+        return first.figure, a.ravel()
+    return first.figure, a.reshape((nrows, ncols))
+

@@ -11,22 +11,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import figures
+from . import figure_and_axes
 from ..pd import PDFamily, PDRootLocus
 
 __all__ = ["pd_family_plot", "mode_polyline", "pd_root_locus_plot", "pd_root_loci_plot",
            "PDFamilyTrends", "pd_family_trends_plot"]
 
 _BAND_GREY = "0.85"
-
-
-def _axes(axes, nrows, ncols, figsize, **kw):
-    if axes is None:
-        return figures.new_figure(nrows, ncols, figsize=figsize, **kw)
-    axes = np.asarray(axes, dtype=object)
-    if axes.size != nrows * ncols:
-        raise ValueError(f"axes must hold {nrows * ncols} Axes, got {axes.size}")
-    return axes.flat[0].figure, axes.reshape((nrows, ncols)) if nrows > 1 and ncols > 1 \
-        else axes.ravel()
 
 
 def pd_family_plot(family: PDFamily, axes=None, *, printed_p: float, printed_d: float,
@@ -59,7 +50,7 @@ def pd_family_plot(family: PDFamily, axes=None, *, printed_p: float, printed_d: 
     ValueError
         If ``axes`` does not hold two Axes.
     """
-    fig, axes = _axes(axes, 1, 2, (8.2, 3.2), sharex=True)
+    fig, axes = figure_and_axes(axes, 1, 2, figsize=(8.2, 3.2), sharex=True)
     ax_p, ax_d = axes
     f_hz = np.asarray(family.omega_r_rad_s) / (2 * np.pi)
     out = {"figure": fig, "printed": []}
@@ -218,7 +209,8 @@ def pd_root_loci_plot(locus: PDRootLocus, axes=None, *, views, design_poles, mar
     """
     if len(views) != 2:
         raise ValueError(f"views must hold two (xlim, ylim) pairs, got {len(views)}")
-    fig, axes = _axes(axes, 1, 2, (9.4, 4.0), gridspec_kw={"width_ratios": [1, 1.4]})
+    fig, axes = figure_and_axes(axes, 1, 2, figsize=(9.4, 4.0),
+                                gridspec_kw={"width_ratios": [1, 1.4]})
     design_poles = np.asarray(design_poles, dtype=complex)
     out = {"figure": fig, "panels": [], "design": [], "annotations": []}
     for ax, (xlim, ylim), title in zip(axes, views, ("close-up near the origin", "wider view")):
@@ -289,7 +281,7 @@ def pd_family_trends_plot(trends: PDFamilyTrends, axes=None) -> dict:
     ValueError
         If ``axes`` does not hold four Axes.
     """
-    fig, axes = _axes(axes, 2, 2, (8.6, 5.4), sharex=True)
+    fig, axes = figure_and_axes(axes, 2, 2, figsize=(8.6, 5.4), sharex=True)
     (a0, a1), (a2, a3) = axes
     f_hz = trends.omega_r_hz
     lines = []

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import figures
+from . import figure_and_axes
 from ..identification import DecayFit, FrequencyResponseEstimate
 
 __all__ = ["ExcitationPanel", "excitation_plot", "FRFZoom", "frf_estimates_plot",
@@ -29,15 +30,6 @@ _SHORT = {"prbn": "PRBN", "multisine_random": "random phases",
           "multisine_crest": "crest-minimised"}
 _FIT_COLOUR = "#d68910"
 _ENVELOPE_COLOUR = "#c0392b"
-
-
-def _grid(axes, nrows, ncols, figsize, **kw):
-    if axes is None:
-        return figures.new_figure(nrows, ncols, figsize=figsize, **kw)
-    axes = np.asarray(axes, dtype=object)
-    if axes.size != nrows * ncols:
-        raise ValueError(f"axes must hold {nrows * ncols} Axes, got {axes.size}")
-    return axes.flat[0].figure, axes.reshape((nrows, ncols)) if nrows > 1 else axes.ravel()
 
 
 @dataclass(frozen=True)
@@ -100,7 +92,7 @@ def excitation_plot(panels, axes=None, *, band_hz: tuple[float, float],
     if not panels:
         raise ValueError("panels must hold at least one ExcitationPanel")
     n = len(panels)
-    fig, axes = _grid(axes, 2, n, figsize)
+    fig, axes = figure_and_axes(axes, 2, n, figsize=figsize)
     axes = np.reshape(axes, (2, n))
     out = {"figure": fig, "signals": [], "spectra": []}
     for j, panel in enumerate(panels):
@@ -247,7 +239,7 @@ def decay_fit_plot(fit: DecayFit, coulomb_fit: DecayFit, quiet_fit: DecayFit, ax
     """
     if coulomb_fit.fit_window_s is None or len(coulomb_fit.fit_window_s) != 2:
         raise ValueError("coulomb_fit.fit_window_s must be a (start, end) pair in s")
-    fig, axes = _grid(axes, 1, 2, (11.0, 3.8))
+    fig, axes = figure_and_axes(axes, 1, 2, figsize=(11.0, 3.8))
     t_off = fit.t_off_s
     ts = fit.t_s - t_off
     out = {"figure": fig}
@@ -311,7 +303,7 @@ def band_pass_decay_plot(cases, axes=None, *, title: str, figsize=(11.0, 3.2)) -
     for name, fit in cases:
         if not isinstance(fit, DecayFit):
             raise ValueError(f"cases[{name!r}] must be a DecayFit, got {type(fit).__name__}")
-    fig, axes = _grid(axes, 1, len(cases), figsize, sharey=True)
+    fig, axes = figure_and_axes(axes, 1, len(cases), figsize=figsize, sharey=True)
     axes = np.ravel(axes)
     out = {"figure": fig, "envelopes": [], "fits": []}
     for ax, (name, fit) in zip(axes, cases):

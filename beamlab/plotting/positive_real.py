@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import figures
+from . import figure_and_axes
 from ..passivity import PRFrequencyResult
 
 __all__ = ["strain_law_error_plot", "pr_bode_plot", "NyquistPanel", "pr_nyquist_plot",
@@ -19,21 +20,6 @@ __all__ = ["strain_law_error_plot", "pr_bode_plot", "NyquistPanel", "pr_nyquist_
 
 #: The colour of "not positive real" in every chapter 3 figure.
 NOT_PR_COLOUR = "#b3261e"
-
-
-def _new(ax, figsize):
-    if ax is None:
-        return figures.new_figure(figsize=figsize)
-    return ax.figure, ax
-
-
-def _grid(axes, nrows, ncols, figsize, **kw):
-    if axes is None:
-        return figures.new_figure(nrows, ncols, figsize=figsize, **kw)
-    axes = np.asarray(axes, dtype=object)
-    if axes.size != nrows * ncols:
-        raise ValueError(f"axes must hold {nrows * ncols} Axes, got {axes.size}")
-    return axes.flat[0].figure, axes.reshape((nrows, ncols)) if nrows > 1 else axes.ravel()
 
 
 def strain_law_error_plot(slope_rad, linear_error, series_error: dict, ax=None) -> dict:
@@ -68,7 +54,7 @@ def strain_law_error_plot(slope_rad, linear_error, series_error: dict, ax=None) 
         if np.shape(err) != slope_rad.shape:
             raise ValueError(f"{name} must have the shape of slope_rad {slope_rad.shape} "
                              f"(fraction), got {np.shape(err)}")
-    fig, ax = _new(ax, (7.0, 3.4))
+    fig, ax = figure_and_axes(ax, figsize=(7.0, 3.4))
     out = {"figure": fig, "series": []}
     out["linear"] = ax.semilogy(slope_rad, 100 * np.asarray(linear_error),
                                 color=figures.MODE_COLOURS[1],
@@ -121,7 +107,7 @@ def pr_bode_plot(tests, axes=None, *, f_lim_hz=(0.1, 100.0)) -> dict:
             raise ValueError(f"tests[{label!r}] must be a PRFrequencyResult, got "
                              f"{type(res).__name__}")
     n = len(tests)
-    fig, axes = _grid(axes, n, 2, (8.6, 2.25 * n), sharex=True)
+    fig, axes = figure_and_axes(axes, n, 2, figsize=(8.6, 2.25 * n), sharex=True)
     axes = np.reshape(axes, (n, 2))
     out = {"figure": fig, "magnitude": [], "phase": []}
     for (label, res), (ax_mag, ax_ph) in zip(tests, axes):
@@ -188,7 +174,7 @@ def pr_nyquist_plot(panels, axes=None) -> dict:
     panels = list(panels)
     if not panels:
         raise ValueError("panels must hold at least one NyquistPanel")
-    fig, axes = _grid(axes, 1, len(panels), (4.3 * len(panels), 3.8))
+    fig, axes = figure_and_axes(axes, 1, len(panels), figsize=(4.3 * len(panels), 3.8))
     axes = np.ravel(axes)
     out = {"figure": fig, "curves": [], "dots": []}
     for ax, panel in zip(axes, panels):
@@ -245,7 +231,7 @@ def curvature_sign_plot(x_m, curvature_ratio, ax=None, *, limit_x_m: float,
     if curv.shape[1] != x_mm.size:
         raise ValueError(f"curvature_ratio must have rows of length len(x_m) = {x_mm.size}, "
                          f"got shape {curv.shape}")
-    fig, ax = _new(ax, (7.4, 3.4))
+    fig, ax = figure_and_axes(ax, figsize=(7.4, 3.4))
     out = {"figure": fig, "lines": []}
     for i, c in enumerate(curv, 1):
         out["lines"] += ax.plot(x_mm, c, color=figures.MODE_COLOURS[i % len(figures.MODE_COLOURS)],
@@ -289,7 +275,7 @@ def feedback_abscissa_plot(gains, curves, ax=None) -> dict:
         If a curve does not have the length of ``gains``.
     """
     gains = np.asarray(gains, dtype=float)
-    fig, ax = _new(ax, (7.2, 3.4))
+    fig, ax = figure_and_axes(ax, figsize=(7.2, 3.4))
     out = {"figure": fig, "lines": []}
     for label, colour, abscissa in curves:
         if np.shape(abscissa) != gains.shape:
