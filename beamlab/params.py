@@ -219,9 +219,14 @@ class Testbed:
 
         Equality and hash cover *all* values, ``other`` and the provenance too, because
         cached functions (``functools.lru_cache``) key on the parameter set: two sets that
-        differ in any value must never share a cache entry.
+        differ in any value must never share a cache entry. The set is frozen, so the tuple
+        is built once (every cached call hashes it; building it costs about 0.3 ms).
         """
-        return tuple(_frozen(getattr(self, f.name)) for f in dataclasses.fields(self))
+        cached = self.__dict__.get("_identity_tuple")
+        if cached is None:
+            cached = tuple(_frozen(getattr(self, f.name)) for f in dataclasses.fields(self))
+            object.__setattr__(self, "_identity_tuple", cached)
+        return cached
 
     def __post_init__(self) -> None:
         for name, spec in SCHEMA.items():
