@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import figures
 
-__all__ = ["figure_and_axes"]
+__all__ = ["axes_of_shape", "figure_and_axes"]
 
 
 def figure_and_axes(axes=None, nrows: int = 1, ncols: int = 1, *, figsize=(6.4, 3.6), **kwargs):
@@ -58,4 +58,33 @@ def figure_and_axes(axes=None, nrows: int = 1, ncols: int = 1, *, figsize=(6.4, 
     if nrows == 1 or ncols == 1:
         return first.figure, a.ravel()
     return first.figure, a.reshape((nrows, ncols))
+
+
+def axes_of_shape(axes, shape: tuple[int, ...], *, name: str = "axes"):
+    """The caller's axes as an array of the shape a figure needs (None passes through).
+
+    Parameters
+    ----------
+    axes : array_like of Axes or None
+    shape : tuple of int
+        The shape the figure needs, e.g. ``(2, 3)``.
+    name : str, keyword-only
+        The parameter's name, for the error message.
+
+    Returns
+    -------
+    ndarray of Axes, or None
+        ``None`` when ``axes`` is None (the caller then makes a new figure).
+
+    Raises
+    ------
+    ValueError
+        If ``axes`` does not have ``shape``.
+    """
+    if axes is None:
+        return None
+    a = np.asarray(axes, dtype=object)
+    if a.shape != tuple(shape):
+        raise ValueError(f"{name} has shape {a.shape}: this figure needs {tuple(shape)} axes")
+    return a
 

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import axes_of_shape
 from ..figures import new_figure
 from ..phase_compensation import DAMPING_READINGS, DampingScan, RootLocus
 
@@ -19,15 +20,6 @@ __all__ = ["FibreResponse", "Locus", "fibre_response_plot", "root_locus_plot",
 
 BLUE, RED, GREY, GREEN, BLACK = "#1f5fa8", "#c0392b", "#7f7f7f", "#2e8b57", "#222222"
 AXIS_GREY = "#999999"
-
-
-def _check_axes(axes, shape, name="axes"):
-    if axes is None:
-        return None
-    a = np.asarray(axes, dtype=object)
-    if a.shape != shape:
-        raise ValueError(f"{name} has shape {a.shape}: this figure needs {shape} axes")
-    return a
 
 
 # --- eqs 6 and 12: the fibre's intensity ---------------------------------------------------------
@@ -80,7 +72,7 @@ def fibre_response_plot(data: FibreResponse, axes=None, *, figsize=(10.0, 3.4)) 
     """
     if not isinstance(data, FibreResponse):
         raise TypeError(f"data must be a FibreResponse, got {type(data).__name__}")
-    axes = _check_axes(axes, (2,))
+    axes = axes_of_shape(axes, (2,))
     if axes is None:
         _, axes = new_figure(1, 2, figsize=figsize)
     a0, a1 = axes
@@ -241,7 +233,7 @@ def damping_scan_plot(scans, axes=None, *, printed, ratio_band, readings=DAMPING
         if reading not in DAMPING_READINGS:
             raise ValueError(f"reading = {reading!r}: one of {DAMPING_READINGS}")
     shape = (len(readings), len(scans) + 1)
-    axes = _check_axes(axes, shape)
+    axes = axes_of_shape(axes, shape)
     if axes is None:
         _, axes = new_figure(*shape, figsize=figsize)
         axes = np.asarray(axes, dtype=object).reshape(shape)
@@ -319,7 +311,7 @@ def slew_plot(views, titles, axes=None, *, fibre_band, figsize=(13.0, 5.8)) -> d
     views, titles = list(views), list(titles)
     if len(titles) != len(views):
         raise ValueError(f"titles has {len(titles)} entries for {len(views)} views")
-    axes = _check_axes(axes, (2, len(views)))
+    axes = axes_of_shape(axes, (2, len(views)))
     if axes is None:
         _, axes = new_figure(2, len(views), figsize=figsize, sharex=True)
         axes = np.asarray(axes, dtype=object).reshape(2, len(views))

@@ -11,18 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import axes_of_shape
 from ..figures import MODE_COLOURS, new_figure
 
 __all__ = ["ModalStrain", "modal_strain_plot", "lqr_disturbance_plot"]
 
 RED, BLUE = "#b3261e", "#1f5fa8"
-
-
-def _grid(axes, shape):
-    a = np.asarray(axes, dtype=object)
-    if a.shape != shape:
-        raise ValueError(f"axes has shape {a.shape}: this figure needs {shape} axes")
-    return a
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,7 +74,7 @@ def modal_strain_plot(panels, axes=None, *, actual_x_m=(), figsize=(8.4, 3.2)) -
             raise TypeError(f"panels must hold ModalStrain objects, got {type(d).__name__}")
     if axes is None:
         _, axes = new_figure(1, len(panels), figsize=figsize, sharey=True)
-    axes = _grid(np.atleast_1d(np.asarray(axes, dtype=object)), (len(panels),))
+    axes = axes_of_shape(np.atleast_1d(np.asarray(axes, dtype=object)), (len(panels),))
     out = {"figure": axes[0].figure, "axes": axes, "modes": [], "superposed": [], "sites": [],
            "actual": []}
     for ax, d in zip(axes, panels):
