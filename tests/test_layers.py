@@ -22,7 +22,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "beamlab"
 
-DESIGN = {"beamlab.thesis"}
+DESIGN = {"beamlab.thesis", "beamlab.fibre_report", "beamlab.pzt_paper"}
 CONSUMERS = ("beamlab.interactive", "beamlab.exercises", "beamlab.ledger")
 TOOLS = {"beamlab", "beamlab.reproduce", "beamlab.student"}
 RANK = {"core": 0, "design": 1, "consumer": 2, "tool": 3}
