@@ -18,13 +18,13 @@ Three parts, each citing the report's equations:
   :func:`pd_loop`.
 * **Slews with the actuator's and the sensor's nonlinearities** (secs 3.5, 4.2; Figs 11–16):
   :func:`simulate_slews`, batched over slew sizes and deadbands, exact zero-order hold
-  (:func:`beamlab.linsys.zoh`).
+  (:func:`beamlab.linsys.zoh`), returning a :class:`beamlab.responses.TimeResponse`.
 
 Numbers the report does not print and this module therefore does not claim: the sensor's
 :math:`\alpha`, :math:`K_o` and :math:`I_p`, the viscous friction :math:`D_v` (0 by default),
-the amplifier's saturation level (off by default, a user option) and the sample rate. The
-position/velocity gains and the fibre-loop gain were inferred once (``data/vt_fiber1989.toml``
-``[other]``, :func:`beamlab.phase_compensation.infer_report_gains`).
+the amplifier's saturation level (off by default) and the sample rate. This module takes every
+choice as an argument — the gains, the compensator, the fringe elongation, the number of
+modes, the slews; the report's (and the workbook's) are in :mod:`beamlab.fibre_report`.
 
 Units: SI. The fibre signal of the *linear* model is measured by the tip slope relative to the
 hub, :math:`\int_0^l y''\,dz = y'(l)` [rad] (eq. 39 with :math:`K_o = 1`): a scale, since
@@ -42,35 +42,41 @@ import numpy as np
 from .beam import modes as _beam_modes
 from .params import Testbed, check_count, check_value
 from .linsys import zoh
+from .responses import TimeResponse
 
-__all__ = ["QUADRATURE_PHASE_RAD", "ILLUSTRATIVE_FRINGE_ELONGATION_M", "intensity",
-           "fibre_output", "linear_range", "ClampedModes", "clamped_modes", "sensor_row",
-           "MotorConstants", "motor_constants", "fibre_plant", "pd_loop", "deadband",
-           "saturate", "SlewResponse", "simulate_slews"]
+__all__ = ["QUADRATURE_PHASE_RAD", "intensity", "fibre_output", "linear_range",
+           "ClampedModes", "clamped_modes", "sensor_row", "MotorConstants", "motor_constants",
+           "fibre_plant", "pd_loop", "deadband", "saturate", "simulate_slews"]
 
 #: Γ_0 = 270° (eq. 12): the quadrature point, where the intensity is steepest in Γ.
 QUADRATURE_PHASE_RAD = 3 * math.pi / 2
 
-#: NOT from the report (α is not printed): the fibre elongation ∫ε dz that turns the phase Γ
-#: through one full fringe (2π), an illustrative value for the simulations of Figs 11–14,
-#: chosen so that a 1° slew stays in the linear range and a 15° slew leaves it (as the report
-#: describes its small and large slews). α = 2π / this [rad/m].
-ILLUSTRATIVE_FRINGE_ELONGATION_M = 200e-6
-
 
 # --- the MD sensor (sec. 2) -------------------------------------------------------------------
 
-def intensity(gamma_rad, peak_intensity: float = 1.0) -> np.ndarray:
+def intensity(gamma_rad, *, peak_intensity: float = 1.0) -> np.ndarray:
     """I = (I_p/2)[1 + cos Γ] at the peak of one lobe (eq. 6 of the fibre report).
 
     Eq. 5 at r = r_0, φ = 0 with the LP01 mode carrying twice the LP11 mode's power (the
     report's assumption before eq. 6). Bounded by 0 ≤ I ≤ I_p, periodic in Γ with period 2π.
+
+    Parameters
+    ----------
+    gamma_rad : float or array_like
+        The optical phase Γ [rad].
+    peak_intensity : float, keyword-only
+        I_p (not printed; 1 by default, so the result is I/I_p).
+
+    Returns
+    -------
+    numpy.ndarray
+        I, in the unit of ``peak_intensity``.
     """
     check_value("peak_intensity", peak_intensity, "positive", "(intensity units)")
     return 0.5 * peak_intensity * (1.0 + np.cos(np.asarray(gamma_rad, dtype=float)))
 
 
-def fibre_output(delta_gamma_rad, peak_intensity: float = 1.0,
+def fibre_output(delta_gamma_rad, *, peak_intensity: float = 1.0,
                  operating_phase_rad: float = QUADRATURE_PHASE_RAD) -> np.ndarray:
     r"""I_f = I − I_p/2 = (I_p/2) cos(Γ_0 + ΔΓ): the detected signal with the DC removed.
 
@@ -78,6 +84,20 @@ def fibre_output(delta_gamma_rad, peak_intensity: float = 1.0,
     ΔΓ = α∫ε dz (eq. 10). Bounded by ±I_p/2 and periodic in ΔΓ (period 2π): a large strain
     folds back ("the fiber signal oscillates", sec. 4.2, Fig. 13). Any other Γ_0 gives a
     smaller slope dI_f/dΔΓ = −(I_p/2) sin Γ_0 at ΔΓ = 0 (zero at Γ_0 = 0° or 180°).
+
+    Parameters
+    ----------
+    delta_gamma_rad : float or array_like
+        The strain-induced phase ΔΓ = α∫ε dz [rad].
+    peak_intensity : float, keyword-only
+        I_p (1 by default: the result is I_f/I_p).
+    operating_phase_rad : float, keyword-only
+        Γ_0 [rad]; the quadrature point :data:`QUADRATURE_PHASE_RAD` by default.
+
+    Returns
+    -------
+    numpy.ndarray
+        I_f, in the unit of ``peak_intensity``.
     """
     check_value("peak_intensity", peak_intensity, "positive", "(intensity units)")
     check_value("operating_phase_rad", operating_phase_rad, "real", "rad")
@@ -85,12 +105,28 @@ def fibre_output(delta_gamma_rad, peak_intensity: float = 1.0,
                                          + np.asarray(delta_gamma_rad, dtype=float))
 
 
-def linear_range(relative_error: float = 0.05) -> float:
+def linear_range(relative_error: float) -> float:
     r"""The largest |ΔΓ| [rad] for which eq. 12's linear approximation errs by at most
     ``relative_error``: the root of :math:`1 - \sin x / x = e` on (0, π).
 
     Examples: 5 % → 0.5519 rad (31.6°), 1 % → 0.2453 rad, 10 % → 0.7867 rad. Multiply by
     1/α for the elongation ∫ε dz (eq. 10).
+
+    Parameters
+    ----------
+    relative_error : float
+        The error e allowed, in (0, 1) (the workbook's: 5 %,
+        :data:`beamlab.fibre_report.LINEAR_RANGE_ERROR`).
+
+    Returns
+    -------
+    float
+        The half-width of the linear range [rad].
+
+    Raises
+    ------
+    ValueError
+        If ``relative_error`` is not in (0, 1).
     """
     e = check_value("relative_error", relative_error, "positive", "1")
     if not e < 1:
@@ -122,7 +158,20 @@ class ClampedModes:
     _sign: np.ndarray
 
     def shape(self, z, derivative: int = 0) -> np.ndarray:
-        """ψ_n^{(m)}(z) for n = 1…N, shape (N, len(z)) (eq. 23)."""
+        """ψ_n^{(m)}(z) for n = 1…N (eq. 23).
+
+        Parameters
+        ----------
+        z : array_like
+            Positions along the beam [m].
+        derivative : int
+            The order m of the derivative in z (0: the shape itself).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (N, len(z)), in 1/m^m.
+        """
         raw = self._modes.shape(z, derivative)[1:]
         return raw * (self._sign * math.sqrt(self.params.length))[:, None]
 
@@ -139,6 +188,17 @@ def clamped_modes(params: Testbed, n: int) -> ClampedModes:
 
     Built on :func:`beamlab.modes` with a clamping hub (its numerically stable shapes), scaled
     to C_n = 1 of eq. 23. M_rθ^n (eq. 30) by Gauss–Legendre quadrature.
+
+    Parameters
+    ----------
+    params : Testbed
+        The beam (``beamlab.testbed("vt_fiber1989")``).
+    n : int
+        How many modes.
+
+    Returns
+    -------
+    ClampedModes
     """
     check_count("n", n, minimum=1, unit="modes")
     m = _beam_modes(_clamped(params), int(n))
@@ -158,11 +218,23 @@ def clamped_modes(params: Testbed, n: int) -> ClampedModes:
     return ClampedModes(params, int(n), *arrays, _modes=m, _sign=sign)
 
 
-def sensor_row(cm: ClampedModes, fibre_gain: float = 1.0) -> np.ndarray:
+def sensor_row(cm: ClampedModes, *, fibre_gain: float = 1.0) -> np.ndarray:
     r"""C_1 = [0, C_1^1, …, C_1^N] with C_1^n = K_o ψ_n'(l) (eqs 39–42 of the fibre report).
 
     Eq. 39: I_f = K_o∫_0^l ∂²y/∂z² dz = K_o[y'(l) − y'(0)] and y'(0) = 0 (clamped, eq. 15), so
     only the tip slope of each shape enters. The rigid angle θ has no strain (first entry 0).
+
+    Parameters
+    ----------
+    cm : ClampedModes
+        The modes.
+    fibre_gain : float, keyword-only
+        K_o (not printed; 1 by default).
+
+    Returns
+    -------
+    numpy.ndarray
+        The row, on the coordinates [θ, r_1, …, r_N].
     """
     check_value("fibre_gain", fibre_gain, "real", "(signal)/rad")
     return np.concatenate([[0.0], fibre_gain * np.asarray(cm.tip_slope)])
@@ -191,7 +263,22 @@ class MotorConstants:
 
 
 def motor_constants(params: Testbed) -> MotorConstants:
-    """Table 2's constants from ``params.other`` (``ValueError`` if the testbed lacks them)."""
+    """Table 2's constants from ``params.other``.
+
+    Parameters
+    ----------
+    params : Testbed
+        ``beamlab.testbed("vt_fiber1989")``.
+
+    Returns
+    -------
+    MotorConstants
+
+    Raises
+    ------
+    ValueError
+        If the testbed lacks one of them.
+    """
     keys = ("armature_resistance", "back_emf_constant", "torque_constant", "rotor_inertia")
     missing = [k for k in keys if k not in params.other]
     if missing:
@@ -258,7 +345,7 @@ def fibre_plant(params: Testbed, n_modes: int, *, viscous_friction_nms: float = 
     C = np.zeros((5, 2 * (n + 1)))
     C[0, 0] = 1.0                                    # pot
     C[1, n + 1] = 1.0                                # tach
-    C[2, :n + 1] = sensor_row(cm, fibre_gain)        # fibre, eqs 40-42
+    C[2, :n + 1] = sensor_row(cm, fibre_gain=fibre_gain)   # fibre, eqs 40-42
     C[3, 0], C[3, 1:n + 1] = L, cm.tip               # tip displacement
     C[4, 1:n + 1] = cm.tip_slope                     # y'(l)
     return ct.ss(A, B, C, np.zeros((5, 1)), states=_state_names(n), inputs=["e_a"],
@@ -266,11 +353,25 @@ def fibre_plant(params: Testbed, n_modes: int, *, viscous_friction_nms: float = 
                  name=f"{params.name}_plant_{n}")
 
 
-def pd_loop(sys: ct.StateSpace, kp_v_rad: float, kv_v_s_rad: float) -> ct.StateSpace:
+def pd_loop(sys: ct.StateSpace, *, kp_v_rad: float, kv_v_s_rad: float) -> ct.StateSpace:
     r"""The position and velocity loops closed (sec. 4.1, the "uncompensated system").
 
     :math:`e_a = k_p(\theta_{ref} - \theta) - k_v\dot\theta + v`; inputs ``theta_ref`` [rad]
     and ``v`` [V] (where the vibration compensator adds its voltage), the plant's outputs.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The plant of :func:`fibre_plant` (outputs ``pot`` and ``tach`` among them).
+    kp_v_rad : float, keyword-only
+        k_p [V/rad].
+    kv_v_s_rad : float, keyword-only
+        k_v [V s/rad].
+
+    Returns
+    -------
+    control.StateSpace
+        Inputs ``theta_ref``, ``v``; the plant's outputs and states.
     """
     kp = check_value("kp_v_rad", kp_v_rad, "real", "V/rad")
     kv = check_value("kv_v_s_rad", kv_v_s_rad, "real", "V s/rad")
@@ -285,17 +386,46 @@ def pd_loop(sys: ct.StateSpace, kp_v_rad: float, kv_v_s_rad: float) -> ct.StateS
 
 # --- the nonlinear slews (sec. 4.2) -----------------------------------------------------------
 
-def deadband(voltage_v, width_v: float) -> np.ndarray:
-    """The motor's deadband (sec. 3.5: 2.0 V, "no significant motion … below this level"):
-    0 for |e| ≤ width, e − width·sign(e) beyond (a continuous dead zone)."""
-    check_value("width_v", width_v, "nonnegative", "V")
-    e = np.asarray(voltage_v, dtype=float)
+def _dead_zone(e: np.ndarray, width_v) -> np.ndarray:
+    # 0 for |e| <= width, e - width sign(e) beyond; width may be one per batch element
     return np.sign(e) * np.maximum(np.abs(e) - width_v, 0.0)
 
 
-def saturate(voltage_v, limit_v: float | None) -> np.ndarray:
-    """The amplifier's abrupt cutoff (sec. 3.5) at ±``limit_v``; None = no saturation (its
-    level is not printed, Fig. 7 only)."""
+def deadband(voltage_v, *, width_v: float) -> np.ndarray:
+    """The motor's deadband (sec. 3.5: 2.0 V, "no significant motion … below this level"):
+    0 for |e| ≤ width, e − width·sign(e) beyond (a continuous dead zone).
+
+    Parameters
+    ----------
+    voltage_v : float or array_like
+        The command e [V].
+    width_v : float, keyword-only
+        The deadband's half-width [V].
+
+    Returns
+    -------
+    numpy.ndarray
+        The voltage reaching the motor [V].
+    """
+    check_value("width_v", width_v, "nonnegative", "V")
+    return _dead_zone(np.asarray(voltage_v, dtype=float), width_v)
+
+
+def saturate(voltage_v, *, limit_v: float | None) -> np.ndarray:
+    """The amplifier's abrupt cutoff (sec. 3.5) at ±``limit_v``.
+
+    Parameters
+    ----------
+    voltage_v : float or array_like
+        The command [V].
+    limit_v : float or None, keyword-only
+        The limit [V]; None for no saturation (its level is not printed, Fig. 7 only).
+
+    Returns
+    -------
+    numpy.ndarray
+        The clipped command [V].
+    """
     e = np.asarray(voltage_v, dtype=float)
     if limit_v is None:
         return e
@@ -303,35 +433,11 @@ def saturate(voltage_v, limit_v: float | None) -> np.ndarray:
     return np.clip(e, -limit_v, limit_v)
 
 
-@dataclass(frozen=True, eq=False)
-class SlewResponse:
-    """Batched slews: every array is (batch, time) with the batch in the order given.
-
-    ``fibre`` is I_f/(I_p/2) (between −1 and 1; eq. 12 with the sine), ``fibre_linear`` the
-    same in the linear approximation (ΔΓ itself, which may exceed 1), ``tip_m`` the tip
-    position lθ + y(l) [m], ``hub_rad`` θ, ``voltage_v`` the command before the deadband and
-    ``motor_v`` after deadband and saturation.
-    """
-
-    t_s: np.ndarray
-    slew_rad: np.ndarray
-    deadband_v: np.ndarray
-    closed: np.ndarray
-    saturation_v: np.ndarray
-    fibre: np.ndarray
-    fibre_linear: np.ndarray
-    tip_m: np.ndarray
-    hub_rad: np.ndarray
-    voltage_v: np.ndarray
-    motor_v: np.ndarray
-
-
 def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: float,
                    loop_gain: float, compensator: ct.TransferFunction,
-                   closed=True, deadband_v=0.0, saturation_v=None,
-                   fringe_elongation_m: float = ILLUSTRATIVE_FRINGE_ELONGATION_M,
-                   sine_sensor: bool = True, n_modes: int = 3, duration_s: float = 6.0,
-                   dt_s: float = 1e-3, record_every: int = 1) -> SlewResponse:
+                   fringe_elongation_m: float, n_modes: int, duration_s: float, dt_s: float,
+                   closed=True, deadband_v=0.0, saturation_v=None, sine_sensor: bool = True,
+                   record_every: int = 1) -> TimeResponse:
     r"""Step slews of the hub, open and closed loop, with the sensor's sine and the deadband
     (sec. 4.2 and Figs 11–16 of the fibre report), many at once.
 
@@ -347,6 +453,8 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
 
     Parameters
     ----------
+    params : Testbed
+        ``beamlab.testbed("vt_fiber1989")``.
     slew_rad, deadband_v, closed, saturation_v : array_like, broadcast together
         The batch: slew angles [rad], deadband widths [V] (the report: 2.0 V), whether
         the fibre loop is closed, and amplifier limits [V] (``None`` or ``inf``: none; the
@@ -356,25 +464,50 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
         is in 1/s] gains (negative feedback of k G(s) s_f).
     compensator : control.TransferFunction
         G(s); the report's is eq. 50, (s + 2)/((s + 7)(s + 30)),
-        :func:`beamlab.phase_compensation.report_compensator` (a design: passed in, so that
-        this model module does not import the design module that imports it).
+        :func:`beamlab.fibre_report.compensator` (a design: passed in, so that this model
+        module does not import the design module that imports it).
     fringe_elongation_m : float
-        Elongation per 2π of fibre phase; α = 2π/this. Not printed: an illustrative default.
+        Elongation per 2π of fibre phase [m]; α = 2π/this. Not printed (the workbook's
+        illustrative value: :data:`beamlab.fibre_report.FRINGE_ELONGATION_M`).
     n_modes : int
         Clamped-free modes of the simulated beam.
+    duration_s : float
+        Simulated time [s].
     dt_s : float
-        The step [s]; 1 ms by default. The report's sample rate is not printed; the tach loop
-        alone has a pole near −k_v(K_t/R_a)/(J_h + J_m) ≈ −940 s⁻¹ with the recorded k_v, so
-        a sampled loop needs dt well under 2 ms (4 ms diverges).
+        The step [s]. The report's sample rate is not printed; the tach loop alone has a pole
+        near −k_v(K_t/R_a)/(J_h + J_m) ≈ −940 s⁻¹ with the recorded k_v, so a sampled loop
+        needs dt well under 2 ms (4 ms diverges).
+    sine_sensor : bool
+        True: the sensor's sine (eq. 12); False: its linear approximation.
     record_every : int
         Keep every this many samples in the returned arrays (the simulation still steps at
         ``dt_s``), to keep large batches small.
+
+    Returns
+    -------
+    beamlab.responses.TimeResponse
+        Time ``t_s`` [s]; signals, each (batch, time) with the batch flattened in the order
+        given (C order of the broadcast shape): ``fibre`` I_f/(I_p/2) (between −1 and 1;
+        eq. 12 with the sine, or ΔΓ with ``sine_sensor=False``), ``fibre_linear`` ΔΓ itself
+        [rad] (the linear approximation, which may exceed 1), ``tip_m`` the tip position
+        lθ + y(l) [m], ``hub_rad`` θ [rad], ``voltage_v`` the command before saturation and
+        deadband and ``motor_v`` after both [V]. ``info``: the batch, ``slew_rad``,
+        ``deadband_v``, ``closed``, ``saturation_v`` (inf: none), each of shape (batch,);
+        ``shape`` the broadcast shape of the batch; and the run's ``n_modes``, ``dt_s``,
+        ``loop_gain``, ``fringe_elongation_m``, ``sine_sensor``.
+
+    Raises
+    ------
+    ValueError
+        For a non-positive saturation, a non-finite slew, a negative deadband, a bad gain,
+        step or duration, or a compensator that is not a control system.
     """
     sat_in = math.inf if saturation_v is None else saturation_v
     slew, dead, closed, sat = np.broadcast_arrays(np.asarray(slew_rad, float),
                                                   np.asarray(deadband_v, float),
                                                   np.asarray(closed, bool),
                                                   np.asarray(sat_in, float))
+    shape = slew.shape
     slew, dead, closed, sat = (a.ravel().copy() for a in (slew, dead, closed, sat))
     if np.any(np.isnan(sat)) or np.any(sat <= 0):
         raise ValueError(f"saturation_v = {saturation_v!r} V: must be positive (None or inf "
@@ -385,6 +518,7 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
         raise ValueError(f"deadband_v = {dead.min()!r} V: must be ≥ 0 and finite")
     check_value("fringe_elongation_m", fringe_elongation_m, "positive", "m")
     check_value("duration_s", duration_s, "positive", "s")
+    check_count("n_modes", n_modes, minimum=1, unit="modes")
     check_value("dt_s", dt_s, "positive", "s")
     for name, v, unit in (("kp_v_rad", kp_v_rad, "V/rad"), ("kv_v_s_rad", kv_v_s_rad, "V s/rad"),
                           ("loop_gain", loop_gain, "V s/rad")):
@@ -424,8 +558,7 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
         reading = np.sin(dgam) / gamma if sine_sensor else slope
         comp = (X[:, n:] @ Cg[0] + Dg[0, 0] * reading) * k_on
         e = kp_v_rad * (slew - xp @ c_pot) - kv_v_s_rad * (xp @ c_tach) - comp
-        e_sat = np.clip(e, -sat, sat)
-        em = np.sign(e_sat) * np.maximum(np.abs(e_sat) - dead, 0.0)
+        em = _dead_zone(np.clip(e, -sat, sat), dead)
         if k % record_every == 0:
             j = k // record_every
             out["fibre"][:, j] = np.sin(dgam) if sine_sensor else dgam
@@ -435,7 +568,12 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
             out["v"][:, j] = e
             out["m"][:, j] = em
         X = X @ PhiT + np.column_stack([em, reading]) @ GamT
-    return SlewResponse(t_s=kept * dt_s, slew_rad=slew, deadband_v=dead,
-                        closed=closed, saturation_v=sat, fibre=out["fibre"], fibre_linear=out["lin"],
-                        tip_m=out["tip"], hub_rad=out["hub"], voltage_v=out["v"],
-                        motor_v=out["m"])
+    info = {"slew_rad": slew, "deadband_v": dead, "closed": closed, "saturation_v": sat}
+    for a in info.values():
+        a.setflags(write=False)
+    info.update(shape=tuple(shape), n_modes=int(n_modes), dt_s=float(dt_s),
+                loop_gain=float(loop_gain), fringe_elongation_m=float(fringe_elongation_m),
+                sine_sensor=bool(sine_sensor))
+    return TimeResponse(kept * dt_s, {"fibre": out["fibre"], "fibre_linear": out["lin"],
+                                      "tip_m": out["tip"], "hub_rad": out["hub"],
+                                      "voltage_v": out["v"], "motor_v": out["m"]}, info=info)

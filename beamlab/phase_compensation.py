@@ -1,4 +1,5 @@
-r"""Phase compensation by departure angles (fibre report, Appendix A and sec. 4.1).
+r"""Phase compensation by departure angles (fibre report, Appendix A and sec. 4.1): the
+algorithms.
 
 For a negative-feedback loop :math:`L(s) = k\,C(s)P(s)` the root locus leaves a pole
 :math:`p_i` at the **departure angle**
@@ -15,39 +16,37 @@ at the pole's frequency (eq. 4). The procedure (App. A, steps 1–5): departure 
 (:func:`compensator_phase`); a gain from the root locus (:func:`root_locus`).
 
 Every angle here is computed directly from the poles and zeros (numpy/python-control), never
-read off a plot. :func:`report_tf` builds the report's printed transfer functions (eqs 5, 7,
-8, 9, 10, 50) factor by factor from ``data/published/vt_fiber1989_transfer_functions.csv``,
-or a re-reading of one (:data:`READINGS`: eq. 9 with 33 rad/s for the printed 3.3).
+read off a plot. Also here, as algorithms taking every choice as an argument: a proof-mass
+actuator's pole pair and the angle it takes from a departure (:class:`ActuatorPair`,
+:func:`actuator_angle_deg`); the fibre testbed's loop with the position and velocity loops
+closed (:func:`loop_system`, :func:`fibre_compensated_poles`, :func:`mode_poles`), the gains
+that put its poles where a phase target says (:func:`position_gain_for_pole`,
+:func:`required_phases`, :func:`fibre_loop_sign`, :func:`most_damping_gain`,
+:func:`velocity_gain_scan`); and the damping along the locus over every stable gain
+(:func:`stability_limit`, :func:`damping_scan`).
 
-Readings of Appendix A tried by the ledger (issue 10): eq. 9's second pair at 33 rad/s
-(:data:`READINGS`), and eq. 5 with a proof-mass actuator's pole pair in the denominator
-(:class:`ActuatorPair`, :func:`fit_cofs_actuator`, :func:`cofs_actuator_scan`): the pair is
-fitted to the two printed angles, so what it reproduces is plausibility, not proof. Where a
-printed number depends on a gain the report does not print, :func:`damping_scan` and
-:func:`velocity_gain_scan` give its range over the gains.
+The report's own choices — its printed transfer functions and their readings, eq. 50's
+compensator, the gains, the mode counts, the grids — are in :mod:`beamlab.fibre_report`,
+which builds on this module.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
 
 import control as ct
 import numpy as np
 
-from . import published
 from .linsys import is_complex, track_branches
 from .params import Testbed, check_count, check_value
 
-__all__ = ["report_factors", "report_tf", "report_compensator", "wrap_deg", "READINGS",
-           "DepartureAngles", "departure_angles", "required_phase", "compensator_phase",
-           "ActuatorPair", "cofs_factors", "actuator_angle_deg", "cofs_departures",
-           "fit_cofs_actuator", "CofsActuatorScan", "cofs_actuator_scan",
-           "RootLocus", "root_locus", "damping_ratio", "loop_system", "report_gains",
-           "infer_report_gains", "VELOCITY_GAINS_V_S_RAD", "VelocityGainScan",
+__all__ = ["wrap_deg", "DAMPED_LIMIT", "DepartureAngles", "departure_angles", "required_phase",
+           "compensator_phase", "damping_ratio", "ActuatorPair", "actuator_angle_deg",
+           "RootLocus", "root_locus", "loop_system", "fibre_compensated_poles", "mode_poles",
+           "uncompensated_poles", "fibre_loop_sign", "required_phases",
+           "position_gain_for_pole", "most_damping_gain", "VelocityGainScan",
            "velocity_gain_scan", "stability_limit", "DAMPING_READINGS", "DampingScan",
-           "damping_scan", "report_damping_scan", "slewing_beam_damping_scan",
-           "ReportDesign", "report_design", "fibre_compensated_poles", "DAMPED_LIMIT"]
+           "damping_scan"]
 
 #: Poles with damping ratio below this are "lightly damped" (App. A: "poles close to the jω
 #: axis"); the departure-angle argument (eq. 4) is made for them.
@@ -55,109 +54,20 @@ DAMPED_LIMIT = 0.3
 
 
 def wrap_deg(angle_deg) -> np.ndarray:
-    """An angle in degrees wrapped to (−180°, 180°]."""
-    a = np.asarray(angle_deg, dtype=float)
-    return 180.0 - np.mod(180.0 - a, 360.0)
-
-
-# --- the printed transfer functions -----------------------------------------------------------
-
-#: Re-readings of the printed transfer functions (issue 10): ``(equation, reading)`` → the
-#: factor replaced, as ``(part, kind, printed (a, b), read (a, b))``. ``"33"``: App. A eq. 9's
-#: second denominator factor read (s + 1.3)² + 33² instead of the printed 3.3² (a decimal point
-#: too many). The printed 3.3 rad/s pair has ζ = 0.37, which Remark 2 excludes from the
-#: departure-angle argument; read as 33 rad/s the two modes lie at 4.8 and 33 rad/s, where the
-#: workbook's own fibre model puts them (5.0 and 33.8 rad/s), and eq. 9 gives the printed
-#: departure angles 85° and −92°.
-READINGS: dict[tuple[int, str], tuple[str, str, tuple[float, float], tuple[float, float]]] = {
-    (9, "33"): ("den", "complex", (1.3, 3.3), (1.3, 33.0)),
-}
-
-
-@lru_cache(maxsize=None)
-def report_factors(equation: int, *, reading: str = "printed"
-                   ) -> tuple[float, np.ndarray, np.ndarray]:
-    """(gain, zeros, poles) of one printed transfer function (eq. 5, 7, 9, 10 or 50 of the
-    fibre report; eq. 8 is 1/eq. 7), from the factor-by-factor csv, roots exact per factor.
-
-    A ``lead`` factor (a s + 1) contributes the root −1/a and the gain a, so that the
-    product of gain and monic factors equals the printed expression.
+    """An angle in degrees wrapped to (−180°, 180°].
 
     Parameters
     ----------
-    equation : int
-        The report's equation number.
-    reading : str, keyword-only
-        ``"printed"`` (default): as the csv has it; or a re-reading of :data:`READINGS`
-        (``reading="33"`` for eq. 9).
+    angle_deg : float or array_like
+        Angles [deg].
 
     Returns
     -------
-    (float, numpy.ndarray, numpy.ndarray)
-        The constant gain, the zeros and the poles (complex arrays).
-
-    Raises
-    ------
-    ValueError
-        For an equation the csv does not have, or a reading not defined for it.
+    numpy.ndarray
+        The same angles in (−180°, 180°].
     """
-    if reading != "printed" and (equation, reading) not in READINGS:
-        known = sorted(r for e, r in READINGS if e == equation)
-        raise ValueError(f"reading = {reading!r} for eq. {equation}: the readings defined are "
-                         f"{['printed'] + known}")
-    if equation == 8:
-        k, z, p = report_factors(7)
-        return 1.0 / k, p, z
-    table = published.load("vt_fiber1989_transfer_functions", ("part", "kind")).rows
-    rows = [r for r in table if r["equation"] == str(equation)]
-    if not rows:
-        eqs = sorted({int(r["equation"]) for r in table})
-        raise ValueError(f"equation = {equation!r}: the csv has eqs {eqs} (and 8 = 1/eq. 7)")
-    swap = READINGS.get((equation, reading))
-    gain, zeros, poles = 1.0, [], []
-    replaced = False
-    for r in rows:
-        kind, power = r["kind"], int(float(r["power"]))
-        a = float(r["a"]) if r["a"] else None
-        b = float(r["b"]) if r["b"] else None
-        if swap and (r["part"], kind, (a, b)) == swap[:3]:
-            a, b = swap[3]
-            replaced = True
-        if kind == "gain":
-            gain *= a ** power
-            continue
-        if kind == "s":
-            roots = [0.0]
-        elif kind == "real":
-            roots = [-a]
-        elif kind == "complex":
-            roots = [complex(-a, b), complex(-a, -b)]
-        elif kind == "quadratic":
-            roots = list(np.roots([1.0, a, b]))
-        elif kind == "lead":
-            roots = [-1.0 / a]
-            gain *= a ** (power if r["part"] == "num" else -power)
-        else:
-            raise ValueError(f"unknown factor kind {kind!r} in eq. {equation}")
-        (zeros if r["part"] == "num" else poles).extend(roots * power)
-    if swap and not replaced:
-        raise ValueError(f"reading {reading!r}: eq. {equation} has no factor {swap[:3]!r}")
-    return gain, np.array(zeros, dtype=complex), np.array(poles, dtype=complex)
-
-
-def report_tf(equation: int, *, reading: str = "printed") -> ct.TransferFunction:
-    """The printed transfer function of ``equation`` (or its ``reading``, see
-    :func:`report_factors`) as a ``control.TransferFunction``."""
-    k, z, p = report_factors(equation, reading=reading)
-    num = k * np.real_if_close(np.poly(z)) if z.size else np.array([k])
-    den = np.real_if_close(np.poly(p)) if p.size else np.array([1.0])
-    names = {5: "P_cofs", 7: "C_lag", 8: "C_lead", 9: "P_slew", 10: "C_slew", 50: "G"}
-    return ct.tf(np.real(num), np.real(den), name=names.get(equation, f"eq{equation}"))
-
-
-def report_compensator() -> ct.TransferFunction:
-    """G(s) = (s + 2)/((s + 7)(s + 30)), eq. 50 of the fibre report."""
-    return report_tf(50)
+    a = np.asarray(angle_deg, dtype=float)
+    return 180.0 - np.mod(180.0 - a, 360.0)
 
 
 # --- departure angles -------------------------------------------------------------------------
@@ -210,14 +120,30 @@ class DepartureAngles:
 
     @property
     def freq_rad_s(self) -> np.ndarray:
+        """Im p_i [rad/s]."""
         return self.poles.imag
 
     @property
     def damping(self) -> np.ndarray:
+        """−Re p_i/|p_i| of each pole."""
         return damping_ratio(self.poles)
 
+    def first(self, n: int) -> "DepartureAngles":
+        """The ``n`` lowest-frequency poles and their angles.
 
-def departure_angles(loop, gain_sign: int = 1, max_damping: float = DAMPED_LIMIT
+        Parameters
+        ----------
+        n : int
+            How many to keep (all if there are fewer).
+
+        Returns
+        -------
+        DepartureAngles
+        """
+        return DepartureAngles(self.poles[:n], self.angle_deg[:n], self.gain_sign)
+
+
+def departure_angles(loop, *, gain_sign: int = 1, max_damping: float = DAMPED_LIMIT
                      ) -> DepartureAngles:
     r"""φ_i of every complex pole of ``loop`` with damping below ``max_damping`` (App. A,
     eq. 2 of the fibre report; step 1 of its procedure).
@@ -231,9 +157,20 @@ def departure_angles(loop, gain_sign: int = 1, max_damping: float = DAMPED_LIMIT
     ----------
     loop : control.StateSpace, control.TransferFunction or (zeros, poles)
         The SISO open loop C(s)P(s) (any gain; only the sign of k matters).
-    gain_sign : {1, -1}
-    max_damping : float
+    gain_sign : {1, -1}, keyword-only
+        The sign of the loop gain k.
+    max_damping : float, keyword-only
         Keep poles with ζ below this (default :data:`DAMPED_LIMIT`).
+
+    Returns
+    -------
+    DepartureAngles
+        The kept poles in the upper half plane, by frequency, with their angles.
+
+    Raises
+    ------
+    ValueError
+        For a ``gain_sign`` other than ±1, or a loop that is not SISO.
     """
     if gain_sign not in (1, -1):
         raise ValueError(f"gain_sign = {gain_sign!r}: must be +1 or -1")
@@ -255,15 +192,46 @@ def departure_angles(loop, gain_sign: int = 1, max_damping: float = DAMPED_LIMIT
                            gain_sign=int(gain_sign))
 
 
-def required_phase(departure_deg, desired_deg=180.0) -> np.ndarray:
+def required_phase(departure_deg, *, desired_deg=180.0) -> np.ndarray:
     """φ_di − φ_i wrapped to (−180°, 180°] (App. A eq. 6, step 3): the phase a compensator
-    must add at each pole; negative = lag. Eq. 6: 180 − (−14) = 194 ≡ −166°."""
+    must add at each pole; negative = lag. Eq. 6: 180 − (−14) = 194 ≡ −166°.
+
+    Parameters
+    ----------
+    departure_deg : float or array_like
+        The departure angles φ_i [deg].
+    desired_deg : float or array_like, keyword-only
+        The desired angles φ_di [deg] (180°: straight into the left half plane).
+
+    Returns
+    -------
+    numpy.ndarray
+        The phase to add [deg].
+    """
     return wrap_deg(np.asarray(desired_deg, float) - np.asarray(departure_deg, float))
 
 
 def compensator_phase(C, omega_rad_s) -> np.ndarray:
     """arg C(jω) [deg] at the given frequencies [rad/s] (App. A eq. 4), wrapped to
-    (−180°, 180°]; evaluated directly, ``C(1j ω)``."""
+    (−180°, 180°]; evaluated directly, ``C(1j ω)``.
+
+    Parameters
+    ----------
+    C : control system or (gain, zeros, poles)
+        The compensator.
+    omega_rad_s : float or array_like
+        Frequencies [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        The phases [deg], one per frequency.
+
+    Raises
+    ------
+    ValueError
+        If a frequency is not finite.
+    """
     w = np.atleast_1d(np.asarray(omega_rad_s, dtype=float))
     if np.any(~np.isfinite(w)):
         raise ValueError("omega_rad_s must be finite (rad/s)")
@@ -278,13 +246,24 @@ def compensator_phase(C, omega_rad_s) -> np.ndarray:
 
 
 def damping_ratio(poles) -> np.ndarray:
-    """ζ = −Re s/|s| of each pole (1 for a stable real pole, NaN at s = 0)."""
+    """ζ = −Re s/|s| of each pole (1 for a stable real pole, NaN at s = 0).
+
+    Parameters
+    ----------
+    poles : complex or array_like of complex
+        Poles s [1/s].
+
+    Returns
+    -------
+    numpy.ndarray
+        The damping ratios.
+    """
     s = np.asarray(poles, dtype=complex)
     with np.errstate(divide="ignore", invalid="ignore"):
         return np.where(np.abs(s) > 0, -s.real / np.abs(s), np.nan)
 
 
-# --- App. A Example 1 read with a proof-mass actuator's pole pair ------------------------------
+# --- a proof-mass actuator's pole pair --------------------------------------------------------
 
 @dataclass(frozen=True)
 class ActuatorPair:
@@ -293,6 +272,11 @@ class ActuatorPair:
     A proof mass m driven by a force relative to the structure puts F = m s²/(s² + 2ζ_a ω_a s +
     ω_a²) times the command on the structure; with a rate output this is the s³ of App. A
     eq. 5, and the denominator the printed eq. 5 lacks (which is why, printed, it is improper).
+
+    Raises
+    ------
+    ValueError
+        For a non-positive frequency or a damping ratio outside (0, 1).
     """
 
     omega_rad_s: float
@@ -310,26 +294,6 @@ class ActuatorPair:
         w, z = self.omega_rad_s, self.damping
         p = complex(-z * w, w * np.sqrt(1.0 - z * z))
         return np.array([p, p.conjugate()])
-
-
-def cofs_factors(actuator: ActuatorPair | None = None) -> tuple[float, np.ndarray, np.ndarray]:
-    """(gain, zeros, poles) of App. A eq. 5 (COFS-I mast), as printed or with ``actuator``'s
-    pole pair added to the denominator (then proper: degree 9 over degree 10).
-
-    Parameters
-    ----------
-    actuator : ActuatorPair, optional
-        The proof-mass actuator's pair; ``None`` for eq. 5 as printed (improper, 9 over 8).
-
-    Returns
-    -------
-    (float, numpy.ndarray, numpy.ndarray)
-        The gain 3.4, the zeros and the poles.
-    """
-    k, z, p = report_factors(5)
-    if actuator is None:
-        return k, z, p
-    return k, z, np.r_[p, actuator.poles]
 
 
 def actuator_angle_deg(poles, omega_rad_s, damping) -> np.ndarray:
@@ -361,141 +325,6 @@ def actuator_angle_deg(poles, omega_rad_s, damping) -> np.ndarray:
     pa = -z * w + 1j * w * np.sqrt(1.0 - z * z)
     pi = np.atleast_1d(np.asarray(poles, complex))
     return np.degrees(np.angle(pi - pa) + np.angle(pi - np.conj(pa)))
-
-
-def cofs_departures(omega_rad_s=None, damping=None, *, compensator: int | None = None
-                    ) -> np.ndarray:
-    """Departure angles [deg] of eq. 5's four modes (positive gain), with an actuator pair.
-
-    Parameters
-    ----------
-    omega_rad_s, damping : float or array, optional
-        The actuator pair (broadcast together); ``None`` for eq. 5 as printed.
-    compensator : {None, 7, 8}, keyword-only
-        Multiply by C_lag (eq. 7) or C_lead (eq. 8) first.
-
-    Returns
-    -------
-    numpy.ndarray
-        φ_1…φ_4 in (−180°, 180°], last axis the mode.
-
-    Raises
-    ------
-    ValueError
-        For another compensator, or an actuator pair out of range.
-    """
-    k, z, p = report_factors(5)
-    if compensator is not None:
-        if compensator not in (7, 8):
-            raise ValueError(f"compensator = {compensator!r}: 7 (C_lag), 8 (C_lead) or None")
-        kc, zc, pc_ = report_factors(compensator)
-        z, p, k = np.r_[z, zc], np.r_[p, pc_], k * kc
-    d = departure_angles((z, p), 1 if k > 0 else -1)
-    structural = np.array([np.min(np.abs(q - report_factors(5)[2])) < 1e-9 for q in d.poles])
-    base, modes = d.angle_deg[structural], d.poles[structural]
-    if omega_rad_s is None and damping is None:
-        return base
-    if omega_rad_s is None or damping is None:
-        raise ValueError("give both omega_rad_s and damping of the actuator pair, or neither")
-    return wrap_deg(base - actuator_angle_deg(modes, omega_rad_s, damping))
-
-
-def fit_cofs_actuator(phi_deg=None) -> ActuatorPair:
-    """The actuator pair that gives eq. 5 the printed departure angles of modes 1 and 2.
-
-    Two parameters for two angles (−14°, −145° by default, from
-    ``vt_fiber1989_appA_departure_angles.csv``): a fitted choice, so the angles it reproduces
-    are plausibility for the reading, not proof of it.
-
-    Parameters
-    ----------
-    phi_deg : (float, float), optional
-        Target φ_1, φ_2 [deg]; the printed ones by default.
-
-    Returns
-    -------
-    ActuatorPair
-
-    Raises
-    ------
-    ValueError
-        If no pair in 0.1–100 rad/s, 0 < ζ < 1 reproduces the targets to 0.01°.
-    """
-    from scipy.optimize import least_squares
-    if phi_deg is None:
-        rows = published.load("vt_fiber1989_appA_departure_angles").rows
-        phi_deg = [float(r["phi_deg"]) for r in rows if r["example"] == "cofs1_mast"][:2]
-    target = np.asarray(phi_deg, float)
-    if target.shape != (2,) or np.any(~np.isfinite(target)):
-        raise ValueError(f"phi_deg = {phi_deg!r} deg: two finite angles (modes 1 and 2)")
-    scan = cofs_actuator_scan(tolerance_deg=180.0)
-    err = np.max(np.abs(wrap_deg(scan.departure_deg[:, :2] - target)), axis=1)
-    i = int(np.argmin(err))
-
-    def resid(x):
-        return wrap_deg(cofs_departures(x[0], x[1])[:2] - target)
-
-    res = least_squares(resid, [scan.omega_rad_s[i], scan.damping[i]],
-                        bounds=([0.1, 1e-3], [100.0, 0.999]), xtol=1e-12, ftol=1e-12)
-    if np.max(np.abs(resid(res.x))) > 0.01:
-        raise ValueError(f"no actuator pair gives phi_1, phi_2 = {tuple(target)} deg "
-                         f"(closest {tuple(resid(res.x) + target)})")
-    return ActuatorPair(float(res.x[0]), float(res.x[1]))
-
-
-@dataclass(frozen=True, eq=False)
-class CofsActuatorScan:
-    """Actuator pairs (ω_a, ζ_a) on a grid for which eq. 5 gives the printed φ_1, φ_2 within
-    ``tolerance_deg``, and what each then gives: ``departure_deg`` (n, 4) without a
-    compensator, ``lag_deg`` and ``lead_deg`` with C_lag (eq. 7) and C_lead (eq. 8)."""
-
-    tolerance_deg: float
-    omega_rad_s: np.ndarray
-    damping: np.ndarray
-    departure_deg: np.ndarray
-    lag_deg: np.ndarray
-    lead_deg: np.ndarray
-
-    def span(self, which: str, mode: int, *, near_deg: float = 0.0) -> tuple[float, float]:
-        """(lo, hi) of one mode's angle [deg] over the pairs, unwrapped to lie within 180° of
-        ``near_deg`` (so that a range across ±180° stays one interval)."""
-        a = {"departure": self.departure_deg, "lag": self.lag_deg, "lead": self.lead_deg}[which]
-        v = near_deg + wrap_deg(a[:, mode - 1] - near_deg)
-        return float(v.min()), float(v.max())
-
-
-@lru_cache(maxsize=8)
-def cofs_actuator_scan(tolerance_deg: float = 5.0, *, n_omega: int = 400, n_damping: int = 197
-                       ) -> CofsActuatorScan:
-    """Every actuator pair on a grid (ω_a 0.2–30 rad/s geometric, ζ_a 0.01–0.99) whose φ_1, φ_2
-    lie within ``tolerance_deg`` of the printed −14°, −145° (App. A Example 1).
-
-    Parameters
-    ----------
-    tolerance_deg : float
-        Largest |φ − printed| [deg] accepted for modes 1 and 2 (the ledger's 5°).
-    n_omega, n_damping : int, keyword-only
-        Grid points in ω_a and ζ_a.
-
-    Returns
-    -------
-    CofsActuatorScan
-
-    Raises
-    ------
-    ValueError
-        For a non-positive tolerance.
-    """
-    check_value("tolerance_deg", tolerance_deg, "positive", "deg")
-    rows = published.load("vt_fiber1989_appA_departure_angles").rows
-    target = np.array([float(r["phi_deg"]) for r in rows if r["example"] == "cofs1_mast"][:2])
-    w, z = np.meshgrid(np.geomspace(0.2, 30.0, n_omega), np.linspace(0.01, 0.99, n_damping))
-    w, z = w.ravel(), z.ravel()
-    dep = cofs_departures(w, z)
-    ok = np.all(np.abs(wrap_deg(dep[:, :2] - target)) <= tolerance_deg, axis=1)
-    w, z = w[ok], z[ok]
-    return CofsActuatorScan(float(tolerance_deg), w, z, dep[ok], cofs_departures(w, z, compensator=7),
-                            cofs_departures(w, z, compensator=8))
 
 
 # --- root locus -------------------------------------------------------------------------------
@@ -557,30 +386,31 @@ def root_locus(loop, gains) -> RootLocus:
     return RootLocus(gains=k.copy(), poles=tracked)
 
 
-# --- the fibre testbed's design (sec. 4.1) ----------------------------------------------------
+# --- the fibre testbed's loop (sec. 4.1) ------------------------------------------------------
 
-def report_gains(params: Testbed) -> tuple[float, float, float]:
-    """(k_p [V/rad], k_v [V s/rad], k [V s/rad]) as inferred once and recorded in
-    ``data/vt_fiber1989.toml`` [other] (see :func:`infer_report_gains`).
-
-    The fibre-loop gain k multiplies eq. 50's G(s) = (s + 2)/((s + 7)(s + 30)) as printed,
-    which has the dimension 1/s (it falls as 1/s at high frequency), so k carries a second:
-    v [V] = −k [V s/rad] · G(s) [1/s] · y′(l) [rad].
-    """
-    o = params.other
-    keys = ("position_gain", "velocity_gain", "fibre_loop_gain")
-    missing = [k for k in keys if k not in o]
-    if missing:
-        raise ValueError(f"testbed {params.name!r} has no {', '.join(missing)} in [other]")
-    return tuple(float(o[k].value) for k in keys)
-
-
-def loop_system(params: Testbed, n_modes: int, kp_v_rad: float, kv_v_s_rad: float,
+def loop_system(params: Testbed, n_modes: int, *, kp_v_rad: float, kv_v_s_rad: float,
                 compensator=None) -> ct.StateSpace:
     """The SISO loop from the compensator's voltage v to the (compensated) fibre signal, with
-    the position and velocity loops closed: P_v→fibre(s), times G(s) if given (sec. 4.1)."""
+    the position and velocity loops closed: P_v→fibre(s), times C(s) if given (sec. 4.1).
+
+    Parameters
+    ----------
+    params : Testbed
+        ``beamlab.testbed("vt_fiber1989")``.
+    n_modes : int
+        Clamped-free modes of the model (:func:`beamlab.fibre.fibre_plant`).
+    kp_v_rad, kv_v_s_rad : float, keyword-only
+        Position [V/rad] and velocity [V s/rad] gains (:func:`beamlab.fibre.pd_loop`).
+    compensator : control system, optional, keyword-only
+        C(s) in series before the plant; None for the uncompensated loop.
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``v`` [V], output ``fibre`` (the tip slope, rad, with K_o = 1).
+    """
     from .fibre import fibre_plant, pd_loop
-    cl = pd_loop(fibre_plant(params, n_modes), kp_v_rad, kv_v_s_rad)
+    cl = pd_loop(fibre_plant(params, n_modes), kp_v_rad=kp_v_rad, kv_v_s_rad=kv_v_s_rad)
     sys = ct.ss(cl.A, cl.B[:, 1:2], cl.C[list(cl.output_labels).index("fibre"):][:1],
                 0, states=list(cl.state_labels), inputs=["v"], outputs=["fibre"],
                 name="P_fibre")
@@ -589,18 +419,55 @@ def loop_system(params: Testbed, n_modes: int, kp_v_rad: float, kv_v_s_rad: floa
     return ct.series(ct.ss(compensator), sys)
 
 
-def fibre_compensated_poles(params: Testbed, n_modes: int, kp_v_rad: float, kv_v_s_rad: float,
-                            loop_gain: float, compensator=None) -> np.ndarray:
-    """Closed-loop poles with the fibre loop v = −k G(s) fibre closed (sorted by |Im|)."""
-    G = report_compensator() if compensator is None else compensator
-    loop = loop_system(params, n_modes, kp_v_rad, kv_v_s_rad, G)
+def fibre_compensated_poles(params: Testbed, n_modes: int, *, kp_v_rad: float,
+                            kv_v_s_rad: float, loop_gain: float, compensator) -> np.ndarray:
+    """Closed-loop poles with the fibre loop v = −k C(s) fibre closed (sorted by |Im|).
+
+    Parameters
+    ----------
+    params : Testbed
+    n_modes : int
+        Clamped-free modes of the model.
+    kp_v_rad, kv_v_s_rad : float, keyword-only
+        Position [V/rad] and velocity [V s/rad] gains.
+    loop_gain : float, keyword-only
+        k of the fibre loop [V s/rad for eq. 50's G, which is in 1/s].
+    compensator : control system, keyword-only
+        C(s) (the report's: :func:`beamlab.fibre_report.compensator`).
+
+    Returns
+    -------
+    numpy.ndarray
+        Every closed-loop pole [1/s], by |Im s|.
+    """
+    loop = loop_system(params, n_modes, kp_v_rad=kp_v_rad, kv_v_s_rad=kv_v_s_rad,
+                       compensator=compensator)
     A, B, C = (np.asarray(m, float) for m in (loop.A, loop.B, loop.C))
     ev = np.linalg.eigvals(A - loop_gain * B @ C)
     return ev[np.argsort(np.abs(ev.imag) + 1e-12 * np.abs(ev))]
 
 
-def _mode_poles(ev: np.ndarray, n: int) -> np.ndarray:
-    """The n lowest-frequency lightly damped upper-half-plane poles, by frequency."""
+def mode_poles(ev, n: int) -> np.ndarray:
+    """The ``n`` lowest-frequency lightly damped upper-half-plane poles, by frequency.
+
+    Parameters
+    ----------
+    ev : array_like of complex
+        Poles (eigenvalues) [1/s].
+    n : int
+        How many to return.
+
+    Returns
+    -------
+    numpy.ndarray
+        The poles with Im s > 0 and ζ < :data:`DAMPED_LIMIT`, lowest Im s first.
+
+    Raises
+    ------
+    ValueError
+        If there are fewer than ``n`` of them.
+    """
+    ev = np.asarray(ev, dtype=complex)
     up = ev[is_complex(ev) & (ev.imag > 0) & (damping_ratio(ev) < DAMPED_LIMIT)]
     up = up[np.argsort(up.imag)]
     if up.size < n:
@@ -608,33 +475,156 @@ def _mode_poles(ev: np.ndarray, n: int) -> np.ndarray:
     return up[:n]
 
 
-def _uncompensated_poles(params, n_modes, kp, kv):
-    """The two lowest lightly damped poles with the position and velocity loops closed."""
-    return _mode_poles(np.linalg.eigvals(np.asarray(loop_system(params, n_modes, kp, kv).A)), 2)
+def uncompensated_poles(params: Testbed, n_modes: int, *, kp_v_rad: float, kv_v_s_rad: float,
+                        count: int = 2) -> np.ndarray:
+    """The ``count`` lowest lightly damped poles with the position and velocity loops closed.
+
+    Parameters
+    ----------
+    params : Testbed
+    n_modes : int
+        Clamped-free modes of the model.
+    kp_v_rad, kv_v_s_rad : float, keyword-only
+        Position [V/rad] and velocity [V s/rad] gains.
+    count : int, keyword-only
+        How many poles (the phase targets of sec. 4.1 name two).
+
+    Returns
+    -------
+    numpy.ndarray
+        The poles [1/s], lowest frequency first (:func:`mode_poles`).
+    """
+    loop = loop_system(params, n_modes, kp_v_rad=kp_v_rad, kv_v_s_rad=kv_v_s_rad)
+    return mode_poles(np.linalg.eigvals(np.asarray(loop.A)), count)
 
 
-def _fibre_sign(params, n_modes, kp, kv):
-    """The fibre-loop sign for which mode 1 needs added phase (lead), as the report's does."""
-    d = departure_angles(loop_system(params, n_modes, kp, kv), +1)
+def fibre_loop_sign(params: Testbed, n_modes: int, *, kp_v_rad: float,
+                    kv_v_s_rad: float) -> int:
+    """The fibre-loop sign for which mode 1 needs added phase (lead), as the report's does.
+
+    Parameters
+    ----------
+    params : Testbed
+    n_modes : int
+    kp_v_rad, kv_v_s_rad : float, keyword-only
+        Position [V/rad] and velocity [V s/rad] gains.
+
+    Returns
+    -------
+    int
+        +1 or −1.
+    """
+    loop = loop_system(params, n_modes, kp_v_rad=kp_v_rad, kv_v_s_rad=kv_v_s_rad)
+    d = departure_angles(loop, gain_sign=1)
     return 1 if required_phase(d.angle_deg[0]) > 0 else -1
 
 
-def _required_deg(params, n_modes, kp, kv):
-    """Phase to add at each lightly damped pole for 180°, for the sign of :func:`_fibre_sign`."""
-    d = departure_angles(loop_system(params, n_modes, kp, kv), _fibre_sign(params, n_modes, kp, kv))
-    return required_phase(d.angle_deg)
+def required_phases(params: Testbed, n_modes: int, *, kp_v_rad: float,
+                    kv_v_s_rad: float) -> np.ndarray:
+    """Phase to add at each lightly damped pole for a 180° departure (App. A eq. 6), for the
+    sign of :func:`fibre_loop_sign`.
+
+    Parameters
+    ----------
+    params : Testbed
+    n_modes : int
+    kp_v_rad, kv_v_s_rad : float, keyword-only
+        Position [V/rad] and velocity [V s/rad] gains.
+
+    Returns
+    -------
+    numpy.ndarray
+        The phases [deg], lowest-frequency pole first.
+    """
+    loop = loop_system(params, n_modes, kp_v_rad=kp_v_rad, kv_v_s_rad=kv_v_s_rad)
+    sign = fibre_loop_sign(params, n_modes, kp_v_rad=kp_v_rad, kv_v_s_rad=kv_v_s_rad)
+    return required_phase(departure_angles(loop, gain_sign=sign).angle_deg)
 
 
-def _kp_for_first_pole(params, n_modes, kv, first_pole_rad_s):
-    """k_p [V/rad] that puts the first lightly damped pair at Im s = first_pole_rad_s."""
+def position_gain_for_pole(params: Testbed, n_modes: int, *, kv_v_s_rad: float,
+                           first_pole_rad_s: float,
+                           bracket_v_rad: tuple[float, float] = (30.0, 1000.0)) -> float:
+    """k_p [V/rad] that puts the first lightly damped pair at Im s = ``first_pole_rad_s``.
+
+    Parameters
+    ----------
+    params : Testbed
+    n_modes : int
+    kv_v_s_rad : float, keyword-only
+        The velocity gain [V s/rad].
+    first_pole_rad_s : float, keyword-only
+        The target Im s [rad/s].
+    bracket_v_rad : (float, float), keyword-only
+        The k_p interval searched [V/rad] (Brent's method, to 1e-10).
+
+    Returns
+    -------
+    float
+        k_p [V/rad].
+    """
     from scipy.optimize import brentq
-    return brentq(lambda kp: _uncompensated_poles(params, n_modes, kp, kv)[0].imag
-                  - first_pole_rad_s, 30.0, 1000.0, xtol=1e-10)
+    return brentq(lambda kp: uncompensated_poles(params, n_modes, kp_v_rad=kp,
+                                                 kv_v_s_rad=kv_v_s_rad)[0].imag
+                  - first_pole_rad_s, *bracket_v_rad, xtol=1e-10)
 
 
-#: Velocity gains [V s/rad] scanned by :func:`velocity_gain_scan` (the bracket the inference
-#: of k_v searches, 0.05–8 V s/rad, and the recorded value).
-VELOCITY_GAINS_V_S_RAD = tuple(float(v) for v in np.geomspace(0.05, 8.0, 15))
+def most_damping_gain(params: Testbed, n_modes: int, *, kp_v_rad: float, kv_v_s_rad: float,
+                      compensator, gain_sign: int, k_max: float, n_gains: int = 1501
+                      ) -> float:
+    """The fibre-loop gain k at which mode 1's damping ratio is largest (a rule, no published
+    number; see :func:`beamlab.fibre_report.infer_report_gains`).
+
+    Along the locus mode 1's damping ratio rises, peaks, then falls to zero where the branch
+    crosses into the right half plane; the branch is followed on a grid of ``n_gains`` gains
+    up to ``k_max`` (tracked, :func:`root_locus`), and the peak polished (bounded Brent).
+
+    Parameters
+    ----------
+    params : Testbed
+    n_modes : int
+    kp_v_rad, kv_v_s_rad : float, keyword-only
+        Position [V/rad] and velocity [V s/rad] gains.
+    compensator : control system, keyword-only
+        C(s) of the fibre loop.
+    gain_sign : {1, -1}, keyword-only
+        The sign of k (:func:`fibre_loop_sign`).
+    k_max : float, keyword-only
+        The largest |k| of the grid [V s/rad].
+    n_gains : int, keyword-only
+        Grid points from 0 to ``k_max``.
+
+    Returns
+    -------
+    float
+        k [V s/rad], of sign ``gain_sign``.
+
+    Raises
+    ------
+    ValueError
+        If mode 1's damping has no maximum inside the grid's stable gains.
+    """
+    from scipy.optimize import minimize_scalar
+    first = uncompensated_poles(params, n_modes, kp_v_rad=kp_v_rad, kv_v_s_rad=kv_v_s_rad)[0]
+
+    def zeta1(k):
+        return damping_ratio(mode_poles(fibre_compensated_poles(
+            params, n_modes, kp_v_rad=kp_v_rad, kv_v_s_rad=kv_v_s_rad,
+            loop_gain=gain_sign * k, compensator=compensator), 1))[0]
+
+    loop = loop_system(params, n_modes, kp_v_rad=kp_v_rad, kv_v_s_rad=kv_v_s_rad,
+                       compensator=compensator)
+    gains = np.linspace(0.0, k_max, n_gains) * gain_sign
+    rl = root_locus(loop, gains)
+    start = rl.poles[0]
+    j = int(np.argmin(np.where(start.imag > 0, np.abs(start - first), np.inf)))
+    z = damping_ratio(rl.poles[:, j])
+    i = int(np.argmax(np.where(np.max(rl.poles.real, axis=1) < 0, z, -np.inf)))
+    if i in (0, gains.size - 1):
+        raise ValueError(f"mode 1's damping has no interior maximum for |k| up to {k_max} "
+                         "V s/rad")
+    res = minimize_scalar(lambda k: -zeta1(k), bounds=(abs(gains[i - 1]), abs(gains[i + 1])),
+                          method="bounded", options={"xatol": 1e-9})
+    return float(gain_sign * res.x)
 
 
 @dataclass(frozen=True, eq=False)
@@ -651,24 +641,19 @@ class VelocityGainScan:
     required_deg: np.ndarray
 
 
-@lru_cache(maxsize=8)
-def velocity_gain_scan(params: Testbed, n_modes: int = 3, first_pole_rad_s: float = 5.0,
-                       kv_v_s_rad: tuple[float, ...] = VELOCITY_GAINS_V_S_RAD
-                       ) -> VelocityGainScan:
-    """The second pole's frequency and the phases to add, over the velocity gains (sec. 4.1).
-
-    The report prints neither k_p nor k_v; the workbook fixes k_p by the first pole's 5 rad/s
-    and k_v by the −45° (:func:`infer_report_gains`). Scanning k_v (with k_p re-solved for
-    5 rad/s) gives the range of what the other two printed numbers (31 rad/s, 60°) could be.
+def velocity_gain_scan(params: Testbed, n_modes: int, *, first_pole_rad_s: float,
+                       kv_v_s_rad) -> VelocityGainScan:
+    """The second pole's frequency and the phases to add, over velocity gains (sec. 4.1),
+    k_p re-solved at each for the first pole's frequency (:func:`position_gain_for_pole`).
 
     Parameters
     ----------
     params : Testbed
     n_modes : int
-    first_pole_rad_s : float
+    first_pole_rad_s : float, keyword-only
         Im s of the first lightly damped pair [rad/s] that fixes k_p.
-    kv_v_s_rad : tuple of float
-        The velocity gains [V s/rad]; the recorded one is added.
+    kv_v_s_rad : sequence of float, keyword-only
+        The velocity gains [V s/rad] (sorted, duplicates dropped).
 
     Returns
     -------
@@ -679,82 +664,17 @@ def velocity_gain_scan(params: Testbed, n_modes: int = 3, first_pole_rad_s: floa
     ValueError
         For a non-positive velocity gain.
     """
-    kv_rec = report_gains(params)[1]
-    kvs = np.unique(np.r_[[check_value("kv_v_s_rad", float(v), "positive", "V s/rad")
-                           for v in kv_v_s_rad], kv_rec])
+    kvs = np.unique([check_value("kv_v_s_rad", float(v), "positive", "V s/rad")
+                     for v in kv_v_s_rad])
     kps, w2, req = [], [], []
     for kv in kvs:
-        kp = _kp_for_first_pole(params, n_modes, kv, first_pole_rad_s)
+        kp = position_gain_for_pole(params, n_modes, kv_v_s_rad=kv,
+                                    first_pole_rad_s=first_pole_rad_s)
         kps.append(kp)
-        w2.append(_uncompensated_poles(params, n_modes, kp, kv)[1].imag)
-        req.append(_required_deg(params, n_modes, kp, kv)[:2])
+        w2.append(uncompensated_poles(params, n_modes, kp_v_rad=kp, kv_v_s_rad=kv)[1].imag)
+        req.append(required_phases(params, n_modes, kp_v_rad=kp, kv_v_s_rad=kv)[:2])
     return VelocityGainScan(float(first_pole_rad_s), kvs, np.array(kps), np.array(w2),
                             np.array(req))
-
-
-def infer_report_gains(params: Testbed, n_modes: int = 3,
-                       first_pole_rad_s: float = 5.0, second_phase_deg: float = -45.0,
-                       k_max: float = 3000.0,
-                       ) -> tuple[float, float, float]:
-    r"""The three gains the report does not print, each from one statement it does (sec. 4.1).
-
-    1. k_p and k_v: the uncompensated system's dominant poles are those of the phase targets,
-       "add about 60° of phase at 5 rad/s and about −45° at 31 rad/s". k_p puts the first
-       lightly damped pair at Im s = ``first_pole_rad_s`` (5 rad/s), k_v makes the phase
-       required at the second pair equal ``second_phase_deg`` (−45°); both solved together
-       (for k_v > 0; the fibre-loop sign is the one for which the first pole needs lead, as the
-       report's does). The other two printed numbers (60°, 31 rad/s) depend on k_v, which is
-       not printed: :func:`velocity_gain_scan` gives their range.
-    2. k: the fibre-loop gain (eq. 50's G(s)) at which mode 1's damping ratio is largest on
-       the design model: a rule, using no published number; the damping changes the
-       report states (16 %, 28 %, the six-mode remarks) depend on k, which is not printed, so
-       :func:`report_damping_scan` gives their range over every stable gain. (Read as
-       16 % of itself, mode 1's increase would fix k ≈ 120 V s/rad, at which the fibre loop
-       barely changes the slews of Figs 11–12 that the report says "settle out much faster";
-       read as 16 percentage points, no stable gain reaches it.)
-
-    Returns (k_p [V/rad], k_v [V s/rad], k [V s/rad]).
-    """
-    from scipy.optimize import brentq, minimize_scalar
-
-    def poles(kp, kv):
-        return _uncompensated_poles(params, n_modes, kp, kv)
-
-    def sign_for(kp, kv):
-        return _fibre_sign(params, n_modes, kp, kv)
-
-    def required_second(kp, kv):
-        return float(_required_deg(params, n_modes, kp, kv)[1])
-
-    def kp_for(kv):
-        return _kp_for_first_pole(params, n_modes, kv, first_pole_rad_s)
-
-    kv = brentq(lambda kv: required_second(kp_for(kv), kv) - second_phase_deg, 0.05, 8.0,
-                xtol=1e-10)
-    kp = kp_for(kv)
-    s = sign_for(kp, kv)
-
-    def zeta1(k):
-        return damping_ratio(_mode_poles(
-            fibre_compensated_poles(params, n_modes, kp, kv, s * k), 1))[0]
-
-    # k: the gain at which mode 1's branch is most damped. Along the locus its damping ratio
-    # rises, peaks, then falls to zero where the branch crosses into the right half plane;
-    # the branch is followed on a grid (tracked), and the peak polished.
-    G = report_compensator()
-    loop = loop_system(params, n_modes, kp, kv, G)
-    gains = np.linspace(0.0, k_max, 1501) * s
-    rl = root_locus(loop, gains)
-    start = rl.poles[0]
-    j = int(np.argmin(np.where(start.imag > 0, np.abs(start - poles(kp, kv)[0]), np.inf)))
-    z = damping_ratio(rl.poles[:, j])
-    i = int(np.argmax(np.where(np.max(rl.poles.real, axis=1) < 0, z, -np.inf)))
-    if i in (0, gains.size - 1):
-        raise ValueError(f"mode 1's damping has no interior maximum for |k| up to {k_max} "
-                         "V s/rad")
-    res = minimize_scalar(lambda k: -zeta1(k), bounds=(abs(gains[i - 1]), abs(gains[i + 1])),
-                          method="bounded", options={"xatol": 1e-9})
-    return float(kp), float(kv), float(s * res.x)
 
 
 # --- damping along the locus, over the stable gains --------------------------------------------
@@ -776,6 +696,7 @@ def stability_limit(loop, *, gain_sign: int = 1, k_max: float = 1e6) -> float:
     loop : control.StateSpace or control.TransferFunction
         The proper SISO open loop.
     gain_sign : {1, -1}, keyword-only
+        The sign of k.
     k_max : float, keyword-only
         Largest |k| searched (in the loop gain's unit).
 
@@ -831,11 +752,28 @@ class DampingScan:
 
     @property
     def zeta_uncompensated(self) -> np.ndarray:
+        """Each mode's damping ratio at k = 0."""
         return self.zeta[0]
 
     def change(self, reading: str) -> np.ndarray:
         """Each mode's damping change [%] at each gain: ``"points"`` 100 (ζ − ζ_u) or
-        ``"relative"`` 100 (ζ/ζ_u − 1), the two readings of "an increase of 16 % in damping"."""
+        ``"relative"`` 100 (ζ/ζ_u − 1), the two readings of "an increase of 16 % in damping".
+
+        Parameters
+        ----------
+        reading : {"points", "relative"}
+            One of :data:`DAMPING_READINGS`.
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (gains, modes).
+
+        Raises
+        ------
+        ValueError
+            For an unknown reading.
+        """
         if reading == "points":
             return 100.0 * (self.zeta - self.zeta[0])
         if reading == "relative":
@@ -843,19 +781,59 @@ class DampingScan:
         raise ValueError(f"reading = {reading!r}: one of {DAMPING_READINGS}")
 
     def change_range(self, mode: int, reading: str) -> tuple[float, float]:
-        """(lo, hi) of one mode's change [%] over the stable gains (k = 0 included)."""
+        """(lo, hi) of one mode's change [%] over the stable gains (k = 0 included).
+
+        Parameters
+        ----------
+        mode : int
+            The mode, from 1.
+        reading : {"points", "relative"}
+
+        Returns
+        -------
+        (float, float)
+        """
         c = self.change(reading)[:, mode - 1]
         return float(c.min()), float(c.max())
 
     def ratio(self, reading: str, modes: tuple[int, int] = (1, 2)) -> np.ndarray:
         """change(mode b)/change(mode a) at each gain where both modes gain damping (NaN
-        elsewhere): independent of the gain's scale, the test of "16 % and 28 %"."""
+        elsewhere): independent of the gain's scale, the test of "16 % and 28 %".
+
+        Parameters
+        ----------
+        reading : {"points", "relative"}
+        modes : (int, int)
+            Modes a and b, from 1.
+
+        Returns
+        -------
+        numpy.ndarray
+            One ratio per gain.
+        """
         c = self.change(reading)
         a, b = c[:, modes[0] - 1], c[:, modes[1] - 1]
         both = (a > 0) & (b > 0)
         return np.where(both, b / np.where(both, a, 1.0), np.nan)
 
     def ratio_range(self, reading: str, modes: tuple[int, int] = (1, 2)) -> tuple[float, float]:
+        """(lo, hi) of :meth:`ratio` over the gains at which both modes gain damping.
+
+        Parameters
+        ----------
+        reading : {"points", "relative"}
+        modes : (int, int)
+            Modes a and b, from 1.
+
+        Returns
+        -------
+        (float, float)
+
+        Raises
+        ------
+        ValueError
+            If the two modes never both gain damping.
+        """
         r = self.ratio(reading, modes)
         if np.all(np.isnan(r)):
             raise ValueError(f"modes {modes} never both gain damping under {reading!r}")
@@ -863,7 +841,20 @@ class DampingScan:
 
     def gain_for_change(self, mode: int, value: float, reading: str) -> float:
         """The smallest stable gain |k| at which ``mode``'s change reaches ``value`` [%]
-        (linear interpolation on the grid); NaN if no stable gain does."""
+        (linear interpolation on the grid); NaN if no stable gain does.
+
+        Parameters
+        ----------
+        mode : int
+            The mode, from 1.
+        value : float
+            The change [%, or points].
+        reading : {"points", "relative"}
+
+        Returns
+        -------
+        float
+        """
         c = self.change(reading)[:, mode - 1]
         hit = np.nonzero((c[:-1] - value) * (c[1:] - value) <= 0)[0]
         if hit.size == 0:
@@ -875,7 +866,20 @@ class DampingScan:
         return float(self.gains[i] + t * (self.gains[i + 1] - self.gains[i]))
 
     def change_at_gain(self, gain: float, mode: int, reading: str) -> float:
-        """One mode's change [%] at |k| = ``gain`` (interpolated on the grid)."""
+        """One mode's change [%] at |k| = ``gain`` (interpolated on the grid).
+
+        Parameters
+        ----------
+        gain : float
+            |k|, in the loop gain's unit.
+        mode : int
+            The mode, from 1.
+        reading : {"points", "relative"}
+
+        Returns
+        -------
+        float
+        """
         return float(np.interp(gain, self.gains, self.change(reading)[:, mode - 1]))
 
 
@@ -891,7 +895,9 @@ def damping_scan(loop, mode_poles, *, gain_sign: int = 1, n_gains: int = 1201,
     mode_poles : array of complex
         The uncompensated poles to follow.
     gain_sign : {1, -1}, keyword-only
+        The sign of k.
     n_gains : int, keyword-only
+        Grid points from 0 to the stability limit.
     k_max : float, keyword-only
         Largest |k| searched for the stability limit (used as the grid's end if the loop
         stays stable).
@@ -923,117 +929,3 @@ def damping_scan(loop, mode_poles, *, gain_sign: int = 1, n_gains: int = 1201,
     gains.setflags(write=False)
     return DampingScan(gains, zeta, float(limit), int(gain_sign))
 
-
-@lru_cache(maxsize=8)
-def report_damping_scan(params: Testbed, n_modes: int = 3, n_gains: int = 1201) -> DampingScan:
-    """:func:`damping_scan` of the fibre testbed's loop with eq. 50's G(s) (the recorded k_p,
-    k_v; the sign of the recorded fibre-loop gain), its ``n_modes`` lowest modes (sec. 4.1).
-
-    Parameters
-    ----------
-    params : Testbed
-    n_modes : int
-        Modes of the model (3: design model, 6: the report's check).
-    n_gains : int
-        Grid points from k = 0 to the stability limit [V s/rad].
-
-    Returns
-    -------
-    DampingScan
-    """
-    kp, kv, k = report_gains(params)
-    loop = loop_system(params, n_modes, kp, kv, report_compensator())
-    unc = _mode_poles(np.linalg.eigvals(np.asarray(loop_system(params, n_modes, kp, kv).A)),
-                      n_modes)
-    return damping_scan(loop, unc, gain_sign=1 if k >= 0 else -1, n_gains=n_gains,
-                        k_max=1e3 * max(1.0, abs(k)))
-
-
-@lru_cache(maxsize=8)
-def slewing_beam_damping_scan(*, reading: str = "33", compensator: int = 50,
-                              n_gains: int = 1201) -> DampingScan:
-    """:func:`damping_scan` of App. A eq. 9 (the report's own transfer function of the fibre
-    testbed; by default read with 33 rad/s) with eq. 50's G(s) or eq. 10's C(s), positive
-    gain on the negative gain −2.3 of eq. 9, as App. A's Figs 8 and 10; both modes.
-
-    Parameters
-    ----------
-    reading : str, keyword-only
-        ``"33"`` (default) or ``"printed"`` (see :func:`report_factors`).
-    compensator : {50, 10}, keyword-only
-    n_gains : int, keyword-only
-
-    Returns
-    -------
-    DampingScan
-
-    Raises
-    ------
-    ValueError
-        For another compensator or an unknown reading.
-    """
-    if compensator not in (10, 50):
-        raise ValueError(f"compensator = {compensator!r}: 50 (G of sec. 4.1) or 10 (App. A)")
-    k9, z9, p9 = report_factors(9, reading=reading)
-    plant = report_tf(9, reading=reading)
-    loop = ct.series(ct.ss(report_tf(compensator)), ct.ss(plant))
-    upper = p9[p9.imag > 0]
-    return damping_scan(loop, upper[np.argsort(upper.imag)], gain_sign=1, n_gains=n_gains)
-
-
-@dataclass(frozen=True, eq=False)
-class ReportDesign:
-    """The fibre testbed's design with the recorded gains, on an ``n_modes`` model.
-
-    ``uncompensated`` and ``compensated`` are the lowest ``n_modes`` lightly damped poles
-    (Im > 0) without and with the fibre loop k G(s) (eq. 50); ``departure`` the departure
-    angles of the uncompensated loop for the design's gain sign, ``required_deg`` the phase
-    to add for 180°, ``g_phase_deg`` arg G at each pole's frequency.
-    """
-
-    n_modes: int
-    kp: float
-    kv: float
-    loop_gain: float
-    uncompensated: np.ndarray
-    compensated: np.ndarray
-    departure: DepartureAngles
-    required_deg: np.ndarray
-    g_phase_deg: np.ndarray
-
-    @property
-    def zeta_uncompensated(self) -> np.ndarray:
-        return damping_ratio(self.uncompensated)
-
-    @property
-    def zeta_compensated(self) -> np.ndarray:
-        return damping_ratio(self.compensated)
-
-    @property
-    def relative_change_percent(self) -> np.ndarray:
-        """100 (ζ_c/ζ_u − 1): the damping's change as a percentage of itself."""
-        return 100 * (self.zeta_compensated / self.zeta_uncompensated - 1)
-
-    @property
-    def point_change_percent(self) -> np.ndarray:
-        """100 (ζ_c − ζ_u): the change in percentage points of the damping ratio."""
-        return 100 * (self.zeta_compensated - self.zeta_uncompensated)
-
-
-@lru_cache(maxsize=16)
-def report_design(params: Testbed, n_modes: int = 3, loop_gain: float | None = None
-                  ) -> ReportDesign:
-    """:class:`ReportDesign` with the recorded gains (or another fibre-loop ``loop_gain``)."""
-    kp, kv, k = report_gains(params)
-    if loop_gain is not None:
-        k = check_value("loop_gain", loop_gain, "real", "V s/rad")
-    loop = loop_system(params, n_modes, kp, kv)
-    ev = np.linalg.eigvals(np.asarray(loop.A))
-    unc = _mode_poles(ev, n_modes)
-    sign = 1 if k >= 0 else -1
-    dep = departure_angles(loop, sign)
-    dep = DepartureAngles(dep.poles[:n_modes], dep.angle_deg[:n_modes], sign)
-    comp = _mode_poles(fibre_compensated_poles(params, n_modes, kp, kv, k), n_modes)
-    G = report_compensator()
-    return ReportDesign(n_modes, kp, kv, k, unc, comp, dep, required_phase(dep.angle_deg),
-                        compensator_phase(G, unc.imag))

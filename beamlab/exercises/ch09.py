@@ -1,12 +1,14 @@
 """Self-checks for chapter 9, fibre-optic sensing and phase compensation (fibre report).
-Every expected value is computed here from the parameters and the printed equations."""
+Every expected value is computed here from the parameters and the printed equations; the
+report's design (its transfer functions, readings, gains, the linear range's 5 %) is read from
+:mod:`beamlab.fibre_report`."""
 from __future__ import annotations
 
 from .. import fibre, published
+from ..fibre_report import (LINEAR_RANGE_ERROR, SLEWING_BEAM_READING, compensator,
+                            report_design, report_factors, report_tf)
 from ..params import testbed
-from ..phase_compensation import (compensator_phase, departure_angles, report_compensator,
-                                  report_design, report_factors, report_tf, required_phase,
-                                  wrap_deg)
+from ..phase_compensation import compensator_phase, departure_angles, required_phase, wrap_deg
 from . import CheckResult, check_number
 
 __all__ = ["check_linear_range", "check_lag_phase", "check_cofs_departure",
@@ -15,8 +17,18 @@ __all__ = ["check_linear_range", "check_lag_phase", "check_cofs_departure",
 
 def check_linear_range(delta_gamma_rad) -> CheckResult:
     """Exercise 9.1: the largest fibre phase |ΔΓ| [rad] for which eq. 12's linear
-    approximation is within 5 % of the sine."""
-    expected = fibre.linear_range(0.05)
+    approximation is within 5 % of the sine.
+
+    Parameters
+    ----------
+    delta_gamma_rad : float
+        The student's answer [rad].
+
+    Returns
+    -------
+    CheckResult
+    """
+    expected = fibre.linear_range(LINEAR_RANGE_ERROR)
     return check_number("Exercise 9.1", delta_gamma_rad, expected, unit="rad", rtol=1e-4,
                         hint="solve 1 - sin(x)/x = 0.05 for x in (0, pi) with "
                              "scipy.optimize.brentq; the answer is in radians.",
@@ -25,7 +37,17 @@ def check_linear_range(delta_gamma_rad) -> CheckResult:
 
 
 def check_lag_phase(phase_deg) -> CheckResult:
-    """Exercise 9.2: arg C_lag(j 1.1) [deg] of App. A eq. 7."""
+    """Exercise 9.2: arg C_lag(j 1.1) [deg] of App. A eq. 7.
+
+    Parameters
+    ----------
+    phase_deg : float
+        The student's answer [deg].
+
+    Returns
+    -------
+    CheckResult
+    """
     expected = float(compensator_phase(report_tf(7), 1.1)[0])
     printed = published.load("vt_fiber1989_appA_compensator_phase").value(
         "quantity", "lag_compensator_phase", "phase_deg")
@@ -38,9 +60,19 @@ def check_lag_phase(phase_deg) -> CheckResult:
 
 def check_cofs_departure(angle_deg) -> CheckResult:
     """Exercise 9.3: the departure angle [deg] of the COFS-I mast's first-mode pole from eq. 5
-    as printed (positive gain, negative feedback)."""
+    as printed (positive gain, negative feedback).
+
+    Parameters
+    ----------
+    angle_deg : float
+        The student's answer [deg].
+
+    Returns
+    -------
+    CheckResult
+    """
     k, z, p = report_factors(5)
-    expected = float(departure_angles((z, p), 1 if k > 0 else -1).angle_deg[0])
+    expected = float(departure_angles((z, p), gain_sign=1 if k > 0 else -1).angle_deg[0])
     printed = next(float(r["phi_deg"]) for r in
                    published.load("vt_fiber1989_appA_departure_angles").rows
                    if r["example"] == "cofs1_mast" and r["mode"] == "1")
@@ -57,22 +89,42 @@ def check_cofs_departure(angle_deg) -> CheckResult:
 
 def check_first_pole_compensator_phase(phase_deg) -> CheckResult:
     """Exercise 9.4: the phase [deg] G(s) of eq. 50 adds at the first uncompensated pole's
-    frequency (Im s of the first pole, the recorded gains)."""
-    d = report_design(testbed("vt_fiber1989"), 3)
-    expected = float(compensator_phase(report_compensator(), d.uncompensated[0].imag)[0])
+    frequency (Im s of the first pole, the recorded gains).
+
+    Parameters
+    ----------
+    phase_deg : float
+        The student's answer [deg].
+
+    Returns
+    -------
+    CheckResult
+    """
+    d = report_design(testbed("vt_fiber1989"))
+    expected = float(compensator_phase(compensator(), d.uncompensated[0].imag)[0])
     return check_number("Exercise 9.4", phase_deg, expected, unit="deg", atol=0.05,
-                        hint="report_design(p, 3).uncompensated[0].imag is the frequency; "
+                        hint="fr.report_design(p).uncompensated[0].imag is the frequency; "
                              "evaluate G(1j*w) and take its angle in degrees.")
 
 
 def check_slewing_departure(angle_deg) -> CheckResult:
     """Exercise 9.5: the departure angle [deg] of the 4.8 rad/s pole of App. A eq. 9 read with
     (s + 1.3)² + 33² for the printed 3.3², for positive gain k on eq. 9 (whose own gain is
-    −2.3), negative feedback."""
-    k, z, p = report_factors(9, reading="33")
-    expected = float(departure_angles((z, p), 1 if k > 0 else -1).angle_deg[0])
+    −2.3), negative feedback.
+
+    Parameters
+    ----------
+    angle_deg : float
+        The student's answer [deg].
+
+    Returns
+    -------
+    CheckResult
+    """
+    k, z, p = report_factors(9, reading=SLEWING_BEAM_READING)
+    expected = float(departure_angles((z, p), gain_sign=1 if k > 0 else -1).angle_deg[0])
     kl, zl, pl = report_factors(9)
-    literal = departure_angles((zl, pl), 1 if kl > 0 else -1, 1.0)
+    literal = departure_angles((zl, pl), gain_sign=1 if kl > 0 else -1, max_damping=1.0)
     at_48 = float(literal.angle_deg[int(abs(literal.freq_rad_s - 4.8).argmin())])
     printed = next(float(r["phi_deg"]) for r in
                    published.load("vt_fiber1989_appA_departure_angles").rows

@@ -7,22 +7,25 @@ of the printed 3.3 (``reading``), eq. 5 with a proof-mass actuator's pole pair f
 printed angles (``reading`` for the two it was fitted to, ``undetermined`` over the pairs that
 fit for the rest). Sec. 4.1's numbers are checked against the beam + motor model of eqs 13–47
 with the three gains the report does not print (``data/vt_fiber1989.toml`` [other];
-:func:`beamlab.phase_compensation.infer_report_gains`): two rows fixed k_p and k_v
+:func:`beamlab.fibre_report.infer_report_gains`): two rows fixed k_p and k_v
 (``fitted``); every number that depends on an unprinted gain is ``undetermined``, with its range
 over the gains (the velocity gain; every stable fibre-loop gain). Verdicts are declared here,
-not derived.
+not derived. The design (transfer functions, readings, gains, mode counts, scans) is
+:mod:`beamlab.fibre_report`'s.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from .. import published
+from ..fibre_report import (CHECK_MODES, COFS_TOLERANCE_DEG, DESIGN_MODES,
+                            SLEWING_BEAM_READING, cofs_actuator_scan, cofs_departures,
+                            fit_cofs_actuator, report_damping_scan, report_design,
+                            report_factors, report_tf, slewing_beam_damping_scan,
+                            velocity_gain_scan)
 from ..params import testbed
-from ..phase_compensation import (DAMPING_READINGS, compensator_phase, cofs_actuator_scan,
-                                  cofs_departures, fit_cofs_actuator, departure_angles,
-                                  report_damping_scan, report_design, report_factors,
-                                  report_tf, required_phase, slewing_beam_damping_scan,
-                                  velocity_gain_scan, wrap_deg)
+from ..phase_compensation import (DAMPING_READINGS, compensator_phase, departure_angles,
+                                  required_phase, wrap_deg)
 from . import Row
 
 __all__ = ["rows", "SEED"]
@@ -37,6 +40,7 @@ def _near(published_deg: float, computed_deg) -> float:
 
 
 def _fmt(values, digits: int = 1) -> str:
+    """The values as signed numbers, comma separated."""
     return ", ".join(f"{v:+.{digits}f}" for v in values)
 
 
@@ -75,10 +79,10 @@ def _cofs_rows() -> list[Row]:
     pair = fit_cofs_actuator()
     at_fit = cofs_departures(pair.omega_rad_s, pair.damping)
     lag_fit = cofs_departures(pair.omega_rad_s, pair.damping, compensator=7)
-    scan = cofs_actuator_scan(5.0)
+    scan = cofs_actuator_scan(tolerance_deg=COFS_TOLERANCE_DEG)
     k5, z5, p5 = report_factors(5)
     # eq. 5 with s^1 instead of s^3 (the 'misprint of s' reading): two zeros at 0 fewer
-    s1 = departure_angles((z5[2:], p5), 1).angle_deg
+    s1 = departure_angles((z5[2:], p5), gain_sign=1).angle_deg
     hypothesis = (
         f"Read with the proof-mass actuator's pole pair the printed eq. 5 lacks: a proof mass "
         f"puts the force m s^2/(s^2 + 2 zeta_a w_a s + w_a^2) on the mast, so with a rate output "
@@ -159,12 +163,12 @@ def _slewing_rows() -> list[Row]:
     """Example 2 (eq. 9), read with (s + 1.3)^2 + 33^2 for the printed 3.3^2."""
     t = published.load("vt_fiber1989_appA_departure_angles")
     k9, z9, p9 = report_factors(9)
-    kr, zr, pr = report_factors(9, reading="33")
-    literal = departure_angles((z9, p9), 1 if k9 > 0 else -1, 1.0)
-    read = departure_angles((zr, pr), 1 if kr > 0 else -1)
+    kr, zr, pr = report_factors(9, reading=SLEWING_BEAM_READING)
+    literal = departure_angles((z9, p9), gain_sign=1 if k9 > 0 else -1, max_damping=1.0)
+    read = departure_angles((zr, pr), gain_sign=1 if kr > 0 else -1)
     c10 = report_tf(10)
     add = compensator_phase(c10, read.freq_rad_s)
-    d3 = report_design(testbed("vt_fiber1989"), 3)
+    d3 = report_design(testbed("vt_fiber1989"))
     out = []
     for r in (r for r in t.rows if r["example"] == "slewing_beam"):
         mode = int(r["mode"])
@@ -190,18 +194,18 @@ def _slewing_rows() -> list[Row]:
 
 def _design_rows() -> list[Row]:
     p = testbed("vt_fiber1989")
-    d3 = report_design(p, 3)
+    d3 = report_design(p)
     t = published.load("vt_fiber1989_phase_targets")
     src = f"{SEED} sec. 4.1, before eq. 50"
     w1, w2 = (float(r["omega_rad_s"]) for r in t.rows)
     ph1, ph2 = (float(r["phase_deg"]) for r in t.rows)
     gains = ("the position, velocity and fibre-loop gains are not printed: inferred once "
              "(data/vt_fiber1989.toml [other] position_gain, velocity_gain, fibre_loop_gain)")
-    kvs = velocity_gain_scan(p, 3, w1)
+    kvs = velocity_gain_scan(p)
     kv_range = f"k_v {kvs.kv.min():g}-{kvs.kv.max():g} V s/rad, k_p re-solved for {w1:g} rad/s"
     w2_lo, w2_hi = float(kvs.second_pole_rad_s.min()), float(kvs.second_pole_rad_s.max())
     r1 = kvs.required_deg[:, 0]
-    kr, zr, pr = report_factors(9, reading="33")
+    kr, zr, pr = report_factors(9, reading=SLEWING_BEAM_READING)
     out = [
         Row("vt_fiber1989.sec4_1.first_pole_rad_s.inferred", src + ", first pole frequency",
             "Im s of the first lightly damped pole, uncompensated 3-mode system", "rad/s",
@@ -237,11 +241,12 @@ def _design_rows() -> list[Row]:
 
 def _damping_rows(p) -> list[Row]:
     """Sec. 4.1's damping changes: every one depends on the fibre-loop gain, not printed."""
-    scans = {3: report_damping_scan(p, 3), 6: report_damping_scan(p, 6)}
-    k_rec = report_design(p, 3).loop_gain
-    eq9 = slewing_beam_damping_scan(reading="33", compensator=50)
-    eq9_c10 = slewing_beam_damping_scan(reading="33", compensator=10)
-    eq9_lit = slewing_beam_damping_scan(reading="printed", compensator=50)
+    scans = {DESIGN_MODES: report_damping_scan(p),
+             CHECK_MODES: report_damping_scan(p, n_modes=CHECK_MODES)}
+    k_rec = report_design(p).loop_gain
+    eq9 = slewing_beam_damping_scan()
+    eq9_c10 = slewing_beam_damping_scan(compensator=10)
+    eq9_lit = slewing_beam_damping_scan(reading="printed")
     rows_dc = published.load("vt_fiber1989_damping_change", ("statement",)).rows
     printed = {(int(r["model_modes"]), int(r["mode"])): float(r["damping_change_percent"])
                for r in rows_dc if r["damping_change_percent"]}
@@ -278,7 +283,8 @@ def _damping_rows(p) -> list[Row]:
     ratio_tol = (second + half) / (first - half) - ratio_pub
     for plant, s, choice, choice_text in (
             ("eq9", eq9, None, "the gain at which mode 1's increase is the printed 16"),
-            ("model", scans[3], abs(k_rec), f"the workbook's rule, k = {k_rec:.0f} V s/rad")):
+            ("model", scans[DESIGN_MODES], abs(k_rec),
+             f"the workbook's rule, k = {k_rec:.0f} V s/rad")):
         for reading in DAMPING_READINGS:
             lo, hi = s.ratio_range(reading)
             k = s.gain_for_change(1, first, reading) if choice is None else choice
@@ -317,7 +323,7 @@ def _damping_rows(p) -> list[Row]:
                       + f"Plant: {where}")))
     # joint test: the gain the first number fixes, and the second number it then predicts
     tried = []
-    for name, s in (("the workbook's 3-mode model", scans[3]),
+    for name, s in (("the workbook's 3-mode model", scans[DESIGN_MODES]),
                     ("eq. 9 read with 33 rad/s, G of eq. 50", eq9),
                     ("eq. 9 read with 33 rad/s, C of eq. 10", eq9_c10),
                     ("literal eq. 9 (3.3 rad/s), G of eq. 50", eq9_lit)):
@@ -348,5 +354,11 @@ def _damping_rows(p) -> list[Row]:
 
 
 def rows() -> list[Row]:
-    """Appendix A (eqs 5–10) and sec. 4.1 (eq. 50) of the fibre report."""
+    """Appendix A (eqs 5–10) and sec. 4.1 (eq. 50) of the fibre report.
+
+    Returns
+    -------
+    list of Row
+        The ledger rows, App. A's first.
+    """
     return _appendix_rows() + _cofs_rows() + _slewing_rows() + _design_rows()

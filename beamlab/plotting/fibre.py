@@ -127,6 +127,8 @@ def root_locus_plot(loci, ax=None, *, zeros=None, marked_poles=None, marked_labe
         Open-loop zeros to mark, in 1/s.
     marked_poles : array of complex, keyword-only, optional
         Closed-loop poles at a chosen gain, in 1/s, labelled ``marked_label``.
+    marked_label : str, keyword-only, optional
+        The legend label of ``marked_poles``.
     xlim, ylim : pair of float, keyword-only, optional
         Limits of Re s (1/s) and Im s (rad/s).
     title : str, keyword-only, optional
@@ -196,7 +198,7 @@ def damping_scan_plot(scans, axes=None, *, printed, ratio_band, readings=DAMPING
     Parameters
     ----------
     scans : sequence of (str, DampingScan)
-        Named computed scans (:func:`beamlab.phase_compensation.report_damping_scan`, ...),
+        Named computed scans (:func:`beamlab.fibre_report.report_damping_scan`, ...),
         one column each; the last column compares their ratios.
     axes : array of matplotlib Axes, optional
         Shape (len(readings), len(scans) + 1); a new figure when None.
@@ -287,7 +289,7 @@ def slew_plot(views, titles, axes=None, *, fibre_band, figsize=(13.0, 5.8)) -> d
     views : sequence of slew views
         Objects with ``t_s`` [s], ``fibre_open``, ``fibre_closed`` (I_f/(I_p/2)),
         ``tip_open_m``, ``tip_closed_m`` [m] and ``tip_target_m`` [m] (as
-        ``beamlab.interactive.fibre.SlewView``), one column each.
+        ``beamlab.fibre_report.SlewView``), one column each.
     titles : sequence of str
         One title per column.
     axes : array of matplotlib Axes, optional
