@@ -77,9 +77,9 @@ def _cached_functions():
 #: Arguments after the parameter set for each cached function, and the testbed to call it on.
 #: A new cached function taking a parameter set must be added here (the test below fails).
 CALLS = {
-    "beamlab.phase_compensation.report_design": ("vt_fiber1989", ()),
-    "beamlab.phase_compensation.report_damping_scan": ("vt_fiber1989", ()),
-    "beamlab.phase_compensation.velocity_gain_scan": ("vt_fiber1989", ()),
+    "beamlab.fibre_report.report_design": ("vt_fiber1989", ()),
+    "beamlab.fibre_report.report_damping_scan": ("vt_fiber1989", ()),
+    "beamlab.fibre_report.velocity_gain_scan": ("vt_fiber1989", ()),
     "beamlab.pzt.clamped_free_modes": ("rpi_pzt1994", (3,)),
     "beamlab.pzt.pzt_model": ("rpi_pzt1994", ()),
     "beamlab.fibre.clamped_modes": ("vt_fiber1989", (3,)),
@@ -100,6 +100,7 @@ LISTED_ONLY = {
     "beamlab.thesis._placed",
     "beamlab.thesis.ledger_scan", "beamlab.thesis.ideal_response",
     "beamlab.drivetrain.gear_scan",
+    "beamlab.fibre_report.slew_grid",
 }
 
 

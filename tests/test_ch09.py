@@ -8,7 +8,8 @@ from scipy.optimize import brentq
 
 import beamlab
 from beamlab.exercises import ch09
-from beamlab.interactive.fibre import DEADBAND_V, SLEW_DEG, SlewExplorer, slew_view_data
+from beamlab.fibre_report import DEADBAND_V, SLEW_DEG, slew_view_data
+from beamlab.interactive.fibre import SlewExplorer
 
 P = beamlab.testbed("vt_fiber1989")
 
@@ -46,8 +47,8 @@ def test_check_cofs_departure():
 
 
 def test_check_first_pole_compensator_phase():
-    from beamlab.phase_compensation import report_design
-    w = report_design(P, 3).uncompensated[0].imag
+    from beamlab.fibre_report import report_design
+    w = report_design(P).uncompensated[0].imag
     g = (1j * w + 2) / ((1j * w + 7) * (1j * w + 30))
     assert ch09.check_first_pole_compensator_phase(math.degrees(np.angle(g))).ok is True
     assert ch09.check_first_pole_compensator_phase(60.0).ok is False

@@ -6,8 +6,9 @@ import pytest
 from scipy.optimize import brentq
 
 import beamlab
-from beamlab import fibre
-from beamlab.phase_compensation import report_compensator, report_gains
+from beamlab import fibre, fibre_report
+from beamlab.fibre_report import compensator, report_gains
+from beamlab.responses import TimeResponse
 
 P = beamlab.testbed("vt_fiber1989")
 
@@ -19,12 +20,14 @@ def test_intensity_and_output_are_bounded_and_periodic():
     assert i.min() >= 0 and i.max() <= 3.0
     out = fibre.fibre_output(g, peak_intensity=3.0)
     assert np.abs(out).max() <= 1.5 + 1e-12
-    np.testing.assert_allclose(fibre.fibre_output(g + 2 * np.pi, 3.0), out, atol=1e-12)
+    np.testing.assert_allclose(fibre.fibre_output(g + 2 * np.pi, peak_intensity=3.0), out,
+                               atol=1e-12)
     # at quadrature (270 deg) the output is (I_p/2) sin(dGamma): eq. 12
     np.testing.assert_allclose(out, 1.5 * np.sin(g), atol=1e-12)
     # the DC-removed intensity is eq. 6 minus I_p/2
-    np.testing.assert_allclose(out, fibre.intensity(fibre.QUADRATURE_PHASE_RAD + g, 3.0) - 1.5,
-                               atol=1e-12)
+    np.testing.assert_allclose(
+        out, fibre.intensity(fibre.QUADRATURE_PHASE_RAD + g, peak_intensity=3.0) - 1.5,
+        atol=1e-12)
     # quadrature is the steepest operating point
     slopes = [abs(fibre.fibre_output(1e-6, operating_phase_rad=p0)
                   - fibre.fibre_output(0.0, operating_phase_rad=p0)) / 1e-6
@@ -62,7 +65,7 @@ def test_clamped_modes_are_eq_23():
     np.testing.assert_allclose(psi[0], direct, atol=1e-9)
     np.testing.assert_allclose(cm.coupling[0], P.mass_per_length * np.trapezoid(z * direct, z),
                                rtol=1e-6)
-    row = fibre.sensor_row(cm, 2.0)
+    row = fibre.sensor_row(cm, fibre_gain=2.0)
     assert row[0] == 0.0 and row[1:] == pytest.approx(2 * cm.tip_slope)
 
 
@@ -94,7 +97,7 @@ def test_plant_structure_and_convergence():
 def test_pd_loop_dc_gain():
     """With the position loop closed the hub follows theta_ref (type-1 loop)."""
     kp, kv, _ = report_gains(P)
-    cl = fibre.pd_loop(fibre.fibre_plant(P, 3), kp, kv)
+    cl = fibre.pd_loop(fibre.fibre_plant(P, 3), kp_v_rad=kp, kv_v_s_rad=kv)
     assert cl.input_labels == ["theta_ref", "v"]
     A, B, C = (np.asarray(m) for m in (cl.A, cl.B, cl.C))
     dc = -C @ np.linalg.solve(A, B)
@@ -104,13 +107,14 @@ def test_pd_loop_dc_gain():
 
 def test_deadband_and_saturation():
     e = np.linspace(-5, 5, 101)
-    d = fibre.deadband(e, 2.0)
+    d = fibre.deadband(e, width_v=2.0)
     assert np.all(d[np.abs(e) <= 2.0] == 0)
     np.testing.assert_allclose(d[e > 2], e[e > 2] - 2)
-    assert np.all(np.abs(fibre.saturate(e, 3.0)) <= 3.0)
-    assert fibre.saturate(e, None) is not None and np.all(fibre.saturate(e, None) == e)
+    np.testing.assert_allclose(d[e < -2], e[e < -2] + 2)
+    assert np.all(np.abs(fibre.saturate(e, limit_v=3.0)) <= 3.0)
+    assert np.all(fibre.saturate(e, limit_v=None) == e)
     with pytest.raises(ValueError, match="width_v"):
-        fibre.deadband(e, -1)
+        fibre.deadband(e, width_v=-1)
 
 
 KP, KV, K = report_gains(P)
@@ -118,8 +122,11 @@ KP, KV, K = report_gains(P)
 
 def _slews(slew_deg, **kw):
     return fibre.simulate_slews(P, np.radians(slew_deg), kp_v_rad=KP, kv_v_s_rad=KV,
-                                loop_gain=K, compensator=report_compensator(), duration_s=kw.pop("duration_s", 4.0),
-                                dt_s=kw.pop("dt_s", 1e-3), **kw)
+                                loop_gain=K, compensator=compensator(),
+                                fringe_elongation_m=fibre_report.FRINGE_ELONGATION_M,
+                                n_modes=fibre_report.DESIGN_MODES,
+                                duration_s=kw.pop("duration_s", 4.0), dt_s=kw.pop("dt_s", 1e-3),
+                                **kw)
 
 
 def test_no_motion_below_the_deadband():
@@ -158,6 +165,13 @@ def test_saturation_limits_the_motor_and_batch_shapes():
     r = _slews(np.array([5.0, 10.0])[:, None], closed=np.array([False, True])[None, :],
                saturation_v=3.0)
     assert r.fibre.shape[0] == 4 and np.abs(r.motor_v).max() <= 3.0 + 1e-12
+    # the batch in C order of the broadcast shape, described in info
+    assert r.info["shape"] == (2, 2)
+    np.testing.assert_allclose(r.slew_rad, np.radians([5.0, 5.0, 10.0, 10.0]))
+    np.testing.assert_array_equal(r.closed, [False, True, False, True])
+    np.testing.assert_array_equal(r.saturation_v, 3.0)
+    # the motor voltage is the command saturated, then through the deadband (0 V here)
+    np.testing.assert_allclose(r.motor_v, np.clip(r.voltage_v, -3.0, 3.0), atol=1e-12)
     with pytest.raises(ValueError, match="saturation_v"):
         _slews(1.0, saturation_v=0.0)
     with pytest.raises(ValueError, match="deadband_v"):
@@ -178,4 +192,25 @@ def test_fibre_does_not_import_the_design_module():
 
 def test_simulate_slews_needs_a_compensator():
     with pytest.raises(ValueError, match="compensator = 'eq50'"):
-        fibre.simulate_slews(P, 0.1, kp_v_rad=KP, kv_v_s_rad=KV, loop_gain=K, compensator="eq50")
+        fibre.simulate_slews(P, 0.1, kp_v_rad=KP, kv_v_s_rad=KV, loop_gain=K, compensator="eq50",
+                             fringe_elongation_m=fibre_report.FRINGE_ELONGATION_M, n_modes=3,
+                             duration_s=1.0, dt_s=1e-3)
+
+
+def test_slews_are_one_time_response():
+    """simulate_slews returns the workbook's one time-response type: signals (batch, time)
+    with units in their names, the batch in info; the explorer's grid is the same model."""
+    r = _slews([1.0, 2.0], closed=True, deadband_v=[0.0, 2.0], duration_s=0.5, record_every=10)
+    assert isinstance(r, TimeResponse)
+    assert r.signal_names == ("fibre", "fibre_linear", "tip_m", "hub_rad", "voltage_v",
+                              "motor_v")
+    assert r.t_s.shape == (51,) and r.dt_s == pytest.approx(0.01)
+    assert all(r[name].shape == (2, 51) for name in r.signal_names)
+    np.testing.assert_allclose(r.deadband_v, [0.0, 2.0])
+    assert r.n_modes == fibre_report.DESIGN_MODES and r.loop_gain == K
+    assert not r.hub_rad.flags.writeable and not r.closed.flags.writeable
+    # the motor voltage is the dead zone of the (unsaturated) command, per batch element
+    np.testing.assert_allclose(r.motor_v[1], fibre.deadband(r.voltage_v[1], width_v=2.0))
+    same = fibre_report.report_slews(P, np.radians([1.0, 2.0]), deadband_v=[0.0, 2.0],
+                                     duration_s=0.5, record_every=10)
+    np.testing.assert_array_equal(same.tip_m, r.tip_m)

@@ -14,6 +14,7 @@ import pytest
 
 import beamlab
 from beamlab import fibre
+from beamlab import fibre_report as fr
 from beamlab import phase_compensation as pc
 from beamlab.exercises import ch09
 
@@ -45,7 +46,7 @@ def computed():
     occur in any Markdown cell, text that must occur in some cell output). The patterns give the
     number to the digits the narrative typed (with its unit where the bare digits are ambiguous);
     every value is computed here, none is typed."""
-    x5 = fibre.linear_range(0.05)
+    x5 = fibre.linear_range(fr.LINEAR_RANGE_ERROR)
     mc = fibre.motor_constants(P)
     j_hub = P.hub_inertia + mc.rotor_inertia
     mantissa, exponent = f"{j_hub:.1e}".split("e")
@@ -53,32 +54,34 @@ def computed():
     ev = np.linalg.eigvals(fibre.fibre_plant(P, 12).A)
     w_open = np.sort(ev[ev.imag > 1e-6].imag)[0]
     w_clamped = fibre.clamped_modes(P, 1).omega_rad_s[0]
-    kp, kv, k = pc.report_gains(P)
+    kp, kv, k = fr.report_gains(P)
     volts_per_deg = kp * math.pi / 180
-    d3 = pc.report_design(P, 3)
-    w_second_min = pc.velocity_gain_scan(P).second_pole_rad_s.min()
+    d3 = fr.report_design(P)
+    w_second_min = fr.velocity_gain_scan(P).second_pole_rad_s.min()
     w_third = d3.uncompensated[2].imag
     tau1 = 1 / abs(d3.uncompensated[0].real)
     # Exercise 9.2's solution: the lag network's phase and its parts at 1.1 rad/s
-    _, zl, pl = pc.report_factors(7)
+    _, zl, pl = fr.report_factors(7)
     from_zeros = np.degrees(np.angle(1.1j - zl)).sum()
     from_poles = np.degrees(np.angle(1.1j - pl)).sum()
     # Exercise 9.3's solution: the angle condition at p_1 of eq. 5 as printed
-    k5, z5, p5 = pc.report_factors(5)
-    phi_1 = pc.departure_angles((z5, p5), 1 if k5 > 0 else -1).angle_deg[0]
+    k5, z5, p5 = fr.report_factors(5)
+    phi_1 = pc.departure_angles((z5, p5), gain_sign=1 if k5 > 0 else -1).angle_deg[0]
     p1 = p5[np.argmin(np.abs(p5 - (-0.02 + 1.1j)))]
     per_origin_zero = np.degrees(np.angle(p1))
     # Exercise 9.4's solution: G's phase at the first pole, its parts, the departures
     w1 = d3.uncompensated[0].imag
     parts = [np.degrees(np.arctan(w1 / a)) for a in (2, 7, 30)]
     g1 = d3.g_phase_deg[0]
-    loop3 = pc.loop_system(P, 3, kp, kv)
-    before = pc.departure_angles(loop3, 1).angle_deg[0]
-    after = pc.departure_angles(pc.loop_system(P, 3, kp, kv, pc.report_compensator()), 1).angle_deg[0]
+    loop3 = pc.loop_system(P, 3, kp_v_rad=kp, kv_v_s_rad=kv)
+    before = pc.departure_angles(loop3, gain_sign=1).angle_deg[0]
+    after = pc.departure_angles(pc.loop_system(P, 3, kp_v_rad=kp, kv_v_s_rad=kv,
+                                               compensator=fr.compensator()),
+                                gain_sign=1).angle_deg[0]
     # Exercise 9.5's solution: eq. 9 read with 33 rad/s, the literal pair's damping, the model
-    k9, z9, p9 = pc.report_factors(9, reading="33")
-    d9 = pc.departure_angles((z9, p9), 1 if k9 > 0 else -1, max_damping=1.0).angle_deg
-    _, _, p9l = pc.report_factors(9)
+    k9, z9, p9 = fr.report_factors(9, reading="33")
+    d9 = pc.departure_angles((z9, p9), gain_sign=1 if k9 > 0 else -1, max_damping=1.0).angle_deg
+    _, _, p9l = fr.report_factors(9)
     zeta_low = pc.damping_ratio(p9l[np.argmin(np.abs(p9l - (-1.3 + 3.3j)))])
     w_model_2 = d3.uncompensated[1].imag
 

@@ -43,6 +43,7 @@ def test_testbed_diagram_plot_rejects_a_non_testbed():
 # --- chapter 9 ---------------------------------------------------------------------------------
 
 from beamlab import fibre  # noqa: E402
+from beamlab import fibre_report as fr  # noqa: E402
 from beamlab import phase_compensation as pc  # noqa: E402
 from beamlab.plotting import fibre as fplot  # noqa: E402
 
@@ -58,7 +59,7 @@ def test_fibre_response_plot_draws_eqs_6_and_12():
     quad = np.radians([270, 630])
     data = fplot.FibreResponse(gamma, fibre.intensity(gamma), quad, fibre.intensity(quad), dg,
                                fibre.fibre_output(dg), linear_output=0.5 * dg,
-                               linear_range_rad=fibre.linear_range(0.05))
+                               linear_range_rad=fibre.linear_range(fr.LINEAR_RANGE_ERROR))
     out = fplot.fibre_response_plot(data)
     a0, a1 = out["axes"]
     assert len(a0.lines) == 2 and len(a1.lines) == 2
@@ -78,11 +79,12 @@ def test_fibre_response_plot_draws_eqs_6_and_12():
 
 
 def test_root_locus_plot_draws_every_branch(vt):
-    kp, kv, k_fibre = pc.report_gains(vt)
-    loop3 = pc.loop_system(vt, 3, kp, kv)
+    kp, kv, k_fibre = fr.report_gains(vt)
+    loop3 = pc.loop_system(vt, fr.DESIGN_MODES, kp_v_rad=kp, kv_v_s_rad=kv)
     gains = np.r_[0, np.logspace(0, 3.6, 50)]
     up, down = pc.root_locus(loop3, gains), pc.root_locus(loop3, -gains)
-    marked = pc.fibre_compensated_poles(vt, 3, kp, kv, k_fibre)
+    marked = pc.fibre_compensated_poles(vt, fr.DESIGN_MODES, kp_v_rad=kp, kv_v_s_rad=kv,
+                                        loop_gain=k_fibre, compensator=fr.compensator())
     zeros = np.array([-1.0 + 2.0j])
     out = fplot.root_locus_plot([fplot.Locus(up), fplot.Locus(down, "#c0392b", "k < 0")],
                                 zeros=zeros, marked_poles=marked, marked_label="marked",
@@ -106,8 +108,8 @@ def test_root_locus_plot_draws_every_branch(vt):
 
 @pytest.fixture(scope="module")
 def damping_scans(vt):
-    return (("model", pc.report_damping_scan(vt, 3, n_gains=121)),
-            ("eq. 9", pc.slewing_beam_damping_scan(reading="33", compensator=50)))
+    return (("model", fr.report_damping_scan(vt, n_gains=121)),
+            ("eq. 9", fr.slewing_beam_damping_scan()))
 
 
 def test_damping_scan_plot_draws_both_readings(damping_scans):
@@ -130,8 +132,7 @@ def test_damping_scan_plot_draws_both_readings(damping_scans):
 
 
 def test_slew_plot_draws_fibre_and_tip(vt):
-    from beamlab.interactive.fibre import slew_view_data
-    views = [slew_view_data(vt, 1.0, 0.0), slew_view_data(vt, 5.0, 2.0)]
+    views = [fr.slew_view_data(vt, 1.0, 0.0), fr.slew_view_data(vt, 5.0, 2.0)]
     out = fplot.slew_plot(views, ["a", "b"], fibre_band=0.3)
     assert out["axes"].shape == (2, 2) and len(out["fibre"]) == 2 and len(out["tip"]) == 2
     for v, (fo, fc), (to, tc, target) in zip(views, out["fibre"], out["tip"]):
