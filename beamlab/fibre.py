@@ -525,7 +525,7 @@ def simulate_slews(params: Testbed, slew_rad, *, kp_v_rad: float, kv_v_s_rad: fl
         check_value(name, v, "real", unit)
     if not isinstance(compensator, (ct.TransferFunction, ct.StateSpace)):
         raise ValueError(f"compensator = {compensator!r}: pass G(s) as a control system (the "
-                         "report's eq. 50: beamlab.phase_compensation.report_compensator())")
+                         "report's eq. 50: beamlab.fibre_report.compensator())")
     gss = ct.ss(compensator)
     plant = fibre_plant(params, n_modes)
     A, B = np.asarray(plant.A), np.asarray(plant.B)

@@ -179,13 +179,14 @@ def test_saturation_limits_the_motor_and_batch_shapes():
 
 
 def test_fibre_does_not_import_the_design_module():
-    """The model module takes the compensator as an argument: no fibre ↔ phase_compensation
-    import cycle (phase_compensation imports fibre)."""
+    """The model module takes the compensator, gains and fringe as arguments: it imports
+    neither phase_compensation (which imports it) nor the design module fibre_report."""
     import ast
     import inspect
     tree = ast.parse(inspect.getsource(fibre))
     imported = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom)}
-    assert "phase_compensation" not in imported and "fibre" in {
+    assert not imported & {"phase_compensation", "fibre_report"}
+    assert "fibre" in {
         n.module for n in ast.walk(ast.parse(inspect.getsource(
             __import__("beamlab.phase_compensation", fromlist=["x"])))) if isinstance(n, ast.ImportFrom)}
 
