@@ -21,6 +21,7 @@ configuration from here, never from a constant of their own:
   :func:`infer_report_gains`); the design they give (:func:`report_design`), its range over
   the velocity gains (:data:`VELOCITY_GAINS_V_S_RAD`, :func:`velocity_gain_scan`) and over
   every stable fibre-loop gain (:func:`report_damping_scan`);
+* the gains along which the chapter draws its root loci (:data:`LOCI`, :func:`locus_gains`);
 * the slews of sec. 4.2 (Figs 11–16): the report's 2.0 V deadband (:func:`deadband_v`), the
   workbook's illustrative fringe elongation (:data:`FRINGE_ELONGATION_M`; α is not printed),
   the step and length of the runs, the explorer's grid of slews, deadbands and amplifier
@@ -60,7 +61,7 @@ __all__ = ["DESIGN_MODES", "CHECK_MODES", "LINEAR_RANGE_ERROR", "READINGS",
            "DAMPING_SCAN_GAINS", "slewing_beam_damping_scan", "phase_targets", "report_gains",
            "VELOCITY_GAIN_RANGE_V_S_RAD", "GAIN_SEARCH_MAX_V_S_RAD", "infer_report_gains",
            "ReportDesign", "report_design", "VELOCITY_GAINS_V_S_RAD", "velocity_gain_scan",
-           "report_damping_scan", "FRINGE_ELONGATION_M", "SLEW_DT_S", "DURATION_S",
+           "report_damping_scan", "LOCI", "locus_gains", "FRINGE_ELONGATION_M", "SLEW_DT_S", "DURATION_S",
            "RECORD_EVERY", "SLEW_DEG", "DEADBAND_V", "SATURATION_V", "RINGING_FROM_S",
            "FIGURE_SLEWS", "TABLE_SLEWS", "deadband_v", "report_slews", "slew_grid",
            "SlewView", "slew_view_data"]
@@ -657,6 +658,53 @@ def report_damping_scan(params: Testbed, *, n_modes: int = DESIGN_MODES,
         loop_system(params, n_modes, kp_v_rad=kp, kv_v_s_rad=kv).A)), n_modes)
     return damping_scan(loop, unc, gain_sign=1 if k >= 0 else -1, n_gains=n_gains,
                         k_max=1e3 * max(1.0, abs(k)))
+
+
+# --- the chapter's root loci (App. A Figs 3, 6, 8, 10) -------------------------------------------
+
+#: The root loci chapter 9 draws, each with its gains: ``(start, stop, points, k = 0 first)``
+#: of a geometric grid (an improper loop, eq. 5 as printed, cannot start at k = 0).
+#: ``slewing_beam_c10`` ends at a multiple of its stability limit instead (see
+#: :func:`locus_gains`).
+LOCI = {
+    "cofs": (1e-4, 10 ** 0.5, 400, False),              # eq. 5 (and with the actuator, C_lag)
+    "slewing_beam": (1e-4, 0.4, 400, True),             # eq. 9 read with 33 rad/s, k > 0
+    "slewing_beam_negative": (1e-4, 3.0, 400, True),    # ... k < 0 (the grid is negated)
+    "slewing_beam_c10": (1e-7, 3.0, 500, True),         # ... with C of eq. 10, to 3 x the limit
+    "model": (1.0, 10 ** 3.6, 500, True),               # the fibre loop, constant gain, k <> 0
+    "model_compensated": (1.0, 10 ** 3.5, 500, True),   # ... with G of eq. 50
+}
+
+
+def locus_gains(locus: str) -> np.ndarray:
+    """The gains along which chapter 9 draws one of its root loci (:data:`LOCI`).
+
+    Parameters
+    ----------
+    locus : str
+        A key of :data:`LOCI`.
+
+    Returns
+    -------
+    numpy.ndarray
+        The gains, k = 0 first where the grid starts there; negative for
+        ``"slewing_beam_negative"``; for ``"slewing_beam_c10"`` up to 3 times the stability
+        limit of eq. 9 (read with 33 rad/s) with eq. 10's C(s).
+
+    Raises
+    ------
+    ValueError
+        For an unknown locus.
+    """
+    if locus not in LOCI:
+        raise ValueError(f"locus = {locus!r}: one of {', '.join(LOCI)}")
+    start, stop, n, from_zero = LOCI[locus]
+    if locus == "slewing_beam_c10":
+        stop *= slewing_beam_damping_scan(compensator=10).stability_limit
+    gains = np.geomspace(start, stop, n)
+    if from_zero:
+        gains = np.r_[0.0, gains]
+    return -gains if locus.endswith("_negative") else gains
 
 
 # --- the slews (sec. 4.2, Figs 11-16) -------------------------------------------------------------

@@ -309,3 +309,20 @@ def test_velocity_gain_scan_is_the_core_scan_at_the_report_choices():
         pytest.approx(kp, rel=1e-5)
     assert pc.uncompensated_poles(P, 3, kp_v_rad=kp, kv_v_s_rad=kv)[0].imag == \
         pytest.approx(w1, abs=1e-4)
+
+
+def test_locus_gains_of_the_chapter():
+    """The chapter's locus grids: geometric, from k = 0 where a state space allows it; eq. 5
+    as printed (improper) starts at a non-zero gain; eq. 9 with C of eq. 10 runs to three times
+    its stability limit."""
+    model = fr.locus_gains("model")
+    assert model[0] == 0.0 and model.size == 501 and np.all(np.diff(model) > 0)
+    np.testing.assert_allclose(model[-1], 10 ** 3.6, rtol=1e-12)
+    cofs = fr.locus_gains("cofs")
+    assert cofs[0] > 0 and cofs.size == 400
+    pc.root_locus(fr.report_tf(5), cofs)                       # improper: accepted from k > 0
+    assert np.all(fr.locus_gains("slewing_beam_negative")[1:] < 0)
+    lim = fr.slewing_beam_damping_scan(compensator=10).stability_limit
+    assert fr.locus_gains("slewing_beam_c10")[-1] == pytest.approx(3 * lim, rel=1e-12)
+    with pytest.raises(ValueError, match="locus"):
+        fr.locus_gains("fig. 3")
