@@ -21,9 +21,11 @@ unit-tip and unit-modal-mass scalings differ by the same factor for every mode
 (:math:`\int_0^l\psi^2 = l\,\psi(l)^2/4`), so the superposition of Table 1 gives the same sites
 and strain ratios in either.
 
-Choices the paper does not print (``data/rpi_pzt1994.toml`` [other], each made once): modal
-damping ratio, PZT patch length, the reading of :math:`k_{PZT}` as a moment per volt, the PZT
-voltage limit and the Bryson scales of Q and R.
+Model values the paper does not print (``data/rpi_pzt1994.toml`` [other], each made once) are
+read from the parameter set: the modal damping ratio, the PZT patch length and the reading of
+:math:`k_{PZT}` as a moment per volt. The paper's *design* — the number of modes, the PZT sites
+used, the LQR weights and their Bryson scales, the disturbances — is not chosen here: every
+function takes it as an argument, and :mod:`beamlab.pzt_paper` holds the paper's.
 """
 from __future__ import annotations
 
@@ -38,15 +40,16 @@ from .beam import (Modes, boundary_matrix, characteristic_roots, gauss_legendre,
                    modes)
 from .linsys import discrete_forced_response, is_complex, zoh
 from .params import Testbed, check_count
+from .responses import TimeResponse
 
-__all__ = ["paper_value", "clamped_free_roots", "clamped_free_modes", "eq12_shape", "superposed_strain",
-           "PlacementResult", "placement", "PztModel", "pzt_model", "LqrDesign", "lqr_design",
-           "lqr_weights", "table_b_implied", "TableBImplied", "table_b_readings",
-           "TableBReading", "TABLE_B_READING", "disturbance_signal",
-           "DISTURBANCES", "linear_response", "LinearResponse"]
+__all__ = ["other_value", "other_values", "clamped_free_roots", "clamped_free_modes",
+           "eq12_shape", "superposed_strain", "PlacementResult", "placement", "PztModel",
+           "pzt_model", "LqrDesign", "lqr_design", "lqr_weights", "table_b_implied",
+           "TableBImplied", "table_b_readings", "TableBReading", "disturbance_signal",
+           "DISTURBANCES", "linear_response"]
 
 
-def paper_value(params: Testbed, key: str) -> float:
+def other_value(params: Testbed, key: str) -> float:
     """One ``[other]`` value of the drive-train paper's testbed, as a float.
 
     Parameters
@@ -74,9 +77,51 @@ def paper_value(params: Testbed, key: str) -> float:
                          ) from None
 
 
+def other_values(params: Testbed, key: str) -> tuple[float, ...]:
+    """One list-valued ``[other]`` value of the drive-train paper's testbed, as floats.
+
+    Parameters
+    ----------
+    params : Testbed
+        ``beamlab.testbed("rpi_pzt1994")`` (or a modified copy).
+    key : str
+        The name in ``data/rpi_pzt1994.toml`` ``[other]`` (e.g. ``"pzt_positions"``).
+
+    Returns
+    -------
+    tuple of float
+        The values, in the unit the data file states.
+
+    Raises
+    ------
+    ValueError
+        If the testbed has no such ``[other]`` value.
+    """
+    try:
+        return tuple(float(v) for v in params.other[key].value)
+    except KeyError:
+        raise ValueError(f"testbed {params.name!r} has no [other] {key}") from None
+
+
 def clamped_free_roots(n: int) -> np.ndarray:
     r"""The first ``n`` roots :math:`\alpha_i l` of :math:`1 + \cos\alpha l\cosh\alpha l = 0`
-    (eq. 12 of the drive-train paper; the hub-inertia → ∞ limit of thesis eq. 3.7)."""
+    (eq. 12 of the drive-train paper; the hub-inertia → ∞ limit of thesis eq. 3.7).
+
+    Parameters
+    ----------
+    n : int
+        Number of roots, ≥ 1.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        The dimensionless roots :math:`\alpha_i l`, ascending.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a whole number ≥ 1.
+    """
     check_count("n", n, minimum=1, unit="modes")
     return np.array(characteristic_roots(float("inf"), int(n)))
 
@@ -89,6 +134,23 @@ def clamped_free_modes(params: Testbed, n: int) -> Modes:
     Built on the numerically stable basis of :mod:`beamlab.beam` with the clamped boundary
     conditions (eq. 10 of the drive-train paper); :func:`eq12_shape` is the printed form.
     ``freq_hz`` are the clamped-free frequencies :math:`\alpha_i^2\sqrt{EI/\rho A}` (eq. 13).
+
+    Parameters
+    ----------
+    params : Testbed
+        The beam's parameter set (length, section, material).
+    n : int
+        Number of clamped-free modes, ≥ 1.
+
+    Returns
+    -------
+    beamlab.Modes
+        Unit-tip shapes, index 0 unused.
+
+    Raises
+    ------
+    ValueError
+        If ``n`` is not a whole number ≥ 1.
     """
     kl = clamped_free_roots(n)
     coeffs = np.array([np.linalg.svd(boundary_matrix(lam, float("inf")))[2][-1] for lam in kl])
@@ -104,13 +166,34 @@ def clamped_free_modes(params: Testbed, n: int) -> Modes:
                  modal_mass=mass, normalisation="unit_tip", hub_slope=slope0)
 
 
-def eq12_shape(alpha_l: float, x, length: float, derivative: int = 0) -> np.ndarray:
+def eq12_shape(alpha_l: float, x, length: float, *, derivative: int = 0) -> np.ndarray:
     r"""Eq. 12 (``derivative=0``) or eq. 16 (``derivative=2``) of the drive-train paper as
     printed, un-normalised: :math:`\sin\alpha x - \sinh\alpha x + r(\cosh\alpha x - \cos\alpha x)`,
     :math:`r = (\sin\alpha l + \sinh\alpha l)/(\cos\alpha l + \cosh\alpha l)`.
 
     Direct hyperbolic form: fine for the first few modes (cancellation grows as
     :math:`e^{\alpha l}`); :func:`clamped_free_modes` is the stable equivalent.
+
+    Parameters
+    ----------
+    alpha_l : float
+        The dimensionless root :math:`\alpha l`.
+    x : array_like
+        Positions from the clamped end [m].
+    length : float
+        The beam length l [m].
+    derivative : {0, 2}, keyword-only
+        The shape (eq. 12) or its second derivative (eq. 16) [1/m²].
+
+    Returns
+    -------
+    numpy.ndarray
+        The un-normalised shape (or curvature) at ``x``.
+
+    Raises
+    ------
+    ValueError
+        For a ``derivative`` other than 0 or 2.
     """
     if derivative not in (0, 2):
         raise ValueError(f"derivative = {derivative!r}: eq. 12 (0) or eq. 16 (2)")
@@ -126,7 +209,22 @@ def superposed_strain(params: Testbed, n_modes: int, x) -> np.ndarray:
     r"""Surface strain :math:`\varepsilon(x) = \tfrac{t}{2}\sum_{i\le N}\psi_i''(x)` of the
     superposed modes 1..N (eqs 14–17, 29 of the drive-train paper), each mode with unit tip
     deflection (assumption (ii) of the placement section: equal shape maxima stand for equal
-    participation) [strain per metre of modal tip deflection]."""
+    participation) [strain per metre of modal tip deflection].
+
+    Parameters
+    ----------
+    params : Testbed
+        The beam's parameter set.
+    n_modes : int
+        Modes superposed, 1..N.
+    x : array_like
+        Positions from the clamped end [m].
+
+    Returns
+    -------
+    numpy.ndarray
+        The superposed surface strain at ``x``.
+    """
     m = clamped_free_modes(params, n_modes)
     return 0.5 * params.thickness * m.shape(x, 2)[1:].sum(axis=0)
 
@@ -148,9 +246,24 @@ class PlacementResult:
         return np.abs(self.strain) / abs(self.strain[0])
 
 
-def placement(params: Testbed, n_modes: int, n_grid: int = 4001) -> PlacementResult:
+def placement(params: Testbed, n_modes: int, *, n_grid: int = 4001) -> PlacementResult:
     """The clamp (x = 0) and every interior local maximum of |ε(x)| of :func:`superposed_strain`
-    (Table 1 of the drive-train paper: modes 1–3 and 1–4), refined with a bounded search."""
+    (Table 1 of the drive-train paper: modes 1–3 and 1–4), refined with a bounded search.
+
+    Parameters
+    ----------
+    params : Testbed
+        The beam's parameter set.
+    n_modes : int
+        Modes superposed, 1..N.
+    n_grid : int, keyword-only
+        Points of the grid on which the maxima are first found.
+
+    Returns
+    -------
+    PlacementResult
+        The sites from the clamped end and the superposed strain there.
+    """
     L = params.length
     x = np.linspace(0.0, L, n_grid)
     e = np.abs(superposed_strain(params, n_modes, x))
@@ -191,7 +304,20 @@ class TableBImplied:
 
 def table_b_implied(params: Testbed, table_b_f1_hz: float) -> TableBImplied:
     """Frequencies Table C implies (eq. 13 of the drive-train paper) and the thickness,
-    modulus or length that would reproduce Table B's printed fundamental ``table_b_f1_hz``."""
+    modulus or length that would reproduce Table B's printed fundamental ``table_b_f1_hz``.
+
+    Parameters
+    ----------
+    params : Testbed
+        Table C's beam.
+    table_b_f1_hz : float
+        Table B's printed fundamental [Hz].
+
+    Returns
+    -------
+    TableBImplied
+        The frequencies and what each of t, E, l would need to be.
+    """
     kl = clamped_free_roots(4)
     L, t, w = params.length, params.thickness, params.depth
     E, rho = params.youngs_modulus, params.density
@@ -212,10 +338,6 @@ class TableBReading:
     key: str
     description: str
     freq_hz: np.ndarray
-
-
-#: The key of the reading that reproduces Table B (see :func:`table_b_readings`).
-TABLE_B_READING = "eq13_literal_t32mm"
 
 
 def table_b_readings(params: Testbed) -> tuple[TableBReading, ...]:
@@ -243,7 +365,7 @@ def table_b_readings(params: Testbed) -> tuple[TableBReading, ...]:
         the physics with Table C's "~ 32 mm";
     ``t32mm_no_sqrt12``
         eq. 13's last form with α = (αl)/l and t = 32 mm;
-    ``eq13_literal_t32mm`` (:data:`TABLE_B_READING`)
+    ``eq13_literal_t32mm`` (the one that reproduces Table B, :data:`beamlab.pzt_paper.TABLE_B_READING`)
         eq. 13's last form literally, dimensionless roots, t = 32 mm:
         :math:`(\alpha_i l)^2\,t_{printed}\sqrt{E/\rho}` taken as rad/s;
     ``eq13_literal_t10x``
@@ -268,10 +390,10 @@ def table_b_readings(params: Testbed) -> tuple[TableBReading, ...]:
     kl = clamped_free_roots(4)
     L, t, w = params.length, params.thickness, params.depth
     c = np.sqrt(params.youngs_modulus / params.density)       # √(E/ρ) [m/s]
-    t32 = paper_value(params, "thickness_printed_si")
+    t32 = other_value(params, "thickness_printed_si")
     to_hz = 1.0 / (2 * np.pi)
     with_hub = modes(params, 4).freq_hz[1:]
-    clamp = modes(params.replace(hub_inertia=paper_value(params, "clamp_inertia")), 4).freq_hz[1:]
+    clamp = modes(params.replace(hub_inertia=other_value(params, "clamp_inertia")), 4).freq_hz[1:]
     table = (
         ("clamped_free", "clamped-free, bending across t = 1/8 in (eq. 13 with I = w t^3/12)",
          kl**2 / L**2 * t / np.sqrt(12) * c * to_hz),
@@ -288,7 +410,7 @@ def table_b_readings(params: Testbed) -> tuple[TableBReading, ...]:
          kl**2 / L**2 * t32 / np.sqrt(12) * c * to_hz),
         ("t32mm_no_sqrt12", "eq. 13's last form, alpha = (alpha l)/l, t = 32 mm",
          kl**2 / L**2 * t32 * c * to_hz),
-        (TABLE_B_READING, "eq. 13's last form literally with Table C's '~32 mm': dimensionless "
+        ("eq13_literal_t32mm", "eq. 13's last form literally with Table C's '~32 mm': dimensionless "
          "roots, no 1/l^2, no 1/sqrt 12", kl**2 * t32 * c * to_hz),
         ("eq13_literal_t10x", "eq. 13's last form literally with t = 10 x 1/8 in = 31.75 mm "
          "(which '~32 mm' rounds)", kl**2 * 10 * t * c * to_hz),
@@ -309,10 +431,10 @@ class PztModel:
     drive-train paper) and its state space (eq. 27) as a named :class:`control.StateSpace`.
 
     States ``theta, q1..qN, theta_dot, q1_dot..`` (rad, m, rad/s, m/s; q_i = modal tip
-    deflection); inputs ``motor`` [V], ``pzt1``, ``pzt2`` [V] and ``tip_force`` [N] (a
-    disturbance at the tip, for Figs 4–7); outputs ``hub_angle`` [rad], ``hub_rate``,
-    ``tip_deflection`` w(l) [m], ``tip_angle`` θ + w(l)/(R+l) [rad] and ``strain1..3`` at the
-    gauge sites (eqs 14–17, dimensionless).
+    deflection); inputs ``motor`` [V], ``pzt1``, ``pzt2``, ... [V] (one per patch pair) and
+    ``tip_force`` [N] (a disturbance at the tip, for Figs 4–7); outputs ``hub_angle`` [rad],
+    ``hub_rate``, ``tip_deflection`` w(l) [m], ``tip_angle`` θ + w(l)/(R+l) [rad] and
+    ``strain1..3`` at the gauge sites (eqs 14–17, dimensionless).
     """
 
     params: Testbed
@@ -329,6 +451,7 @@ class PztModel:
 
     @property
     def n_states(self) -> int:
+        """Number of states, 2 (N + 1)."""
         return 2 * (self.n_modes + 1)
 
     @property
@@ -338,7 +461,13 @@ class PztModel:
         return self.F[1:, 1:1 + len(self.pzt_ends)]
 
     def frequencies_hz(self) -> np.ndarray:
-        """Undamped natural frequencies of J ÿ + K y = 0 (0 first: the rigid mode) [Hz]."""
+        """Undamped natural frequencies of J ÿ + K y = 0 (eq. 21 without damping and input).
+
+        Returns
+        -------
+        numpy.ndarray, shape (N + 1,)
+            Ascending [Hz]; 0 first (the rigid mode).
+        """
         w2 = np.sort(np.linalg.eigvals(np.linalg.solve(self.J, self.K)).real)
         return np.sqrt(np.clip(w2, 0.0, None)) / (2 * np.pi)
 
@@ -355,7 +484,8 @@ def _patch_ends(centres, length_m: float, beam_length: float):
 
 
 @lru_cache(maxsize=16)
-def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool = True,
+def pzt_model(params: Testbed, n_modes: int, *, pzt_positions_m: tuple[float, ...] = (),
+              include_motor_inertia: bool = True,
               damping_ratio: float | None = None) -> PztModel:
     """Build the coupled model of eqs 21–27 of the drive-train paper.
 
@@ -364,10 +494,15 @@ def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool 
     params : Testbed
         ``beamlab.testbed("rpi_pzt1994")`` (needs its [other] values).
     n_modes : int
-        Clamped-free modes N (the paper controls 3 and checks 4 for spill-over).
-    include_motor_inertia : bool
+        Clamped-free modes N (the paper controls 3 and checks 4 for spill-over:
+        :data:`beamlab.pzt_paper.N_MODES`, :data:`beamlab.pzt_paper.SIM_MODES`).
+    pzt_positions_m : tuple of float, keyword-only
+        Centres of the PZT patch pairs from the clamped end [m], one input each (default
+        none; the paper's are Table 2's, :func:`beamlab.pzt_paper.pzt_sites_m`). Each patch
+        has the data file's ``pzt_patch_length``.
+    include_motor_inertia : bool, keyword-only
         Add the motor rotor to I_tot (a rigid direct drive; the rotor is 3e-4 of the hub).
-    damping_ratio : float, optional
+    damping_ratio : float, optional, keyword-only
         Modal damping of the beam modes (default: the assumed [other] modal_damping_ratio).
 
     Returns
@@ -392,11 +527,11 @@ def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool 
     I_tot = I_hub + ρA[(R+l)³ − R³]/3 (Table C's beam moment about the spindle).
     """
     n = check_count("n_modes", n_modes, minimum=1)
-    zeta = paper_value(params, "modal_damping_ratio") if damping_ratio is None else damping_ratio
+    zeta = other_value(params, "modal_damping_ratio") if damping_ratio is None else damping_ratio
     if not 0 <= zeta < 1:
         raise ValueError(f"damping_ratio = {zeta!r}: must lie in [0, 1)")
     L, rhoA, EI = params.length, params.mass_per_length, params.flexural_rigidity
-    R = paper_value(params, "hub_radius")
+    R = other_value(params, "hub_radius")
     m = clamped_free_modes(params, n)
     nodes, weights = gauss_legendre(96)
     x = 0.5 * L * (nodes + 1.0)
@@ -404,7 +539,8 @@ def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool 
     psi = m.shape(x)[1:]
     psi2 = m.shape(x, 2)[1:]
     beam_inertia = rhoA * ((R + L) ** 3 - R**3) / 3.0
-    hub = params.hub_inertia + (paper_value(params, "motor_inertia") if include_motor_inertia else 0)
+    hub = params.hub_inertia + (other_value(params, "motor_inertia") if include_motor_inertia
+                                else 0)
     J = np.zeros((n + 1, n + 1))
     J[0, 0] = hub + beam_inertia                                      # I_tot, eq. 23
     J[0, 1:] = J[1:, 0] = rhoA * (psi * (R + x)) @ wq                 # flexible momentum
@@ -413,16 +549,18 @@ def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool 
     K = np.zeros_like(J)
     K[1:, 1:] = np.diag(EI * (psi2**2) @ wq)                          # eq. 25
     C = np.zeros_like(J)
-    C[0, 0] = paper_value(params, "viscous_friction")                      # eq. 24, see Notes
+    C[0, 0] = other_value(params, "viscous_friction")                 # eq. 24, see Notes
     omega = np.sqrt(np.diag(K)[1:] / np.diag(J)[1:])                  # eq. 20
     C[1:, 1:] = np.diag(2 * zeta * omega * np.diag(J)[1:])
-    ends = _patch_ends(_other_list(params, "pzt_positions"), paper_value(params, "pzt_patch_length"),
-                       L)
-    k_pzt = paper_value(params, "pzt_moment_per_volt")
+    ends = (_patch_ends(tuple(float(c) for c in pzt_positions_m),
+                        other_value(params, "pzt_patch_length"), L) if len(pzt_positions_m)
+            else ())
     F = np.zeros((n + 1, 2 + len(ends)))
     F[0, 0] = params.amp_motor_gain_nm_per_v                           # k_motor k_amp
-    for j, (a, b) in enumerate(ends):
-        F[1:, 1 + j] = k_pzt * (m.shape([a], 1)[1:, 0] - m.shape([b], 1)[1:, 0])  # eq. 26
+    if ends:
+        k_pzt = other_value(params, "pzt_moment_per_volt")
+        for j, (a, b) in enumerate(ends):
+            F[1:, 1 + j] = k_pzt * (m.shape([a], 1)[1:, 0] - m.shape([b], 1)[1:, 0])  # eq. 26
     F[0, -1] = R + L                                                  # tip force: its moment
     F[1:, -1] = 1.0                                                   # ψ_i(l) = 1
     gauges = tuple(params.gauge_positions)
@@ -451,13 +589,6 @@ def pzt_model(params: Testbed, n_modes: int = 3, *, include_motor_inertia: bool 
                     gauge_positions=gauges, strain_rows=strain_rows, tip_arm_m=R + L, sys=sys)
 
 
-def _other_list(params: Testbed, key: str) -> tuple[float, ...]:
-    try:
-        return tuple(float(v) for v in params.other[key].value)
-    except KeyError:
-        raise ValueError(f"testbed {params.name!r} has no [other] {key}") from None
-
-
 # --- LQR (eq. 28) -----------------------------------------------------------------------------
 
 @dataclass(frozen=True, eq=False)
@@ -478,47 +609,103 @@ class LqrDesign:
 
     @property
     def inputs(self) -> list[str]:
+        """The inputs ``K`` drives: ``motor`` and, with the PZTs, ``pzt1``, ``pzt2``, ..."""
         return ["motor"] + ([f"pzt{j + 1}" for j in range(len(self.model.pzt_ends))]
                             if self.use_pzt else [])
 
     @property
     def freq_hz(self) -> np.ndarray:
+        """Natural frequencies of the oscillatory closed-loop poles, ascending [Hz]."""
         p = self.poles[is_complex(self.poles) & (self.poles.imag > 0)]
         return np.sort(np.abs(p)) / (2 * np.pi)
 
     @property
     def damping_ratio(self) -> np.ndarray:
+        """Damping ratios of the oscillatory closed-loop poles, in the order of ``freq_hz``."""
         p = self.poles[is_complex(self.poles) & (self.poles.imag > 0)]
         p = p[np.argsort(np.abs(p))]
         return -p.real / np.abs(p)
 
 
-def lqr_weights(model: PztModel, modal_weight: float = 1.0, pzt_weight: float = 1.0,
-                use_pzt: bool = True) -> tuple[np.ndarray, np.ndarray]:
-    """Diagonal Q and R of eq. 28 (Bryson scales, data/rpi_pzt1994.toml [other]).
+def lqr_weights(model: PztModel, *, hub_angle_scale_rad: float, modal_scale_m: float,
+                motor_v_max: float, pzt_v_max: float, modal_weight: float = 1.0,
+                pzt_weight: float = 1.0, use_pzt: bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """Diagonal Q and R of eq. 28 by Bryson's rule (the paper prints them "pure diagonal").
 
     Q = diag(1/θ_s², modal_weight/q_s² per mode, 0 per rate); R = diag(1/V_m², and
-    pzt_weight/V_p² per PZT pair if ``use_pzt``): ``modal_weight`` > 1 asks for less vibration,
-    ``pzt_weight`` > 1 makes PZT volts dearer."""
-    for name, v in (("modal_weight", modal_weight), ("pzt_weight", pzt_weight)):
+    pzt_weight/V_p² per PZT pair if ``use_pzt``).
+
+    Parameters
+    ----------
+    model : PztModel
+        The design model.
+    hub_angle_scale_rad : float, keyword-only
+        θ_s, the acceptable hub angle [rad].
+    modal_scale_m : float, keyword-only
+        q_s, the acceptable modal tip deflection [m].
+    motor_v_max, pzt_v_max : float, keyword-only
+        V_m, V_p: the acceptable motor and PZT commands [V].
+    modal_weight : float, keyword-only
+        Multiplier of the modal entries of Q: > 1 asks for less vibration.
+    pzt_weight : float, keyword-only
+        Multiplier of the PZT entries of R: > 1 makes PZT volts dearer.
+    use_pzt : bool, keyword-only
+        Whether R has the PZT inputs (else the motor alone).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        ``(Q, R)``, square diagonal.
+
+    Raises
+    ------
+    ValueError
+        If a scale or weight is not a positive number.
+    """
+    for name, v, unit in (("modal_weight", modal_weight, ""), ("pzt_weight", pzt_weight, ""),
+                          ("hub_angle_scale_rad", hub_angle_scale_rad, " rad"),
+                          ("modal_scale_m", modal_scale_m, " m"),
+                          ("motor_v_max", motor_v_max, " V"), ("pzt_v_max", pzt_v_max, " V")):
         if not np.isfinite(v) or v <= 0:
-            raise ValueError(f"{name} = {v!r}: must be a positive number")
-    p = model.params
+            raise ValueError(f"{name} = {v!r}{unit}: must be a positive number")
     n = model.n_modes
-    q = np.concatenate([[1.0 / paper_value(p, "lqr_hub_angle_scale") ** 2],
-                        np.full(n, modal_weight / paper_value(p, "lqr_modal_scale") ** 2),
-                        np.zeros(n + 1)])
-    r = [1.0 / paper_value(p, "command_voltage_max") ** 2]
+    q = np.concatenate([[1.0 / hub_angle_scale_rad ** 2],
+                        np.full(n, modal_weight / modal_scale_m ** 2), np.zeros(n + 1)])
+    r = [1.0 / motor_v_max ** 2]
     if use_pzt:
-        r += [pzt_weight / paper_value(p, "pzt_voltage_limit") ** 2] * len(model.pzt_ends)
+        r += [pzt_weight / pzt_v_max ** 2] * len(model.pzt_ends)
     return np.diag(q), np.diag(r)
 
 
-def lqr_design(model: PztModel, modal_weight: float = 1.0, pzt_weight: float = 1.0,
-               use_pzt: bool = True) -> LqrDesign:
-    """LQR of eq. 28 by :func:`control.lqr` on the coupled model, with or without the PZTs."""
-    Q, R = lqr_weights(model, modal_weight, pzt_weight, use_pzt)
-    n_in = 1 + (len(model.pzt_ends) if use_pzt else 0)
+def lqr_design(model: PztModel, Q, R) -> LqrDesign:
+    """LQR of eq. 28 by :func:`control.lqr` on the coupled model, with or without the PZTs.
+
+    Parameters
+    ----------
+    model : PztModel
+        The design model.
+    Q : array_like, shape (n_states, n_states)
+        State weight (e.g. :func:`lqr_weights`).
+    R : array_like, shape (m, m)
+        Input weight: m = 1 designs on the motor alone, m = 1 + the PZT pairs on all of them.
+
+    Returns
+    -------
+    LqrDesign
+        The gains, the closed loop (tip-force input kept) and its poles.
+
+    Raises
+    ------
+    ValueError
+        If ``R`` is neither 1 × 1 nor square over the motor and every PZT pair.
+    """
+    Q, R = np.atleast_2d(np.asarray(Q, dtype=float)), np.atleast_2d(np.asarray(R, dtype=float))
+    n_in = R.shape[0]
+    if R.shape != (n_in, n_in) or n_in not in (1, 1 + len(model.pzt_ends)):
+        raise ValueError(f"R has shape {R.shape}: need (1, 1) (motor alone) or "
+                         f"({1 + len(model.pzt_ends)}, {1 + len(model.pzt_ends)}) (motor and "
+                         "every PZT pair)")
+    use_pzt = n_in > 1
     A = model.sys.A
     B = model.sys.B[:, :n_in]
     K, _, poles = ct.lqr(A, B, Q, R)
@@ -533,13 +720,35 @@ def lqr_design(model: PztModel, modal_weight: float = 1.0, pzt_weight: float = 1
 
 # --- disturbance responses (Figs 4-7) ---------------------------------------------------------
 
-#: Disturbance shapes of Figs 4–7 of the drive-train paper.
+#: Disturbance shapes :func:`disturbance_signal` makes (those of Figs 4–7 of the paper).
 DISTURBANCES = ("step", "sine", "square", "step+sine")
 
 
-def disturbance_signal(kind: str, t, amplitude_n: float, freq_hz: float) -> np.ndarray:
-    """A tip-force disturbance [N]: ``step``, ``sine``, ``square`` or ``step+sine`` (Fig. 7:
-    a steady load plus a periodic one, each of ``amplitude_n``)."""
+def disturbance_signal(kind: str, t, *, amplitude_n: float, freq_hz: float) -> np.ndarray:
+    """A tip-force disturbance [N] like those of Figs 4–7 of the drive-train paper.
+
+    Parameters
+    ----------
+    kind : {"step", "sine", "square", "step+sine"}
+        The shape; ``step+sine`` is Fig. 7's steady load plus a periodic one, each of
+        ``amplitude_n``.
+    t : array_like
+        Sample times [s].
+    amplitude_n : float, keyword-only
+        Amplitude [N].
+    freq_hz : float, keyword-only
+        Frequency of the periodic shapes [Hz].
+
+    Returns
+    -------
+    numpy.ndarray
+        The force at ``t`` [N].
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``kind`` or a frequency that is not positive.
+    """
     t = np.asarray(t, dtype=float)
     if kind not in DISTURBANCES:
         raise ValueError(f"disturbance = {kind!r}: choose one of {DISTURBANCES}")
@@ -551,39 +760,56 @@ def disturbance_signal(kind: str, t, amplitude_n: float, freq_hz: float) -> np.n
                           "step+sine": 1.0 + sine}[kind]
 
 
-@dataclass(frozen=True)
-class LinearResponse:
-    """A linear closed-loop response: time [s], tip deflection [m], strain at x_1, the
-    inputs (volts, columns as ``LqrDesign.inputs``)."""
-
-    t: np.ndarray
-    tip_m: np.ndarray
-    strain1: np.ndarray
-    volts: np.ndarray
-
-
-def linear_response(design: LqrDesign, disturbance: np.ndarray, dt: float) -> LinearResponse:
-    """Simulate the LQR loop from rest under a tip-force ``disturbance`` sampled every ``dt``
-    [s] (zero-order hold, exact discretisation).
+def linear_response(design: LqrDesign, disturbance, *, dt_s: float) -> TimeResponse:
+    """Simulate the LQR loop from rest under a tip-force ``disturbance`` sampled every ``dt_s``
+    (zero-order hold, exact discretisation of eq. 27 closed by ``design``).
 
     The response is the discrete convolution of the disturbance with the loop's pulse
     response C Φᵏ Γ, formed from the eigen-decomposition of Φ
     (:func:`beamlab.linsys.discrete_forced_response`): a few matrix products instead of a
-    time-step loop, so a slider can redesign and re-simulate within its budget."""
+    time-step loop, so a slider can redesign and re-simulate within its budget.
+
+    Parameters
+    ----------
+    design : LqrDesign
+        The closed loop.
+    disturbance : array_like, shape (n,)
+        The tip force at the sample times [N] (e.g. :func:`disturbance_signal`).
+    dt_s : float, keyword-only
+        The sample interval [s].
+
+    Returns
+    -------
+    beamlab.responses.TimeResponse
+        Signals ``tip_m`` (w(l) = Σ q_i), ``strain1`` (at the first gauge), ``motor_v`` and,
+        with the PZTs, ``pzt_v`` (shape (n_pairs, n)) = −K x; ``states`` the closed-loop
+        state; ``info`` ``use_pzt``.
+
+    Raises
+    ------
+    ValueError
+        If ``disturbance`` is not a 1-D array of at least two samples or ``dt_s`` is not
+        positive.
+    """
     d = np.asarray(disturbance, dtype=float)
     if d.ndim != 1 or d.size < 2:
         raise ValueError(f"disturbance: need a 1-D array of ≥ 2 samples, got shape {d.shape}")
-    if not np.isfinite(dt) or dt <= 0:
-        raise ValueError(f"dt = {dt!r} s: must be positive")
+    if not np.isfinite(dt_s) or dt_s <= 0:
+        raise ValueError(f"dt_s = {dt_s!r} s: must be positive")
     A = np.asarray(design.closed_loop.A)
     b = np.asarray(design.closed_loop.B)[:, 0]
     n = A.shape[0]
-    Phi, Gam = zoh(A, b, dt)
+    Phi, Gam = zoh(A, b, dt_s)
     nm = design.model.n_modes
-    C = np.zeros((2 + design.K.shape[0], n))
+    n_out = 2 + design.K.shape[0]
+    C = np.zeros((n_out + n, n))
     C[0, 1:nm + 1] = 1.0                                   # tip deflection w(l) = Σ q_i
     C[1, 1:nm + 1] = design.model.strain_rows[0]           # strain at x_1
-    C[2:] = -design.K                                      # the commands u = −K x
+    C[2:n_out] = -design.K                                 # the commands u = −K x
+    C[n_out:] = np.eye(n)                                  # the state
     y = discrete_forced_response(Phi, Gam, C, d)
-    return LinearResponse(t=np.arange(d.size) * dt, tip_m=y[:, 0], strain1=y[:, 1],
-                          volts=y[:, 2:])
+    signals = {"tip_m": y[:, 0], "strain1": y[:, 1], "motor_v": y[:, 2]}
+    if design.use_pzt:
+        signals["pzt_v"] = y[:, 3:n_out].T
+    return TimeResponse(np.arange(d.size) * dt_s, signals, states=y[:, n_out:],
+                        info={"use_pzt": design.use_pzt})

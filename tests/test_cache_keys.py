@@ -16,6 +16,8 @@ import numpy as np
 import pytest
 
 import beamlab
+import beamlab.drivetrain
+import beamlab.pzt_paper
 from beamlab.params import SCHEMA
 
 TESTBEDS = ("hughes1992", "vt_fiber1989", "rpi_pzt1994")
@@ -81,25 +83,27 @@ CALLS = {
     "beamlab.phase_compensation.report_damping_scan": ("vt_fiber1989", ()),
     "beamlab.phase_compensation.velocity_gain_scan": ("vt_fiber1989", ()),
     "beamlab.pzt.clamped_free_modes": ("rpi_pzt1994", (3,)),
-    "beamlab.pzt.pzt_model": ("rpi_pzt1994", ()),
+    "beamlab.pzt.pzt_model": ("rpi_pzt1994", (3,)),
+    "beamlab.pzt_paper.lqr_design": ("rpi_pzt1994", ()),
+    "beamlab.pzt_paper.disturbance_response": ("rpi_pzt1994", ()),
     "beamlab.fibre.clamped_modes": ("vt_fiber1989", (3,)),
     "beamlab.thesis._thesis_pd_system": ("hughes1992", (5,)),
-    "beamlab.interactive.pzt._design": ("rpi_pzt1994", (1.0, 1.0, True)),
     "beamlab.interactive.modes._limit_shapes": ("hughes1992", (3, 50)),
     "beamlab.interactive.pd._plant": ("hughes1992", (5,)),
     "beamlab.interactive.sensors.gauge_model": ("hughes1992", (5,)),
     "beamlab.thesis.design_setup": ("hughes1992", (2,)),
-    "beamlab.drivetrain.simulate": ("rpi_pzt1994", ()),
+    "beamlab.drivetrain.simulate": ("rpi_pzt1994", (beamlab.drivetrain.DriveTrainOptions(
+        n_modes=2, duration_s=0.1),)),
 }
 #: Cached functions whose call is costly; their cache key is the same (params, ...) tuple, so
 #: the key tests above cover them, and here they are only required to be listed.
 LISTED_ONLY = {
-    "beamlab.interactive.pzt._response", "beamlab.interactive.pd._design_locus",
+    "beamlab.interactive.pd._design_locus",
     "beamlab.interactive.pd._locus_series", "beamlab.thesis.precompute_runs",
     "beamlab.thesis.step_run",
     "beamlab.thesis._placed",
     "beamlab.thesis.ledger_scan", "beamlab.thesis.ideal_response",
-    "beamlab.drivetrain.gear_scan",
+    "beamlab.pzt_paper.gear_scan",
 }
 
 
@@ -128,7 +132,7 @@ def test_rotor_inertia_times_ten_changes_the_drivetrain_design():
     """The case found in review: ten times the motor's rotor inertia is a different model."""
     p = beamlab.testbed("rpi_pzt1994")
     heavy = p.with_other(motor_inertia=10 * p.other["motor_inertia"].value)
-    a = beamlab.pzt.pzt_model(p)
-    b = beamlab.pzt.pzt_model(heavy)
+    a = beamlab.pzt_paper.model(p)
+    b = beamlab.pzt_paper.model(heavy)
     assert a is not b
     assert b.J[0, 0] - a.J[0, 0] == pytest.approx(9 * p.other["motor_inertia"].value, rel=1e-9)

@@ -5,9 +5,10 @@ import pytest
 
 import beamlab
 from beamlab import drivetrain as dt
-from beamlab import pzt
+from beamlab import pzt, pzt_paper
 from beamlab.exercises import ch10
-from beamlab.interactive.pzt import (DISTURBANCE_N, LqrExplorer, SlewExplorer, lqr_view_data)
+from beamlab.interactive.pzt import LqrExplorer, SlewExplorer, lqr_view_data
+from beamlab.pzt_paper import DISTURBANCE_N
 
 P = beamlab.testbed("rpi_pzt1994")
 
@@ -62,7 +63,7 @@ def test_check_breakaway_gear_ratio_and_torsional_frequency():
     t_max = 10.0 * P.amp_motor_gain_nm_per_v
     n = (o["static_friction"].value + o["added_friction"].value) / t_max
     assert ch10.check_breakaway_gear_ratio(n).ok is True
-    assert n == pytest.approx(dt.friction_breakaway_gear_ratio(P))
+    assert n == pytest.approx(pzt_paper.breakaway_gear_ratio(P))
     assert "static friction" in ch10.check_breakaway_gear_ratio(
         o["added_friction"].value / t_max).message
     assert "dynamic" in ch10.check_breakaway_gear_ratio(
@@ -73,7 +74,8 @@ def test_check_breakaway_gear_ratio_and_torsional_frequency():
     assert ch10.check_torsional_frequency(f).ok is True
     assert "rad/s" in ch10.check_torsional_frequency(2 * np.pi * f).message
     # The locked-motor torsional mode of the simulation model lies near this rigid estimate.
-    lin = dt.linear_matrices(P, dt.DriveTrainOptions(compliance_rad_per_nm=o["compliance"].value,
+    lin = dt.linear_matrices(P, dt.DriveTrainOptions(n_modes=pzt_paper.SIM_MODES,
+                                                     compliance_rad_per_nm=o["compliance"].value,
                                                      motor_locked=True))
     w2 = np.sort(np.linalg.eigvals(np.linalg.solve(lin.M, lin.K0 + lin.k * lin.Ks)).real)
     f_sim = np.sqrt(w2[w2 > 1e-6]) / (2 * np.pi)
@@ -87,7 +89,7 @@ def test_lqr_explorer_moves():
     before = list(w.series["with"]["y"])
     w.set_value("pzt_weight", 0.05)
     assert w.series["with"]["y"] != before
-    view = lqr_view_data(P, 1.0, 0.05, "step", 10.0)
+    view = lqr_view_data(P, modal_weight=1.0, pzt_weight=0.05, disturbance="step", freq_hz=10.0)
     np.testing.assert_allclose(w.series["with"]["y"], 1e3 * view.with_pzt.tip_m[::2], rtol=1e-5,
                                atol=1e-9)
     without = list(w.series["without"]["y"])
@@ -101,8 +103,13 @@ def test_lqr_explorer_moves():
     assert f"{DISTURBANCE_N:g} N" in w.titles["0"]
     # Cheaper PZT volts damp mode 2 more (the damping ratios are in the text).
     assert "→" in w.text
+    # The PZT panel draws the with-PZT response's commands, pair by pair.
+    view = lqr_view_data(P, modal_weight=10.0, pzt_weight=0.05, disturbance="square",
+                         freq_hz=2.5)
+    np.testing.assert_allclose(w.series["v2"]["y"], view.with_pzt.pzt_v[1, ::2], rtol=1e-5,
+                               atol=1e-9)
     with pytest.raises(ValueError, match="pzt_weight"):
-        lqr_view_data(P, 1.0, 1e4, "step", 1.0)
+        lqr_view_data(P, modal_weight=1.0, pzt_weight=1e4, disturbance="step", freq_hz=1.0)
 
 
 def test_slew_explorer_cases():
@@ -112,7 +119,7 @@ def test_slew_explorer_cases():
     s = SlewExplorer(P)
     w = s.widget
     finals = {}
-    for case in dt.CASES:
+    for case in pzt_paper.CASES:
         w.set_value("case", case)
         assert w.status == ""
         err_with = np.array(w.series["tip_with"]["y"], dtype=float)   # 90° − end-tip angle

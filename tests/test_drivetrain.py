@@ -5,9 +5,19 @@ import pytest
 
 import beamlab
 from beamlab import drivetrain as dt
-from beamlab.drivetrain import DriveTrainOptions as Opt
+from beamlab import pzt_paper
+from beamlab.drivetrain import DriveTrainOptions
+from beamlab.responses import TimeResponse
 
 P = beamlab.testbed("rpi_pzt1994")
+
+
+def Opt(**kw) -> DriveTrainOptions:
+    """Options of a test manoeuvre on the paper's simulated plant (4 modes, its PZT sites)."""
+    kw.setdefault("n_modes", pzt_paper.SIM_MODES)
+    kw.setdefault("pzt_positions_m", pzt_paper.pzt_sites_m(P))
+    return DriveTrainOptions(**kw)
+
 MU_S = P.other["static_friction"].value
 B = P.other["backlash"].value
 C = P.other["compliance"].value
@@ -21,7 +31,7 @@ def test_energy_does_not_grow_without_input(extra):
     """Free vibration from a 5 mm tip deflection, no torque: the energy never rises (beyond
     1e-9 of its start) and decays."""
     r = dt.simulate(P, Opt(open_loop_torque_nm=0.0, initial_tip_m=5e-3, duration_s=2.0, **extra))
-    e = r.energy()
+    e = dt.energy(P, r)
     assert np.max(np.diff(e)) <= 1e-9 * e[0]
     assert e[-1] < 0.6 * e[0]
 
@@ -61,9 +71,9 @@ def test_compliance_lowers_the_first_frequency_as_predicted():
         o = Opt(open_loop_torque_nm=0.0, initial_tip_m=5e-3, duration_s=4.0, motor_locked=True,
                 compliance_rad_per_nm=c)
         r = dt.simulate(P, o)
-        s = r.strain1
+        s, t = r.strain1, r.t_s
         i = np.nonzero(np.signbit(s[:-1]) != np.signbit(s[1:]))[0]
-        tz = r.t[i] - s[i] * (r.t[i + 1] - r.t[i]) / (s[i + 1] - s[i])
+        tz = t[i] - s[i] * (t[i + 1] - t[i]) / (s[i + 1] - s[i])
         measured = (len(tz) - 1) / (2 * (tz[-1] - tz[0]))
         predicted = dt.first_frequency_hz(P, o)
         assert measured == pytest.approx(predicted, rel=2e-3)
@@ -82,13 +92,17 @@ def test_slew_is_deterministic_and_reaches_the_set_point():
     """Same options, same numbers; the PD slew ends within a degree of 90 deg; Table A's
     stiction leaves a larger error but below the PD loop's stuck band
     mu_s / (k_motor k_amp k_p)."""
-    o = dt.case_options(P, "none", False, duration_s=20.0)
+    o = pzt_paper.case_options(P, "none", use_pzt=False, duration_s=20.0)
     a = dt.simulate(P, o)
     b = dt.simulate.__wrapped__(P, o)
-    np.testing.assert_array_equal(a.x, b.x)
+    np.testing.assert_array_equal(a.states, b.states)
+    assert isinstance(a, TimeResponse) and a.options is o and a.reference_rad == np.pi / 2
+    assert a.signal_names == ("hub_rad", "motor_rad", "tip_angle_rad", "tip_m", "strain1",
+                              "motor_v", "pzt_v")
+    np.testing.assert_array_equal(a.hub_rad, a.states[:, 0])
     err = np.degrees(np.pi / 2 - a.tip_angle_rad[-1])
     assert 0 < err < 1.0
-    s = dt.simulate(P, Opt(stiction=True, duration_s=20.0))
+    s = pzt_paper.slew(P, "none", use_pzt=False, stiction=True, duration_s=20.0)
     band = MU_S / (P.amp_motor_gain_nm_per_v * P.other["pd_proportional_gain"].value)
     err_s = np.degrees(np.pi / 2 - s.hub_rad[-1])
     assert err < err_s < band
@@ -100,30 +114,29 @@ def test_added_friction_needs_a_gear_ratio():
     a ratio just below the break-away ratio does not either, one just above does, and a
     geared PD loop creeps towards the error at which its torque equals the sliding friction,
     (mu_d + added) / (N k_motor k_amp k_p), never past it."""
-    n_free = dt.friction_breakaway_gear_ratio(P)
+    n_free = pzt_paper.breakaway_gear_ratio(P)
     t_max = P.amp_motor_gain_nm_per_v * P.other["command_voltage_max"].value
     mu = MU_S + P.other["added_friction"].value
     assert n_free == pytest.approx(mu / t_max) and n_free > 1
-    direct = dt.simulate(P, dt.case_options(P, "stiction", False, duration_s=5.0))
+    direct = pzt_paper.slew(P, "stiction", use_pzt=False, duration_s=5.0)
     assert direct.options.added_friction_nm == P.other["added_friction"].value
     assert np.max(np.abs(direct.hub_rad)) < 1e-15
     assert np.all(direct.motor_v == 10.0)              # saturated, and still stuck
-    below = dt.simulate(P, dt.case_options(P, "stiction", False, duration_s=2.0,
-                                           gear_ratio=0.98 * n_free))
+    below = pzt_paper.slew(P, "stiction", use_pzt=False, duration_s=2.0,
+                           gear_ratio=0.98 * n_free)
     assert np.max(np.abs(below.hub_rad)) < 1e-15
-    above = dt.simulate(P, dt.case_options(P, "stiction", False, duration_s=2.0,
-                                           gear_ratio=1.05 * n_free))
+    above = pzt_paper.slew(P, "stiction", use_pzt=False, duration_s=2.0,
+                           gear_ratio=1.05 * n_free)
     assert above.hub_rad[-1] > 1e-3
     N = 20.0
-    geared = dt.simulate(P, dt.case_options(P, "stiction", False, duration_s=20.0,
-                                            gear_ratio=N))
+    geared = pzt_paper.slew(P, "stiction", use_pzt=False, duration_s=20.0, gear_ratio=N)
     mu_d = P.other["dynamic_friction"].value + P.other["added_friction"].value
     e_slide = mu_d / (N * P.amp_motor_gain_nm_per_v * P.other["pd_proportional_gain"].value)
     err = np.degrees(np.pi / 2 - geared.hub_rad)
     assert np.all(err > e_slide) and np.all(np.diff(geared.hub_rad) >= 0)
     assert err[-1] < 1.2 * e_slide
     assert dt.slew_completed_fraction(geared) == pytest.approx(
-        np.mean(geared.tip_angle_rad[geared.t >= 19.0]) / (np.pi / 2))
+        np.mean(geared.tip_angle_rad[geared.t_s >= 19.0]) / (np.pi / 2))
 
 
 def test_gear_ratio_scales_torque_and_reflects_the_rotor():
@@ -139,13 +152,14 @@ def test_gear_ratio_scales_torque_and_reflects_the_rotor():
         # θ(t) ≈ ½ a t² with the beam's flexible momentum a small correction early on
         a_exp = N * 0.1 / (i_tot + N**2 * i_m)
         viscous = P.other["viscous_friction"].value
-        t = r.t[-1]
+        t = r.t_s[-1]
         tau = (i_tot + N**2 * i_m) / viscous              # viscous time constant
         theta = a_exp * tau * (t - tau * (1 - np.exp(-t / tau)))
         assert r.hub_rad[-1] == pytest.approx(theta, rel=0.02)
     two = dt.linear_matrices(P, Opt(compliance_rad_per_nm=C, gear_ratio=10.0))
     assert two.M[0, 0] == pytest.approx(100 * i_m) and two.Cd[0, 0] == 0.0
-    f = dt.rotor_spring_frequency_hz(P, 10.0)
+    f = dt.rotor_spring_frequency_hz(P, compliance_rad_per_nm=C, gear_ratio=10.0)
+    assert pzt_paper.rotor_spring_hz(P, 10.0) == f
     i_tot = beamlab.pzt.pzt_model(P, 1, include_motor_inertia=False).J[0, 0]
     assert f == pytest.approx(np.sqrt(1 / C * (1 / (100 * i_m) + 1 / i_tot)) / (2 * np.pi))
     with pytest.raises(ValueError, match="gear_ratio"):
@@ -161,12 +175,13 @@ def test_backlash_impact_is_located_in_time():
             duration_s=0.03)
     r = dt.simulate(P, o)
     ev = r.contact_times_s
+    lin = dt.linear_matrices(P, r.options)
     assert len(ev) >= 2
     assert ev[0] == pytest.approx(B / 2 / v, abs=1e-7)           # 4 ms: between samples
     k = P.other["backlash_contact_stiffness"].value
     zeta = P.other["backlash_contact_damping_ratio"].value
     i_m = P.other["motor_inertia"].value
-    i_h = r.lin.M[1, 1]
+    i_h = lin.M[1, 1]
     i_r = i_m * i_h / (i_m + i_h)
     wn = np.sqrt(k / i_r)
     z = 2 * zeta * np.sqrt(k * i_m) / (2 * np.sqrt(k * i_r))
@@ -174,13 +189,13 @@ def test_backlash_impact_is_located_in_time():
     assert ev[1] - ev[0] == pytest.approx(np.pi / wd, rel=0.02)  # ~121 µs: < one 2 ms step
     assert ev[1] - ev[0] < 0.1 * o.dt_s
     assert dt.contact_substep_s(P, o) < (ev[1] - ev[0]) / 5
-    nz = r.lin.M.shape[0]
-    after = int(np.searchsorted(r.t, ev[1])) + 1
-    rel_rate = r.x[after, nz] - r.x[after, nz + 1]
+    nz = lin.M.shape[0]
+    after = int(np.searchsorted(r.t_s, ev[1])) + 1
+    rel_rate = r.states[after, nz] - r.states[after, nz + 1]
     e = np.exp(-z * np.pi / np.sqrt(1 - z**2))
     assert rel_rate == pytest.approx(-e * v, rel=0.03)
     # Energy lost in the impact, none gained anywhere.
-    en = r.energy()
+    en = dt.energy(P, r)
     assert np.max(np.diff(en)) <= 1e-9 * en[0] and en[-1] < en[0]
 
 
@@ -189,9 +204,10 @@ def test_pzts_reduce_residual_strain():
     assumed voltage limit."""
     rms = {}
     for use in (False, True):
-        r = dt.simulate(P, dt.case_options(P, "none", use, duration_s=20.0))
-        tail = r.t >= 10.0
+        r = pzt_paper.slew(P, "none", use_pzt=use, duration_s=20.0)
+        tail = r.t_s >= 10.0
         rms[use] = np.sqrt(np.mean(r.strain1[tail] ** 2))
+        assert rms[use] == dt.residual_strain_rms(r)
         assert np.all(np.abs(r.pzt_v) <= P.other["pzt_voltage_limit"].value + 1e-9)
     assert rms[True] < 0.5 * rms[False]
 
@@ -204,7 +220,17 @@ def test_options_are_validated():
     with pytest.raises(ValueError, match="sensor"):
         Opt(sensor="tip")
     with pytest.raises(ValueError, match="case"):
-        dt.case_options(P, "gears", False)
+        pzt_paper.case_options(P, "gears", use_pzt=False)
+    with pytest.raises(ValueError, match="n_modes"):
+        DriveTrainOptions(n_modes=0)
+    with pytest.raises(ValueError, match="pzt_gain"):
+        Opt(pzt_gain=((1.0,) * 8,))                     # one row for two pairs
+    with pytest.raises(ValueError, match="pzt_gain"):
+        Opt(pzt_gain=((1.0,) * 12,) * 2)                # a 5-mode design on 4 modes
+    with pytest.raises(ValueError, match="pd_gains"):
+        Opt(pd_gains=(1.0,))
+    with pytest.raises(TypeError):
+        DriveTrainOptions(4)                            # keyword-only
     with pytest.raises(ValueError, match="added_friction_nm"):
         Opt(added_friction_nm=-1.0)
     with pytest.raises(ValueError, match="rotor_damping_nm_s"):

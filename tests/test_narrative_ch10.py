@@ -16,9 +16,8 @@ import numpy as np
 import pytest
 
 import beamlab
-from beamlab import published, pzt
-from beamlab import drivetrain as dt
-from beamlab.interactive.pzt import DISTURBANCE_N
+from beamlab import published, pzt, pzt_paper
+from beamlab.pzt_paper import DISTURBANCE_N
 
 NOTEBOOK = Path(__file__).resolve().parent.parent / "notebooks" / "10_pzt_lqr_drivetrain.ipynb"
 P = beamlab.testbed("rpi_pzt1994")
@@ -76,7 +75,7 @@ def typed_values():
     x = np.linspace(0.0, P.length, 20001)
     unsigned3 = _first_interior_max_cm(
         np.abs(pzt.clamped_free_modes(P, 3).shape(x, 2)[1:]).sum(axis=0), x)
-    lit = {r.key: r.freq_hz for r in pzt.table_b_readings(P)}[pzt.TABLE_B_READING]
+    lit = {r.key: r.freq_hz for r in pzt.table_b_readings(P)}[pzt_paper.TABLE_B_READING]
     rows = [
         ("hub inertia, clamp + spindle (kg m²)", f"{hub:.3f} kg m", f"{hub:.3f}"),
         ("hub over the beam's moment about the spindle", f"{hub / i_beam:.0f} times",
@@ -96,9 +95,9 @@ def typed_values():
          f"{unsigned3:.1f}"),
         ("Table B read literally, mode 1 (Hz)", f"{lit[0]:.1f} Hz", f"{lit[0]:.2f}"),
         ("rotor-on-spring frequency, direct drive (Hz)",
-         f"{dt.rotor_spring_frequency_hz(P):.0f} Hz", f"{dt.rotor_spring_frequency_hz(P):.1f}"),
-        ("break-away gear ratio", f"{dt.friction_breakaway_gear_ratio(P):.2f}",
-         f"{dt.friction_breakaway_gear_ratio(P):.3f}"),
+         f"{pzt_paper.rotor_spring_hz(P):.0f} Hz", f"{pzt_paper.rotor_spring_hz(P):.1f}"),
+        ("break-away gear ratio", f"{pzt_paper.breakaway_gear_ratio(P):.2f}",
+         f"{pzt_paper.breakaway_gear_ratio(P):.3f}"),
     ]
     # The computed optimal sites, rounded as the narrative typed them; Table 1's printed
     # 27.57, 67.50 and 75.48 cm may be quoted as what the paper prints.
@@ -157,7 +156,7 @@ def test_the_narratives_claims_hold():
     R = O["hub_radius"].value
     i_beam = P.mass_per_length * ((R + P.length) ** 3 - R**3) / 3
     assert P.hub_inertia / i_beam > 10
-    coupled = pzt.pzt_model(P, 4).frequencies_hz()[1:]
+    coupled = pzt_paper.model(P, 4).frequencies_hz()[1:]
     exact = beamlab.modes(P, 4).freq_hz[1:]
     assert np.all(coupled > exact) and np.all(coupled / exact - 1 < 0.01)
 

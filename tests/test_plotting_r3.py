@@ -149,7 +149,7 @@ def test_slew_plot_draws_fibre_and_tip(vt):
 # --- chapter 10 --------------------------------------------------------------------------------
 
 from beamlab import drivetrain as dt  # noqa: E402
-from beamlab import pzt  # noqa: E402
+from beamlab import pzt, pzt_paper  # noqa: E402
 from beamlab.plotting import drivetrain as dt_plot  # noqa: E402
 from beamlab.plotting import pzt as pzt_plot  # noqa: E402
 
@@ -185,11 +185,12 @@ def test_modal_strain_plot_draws_modes_superposition_and_sites(rpi):
 def test_lqr_disturbance_plot_draws_both_loops(rpi):
     from beamlab.interactive.pzt import lqr_view_data
     kinds = ("step", "sine", "square", "step+sine")
-    views = [lqr_view_data(rpi, 1.0, 1.0, kind, 10.0) for kind in kinds]
+    views = [lqr_view_data(rpi, modal_weight=1.0, pzt_weight=1.0, disturbance=kind, freq_hz=10.0)
+             for kind in kinds]
     out = pzt_plot.lqr_disturbance_plot(views, list(kinds), suptitle="s")
     assert out["axes"].shape == (2, 2) and len(out["with"]) == len(out["without"]) == 4
     for v, w, wo in zip(views, out["with"], out["without"]):
-        np.testing.assert_array_equal(w.get_xdata(), v.with_pzt.t)
+        np.testing.assert_array_equal(w.get_xdata(), v.with_pzt.t_s)
         np.testing.assert_array_equal(w.get_ydata(), 1e3 * v.with_pzt.tip_m)
         np.testing.assert_array_equal(wo.get_ydata(), 1e3 * v.without_pzt.tip_m)
     assert out["axes"][1, 0].get_xlabel() == "time t (s)"
@@ -199,13 +200,13 @@ def test_lqr_disturbance_plot_draws_both_loops(rpi):
 
 
 def test_drivetrain_slew_plot_draws_error_and_strain(rpi):
-    runs = {("none", u): dt.simulate(rpi, dt.case_options(rpi, "none", u, duration_s=1.0))
+    runs = {("none", u): pzt_paper.slew(rpi, "none", use_pzt=u, duration_s=1.0)
             for u in (False, True)}
     out = dt_plot.drivetrain_slew_plot(runs, ["none"], {"none": "t"}, every=2)
     assert out["axes"].shape == (1, 2) and len(out["error"]) == len(out["strain"]) == 2
     for use in (False, True):
         r = runs["none", use]
-        np.testing.assert_array_equal(out["error"]["none", use].get_xdata(), r.t[::2])
+        np.testing.assert_array_equal(out["error"]["none", use].get_xdata(), r.t_s[::2])
         np.testing.assert_allclose(out["error"]["none", use].get_ydata(),
                                    90.0 - np.degrees(r.tip_angle_rad[::2]))
         np.testing.assert_allclose(out["strain"]["none", use].get_ydata(), 1e6 * r.strain1[::2])
@@ -214,12 +215,15 @@ def test_drivetrain_slew_plot_draws_error_and_strain(rpi):
         dt_plot.drivetrain_slew_plot(runs, ["none"], {"none": "t"}, every=0)
     with pytest.raises(KeyError, match="backlash"):
         dt_plot.drivetrain_slew_plot(runs, ["backlash"], {"backlash": "t"})
+    with pytest.raises(TypeError, match="TimeResponse"):
+        dt_plot.drivetrain_slew_plot({("none", False): runs["none", False], ("none", True): 1},
+                                     ["none"], {"none": "t"})
 
 
 def test_gear_scan_plot_draws_the_three_verdicts(rpi):
-    scan = dt.gear_scan(rpi, n=3, duration_s=1.0)
+    scan = pzt_paper.gear_scan(rpi, n=3, duration_s=1.0)
     N = scan.gear_ratio
-    rotor = np.array([dt.rotor_spring_frequency_hz(rpi, n) for n in N])
+    rotor = np.array([pzt_paper.rotor_spring_hz(rpi, n) for n in N])
     out = dt_plot.gear_scan_plot(scan, rotor_spring_hz=rotor, breakaway_gear_ratio=2.0,
                                  beam_modes_hz=[1.0, 5.0, 15.0], nyquist_hz=250.0)
     np.testing.assert_array_equal(out["friction"].get_xdata(), N)
@@ -229,6 +233,10 @@ def test_gear_scan_plot_draws_the_three_verdicts(rpi):
     assert len(out["modes"]) == 3 and out["nyquist"].get_ydata()[0] == 250.0
     labels = [t.get_text() for t in out["axes"][1].get_legend().get_texts()]
     assert labels[-1] == "Nyquist (500 Hz sampling)"
+    assert out["axes"][0].get_ylabel() == "fraction of the 90° slew done at 1 s"
+    with pytest.raises(TypeError, match="residual_none"):
+        dt_plot.gear_scan_plot(object(), rotor_spring_hz=rotor, breakaway_gear_ratio=2.0,
+                               beam_modes_hz=[], nyquist_hz=250.0)
     with pytest.raises(ValueError, match="rotor_spring_hz"):
         dt_plot.gear_scan_plot(scan, rotor_spring_hz=rotor[:2], breakaway_gear_ratio=2.0,
                                beam_modes_hz=[], nyquist_hz=250.0)

@@ -1,5 +1,6 @@
 """Self-checks for chapter 10, PZT actuation, LQR and drive-train non-linearities (drive-train
-paper, seed 002). Every expected value is computed here from ``data/rpi_pzt1994.toml``."""
+paper, seed 002). Every expected value is computed here from ``data/rpi_pzt1994.toml``, with
+the paper's choices from :mod:`beamlab.pzt_paper`."""
 from __future__ import annotations
 
 import numpy as np
@@ -7,10 +8,14 @@ import numpy as np
 from ..params import testbed
 from .. import published
 from ..pzt import clamped_free_modes, clamped_free_roots, placement
+from ..pzt_paper import PLACEMENT_MODES, breakaway_gear_ratio, model
 from . import CheckResult, check_number
 
 __all__ = ["check_five_mode_site", "check_table_b_slip", "check_breakaway_gear_ratio",
-           "check_torsional_frequency"]
+           "check_torsional_frequency", "EXERCISE_MODES"]
+
+#: Modes superposed in Exercise 10.1 (Table 1 stops at four).
+EXERCISE_MODES = 5
 
 
 def _p():
@@ -21,19 +26,30 @@ def check_five_mode_site(x_cm) -> CheckResult:
     """Exercise 10.1: the first interior |strain| maximum of the superposed modes 1–5 (Table 1
     stops at four), in cm from the clamped end, with unit-tip shapes (accepted to 0.05 cm).
     Recognises the sum of |ψ_i''| without signs, Table 1's own x_2 for three or four modes,
-    and an answer in metres."""
+    and an answer in metres.
+
+    Parameters
+    ----------
+    x_cm : float or Ellipsis
+        The answer [cm] (``...`` while not done).
+
+    Returns
+    -------
+    CheckResult
+    """
     p = _p()
-    expected = float(placement(p, 5).x_m[1] * 100)
+    n5 = EXERCISE_MODES
+    expected = float(placement(p, n5).x_m[1] * 100)
     x = np.linspace(0.0, p.length, 20001)
     mistakes = []
     # The sum of |ψ_i''| (no signs) peaks elsewhere: a common slip.
-    abs_sum = np.abs(clamped_free_modes(p, 5).shape(x, 2)[1:]).sum(axis=0)
+    abs_sum = np.abs(clamped_free_modes(p, n5).shape(x, 2)[1:]).sum(axis=0)
     inner = np.nonzero((abs_sum[1:-1] > abs_sum[:-2]) & (abs_sum[1:-1] >= abs_sum[2:]))[0]
     if inner.size:
         mistakes.append((float(x[inner[0] + 1] * 100), "that is the maximum of the sum of "
                          "|ψ_i''|: superpose the signed curvatures (all tips +1), then take the "
                          "absolute value.", 3e-3))
-    for n in (3, 4):
+    for n in PLACEMENT_MODES:
         mistakes.append((float(placement(p, n).x_m[1] * 100), f"that is Table 1's x_2 for "
                          f"modes 1–{n}: superpose five modes.", 3e-3))
     mistakes.append((expected / 100, "that is in metres: the answer is in cm (multiply by "
@@ -48,7 +64,17 @@ def check_five_mode_site(x_cm) -> CheckResult:
 def check_table_b_slip(thickness_m) -> CheckResult:
     """Exercise 10.2: the thickness t [m] with which eq. 13's last form taken literally,
     ω = α² t √(E/ρ) with the printed dimensionless root α = 1.8751 (no 1/l², no 1/√12) and
-    Table C's E and ρ, gives exactly Table B's fundamental (accepted to 0.2 %)."""
+    Table C's E and ρ, gives exactly Table B's fundamental (accepted to 0.2 %).
+
+    Parameters
+    ----------
+    thickness_m : float or Ellipsis
+        The answer [m] (``...`` while not done).
+
+    Returns
+    -------
+    CheckResult
+    """
     p = _p()
     f1 = published.load("rpi_pzt1994_tableB").value("mode", 1, "f_hz")
     alpha = float(clamped_free_roots(1)[0])
@@ -74,11 +100,21 @@ def check_table_b_slip(thickness_m) -> CheckResult:
 def check_breakaway_gear_ratio(ratio) -> CheckResult:
     """Exercise 10.3: the smallest gear ratio N at which the motor, saturated at 10 V, can
     break the hub free of Table A's static friction plus the added 2.271 N m of Figs 13–14
-    (accepted to 0.2 %)."""
+    (accepted to 0.2 %).
+
+    Parameters
+    ----------
+    ratio : float or Ellipsis
+        The answer (dimensionless; ``...`` while not done).
+
+    Returns
+    -------
+    CheckResult
+    """
     p = _p()
     o = p.other
     torque_max = p.amp_motor_gain_nm_per_v * o["command_voltage_max"].value
-    expected = float((o["static_friction"].value + o["added_friction"].value) / torque_max)
+    expected = float(breakaway_gear_ratio(p))
     return check_number("Exercise 10.3", ratio, expected, rtol=2e-3,
                         hint="at 10 V the motor gives k_motor k_amp x 10 V (Table F); geared N:1 "
                              "the spindle gets N times that, which must exceed mu_static + the "
@@ -98,11 +134,20 @@ def check_breakaway_gear_ratio(ratio) -> CheckResult:
 
 def check_torsional_frequency(freq_hz) -> CheckResult:
     """Exercise 10.4: the frequency [Hz] of the rigid hub + beam (I_tot) swinging on the
-    drive-train compliance 0.14 mrad/(N m) with the motor held."""
+    drive-train compliance 0.14 mrad/(N m) with the motor held (accepted to 0.2 %).
+
+    Parameters
+    ----------
+    freq_hz : float or Ellipsis
+        The answer [Hz] (``...`` while not done).
+
+    Returns
+    -------
+    CheckResult
+    """
     p = _p()
     o = p.other
-    R, L = o["hub_radius"].value, p.length
-    i_tot = p.hub_inertia + p.mass_per_length * ((R + L) ** 3 - R**3) / 3.0
+    i_tot = float(model(p, 1, include_motor_inertia=False).J[0, 0])   # I_hub + beam (eq. 23)
     k = 1.0 / o["compliance"].value
     expected = float(np.sqrt(k / i_tot) / (2 * np.pi))
     return check_number("Exercise 10.4", freq_hz, expected, unit="Hz", rtol=2e-3,

@@ -1,71 +1,80 @@
 """Chapter 10's explorations: the LQR with and without PZTs (Figs 4–7 of the drive-train
-paper), and the 90° slew under drive-train non-linearities (Figs 11–18)."""
+paper), and the 90° slew under drive-train non-linearities (Figs 11–18). Every choice (the
+weights' range, the disturbance, the cases, the slew) is :mod:`beamlab.pzt_paper`'s."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 
 from .. import live
-from ..drivetrain import CASES, case_options, simulate
+from ..drivetrain import residual_strain_rms
 from ..params import Testbed
-from ..pzt import (DISTURBANCES, LinearResponse, disturbance_signal, linear_response,
-                   lqr_design, pzt_model)
+from ..pzt import DISTURBANCES
+from ..pzt_paper import (CASE_FIGURES, CASES, DISTURBANCE_FREQ_RANGE_HZ, DISTURBANCE_N,
+                         LINEAR_DT_S, LINEAR_DURATION_S, SLEW_DURATION_S, WEIGHT_RANGE,
+                         case_values, disturbance_freq_hz,
+                         disturbance_response, lqr_design, pzt_sites_m, pzt_voltage_limit_v,
+                         slew)
+from ..responses import TimeResponse
 
 __all__ = ["LqrView", "lqr_view_data", "LqrExplorer", "SlewView", "slew_view_data",
-           "SlewExplorer", "WEIGHT_RANGE", "FREQ_RANGE_HZ", "DISTURBANCE_N"]
+           "SlewExplorer"]
 
-#: Range of the two LQR weight multipliers (Q modal weight, R PZT weight).
-WEIGHT_RANGE = (1e-2, 1e2)
-#: Range of the disturbance frequency [Hz].
-FREQ_RANGE_HZ = (0.5, 12.0)
-#: Tip-force disturbance amplitude [N] (an assumed size: 3 mm static tip deflection).
-DISTURBANCE_N = 0.1
-_DT, _T_END = 5e-3, 4.0
 _SHOW = slice(None, None, 2)     # plot every 10 ms: fine for ≤ 12 Hz, half the message
 _WITH, _WITHOUT = "#1f5fa8", "#b3261e"
 
 
 @dataclass(frozen=True)
 class LqrView:
-    """Responses with and without the PZTs for one Q/R choice and one disturbance."""
+    """Responses with and without the PZTs for one Q/R choice and one disturbance
+    (:func:`beamlab.pzt_paper.disturbance_response`)."""
 
-    with_pzt: LinearResponse | None
-    without_pzt: LinearResponse
+    with_pzt: TimeResponse | None
+    without_pzt: TimeResponse
     zeta_with: np.ndarray | None
     zeta_without: np.ndarray
     freq_with_hz: np.ndarray | None
     message: str
 
 
-@lru_cache(maxsize=256)
-def _design(params: Testbed, modal_weight: float, pzt_weight: float, use_pzt: bool):
-    return lqr_design(pzt_model(params, 3), modal_weight, pzt_weight, use_pzt)
-
-
-@lru_cache(maxsize=512)
-def _response(params: Testbed, modal_weight: float, pzt_weight: float, use_pzt: bool,
-              disturbance: str, freq_hz: float) -> LinearResponse:
-    t = np.arange(0.0, _T_END + _DT / 2, _DT)
-    d = disturbance_signal(disturbance, t, DISTURBANCE_N, freq_hz)
-    return linear_response(_design(params, modal_weight, pzt_weight, use_pzt), d, _DT)
-
-
-def lqr_view_data(params: Testbed, modal_weight: float, pzt_weight: float, disturbance: str,
-                  freq_hz: float) -> LqrView:
+def lqr_view_data(params: Testbed, *, modal_weight: float, pzt_weight: float,
+                  disturbance: str, freq_hz: float) -> LqrView:
     """The chapter-10 LQR view (eq. 28 of the drive-train paper): the tip deflection under a
-    tip-force disturbance with the LQR on the motor alone and on motor + PZTs. A bad choice
-    comes back as ``message``, not as an exception."""
+    tip-force disturbance with the LQR on the motor alone and on motor + PZTs.
+
+    Parameters
+    ----------
+    params : Testbed
+        ``beamlab.testbed("rpi_pzt1994")``.
+    modal_weight, pzt_weight : float, keyword-only
+        The LQR's multipliers, inside :data:`beamlab.pzt_paper.WEIGHT_RANGE`.
+    disturbance : {"step", "sine", "square", "step+sine"}, keyword-only
+        The tip force's shape.
+    freq_hz : float, keyword-only
+        Its frequency [Hz].
+
+    Returns
+    -------
+    LqrView
+        A design without a solution comes back as ``message``, not as an exception.
+
+    Raises
+    ------
+    ValueError
+        If a weight lies outside the range.
+    """
     lo, hi = WEIGHT_RANGE
     for name, v in (("modal_weight", modal_weight), ("pzt_weight", pzt_weight)):
         if not (np.isfinite(v) and lo <= v <= hi):
             raise ValueError(f"{name} = {v!r}: choose a value in [{lo}, {hi}]")
-    without = _response(params, modal_weight, 1.0, False, disturbance, freq_hz)
-    d0 = _design(params, modal_weight, 1.0, False)
+    common = {"modal_weight": modal_weight, "disturbance": disturbance, "freq_hz": freq_hz}
+    without = disturbance_response(params, use_pzt=False, **common)
+    d0 = lqr_design(params, modal_weight=modal_weight, use_pzt=False)
     try:
-        with_ = _response(params, modal_weight, pzt_weight, True, disturbance, freq_hz)
-        d1 = _design(params, modal_weight, pzt_weight, True)
+        with_ = disturbance_response(params, pzt_weight=pzt_weight, use_pzt=True, **common)
+        d1 = lqr_design(params, modal_weight=modal_weight, pzt_weight=pzt_weight,
+                        use_pzt=True)
         return LqrView(with_, without, d1.damping_ratio[:3], d0.damping_ratio[:3],
                        d1.freq_hz[:3], "")
     except (ValueError, np.linalg.LinAlgError) as exc:    # a Riccati failure, said plainly
@@ -81,31 +90,34 @@ class LqrExplorer:
 
     def __init__(self, params: Testbed):
         self.params = params
-        v_lim = float(params.other["pzt_voltage_limit"].value)
+        v_lim = pzt_voltage_limit_v(params)
+        self.v_lim = v_lim
+        t_end = LINEAR_DURATION_S
         base = {"zero": live.hline(0.0, panel=0, color="#999999", width=0.8),
                 "limit": live.hspan([-v_lim], [v_lim], panel=1, color="#7f7f7f", alpha=0.10)}
         panels = [
             live.panel((0.0, 0.0, 0.56, 1.0), xlabel="time t (s)", ylabel="tip deflection (mm)",
-                       xlim=(0.0, _T_END), legend="upper right"),
+                       xlim=(0.0, t_end), legend="upper right"),
             live.panel((0.60, 0.0, 1.0, 1.0), title="PZT commands", xlabel="time t (s)",
-                       ylabel="voltage (V)", xlim=(0.0, _T_END), legend="upper right"),
+                       ylabel="voltage (V)", xlim=(0.0, t_end), legend="upper right"),
         ]
         lo, hi = WEIGHT_RANGE
         controls = [
             live.logslider("modal_weight", "Q: modal weight", lo, hi, 1.0, step_decades=0.1),
             live.logslider("pzt_weight", "R: PZT weight", lo, hi, 1.0, step_decades=0.1),
             live.dropdown("disturbance", "disturbance", [(d, d) for d in DISTURBANCES], "step"),
-            live.slider("freq_hz", "disturbance frequency", *FREQ_RANGE_HZ, 10.0, step=0.5,
-                        unit="Hz", digits=3),
+            live.slider("freq_hz", "disturbance frequency", *DISTURBANCE_FREQ_RANGE_HZ,
+                        disturbance_freq_hz(params), step=0.5, unit="Hz", digits=3),
         ]
         # The time axis never changes: format it once (the y data is all an update sends anew).
-        t = np.arange(0.0, _T_END + _DT / 2, _DT)[_SHOW]
+        t = np.arange(0.0, t_end + LINEAR_DT_S / 2, LINEAR_DT_S)[_SHOW]
         zero = np.zeros_like(t)
+        x1, x2 = (100 * x for x in pzt_sites_m(params))
         self._templates = {
             "without": live.line(t, zero, color=_WITHOUT, label="motor only"),
             "with": live.line(t, zero, color=_WITH, width=2.0, label="motor + PZTs"),
-            "v1": live.line(t, zero, panel=1, color="#2a9d8f", label="pair 1 (x = 2.54 cm)"),
-            "v2": live.line(t, zero, panel=1, color="#e9a23b", label="pair 2 (x = 32.7 cm)"),
+            "v1": live.line(t, zero, panel=1, color="#2a9d8f", label=f"pair 1 (x = {x1:.3g} cm)"),
+            "v2": live.line(t, zero, panel=1, color="#e9a23b", label=f"pair 2 (x = {x2:.3g} cm)"),
         }
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
                                       width=860, height=330)
@@ -116,9 +128,25 @@ class LqrExplorer:
 
     def update(self, modal_weight: float, pzt_weight: float, disturbance: str,
                freq_hz: float) -> dict:
-        """Redesign and re-simulate; returns the figure's changes."""
-        view = lqr_view_data(self.params, float(modal_weight), float(pzt_weight), disturbance,
-                             float(freq_hz))
+        """Redesign and re-simulate (:func:`lqr_view_data`).
+
+        Parameters
+        ----------
+        modal_weight, pzt_weight : float
+            The LQR's multipliers.
+        disturbance : str
+            The tip force's shape.
+        freq_hz : float
+            Its frequency [Hz].
+
+        Returns
+        -------
+        dict
+            The figure's changes: series, text, status, titles.
+        """
+        view = lqr_view_data(self.params, modal_weight=float(modal_weight),
+                             pzt_weight=float(pzt_weight), disturbance=disturbance,
+                             freq_hz=float(freq_hz))
         self.view = view
         w0 = view.without_pzt
         k = _SHOW
@@ -127,13 +155,14 @@ class LqrExplorer:
         if view.with_pzt is not None:
             w1 = view.with_pzt
             series["with"] = live.with_y(tpl["with"], 1e3 * w1.tip_m[k])
-            series["v1"] = live.with_y(tpl["v1"], w1.volts[k, 1])
-            series["v2"] = live.with_y(tpl["v2"], w1.volts[k, 2])
-            peak = float(np.abs(w1.volts[:, 1:]).max())
+            series["v1"] = live.with_y(tpl["v1"], w1.pzt_v[0, k])
+            series["v2"] = live.with_y(tpl["v2"], w1.pzt_v[1, k])
+            peak = float(np.abs(w1.pzt_v).max())
             z = ", ".join(f"{a:.3f}→{b:.3f}" for a, b in zip(view.zeta_without, view.zeta_with))
             text = (f"closed-loop damping ratios of the three lowest oscillatory poles, motor "
                     f"only → with PZTs: {z}; peak PZT command {peak:.0f} V"
-                    + (" (beyond the assumed 150 V limit)" if peak > 150 else ""))
+                    + (f" (beyond the assumed {self.v_lim:.0f} V limit)"
+                       if peak > self.v_lim else ""))
         else:
             series["with"] = live.line([], [], color=_WITH)
             series["v1"] = live.line([], [], panel=1)
@@ -147,15 +176,16 @@ class LqrExplorer:
 # --- the slew under drive-train non-linearities -----------------------------------------------
 
 def _case_labels(params: Testbed) -> dict:
-    o = params.other
+    v = {c: case_values(params, c) for c in CASES}
     return {"none": "no added non-linearity",
-            "stiction": f"added friction {o['added_friction'].value:.3f} N m (Figs 13–14)",
-            "backlash": f"backlash {1e3 * o['backlash'].value:.1f} mrad",
-            "compliance": f"compliance {1e3 * o['compliance'].value:.2f} mrad/(N m)"}
+            "stiction": f"added friction {v['stiction']['added_friction_nm']:.3f} N m "
+                        f"({CASE_FIGURES['stiction'].replace('-', '–')})",
+            "backlash": f"backlash {1e3 * v['backlash']['backlash_rad']:.1f} mrad",
+            "compliance": f"compliance {1e3 * v['compliance']['compliance_rad_per_nm']:.2f} "
+                          "mrad/(N m)"}
 
-#: Slew length shown [s] and plotting stride.
-SLEW_DURATION_S = 20.0
-_STRIDE = 20
+
+_STRIDE = 20     # plotting stride of the slews (every 40 ms)
 
 
 @dataclass(frozen=True)
@@ -172,18 +202,35 @@ class SlewView:
 
 
 def slew_view_data(params: Testbed, case: str) -> SlewView:
-    """The 90° slews of one of :data:`beamlab.drivetrain.CASES`, with and without PZTs."""
+    """The 90° slews of one of :data:`beamlab.pzt_paper.CASES`, with and without PZTs
+    (:func:`beamlab.pzt_paper.slew`).
+
+    Parameters
+    ----------
+    params : Testbed
+        ``beamlab.testbed("rpi_pzt1994")``.
+    case : str
+        One of :data:`beamlab.pzt_paper.CASES`.
+
+    Returns
+    -------
+    SlewView
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``case`` (from :func:`beamlab.pzt_paper.case_values`).
+    """
     tip, strain, summary = {}, {}, {}
     moved = False
     for use in (False, True):
-        r = simulate(params, case_options(params, case, use, duration_s=SLEW_DURATION_S))
+        r = slew(params, case, use_pzt=use)
         moved = moved or bool(np.max(np.abs(r.hub_rad)) > 1e-9)
         tip[use] = np.degrees(r.tip_angle_rad[::_STRIDE])
         strain[use] = 1e6 * r.strain1[::_STRIDE]
-        tail = r.t >= r.t[-1] / 2
         summary[use] = {"final_tip_deg": float(np.degrees(r.tip_angle_rad[-1])),
-                        "residual_rms_ue": float(1e6 * np.sqrt(np.mean(r.strain1[tail] ** 2)))}
-    return SlewView(case=case, t=r.t[::_STRIDE], tip_deg=tip, strain_ue=strain,
+                        "residual_rms_ue": 1e6 * residual_strain_rms(r)}
+    return SlewView(case=case, t=r.t_s[::_STRIDE], tip_deg=tip, strain_ue=strain,
                     summary=summary, hub_moved=moved)
 
 
@@ -199,12 +246,15 @@ class SlewExplorer:
         self.params = params
         self.labels = _case_labels(params)
         o = params.other
-        torque_max = params.amp_motor_gain_nm_per_v * o["command_voltage_max"].value
-        friction = o["static_friction"].value + o["added_friction"].value
-        self._stuck_text = (f"the hub never moves: {torque_max:.2f} N m at 10 V "
+        v_max = o["command_voltage_max"].value
+        torque_max = params.amp_motor_gain_nm_per_v * v_max
+        friction = (o["static_friction"].value
+                    + case_values(params, "stiction")["added_friction_nm"])
+        self._stuck_text = (f"the hub never moves: {torque_max:.2f} N m at {v_max:.0f} V "
                             f"< {friction:.2f} N m of friction")
         self.views = {c: slew_view_data(params, c) for c in CASES}
         self.slew_deg = float(np.degrees(params.other["slew_angle"].value))
+        x1_cm = 100 * params.gauge_positions[0]
         # The figure's data per case, built once: switching cases only sends it.
         self._changes = {c: self._build(c) for c in CASES}
         base = {"ref": live.hline(0.0, panel=0, color="#999999", width=0.8, dash=live.DASHED),
@@ -213,7 +263,7 @@ class SlewExplorer:
             live.panel((0.0, 0.0, 0.48, 1.0), title="end-tip error (from 6°)",
                        xlabel="time t (s)", ylabel="90° − end-tip angle (deg)",
                        xlim=(0.0, SLEW_DURATION_S), ylim=(-0.5, 6.0), legend="upper right"),
-            live.panel((0.54, 0.0, 1.0, 1.0), title="strain at x₁ = 2.54 cm",
+            live.panel((0.54, 0.0, 1.0, 1.0), title=f"strain at x₁ = {x1_cm:.3g} cm",
                        xlabel="time t (s)", ylabel="strain (µε)", xlim=(0.0, SLEW_DURATION_S),
                        legend="upper right"),
         ]
@@ -226,7 +276,18 @@ class SlewExplorer:
         return self.update(values["case"])
 
     def update(self, case: str) -> dict:
-        """Show one drive-train case; returns the figure's changes."""
+        """Show one drive-train case.
+
+        Parameters
+        ----------
+        case : str
+            One of :data:`beamlab.pzt_paper.CASES`.
+
+        Returns
+        -------
+        dict
+            The figure's changes (an unknown case: only a status message).
+        """
         if case not in self._changes:
             return {"status": f"unknown drive-train case {case!r}; choose one of {CASES}"}
         return self._changes[case]

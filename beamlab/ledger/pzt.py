@@ -15,16 +15,20 @@ the experiments' claims that depend on the unprinted gear ratio.
   1/√12, and with Table C's own "~32 mm", does: ``reading`` rows. Table B's frequency
   RATIOS are the clamped-free ones: predictions.
 * Figs 13–14 (the slew under the added 2.271 N m friction) and Figs 17–18 (compliance) over
-  the unprinted gear ratio (:func:`beamlab.drivetrain.gear_scan`): ``undetermined`` rows.
+  the unprinted gear ratio (:func:`beamlab.pzt_paper.gear_scan`): ``undetermined`` rows.
+
+Every choice (the modes superposed, the Table B reading, the cases, the scan) is
+:mod:`beamlab.pzt_paper`'s.
 """
 from __future__ import annotations
 
 import numpy as np
 
 from .. import published
-from ..drivetrain import friction_breakaway_gear_ratio, gear_scan, rotor_spring_frequency_hz
 from ..params import testbed
-from ..pzt import TABLE_B_READING, clamped_free_roots, placement, table_b_readings
+from ..pzt import clamped_free_roots, placement, table_b_readings
+from ..pzt_paper import (GEAR_RATIO, PLACEMENT_MODES, TABLE_B_READING, breakaway_gear_ratio,
+                         gear_scan, rotor_spring_hz)
 from . import Row
 
 __all__ = ["rows", "SEED", "TABLE_C_PRINTED_SI"]
@@ -53,7 +57,8 @@ def _table1() -> list[Row]:
     p = testbed("rpi_pzt1994")
     t = published.load("rpi_pzt1994_table1")
     out = []
-    for label, n in (("1-3", 3), ("1-4", 4)):
+    for n in PLACEMENT_MODES:
+        label = f"1-{n}"
         res = placement(p, n)
         printed = [r for r in t.rows if r["entry"].split("/")[0] == label]
         if len(printed) != len(res.x_m):
@@ -154,11 +159,11 @@ def _gear_ratio_rows() -> list[Row]:
     text = published.load("rpi_pzt1994_text")
     scan = gear_scan(p)
     N = scan.gear_ratio
-    i1 = int(np.flatnonzero(N == 1.0)[0])            # the chapter's choice: direct drive
+    i1 = int(np.flatnonzero(N == GEAR_RATIO)[0])     # the chapter's choice: direct drive
     ratios = ", ".join(f"{v:g}" for v in N)
     out = []
     frac = scan.friction_fraction
-    need = friction_breakaway_gear_ratio(p)
+    need = breakaway_gear_ratio(p)
     t_max = p.amp_motor_gain_nm_per_v * p.other["command_voltage_max"].value
     t_fric = p.other["static_friction"].value + p.other["added_friction"].value
     out.append(Row(
@@ -185,7 +190,7 @@ def _gear_ratio_rows() -> list[Row]:
         kind="undetermined", range_computed=(float(ratio_c.min()), float(ratio_c.max())),
         note=(f"UNDETERMINED by the unprinted gear ratio N (scanned: {ratios}). Direct drive "
               f"gives {ratio_c[i1]:.3f} (the rotor-on-spring mode at "
-              f"{rotor_spring_frequency_hz(p):.0f} Hz is far from "
+              f"{rotor_spring_hz(p):.0f} Hz is far from "
               "everything: compliance changes nothing); from N = "
               f"{N[np.argmax(ratio_c < 0.5)]:g} the PD loop on the hub angle limit-cycles "
               "through the spring (the undamped rotor: a current amplifier adds no back-EMF "
@@ -214,5 +219,11 @@ def _gear_ratio_rows() -> list[Row]:
 
 
 def rows() -> list[Row]:
-    """Every ledger row of the drive-train paper's chapter (10)."""
+    """Every ledger row of the drive-train paper's chapter (10).
+
+    Returns
+    -------
+    list of Row
+        The roots, Table 1, Table B and the gear-ratio rows, in that order.
+    """
     return _roots() + _table1() + _table_b() + _gear_ratio_rows()

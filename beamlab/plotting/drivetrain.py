@@ -3,14 +3,14 @@ and without the PZT loop under each added non-linearity, and the verdicts over t
 gear ratio.
 
 Compute and plot apart: the chapter runs :func:`beamlab.drivetrain.simulate` and
-:func:`beamlab.drivetrain.gear_scan`; these functions only draw the results.
+:func:`beamlab.pzt_paper.gear_scan`; these functions only draw the results.
 """
 from __future__ import annotations
 
 import numpy as np
 
-from ..drivetrain import GearScan, SlewResult
 from ..figures import MODE_COLOURS, new_figure
+from ..responses import TimeResponse
 
 __all__ = ["drivetrain_slew_plot", "gear_scan_plot"]
 
@@ -18,6 +18,8 @@ RED, BLUE, TEAL = "#b3261e", "#1f5fa8", "#2a9d8f"
 
 #: How the two runs of each case are drawn: (uses the PZTs, colour, line width, legend label).
 RUN_STYLES = ((False, RED, 1.2, "without PZTs"), (True, BLUE, 1.8, "with PZTs"))
+_SCAN_FIELDS = ("gear_ratio", "friction_fraction", "residual_none", "residual_compliance",
+                "residual_compliance_pzt", "duration_s")
 
 
 def drivetrain_slew_plot(runs, cases, titles, axes=None, *, every: int = 4, suptitle=None,
@@ -27,8 +29,9 @@ def drivetrain_slew_plot(runs, cases, titles, axes=None, *, every: int = 4, supt
 
     Parameters
     ----------
-    runs : mapping of (case, use_pzt) to SlewResult
-        The computed slews (:func:`beamlab.drivetrain.simulate`).
+    runs : mapping of (case, use_pzt) to TimeResponse
+        The computed slews (:func:`beamlab.drivetrain.simulate`: signals ``tip_angle_rad``,
+        ``strain1``, ``hub_rad``).
     cases : sequence of str
         The cases to draw, one row each (keys of ``runs`` with ``False`` and ``True``).
     titles : mapping of case to str
@@ -53,7 +56,7 @@ def drivetrain_slew_plot(runs, cases, titles, axes=None, *, every: int = 4, supt
     KeyError
         If a case lacks a run with or without the PZTs.
     TypeError
-        If a run is not a :class:`beamlab.drivetrain.SlewResult`.
+        If a run is not a :class:`beamlab.responses.TimeResponse`.
     ValueError
         If ``every`` is not a positive whole number or ``axes`` has the wrong shape.
     """
@@ -64,8 +67,8 @@ def drivetrain_slew_plot(runs, cases, titles, axes=None, *, every: int = 4, supt
         for use in (False, True):
             if (case, use) not in runs:
                 raise KeyError(f"runs has no run for case {case!r} with use_pzt={use}")
-            if not isinstance(runs[case, use], SlewResult):
-                raise TypeError(f"runs[{case!r}, {use}] must be a SlewResult, "
+            if not isinstance(runs[case, use], TimeResponse):
+                raise TypeError(f"runs[{case!r}, {use}] must be a TimeResponse, "
                                 f"got {type(runs[case, use]).__name__}")
     shape = (len(cases), 2)
     if axes is None:
@@ -80,15 +83,16 @@ def drivetrain_slew_plot(runs, cases, titles, axes=None, *, every: int = 4, supt
         for use, colour, lw, name in RUN_STYLES:
             r = runs[case, use]
             out["error"][case, use] = axes[row, 0].plot(
-                r.t[k], 90.0 - np.degrees(r.tip_angle_rad[k]), color=colour, lw=lw,
+                r.t_s[k], 90.0 - np.degrees(r.tip_angle_rad[k]), color=colour, lw=lw,
                 label=name)[0]
-            out["strain"][case, use] = axes[row, 1].plot(r.t[k], 1e6 * r.strain1[k],
+            out["strain"][case, use] = axes[row, 1].plot(r.t_s[k], 1e6 * r.strain1[k],
                                                          color=colour, lw=lw, label=name)[0]
         axes[row, 0].axhline(0, color="0.6", lw=0.6, ls="--")
         moved = np.max(np.abs(runs[case, False].hub_rad)) > 1e-9
         axes[row, 0].set_ylim(-0.5, 6.0 if moved else 95.0)
         if not moved:
-            out["stuck"][case] = axes[row, 0].text(10.0, 45.0, "the hub never moves",
+            t_mid = 0.5 * float(runs[case, False].t_s[-1])
+            out["stuck"][case] = axes[row, 0].text(t_mid, 45.0, "the hub never moves",
                                                    ha="center", fontsize=9)
         axes[row, 0].set_ylabel("end-tip error (deg)")
         axes[row, 1].set_ylabel("strain at x₁ (µε)")
@@ -110,7 +114,9 @@ def gear_scan_plot(scan: GearScan, axes=None, *, rotor_spring_hz, breakaway_gear
     Parameters
     ----------
     scan : GearScan
-        From :func:`beamlab.drivetrain.gear_scan`.
+        From :func:`beamlab.pzt_paper.gear_scan` (any object with its attributes
+        ``gear_ratio``, ``friction_fraction``, ``residual_none``, ``residual_compliance``,
+        ``residual_compliance_pzt``, ``duration_s``).
     axes : three matplotlib Axes, optional
         A new 1 × 3 figure when None.
     rotor_spring_hz : array of float, keyword-only
@@ -136,13 +142,15 @@ def gear_scan_plot(scan: GearScan, axes=None, *, rotor_spring_hz, breakaway_gear
     Raises
     ------
     TypeError
-        If ``scan`` is not a :class:`beamlab.drivetrain.GearScan`.
+        If ``scan`` lacks one of those attributes.
     ValueError
         If ``rotor_spring_hz`` does not have one value per gear ratio, or ``axes`` is not
         three axes.
     """
-    if not isinstance(scan, GearScan):
-        raise TypeError(f"scan must be a GearScan, got {type(scan).__name__}")
+    missing = [a for a in _SCAN_FIELDS if not hasattr(scan, a)]
+    if missing:
+        raise TypeError(f"scan must be a GearScan (beamlab.pzt_paper.gear_scan), got "
+                        f"{type(scan).__name__} without {', '.join(missing)}")
     N = np.asarray(scan.gear_ratio, dtype=float)
     rotor = np.asarray(rotor_spring_hz, dtype=float)
     if rotor.shape != N.shape:
@@ -162,7 +170,8 @@ def gear_scan_plot(scan: GearScan, axes=None, *, rotor_spring_hz, breakaway_gear
     out["breakaway"] = ax.axvline(breakaway_gear_ratio, color="0.4", ls="--", lw=0.9,
                                   label="break-away ratio")
     ax.set_xlabel("gear ratio N")
-    ax.set_ylabel("fraction of the 90° slew done at 20 s")
+    T = float(scan.duration_s)
+    ax.set_ylabel(f"fraction of the 90° slew done at {T:g} s")
     ax.set_title("added friction (Figs 13–14)")
     ax.legend(loc="lower right", fontsize=7)
     ax = axes[1]
@@ -183,7 +192,7 @@ def gear_scan_plot(scan: GearScan, axes=None, *, rotor_spring_hz, breakaway_gear
     out["residual_compliance_pzt"] = ax.loglog(N, 1e6 * scan.residual_compliance_pzt, "x--",
                                                color=BLUE, label="compliance + PZTs")[0]
     ax.set_xlabel("gear ratio N")
-    ax.set_ylabel("residual strain, rms 10–20 s (µε)")
+    ax.set_ylabel(f"residual strain, rms {T / 2:g}–{T:g} s (µε)")
     ax.set_title("compliance (Figs 17–18)")
     ax.legend(loc="upper left", fontsize=7)
     if suptitle is not None:

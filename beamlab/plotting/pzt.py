@@ -107,8 +107,9 @@ def lqr_disturbance_plot(views, titles, axes=None, *, suptitle=None,
     Parameters
     ----------
     views : sequence of LQR views
-        Objects with ``without_pzt`` and ``with_pzt`` responses, each with ``t`` [s] and
-        ``tip_m`` [m] (as ``beamlab.interactive.pzt.LqrView``).
+        Objects with ``without_pzt`` and ``with_pzt`` responses, each a
+        :class:`beamlab.responses.TimeResponse` with the signal ``tip_m`` [m] (as
+        ``beamlab.interactive.pzt.LqrView``).
     titles : sequence of str
         One title per panel.
     axes : array of matplotlib Axes, optional
@@ -145,9 +146,9 @@ def lqr_disturbance_plot(views, titles, axes=None, *, suptitle=None,
     axes = axes.reshape(shape)
     out = {"figure": axes.flat[0].figure, "axes": axes, "without": [], "with": []}
     for ax, v, title in zip(axes.ravel(), views, titles):
-        out["without"].append(ax.plot(v.without_pzt.t, 1e3 * v.without_pzt.tip_m, color=RED,
-                                      label="without PZTs")[0])
-        out["with"].append(ax.plot(v.with_pzt.t, 1e3 * v.with_pzt.tip_m, color=BLUE, lw=2.0,
+        out["without"].append(ax.plot(v.without_pzt.t_s, 1e3 * v.without_pzt.tip_m,
+                                      color=RED, label="without PZTs")[0])
+        out["with"].append(ax.plot(v.with_pzt.t_s, 1e3 * v.with_pzt.tip_m, color=BLUE, lw=2.0,
                                    label="with PZTs")[0])
         ax.set_title(title)
         ax.axhline(0, color="0.6", lw=0.6)
