@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from functools import lru_cache
+from types import MappingProxyType
 
 import numpy as np
 
@@ -138,7 +139,7 @@ DISTURBANCE_N = 0.1
 #: The disturbance frequencies the chapter's explorer offers [Hz].
 DISTURBANCE_FREQ_RANGE_HZ = (0.5, 12.0)
 #: The figure of the paper each disturbance shape stands for.
-DISTURBANCE_FIGURES = dict(zip(DISTURBANCES, (4, 5, 6, 7)))
+DISTURBANCE_FIGURES = MappingProxyType(dict(zip(DISTURBANCES, (4, 5, 6, 7))))
 #: Sample interval and length of the linear disturbance responses [s].
 LINEAR_DT_S, LINEAR_DURATION_S = 5e-3, 4.0
 
@@ -263,8 +264,8 @@ def disturbance_response(params: Testbed, *, modal_weight: float = MODAL_WEIGHT,
 #: The four drive-train cases of Figs 11–18.
 CASES = ("none", "stiction", "backlash", "compliance")
 #: The figures of the paper each case stands for.
-CASE_FIGURES = {"none": "Figs 11-12", "stiction": "Figs 13-14", "backlash": "Figs 15-16",
-                "compliance": "Figs 17-18"}
+CASE_FIGURES = MappingProxyType({"none": "Figs 11-12", "stiction": "Figs 13-14",
+                                 "backlash": "Figs 15-16", "compliance": "Figs 17-18"})
 #: The gear ratio the chapter assumes: a direct drive (the paper prints none).
 GEAR_RATIO = 1.0
 #: Gear ratios scanned where a verdict depends on the unprinted ratio.
@@ -415,7 +416,7 @@ def breakaway_gear_ratio(params: Testbed) -> float:
                                          added_friction_nm=other_value(params, "added_friction"))
 
 
-def rotor_spring_hz(params: Testbed, gear_ratio: float = GEAR_RATIO) -> float:
+def rotor_spring_hz(params: Testbed, *, gear_ratio: float = GEAR_RATIO) -> float:
     """The rotor-on-compliance mode with the paper's 0.14 mrad/(N m)
     (:func:`beamlab.drivetrain.rotor_spring_frequency_hz`).
 
@@ -423,7 +424,7 @@ def rotor_spring_hz(params: Testbed, gear_ratio: float = GEAR_RATIO) -> float:
     ----------
     params : Testbed
         ``beamlab.testbed("rpi_pzt1994")``.
-    gear_ratio : float
+    gear_ratio : float, keyword-only
         N (default :data:`GEAR_RATIO`).
 
     Returns

@@ -159,7 +159,7 @@ def test_gear_ratio_scales_torque_and_reflects_the_rotor():
     two = dt.linear_matrices(P, Opt(compliance_rad_per_nm=C, gear_ratio=10.0))
     assert two.M[0, 0] == pytest.approx(100 * i_m) and two.Cd[0, 0] == 0.0
     f = dt.rotor_spring_frequency_hz(P, compliance_rad_per_nm=C, gear_ratio=10.0)
-    assert pzt_paper.rotor_spring_hz(P, 10.0) == f
+    assert pzt_paper.rotor_spring_hz(P, gear_ratio=10.0) == f
     i_tot = beamlab.pzt.pzt_model(P, 1, include_motor_inertia=False).J[0, 0]
     assert f == pytest.approx(np.sqrt(1 / C * (1 / (100 * i_m) + 1 / i_tot)) / (2 * np.pi))
     with pytest.raises(ValueError, match="gear_ratio"):

@@ -223,7 +223,7 @@ def test_drivetrain_slew_plot_draws_error_and_strain(rpi):
 def test_gear_scan_plot_draws_the_three_verdicts(rpi):
     scan = pzt_paper.gear_scan(rpi, n=3, duration_s=1.0)
     N = scan.gear_ratio
-    rotor = np.array([pzt_paper.rotor_spring_hz(rpi, n) for n in N])
+    rotor = np.array([pzt_paper.rotor_spring_hz(rpi, gear_ratio=n) for n in N])
     out = dt_plot.gear_scan_plot(scan, rotor_spring_hz=rotor, breakaway_gear_ratio=2.0,
                                  beam_modes_hz=[1.0, 5.0, 15.0], nyquist_hz=250.0)
     np.testing.assert_array_equal(out["friction"].get_xdata(), N)
@@ -234,6 +234,7 @@ def test_gear_scan_plot_draws_the_three_verdicts(rpi):
     labels = [t.get_text() for t in out["axes"][1].get_legend().get_texts()]
     assert labels[-1] == "Nyquist (500 Hz sampling)"
     assert out["axes"][0].get_ylabel() == "fraction of the 90° slew done at 1 s"
+    assert pzt_paper.gear_scan(rpi, n=3, duration_s=1.0) is scan      # computed once
     with pytest.raises(TypeError, match="residual_none"):
         dt_plot.gear_scan_plot(object(), rotor_spring_hz=rotor, breakaway_gear_ratio=2.0,
                                beam_modes_hz=[], nyquist_hz=250.0)
