@@ -40,19 +40,43 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 import scipy.linalg as sla
+from scipy.signal import place_poles
 
 from .linsys import modal_frequency_response, pole_tolerance
 from .params import check_count
 
 __all__ = ["FullStateObserver", "ReducedOrderObserver", "SynthesizedResponse", "pole_pairs",
            "place_observer", "lqe_observer", "reduced_order_observer", "observer_closed_loop",
-           "synthesized_output_tf", "max_relative_distortion", "rhp_zero_count",
-           "modal_response", "unmodelled_mode_poles", "observer_state_space", "OBSERVER_KINDS"]
+           "synthesized_output_tf", "ideal_output_system", "max_relative_distortion", "rhp_zero_count",
+           "modal_response", "unmodelled_mode_poles", "OBSERVER_KINDS", "PLACE_MAXITER"]
+
+#: The three observers of §4.6: full-state pole placement, full-state LQE, reduced order.
+OBSERVER_KINDS = ("place", "lqe", "reduced")
+#: Sweeps of scipy's YT pole placement by default (``scipy.signal.place_poles``'s own default,
+#: as ``control.place`` uses it).
+PLACE_MAXITER = 30
 
 
 def pole_pairs(omega_rad_s, zeta: float) -> list[complex]:
-    """Complex-conjugate pole pairs of natural frequencies ``omega_rad_s`` [rad/s] and damping
-    ratio ``zeta`` (0 < ζ < 1): −ζω ± jω√(1−ζ²), pair by pair."""
+    """Complex-conjugate pole pairs −ζω ± jω√(1−ζ²) of given natural frequencies and damping.
+
+    Parameters
+    ----------
+    omega_rad_s : float or array_like
+        Natural frequencies ω [rad/s], one pair each.
+    zeta : float
+        Damping ratio of every pair, 0 < ζ < 1.
+
+    Returns
+    -------
+    list of complex
+        The poles [rad/s], pair by pair (upper half-plane first).
+
+    Raises
+    ------
+    ValueError
+        If ``zeta`` is not strictly between 0 and 1.
+    """
     if not 0 < zeta < 1:
         raise ValueError(f"zeta = {zeta!r}: a complex pole pair needs 0 < zeta < 1")
     out: list[complex] = []
@@ -131,7 +155,9 @@ def _real_block_diag(ev: np.ndarray) -> np.ndarray:
     return sla.block_diag(*blocks)
 
 
-def observer_state_space(A, B, C, D, design: ct.StateSpace, states, name: str) -> ct.StateSpace:
+def _observer_state_space(A, B, C, D, design: ct.StateSpace, states, name: str
+                          ) -> ct.StateSpace:
+    """The observer as a state space: inputs ``[u, *sensors]``, outputs ``<state>_hat``."""
     u_name = design.input_labels[0]
     return ct.ss(A, B, C, D, states=states, inputs=[u_name] + list(design.output_labels),
                  outputs=[f"{s}_hat" for s in design.state_labels], name=name)
@@ -175,8 +201,10 @@ class ReducedOrderObserver:
     poles: np.ndarray
 
 
-def place_observer(design: ct.StateSpace, poles) -> FullStateObserver:
-    """Full-state observer by pole placement: L from ``control.place(A_1ᵀ, C_1ᵀ, poles)ᵀ``.
+def place_observer(design: ct.StateSpace, poles, *,
+                   maxiter: int = PLACE_MAXITER) -> FullStateObserver:
+    """Full-state observer by pole placement (eqs 4.49–4.50): L from the dual problem,
+    ``scipy.signal.place_poles(A_1ᵀ, C_1ᵀ, poles, method="YT")`` (as ``control.place``).
 
     Parameters
     ----------
@@ -186,29 +214,40 @@ def place_observer(design: ct.StateSpace, poles) -> FullStateObserver:
     poles : sequence of complex
         The 2(k_1 + 1) eigenvalues of A_1 − LC_1 [rad/s]: stable, complex ones in conjugate
         pairs, none repeated more than rank(C_1) times.
+    maxiter : int, keyword-only
+        Sweeps of the YT iteration (default :data:`PLACE_MAXITER`, scipy's). With two
+        sensors the poles leave L free and YT spends the freedom on robustness: fewer sweeps
+        (faster) give another L for the same poles.
+
+    Returns
+    -------
+    FullStateObserver
+        ``kind="place"``, with the gain L and the observer's state space.
 
     Raises
     ------
     ValueError
-        For a wrong number of poles, an unstable or unpaired pole, or a multiplicity above
-        rank(C_1).
+        For a wrong number of poles, an unstable or unpaired pole, a multiplicity above
+        rank(C_1), a ``maxiter`` that is not a whole number ≥ 1, or poles the placement
+        misses (an unobservable design model, or gains too large to place them accurately).
     """
     A, B, C = _design_matrices(design)
+    check_count("maxiter", maxiter, minimum=1, unit="sweeps", rule="a whole number ≥ 1")
     ev = _check_poles(poles, A.shape[0], np.linalg.matrix_rank(C), "full-state observer",
-                      "python-control's place cannot give a pole a multiplicity above "
-                      "rank(C_1)")
+                      "the YT placement cannot give a pole a multiplicity above rank(C_1)")
     with warnings.catch_warnings():
         # place's YT iteration may warn that its *robustness* objective did not converge;
         # the poles themselves are checked below.
         warnings.filterwarnings("ignore", message="Convergence was not reached")
-        L = np.asarray(ct.place(A.T, C.T, ev)).T
+        L = place_poles(A.T, C.T, ev, method="YT", maxiter=int(maxiter)).gain_matrix.T
     A_o = A - L @ C
     got = np.linalg.eigvals(A_o)
     far = max(np.min(np.abs(got - s)) / max(1.0, abs(s)) for s in ev)
     if far > 1e-6:
         raise ValueError(f"pole placement missed the requested poles by {far:.2g} (relative): "
-                         "the design model may not be observable from these sensors")
-    sys = observer_state_space(A_o, np.hstack([B, L]), np.eye(A.shape[0]),
+                         "the design model may not be observable from these sensors, or the "
+                         "gains are too large to place them accurately")
+    sys = _observer_state_space(A_o, np.hstack([B, L]), np.eye(A.shape[0]),
                        np.zeros((A.shape[0], 1 + C.shape[0])), design,
                        [f"{s}_hat" for s in design.state_labels], "place_observer")
     return FullStateObserver("place", design, L, sys, got)
@@ -232,6 +271,11 @@ def lqe_observer(design: ct.StateSpace, process_noise, sensor_noise) -> FullStat
     ------
     ValueError
         If an intensity is not positive and finite, or the count does not match the sensors.
+
+    Returns
+    -------
+    FullStateObserver
+        ``kind="lqe"``, with the Kalman gain L and the error covariance ``P``.
     """
     A, B, C = _design_matrices(design)
     q = np.asarray(process_noise, dtype=float)
@@ -253,7 +297,7 @@ def lqe_observer(design: ct.StateSpace, process_noise, sensor_noise) -> FullStat
     L, P, _ = ct.lqe(A, B * np.sqrt(float(q)), C, np.eye(1), np.diag(r))
     L = np.asarray(L)
     A_o = A - L @ C
-    sys = observer_state_space(A_o, np.hstack([B, L]), np.eye(A.shape[0]),
+    sys = _observer_state_space(A_o, np.hstack([B, L]), np.eye(A.shape[0]),
                        np.zeros((A.shape[0], 1 + C.shape[0])), design,
                        [f"{s}_hat" for s in design.state_labels], "lqe_observer")
     return FullStateObserver("lqe", design, L, sys, np.linalg.eigvals(A_o), np.asarray(P))
@@ -278,11 +322,15 @@ def reduced_order_observer(design: ct.StateSpace, poles, G=None) -> ReducedOrder
         occurrence; the j-th repeat gets the j-th unit row, so (A_ro, G) stays
         controllable) and for each complex block [1, …, 1] over [0, …, 0].
 
+    Returns
+    -------
+    ReducedOrderObserver
+
     Raises
     ------
     ValueError
-        For bad poles (as :func:`place_observer`), a pole shared with A_1, or a singular
-        [C_1; T].
+        For bad poles (as :func:`place_observer`), a pole shared with A_1, a G of the wrong
+        shape, or a singular [C_1; T].
     """
     A, B, C = _design_matrices(design)
     n, p = A.shape[0], C.shape[0]
@@ -325,7 +373,7 @@ def reduced_order_observer(design: ct.StateSpace, poles, G=None) -> ReducedOrder
     M = np.linalg.inv(CT)
     E = T @ B
     M_y, M_z = M[:, :p], M[:, p:]
-    sys = observer_state_space(A_ro, np.hstack([E, G]), M_z, np.hstack([np.zeros((n, 1)), M_y]),
+    sys = _observer_state_space(A_ro, np.hstack([E, G]), M_z, np.hstack([np.zeros((n, 1)), M_y]),
                        design, [f"z{i}" for i in range(n - p)], "reduced_order_observer")
     return ReducedOrderObserver(design, A_ro, G, T, E, M, sys, np.linalg.eigvals(A_ro))
 
@@ -402,12 +450,20 @@ def observer_closed_loop(plant_true: ct.StateSpace, k1: int, observer, K, C_out
 
     Parameters
     ----------
-    plant_true, k1, observer
+    plant_true : control.StateSpace
         As for :func:`synthesized_output_tf`.
+    k1 : int
+        Flexible modes in the design model.
+    observer : FullStateObserver or ReducedOrderObserver
     K : array (2(k_1 + 1),)
         The feedback row on the design states (controller units).
     C_out : array (2(k_1 + 1),)
         The output row on the design states (the synthesized output, eq. 4.48).
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``reference``, output ``spr_output``, states the plant's then the observer's.
 
     Raises
     ------
@@ -429,6 +485,45 @@ def observer_closed_loop(plant_true: ct.StateSpace, k1: int, observer, K, C_out
     return ct.ss(A_cl, B_cl, C_cl, np.zeros((1, 1)),
                  states=list(plant_true.state_labels) + list(o.state_labels),
                  inputs=["reference"], outputs=["spr_output"], name="observer_spr_loop")
+
+
+def ideal_output_system(A1, B1, K_pd, C_spr, *, states=None) -> ct.StateSpace:
+    r"""The ideal r → y_spr of eq. 4.53, :math:`C_{spr}(sI - A_{1pd})^{-1}B_1` with
+    :math:`A_{1pd} = A_1 - B_1K_{pd}` (4.55): the PD law on the true design-model state.
+
+    Parameters
+    ----------
+    A1 : array_like, (n, n)
+        The design model's dynamics matrix (eq. 4.44).
+    B1 : array_like, (n, 1)
+        Its input matrix.
+    K_pd : array_like, (n,)
+        The PD row on the design states (eq. 4.47).
+    C_spr : array_like, (n,)
+        The synthesized output row (eq. 4.48).
+    states : list of str, keyword-only, optional
+        The state names (default python-control's).
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``reference``, output ``spr_output``, named ``ideal_spr_output``.
+
+    Raises
+    ------
+    ValueError
+        If the rows do not have one entry per state.
+    """
+    A1, B1 = np.asarray(A1, dtype=float), np.asarray(B1, dtype=float).reshape(-1, 1)
+    K = np.ravel(np.asarray(K_pd, dtype=float))
+    c = np.ravel(np.asarray(C_spr, dtype=float))
+    for name, v in (("K_pd", K), ("C_spr", c)):
+        if v.size != A1.shape[0]:
+            raise ValueError(f"{name} has {v.size} entries; the design model has "
+                             f"{A1.shape[0]} states")
+    kw = {} if states is None else {"states": list(states)}
+    return ct.ss(A1 - B1 @ K[None, :], B1, c[None, :], np.zeros((1, 1)), inputs=["reference"],
+                 outputs=["spr_output"], name="ideal_spr_output", **kw)
 
 
 def synthesized_output_tf(plant_true: ct.StateSpace, k1: int, observer, K_pd, C_spr,
@@ -476,9 +571,7 @@ def synthesized_output_tf(plant_true: ct.StateSpace, k1: int, observer, K_pd, C_
     closed = observer_closed_loop(plant_true, k1, observer, K, c)
     A, B = np.asarray(plant_true.A), np.asarray(plant_true.B)
     A1, B1 = A[:n1, :n1], B[:n1]
-    ideal_sys = ct.ss(A1 - B1 @ K[None, :], B1, c[None, :], np.zeros((1, 1)),
-                      states=list(plant_true.state_labels[:n1]), inputs=["reference"],
-                      outputs=["spr_output"], name="ideal_spr_output")
+    ideal_sys = ideal_output_system(A1, B1, K, c, states=list(plant_true.state_labels[:n1]))
     actual = np.asarray(ct.frequency_response(closed, w).complex).ravel()
     ideal = np.asarray(ct.frequency_response(ideal_sys, w).complex).ravel()
     fom = float(np.min(actual.real))
@@ -489,7 +582,26 @@ def synthesized_output_tf(plant_true: ct.StateSpace, k1: int, observer, K_pd, C_
 
 def max_relative_distortion(response: SynthesizedResponse, f_min_hz: float,
                             f_max_hz: float) -> float:
-    """max |actual/ideal − 1| over the grid points with f_min_hz ≤ ω/2π ≤ f_max_hz."""
+    """The largest relative error max |T/T_ideal − 1| of the actual response (eq. 4.62) against
+    the ideal one (eq. 4.53) over a band.
+
+    Parameters
+    ----------
+    response : SynthesizedResponse
+        From :func:`synthesized_output_tf`.
+    f_min_hz, f_max_hz : float
+        The band [Hz], ends included; the grid points with f_min_hz ≤ ω/2π ≤ f_max_hz count.
+
+    Returns
+    -------
+    float
+        A fraction (1 = 100 %).
+
+    Raises
+    ------
+    ValueError
+        If no grid frequency lies in the band.
+    """
     f = response.omega_rad_s / (2 * np.pi)
     sel = (f >= f_min_hz) & (f <= f_max_hz)
     if not sel.any():
@@ -498,8 +610,19 @@ def max_relative_distortion(response: SynthesizedResponse, f_min_hz: float,
 
 
 def rhp_zero_count(sys: ct.StateSpace) -> int:
-    """Number of transmission zeros of a SISO ``sys`` with a positive real part (right half
-    plane; a zero counts when Re z > 10⁻⁶·max(1, |z|), so round-off on the axis does not)."""
+    """Number of transmission zeros of a SISO system in the open right half-plane.
+
+    A zero counts when Re z > 10⁻⁶·max(1, |z|), so round-off on the imaginary axis does not.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A SISO system, e.g. the loop of :func:`observer_closed_loop` (r → ŷ_spr).
+
+    Returns
+    -------
+    int
+    """
     z = np.asarray(sys.zeros(), dtype=complex)
     return int(np.sum(z.real > 1e-6 * np.maximum(1.0, np.abs(z))))
 
@@ -510,8 +633,18 @@ def modal_response(sys: ct.StateSpace, omega_rad_s) -> np.ndarray:
     H(jω) = Σᵢ (C vᵢ)(wᵢ B)/(jω − λᵢ) with A = V Λ V⁻¹, about 20× faster than
     ``control.frequency_response`` (one linear solve per frequency); falls back to it when V
     is ill-conditioned (a nearly defective A): :func:`beamlab.linsys.modal_frequency_response`.
-    ``omega_rad_s`` in rad/s; ``sys``'s D is ignored (the loops it is used on are strictly
-    proper).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A SISO system; its D is ignored (the loops it is used on are strictly proper).
+    omega_rad_s : array_like
+        Frequencies [rad/s].
+
+    Returns
+    -------
+    numpy.ndarray of complex
+        H(jω), one value per frequency.
     """
     return modal_frequency_response(sys.A, sys.B, sys.C, omega_rad_s)
 
@@ -519,10 +652,19 @@ def modal_response(sys: ct.StateSpace, omega_rad_s) -> np.ndarray:
 def unmodelled_mode_poles(A_cl, modes, *, min_participation: float = 0.5) -> dict:
     """The closed-loop pole of each plant mode in ``modes``, by participation factor.
 
-    ``A_cl`` is a loop whose leading states are the plant's (q_0, q̇_0, q_1, q̇_1, …), as
-    :func:`observer_closed_loop` builds it. For mode m the pole (Im s > 0) with the largest
-    participation |w_k v_k| summed over the states q_m, q̇_m is taken (left and right
-    eigenvectors with w·v = 1; the measure does not depend on how the states are scaled).
+    For mode m the pole (Im s > 0) with the largest participation |w_k v_k| summed over the
+    states q_m, q̇_m is taken (left and right eigenvectors with w·v = 1; the measure does not
+    depend on how the states are scaled).
+
+    Parameters
+    ----------
+    A_cl : array_like, square
+        A loop's dynamics matrix whose leading states are the plant's (q_0, q̇_0, q_1, q̇_1,
+        …), as :func:`observer_closed_loop` builds it.
+    modes : iterable of int
+        Mode numbers m (mode m's states are 2m and 2m + 1).
+    min_participation : float, keyword-only
+        The smallest participation accepted as "this mode's pole".
 
     Returns
     -------
@@ -542,7 +684,3 @@ def unmodelled_mode_poles(A_cl, modes, *, min_participation: float = 0.5) -> dic
         out[m] = complex(lam[i]) if score[i] >= min_participation else complex(np.nan, np.nan)
     return out
 
-
-# --- shared settings of the observer problems -----------------------------------------------
-
-OBSERVER_KINDS = ("place", "lqe", "reduced")

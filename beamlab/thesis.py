@@ -31,24 +31,21 @@ assembled in :func:`controller_gains` alone, on the core's :func:`beamlab.spr.pd
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from types import MappingProxyType
 from typing import Mapping
 
 import control as ct
 import numpy as np
-
-import warnings
-
 from scipy.optimize import brentq
-from scipy.signal import place_poles
 
 from . import published
-from .observers import (OBSERVER_KINDS, FullStateObserver, SynthesizedResponse, lqe_observer,
-                        max_relative_distortion, modal_response, observer_closed_loop,
-                        observer_state_space, pole_pairs, reduced_order_observer,
-                        rhp_zero_count, synthesized_output_tf, unmodelled_mode_poles)
+from .observers import (OBSERVER_KINDS, PLACE_MAXITER, FullStateObserver, SynthesizedResponse,
+                        ideal_output_system, lqe_observer, max_relative_distortion,
+                        modal_response, observer_closed_loop, place_observer, pole_pairs,
+                        reduced_order_observer, rhp_zero_count, synthesized_output_tf,
+                        unmodelled_mode_poles)
 from .params import Testbed, check_count, testbed
 from .pd import pd_closed_loop, table4_1_gains
 from .plant import gain_chain, plant, split_modes
@@ -57,11 +54,17 @@ from .simulate import (SimulationOptions, StepCase, StepResponse, controller_sta
 from .spr import (DESIGNS, SPRDesign, SPRWeights, coupled_spr, mode_summary, pd_spr_gains,
                   spr_closed_loop, spr_design, table4_3_weights)
 
-__all__ = ["PLANT_FLEX", "DESIGN_FLEX", "SENSORS", "SPR_DESIGN", "table4_1_gains",
-           "spr_weights", "controller_gains", "STATED_DESIGNS", "StatedObserver",
-           "STATED_OBSERVERS", "FAST_PLACE_MAXITER", "PLACE_MAXITER", "design_setup",
-           "SPEED_RANGE", "SPEED_STEP_DECADES", "speed_grid", "ObserverView",
-           "ideal_response", "observer_view_data", "STEP_OBSERVERS", "CONTROLLERS", "FRICTION_NM",
+__all__ = ["PLANT_FLEX", "DESIGN_FLEX", "SPR_DESIGN", "table4_1_gains",
+           "spr_weights", "controller_gains",
+           # the observers (§§4.6, 5.2)
+           "STATED_DESIGNS", "StatedObserver", "STATED_OBSERVERS", "SENSORS", "OBSERVER_ZETA",
+           "RIGID_REFERENCE_HZ", "DISTORTION_BAND_HZ", "FREQ_HZ", "FAST_PLACE_MAXITER",
+           "SCAN_K2", "SCAN_SPEEDS", "SCAN_NOISE_RATIOS", "SPEED_RANGE", "SPEED_STEP_DECADES",
+           "NOISE_RANGE", "design_setup", "thesis_observer", "ObserverDesign", "evaluate_design",
+           "ScanSeries", "ObserverScan", "observer_scan", "ledger_scan", "stated_designs",
+           "speed_grid", "ObserverView", "observer_view_data",
+           # the step runs
+           "STEP_OBSERVERS", "CONTROLLERS", "FRICTION_NM",
            "N_TRUE_RANGE", "DEFAULT_N_TRUE", "STEP_DEG", "DURATION_S", "step_observer",
            "step_options", "step_settings", "precompute_runs", "step_run",
            "friction_dead_band_deg"]
@@ -284,7 +287,30 @@ STATED_DESIGNS = (("pole placement, poles 1.5x", "place", 1.5, 1e-4),
                   ("LQE, noise ratio 1e-4", "lqe", 1.0, 1e-4),
                   ("reduced order, poles 0.5x", "reduced", 0.5, 1e-4))
 
+
+@dataclass(frozen=True)
+class StatedObserver:
+    """One stated observer choice: ``kind`` (one of ``OBSERVER_KINDS``), ``speed`` [× the
+    design modes' frequencies] and LQE ``noise_ratio`` [1]."""
+
+    label: str
+    kind: str
+    speed: float
+    noise_ratio: float
+
+
+#: :data:`STATED_DESIGNS` by kind.
+STATED_OBSERVERS: Mapping[str, StatedObserver] = MappingProxyType(
+    {kind: StatedObserver(label, kind, speed, noise) for label, kind, speed, noise in STATED_DESIGNS})
+
 # --- the observer problem (§§4.6, 5.2) and the scan over its unprinted choices ---------------
+
+
+def _read_only(a) -> np.ndarray:
+    a = np.asarray(a)
+    a.setflags(write=False)
+    return a
+
 
 #: The testbed's sensors (AD units), what every observer reads.
 SENSORS = ("hub_angle", "gauge0")
@@ -295,19 +321,44 @@ OBSERVER_ZETA = 0.7
 RIGID_REFERENCE_HZ = 2.0
 #: The band where the distortion is judged [Hz] (the thesis's bandwidth of interest).
 DISTORTION_BAND_HZ = (0.5, 20.0)
-#: The frequency grid of the responses [Hz], 0.1–1000 Hz as Figs 5.4–5.6.
-FREQ_HZ = np.logspace(-1, 3, 401)
-#: Sweeps of scipy's YT pole placement (its default, as ``control.place``): with two sensors
-#: the poles leave L free, and YT spends the freedom on robustness; fewer sweeps (the
-#: explorer's 3) give a slightly different L for the same poles.
-PLACE_MAXITER = 30
+#: The frequency grid of the responses [Hz], 0.1–1000 Hz as Figs 5.4–5.6 (read-only).
+FREQ_HZ = _read_only(np.logspace(-1, 3, 401))
+#: Sweeps of the YT pole placement that chapter 7's explorer asks for by name, and chapter 8's
+#: step runs: ≈ 8 ms against ≈ 130 ms for the accurate
+#: :data:`beamlab.observers.PLACE_MAXITER`, the default everywhere else (the exercise checks,
+#: the ledger, chapter 7's figures and scan). With two sensors the poles leave L free and YT
+#: spends the freedom on robustness, so fewer sweeps give a slightly different L for the same
+#: poles; ``tests/test_observers.py`` checks on the ledger's grid that the verdicts agree.
+FAST_PLACE_MAXITER = 3
 #: Unmodelled modes in the scans (modes 4–5 of Table 3.1, the ones Table 4.2 lists).
 SCAN_K2 = 2
 #: The ledger's scan grid: speeds 0.3–9.5 × the design modes' frequencies in steps of 0.1
 #: decade (every fifth position of chapter 7's slider) ...
-SCAN_SPEEDS = 10 ** (np.log10(0.3) + 0.1 * np.arange(16))
+SCAN_SPEEDS = _read_only(10 ** (np.log10(0.3) + 0.1 * np.arange(16)))
 #: ... and LQE sensor-to-process noise ratios 1e-8–1e2 in steps of 0.5 decade.
-SCAN_NOISE_RATIOS = np.logspace(-8, 2, 21)
+SCAN_NOISE_RATIOS = _read_only(np.logspace(-8, 2, 21))
+#: Chapter 7's observer speed range [× the design modes' frequencies] (its log slider) ...
+SPEED_RANGE = (0.3, 10.0)
+#: ... and its step [decades]: the grid of :func:`speed_grid`.
+SPEED_STEP_DECADES = 0.02
+#: Chapter 7's range of LQE sensor-to-process noise ratios [1] (its log slider and its scan).
+NOISE_RANGE = (1e-8, 1e2)
+
+
+def _check_spr(spr) -> str:
+    if spr not in ("coupled", "decoupled"):
+        raise ValueError(f"spr = {spr!r}: choose 'coupled' or 'decoupled' (Table 4.3)")
+    return spr
+
+
+def _positive(name: str, value, unit: str) -> float:
+    try:
+        x = float(value)
+    except (TypeError, ValueError):
+        x = float("nan")
+    if not np.isfinite(x) or x <= 0:
+        raise ValueError(f"{name} = {value!r} {unit}: must be positive and finite")
+    return x
 
 
 def _sensor_model(sys: ct.StateSpace) -> ct.StateSpace:
@@ -317,23 +368,42 @@ def _sensor_model(sys: ct.StateSpace) -> ct.StateSpace:
 
 
 @lru_cache(maxsize=16)
-def design_setup(params: Testbed, k2: int, spr: str = SPR_DESIGN) -> Mapping:
-    """The pieces of the thesis's observer problem that depend on k_2 only (cached, read-only).
+def _observer_problem(params: Testbed, k2: int, spr: str) -> tuple:
+    """(full plant, design model, K, C_spr, flex_rad_s) of :func:`design_setup`; the arrays
+    read-only, the two systems only ever handed out as copies."""
+    n = DESIGN_FLEX + k2
+    measured = list(params.measured_damping_ratio)
+    damping = None if n <= len(measured) else measured + [min(measured)] * (n - len(measured))
+    full = plant(params, n, units="ad", normalisation="hub_angle", damping=damping)
+    modelled = split_modes(full, DESIGN_FLEX).modelled if k2 else full
+    K, c_spr = controller_gains(params, "pd+spr", spr=spr, model=modelled)
+    flex = 2 * np.pi * np.asarray(params.measured_freq_hz[:DESIGN_FLEX], dtype=float)
+    return (full, _sensor_model(modelled), _read_only(np.array(K, dtype=float)),
+            _read_only(np.array(c_spr, dtype=float)), _read_only(flex))
+
+
+def design_setup(params: Testbed, k2: int, *, spr: str = SPR_DESIGN) -> Mapping:
+    """The pieces of the thesis's observer problem that depend on k_2 only (§4.6).
 
     ``full``: the plant with :data:`DESIGN_FLEX` + k_2 flexible modes (AD units, hub-angle
     normalisation; a mode beyond Table 3.1's measured damping gets the smallest measured
-    ratio); ``design``: its design model with the two sensors; ``K``: Table 4.1's PD row
-    (eq. 4.47) and ``C_spr``: Table 4.3's ``spr`` row (coupled, eq. 4.41, or decoupled, eq.
-    4.43) on the design states, both from :func:`controller_gains` on that design model;
-    ``flex_rad_s``: the design modes' measured frequencies [rad/s]. A mapping proxy whose
-    arrays are read-only.
+    ratio); ``design``: its design model [A_1, B_1, C_1] (eq. 4.44) with the two sensors
+    :data:`SENSORS`; ``K``: Table 4.1's PD row (eq. 4.47) and ``C_spr``: Table 4.3's ``spr``
+    row (coupled, eq. 4.41, or decoupled, eq. 4.43) on the design states, both from
+    :func:`controller_gains` on that design model; ``flex_rad_s``: the design modes'
+    measured frequencies [rad/s].
+
+    The construction is cached per (params, k2, spr), but nothing cached is handed out
+    mutable: the mapping is read-only, its arrays are read-only and the two systems are
+    fresh copies on every call.
 
     Parameters
     ----------
     params : Testbed
     k2 : int
         Unmodelled modes in the true plant, 0–4.
-    spr : {"coupled", "decoupled"}
+    spr : {"coupled", "decoupled"}, keyword-only
+        Table 4.3's row (default :data:`SPR_DESIGN`).
 
     Returns
     -------
@@ -345,95 +415,85 @@ def design_setup(params: Testbed, k2: int, spr: str = SPR_DESIGN) -> Mapping:
     ValueError
         If k2 is not a whole number from 0 to 4, or for an unknown SPR row.
     """
-    check_count("k2", k2, minimum=0, maximum=4, unit="unmodelled modes",
-                rule="choose a whole number from 0 to 4")
-    n = DESIGN_FLEX + int(k2)
-    measured = list(params.measured_damping_ratio)
-    damping = None if n <= len(measured) else measured + [min(measured)] * (n - len(measured))
-    full = plant(params, n, units="ad", normalisation="hub_angle", damping=damping)
-    modelled = split_modes(full, DESIGN_FLEX).modelled if k2 else full
-    K, c_spr = controller_gains(params, "pd+spr", spr=spr, model=modelled)
-    out = dict(full=full, design=_sensor_model(modelled), K=K, C_spr=c_spr,
-               flex_rad_s=2 * np.pi * np.asarray(params.measured_freq_hz[:DESIGN_FLEX]))
-    for value in out.values():
-        if isinstance(value, np.ndarray):
-            value.setflags(write=False)
-    return MappingProxyType(out)
-
-
-def _check_speed(speed) -> float:
-    try:
-        x = float(speed)
-    except (TypeError, ValueError):
-        x = float("nan")
-    if not np.isfinite(x) or x <= 0:
-        raise ValueError(f"speed = {speed!r} × the design modes' frequencies: must be "
-                         "positive and finite")
-    return x
+    k2 = check_count("k2", k2, minimum=0, maximum=4, unit="unmodelled modes",
+                     rule="choose a whole number from 0 to 4")
+    full, design, K, c_spr, flex = _observer_problem(params, k2, _check_spr(spr))
+    return MappingProxyType(dict(full=ct.StateSpace(full), design=ct.StateSpace(design), K=K,
+                                 C_spr=c_spr, flex_rad_s=flex))
 
 
 @lru_cache(maxsize=1024)
 def _placed(params: Testbed, speed: float, maxiter: int) -> FullStateObserver:
-    d = design_setup(params, 0)["design"]
-    A, B, C = (np.asarray(m, float) for m in (d.A, d.B, d.C))
-    poles = np.asarray(pole_pairs(np.r_[speed * 2 * np.pi * RIGID_REFERENCE_HZ,
-                                        speed * design_setup(params, 0)["flex_rad_s"]],
-                                  OBSERVER_ZETA))
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")         # YT's robustness objective, not the poles
-        L = place_poles(A.T, C.T, poles, method="YT", maxiter=maxiter).gain_matrix.T
-    A_o = A - L @ C
-    got = np.linalg.eigvals(A_o)
-    far = max(np.min(np.abs(got - p)) / abs(p) for p in poles)
-    if far > 1e-6:
-        raise ValueError(f"pole placement at speed = {speed:g} × the mode frequencies missed "
-                         f"the poles by {far:.2g} (relative): the gains are too large")
-    n = A.shape[0]
-    sys = observer_state_space(A_o, np.hstack([B, L]), np.eye(n), np.zeros((n, 1 + C.shape[0])), d,
-                       [f"{x}_hat" for x in d.state_labels], "place_observer")
-    return FullStateObserver("place", d, L, sys, got)
+    """The pole-placement observer of :func:`thesis_observer`, cached (arrays read-only; the
+    caller hands out copies of its systems)."""
+    s = design_setup(params, 0)
+    poles = pole_pairs(np.r_[speed * 2 * np.pi * RIGID_REFERENCE_HZ, speed * s["flex_rad_s"]],
+                       OBSERVER_ZETA)
+    try:
+        o = place_observer(s["design"], poles, maxiter=maxiter)
+    except ValueError as err:
+        raise ValueError(f"speed = {speed:g} × the design modes' frequencies: {err}") from err
+    for a in (o.L, o.poles):
+        a.setflags(write=False)
+    return o
 
 
-def thesis_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
-                    *, place_maxiter: int = PLACE_MAXITER):
+def thesis_observer(params: Testbed, kind: str, *, speed: float = 1.5,
+                    noise_ratio: float = 1e-4, place_maxiter: int = PLACE_MAXITER):
     """An observer of ``kind`` for the thesis's k_1 = 3 design model (hub angle, gauge #0).
 
-    Pole placement and reduced order put pole pairs of damping ratio :data:`OBSERVER_ZETA` at
-    ``speed`` × the design modes' measured frequencies (the full-order observer's extra
-    rigid-body pair at ``speed`` × :data:`RIGID_REFERENCE_HZ`); the LQE takes unit process
-    noise on the command and ``noise_ratio`` on each sensor. The thesis prints none of this.
+    Pole placement (eqs 4.49–4.50) and reduced order (eqs 4.67–4.70) put pole pairs of damping
+    ratio :data:`OBSERVER_ZETA` at ``speed`` × the design modes' measured frequencies (the
+    full-order observer's extra rigid-body pair at ``speed`` × :data:`RIGID_REFERENCE_HZ`); the
+    LQE takes unit process noise on the command and ``noise_ratio`` on each sensor. The thesis
+    prints none of this.
 
     Parameters
     ----------
     params : Testbed
     kind : {"place", "lqe", "reduced"}
-    speed : float
+    speed : float, keyword-only
         Multiple of the design modes' frequencies (place, reduced; ignored by the LQE).
-    noise_ratio : float
-        Sensor-to-process noise intensity ratio (LQE only).
+    noise_ratio : float, keyword-only
+        Sensor-to-process noise intensity ratio [1] (LQE only).
     place_maxiter : int, keyword-only
-        Sweeps of the YT placement (cached per speed); the default is the accurate setting.
+        Sweeps of the YT placement (cached per speed); the default is the accurate
+        :data:`beamlab.observers.PLACE_MAXITER`, :data:`FAST_PLACE_MAXITER` the explorer's.
 
     Returns
     -------
     FullStateObserver or ReducedOrderObserver
+        A new object on every call (a cached placement's systems are copied).
 
     Raises
     ------
     ValueError
-        For an unknown kind, a speed or noise ratio that is not positive, a placement that
-        misses its poles or a singular reduced-order [C_1; T].
+        For an unknown kind, a speed or noise ratio that is not positive, a ``place_maxiter``
+        that is not a whole number ≥ 1, a placement that misses its poles or a singular
+        reduced-order [C_1; T].
     """
     if kind not in OBSERVER_KINDS:
         raise ValueError(f"kind = {kind!r}: choose one of {OBSERVER_KINDS}")
-    s = design_setup(params, 0)
     if kind == "lqe":
-        return lqe_observer(s["design"], 1.0, float(noise_ratio))
-    x = _check_speed(speed)
+        rho = _positive("noise_ratio", noise_ratio, "(sensor-to-process noise intensity)")
+        return lqe_observer(design_setup(params, 0)["design"], 1.0, rho)
+    x = _positive("speed", speed, "× the design modes' frequencies")
     if kind == "place":
-        check_count("place_maxiter", place_maxiter, minimum=1, rule="a whole number ≥ 1")
-        return _placed(params, float(f"{x:.6g}"), int(place_maxiter))
+        maxiter = check_count("place_maxiter", place_maxiter, minimum=1, unit="sweeps",
+                              rule="a whole number ≥ 1")
+        o = _placed(params, float(f"{x:.6g}"), maxiter)
+        return replace(o, design=ct.StateSpace(o.design), sys=ct.StateSpace(o.sys))
+    s = design_setup(params, 0)
     return reduced_order_observer(s["design"], pole_pairs(x * s["flex_rad_s"], OBSERVER_ZETA))
+
+
+@lru_cache(maxsize=16)
+def _ideal_on_grid(params: Testbed, k2: int, spr: str) -> np.ndarray:
+    """Eq. 4.53 on :data:`FREQ_HZ` (it does not depend on the observer: cached). Read-only."""
+    s = design_setup(params, k2, spr=spr)
+    d = s["design"]
+    return _read_only(modal_response(ideal_output_system(d.A, d.B, s["K"], s["C_spr"]),
+                                     2 * np.pi * FREQ_HZ))
 
 
 @dataclass(frozen=True)
@@ -463,14 +523,48 @@ class ObserverDesign:
     spr_damping: tuple[tuple[int, float], ...]
 
     def rhp_zeros(self, spr: str) -> int:
-        """Right-half-plane zeros of T for the ``spr`` row ("coupled" or "decoupled")."""
-        if spr not in ("coupled", "decoupled"):
-            raise ValueError(f"spr = {spr!r}: choose 'coupled' or 'decoupled'")
-        return self.rhp_zeros_coupled if spr == "coupled" else self.rhp_zeros_decoupled
+        """Right-half-plane zeros of T = r → ŷ_spr for one of Table 4.3's rows.
+
+        Parameters
+        ----------
+        spr : {"coupled", "decoupled"}
+
+        Returns
+        -------
+        int
+
+        Raises
+        ------
+        ValueError
+            For an unknown row.
+        """
+        return self.rhp_zeros_coupled if _check_spr(spr) == "coupled" \
+            else self.rhp_zeros_decoupled
 
     def spr_mode(self, quantity: str, mode: int) -> float:
-        """``"freq_hz"``, ``"damping"`` or ``"tau_s"`` (1/(ζω)) of unmodelled mode 4 or 5
-        under PD + SPR on the estimate."""
+        """Frequency, damping ratio or time constant of an unmodelled mode under PD + SPR on
+        the estimate.
+
+        Parameters
+        ----------
+        quantity : {"freq_hz", "damping", "tau_s"}
+            Frequency [Hz], damping ratio [1] or time constant 1/(ζω) [s].
+        mode : int
+            Mode 4 or 5 (those of :data:`SCAN_K2`).
+
+        Returns
+        -------
+        float
+            NaN where the mode could not be told apart.
+
+        Raises
+        ------
+        ValueError
+            For an unknown quantity or a mode the design does not have.
+        """
+        if mode not in dict(self.spr_freq_hz):
+            raise ValueError(f"mode = {mode!r}: this design has unmodelled modes "
+                             f"{sorted(dict(self.spr_freq_hz))}")
         f, z = dict(self.spr_freq_hz)[mode], dict(self.spr_damping)[mode]
         if quantity == "freq_hz":
             return f
@@ -483,23 +577,38 @@ class ObserverDesign:
 
 def evaluate_design(params: Testbed, kind: str, setting: float, *, k2: int = SCAN_K2,
                     place_maxiter: int = PLACE_MAXITER) -> ObserverDesign:
-    """The numbers of :class:`ObserverDesign` for one observer (``setting``: speed or, for
-    the LQE, noise ratio), on the plant with ``k2`` unmodelled modes.
+    """The numbers of :class:`ObserverDesign` for one observer, on the plant with ``k2``
+    unmodelled modes (eqs 4.53, 4.62, 4.66; the PD + SPR loop of eq. 4.42 on the estimate).
+
+    Parameters
+    ----------
+    params : Testbed
+    kind : {"place", "lqe", "reduced"}
+    setting : float
+        The observer's speed [× the design modes' frequencies] or, for the LQE, its
+        sensor-to-process noise ratio [1].
+    k2 : int, keyword-only
+        Unmodelled modes in the true plant (default :data:`SCAN_K2`).
+    place_maxiter : int, keyword-only
+        As for :func:`thesis_observer`.
+
+    Returns
+    -------
+    ObserverDesign
 
     Raises
     ------
     ValueError
-        Where :func:`thesis_observer` cannot build the observer.
+        Where :func:`thesis_observer` cannot build the observer, or for a bad ``k2``.
     """
     o = (thesis_observer(params, "lqe", noise_ratio=setting) if kind == "lqe"
-         else thesis_observer(params, kind, setting, place_maxiter=place_maxiter))
-    sc, sd = design_setup(params, int(k2), "coupled"), design_setup(params, int(k2), "decoupled")
+         else thesis_observer(params, kind, speed=setting, place_maxiter=place_maxiter))
+    sc = design_setup(params, k2, spr="coupled")
+    sd = design_setup(params, k2, spr="decoupled")
     loop_c = observer_closed_loop(sc["full"], DESIGN_FLEX, o, sc["K"], sc["C_spr"])
     loop_d = observer_closed_loop(sd["full"], DESIGN_FLEX, o, sd["K"], sd["C_spr"])
-    w = 2 * np.pi * FREQ_HZ
-    actual = modal_response(loop_c, w)
-    A1, B1 = np.asarray(sc["design"].A), np.asarray(sc["design"].B)
-    ideal = modal_response(ct.ss(A1 - B1 @ sc["K"][None, :], B1, sc["C_spr"][None, :], 0), w)
+    actual = modal_response(loop_c, 2 * np.pi * FREQ_HZ)
+    ideal = _ideal_on_grid(params, int(k2), "coupled")
     lo, hi = DISTORTION_BAND_HZ
     band = (FREQ_HZ >= lo) & (FREQ_HZ <= hi)
     spr_loop = observer_closed_loop(sc["full"], DESIGN_FLEX, o, sc["K"] + sc["C_spr"],
@@ -531,6 +640,42 @@ def _rank_range(values: dict, kind: str, larger_is_better: bool) -> tuple[int, i
     return lo, hi
 
 
+def _check_by(by: str) -> str:
+    if by not in ("distortion", "figure_of_merit"):
+        raise ValueError(f"by = {by!r}: choose 'distortion' or 'figure_of_merit'")
+    return by
+
+
+@dataclass(frozen=True, eq=False)
+class ScanSeries:
+    """One kind's designs of an :class:`ObserverScan` as arrays over its grid (for figures).
+
+    ``setting``: the grid (speeds × the design modes' frequencies, or LQE noise ratios);
+    ``built``: an observer could be built there; ``stable`` and ``spr_loop_stable`` as
+    :class:`ObserverDesign` (False where none was built); ``distortion`` [1] and the
+    right-half-plane zero counts ``rhp_zeros_coupled``, ``rhp_zeros_decoupled`` (floats) are
+    NaN where none was built; ``spr_damping`` maps each unmodelled mode to its damping ratio
+    under PD + SPR on the estimate, NaN where none was built or that loop is unstable. All
+    arrays are read-only.
+    """
+
+    kind: str
+    setting: np.ndarray
+    built: np.ndarray
+    stable: np.ndarray
+    spr_loop_stable: np.ndarray
+    distortion: np.ndarray
+    rhp_zeros_coupled: np.ndarray
+    rhp_zeros_decoupled: np.ndarray
+    spr_damping: Mapping[int, np.ndarray]
+
+    @property
+    def fig5_8_pattern(self) -> np.ndarray:
+        """Where Fig. 5.8's pattern holds: the decoupled row non-minimum phase, the coupled
+        row not (bool per setting)."""
+        return (self.rhp_zeros_decoupled > 0) & (self.rhp_zeros_coupled == 0)
+
+
 @dataclass(frozen=True)
 class ObserverScan:
     """Every observer design scanned (:func:`observer_scan`): ``designs`` in scan order,
@@ -544,8 +689,25 @@ class ObserverScan:
     noise_ratios: tuple[float, ...]
 
     def of_kind(self, kind: str, *, stable: bool = True, loop: str = "pd") -> list:
-        """The designs of ``kind`` (``stable=True``: only those whose ``loop`` is stable:
-        ``"pd"``, the loop of eq. 4.62, or ``"spr"``, PD + SPR on the estimate)."""
+        """The designs of one kind, in scan order.
+
+        Parameters
+        ----------
+        kind : {"place", "lqe", "reduced"}
+        stable : bool, keyword-only
+            Only those whose ``loop`` is stable (default); all of them when False.
+        loop : {"pd", "spr"}, keyword-only
+            ``"pd"``: the loop of eq. 4.62; ``"spr"``: PD + SPR on the estimate (eq. 4.42).
+
+        Returns
+        -------
+        list of ObserverDesign
+
+        Raises
+        ------
+        ValueError
+            For an unknown kind or loop.
+        """
         if kind not in OBSERVER_KINDS:
             raise ValueError(f"kind = {kind!r}: choose one of {OBSERVER_KINDS}")
         if loop not in ("pd", "spr"):
@@ -554,27 +716,72 @@ class ObserverScan:
         return [d for d in self.designs if d.kind == kind and (ok(d) or not stable)]
 
     def best(self, kind: str, by: str = "distortion") -> ObserverDesign:
-        """The stable design of ``kind`` that distorts least (``by="distortion"``) or has
-        the largest figure of merit (``by="figure_of_merit"``, eq. 4.66)."""
+        """The stable design of one kind that distorts least or has the largest figure of
+        merit (eq. 4.66).
+
+        Parameters
+        ----------
+        kind : {"place", "lqe", "reduced"}
+        by : {"distortion", "figure_of_merit"}
+
+        Returns
+        -------
+        ObserverDesign
+
+        Raises
+        ------
+        ValueError
+            For an unknown kind or yardstick.
+        """
         d = self.of_kind(kind)
-        if by == "distortion":
+        if _check_by(by) == "distortion":
             return min(d, key=lambda x: x.distortion)
-        if by == "figure_of_merit":
-            return max(d, key=lambda x: x.figure_of_merit)
-        raise ValueError(f"by = {by!r}: choose 'distortion' or 'figure_of_merit'")
+        return max(d, key=lambda x: x.figure_of_merit)
 
     def rank_range(self, kind: str, by: str = "distortion") -> tuple[int, int]:
-        """The best and worst rank (1 = least distortion, or largest figure of merit) that
-        ``kind`` can take when each kind takes any of its stable designs."""
-        if by not in ("distortion", "figure_of_merit"):
-            raise ValueError(f"by = {by!r}: choose 'distortion' or 'figure_of_merit'")
-        values = {k: [getattr(d, by) for d in self.of_kind(k)] for k in OBSERVER_KINDS}
+        """The best and worst rank that ``kind`` can take when each kind takes any of its
+        stable designs.
+
+        Parameters
+        ----------
+        kind : {"place", "lqe", "reduced"}
+        by : {"distortion", "figure_of_merit"}
+            Rank 1 is the least distortion, or the largest figure of merit.
+
+        Returns
+        -------
+        (int, int)
+
+        Raises
+        ------
+        ValueError
+            For an unknown kind or yardstick.
+        """
+        values = {k: [getattr(d, _check_by(by)) for d in self.of_kind(k)]
+                  for k in OBSERVER_KINDS}
         return _rank_range(values, kind, by == "figure_of_merit")
 
     def order_fraction(self, order=("reduced", "place", "lqe"), by: str = "distortion") -> float:
-        """The share of the triples (one stable design of each kind) ranked in ``order``
-        (best first): the thesis's order is reduced order, pole placement, LQE (§5.2)."""
-        sign = -1.0 if by == "figure_of_merit" else 1.0
+        """The share of the triples (one stable design of each kind) ranked in ``order``.
+
+        Parameters
+        ----------
+        order : sequence of three kinds
+            Best first; the default is the thesis's order (§5.2): reduced order, pole
+            placement, LQE.
+        by : {"distortion", "figure_of_merit"}
+
+        Returns
+        -------
+        float
+            A fraction of the triples, 0–1.
+
+        Raises
+        ------
+        ValueError
+            For an unknown yardstick.
+        """
+        sign = -1.0 if _check_by(by) == "figure_of_merit" else 1.0
         a, b, c = (np.sort(sign * np.array([getattr(d, by) for d in self.of_kind(k)]))
                    for k in order)
         # for each middle value m: (#a < m) × (#c > m)
@@ -582,9 +789,20 @@ class ObserverScan:
         return float(n) / (a.size * b.size * c.size)
 
     def settings_text(self, kind: str, designs) -> str:
-        """The settings of ``designs`` (of ``kind``) as runs of neighbouring grid points,
-        e.g. ``"0.3-0.754x, 4.75x"`` (speeds) or ``"noise ratio 1e-08-0.1"`` (LQE); ``"none"``
-        when there are none."""
+        """The settings of ``designs`` (of ``kind``) as runs of neighbouring grid points.
+
+        Parameters
+        ----------
+        kind : {"place", "lqe", "reduced"}
+        designs : iterable of ObserverDesign
+            Designs of other kinds are ignored.
+
+        Returns
+        -------
+        str
+            E.g. ``"0.3-0.754x, 4.75x"`` (speeds) or ``"noise ratio 1e-08-0.1"`` (LQE);
+            ``"none"`` when there are none.
+        """
         grid = self.noise_ratios if kind == "lqe" else self.speeds
         chosen = [d.setting for d in designs if d.kind == kind]
         idx = [i for i, x in enumerate(grid) if any(abs(x - c) <= 1e-9 * x for c in chosen)]
@@ -602,20 +820,121 @@ class ObserverScan:
         return ("noise ratio " if kind == "lqe" else "") + ", ".join(runs)
 
     def rhp_zero_range(self, spr: str, kinds=OBSERVER_KINDS) -> tuple[int, int]:
-        """(min, max) right-half-plane zeros of T for the ``spr`` row over the stable designs
-        of ``kinds``."""
+        """(min, max) right-half-plane zeros of T for one SPR row over the stable designs.
+
+        Parameters
+        ----------
+        spr : {"coupled", "decoupled"}
+        kinds : sequence of str
+            The observer kinds counted (default all).
+
+        Returns
+        -------
+        (int, int)
+        """
         n = [d.rhp_zeros(spr) for k in kinds for d in self.of_kind(k)]
         return min(n), max(n)
 
     def spr_mode_range(self, quantity: str, mode: int, kinds=OBSERVER_KINDS
                        ) -> tuple[float, float]:
-        """(min, max) of an unmodelled mode's ``quantity`` (see
-        :meth:`ObserverDesign.spr_mode`) under PD + SPR on the estimate, over the designs of
-        ``kinds`` whose PD + SPR loop is stable (NaNs skipped)."""
+        """(min, max) of an unmodelled mode's quantity under PD + SPR on the estimate, over
+        the designs whose PD + SPR loop is stable (NaNs skipped).
+
+        Parameters
+        ----------
+        quantity : {"freq_hz", "damping", "tau_s"}
+            As :meth:`ObserverDesign.spr_mode`.
+        mode : int
+            Mode 4 or 5.
+        kinds : sequence of str
+            The observer kinds counted (default all).
+
+        Returns
+        -------
+        (float, float)
+        """
         v = np.array([d.spr_mode(quantity, mode) for k in kinds
                       for d in self.of_kind(k, loop="spr")])
         v = v[np.isfinite(v)]
         return float(v.min()), float(v.max())
+
+    def _at(self, kind: str) -> list:
+        """The design at each grid point of ``kind`` (None where none was built)."""
+        found = {d.setting: d for d in self.designs if d.kind == kind}
+        grid = self.noise_ratios if kind == "lqe" else self.speeds
+        return [found.get(x) for x in grid]
+
+    def series(self, kind: str) -> ScanSeries:
+        """One kind's designs as arrays over its grid (NaN or False where none was built).
+
+        Parameters
+        ----------
+        kind : {"place", "lqe", "reduced"}
+
+        Returns
+        -------
+        ScanSeries
+
+        Raises
+        ------
+        ValueError
+            For an unknown kind.
+        """
+        if kind not in OBSERVER_KINDS:
+            raise ValueError(f"kind = {kind!r}: choose one of {OBSERVER_KINDS}")
+        ds = self._at(kind)
+        grid = self.noise_ratios if kind == "lqe" else self.speeds
+        nan = float("nan")
+
+        def arr(f, dtype=float):
+            return _read_only(np.array([f(d) for d in ds], dtype=dtype))
+
+        modes = [DESIGN_FLEX + 1 + j for j in range(self.k2)]
+        damping = {m: arr(lambda d, m=m: d.spr_mode("damping", m)
+                          if d is not None and d.spr_loop_stable else nan) for m in modes}
+        return ScanSeries(kind, _read_only(np.array(grid, dtype=float)),
+                          arr(lambda d: d is not None, bool),
+                          arr(lambda d: d is not None and d.stable, bool),
+                          arr(lambda d: d is not None and d.spr_loop_stable, bool),
+                          arr(lambda d: nan if d is None else d.distortion),
+                          arr(lambda d: nan if d is None else d.rhp_zeros_coupled),
+                          arr(lambda d: nan if d is None else d.rhp_zeros_decoupled),
+                          MappingProxyType(damping))
+
+    def order_holds(self, kind: str, stated: Mapping[str, ObserverDesign]) -> np.ndarray:
+        """Where the thesis's order of distortion (§5.2: reduced order least, pole placement,
+        then the LQE) holds, at each grid point of ``kind``.
+
+        Pole placement and reduced order share the speed grid: there, both loops are stable
+        and the reduced-order observer distorts less. The LQE shares no setting with them:
+        there, its loop is stable and it distorts more than both the stated pole placement
+        and the stated reduced order.
+
+        Parameters
+        ----------
+        kind : {"place", "lqe", "reduced"}
+        stated : mapping of str to ObserverDesign
+            The stated designs by kind (:func:`stated_designs`); only the LQE's test reads it.
+
+        Returns
+        -------
+        numpy.ndarray of bool
+            One per grid point of ``kind``.
+
+        Raises
+        ------
+        ValueError
+            For an unknown kind.
+        """
+        if kind not in OBSERVER_KINDS:
+            raise ValueError(f"kind = {kind!r}: choose one of {OBSERVER_KINDS}")
+        if kind == "lqe":
+            worst = max(stated["place"].distortion, stated["reduced"].distortion)
+            return np.array([d is not None and d.stable and d.distortion > worst
+                             for d in self._at("lqe")])
+        return np.array([a is not None and b is not None and a.stable and b.stable
+                         and b.distortion < a.distortion
+                         for a, b in zip(self._at("place"), self._at("reduced"))])
 
 
 def observer_scan(params: Testbed, *, speeds=None, noise_ratios=None, k2: int = SCAN_K2,
@@ -630,11 +949,12 @@ def observer_scan(params: Testbed, *, speeds=None, noise_ratios=None, k2: int = 
     ----------
     params : Testbed
     speeds, noise_ratios : sequence of float, optional, keyword-only
-    k2 : int
+        The grids [× the design modes' frequencies; 1].
+    k2 : int, keyword-only
         Unmodelled modes in the true plant (default 2, modes 4–5).
-    place_maxiter : int
+    place_maxiter : int, keyword-only
         As for :func:`thesis_observer`.
-    progress : None, True or callable
+    progress : None, True or callable, keyword-only
         ``True`` shows a progress bar (:func:`beamlab.progress.progress_bar`); a callable
         is called as ``progress(done)`` after each design.
 
@@ -673,37 +993,37 @@ def observer_scan(params: Testbed, *, speeds=None, noise_ratios=None, k2: int = 
 
 @lru_cache(maxsize=4)
 def ledger_scan(params: Testbed) -> ObserverScan:
-    """:func:`observer_scan` on the ledger's grid (:data:`SCAN_SPEEDS`,
-    :data:`SCAN_NOISE_RATIOS`, k_2 = 2, accurate placement), cached."""
+    """:func:`observer_scan` on the ledger's grid, cached.
+
+    Parameters
+    ----------
+    params : Testbed
+
+    Returns
+    -------
+    ObserverScan
+        Over :data:`SCAN_SPEEDS` and :data:`SCAN_NOISE_RATIOS`, k_2 = :data:`SCAN_K2`,
+        accurate placement (frozen: safe to share).
+    """
     return observer_scan(params)
 
 
-@dataclass(frozen=True)
-class StatedObserver:
-    """One stated observer choice: ``kind`` (one of ``OBSERVER_KINDS``), ``speed`` [× the
-    design modes' frequencies] and LQE ``noise_ratio`` [1]."""
+@lru_cache(maxsize=4)
+def stated_designs(params: Testbed) -> Mapping[str, ObserverDesign]:
+    """:func:`evaluate_design` of each stated design (:data:`STATED_DESIGNS`), cached.
 
-    label: str
-    kind: str
-    speed: float
-    noise_ratio: float
+    Parameters
+    ----------
+    params : Testbed
 
-
-#: :data:`STATED_DESIGNS` by kind.
-STATED_OBSERVERS: Mapping[str, StatedObserver] = MappingProxyType(
-    {kind: StatedObserver(label, kind, speed, noise) for label, kind, speed, noise in STATED_DESIGNS})
-
-#: Sweeps of the YT pole placement behind chapter 7's explorer and figures and chapter 8's
-#: step runs (≈ 8 ms against ≈ 130 ms for the accurate :data:`PLACE_MAXITER`, which the
-#: ledger and chapter 7's scan use). They place the same poles with a slightly different L;
-#: ``tests/test_observers.py`` checks on the ledger's grid that stability and zeros agree.
-FAST_PLACE_MAXITER = 3
-
-
-#: Chapter 7's observer speed range [× the design modes' frequencies] (its log slider) ...
-SPEED_RANGE = (0.3, 10.0)
-#: ... and its step [decades]: the grid of :func:`speed_grid`.
-SPEED_STEP_DECADES = 0.02
+    Returns
+    -------
+    Mapping of str to ObserverDesign
+        Read-only, by kind; k_2 = :data:`SCAN_K2`, accurate placement.
+    """
+    return MappingProxyType({d.kind: evaluate_design(params, d.kind, d.noise_ratio
+                                                     if d.kind == "lqe" else d.speed)
+                             for d in STATED_OBSERVERS.values()})
 
 
 def speed_grid() -> np.ndarray:
@@ -719,9 +1039,17 @@ def speed_grid() -> np.ndarray:
     return 10 ** (lo + SPEED_STEP_DECADES * k)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class ObserverView:
-    """One observer design on one plant: ideal vs actual r → ŷ_spr (eqs 4.53, 4.62)."""
+    """One observer design on one plant: ideal vs actual r → ŷ_spr (eqs 4.53, 4.62).
+
+    ``kind``, ``k2``, ``speed`` and ``noise_ratio`` are the design's; ``freq_hz`` [Hz] the
+    grid of the magnitudes [dB] and unwrapped phases [deg] of the ideal and the actual
+    response; ``stable`` whether the closed loop (plant with all modes + observer + PD law)
+    is, ``max_closed_loop_real`` [rad/s] its rightmost pole's real part; ``distortion`` [1]
+    max |T/T_ideal − 1| in :data:`DISTORTION_BAND_HZ`; ``figure_of_merit_normalised`` eq.
+    4.66 over max |T_ideal|.
+    """
 
     kind: str
     k2: int
@@ -733,26 +1061,14 @@ class ObserverView:
     actual_mag_db: np.ndarray
     actual_phase_deg: np.ndarray
     stable: bool
-    max_closed_loop_real: float      # rightmost closed-loop pole's real part [rad/s]
-    distortion: float                # max |actual/ideal − 1| in DISTORTION_BAND_HZ
+    max_closed_loop_real: float
+    distortion: float
     figure_of_merit_normalised: float
 
 
-@lru_cache(maxsize=16)
-def ideal_response(params: Testbed, k2: int, spr: str, f_bytes: bytes) -> np.ndarray:
-    """Eq. 4.53 on the grid ``np.frombuffer(f_bytes)`` [Hz] (it does not depend on the
-    observer: cached per k₂). Read-only."""
-    s = design_setup(params, k2, spr)
-    A = np.asarray(s["design"].A) - np.asarray(s["design"].B) @ s["K"][None, :]
-    sys = ct.ss(A, s["design"].B, s["C_spr"][None, :], 0)
-    out = modal_response(sys, 2 * np.pi * np.frombuffer(f_bytes))
-    out.setflags(write=False)
-    return out
-
-
-def observer_view_data(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
-                       k2: int = 2, spr: str = SPR_DESIGN, freq_hz=None, *,
-                       place_maxiter: int = FAST_PLACE_MAXITER) -> ObserverView:
+def observer_view_data(params: Testbed, kind: str, *, speed: float = 1.5,
+                       noise_ratio: float = 1e-4, k2: int = SCAN_K2, spr: str = SPR_DESIGN,
+                       freq_hz=None, place_maxiter: int = PLACE_MAXITER) -> ObserverView:
     """Ideal vs actual r → ŷ_spr for one observer on the plant with ``k2`` unmodelled modes
     (eqs 4.53, 4.62), as chapter 7 shows it.
 
@@ -760,17 +1076,20 @@ def observer_view_data(params: Testbed, kind: str, speed: float = 1.5, noise_rat
     ----------
     params : Testbed
     kind : {"place", "lqe", "reduced"}
-    speed : float
+    speed : float, keyword-only
         Observer speed [× the design modes' frequencies] (place, reduced).
-    noise_ratio : float
+    noise_ratio : float, keyword-only
         LQE sensor-to-process noise ratio [1].
-    k2 : int
-        Unmodelled modes, 0–4.
-    spr : {"coupled", "decoupled"}
-    freq_hz : array_like, optional
-        Frequency grid [Hz]; default ``FREQ_HZ``.
+    k2 : int, keyword-only
+        Unmodelled modes, 0–4 (default :data:`SCAN_K2`).
+    spr : {"coupled", "decoupled"}, keyword-only
+        Table 4.3's row (default :data:`SPR_DESIGN`).
+    freq_hz : array_like, optional, keyword-only
+        Frequency grid [Hz]; default :data:`FREQ_HZ`.
     place_maxiter : int, keyword-only
-        YT sweeps of the pole placement (default :data:`FAST_PLACE_MAXITER`).
+        YT sweeps of the pole placement: the accurate
+        :data:`beamlab.observers.PLACE_MAXITER` by default; the explorer asks for
+        :data:`FAST_PLACE_MAXITER`.
 
     Returns
     -------
@@ -782,18 +1101,17 @@ def observer_view_data(params: Testbed, kind: str, speed: float = 1.5, noise_rat
         For an unknown kind or SPR row, a bad speed, noise ratio or k2, or a placement that
         misses its poles.
     """
-    if spr not in ("coupled", "decoupled"):
-        raise ValueError(f"spr = {spr!r}: choose 'coupled' or 'decoupled'")
-    s = design_setup(params, int(k2), spr)
+    s = design_setup(params, k2, spr=_check_spr(spr))
     f = FREQ_HZ if freq_hz is None else np.asarray(freq_hz, float)
-    obs = thesis_observer(params, kind, speed, noise_ratio, place_maxiter=place_maxiter)
+    obs = thesis_observer(params, kind, speed=speed, noise_ratio=noise_ratio,
+                          place_maxiter=place_maxiter)
     # synthesized_output_tf builds the loop (evaluated here at one frequency only); the grid
     # is then evaluated by modal_response, ~20× faster than control.frequency_response's
     # one linear solve per frequency, so that a slider move stays within the kernel budget.
     r1 = synthesized_output_tf(s["full"], DESIGN_FLEX, obs, s["K"], s["C_spr"], [1.0])
     w = 2 * np.pi * f
     actual = modal_response(r1.closed_loop, w)
-    ideal = ideal_response(params, int(k2), spr, f.tobytes()) if freq_hz is None \
+    ideal = _ideal_on_grid(params, int(k2), spr) if freq_hz is None \
         else modal_response(r1.ideal_sys, w)
     fom = float(np.min(actual.real))
     r = SynthesizedResponse(w, actual, ideal, r1.closed_loop, r1.ideal_sys, fom,
@@ -845,7 +1163,7 @@ def step_observer(params: Testbed, name: str):
     if name == "ideal":
         return None
     d = STATED_OBSERVERS[name]
-    return thesis_observer(params, d.kind, d.speed, d.noise_ratio,
+    return thesis_observer(params, d.kind, speed=d.speed, noise_ratio=d.noise_ratio,
                            place_maxiter=FAST_PLACE_MAXITER)
 
 

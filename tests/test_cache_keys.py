@@ -88,7 +88,7 @@ CALLS = {
     "beamlab.interactive.modes._limit_shapes": ("hughes1992", (3, 50)),
     "beamlab.interactive.pd._plant": ("hughes1992", (5,)),
     "beamlab.interactive.sensors.gauge_model": ("hughes1992", (5,)),
-    "beamlab.thesis.design_setup": ("hughes1992", (2,)),
+    "beamlab.thesis._observer_problem": ("hughes1992", (2, "coupled")),
     "beamlab.drivetrain.simulate": ("rpi_pzt1994", ()),
 }
 #: Cached functions whose call is costly; their cache key is the same (params, ...) tuple, so
@@ -98,7 +98,8 @@ LISTED_ONLY = {
     "beamlab.interactive.pd._locus_series", "beamlab.thesis.precompute_runs",
     "beamlab.thesis.step_run",
     "beamlab.thesis._placed",
-    "beamlab.thesis.ledger_scan", "beamlab.thesis.ideal_response",
+    "beamlab.thesis.ledger_scan", "beamlab.thesis._ideal_on_grid",
+    "beamlab.thesis.stated_designs",
     "beamlab.drivetrain.gear_scan",
 }
 

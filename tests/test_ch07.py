@@ -11,9 +11,10 @@ import beamlab
 from beamlab import thesis
 import beamlab.observers
 from beamlab.exercises import ch07
-from beamlab.interactive.observers import (FREQ_HZ, DESIGN_FLEX, ObserverExplorer, design_setup,
-                                           make_observer, observer_view_data, speed_grid)
+from beamlab.interactive.observers import ObserverExplorer
 from beamlab.observers import max_relative_distortion, synthesized_output_tf
+from beamlab.thesis import (DESIGN_FLEX, FAST_PLACE_MAXITER, FREQ_HZ, design_setup,
+                            observer_view_data, speed_grid, thesis_observer)
 
 P = beamlab.testbed("hughes1992")
 
@@ -38,19 +39,22 @@ def test_k2_zero_gives_the_ideal_response(explorer):
 
 
 def test_unmodelled_modes_distort_and_status_reports(explorer):
-    """k2 = 2: the place curve departs from the ideal; the status number is the view's."""
+    """k2 = 2: the place curve departs from the ideal; the status number is the view's, with
+    the fast placement the explorer asks for by name (within 1e-4 of the accurate one)."""
     w = explorer.widget
     w.set_value("kind", "place")
     w.set_value("speed", 1.5)
     w.set_value("k2", 2)
-    v = observer_view_data(P, "place", 1.5, k2=2)
+    v = observer_view_data(P, "place", speed=1.5, k2=2, place_maxiter=FAST_PLACE_MAXITER)
     assert np.allclose(_y(w, "actual_mag"), v.actual_mag_db, rtol=1e-5, atol=1e-4)
     assert np.max(np.abs(_y(w, "actual_mag") - _y(w, "ideal_mag"))) > 1.0
     assert f"{100 * v.distortion:.1f} %" in w.text
+    accurate = observer_view_data(P, "place", speed=1.5, k2=2)
+    assert v.distortion == pytest.approx(accurate.distortion, rel=1e-4)
     # independent: the distortion from synthesized_output_tf directly (to round-off)
     s = design_setup(P, 2)
-    r = synthesized_output_tf(s["full"], DESIGN_FLEX, make_observer(P, "place", 1.5), s["K"],
-                              s["C_spr"], 2 * np.pi * FREQ_HZ)
+    o = thesis_observer(P, "place", speed=1.5, place_maxiter=FAST_PLACE_MAXITER)
+    r = synthesized_output_tf(s["full"], DESIGN_FLEX, o, s["K"], s["C_spr"], 2 * np.pi * FREQ_HZ)
     assert v.distortion == pytest.approx(max_relative_distortion(r, 0.5, 20.0), rel=1e-8)
 
 
@@ -92,7 +96,7 @@ def test_invalid_design_is_status_not_traceback(explorer):
 
 def test_checks():
     # Exercise 7.1 asks for k1 = 5; the chapter's k1 = 3 observer (6 states) is printed above it
-    n3 = make_observer(P, "reduced", 0.5).A_ro.shape[0]
+    n3 = thesis_observer(P, "reduced", speed=0.5).A_ro.shape[0]
     n = n3 + 2 * (ch07.REDUCED_ORDER_K1 - DESIGN_FLEX)        # two states more per modelled mode
     assert ch07.check_reduced_order_states(n).ok is True
     r = ch07.check_reduced_order_states(2 * (ch07.REDUCED_ORDER_K1 + 1))
@@ -100,29 +104,30 @@ def test_checks():
     assert "k₁ = 3" in ch07.check_reduced_order_states(n3).message
     assert ch07.check_reduced_order_states(...).ok is None
 
-    d = observer_view_data(P, "place", 2.0, k2=2).distortion
+    d = observer_view_data(P, "place", speed=2.0, k2=2).distortion
     assert ch07.check_place_distortion(d).ok is True
     assert "percentage" in ch07.check_place_distortion(100 * d).message
     assert "zero" in ch07.check_place_distortion(0.0).message
 
     first = next(float(s) for s in speed_grid()
-                 if not observer_view_data(P, "reduced", float(s), k2=2).stable)
+                 if not observer_view_data(P, "reduced", speed=float(s), k2=2).stable)
     assert ch07.check_spillover_speed(first).ok is True
     assert ch07.check_spillover_speed(first / 1.1).ok is False
     assert ch07.check_spillover_speed(...).ok is None
 
     # Exercise 7.4: with k2 = 3 exactly one stated design is unstable; with k2 = 2 none is
     k2 = ch07.UNSTABLE_K2
-    stable = {k: observer_view_data(P, k, sp, 1e-4, k2=k2).stable
+    stable = {k: observer_view_data(P, k, speed=sp, noise_ratio=1e-4, k2=k2).stable
               for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5))}
-    assert all(observer_view_data(P, k, sp, 1e-4, k2=2).stable
+    assert all(observer_view_data(P, k, speed=sp, noise_ratio=1e-4, k2=2).stable
                for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5)))
     unstable = [k for k, ok in stable.items() if not ok]
     assert unstable == ["lqe"]
     # the crossing pole is mode 6's, the mode the solution names
     s3 = design_setup(P, k2)
-    loop = beamlab.observers.observer_closed_loop(s3["full"], DESIGN_FLEX, make_observer(P, "lqe"),
-                                                  s3["K"], s3["C_spr"])
+    loop = beamlab.observers.observer_closed_loop(s3["full"], DESIGN_FLEX,
+                                                  thesis_observer(P, "lqe"), s3["K"],
+                                                  s3["C_spr"])
     poles = beamlab.observers.unmodelled_mode_poles(loop.A, (4, 5, 6))
     assert poles[6].real > 0 and poles[4].real < 0 and poles[5].real < 0
     right = ch07.check_unstable_observer(unstable[0])
@@ -139,9 +144,9 @@ def test_checks():
 def test_fast_response_equals_synthesized_output_tf(kind, speed):
     """The explorer's modal evaluation equals control.frequency_response (eqs 4.53, 4.62)."""
     s = design_setup(P, 2)
-    r = synthesized_output_tf(s["full"], DESIGN_FLEX, make_observer(P, kind, speed), s["K"], s["C_spr"],
-                              2 * np.pi * FREQ_HZ)
-    v = observer_view_data(P, kind, speed, k2=2)
+    r = synthesized_output_tf(s["full"], DESIGN_FLEX, thesis_observer(P, kind, speed=speed),
+                              s["K"], s["C_spr"], 2 * np.pi * FREQ_HZ)
+    v = observer_view_data(P, kind, speed=speed, k2=2)
     assert np.allclose(v.actual_mag_db, 20 * np.log10(np.abs(r.actual)), atol=1e-8)
     assert np.allclose(v.ideal_mag_db, 20 * np.log10(np.abs(r.ideal)), atol=1e-8)
     assert v.distortion == pytest.approx(max_relative_distortion(r, 0.5, 20.0), rel=1e-8)
@@ -152,7 +157,7 @@ def test_fom_frequency_check():
     """Exercise 7.5: the infimum of Re T for the stated pole placement lies at mode 4, outside
     the working band; the in-band minimum and rad/s are named slips."""
     s = design_setup(P, 2)
-    r = synthesized_output_tf(s["full"], DESIGN_FLEX, thesis.thesis_observer(P, "place", 1.5),
+    r = synthesized_output_tf(s["full"], DESIGN_FLEX, thesis_observer(P, "place", speed=1.5),
                               s["K"], s["C_spr"], 2 * np.pi * FREQ_HZ)
     f = FREQ_HZ[np.argmin(r.actual.real)]
     assert f == pytest.approx(P.measured_freq_hz[3], rel=0.03)      # mode 4, 35.4 Hz

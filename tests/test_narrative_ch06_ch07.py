@@ -25,7 +25,7 @@ from beamlab import thesis
 from beamlab import observers as ob
 from beamlab import published, spr
 from beamlab.exercises import ch07
-from beamlab.interactive.observers import NOISE_RANGE, SPEED_RANGE, observer_view_data, speed_grid
+from beamlab.thesis import NOISE_RANGE, SPEED_RANGE, observer_view_data, speed_grid
 
 ROOT = Path(__file__).resolve().parent.parent
 CH06, CH07 = "06_spr_weighting.ipynb", "07_observers.ipynb"
@@ -224,11 +224,11 @@ def _all_numbers(text: str) -> np.ndarray:
 def _answers():
     """(notebook, check, answer, rtol, atol) for the numeric exercises, computed here."""
     s2 = thesis.design_setup(P, 2)
-    r = ob.synthesized_output_tf(s2["full"], 3, thesis.thesis_observer(P, "place", 1.5), s2["K"],
-                                 s2["C_spr"], 2 * np.pi * thesis.FREQ_HZ)
-    distortion = observer_view_data(P, "place", 2.0, k2=2).distortion
+    r = ob.synthesized_output_tf(s2["full"], 3, thesis.thesis_observer(P, "place", speed=1.5),
+                                 s2["K"], s2["C_spr"], 2 * np.pi * thesis.FREQ_HZ)
+    distortion = observer_view_data(P, "place", speed=2.0, k2=2).distortion
     first_unstable = next(float(s) for s in speed_grid()
-                          if not observer_view_data(P, "reduced", float(s), k2=2).stable)
+                          if not observer_view_data(P, "reduced", speed=float(s), k2=2).stable)
     return [
         (CH06, "ch06.check_alpha0(", thesis.infer_alpha0(mode=0, quantity="time_constant_s"),
          2e-3, 0.0),

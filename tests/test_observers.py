@@ -1,4 +1,6 @@
 """Tests of beamlab.observers (thesis §4.6, eqs 4.44–4.76)."""
+import warnings
+
 import control as ct
 import numpy as np
 import pytest
@@ -215,7 +217,7 @@ def test_explorer_placement_agrees_with_the_accurate_one():
     0.38-0.48x), so the slider's setting changes no verdict of chapter 7 or the ledger."""
     p = beamlab.testbed("hughes1992")
     for x in thesis.SCAN_SPEEDS:
-        fast = thesis.evaluate_design(p, "place", x, place_maxiter=3)
+        fast = thesis.evaluate_design(p, "place", x, place_maxiter=thesis.FAST_PLACE_MAXITER)
         accurate = thesis.evaluate_design(p, "place", x)
         assert fast.stable == accurate.stable and fast.spr_loop_stable == accurate.spr_loop_stable
         rel = 1e-4 if accurate.distortion < 1.0 else 5e-2
@@ -265,8 +267,8 @@ def test_stable_loops_can_have_right_half_plane_zeros(kind, speed, spr):
     order observer gives the coupled row two, a fast pole placement the decoupled row two,
     in stable loops; the stated reduced-order 0.5x gives the decoupled row none."""
     p = beamlab.testbed("hughes1992")
-    s = thesis.design_setup(p, 2, spr)
-    o = thesis.thesis_observer(p, kind, speed)
+    s = thesis.design_setup(p, 2, spr=spr)
+    o = thesis.thesis_observer(p, kind, speed=speed)
     loop = ob.observer_closed_loop(s["full"], 3, o, s["K"], s["C_spr"])
     assert np.all(np.linalg.eigvals(np.asarray(loop.A)).real < 0)
     n = ob.rhp_zero_count(loop)
@@ -282,7 +284,7 @@ def test_sec5_2_rows_are_undetermined_over_the_scan():
     p = beamlab.testbed("hughes1992")
     scan = thesis.ledger_scan(p)
     rows = {r.id: r for r in observer_rows.rows()}
-    ranks = observer_rows.stated_ranks()
+    ranks = observer_rows.stated_ranks(p)
     for kind in ob.OBSERVER_KINDS:
         r = rows[f"hughes1992.sec5_2.distortion_rank.{kind}"]
         assert r.kind == "undetermined" and r.as_expected
@@ -298,10 +300,13 @@ def test_sec5_2_rows_are_undetermined_over_the_scan():
     assert not rows["hughes1992.sec5_2.rhp_zeros.decoupled"].ok
     assert rows["hughes1992.sec5_2.rhp_zeros.coupled"].ok
     # the stated designs' distortions, ranked as the thesis ranks them
-    d = observer_rows.stated_designs()
+    d = thesis.stated_designs(p)
     assert d["reduced"].distortion < d["place"].distortion < d["lqe"].distortion
     # by the figure of merit of eq. 4.66 the stated LQE beats the stated pole placement
-    assert observer_rows.stated_ranks("figure_of_merit") == {"reduced": 1, "lqe": 2, "place": 3}
+    assert observer_rows.stated_ranks(p, by="figure_of_merit") == {"reduced": 1, "lqe": 2,
+                                                                   "place": 3}
+    with pytest.raises(ValueError, match="by"):
+        observer_rows.stated_ranks(p, by="merit")
 
 
 def test_scan_refuses_a_bad_grid():
@@ -311,6 +316,127 @@ def test_scan_refuses_a_bad_grid():
     with pytest.raises(ValueError, match="noise_ratios"):
         thesis.observer_scan(p, noise_ratios=[1.0, -1.0])
     with pytest.raises(ValueError, match="speed"):
-        thesis.thesis_observer(p, "place", 0.0)
+        thesis.thesis_observer(p, "place", speed=0.0)
+    with pytest.raises(ValueError, match="noise_ratio"):
+        thesis.thesis_observer(p, "lqe", noise_ratio=-1.0)
+    with pytest.raises(ValueError, match="place_maxiter"):
+        thesis.thesis_observer(p, "place", place_maxiter=0)
     with pytest.raises(ValueError, match="kind"):
         thesis.thesis_observer(p, "kalman")
+
+
+# --- no hidden state: the accurate placement by default, nothing cached handed out mutable ----
+
+def test_the_accurate_placement_is_the_default_everywhere():
+    """thesis_observer, observer_view_data and evaluate_design place with the core's default
+    (scipy's 30 YT sweeps, as control.place); the explorer's 3 sweeps only when asked for."""
+    p = beamlab.testbed("hughes1992")
+    s = thesis.design_setup(p, 0)
+    poles = pole_pairs(np.r_[2.0 * 2 * np.pi * thesis.RIGID_REFERENCE_HZ,
+                             2.0 * s["flex_rad_s"]], thesis.OBSERVER_ZETA)
+    accurate = ob.place_observer(s["design"], poles)
+    fast = ob.place_observer(s["design"], poles, maxiter=thesis.FAST_PLACE_MAXITER)
+    assert ob.PLACE_MAXITER == 30
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="Convergence was not reached")
+        L_ct = np.asarray(ct.place(np.asarray(s["design"].A).T, np.asarray(s["design"].C).T,
+                                   poles)).T
+    assert np.array_equal(accurate.L, L_ct)                 # the same computation as control's
+    assert not np.array_equal(accurate.L, fast.L)           # same poles, another L
+    _same_poles(fast.poles, poles, rtol=1e-6)
+    assert np.array_equal(thesis.thesis_observer(p, "place", speed=2.0).L, accurate.L)
+    view = thesis.observer_view_data(p, "place", speed=2.0)
+    asked = thesis.observer_view_data(p, "place", speed=2.0, place_maxiter=ob.PLACE_MAXITER)
+    quick = thesis.observer_view_data(p, "place", speed=2.0,
+                                      place_maxiter=thesis.FAST_PLACE_MAXITER)
+    assert view.distortion == asked.distortion != quick.distortion
+    assert quick.distortion == pytest.approx(view.distortion, rel=1e-4)
+    with pytest.raises(ValueError, match="maxiter"):
+        ob.place_observer(s["design"], poles, maxiter=0)
+
+
+def test_options_are_keyword_only():
+    p = beamlab.testbed("hughes1992")
+    with pytest.raises(TypeError):
+        thesis.observer_view_data(p, "place", 1.5)
+    with pytest.raises(TypeError):
+        thesis.thesis_observer(p, "reduced", 0.5)
+    with pytest.raises(TypeError):
+        thesis.design_setup(p, 2, "coupled")
+
+
+def test_design_setup_hands_out_no_mutable_cached_state():
+    """Changing what one call handed out changes nothing for the next call."""
+    p = beamlab.testbed("hughes1992")
+    s = thesis.design_setup(p, 2)
+    A0 = np.array(s["full"].A)
+    for name in ("K", "C_spr", "flex_rad_s"):
+        with pytest.raises(ValueError, match="read-only"):
+            s[name][0] = 0.0
+    with pytest.raises(TypeError):
+        s["full"] = None
+    s["full"].A[0, 1] = 123.0           # a copy: the caller may do what it likes with it
+    s["design"].C[0, 0] = 0.0
+    again = thesis.design_setup(p, 2)
+    assert again["full"] is not s["full"] and again["design"] is not s["design"]
+    assert np.array_equal(again["full"].A, A0) and again["design"].C[0, 0] != 0.0
+    o = thesis.thesis_observer(p, "place", speed=1.5)
+    o.sys.A[0, 0] = 0.0
+    with pytest.raises(ValueError, match="read-only"):
+        o.L[0, 0] = 0.0
+    assert thesis.thesis_observer(p, "place", speed=1.5).sys.A[0, 0] != 0.0
+    assert not thesis.FREQ_HZ.flags.writeable and not thesis.SCAN_SPEEDS.flags.writeable
+    with pytest.raises(ValueError, match="spr"):
+        thesis.design_setup(p, 2, spr="diagonal")
+
+
+def test_ideal_output_system_is_eq_4_53():
+    """C_spr (sI − A_1 + B_1 K)⁻¹ B_1 at one frequency, by a direct solve."""
+    p = beamlab.testbed("hughes1992")
+    s = thesis.design_setup(p, 0)
+    d = s["design"]
+    A, B = np.asarray(d.A), np.asarray(d.B)
+    sys = ob.ideal_output_system(A, B, s["K"], s["C_spr"])
+    w = 2 * np.pi * 3.0
+    direct = s["C_spr"] @ np.linalg.solve(1j * w * np.eye(A.shape[0]) - A + B @ s["K"][None, :],
+                                          B[:, 0])
+    assert complex(np.ravel(ct.frequency_response(sys, [w]).complex)[0]) == pytest.approx(
+        direct, rel=1e-10)
+    with pytest.raises(ValueError, match="K_pd has 3"):
+        ob.ideal_output_system(A, B, [1.0, 2.0, 3.0], s["C_spr"])
+
+
+def test_scan_series_and_where_the_thesis_order_holds():
+    """The arrays of ScanSeries are the designs' numbers at their grid points (NaN where none
+    was built); order_holds is the comparison it names, point by point."""
+    p = beamlab.testbed("hughes1992")
+    scan = thesis.ledger_scan(p)
+    stated = thesis.stated_designs(p)
+    for kind in ob.OBSERVER_KINDS:
+        sr = scan.series(kind)
+        grid = scan.noise_ratios if kind == "lqe" else scan.speeds
+        assert np.array_equal(sr.setting, grid) and not sr.distortion.flags.writeable
+        by_setting = {d.setting: d for d in scan.designs if d.kind == kind}
+        for i, x in enumerate(grid):
+            d = by_setting.get(x)
+            assert sr.built[i] == (d is not None)
+            if d is None:
+                assert np.isnan(sr.distortion[i]) and not sr.stable[i]
+                continue
+            assert sr.distortion[i] == d.distortion and sr.stable[i] == d.stable
+            assert sr.rhp_zeros_decoupled[i] == d.rhp_zeros_decoupled
+            z4 = sr.spr_damping[4][i]
+            assert (z4 == d.spr_mode("damping", 4)) if d.spr_loop_stable else np.isnan(z4)
+        assert np.array_equal(sr.fig5_8_pattern, (sr.rhp_zeros_decoupled > 0)
+                              & (sr.rhp_zeros_coupled == 0))
+    place, reduced, lqe = (scan.series(k) for k in ("place", "reduced", "lqe"))
+    holds = scan.order_holds("place", stated)
+    assert np.array_equal(holds, scan.order_holds("reduced", stated))
+    assert np.array_equal(holds, place.stable & reduced.stable
+                          & (reduced.distortion < place.distortion))
+    assert holds.any() and not holds.all()
+    worst = max(stated["place"].distortion, stated["reduced"].distortion)
+    assert np.array_equal(scan.order_holds("lqe", stated),
+                          lqe.stable & (lqe.distortion > worst))
+    with pytest.raises(ValueError, match="kind"):
+        scan.series("kalman")

@@ -241,7 +241,7 @@ def stated_reduced_loop():
     """PD + SPR closed on the stated reduced-order observer's estimate (0.5x), built here
     from the pieces: plant with modes 0-5, observer, u = r − (K_pd + C_spr) x̂."""
     s = thesis.design_setup(P, 2)
-    o = thesis.thesis_observer(P, "reduced", 0.5)
+    o = thesis.thesis_observer(P, "reduced", speed=0.5)
     return ob.observer_closed_loop(s["full"], 3, o, s["K"] + s["C_spr"], s["C_spr"])
 
 

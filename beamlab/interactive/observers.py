@@ -10,49 +10,30 @@ through trial and error"), so both are the student's here (the computations, sha
 checks of ``beamlab.exercises.ch07``, are in :mod:`beamlab.thesis`):
 
 * pole placement and reduced order: observer poles in pairs of damping ratio
-  :data:`OBSERVER_ZETA` at ``speed`` × the design modes' natural frequencies (measured,
-  Table 4.2); the full-order observer's extra rigid-body pair sits at ``speed`` ×
-  :data:`RIGID_REFERENCE_HZ`, since the rigid mode has no natural frequency of its own;
+  :data:`beamlab.thesis.OBSERVER_ZETA` at ``speed`` × the design modes' natural frequencies
+  (measured, Table 4.2); the full-order observer's extra rigid-body pair sits at ``speed`` ×
+  :data:`beamlab.thesis.RIGID_REFERENCE_HZ`, since the rigid mode has no natural frequency of
+  its own;
 * LQE: process noise of unit intensity on the command and ``noise_ratio`` on each sensor.
+
+The slider asks for the fast pole placement by name (:data:`beamlab.thesis.FAST_PLACE_MAXITER`,
+≈ 8 ms a design against ≈ 130 ms for the accurate one that the exercise checks and the ledger
+use): the same poles with a slightly different gain L (``tests/test_observers.py`` checks that
+the verdicts agree).
 """
 from __future__ import annotations
 
 from .. import live
 from ..observers import OBSERVER_KINDS
 from ..params import Testbed, testbed
-from ..thesis import (DISTORTION_BAND_HZ, FREQ_HZ, OBSERVER_ZETA, RIGID_REFERENCE_HZ,
-                      thesis_observer)
-from ..thesis import (DESIGN_FLEX, FAST_PLACE_MAXITER, SENSORS, SPEED_RANGE, SPEED_STEP_DECADES,
-                      STATED_DESIGNS, ObserverView, design_setup, observer_view_data,
-                      speed_grid)
+from ..thesis import (DESIGN_FLEX, DISTORTION_BAND_HZ, FAST_PLACE_MAXITER, FREQ_HZ, NOISE_RANGE,
+                      OBSERVER_ZETA, SPEED_RANGE, SPEED_STEP_DECADES, design_setup,
+                      observer_view_data, speed_grid, thesis_observer)
 
-__all__ = ["DESIGN_FLEX", "SENSORS", "OBSERVER_KINDS", "OBSERVER_ZETA", "RIGID_REFERENCE_HZ",
-           "SPEED_RANGE", "SPEED_STEP_DECADES", "NOISE_RANGE",
-           "DISTORTION_BAND_HZ", "FREQ_HZ", "STATED_DESIGNS", "EXPLORER_PLACE_MAXITER",
-           "ObserverView", "design_setup", "make_observer", "speed_grid", "observer_view_data",
-           "ObserverExplorer"]
+__all__ = ["ObserverExplorer"]
 
-#: LQE sensor-to-process noise intensity ratio (log slider).
-NOISE_RANGE = (1e-8, 1e2)
-#: Sweeps of the YT pole placement behind the explorer and its figures:
-#: :data:`beamlab.thesis.FAST_PLACE_MAXITER` (≈ 8 ms against ≈ 130 ms for the accurate
-#: :data:`beamlab.thesis.PLACE_MAXITER`, which the ledger and chapter 7's scan use).
-EXPLORER_PLACE_MAXITER = FAST_PLACE_MAXITER
-
-
-def make_observer(params: Testbed, kind: str, speed: float = 1.5, noise_ratio: float = 1e-4,
-                  spr: str = "coupled"):
-    """The explorer's observer of ``kind`` for the k_1 = 3 design model
-    (:func:`beamlab.thesis.thesis_observer` with :data:`EXPLORER_PLACE_MAXITER`).
-
-    ``spr`` is accepted for the callers that name the SPR row; the observer does not depend
-    on it (it estimates the design model's state, whatever row is formed from it).
-    """
-    if spr not in ("coupled", "decoupled"):
-        raise ValueError(f"spr = {spr!r}: choose 'coupled' or 'decoupled'")
-    return thesis_observer(params, kind, speed, noise_ratio,
-                           place_maxiter=EXPLORER_PLACE_MAXITER)
-
+#: The noise slider's step [decades].
+NOISE_STEP_DECADES = 0.05
 
 _NAMES = {"place": "pole placement", "lqe": "LQE (Kalman)", "reduced": "reduced order"}
 
@@ -69,7 +50,8 @@ class ObserverExplorer:
         self.params = testbed("hughes1992") if params is None else params
         for speed in speed_grid():        # ≈ 0.6 s once, so that no slider move pays for place
             try:
-                make_observer(self.params, "place", float(speed))
+                thesis_observer(self.params, "place", speed=float(speed),
+                                place_maxiter=FAST_PLACE_MAXITER)
             except ValueError:
                 pass
         for k2 in range(5):
@@ -96,7 +78,7 @@ class ObserverExplorer:
             live.logslider("speed", "poles ×", SPEED_RANGE[0], SPEED_RANGE[1], 1.5,
                            step_decades=SPEED_STEP_DECADES, unit="× mode freq."),
             live.logslider("noise", "LQE noise ratio", NOISE_RANGE[0], NOISE_RANGE[1], 1e-4,
-                           step_decades=0.05),
+                           step_decades=NOISE_STEP_DECADES),
             live.slider("k2", "unmodelled modes k₂", 0, 4, 2, step=1, digits=1),
         ]
         self._last_key, self._last_out = None, None
@@ -111,14 +93,33 @@ class ObserverExplorer:
         if key == getattr(self, "_last_key", None) and self._last_out is not None:
             return {"text": self._last_out["text"], "status": self._last_out["status"]}
         self._last_key = key
-        self._last_out = self.update(kind, values["speed"], values["noise"], k2)
+        self._last_out = self.update(kind, speed=values["speed"], noise_ratio=values["noise"],
+                                     k2=k2)
         return self._last_out
 
-    def update(self, kind: str, speed: float, noise_ratio: float, k2) -> dict:
-        """Show ``kind`` at ``speed`` (or ``noise_ratio`` for LQE) with ``k2`` unmodelled modes."""
+    def update(self, kind: str, *, speed: float, noise_ratio: float, k2) -> dict:
+        """The figure's data for one observer (fast placement), as ``LiveFigure`` draws it.
+
+        Parameters
+        ----------
+        kind : {"place", "lqe", "reduced"}
+        speed : float, keyword-only
+            Observer speed [× the design modes' frequencies] (place, reduced).
+        noise_ratio : float, keyword-only
+            LQE sensor-to-process noise ratio [1].
+        k2 : int or float, keyword-only
+            Unmodelled modes (the slider's value, rounded).
+
+        Returns
+        -------
+        dict
+            ``{"series", "titles", "text", "status"}``; a design that cannot be built gives
+            empty series and the reason in ``status``.
+        """
         k2 = int(round(float(k2)))
         try:
-            v = observer_view_data(self.params, kind, speed, noise_ratio, k2)
+            v = observer_view_data(self.params, kind, speed=speed, noise_ratio=noise_ratio,
+                                   k2=k2, place_maxiter=FAST_PLACE_MAXITER)
         except ValueError as err:          # e.g. a pole placement the design cannot reach
             self.view = None
             return {"series": {}, "status": f"no observer for this choice: {err}",

@@ -3,12 +3,12 @@ three observers' distortion and the right-half-plane zeros of the two SPR rows.
 
 The thesis prints neither observer poles nor noise intensities ("each observer was designed
 through trial and error", §5.2), so every row here is ``undetermined``: ``computed`` is the
-value for the stated choices of chapter 7 (:data:`beamlab.thesis.STATED_DESIGNS`: pole
+value for the stated choices of chapter 7 (:func:`beamlab.thesis.stated_designs`: pole
 placement at 1.5×, LQE at noise ratio 1e-4, reduced order at 0.5× the design modes'
-frequencies, accurate pole placement), and ``range_computed`` the range over the ledger's
-scan (:func:`beamlab.thesis.ledger_scan`: speeds 0.3–9.5× in steps of 0.1 decade, LQE
-noise ratios 1e-8–1e2 in steps of 0.5 decade; ζ_o = 0.7, the reduced-order G and the LQE's
-process noise fixed), on the k_1 = 3 design model with k_2 = 2 unmodelled modes. The claims
+frequencies, accurate pole placement), and ``range_computed`` the range over the ledger's scan
+(:func:`beamlab.thesis.ledger_scan`: speeds 0.3–9.5× in steps of 0.1 decade, LQE noise ratios
+1e-8–1e2 in steps of 0.5 decade; ζ_o = 0.7, the reduced-order G and the LQE's process noise
+fixed), on the k_1 = 3 design model with k_2 = 2 unmodelled modes. The claims
 are read from ``data/published/hughes1992_text.csv`` (``observer_distortion_rank_*``,
 ``*_spr_rhp_zeros``).
 """
@@ -17,29 +17,41 @@ from __future__ import annotations
 from .. import published
 from ..observers import OBSERVER_KINDS
 from ..params import testbed
-from ..thesis import STATED_DESIGNS, evaluate_design, ledger_scan
+from ..thesis import ledger_scan, stated_designs
 from . import Row
 
 
 THESIS = published.source("hughes1992")
-__all__ = ["rows", "stated_designs", "stated_ranks"]
+__all__ = ["rows", "stated_ranks"]
 
 _NAMES = {"reduced": "reduced-order Luenberger", "place": "pole-placement", "lqe": "LQE"}
 _SHORT = {"reduced": "reduced", "place": "place", "lqe": "LQE"}
 
 
-def stated_designs(params=None) -> dict:
-    """:class:`beamlab.thesis.ObserverDesign` of each stated design, by kind (accurate
-    placement, k_2 = 2)."""
-    p = params or testbed("hughes1992")
-    return {kind: evaluate_design(p, kind, noise if kind == "lqe" else speed)
-            for _label, kind, speed, noise in STATED_DESIGNS}
+def stated_ranks(params=None, *, by: str = "distortion") -> dict:
+    """Rank (1 = best) of each stated design (:func:`beamlab.thesis.stated_designs`), the
+    ``computed`` value of the §5.2 ranking rows.
 
+    Parameters
+    ----------
+    params : Testbed, optional
+        The thesis testbed (default ``hughes1992``).
+    by : {"distortion", "figure_of_merit"}, keyword-only
+        Least distortion in 0.5–20 Hz first, or the largest figure of merit of eq. 4.66 first.
 
-def stated_ranks(by: str = "distortion", params=None) -> dict:
-    """Rank (1 = best) of each stated design by ``distortion`` (least first) or by the
-    ``figure_of_merit`` of eq. 4.66 (largest first)."""
-    d = stated_designs(params)
+    Returns
+    -------
+    dict of str to int
+        Rank by kind.
+
+    Raises
+    ------
+    ValueError
+        For an unknown yardstick.
+    """
+    if by not in ("distortion", "figure_of_merit"):
+        raise ValueError(f"by = {by!r}: choose 'distortion' or 'figure_of_merit'")
+    d = stated_designs(params or testbed("hughes1992"))
     sign = -1.0 if by == "figure_of_merit" else 1.0
     order = sorted(d, key=lambda k: sign * getattr(d[k], by))
     return {k: order.index(k) + 1 for k in d}
@@ -53,7 +65,7 @@ def _rank_rows(t, src) -> list[Row]:
     p = testbed("hughes1992")
     scan = ledger_scan(p)
     d = stated_designs(p)
-    rank, rank_fom = stated_ranks("distortion", p), stated_ranks("figure_of_merit", p)
+    rank, rank_fom = stated_ranks(p), stated_ranks(p, by="figure_of_merit")
     at_stated = ", ".join(f"{_SHORT[k]} {100 * d[k].distortion:.1f} %" for k in
                           sorted(d, key=lambda k: d[k].distortion))
     best = {k: scan.best(k) for k in OBSERVER_KINDS}
@@ -131,6 +143,13 @@ def _rhp_rows(t, src) -> list[Row]:
 
 
 def rows() -> list[Row]:
+    """The §5.2 rows: the distortion rank of each observer and the right-half-plane zeros of
+    both SPR rows (Fig. 5.8), all ``undetermined``.
+
+    Returns
+    -------
+    list of Row
+    """
     t = published.load("hughes1992_text")
     src = f"{THESIS} sec. 5.2"
     return _rank_rows(t, src) + _rhp_rows(t, src)
