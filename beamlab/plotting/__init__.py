@@ -9,8 +9,7 @@ never :mod:`beamlab.thesis` or the consumers, and the chapter cells pass it what
 
 The modules, one per topic: :mod:`~beamlab.plotting.testbed` (chapter 1), ``mode_shapes`` (2),
 ``positive_real`` (3), ``identification`` (4), ``hub_pd`` (5), ``spr_weighting`` (6),
-``step_runs`` (8), ``fibre`` (9), ``pzt`` and ``drivetrain`` (10). Chapter 7's figures are still
-drawn in its cells.
+``observers`` (7), ``step_runs`` (8), ``fibre`` (9), ``pzt`` and ``drivetrain`` (10).
 """
 from __future__ import annotations
 
