@@ -47,8 +47,9 @@ from .params import check_count
 
 __all__ = ["FullStateObserver", "ReducedOrderObserver", "SynthesizedResponse", "pole_pairs",
            "place_observer", "lqe_observer", "reduced_order_observer", "observer_closed_loop",
-           "synthesized_output_tf", "ideal_output_system", "max_relative_distortion", "rhp_zero_count",
-           "modal_response", "unmodelled_mode_poles", "OBSERVER_KINDS", "PLACE_MAXITER"]
+           "synthesized_output_tf", "ideal_output_system", "max_relative_distortion",
+           "rhp_zero_count", "modal_response", "unmodelled_mode_poles", "OBSERVER_KINDS",
+           "PLACE_MAXITER"]
 
 #: The three observers of §4.6: full-state pole placement, full-state LQE, reduced order.
 OBSERVER_KINDS = ("place", "lqe", "reduced")
