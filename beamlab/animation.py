@@ -40,7 +40,18 @@ class SlewFrames:
 
     def plan_view(self, magnify: float) -> tuple[np.ndarray, np.ndarray]:
         """The beam from above [m]: x and y of each station at each frame, the bending
-        multiplied by ``magnify`` and drawn perpendicular to the rotated beam."""
+        multiplied by ``magnify`` and drawn perpendicular to the rotated beam.
+
+        Parameters
+        ----------
+        magnify : float
+            Factor on the bending (the rigid rotation is drawn true to scale).
+
+        Returns
+        -------
+        X, Y : numpy.ndarray, shape (n_frames, n_stations)
+            Plan-view coordinates of each station at each frame [m], the hub at the origin.
+        """
         th = np.radians(self.hub_angle_deg)[:, None]
         along, across = self.x_m[None, :], magnify * self.bending_mm * 1e-3
         return (along * np.cos(th) - across * np.sin(th),
@@ -49,7 +60,28 @@ class SlewFrames:
 
 def slew_frames(params: Testbed, response: StepResponse, *, frame_interval_s: float = 0.05,
                 duration_s: float | None = None) -> SlewFrames:
-    """Resample a step response to animation frames every ``frame_interval_s`` [s]."""
+    """Resample a step response to animation frames every ``frame_interval_s`` [s].
+
+    The bending at :data:`N_STATIONS` stations along the beam comes from
+    :func:`beamlab.simulate.deflected_shape` (w(x, t) = Σ q_i φ_i(x) less the rigid
+    rotation, eq. 3.13).
+
+    Parameters
+    ----------
+    params : Testbed
+        The testbed simulated (its length sets the stations).
+    response : StepResponse
+        A simulated step with its states.
+    frame_interval_s : float
+        Time between frames [s], rounded to a whole number of samples.
+    duration_s : float, optional
+        Frames up to this time [s]; default the whole response.
+
+    Returns
+    -------
+    SlewFrames
+        Frame times [s], stations [m], hub angle [deg] and bending [mm].
+    """
     check_value("frame_interval_s", frame_interval_s, "positive", "s")
     dt = float(response.t_s[1] - response.t_s[0])
     end = response.t_s[-1] if duration_s is None else min(duration_s, response.t_s[-1])
@@ -74,6 +106,7 @@ def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: f
     Parameters
     ----------
     params : Testbed
+        The testbed simulated.
     responses : dict
         ``{label: StepResponse}`` with states (from :func:`beamlab.simulate.simulate_step` or
         :func:`~beamlab.simulate.simulate_continuous_step`), e.g. ``{"PD": r1, "PD + SPR": r2}``.
@@ -87,6 +120,18 @@ def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: f
     colours : sequence of str, optional
         One colour per response, in order (default: the mode colours 1, 2, …); e.g.
         ``[CONTROLLER_COLOURS["pd"], CONTROLLER_COLOURS["pd+spr"]]`` to match chapter 8.
+
+    Returns
+    -------
+    dict
+        ``t`` [s], ``x_mm``, ``length_mm``, ``step_deg``, ``magnify``, ``peak_mm`` (largest
+        bending drawn [mm]), ``interval_ms`` and one entry of ``series`` per response (plan
+        view ``X``, ``Y`` [mm], bending ``B`` [mm], ``hub_deg``), all JSON-ready.
+
+    Raises
+    ------
+    ValueError
+        If ``responses`` is not a non-empty dict or fewer ``colours`` than responses are given.
     """
     if not isinstance(responses, dict) or not responses:
         raise ValueError("responses: give a dict {label: StepResponse}, at least one")
@@ -120,7 +165,28 @@ def slew_animation_html(params: Testbed, responses: dict, *, frame_interval_s: f
                         duration_s: float | None = 3.0, magnify: float | None = None,
                         colours=None):
     """The animation of :func:`slew_animation_data` as an ``IPython.display.HTML`` block
-    (canvas + JavaScript, no kernel needed; see the module notes). Same parameters."""
+    (canvas + JavaScript, no kernel needed; see the module notes).
+
+    Parameters
+    ----------
+    params : Testbed
+        The testbed simulated.
+    responses : dict
+        ``{label: StepResponse}`` with states.
+    frame_interval_s : float
+        Time between frames [s].
+    duration_s : float or None
+        How much of the responses to animate [s]; ``None`` for all.
+    magnify : float or None
+        Factor on the bending in the plan view; default as :func:`slew_animation_data`.
+    colours : sequence of str, optional
+        One colour per response.
+
+    Returns
+    -------
+    IPython.display.HTML
+        The block; its element id is a hash of the data, so re-running gives the same output.
+    """
     from IPython.display import HTML
     data = slew_animation_data(params, responses, frame_interval_s=frame_interval_s,
                                duration_s=duration_s, magnify=magnify, colours=colours)

@@ -52,6 +52,12 @@ def characteristic(kl: np.ndarray, inertia_ratio: float) -> np.ndarray:
         Dimensionless wavenumbers :math:`kL`.
     inertia_ratio : float
         :math:`\mu = I_h/(\rho L^3)`, ``math.inf`` for the clamped-free limit.
+
+    Returns
+    -------
+    numpy.ndarray
+        The scaled left-hand side of eq. 3.7 [1] at each kL, bounded for large kL; its
+        zeros are the roots.
     """
     kl = np.asarray(kl, dtype=float)
     beta = inertia_ratio * kl**3
@@ -245,6 +251,16 @@ class Modes:
             Positions along the beam [m], 0 ≤ x ≤ L.
         derivative : {0, 1, 2, 3}
             Order of the x-derivative (1: slope, 2: curvature w'' of eq. 3.25, 3: shear).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_flex + 1, len(x))
+            Row i is φ_i^{(m)} at each x (row 0 the rigid-body mode, φ_0 ∝ x).
+
+        Raises
+        ------
+        ValueError
+            If ``derivative`` is not 0–3 or an x lies off the beam [0, L].
         """
         if derivative not in (0, 1, 2, 3):
             raise ValueError(f"derivative = {derivative!r}: must be 0, 1, 2 or 3")
@@ -269,6 +285,11 @@ class Modes:
 
         Taken from the hub condition where the hub is heavy (see :func:`modes`), so it keeps
         its relative precision even where it is tiny; ``shape(0, 1)`` agrees in absolute terms.
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_flex + 1,)
+            φ_i'(0) [rad per unit modal amplitude], read-only.
         """
         return self.hub_slope
 
@@ -278,7 +299,18 @@ class Modes:
 
     def gram(self, n_points: int | None = None) -> np.ndarray:
         """The matrix ⟨φ_i, φ_j⟩ + (I_h/ρ) φ_i'(0) φ_j'(0) of eq. 3.11 by Gauss–Legendre
-        quadrature: diagonal (= a_i) by orthogonality, identity for ``unit_modal_mass``."""
+        quadrature: diagonal (= a_i) by orthogonality, identity for ``unit_modal_mass``.
+
+        Parameters
+        ----------
+        n_points : int, optional
+            Quadrature nodes; default enough for the highest mode (2 k_n L + 64).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_flex + 1, n_flex + 1)
+            The Gram matrix [m³ per unit amplitude², i.e. a_i on the diagonal].
+        """
         L = self.params.length
         n_points = n_points or int(2 * self.kl[-1]) + 64
         nodes, weights = gauss_legendre(n_points)
@@ -306,6 +338,19 @@ def modes(params: Testbed, n: int, normalisation: str = "unit_modal_mass") -> Mo
     normalisation : {"unit_modal_mass", "unit_tip"}
         ``"unit_modal_mass"`` (a_i = 1, as Fig. 3.3 and Table 3.1, signed so that
         φ_i'(0) > 0 and hence b_i > 0) or ``"unit_tip"`` (φ_i(L) = 1).
+
+    Returns
+    -------
+    Modes
+        Roots, frequencies [Hz, rad/s], shapes, modal masses a_i and input gains b_i of modes
+        0 … n.
+
+    Raises
+    ------
+    TypeError
+        If ``params`` is not a :class:`~beamlab.params.Testbed`.
+    ValueError
+        If ``n`` is not a whole number ≥ 1 or ``normalisation`` is unknown.
 
     Examples
     --------
@@ -380,7 +425,18 @@ class HubInertiaSweep:
 
 
 def frequency_scale_hz(params: Testbed) -> float:
-    """√(EI/ρ)/(2πL²): frequency [Hz] = (k_i L)² × this (eq. 3.8, eq. 1.1)."""
+    """√(EI/ρ)/(2πL²): frequency [Hz] = (k_i L)² × this (eq. 3.8, eq. 1.1).
+
+    Parameters
+    ----------
+    params : Testbed
+        The beam (EI [N·m²], ρ [kg/m], L [m]).
+
+    Returns
+    -------
+    float
+        The scale [Hz].
+    """
     return float(np.sqrt(params.flexural_rigidity / params.mass_per_length)
                  / (2 * np.pi * params.length**2))
 
@@ -389,6 +445,26 @@ def hub_inertia_sweep(params: Testbed, hub_inertia, n: int = 4) -> HubInertiaSwe
     """Frequencies of the first ``n`` flexible modes for each hub inertia [kg·m²] given.
 
     Only the roots of eq. 3.7 are needed, so this skips the shapes (cheap for many values).
+
+    Parameters
+    ----------
+    params : Testbed
+        The beam; its own hub inertia is not used.
+    hub_inertia : array_like, shape (k,)
+        Hub inertias I_h [kg·m²], finite and ≥ 0.
+    n : int
+        Flexible modes (≥ 1).
+
+    Returns
+    -------
+    HubInertiaSweep
+        ``freq_hz`` (k, n) [Hz] and the pinned-free and clamped-free limits [Hz].
+
+    Raises
+    ------
+    ValueError
+        If ``hub_inertia`` is not a non-empty 1-D array of finite values ≥ 0 (and for an
+        ``n`` that is not a whole number ≥ 1).
     """
     hub_inertia = np.asarray(hub_inertia, dtype=float)
     if hub_inertia.ndim != 1 or hub_inertia.size == 0 or np.any(~np.isfinite(hub_inertia)) \

@@ -66,6 +66,11 @@ def prbn(n_samples: int, amplitude: float = 1.0, *, clock_divider: int = 1,
     nbits : int, optional
         Register length of ``scipy.signal.max_len_seq`` (period 2^nbits − 1 bits); default
         the smallest whose period covers the record.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_samples,)
+        The signal, each sample +amplitude or −amplitude (units of ``amplitude``).
     """
     n = _whole("n_samples", n_samples)
     d = _whole("clock_divider", clock_divider)
@@ -79,7 +84,29 @@ def prbn(n_samples: int, amplitude: float = 1.0, *, clock_divider: int = 1,
 
 
 def multisine_lines(period_samples: int, sample_rate_hz: float, band_hz) -> np.ndarray:
-    """The DFT line numbers k (frequencies k f_s/N) of one period inside ``band_hz`` [Hz]."""
+    """The DFT line numbers k (frequencies k f_s/N) of one period inside ``band_hz`` [Hz].
+
+    The lines a multisine (:func:`multisine`) excites to cover a band (§3.8.4 item 1).
+
+    Parameters
+    ----------
+    period_samples : int
+        N, samples per period.
+    sample_rate_hz : float
+        Sample rate f_s [Hz].
+    band_hz : (float, float)
+        Lowest and highest frequency [Hz], 0 < low < high ≤ f_s/2.
+
+    Returns
+    -------
+    numpy.ndarray of int
+        The lines k with low ≤ k f_s/N ≤ high, ascending.
+
+    Raises
+    ------
+    ValueError
+        If the band is not inside (0, f_s/2] or holds no DFT line of the period.
+    """
     n = _whole("period_samples", period_samples)
     fs = _positive("sample_rate_hz", sample_rate_hz, "Hz")
     lo, hi = (float(v) for v in band_hz)
@@ -121,6 +148,21 @@ def multisine(period_samples: int, lines, *, phases: str = "random", rms: float 
         RMS of the signal (its amplitudes A = rms·√(2/K)).
     n_periods : int
         Periods returned, one after another.
+    seed : int
+        Seed of the random phases (``phases="random"`` only).
+    iterations : int
+        Clip-and-restore rounds (``phases="crest"`` only).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_periods · period_samples,)
+        The signal (units of ``rms``).
+
+    Raises
+    ------
+    ValueError
+        If ``lines`` are not distinct lines in [1, N/2), or ``phases`` is not one of
+        :data:`PHASES`.
     """
     n = _whole("period_samples", period_samples)
     k = np.asarray(lines, dtype=int).ravel()
@@ -155,7 +197,26 @@ def multisine(period_samples: int, lines, *, phases: str = "random", rms: float 
 
 
 def crest_factor(x) -> float:
-    """Peak over RMS, max|x|/√(mean x²) (1 for a binary signal, √2 for one sinusoid)."""
+    """Peak over RMS, max|x|/√(mean x²) (1 for a binary signal, √2 for one sinusoid).
+
+    The figure of merit of a test signal (§3.8.4 item 1): the lower it is, the more power the
+    D/A range lets into the beam.
+
+    Parameters
+    ----------
+    x : array_like
+        The signal (any units).
+
+    Returns
+    -------
+    float
+        The crest factor (dimensionless, ≥ 1).
+
+    Raises
+    ------
+    ValueError
+        If ``x`` is empty or all zero.
+    """
     x = np.asarray(x, dtype=float).ravel()
     rms = math.sqrt(float(np.mean(x**2))) if x.size else 0.0
     if rms == 0:
@@ -226,10 +287,25 @@ def frf_welch(u, y, sample_rate_hz: float, nperseg: int = 4096, *, window: str =
     u, y : array_like
         Input and output records, same length.
     sample_rate_hz : float
+        Sample rate f_s [Hz].
     nperseg : int
         Samples per segment (≤ the record length).
+    window : str
+        The segments' window (``scipy.signal.get_window`` name).
     band_hz : (float, float), optional
         Keep only the frequencies in this band [Hz].
+
+    Returns
+    -------
+    FrequencyResponseEstimate
+        Ĥ at the positive frequencies of the segment DFT [Hz] (output units per input
+        unit), with the coherence, method ``"welch-h1"``.
+
+    Raises
+    ------
+    ValueError
+        If ``nperseg`` is longer than the record (and, from the checks, for records of
+        different length or non-finite samples).
     """
     u, y = _pair(u, y)
     fs = _positive("sample_rate_hz", sample_rate_hz, "Hz")
@@ -263,14 +339,28 @@ def frf_periodic(u, y, period_samples: int, sample_rate_hz: float, lines=None, *
     Parameters
     ----------
     u, y : array_like
+        Input and output records, same length (a whole number of periods is used).
     period_samples : int
+        N, samples per period of the input.
     sample_rate_hz : float
+        Sample rate f_s [Hz].
     lines : array_like of int, optional
         The excited lines; default those where the input's DFT is not negligible.
     skip_periods : int
         Leading periods dropped (≥ 0).
     n_periods : int, optional
         Periods averaged after those skipped (default all that remain).
+
+    Returns
+    -------
+    FrequencyResponseEstimate
+        Ĥ at the lines' frequencies k f_s/N [Hz] (output units per input unit), with its
+        standard error (NaN for a single period), method ``"periodic"``.
+
+    Raises
+    ------
+    ValueError
+        If the record does not hold ``skip_periods`` + ``n_periods`` periods.
     """
     u, y = _pair(u, y)
     n = _whole("period_samples", period_samples)
@@ -304,6 +394,27 @@ def model_frf(sys: ct.StateSpace, freq_hz, output: str, *, dt_s: float | None = 
     (``control.c2d``): that is the response sampled data measure, command samples held by
     the D/A to sensor samples (it differs from the continuous one by the hold's half-sample
     delay and aliasing, visible near the Nyquist frequency).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The model, single input, with named outputs (e.g. :func:`beamlab.plant.plant`).
+    freq_hz : array_like
+        Frequencies [Hz].
+    output : str
+        The output label (e.g. ``"gauge0"``).
+    dt_s : float, optional
+        Sample period [s] of the zero-order-hold discretisation; None: the continuous model.
+
+    Returns
+    -------
+    numpy.ndarray of complex
+        The response at each frequency (output units per input unit).
+
+    Raises
+    ------
+    ValueError
+        If the model has no output ``output``.
     """
     if output not in sys.output_labels:
         raise ValueError(f"output = {output!r}: the model has {', '.join(sys.output_labels)}")
@@ -317,7 +428,27 @@ def model_frf(sys: ct.StateSpace, freq_hz, output: str, *, dt_s: float | None = 
 def frf_error_db(estimate: FrequencyResponseEstimate, truth, band_hz=None) -> float:
     """RMS over the band of 20 log10(|Ĥ|/|H|) [dB]: a single number for a Bode estimate's
     quality (bias and scatter together) against the true response ``truth`` at
-    ``estimate.freq_hz``."""
+    ``estimate.freq_hz``.
+
+    Parameters
+    ----------
+    estimate : FrequencyResponseEstimate
+        The estimate Ĥ.
+    truth : array_like of complex
+        The true response H at ``estimate.freq_hz`` (e.g. :func:`model_frf`).
+    band_hz : (float, float), optional
+        Only the frequencies in this band [Hz] (a bound may be None); default all.
+
+    Returns
+    -------
+    float
+        The RMS magnitude error [dB].
+
+    Raises
+    ------
+    ValueError
+        If ``truth`` does not have one value per frequency of the estimate.
+    """
     truth = np.asarray(truth).ravel()
     if truth.size != estimate.freq_hz.size:
         raise ValueError(f"truth has {truth.size} values for {estimate.freq_hz.size} "
@@ -331,7 +462,30 @@ def peak_height_error_db(estimate: FrequencyResponseEstimate, truth, freq_hz,
                          half_width_hz: float = 0.4) -> np.ndarray:
     """For each resonance in ``freq_hz`` [Hz]: 20 log10 of the estimate's highest |Ĥ| over
     the truth's highest |H| within ±``half_width_hz`` [dB] — how well a Bode estimate keeps
-    the height of a sharp peak (a window's leakage and friction lower it)."""
+    the height of a sharp peak (a window's leakage and friction lower it).
+
+    Parameters
+    ----------
+    estimate : FrequencyResponseEstimate
+        The estimate Ĥ.
+    truth : array_like of complex
+        The true response H at ``estimate.freq_hz``.
+    freq_hz : float or array_like
+        The resonance frequencies [Hz].
+    half_width_hz : float
+        Half width of the window searched around each resonance [Hz].
+
+    Returns
+    -------
+    numpy.ndarray
+        One peak-height error per resonance [dB] (negative: the estimate's peak is lower).
+
+    Raises
+    ------
+    ValueError
+        If ``truth`` does not have one value per frequency of the estimate, or no
+        frequency of the estimate lies within ±``half_width_hz`` of a resonance.
+    """
     truth = np.abs(np.asarray(truth)).ravel()
     if truth.size != estimate.freq_hz.size:
         raise ValueError(f"truth has {truth.size} values for {estimate.freq_hz.size} "
@@ -366,7 +520,32 @@ def peak_frequencies(estimate: FrequencyResponseEstimate, n_peaks: int, *, band_
     error below ``max_rel_std`` (periodic estimates) or its coherence at least
     ``min_coherence`` (Welch estimates).
 
-    Raises ``ValueError`` if fewer than ``n_peaks`` peaks are prominent and reliable enough.
+    Parameters
+    ----------
+    estimate : FrequencyResponseEstimate
+        The Bode estimate Ĥ.
+    n_peaks : int
+        How many peaks to return.
+    band_hz : (float, float), optional
+        Search only this band [Hz] (a bound may be None); default all frequencies.
+    min_prominence_db : float
+        Least prominence of a peak [dB].
+    interpolate : bool
+        Refine each peak by the parabola through three lines.
+    max_rel_std : float
+        Largest relative standard error of a kept peak (periodic estimates).
+    min_coherence : float
+        Least coherence γ² of a kept peak (Welch estimates).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_peaks,)
+        The peak frequencies [Hz], ascending.
+
+    Raises
+    ------
+    ValueError
+        If fewer than ``n_peaks`` peaks are prominent and reliable enough.
     """
     n = _whole("n_peaks", n_peaks)
     f = estimate.freq_hz
@@ -426,7 +605,18 @@ class DecayFit:
 
     def fitted_envelope(self, t_s=None) -> np.ndarray:
         """The fitted envelope (A + c) e^{−(t − t_off)/τ} − c at ``t_s`` (default the decay's
-        times); c = ``coulomb_offset`` is 0 for the plain exponential of eq. 3.75."""
+        times); c = ``coulomb_offset`` is 0 for the plain exponential of eq. 3.75.
+
+        Parameters
+        ----------
+        t_s : array_like, optional
+            Times [s]; default ``self.t_s``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The envelope at ``t_s`` (units of the analysed signal).
+        """
         t = self.t_s if t_s is None else np.asarray(t_s, dtype=float)
         c = self.coulomb_offset
         return (self.fit_amplitude + c) * np.exp(-(t - self.t_off_s) / self.time_constant_s) - c
@@ -517,7 +707,31 @@ def decay_envelope(t_s, y, t_off_s: float, freq_hz: float, *, bandpass: bool = F
 def decay_fits(t_s, y, t_off_s: float, freq_hz: float, **kwargs) -> tuple[DecayFit, DecayFit]:
     """Both fits of :func:`decay_envelope` — the plain exponential and the viscous + Coulomb
     envelope — from one filtering and one analytic signal (same keyword arguments, without
-    ``coulomb``)."""
+    ``coulomb``).
+
+    Parameters
+    ----------
+    t_s, y : array_like
+        Times [s] and the sensor record (any units).
+    t_off_s : float
+        When the dwell sinusoid was switched off [s].
+    freq_hz : float
+        The dwell frequency [Hz].
+    **kwargs
+        ``bandpass`` (default False), ``half_bandwidth``, ``order``, ``settle_s``, ``floor``,
+        ``end_s``, as for :func:`decay_envelope`.
+
+    Returns
+    -------
+    (DecayFit, DecayFit)
+        The plain exponential fit and the viscous + Coulomb fit.
+
+    Raises
+    ------
+    ValueError
+        For a keyword :func:`decay_envelope` does not take (besides ``coulomb``), and for
+        the same reasons as :func:`decay_envelope`.
+    """
     kwargs.setdefault("bandpass", False)
     names = ("bandpass", "half_bandwidth", "order", "settle_s", "floor", "end_s")
     unknown = set(kwargs) - set(names)
@@ -667,6 +881,26 @@ def steady_gain(t_s, u, y, freq_hz: float, window_s) -> complex:
     Both records are fitted over ``window_s`` = (t_start, t_end) by least squares with
     :math:`a\cos\omega t + b\sin\omega t + c` (the offset c is discarded); the gain is the
     ratio of the phasors a − jb.
+
+    Parameters
+    ----------
+    t_s, u, y : array_like
+        Times [s], input and output records, same length.
+    freq_hz : float
+        The dwell frequency [Hz].
+    window_s : (float, float)
+        The steady part of the dwell fitted, (t_start, t_end) [s].
+
+    Returns
+    -------
+    complex
+        The gain Y/U (output units per input unit).
+
+    Raises
+    ------
+    ValueError
+        If the window holds fewer than 4 samples or the input has no component at
+        ``freq_hz`` there.
     """
     t, uv = _pair(t_s, u)
     _, yv = _pair(t_s, y)
@@ -694,6 +928,22 @@ def modal_gain(gain: complex, dwell_freq_hz: float, freq_hz: float, damping_rati
     at the dwell frequency ω. It is returned complex: for the modal model r is real, so its
     phase measures what the model leaves out (the sample-and-hold delay, the gauge
     conditioner's low pass, the other modes).
+
+    Parameters
+    ----------
+    gain : complex
+        The dwell gain H(jω) (:func:`steady_gain`; output units per input unit).
+    dwell_freq_hz : float
+        The dwell frequency ω/2π [Hz].
+    freq_hz : float
+        The mode's natural frequency ω_i/2π [Hz].
+    damping_ratio : float
+        The mode's damping ratio ζ_i.
+
+    Returns
+    -------
+    complex
+        The residue r = b_i c_ij (output units per input unit, per s²).
     """
     w = 2 * math.pi * _positive("dwell_freq_hz", dwell_freq_hz, "Hz")
     wi = 2 * math.pi * _positive("freq_hz", freq_hz, "Hz")
@@ -752,7 +1002,32 @@ def identify_modes(frf_record, dwell_records, *, sensor: str = "gauge0", bandpas
     3. the modal gain: :func:`steady_gain` over the last third of the dwell, then
        :func:`modal_gain` with the identified f_i, ζ_i.
 
-    ``n_modes`` defaults to the number of dwell records.
+    Parameters
+    ----------
+    frf_record : beamlab.labdata.LabRecord
+        The broadband (multisine or PRBN) record.
+    dwell_records : iterable of beamlab.labdata.LabRecord
+        One sine-dwell record per mode, ascending (``meta`` has ``dwell_freq_hz`` and
+        ``t_off_s``).
+    sensor : str
+        The sensor signal analysed (``"gauge0"``, ``"hub_angle"``, ...).
+    bandpass : bool
+        Band-pass each decay before the envelope fit (§3.8.4 item 3).
+    coulomb : bool
+        Fit the viscous + Coulomb envelope.
+    n_modes : int, optional
+        Modes identified; default the number of dwell records.
+
+    Returns
+    -------
+    Identification
+        f_i [Hz], ζ_i, τ_i [s] and the modal gains of modes 1…n.
+
+    Raises
+    ------
+    ValueError
+        If ``n_modes`` exceeds the number of dwell records (and from the steps, e.g. too few
+        peaks).
     """
     dwell = tuple(dwell_records)
     n = len(dwell) if n_modes is None else _whole("n_modes", n_modes)
@@ -780,7 +1055,26 @@ def lab_frf(record, sensor: str = "gauge0", *, n_periods: int | None = None,
     """The frequency response command → ``sensor`` of a lab record: :func:`frf_periodic`
     for a multisine (its ``period_samples`` and ``lines``, first period skipped, ``n_periods``
     averaged), :func:`frf_welch` for PRBN (the first ``n_samples``, ``nperseg`` segments,
-    limited to the multisine's band when one is given)."""
+    limited to the multisine's band when one is given).
+
+    Parameters
+    ----------
+    record : beamlab.labdata.LabRecord
+        A broadband lab record (multisine or PRBN).
+    sensor : str
+        The output signal.
+    n_periods : int, optional
+        Periods averaged (multisine); default all after the first.
+    n_samples : int, optional
+        Leading samples used (PRBN); default all.
+    nperseg : int
+        Welch segment length (PRBN) [samples].
+
+    Returns
+    -------
+    FrequencyResponseEstimate
+        The estimate command → ``sensor`` (sensor units per D/A command unit).
+    """
     u, y = record.signal("command"), record.signal(sensor)
     if "period_samples" in record.meta:
         return frf_periodic(u, y, record.meta["period_samples"], record.sample_rate_hz,

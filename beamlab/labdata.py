@@ -107,6 +107,19 @@ def true_plant(params: Testbed, conditions: LabConditions = LabConditions()) -> 
     AD units, hub-angle normalisation) with, if ``conditions.conditioner``, two more states:
     the conditioner's low pass ω_c²/(s² + 2ζ_cω_c s + ω_c²) (eq. 3.61) between the gauge and
     its A/D. Outputs ``hub_angle``, ``hub_rate``, ``gauge0`` (after the conditioner).
+
+    Parameters
+    ----------
+    params : Testbed
+        The thesis testbed (``testbed("hughes1992")``).
+    conditions : LabConditions
+        The lab's settings (modes, conditioner, ...).
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``command`` [AD units], outputs ``hub_angle``, ``hub_rate`` (per s), ``gauge0``
+        [AD units].
     """
     base = plant(params, conditions.n_flex, units="ad", normalisation="hub_angle",
                  outputs=["hub_angle", "hub_rate", "gauge0"])
@@ -136,10 +149,12 @@ def simulate_record(params: Testbed, command, conditions: LabConditions = LabCon
     Parameters
     ----------
     params : Testbed
+        The thesis testbed.
     command : array_like
         The D/A command, one value per sample [AD units]; rounded and clipped to the 12-bit
         range if ``conditions.quantise``.
     conditions : LabConditions
+        The lab's settings: sample period, modes, friction, noise, quantisation.
     seed : int
         Seed of the sensor-noise generator.
 
@@ -149,6 +164,11 @@ def simulate_record(params: Testbed, command, conditions: LabConditions = LabCon
         ``command``, ``hub_angle``, ``gauge0`` [AD units] (float64 arrays; integers when
         quantising). Sample k reads the sensors at t_k, before the command u_k, held over
         [t_k, t_{k+1}), acts (the software's read-then-write order).
+
+    Raises
+    ------
+    ValueError
+        If ``command`` has fewer than 2 samples or a non-finite one.
     """
     u = np.asarray(command, dtype=float).ravel()
     if u.size < 2 or not np.all(np.isfinite(u)):
@@ -207,7 +227,23 @@ class LabRecord:
         return int(self.command.size)
 
     def signal(self, name: str) -> np.ndarray:
-        """``command``, ``hub_angle`` or ``gauge0`` as float64."""
+        """``command``, ``hub_angle`` or ``gauge0`` as float64.
+
+        Parameters
+        ----------
+        name : str
+            ``"command"``, ``"hub_angle"`` or ``"gauge0"``.
+
+        Returns
+        -------
+        numpy.ndarray
+            The vector [AD units].
+
+        Raises
+        ------
+        ValueError
+            For any other name.
+        """
         if name not in SIGNAL_KEYS:
             raise ValueError(f"signal = {name!r}: choose one of {', '.join(SIGNAL_KEYS)}")
         return np.asarray(getattr(self, name), dtype=float)
@@ -223,6 +259,19 @@ class LabData:
     dwell: tuple[LabRecord, ...]
 
     def record(self, name: str) -> LabRecord:
+        """One record by its file name.
+
+        Parameters
+        ----------
+        name : str
+            ``"prbn"``, ``"multisine_random"``, ``"multisine_crest"`` or ``"dwell_mode1"``
+            … ``"dwell_mode6"``.
+
+        Returns
+        -------
+        LabRecord
+            That record.
+        """
         if name.startswith("dwell_mode"):
             i = int(name.removeprefix("dwell_mode"))
             return self.dwell[i - 1]
@@ -265,6 +314,16 @@ def load_record(path) -> LabRecord:
     ``description`` (text); and per kind (from the file name) the scalars ``clock_divider``,
     ``amplitude_ad`` (PRBN), ``period_samples``, ``n_periods`` and the vector ``lines``
     (multisine), ``dwell_freq_hz``, ``t_off_s``, ``amplitude_ad`` (sine dwell).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The ``.mat`` file; its stem (``prbn``, ``multisine_*``, ``dwell_mode*``) is the kind.
+
+    Returns
+    -------
+    LabRecord
+        The vectors [AD units], the sample rate [Hz] and the kind's scalars in ``meta``.
 
     Raises
     ------
@@ -318,7 +377,18 @@ def load_record(path) -> LabRecord:
 
 
 def load_lab(folder=None) -> LabData:
-    """Read every record of :data:`RECORD_FILES` from ``folder`` (default :data:`LAB_DIR`)."""
+    """Read every record of :data:`RECORD_FILES` from ``folder`` (default :data:`LAB_DIR`).
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path, optional
+        The folder of the ``.mat`` files; default ``data/lab``.
+
+    Returns
+    -------
+    LabData
+        The PRBN record, the two multisines and the six dwells.
+    """
     folder = LAB_DIR if folder is None else Path(folder)
     recs = {name: load_record(folder / f"{name}.mat") for name in RECORD_FILES}
     return LabData(prbn=recs["prbn"], multisine_random=recs["multisine_random"],

@@ -28,5 +28,12 @@ class NoDelayConnection(ZMQChannelsWebsocketConnection):
     """jupyter_server's kernel websocket connection with Nagle's algorithm off."""
 
     def connect(self):
+        """Switch TCP_NODELAY on for this websocket, then connect as jupyter_server does.
+
+        Returns
+        -------
+        object
+            What ``ZMQChannelsWebsocketConnection.connect`` returns (an awaitable).
+        """
         self.websocket_handler.set_nodelay(True)
         return super().connect()

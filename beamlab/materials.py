@@ -128,14 +128,34 @@ def table_1_1() -> tuple[Material, ...]:
 
 
 def material_keys() -> tuple[str, ...]:
-    """The keys of Table 1.1's rows, in the thesis's order."""
+    """The keys of Table 1.1's rows, in the thesis's order.
+
+    Returns
+    -------
+    tuple of str
+        ``("aluminium_6061", "steel_302", "brass_ca230", "plexiglas")`` as the data file
+        has them.
+    """
     return tuple(m.key for m in table_1_1())
 
 
 def material(key) -> Material:
     """One row of Table 1.1 by key; a :class:`Material` is passed through unchanged.
 
-    Raises ``ValueError`` for an unknown key, listing the known ones.
+    Parameters
+    ----------
+    key : str or Material
+        A key of :func:`material_keys`, or a material.
+
+    Returns
+    -------
+    Material
+        That row (density [kg/m³], E [Pa]).
+
+    Raises
+    ------
+    ValueError
+        For an unknown key, listing the known ones.
     """
     if isinstance(key, Material):
         return key
@@ -155,6 +175,11 @@ def wave_speed_m_s(youngs_modulus: float, density: float) -> float:
         E [Pa].
     density : float
         Density [kg/m³].
+
+    Returns
+    -------
+    float
+        The wave speed [m/s].
     """
     return math.sqrt(_positive("youngs_modulus", youngs_modulus, "Pa")
                      / _positive("density", density, "kg/m^3"))
@@ -174,6 +199,11 @@ def _limit_kl(n_modes: int) -> tuple[np.ndarray, np.ndarray]:
 
 def limit_kl(n_modes: int = 4) -> tuple[np.ndarray, np.ndarray]:
     r"""The dimensionless roots :math:`k_nL`, n = 1 … ``n_modes``, of eq. 3.7's two limits.
+
+    Parameters
+    ----------
+    n_modes : int
+        Number of flexible modes.
 
     Returns
     -------
@@ -241,6 +271,11 @@ def frequency_band_hz(material_key, thickness_m: float, length_m: float,
         Length [m].
     n_modes : int
         Number of flexible modes.
+
+    Returns
+    -------
+    FrequencyBand
+        The pinned-free and clamped-free frequencies of modes 1 … n_modes [Hz].
     """
     mat = material(material_key)
     pinned, clamped = limit_kl(n_modes)
@@ -254,7 +289,23 @@ def beam_testbed(material_key, thickness_m: float, length_m: float,
     """A copy of ``base`` (default the thesis testbed) with another material, thickness, length.
 
     The depth and the hub inertia stay those of ``base`` (103 mm and 0.025 kg m² for the
-    thesis).
+    thesis); gauges beyond the new tip are dropped.
+
+    Parameters
+    ----------
+    material_key : str or Material
+        A row of Table 1.1.
+    thickness_m : float
+        Thickness in the bending direction [m].
+    length_m : float
+        Length [m].
+    base : Testbed, optional
+        The testbed copied; default ``testbed("hughes1992")``.
+
+    Returns
+    -------
+    Testbed
+        The new parameter set.
     """
     mat = material(material_key)
     base = testbed("hughes1992") if base is None else base
@@ -274,12 +325,23 @@ def hub_frequencies_hz(material_key, thickness_m: float, length_m: float,
 
     Parameters
     ----------
-    material_key, thickness_m, length_m
-        As for :func:`frequency_band_hz`.
+    material_key : str or Material
+        A row of Table 1.1.
+    thickness_m : float
+        Thickness in the bending direction [m].
+    length_m : float
+        Length [m].
     hub_inertia : float, optional
         I_h [kg m²]; default the one of ``base`` (the thesis's 0.025 kg m²).
     base : Testbed, optional
         The testbed whose depth and hub are kept (default the thesis's).
+    n_modes : int
+        Number of flexible modes.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_modes,)
+        The frequencies [Hz].
     """
     p = beam_testbed(material_key, thickness_m, length_m, base)
     ih = p.hub_inertia if hub_inertia is None else hub_inertia
@@ -288,7 +350,24 @@ def hub_frequencies_hz(material_key, thickness_m: float, length_m: float,
 
 
 def beam_mass_kg(material_key, thickness_m: float, length_m: float, depth_m: float) -> float:
-    """The beam's mass, density · w · h · L [kg]."""
+    """The beam's mass, density · w · h · L [kg].
+
+    Parameters
+    ----------
+    material_key : str or Material
+        A row of Table 1.1.
+    thickness_m : float
+        Thickness w in the bending direction [m].
+    length_m : float
+        Length L [m].
+    depth_m : float
+        Depth h [m].
+
+    Returns
+    -------
+    float
+        The mass [kg].
+    """
     mat = material(material_key)
     return (mat.density * _positive("thickness_m", thickness_m, "m")
             * _positive("depth_m", depth_m, "m") * _positive("length_m", length_m, "m"))
@@ -304,6 +383,22 @@ def self_weight_sag_m(material_key, length_m: float, depth_m: float,
     cantilever formula, not a number of the thesis; it shows the thesis's §1.2 argument in
     one line — sag falls with :math:`E/\rho` and rises as :math:`h/L` falls — and that it
     does not depend on the thickness w at all.
+
+    Parameters
+    ----------
+    material_key : str or Material
+        A row of Table 1.1.
+    length_m : float
+        Length L [m].
+    depth_m : float
+        Depth h [m] (the stiff direction).
+    gravity : float
+        g [m/s²].
+
+    Returns
+    -------
+    float
+        The tip deflection δ [m].
     """
     mat = material(material_key)
     length_m = _positive("length_m", length_m, "m")
@@ -328,8 +423,21 @@ def thickness_for_frequency_m(material_key, length_m: float, mode: int, freq_hz:
 
     Parameters
     ----------
+    material_key : str or Material
+        A row of Table 1.1.
+    length_m : float
+        Length L [m].
+    mode : int
+        The flexible mode n (≥ 1).
+    freq_hz : float
+        Its wanted frequency f_n [Hz].
     limit : {"clamped", "pinned"}
         Which limit of the hub (clamped-free or pinned-free).
+
+    Returns
+    -------
+    float
+        The thickness w [m].
     """
     which, mode = _limit_index(limit, mode)
     freq_hz = _positive("freq_hz", freq_hz, "Hz")
@@ -346,6 +454,26 @@ def mass_for_frequency_kg(material_key, length_m: float, depth_m: float, mode: i
     For given frequencies the thickness scales as :math:`1/\\sqrt{E/\\rho}`, so the mass
     scales as :math:`\\rho/\\sqrt{E/\\rho}`: the figure of merit behind the thesis's choice of
     aluminium.
+
+    Parameters
+    ----------
+    material_key : str or Material
+        A row of Table 1.1.
+    length_m : float
+        Length L [m].
+    depth_m : float
+        Depth h [m].
+    mode : int
+        The flexible mode n (≥ 1).
+    freq_hz : float
+        Its wanted frequency f_n [Hz].
+    limit : {"clamped", "pinned"}
+        Which limit of the hub.
+
+    Returns
+    -------
+    float
+        The mass [kg].
     """
     w = thickness_for_frequency_m(material_key, length_m, mode, freq_hz, limit)
     return beam_mass_kg(material_key, w, length_m, depth_m)

@@ -94,7 +94,34 @@ _SECTIONS = {"testbed", "beam", "hub", "measured", "sensors", "actuator", "contr
 def check_value(name: str, value: Any, kind: str, unit: str, where: str = "") -> Any:
     """Validate one value; return it normalised (floats, tuples) or raise ValueError naming
     ``name``, the value and ``unit``. ``kind``: positive, nonnegative, real, fraction, int,
-    or a ``*_list`` of those (see :data:`SCHEMA`). Used for every parameter in the package."""
+    or a ``*_list`` of those (see :data:`SCHEMA`). Used for every parameter in the package.
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name, for the message.
+    value : object
+        The value given.
+    kind : str
+        ``"positive"``, ``"nonnegative"``, ``"real"``, ``"fraction"`` (a damping ratio in
+        [0, 1)), ``"int"`` (a whole number ≥ 1), or ``"positive_list"``,
+        ``"fraction_list"``, ``"position_list"`` (non-empty lists of those, positions ≥ 0).
+    unit : str
+        The unit, for the message (``"1"`` or ``""`` for a pure number).
+    where : str
+        Prefix of the message (e.g. the file and section).
+
+    Returns
+    -------
+    float or int or tuple of float
+        The value as a float (an int for ``"int"``, a tuple for a list).
+
+    Raises
+    ------
+    ValueError
+        If the value is not a finite real number (a bool is not one) of the kind asked, or
+        a list is empty or not a list.
+    """
     u = "" if unit in ("1", "") else f" {unit}"
     prefix = f"{where}{name} = {value!r}{u}"
     if kind == "int":
@@ -290,8 +317,23 @@ class Testbed:
     def replace(self, **changes: Any) -> "Testbed":
         """Return a validated copy with some fields changed (SI units).
 
-        Raises ``ValueError`` naming the field, its value and unit for an invalid value, and
-        ``TypeError`` for an unknown field.
+        Parameters
+        ----------
+        **changes
+            ``field=value`` for fields of :class:`Testbed`, in SI units (e.g.
+            ``hub_inertia=0.05`` [kg·m²]).
+
+        Returns
+        -------
+        Testbed
+            The validated copy.
+
+        Raises
+        ------
+        TypeError
+            For an unknown field.
+        ValueError
+            Naming the field, its value and unit, for an invalid value.
         """
         known = {f.name for f in dataclasses.fields(self)}
         for key in changes:
@@ -329,11 +371,33 @@ class Testbed:
         return dataclasses.replace(self, other=other)
 
     def unit(self, field_name: str) -> str:
-        """The SI unit of a field (``'1'`` for a pure number)."""
+        """The SI unit of a field (``'1'`` for a pure number).
+
+        Parameters
+        ----------
+        field_name : str
+            A field of :class:`Testbed` (e.g. ``"hub_inertia"``).
+
+        Returns
+        -------
+        str
+            Its unit (e.g. ``"kg m^2"``).
+        """
         return _UNITS[field_name]
 
     def source(self, field_name: str) -> str:
-        """Where a field's value comes from (seed file and table/equation)."""
+        """Where a field's value comes from (seed file and table/equation).
+
+        Parameters
+        ----------
+        field_name : str
+            A field of :class:`Testbed`.
+
+        Returns
+        -------
+        str
+            The source as the data file states it; ``""`` if it states none.
+        """
         return self.sources.get(field_name, "")
 
 
@@ -367,6 +431,16 @@ def _quantity(path: Path, section: str, key: str, raw: Any) -> Quantity:
 
 def load_testbed_file(path: str | Path) -> Testbed:
     """Read and validate one testbed TOML file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The ``.toml`` file (format: ``data/README.md``).
+
+    Returns
+    -------
+    Testbed
+        The parameter set, SI, with each value's source.
 
     Raises
     ------
@@ -444,6 +518,16 @@ def testbed(name: str = "hughes1992") -> Testbed:
     name : {"hughes1992", "vt_fiber1989", "rpi_pzt1994"}
         The thesis testbed (seed 000), the fibre-optic report's steel beam (seed 001) or the
         drive-train paper's aluminium beam with PZTs (seed 002).
+
+    Returns
+    -------
+    Testbed
+        The parameter set, SI.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name (a :class:`DataFileError`, also a ValueError, for a bad file).
     """
     if name not in TESTBEDS:
         raise ValueError(f"unknown testbed {name!r}; choose one of {', '.join(TESTBEDS)}")

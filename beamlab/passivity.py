@@ -89,6 +89,12 @@ def frequency_grid(sys, f_min_hz: float = 0.01, f_max_hz: float | None = None,
     -------
     ndarray
         Sorted, unique angular frequencies ω [rad/s], all > 0.
+
+    Raises
+    ------
+    ValueError
+        If ``f_min_hz`` is not a positive number or ``f_max_hz`` not a number above it (and
+        for point counts that are not whole numbers in range).
     """
     sys = _as_lti(sys)
     if not (isinstance(f_min_hz, (int, float)) and math.isfinite(f_min_hz) and f_min_hz > 0):
@@ -198,12 +204,24 @@ def pr_frequency_test(sys, omega_rad_s=None, input=None, output=None, *,
         ``"torque"`` and ``"gauge0_rate"``, or indices).
     omega_rad_s : array_like, optional
         The grid [rad/s]; default :func:`frequency_grid` of the chosen transfer function.
+    input : str or int, optional
+        The input of a MIMO ``sys`` (name or index).
+    output : str or int, optional
+        The output of a MIMO ``sys`` (name or index).
     rtol : float
         Re T ≥ −rtol · max|T| counts as ≥ 0 (rounding in the evaluation, nothing more).
 
     Returns
     -------
     PRFrequencyResult
+        The verdict, the grid [rad/s], T(jω), its phase [deg], where Re T is least, and the
+        reason in words (a right-half-plane pole also fails the test).
+
+    Raises
+    ------
+    ValueError
+        If ``omega_rad_s`` is not a non-empty 1-D array of finite frequencies ≥ 0, or T is
+        infinite at one of them (a pole on the imaginary axis).
 
     Notes
     -----
@@ -357,6 +375,11 @@ def synthesize_pr_output(A, B, L) -> PRSynthesis:
         Wrong shapes (naming them); A not Hurwitz (naming the eigenvalue and its real part);
         L not symmetric or not positive definite (naming its smallest eigenvalue); (A, B) not
         controllable (naming the rank and the eigenvalue where it drops).
+
+    Returns
+    -------
+    PRSynthesis
+        The output row C = BᵀP (1, n), the Lyapunov solution P (n, n) and the symmetrised L.
     """
     A, B, L = _matrix(A, "A"), _matrix(B, "B"), _matrix(L, "L")
     _check_shapes(A, B, L=L)
@@ -637,7 +660,23 @@ def drop_hub_angle_state(sys: ct.StateSpace) -> ct.StateSpace:
     No row of A depends on q_0 (its column is zero) and no velocity or strain output reads it,
     so q_0 is unobservable there and its pole at s = 0 stays put under any output feedback:
     leaving it out keeps every transfer function and makes the realization minimal (thesis
-    §3.3). ``ValueError`` if an output reads q_0 (the hub angle or the tip).
+    §3.3).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        A :func:`beamlab.plant.plant` model (first state ``q0``) with rate or strain outputs.
+
+    Returns
+    -------
+    control.StateSpace
+        The same inputs and outputs on the states q̇_0, q_1, q̇_1, … (named ``<name>_rate``).
+
+    Raises
+    ------
+    ValueError
+        If ``sys`` is not a plant model starting with ``q0``, A depends on q_0, or an output
+        reads q_0 (the hub angle or the tip).
     """
     if not isinstance(sys, ct.StateSpace) or not sys.state_labels or sys.state_labels[0] != "q0":
         raise ValueError("sys must be a beamlab.plant model (first state q0)")
@@ -658,6 +697,26 @@ def feedback_abscissa(sys: ct.StateSpace, gains, output=None) -> np.ndarray:
     The spectral abscissa of A − k·B·C_y [1/s]: negative means asymptotically stable. For a
     PR plant and k > 0 (a constant is SPR) the passivity theorem (Theorem 3) keeps it ≤ 0
     for every k: an infinite gain margin.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The plant, single input.
+    gains : float or array_like
+        The feedback gains k (output units⁻¹ × input units).
+    output : str or int, optional
+        The output fed back, for a plant with several.
+
+    Returns
+    -------
+    numpy.ndarray
+        max Re λ(A − k B C_y) [1/s] for each gain.
+
+    Raises
+    ------
+    ValueError
+        If ``gains`` is not a 1-D array of finite numbers or the output has a direct
+        feedthrough.
     """
     sub = _siso(_as_lti(sys, "sys"), None, output)
     if not isinstance(sub, ct.StateSpace):

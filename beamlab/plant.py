@@ -53,7 +53,26 @@ class GainChain:
 
 
 def gain_chain(params: Testbed) -> GainChain:
-    """The gain chain of a testbed; ``ValueError`` naming what its data file lacks."""
+    """The gain chain of a testbed: D/A command to torque, hub angle and strain to A/D units.
+
+    Thesis §§3.2–3.5 (eqs 3.19, 3.24, 3.59–3.64).
+
+    Parameters
+    ----------
+    params : Testbed
+        A testbed whose data file gives the thesis's gain chain (``hughes1992``).
+
+    Returns
+    -------
+    GainChain
+        The six gains [SI] and the three products (N·m per AD unit, AD units per rad, AD
+        units per 1/m).
+
+    Raises
+    ------
+    ValueError
+        Naming what the data file lacks (the other testbeds' documents give no such chain).
+    """
     names = ("da_gain_v", "amp_motor_gain_nm_per_v", "pot_gain_v_per_rad", "ad_gain_per_v",
              "strain_gauge_gain_v_m", "conditioner_gain")
     missing = [n for n in names if getattr(params, n) is None]
@@ -73,6 +92,29 @@ def infer_amp_motor_gain(params: Testbed, p: float, d: float, zeta_r: float = 1.
     (4.16–4.17), so :math:`(d/p)\omega_r^2 - 2\zeta_r\omega_r + b = 0`; of its two roots the one
     inside the thesis's design band (0.5–4 Hz, §4.4.2) is taken. This is the one inference the
     workbook makes for the unreadable Table A.3 (recorded in ``data/hughes1992.toml``).
+
+    Parameters
+    ----------
+    params : Testbed
+        The thesis testbed (τ_0, the gain chain, the inertias).
+    p : float
+        The proportional gain [AD units per AD unit] (Table 4.1).
+    d : float
+        The derivative gain [AD units per AD unit/s, i.e. s] (Table 4.1).
+    zeta_r : float
+        The rigid-body design's damping ratio ζ_r.
+    band_hz : (float, float)
+        The design band [Hz] in which ω_r/2π must lie.
+
+    Returns
+    -------
+    float
+        k_a·k_m [N·m/V].
+
+    Raises
+    ------
+    ValueError
+        If the gains admit no design with ``zeta_r`` or not exactly one ω_r in the band.
     """
     b = 1.0 / params.rigid_time_constant_s
     disc = zeta_r**2 - (d / p) * b
@@ -89,7 +131,18 @@ def infer_amp_motor_gain(params: Testbed, p: float, d: float, zeta_r: float = 1.
 
 
 def state_names(n_flex: int) -> list[str]:
-    """['q0', 'q0_dot', 'q1', 'q1_dot', …] (eq. 3.15)."""
+    """['q0', 'q0_dot', 'q1', 'q1_dot', …] (eq. 3.15).
+
+    Parameters
+    ----------
+    n_flex : int
+        Flexible modes (the rigid-body mode q0 comes first).
+
+    Returns
+    -------
+    list of str
+        The 2 (n_flex + 1) state names.
+    """
     return [f"q{i}{suffix}" for i in range(n_flex + 1) for suffix in ("", "_dot")]
 
 
@@ -159,6 +212,12 @@ def plant(params: Testbed, n_flex: int, *, frequencies: str = "measured", dampin
     -------
     control.StateSpace
         With named states ``q0, q0_dot, …``, input ``torque`` or ``command`` and named outputs.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``frequencies``, ``units`` or ``normalisation`` (and, from the checks,
+        an ``n_flex`` that is not a whole number ≥ 1).
     """
     check_count("n_flex", n_flex, minimum=1, unit="flexible modes")
     if frequencies not in ("measured", "calculated"):
@@ -271,6 +330,11 @@ def split_modes(sys: ct.StateSpace, n_modelled: int) -> ModalSplit:
         A modal plant from :func:`plant`.
     n_modelled : int
         k_1 of eq. 4.44, flexible modes kept in the design model (≥ 1, < the plant's modes).
+
+    Returns
+    -------
+    ModalSplit
+        ``modelled`` (rigid body + modes 1…k_1) and ``unmodelled`` (the rest, D = 0).
     """
     n_flex = sys.nstates // 2 - 1
     check_count("n_modelled", n_modelled, minimum=1, maximum=n_flex - 1,

@@ -30,6 +30,16 @@ def progress_bar(total: int, what: str = "steps"):
         Number of steps (≥ 1).
     what : str
         What is counted, shown in the label ("sample rates", "seeds", …).
+
+    Returns
+    -------
+    callable
+        ``report(done, total)``: call it with the steps done so far.
+
+    Raises
+    ------
+    ValueError
+        If ``total`` is not a whole number ≥ 1.
     """
     if isinstance(total, bool) or not isinstance(total, int) or total < 1:
         raise ValueError(f"total = {total!r} steps: must be a whole number ≥ 1")

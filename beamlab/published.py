@@ -63,17 +63,72 @@ class PublishedTable:
     rows: tuple[dict[str, str], ...]
 
     def row(self, key_column: str, key: str) -> dict[str, str]:
+        """The row whose ``key_column`` is ``key``.
+
+        Parameters
+        ----------
+        key_column : str
+            The column that identifies the rows (e.g. ``"mode"``).
+        key : str or int
+            Its value, compared as printed text.
+
+        Returns
+        -------
+        dict of str to str
+            Column name → printed cell.
+
+        Raises
+        ------
+        KeyError
+            If no row has that key.
+        """
         for r in self.rows:
             if r[key_column] == str(key):
                 return r
         raise KeyError(f"{self.name}: no row with {key_column} = {key!r}")
 
     def value(self, key_column: str, key, column: str) -> float | None:
-        """The float in ``column`` of the row whose ``key_column`` is ``key`` (None if blank)."""
+        """The float in ``column`` of the row whose ``key_column`` is ``key`` (None if blank).
+
+        Parameters
+        ----------
+        key_column : str
+            The column that identifies the rows.
+        key : str or int
+            Its value, compared as printed text.
+        column : str
+            The column read.
+
+        Returns
+        -------
+        float or None
+            The printed number (in the table's unit for that column), None for a blank cell.
+        """
         text = self.text(key_column, key, column)
         return None if text == "" else float(text)
 
     def text(self, key_column: str, key, column: str) -> str:
+        """The printed cell in ``column`` of the row whose ``key_column`` is ``key``.
+
+        Parameters
+        ----------
+        key_column : str
+            The column that identifies the rows.
+        key : str or int
+            Its value, compared as printed text.
+        column : str
+            The column read.
+
+        Returns
+        -------
+        str
+            The cell, stripped (``""`` if blank).
+
+        Raises
+        ------
+        KeyError
+            If the table has no such column (or, from :meth:`row`, no such row).
+        """
         if column not in self.columns:
             raise KeyError(f"{self.name}: no column {column!r} (columns: {self.columns})")
         return self.row(key_column, key)[column].strip()
@@ -82,6 +137,18 @@ class PublishedTable:
 def half_unit(printed: str) -> float:
     """Half a unit in the last printed digit: the rounding uncertainty of a printed number.
 
+    Parameters
+    ----------
+    printed : str
+        The number as printed (``"2.83"``, ``"5.041e3"``).
+
+    Returns
+    -------
+    float
+        Half a unit of its last digit, in the number's own unit.
+
+    Examples
+    --------
     >>> half_unit("2.83"), half_unit("0.0097"), half_unit("5.041e3")
     (0.005, 5e-05, 0.5)
     """

@@ -249,7 +249,14 @@ def table_a2_readings() -> dict[str, dict[str, float]]:
 def table_a2_depth_intervals() -> dict[str, tuple[float, float]]:
     """The depths h [m] that give each printed Table A.2 value within its rounding (w, l and
     the density as Table A.1 prints them): ``{quantity: (low, high)}`` for ``area``,
-    ``mass_per_length`` and ``area_moment``; each is linear in h."""
+    ``mass_per_length`` and ``area_moment``; each is linear in h.
+
+    Returns
+    -------
+    dict of str to (float, float)
+        For each quantity, the lowest and highest depth h [m] consistent with its printed
+        value.
+    """
     p = testbed("hughes1992")
     t = published.load("hughes1992_table_a2")
     per_h = {"area": p.thickness, "mass_per_length": p.density * p.thickness,
@@ -336,7 +343,13 @@ def _ledger_providers() -> list[Callable[[], Iterable[Row]]]:
 
 
 def ledger() -> list[Row]:
-    """Every ledger row, computed now from the parameter files."""
+    """Every ledger row, computed now from the parameter files.
+
+    Returns
+    -------
+    list of Row
+        The rows of every topic (:mod:`beamlab.ledger`), in the ledger's order.
+    """
     return [row for provider in _PROVIDERS + _ledger_providers() for row in provider()]
 
 
@@ -388,6 +401,18 @@ def kind_counts(rows: Iterable[Row] | None = None) -> dict[str, int]:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``python -m beamlab.reproduce [--json] [--only PREFIX]``: print the ledger.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command-line arguments; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        The exit status, 0.
+    """
     parser = argparse.ArgumentParser(prog="python -m beamlab.reproduce", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--json", action="store_true", help="print the ledger as JSON")

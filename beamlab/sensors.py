@@ -46,6 +46,22 @@ def strain_gauge_gain(params: Testbed) -> float:
 
     Negative: the bridge's output falls as the cw+ gauge stretches (eq. 3.58). The thesis
     prints |k_s| = 8.775e-3 V·m (the ledger row ``hughes1992.text.strain_gauge_gain_v_m``).
+
+    Parameters
+    ----------
+    params : Testbed
+        A testbed with ``bridge_supply`` [V] and ``gauge_factor`` among its ``other`` values
+        and a ``gauge_half_depth`` [m] (the thesis's).
+
+    Returns
+    -------
+    float
+        k_s [V·m] (negative).
+
+    Raises
+    ------
+    ValueError
+        If the testbed lacks the bridge supply, the gauge factor or the gauge half depth.
     """
     missing = [k for k in ("bridge_supply", "gauge_factor") if k not in params.other]
     if missing or params.gauge_half_depth is None:
@@ -66,6 +82,11 @@ def linear_strain(curvature_per_m, half_depth_m: float) -> np.ndarray:
         w''(x) [1/m].
     half_depth_m : float
         d/2, the neutral axis to the gauge film [m] (8.438e-4 m, eq. 3.30).
+
+    Returns
+    -------
+    numpy.ndarray
+        The strain ε [1], shaped like ``curvature_per_m``.
     """
     return _positive(half_depth_m, "half_depth_m", "m") * np.asarray(curvature_per_m, float)
 
@@ -75,6 +96,20 @@ def nonlinear_strain(curvature_per_m, slope, half_depth_m: float) -> np.ndarray:
 
     ``slope`` is w'(x), the slope relative to the hub (eq. 3.54, see :func:`relative_slope`)
     [rad]; the factor is cos³ of the section's rotation (eq. 3.51).
+
+    Parameters
+    ----------
+    curvature_per_m : array_like
+        w''(x) [1/m].
+    slope : array_like
+        w'(x) relative to the hub [rad], broadcastable with ``curvature_per_m``.
+    half_depth_m : float
+        d/2 [m] (eq. 3.30).
+
+    Returns
+    -------
+    numpy.ndarray
+        The strain ε [1].
     """
     w1 = np.asarray(slope, dtype=float)
     return linear_strain(curvature_per_m, half_depth_m) * (1.0 + w1**2) ** -1.5
@@ -87,6 +122,27 @@ def nonlinear_strain_series(curvature_per_m, slope, half_depth_m: float,
     ``order`` is the highest power of w' kept (an even number): 0 is the linear law (3.48),
     2 the thesis's (d/2)w''(1 − (3/2)w'²) of eq. 3.53, 4 adds + (15/8)w'⁴, and so on. The
     series converges for |w'| < 1.
+
+    Parameters
+    ----------
+    curvature_per_m : array_like
+        w''(x) [1/m].
+    slope : array_like
+        w'(x) relative to the hub [rad].
+    half_depth_m : float
+        d/2 [m] (eq. 3.30).
+    order : int
+        Highest even power of w' kept (≥ 0).
+
+    Returns
+    -------
+    numpy.ndarray
+        The strain ε [1].
+
+    Raises
+    ------
+    ValueError
+        If ``order`` is not an even whole number ≥ 0.
     """
     rule = "the highest power of w' kept must be an even whole number ≥ 0"
     if check_count("order", order, minimum=0, rule=rule) % 2:
@@ -101,12 +157,40 @@ def linear_strain_relative_error(slope) -> np.ndarray:
 
     About (3/2)·w'² for small slopes: 0.15 % at w' = 0.032 rad (about 1.8°), 1.5 % at
     w' = 0.1 rad.
+
+    Parameters
+    ----------
+    slope : array_like
+        w'(x) relative to the hub [rad].
+
+    Returns
+    -------
+    numpy.ndarray
+        The relative error [1] (≥ 0).
     """
     return (1.0 + np.asarray(slope, dtype=float) ** 2) ** 1.5 - 1.0
 
 
 def gauge_voltage(curvature_per_m, k_s_v_m: float) -> np.ndarray:
-    """V_sg = k_s·w''(x) [V] of the bridge (eq. 3.59), k_s from :func:`strain_gauge_gain`."""
+    """V_sg = k_s·w''(x) [V] of the bridge (eq. 3.59), k_s from :func:`strain_gauge_gain`.
+
+    Parameters
+    ----------
+    curvature_per_m : array_like
+        w''(x) at the gauge [1/m].
+    k_s_v_m : float
+        The bridge gain k_s [V·m] (eq. 3.60).
+
+    Returns
+    -------
+    numpy.ndarray
+        The bridge voltage V_sg [V].
+
+    Raises
+    ------
+    ValueError
+        If ``k_s_v_m`` is not finite.
+    """
     if not math.isfinite(k_s_v_m):
         raise ValueError(f"k_s_v_m = {k_s_v_m!r} V m: must be finite")
     return k_s_v_m * np.asarray(curvature_per_m, dtype=float)
@@ -123,7 +207,20 @@ def _modal_amplitudes(m: Modes, q) -> np.ndarray:
 def curvature(m: Modes, q, x) -> np.ndarray:
     """w''(x) = Σ_{i≥1} q_i φ_i''(x) [1/m] (eq. 3.25) for modal amplitudes q = (q_0, q_1, …).
 
-    ``q`` may be 2-D (modes × times); the result is then (len(x), times).
+    Parameters
+    ----------
+    m : Modes
+        From :func:`beamlab.modes`.
+    q : array_like, shape (k,) or (k, n_times)
+        Modal amplitudes q_0 … q_{k−1} (k ≤ n_flex + 1; q_0 [rad], the others in the
+        modes' normalisation), optionally over time along the second axis.
+    x : array_like
+        Positions from the hub [m].
+
+    Returns
+    -------
+    numpy.ndarray, shape (len(x),) or (len(x), n_times)
+        The curvature w''(x) [1/m].
     """
     q = _modal_amplitudes(m, q)
     return m.shape(x, 2)[:q.shape[0]].T @ q
@@ -131,7 +228,22 @@ def curvature(m: Modes, q, x) -> np.ndarray:
 
 def relative_slope(m: Modes, q, x) -> np.ndarray:
     """w'(x) = Σ_i q_i [φ_i'(x) − φ_i'(0)] [rad]: the slope relative to the hub (eq. 3.54),
-    the w' of the nonlinear correction (3.47)."""
+    the w' of the nonlinear correction (3.47).
+
+    Parameters
+    ----------
+    m : Modes
+        From :func:`beamlab.modes`.
+    q : array_like, shape (k,) or (k, n_times)
+        Modal amplitudes q_0 … q_{k−1} (k ≤ n_flex + 1), optionally over time.
+    x : array_like
+        Positions from the hub [m].
+
+    Returns
+    -------
+    numpy.ndarray, shape (len(x),) or (len(x), n_times)
+        The slope relative to the hub [rad].
+    """
     q = _modal_amplitudes(m, q)
     k = q.shape[0]
     rel = m.shape(x, 1)[:k] - m.slope_at_hub()[:k, None]
@@ -143,6 +255,22 @@ def gauge_rate_row(m: Modes, x_m: float, n_flex: int, gain: float = 1.0) -> np.n
 
     ``gain`` converts curvature to the signal (e.g. d/2 for strain, k_s for volts, the gain
     chain's ``curvature_to_ad`` for AD units).
+
+    Parameters
+    ----------
+    m : Modes
+        From :func:`beamlab.modes`.
+    x_m : float
+        Gauge position from the hub [m], on the beam.
+    n_flex : int
+        Flexible modes in the state (1 … ``m.n_flex``).
+    gain : float
+        Curvature [1/m] to signal.
+
+    Returns
+    -------
+    numpy.ndarray, shape (2 (n_flex + 1),)
+        The row on the state [q_0, q̇_0, q_1, q̇_1, …] (eq. 3.15).
     """
     curv = _curvatures(m, x_m, n_flex)
     row = np.zeros(2 * (n_flex + 1))
@@ -223,6 +351,17 @@ def gauge_sign_pattern(m: Modes, x_m: float, n_flex: int,
         hub condition EI φ_i''(0) = −ω_i² I_h φ_i'(0) makes every φ_i''(0)·b_i negative, so
         the bridge's negative k_s is what makes a gauge at the hub positive real (a strain
         ε = (d/2)w'' with ``gain`` = d/2 > 0 is the negative of a PR signal there).
+
+    Returns
+    -------
+    GaugeSignPattern
+        The products c_i·b_i of modes 1…n_flex and their values relative to the hub's.
+
+    Raises
+    ------
+    ValueError
+        If ``gain`` is zero or not finite (and, from the checks, for a gauge off the beam or
+        an ``n_flex`` outside 1 … ``m.n_flex``).
     """
     g = _default_gain(m.params) if gain is None else float(gain)
     if not math.isfinite(g) or g == 0:
@@ -257,6 +396,19 @@ def positive_real_limit(m: Modes, n_flex: int) -> GaugeLimit:
     negative. Each mode's first curvature zero is bracketed on a grid fine against its
     wavelength and refined with ``scipy.optimize.brentq``. The free tip, where every
     curvature vanishes (φ''(L) = 0), is not a sign change.
+
+    Parameters
+    ----------
+    m : Modes
+        From :func:`beamlab.modes`.
+    n_flex : int
+        Flexible modes considered (1 … ``m.n_flex``).
+
+    Returns
+    -------
+    GaugeLimit
+        x* [m] and the mode whose curvature changes sign there (``x_m`` = L and ``mode`` 0
+        if none does before the tip), with every mode's first curvature zero [m].
     """
     check_count("n_flex", n_flex, minimum=1, maximum=m.n_flex)
     L = m.params.length

@@ -58,7 +58,30 @@ def _strip_source(source: str, where: str) -> str:
 
 
 def strip_notebook(nb: dict, name: str = "notebook") -> dict:
-    """Return the student version of a notebook (a JSON dict); the input is not changed."""
+    """Return the student version of a notebook (a JSON dict); the input is not changed.
+
+    Cells tagged ``solution`` become a note that the solution was taken out; in code cells
+    the lines from ``# BEGIN SOLUTION`` to ``# END SOLUTION`` are deleted (the placeholder
+    answer above them stays); outputs, execution counts and the saved widget state are
+    cleared.
+
+    Parameters
+    ----------
+    nb : dict
+        The notebook as read by ``json.load`` (nbformat 4).
+    name : str
+        Its name, for the error messages.
+
+    Returns
+    -------
+    dict
+        The student notebook, a new dict.
+
+    Raises
+    ------
+    SolutionMarkerError
+        From a code cell whose markers do not pair up (naming the notebook and cell).
+    """
     nb = copy.deepcopy(nb)
     for i, cell in enumerate(nb.get("cells", [])):
         source = "".join(cell.get("source", ""))
@@ -107,12 +130,28 @@ class BuildReport:
 
 
 def build(source_dir: Path | str = ROOT / "notebooks", dest_dir: Path | str = ROOT / "student",
-          backup: bool = False) -> BuildReport:
+          *, backup: bool = False) -> BuildReport:
     """Write the student edition of every notebook in ``source_dir`` into ``dest_dir``.
 
     Never overwrites a notebook a student edited: such a file is refused (reported in
     :attr:`BuildReport.refused`), or with ``backup=True`` renamed to a ``.bak-<time>`` file
     first.
+
+    Parameters
+    ----------
+    source_dir : str or pathlib.Path
+        The instructor notebooks (default ``notebooks/``).
+    dest_dir : str or pathlib.Path
+        The student edition folder (default ``student/``), created if missing; a manifest
+        there records what was written, to recognise a student's edits.
+    backup : bool
+        Keep an edited student notebook as ``NAME.ipynb.bak-<date-time>`` and rebuild it,
+        instead of refusing it.
+
+    Returns
+    -------
+    BuildReport
+        The notebooks written, up to date, refused and backed up.
     """
     source_dir, dest_dir = Path(source_dir), Path(dest_dir)
     dest_dir.mkdir(parents=True, exist_ok=True)
@@ -152,6 +191,19 @@ def build(source_dir: Path | str = ROOT / "notebooks", dest_dir: Path | str = RO
 
 
 def main(argv: list[str] | None = None) -> int:
+    """``python -m beamlab.student [--source DIR] [--dest DIR] [--backup]``.
+
+    Parameters
+    ----------
+    argv : list of str, optional
+        The command-line arguments; default ``sys.argv[1:]``.
+
+    Returns
+    -------
+    int
+        0 when every notebook was written, 1 when one was refused, 2 for a notebook whose
+        solution markers do not pair up.
+    """
     parser = argparse.ArgumentParser(prog="python -m beamlab.student", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--source", default=str(ROOT / "notebooks"), help="instructor notebooks")

@@ -64,8 +64,21 @@ def parameter_table(params, fields: Sequence[str] | None = None, caption: str = 
     Parameters
     ----------
     params : beamlab.Testbed
+        The parameter set.
     fields : sequence of str, optional
         Field names to show, in order; default every field the testbed's file gives.
+    caption : str
+        The caption; default "Parameters of <name>".
+
+    Returns
+    -------
+    Table
+        Columns field, value (SI), unit, source.
+
+    Raises
+    ------
+    ValueError
+        For a name in ``fields`` that is not a testbed field.
     """
     from .params import SCHEMA
 
@@ -96,6 +109,12 @@ def mode_table(m, published_name: str | None = "hughes1992_table3_1") -> Table:
         Computed modes (unit modal mass, as Table 3.1).
     published_name : str or None
         The published table to set beside (``data/published/<name>.csv``), or None.
+
+    Returns
+    -------
+    Table
+        Per mode: the calculated and measured frequency [Hz] and b_i (eq. 3.14), with the
+        printed values beside them when a table is given.
     """
     from . import published
 

@@ -53,18 +53,57 @@ class CheckResult:
 
 
 def not_done(answer) -> bool:
-    """True for an answer the student has not filled in (``...`` or ``None``)."""
+    """True for an answer the student has not filled in (``...`` or ``None``).
+
+    Parameters
+    ----------
+    answer : object
+        The student's answer.
+
+    Returns
+    -------
+    bool
+        Whether it is ``...`` or ``None``.
+    """
     return answer is Ellipsis or answer is None
 
 
 def pending(exercise: str, hint: str = "") -> CheckResult:
-    """The "not done yet" verdict for an answer still ``...``."""
+    """The "not done yet" verdict for an answer still ``...``.
+
+    Parameters
+    ----------
+    exercise : str
+        The exercise's label, e.g. ``"Exercise 2.1"``.
+    hint : str
+        A hint shown with the verdict.
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` None.
+    """
     return CheckResult(exercise, None, "not done yet: replace the `...` with your answer.", hint)
 
 
 def near(answer, value: float, rtol: float = 1e-4) -> bool:
     """True if ``answer`` is a number within ``rtol`` of ``value`` (False for non-numbers);
-    for recognising a specific wrong answer in a check."""
+    for recognising a specific wrong answer in a check.
+
+    Parameters
+    ----------
+    answer : object
+        The student's answer.
+    value : float
+        The wrong value to recognise (in the answer's unit).
+    rtol : float
+        Accepted relative deviation.
+
+    Returns
+    -------
+    bool
+        Whether ``answer`` is a number within ``rtol`` of ``value``.
+    """
     if isinstance(answer, (str, bytes, bool)) or not_done(answer):
         return False
     try:
@@ -113,6 +152,14 @@ def check_number(exercise: str, answer, expected: float, *, unit: str = "", rtol
         Specific wrong answers this exercise invites (the printed value where the chapter
         shows it is wrong, the uncorrected fit, …), each recognised within its ``rtol``
         (default: the check's) and explained by its message before the generic slips.
+    hint : str
+        Shown with a verdict that is not "correct".
+
+    Returns
+    -------
+    CheckResult
+        Correct, not done yet, or not yet right with what the answer looks like (a listed
+        mistake, a unit slip such as Hz for rad/s, a flipped sign, too large or too small).
     """
     if not_done(answer):
         return pending(exercise, hint)
@@ -146,7 +193,29 @@ def check_number(exercise: str, answer, expected: float, *, unit: str = "", rtol
 
 def check_array(exercise: str, answer, expected, *, unit: str = "", rtol: float = 1e-3,
                 atol: float = 0.0, hint: str = "") -> CheckResult:
-    """Compare an array answer element by element (shape first, then the first mismatch)."""
+    """Compare an array answer element by element (shape first, then the first mismatch).
+
+    Parameters
+    ----------
+    exercise : str
+        The exercise's label.
+    answer : object
+        The student's answer (array_like); ``...`` or ``None`` means not done yet.
+    expected : array_like
+        The values computed from the parameters.
+    unit : str
+        The expected unit, used to recognise slips in the first wrong element.
+    rtol, atol : float
+        Accepted relative and absolute deviation per element.
+    hint : str
+        Shown with a verdict that is not "correct".
+
+    Returns
+    -------
+    CheckResult
+        Correct, not done yet, or what is wrong (the shape, or the first wrong element
+        explained as :func:`check_number` would).
+    """
     if not_done(answer):
         return pending(exercise, hint)
     expected = np.asarray(expected, dtype=float)
@@ -167,7 +236,26 @@ def check_array(exercise: str, answer, expected, *, unit: str = "", rtol: float 
 
 
 def check_choice(exercise: str, answer, expected, *, options, hint: str = "") -> CheckResult:
-    """Check a multiple-choice answer given as one of ``options``."""
+    """Check a multiple-choice answer given as one of ``options``.
+
+    Parameters
+    ----------
+    exercise : str
+        The exercise's label.
+    answer : object
+        The student's choice; ``...`` or ``None`` means not done yet.
+    expected : object
+        The right option.
+    options : collection
+        Every allowed option.
+    hint : str
+        Shown with a verdict that is not "correct".
+
+    Returns
+    -------
+    CheckResult
+        Correct, not done yet, not one of the options, or not it.
+    """
     if not_done(answer):
         return pending(exercise, hint)
     if answer not in options:

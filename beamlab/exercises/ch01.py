@@ -37,7 +37,18 @@ def _slip(res: CheckResult, answer, slips) -> CheckResult:
 
 
 def check_corner_frequency(freq_hz) -> CheckResult:
-    """Exercise 1.1: the corner frequency [Hz] of the amplifier–motor lag, 1/(2π τ_am)."""
+    """Exercise 1.1: the corner frequency [Hz] of the amplifier–motor lag, 1/(2π τ_am).
+
+    Parameters
+    ----------
+    freq_hz : float
+        The answer [Hz]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     tau = _thesis().electrical_time_constant_s
     expected = 1.0 / (2 * math.pi * tau)
     res = check_number("Exercise 1.1", freq_hz, expected, unit="Hz",
@@ -56,7 +67,18 @@ def _strain_per_count() -> float:
 
 
 def check_strain_resolution(microstrain) -> CheckResult:
-    """Exercise 1.2: the strain in the gauge film [µε] that changes the A/D reading by one count."""
+    """Exercise 1.2: the strain in the gauge film [µε] that changes the A/D reading by one count.
+
+    Parameters
+    ----------
+    microstrain : float
+        The answer [µε]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     p = _thesis()
     chain = gain_chain(p)
     expected = 1e6 * _strain_per_count()
@@ -87,7 +109,18 @@ def _mass_ratio(a: str, b: str) -> float:
 
 
 def check_mass_ratio(ratio) -> CheckResult:
-    """Exercise 1.3: mass of a steel-302 beam over the aluminium one with the same frequencies."""
+    """Exercise 1.3: mass of a steel-302 beam over the aluminium one with the same frequencies.
+
+    Parameters
+    ----------
+    ratio : float
+        The answer, mass of steel over mass of aluminium [1]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     expected = _mass_ratio("steel_302", _ALUMINIUM)
     steel, alu = mat.material("steel_302"), mat.material(_ALUMINIUM)
     res = check_number("Exercise 1.3", ratio, expected, unit="",
@@ -106,7 +139,18 @@ def check_mass_ratio(ratio) -> CheckResult:
 
 
 def check_lightest_material(key) -> CheckResult:
-    """Exercise 1.4: which Table 1.1 material gives the lightest beam for given frequencies."""
+    """Exercise 1.4: which Table 1.1 material gives the lightest beam for given frequencies.
+
+    Parameters
+    ----------
+    key : str
+        The answer, a key of Table 1.1 (e.g. "steel_302"). ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     keys = mat.material_keys()
     p = _thesis()
     mass = {k: mat.mass_for_frequency_kg(k, p.length, p.depth, 1, 1.0) for k in keys}
@@ -126,7 +170,18 @@ def check_lightest_material(key) -> CheckResult:
 
 
 def check_fourth_frequency(freq_hz) -> CheckResult:
-    """Exercise 1.5: the fourth flexible frequency [Hz] of the testbed with its hub (eq. 3.7)."""
+    """Exercise 1.5: the fourth flexible frequency [Hz] of the testbed with its hub (eq. 3.7).
+
+    Parameters
+    ----------
+    freq_hz : float
+        The answer [Hz]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     p = _thesis()
     m = modes(p, 4)
     expected = float(m.freq_hz[4])
@@ -156,7 +211,18 @@ def _thickness_for_hub_frequency(target_hz: float) -> float:
 
 
 def check_thickness_for_50hz(thickness_mm) -> CheckResult:
-    """Exercise 1.6: the aluminium thickness [mm] that puts mode 4 at 50 Hz with the thesis hub."""
+    """Exercise 1.6: the aluminium thickness [mm] that puts mode 4 at 50 Hz with the thesis hub.
+
+    Parameters
+    ----------
+    thickness_mm : float
+        The answer [mm]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     p = _thesis()
     expected = 1e3 * _thickness_for_hub_frequency(50.0)
     res = check_number("Exercise 1.6", thickness_mm, expected, unit="mm", rtol=5e-4,

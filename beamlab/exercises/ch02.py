@@ -17,7 +17,18 @@ def _thesis():
 
 
 def check_clamped_root(kl) -> CheckResult:
-    """Exercise 2.1: the first root k_1 L of the clamped-free equation 1 + cos kL cosh kL = 0."""
+    """Exercise 2.1: the first root k_1 L of the clamped-free equation 1 + cos kL cosh kL = 0.
+
+    Parameters
+    ----------
+    kl : float
+        The answer, k_1 L [1]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     expected = brentq(lambda z: 1 + np.cos(z) * np.cosh(z), 1.0, 3.0, xtol=1e-14)
     pinned = brentq(lambda z: np.tan(z) - np.tanh(z), 3.5, 4.5, xtol=1e-14)
     return check_number("Exercise 2.1", kl, expected, rtol=1e-6,
@@ -29,7 +40,18 @@ def check_clamped_root(kl) -> CheckResult:
 
 
 def check_heavier_hub(freq_hz) -> CheckResult:
-    """Exercise 2.2: mode 1's frequency [Hz] with the thesis hub inertia doubled."""
+    """Exercise 2.2: mode 1's frequency [Hz] with the thesis hub inertia doubled.
+
+    Parameters
+    ----------
+    freq_hz : float
+        The answer [Hz]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     p = _thesis()
     expected = float(modes(p.replace(hub_inertia=2 * p.hub_inertia), 1).freq_hz[1])
     unchanged = float(modes(p, 1).freq_hz[1])
@@ -41,7 +63,18 @@ def check_heavier_hub(freq_hz) -> CheckResult:
 
 
 def check_node_position(x_node_m) -> CheckResult:
-    """Exercise 2.3: where along the beam [m] mode 1's shape crosses zero (its node)."""
+    """Exercise 2.3: where along the beam [m] mode 1's shape crosses zero (its node).
+
+    Parameters
+    ----------
+    x_node_m : float
+        The answer, the node's distance from the hub [m]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     m = modes(_thesis(), 1)
     L = m.params.length
     x = np.linspace(1e-3 * L, L, 2001)
@@ -54,7 +87,18 @@ def check_node_position(x_node_m) -> CheckResult:
 
 
 def check_plain_inner_product(value) -> CheckResult:
-    """Exercise 2.4: ⟨φ_1, φ_2⟩ over [0, L] alone, without the hub term of eq. 3.11."""
+    """Exercise 2.4: ⟨φ_1, φ_2⟩ over [0, L] alone, without the hub term of eq. 3.11.
+
+    Parameters
+    ----------
+    value : float
+        The answer, in the unit modal mass normalisation [m³ per unit amplitude²]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     m = modes(_thesis(), 2)
     slope = m.slope_at_hub()
     expected = -m.params.hub_inertia / m.params.mass_per_length * slope[1] * slope[2]

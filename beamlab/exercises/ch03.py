@@ -27,7 +27,18 @@ def _thesis():
 
 def check_one_percent_slope(slope_rad) -> CheckResult:
     """Exercise 3.1: the slope w' [rad] at which the linear law (3.48) overstates the strain of
-    the exact relation (3.47) by 1 %."""
+    the exact relation (3.47) by 1 %.
+
+    Parameters
+    ----------
+    slope_rad : float
+        The answer, the slope w' [rad]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     expected = brentq(lambda s: linear_strain_relative_error(s) - 0.01, 0.0, 1.0, xtol=1e-14)
     series = math.sqrt(0.01 / 1.5)          # the first-order estimate (3/2) w'² = 1 %
     return check_number("Exercise 3.1", slope_rad, expected, unit="rad", rtol=1e-4,
@@ -40,7 +51,18 @@ def check_one_percent_slope(slope_rad) -> CheckResult:
 
 def check_limit_three_modes(x_mm) -> CheckResult:
     """Exercise 3.2: x* [mm] for a three-mode model: where the first curvature φ_i''(x),
-    i ≤ 3, changes sign."""
+    i ≤ 3, changes sign.
+
+    Parameters
+    ----------
+    x_mm : float
+        The answer, x* [mm]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     m = modes(_thesis(), 3)
     limit = positive_real_limit(m, 3)
     expected = limit.x_m * 1e3
@@ -69,7 +91,18 @@ def _gauge0_mode_count(n_max: int = 100) -> int:
 
 def check_gauge0_mode_count(n_modes) -> CheckResult:
     """Exercise 3.3: the smallest number of modelled modes for which gauge #0's C row has a
-    negative entry (its rate is then no longer PR for every damping)."""
+    negative entry (its rate is then no longer PR for every damping).
+
+    Parameters
+    ----------
+    n_modes : int
+        The answer, a number of flexible modes. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     ex = "Exercise 3.3"
     hint = ("mode i's first curvature zero moves towards the hub as i grows: find the first "
             "mode whose zero lies below 6.5 mm (beamlab.sensors.positive_real_limit on "
@@ -110,7 +143,18 @@ def _critical_gain(x_m: float = CRITICAL_GAIN_GAUGE_M) -> float:
 
 def check_critical_gain(k_critical) -> CheckResult:
     """Exercise 3.4: the smallest gain k > 0 at which u = −k·(gauge rate) destabilises the
-    five-mode plant, for a gauge at 100 mm (AD units of command per AD unit/s of gauge rate)."""
+    five-mode plant, for a gauge at 100 mm (AD units of command per AD unit/s of gauge rate).
+
+    Parameters
+    ----------
+    k_critical : float
+        The answer, k [AD units of command per AD unit/s of gauge rate]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     expected = _critical_gain()
     res = check_number("Exercise 3.4", k_critical, expected, rtol=2e-3,
                        hint="build the plant with gauge_positions=[0.1], drop the hub-angle "

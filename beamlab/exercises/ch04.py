@@ -48,7 +48,18 @@ def schroeder_period(rec: labdata.LabRecord | None = None) -> np.ndarray:
 def check_crest_factor(crest) -> CheckResult:
     """Exercise 4.1: the crest factor of one period of the multisine with Schroeder's phases
     on the lab multisine's lines (§3.8.4). Recognised slips: the random-phase and the
-    crest-minimised records' crest factors (printed in § 4.2), RMS over peak."""
+    crest-minimised records' crest factors (printed in § 4.2), RMS over peak.
+
+    Parameters
+    ----------
+    crest : float
+        The answer, the crest factor [1]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     expected = ident.crest_factor(schroeder_period())
     random_cf = ident.crest_factor(_one_period(_lab().multisine_random))
     crest_cf = ident.crest_factor(_one_period(_lab().multisine_crest))
@@ -75,6 +86,16 @@ def check_decay_time_constant(tau_s) -> CheckResult:
     the measured f̂_3 the printed τ_3 does not follow, with the calculated f_3 it does
     (ledger row ``hughes1992.table3_1.tau_s.3``, a reading). Recognised slips: the
     measured-frequency value, the printed τ_3 itself, f in Hz where ω in rad/s belongs.
+
+    Parameters
+    ----------
+    tau_s : float
+        The answer, τ_3 [s]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
     """
     t = published.load("hughes1992_table3_1")
     zeta = t.value("mode", 3, "zeta")
@@ -100,7 +121,18 @@ def check_mode2_damping(zeta) -> CheckResult:
     """Exercise 4.3: ζ_2 from the mode-2 dwell's gauge, band-passed, viscous + Coulomb fit,
     to 0.05 % (the fit is within 0.2 % of the lab's truth, so a looser check would accept
     Table 3.1's printed ζ_2 itself). Recognised slips: the plain exponential fit, the fit
-    without the band pass, Table 3.1's ζ_2."""
+    without the band pass, Table 3.1's ζ_2.
+
+    Parameters
+    ----------
+    zeta : float
+        The answer, ζ_2 [1]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
+    """
     rec = _lab().dwell[1]
     args = (rec.t_s, rec.signal("gauge0"), float(rec.meta["t_off_s"]),
             float(rec.meta["dwell_freq_hz"]))
@@ -128,6 +160,16 @@ def check_mode5_offset(offset_lines) -> CheckResult:
 
     Recognised slips: the offset in Hz, the offset of the peak line itself (no
     interpolation), the random-phase record's offset, a percentage of a line.
+
+    Parameters
+    ----------
+    offset_lines : float
+        The answer, in line spacings f_s/N [1]. ``...`` or None: not done yet.
+
+    Returns
+    -------
+    CheckResult
+        The verdict, with what a wrong answer looks like.
     """
     rec = _lab().multisine_crest
     spacing_hz = rec.sample_rate_hz / int(rec.meta["period_samples"])

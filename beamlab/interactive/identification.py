@@ -89,7 +89,32 @@ def _noise(n: int, salt: int) -> np.ndarray:
 def bode_view_data(lab: labdata.LabData, truth_at, signal: str, periods: int, noise_ad: float,
                    unit_noise: np.ndarray | None = None) -> BodeView:
     """The Bode estimate of ``signal`` from its first ``periods`` × 4096 samples, gauge #0
-    with ``noise_ad`` × ``unit_noise`` added; ``truth_at(freq_hz)`` the true response."""
+    with ``noise_ad`` × ``unit_noise`` added; ``truth_at(freq_hz)`` the true response.
+
+    A multisine record is estimated with :func:`beamlab.identification.frf_periodic` (first
+    period skipped), PRBN with :func:`~beamlab.identification.frf_welch` (4096-sample
+    segments); the peaks are picked as in §3.8.1.
+
+    Parameters
+    ----------
+    lab : beamlab.labdata.LabData
+        The lab records.
+    truth_at : callable
+        ``truth_at(freq_hz)`` → the true complex response command → gauge #0 [AD/AD].
+    signal : str
+        The record: ``"prbn"``, ``"multisine_random"`` or ``"multisine_crest"``.
+    periods : int
+        Record length used, in periods of 4096 samples.
+    noise_ad : float
+        RMS of the extra noise on gauge #0 [AD units].
+    unit_noise : numpy.ndarray, optional
+        Unit-RMS noise samples (at least the record's); default a fixed-seed draw.
+
+    Returns
+    -------
+    BodeView
+        The estimate, the truth, the peaks [Hz] and the errors [dB].
+    """
     rec = lab.record(signal)
     period = int(lab.multisine_random.meta["period_samples"])
     n = int(periods) * period
@@ -149,7 +174,34 @@ def _welch_estimate(parts: dict, sigma: float) -> ident.FrequencyResponseEstimat
 
 def decay_view_data(lab: labdata.LabData, mode: int, bandpass: bool, noise_ad: float,
                     unit_noise: np.ndarray | None = None) -> DecayView:
-    """Both decay fits of mode ``mode``'s dwell (gauge #0, ``noise_ad`` added)."""
+    """Both decay fits of mode ``mode``'s dwell (gauge #0, ``noise_ad`` added).
+
+    :func:`beamlab.identification.decay_fits`: the plain exponential of eq. 3.75 and the
+    viscous + Coulomb envelope.
+
+    Parameters
+    ----------
+    lab : beamlab.labdata.LabData
+        The lab records.
+    mode : int
+        The dwell's mode, 1 … 6.
+    bandpass : bool
+        Band-pass before the envelope fit (§3.8.4 item 3).
+    noise_ad : float
+        RMS of the extra noise on gauge #0 [AD units].
+    unit_noise : numpy.ndarray, optional
+        Unit-RMS noise samples, as long as the record; default a fixed-seed draw.
+
+    Returns
+    -------
+    DecayView
+        Both fits, or None for both with ``error`` saying why the fit failed.
+
+    Raises
+    ------
+    ValueError
+        If ``mode`` is not one of the dwells' modes.
+    """
     if mode not in range(1, len(lab.dwell) + 1):
         raise ValueError(f"mode = {mode!r}: choose 1-{len(lab.dwell)}")
     rec = lab.dwell[mode - 1]
@@ -255,7 +307,32 @@ class IdentificationExplorer:
 
     def update(self, signal: str, periods: int, noise_ad: float, mode: int,
                bandpass: bool) -> dict:
-        """Show the estimate and the decay for these control values; returns the changes."""
+        """Show the estimate and the decay for these control values; returns the changes.
+
+        Parameters
+        ----------
+        signal : str
+            The Bode record: ``"prbn"``, ``"multisine_random"`` or ``"multisine_crest"``.
+        periods : int
+            Record length, in periods of 4096 samples.
+        noise_ad : float
+            RMS of the extra noise on the Bode record [AD units].
+        mode : int
+            The mode whose decay is shown, 1 … 6.
+        bandpass : bool
+            Show the band-passed decay.
+
+        Returns
+        -------
+        dict
+            The :class:`beamlab.live.LiveFigure` update: ``series``, ``titles``, ``text``,
+            ``status``.
+
+        Raises
+        ------
+        ValueError
+            For an unknown ``signal``.
+        """
         names = [v for _, v in SIGNALS]
         if signal not in names:
             raise ValueError(f"signal = {signal!r}: choose one of {', '.join(names)}")

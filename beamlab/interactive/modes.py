@@ -44,7 +44,35 @@ def _limit_shapes(params: Testbed, n: int, n_points: int):
 
 def hub_inertia_view_data(params: Testbed, hub_inertia: float, mode: int, n_modes: int = 4,
                           n_points: int = 201) -> HubInertiaView:
-    """Compute the chapter-2 view: mode ``mode``'s shape and frequency at ``hub_inertia``."""
+    """Compute the chapter-2 view: mode ``mode``'s shape and frequency at ``hub_inertia``.
+
+    The modes of eqs 3.3–3.8 (:func:`beamlab.modes`, tip-normalised) at this hub inertia,
+    beside the pinned-free (I_h = 0) and clamped-free (I_h → ∞) limits.
+
+    Parameters
+    ----------
+    params : Testbed
+        The beam; its own hub inertia is replaced.
+    hub_inertia : float
+        I_h [kg·m²].
+    mode : int
+        The flexible mode shown, 1 … ``n_modes``.
+    n_modes : int
+        Flexible modes computed.
+    n_points : int
+        Points along the beam.
+
+    Returns
+    -------
+    HubInertiaView
+        The shapes along x [m] (φ(L) = 1) and the frequencies [Hz] at this hub and its
+        limits.
+
+    Raises
+    ------
+    ValueError
+        If ``mode`` is not between 1 and ``n_modes``.
+    """
     if not 1 <= mode <= n_modes:
         raise ValueError(f"mode = {mode!r}: choose a flexible mode from 1 to {n_modes}")
     x, pinned, clamped, pinned_hz, clamped_hz = _limit_shapes(params, n_modes, n_points)
@@ -97,7 +125,20 @@ class HubInertiaExplorer:
         return self.update(values["hub_inertia"], values["mode"])
 
     def update(self, hub_inertia: float, mode: int) -> dict:
-        """Show ``mode`` at ``hub_inertia`` [kg·m²]; returns the figure's changes."""
+        """Show ``mode`` at ``hub_inertia`` [kg·m²]; returns the figure's changes.
+
+        Parameters
+        ----------
+        hub_inertia : float
+            I_h [kg·m²].
+        mode : int
+            The flexible mode shown, 1 … ``n_modes``.
+
+        Returns
+        -------
+        dict
+            The :class:`beamlab.live.LiveFigure` update: ``series``, ``titles``, ``text``.
+        """
         view = hub_inertia_view_data(self.params, hub_inertia, mode, self.n_modes)
         self.view = view
         colour = figures.MODE_COLOURS[mode]

@@ -42,7 +42,20 @@ _RTOL = 1e-9
 
 def explorer_damping(params: Testbed, n_flex: int) -> np.ndarray:
     """Damping ratios for ``n_flex`` modes: the measured ones (Table 3.1), and beyond them the
-    smallest measured ratio (the least damping the testbed showed, a cautious assumption)."""
+    smallest measured ratio (the least damping the testbed showed, a cautious assumption).
+
+    Parameters
+    ----------
+    params : Testbed
+        The testbed (its measured damping ratios, Table 3.1).
+    n_flex : int
+        Flexible modes modelled.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_flex,)
+        ζ_1 … ζ_n [1].
+    """
     measured = np.asarray(params.measured_damping_ratio, dtype=float)
     if n_flex <= measured.size:
         return measured[:n_flex].copy()
@@ -155,7 +168,31 @@ class GaugeView:
 
 
 def gauge_view_data(params: Testbed, x_m: float, n_flex: int) -> GaugeView:
-    """The torque → gauge-rate response and sign pattern for a gauge at ``x_m`` [m]."""
+    """The torque → gauge-rate response and sign pattern for a gauge at ``x_m`` [m].
+
+    T(jω) = Σ c_ib_i jω/(ω_i² − ω² + 2jζ_iω_iω) (§3.7), its frequency test (eq. 4.11) and
+    the signs of c_i·b_i (eq. 4.13), with the mode that breaks positive realness.
+
+    Parameters
+    ----------
+    params : Testbed
+        The thesis testbed.
+    x_m : float
+        Gauge position from the hub [m], on the beam.
+    n_flex : int
+        Flexible modes modelled (1 … :data:`MAX_MODES`).
+
+    Returns
+    -------
+    GaugeView
+        The response [AD units of gauge rate per AD unit of command], its phase [deg], the
+        verdict and the reason in words.
+
+    Raises
+    ------
+    ValueError
+        If ``x_m`` is not on the beam (or ``n_flex`` out of range).
+    """
     model = gauge_model(params, int(n_flex))
     L = params.length
     if not (isinstance(x_m, (int, float, np.floating)) and np.isfinite(x_m) and 0 <= x_m <= L):
@@ -318,6 +355,19 @@ class GaugeExplorer:
 
         The series that depend only on ``n_flex`` live in ``widget.base_series`` and are
         replaced when it changes; the view is kept in :attr:`view`.
+
+        Parameters
+        ----------
+        x_mm : float
+            Gauge position from the hub [mm].
+        n_flex : int
+            Flexible modes modelled.
+
+        Returns
+        -------
+        dict
+            The :class:`beamlab.live.LiveFigure` update (``series``, ``titles``, ``text``,
+            ``status``).
         """
         view = gauge_view_data(self.params, float(x_mm) * 1e-3, int(n_flex))
         self.view = view

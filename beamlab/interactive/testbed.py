@@ -7,7 +7,7 @@ with a material dropdown, thickness/length sliders and a reset button, in a
 :class:`beamlab.live.LiveFigure` drawn in the browser.
 
 (The chapter's static block diagram of the testbed is
-:func:`beamlab.figures.draw_testbed_diagram`.)
+:func:`beamlab.plotting.testbed.testbed_diagram_plot`.)
 """
 from __future__ import annotations
 
@@ -69,6 +69,14 @@ def material_view_data(params: Testbed, material_key, thickness_m: float, length
         A row of Table 1.1.
     thickness_m, length_m : float
         The beam's thickness in the bending direction and its length [m].
+    n_modes : int
+        Flexible modes shown.
+
+    Returns
+    -------
+    MaterialView
+        The eq. 1.1 bands and the hub frequencies [Hz], the mass [kg], the beam's inertia
+        about the hub [kg·m²] and the sag proxy [m].
     """
     band = mat.frequency_band_hz(material_key, thickness_m, length_m, n_modes)
     beam = mat.beam_testbed(material_key, thickness_m, length_m, params)
@@ -215,6 +223,21 @@ class MaterialExplorer:
         The data shown is kept in :attr:`view`. An invalid position does not raise: the
         changes hide the bands and bars and carry a ``status`` message saying what is wrong
         (and :attr:`view` is ``None``).
+
+        Parameters
+        ----------
+        material_key : str or Material
+            A row of Table 1.1.
+        thickness_m : float
+            Thickness in the bending direction [m].
+        length_m : float
+            Length [m].
+
+        Returns
+        -------
+        dict
+            The :class:`beamlab.live.LiveFigure` update (``series``, ``titles``, ``text``,
+            ``status``).
         """
         try:
             view = material_view_data(self.params, material_key, thickness_m, length_m,

@@ -124,6 +124,13 @@ class Row:
         return self.ok == (self.expected == "match")
 
     def tolerance_text(self) -> str:
+        """The tolerance as the printed ledger shows it.
+
+        Returns
+        -------
+        str
+            ``±x %`` (relative), ``≤ v unit`` (an upper bound) or ``±x unit`` (absolute).
+        """
         if self.tolerance_kind == "rel":
             return f"±{self.tolerance:.2%}"
         if self.tolerance_kind == "below":
@@ -141,6 +148,13 @@ class Row:
         return text + ("" if self.as_expected else " (unexpected!)")
 
     def to_dict(self) -> dict:
+        """The row as JSON-ready data (``python -m beamlab.reproduce --json``).
+
+        Returns
+        -------
+        dict
+            Every field, plus ``deviation`` and ``ok``; ``range_computed`` a list or None.
+        """
         d = asdict(self)
         d.update(deviation=self.deviation, ok=self.ok)
         if d["range_computed"] is not None:

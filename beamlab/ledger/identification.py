@@ -55,6 +55,14 @@ def frictionless_mode1_plain_fit() -> ident.DecayFit:
 
 
 def rows() -> list[Row]:
+    """Table 3.1's measured f_i and ζ_i recovered from ``data/lab`` (§3.8), all self-tests.
+
+    Returns
+    -------
+    list of Row
+        One frequency row [Hz] and one damping-ratio row per mode, and the frictionless
+        mode-1 plain-fit row.
+    """
     t = published.load("hughes1992_table3_1")
     best = lab_identification(True, True)
     plain = lab_identification(True, False)

@@ -63,14 +63,58 @@ def _series(kind: str, panel: int, **kw) -> dict:
 
 def with_y(series: dict, y) -> dict:
     """A copy of ``series`` with new y values (same x, style and panel): for an update that
-    moves only the curve, so the x values are formatted once, in the template."""
+    moves only the curve, so the x values are formatted once, in the template.
+
+    Parameters
+    ----------
+    series : dict
+        A series from :func:`line`, :func:`scatter`, ... (the template).
+    y : array_like
+        The new y values (data units of the panel), as many as the template's x.
+
+    Returns
+    -------
+    dict
+        The new series.
+    """
     return {**series, "y": _numbers(y)}
 
 
 def line(x, y, panel: int = 0, color: str = "#222222", width: float = 1.6, dash=None,
          label: str | None = None, marker: str | None = None, size: float | None = None,
          alpha: float | None = None, z: float | None = None, nolimits: bool | None = None) -> dict:
-    """A polyline (NaN breaks it); ``dash`` e.g. :data:`DASHED`."""
+    """A polyline (NaN breaks it); ``dash`` e.g. :data:`DASHED`.
+
+    Parameters
+    ----------
+    x, y : array_like
+        The points, in the panel's data units.
+    panel : int
+        Index of the panel (in the list given to :class:`LiveFigure`).
+    color : str
+        CSS colour.
+    width : float
+        Line width [CSS px].
+    dash : list of float, optional
+        Dash pattern [CSS px] (:data:`DASHED`, :data:`DOTTED`, :data:`DASHDOT`); None solid.
+    label : str, optional
+        Legend entry.
+    marker : str, optional
+        A marker at each point (as :func:`scatter`).
+    size : float, optional
+        Marker size [CSS px].
+    alpha : float, optional
+        Opacity in [0, 1].
+    z : float, optional
+        Drawing order (higher on top).
+    nolimits : bool, optional
+        If true, the line does not widen the panel's automatic limits.
+
+    Returns
+    -------
+    dict
+        The series, for ``base_series`` or an ``on_change`` result.
+    """
     return _series("line", panel, x=x, y=y, color=color, width=width, dash=dash, label=label,
                    marker=marker, size=size, alpha=alpha, z=z, nolimits=nolimits)
 
@@ -78,35 +122,152 @@ def line(x, y, panel: int = 0, color: str = "#222222", width: float = 1.6, dash=
 def scatter(x, y, panel: int = 0, color: str = "#222222", marker: str = "o", size: float = 4,
             label: str | None = None, markerfill: str | None = None, edge: str | None = None,
             z: float | None = None) -> dict:
-    """Markers: ``"o"`` circle, ``"D"`` diamond, ``"s"`` square, ``"x"`` cross."""
+    """Markers: ``"o"`` circle, ``"D"`` diamond, ``"s"`` square, ``"x"`` cross.
+
+    Parameters
+    ----------
+    x, y : array_like
+        The points, in the panel's data units.
+    panel : int
+        Index of the panel.
+    color : str
+        CSS colour of the markers' edge (and fill unless ``markerfill``).
+    marker : str
+        ``"o"``, ``"D"``, ``"s"`` or ``"x"``.
+    size : float
+        Marker size [CSS px].
+    label : str, optional
+        Legend entry.
+    markerfill : str, optional
+        Fill colour (``"none"`` for hollow markers).
+    edge : str, optional
+        Edge colour, if other than ``color``.
+    z : float, optional
+        Drawing order.
+
+    Returns
+    -------
+    dict
+        The series.
+    """
     return _series("scatter", panel, x=x, y=y, color=color, marker=marker, size=size,
                    label=label, markerfill=markerfill, edge=edge, z=z)
 
 
 def vline(x, panel: int = 0, color: str = "#333333", width: float = 1.0, dash=None,
           label: str | None = None, z: float | None = None) -> dict:
-    """Vertical lines at each x (they do not set the axis limits)."""
+    """Vertical lines at each x (they do not set the axis limits).
+
+    Parameters
+    ----------
+    x : float or array_like
+        Positions, in the panel's x units.
+    panel : int
+        Index of the panel.
+    color : str
+        CSS colour.
+    width : float
+        Line width [CSS px].
+    dash : list of float, optional
+        Dash pattern [CSS px]; None solid.
+    label : str, optional
+        Legend entry.
+    z : float, optional
+        Drawing order.
+
+    Returns
+    -------
+    dict
+        The series.
+    """
     return _series("vline", panel, x=np.atleast_1d(x), color=color, width=width, dash=dash,
                    label=label, z=z)
 
 
 def hline(y, panel: int = 0, color: str = "#333333", width: float = 1.0, dash=None,
           label: str | None = None, z: float | None = None, nolimits: bool = True) -> dict:
-    """Horizontal lines at each y."""
+    """Horizontal lines at each y.
+
+    Parameters
+    ----------
+    y : float or array_like
+        Positions, in the panel's y units.
+    panel : int
+        Index of the panel.
+    color : str
+        CSS colour.
+    width : float
+        Line width [CSS px].
+    dash : list of float, optional
+        Dash pattern [CSS px]; None solid.
+    label : str, optional
+        Legend entry.
+    z : float, optional
+        Drawing order.
+    nolimits : bool
+        If true (default), the lines do not widen the panel's automatic limits.
+
+    Returns
+    -------
+    dict
+        The series.
+    """
     return _series("hline", panel, y=np.atleast_1d(y), color=color, width=width, dash=dash,
                    label=label, z=z, nolimits=nolimits)
 
 
 def band(x, y_low, y_high, panel: int = 0, color: str = "#1f5fa8", alpha: float = 0.2,
          label: str | None = None, z: float | None = -1) -> dict:
-    """A filled band between two curves."""
+    """A filled band between two curves.
+
+    Parameters
+    ----------
+    x, y_low, y_high : array_like
+        The abscissae and the lower and upper curves, in the panel's data units.
+    panel : int
+        Index of the panel.
+    color : str
+        CSS fill colour.
+    alpha : float
+        Opacity in [0, 1].
+    label : str, optional
+        Legend entry.
+    z : float, optional
+        Drawing order (default below the lines).
+
+    Returns
+    -------
+    dict
+        The series.
+    """
     return _series("band", panel, x=x, y=y_low, y2=y_high, fill=color, color=color,
                    alpha=alpha, label=label, z=z)
 
 
 def hspan(y_low, y_high, panel: int = 0, color: str = "#1f5fa8", alpha: float = 0.12,
           label: str | None = None, z: float | None = -2) -> dict:
-    """Horizontal stripes across the panel, e.g. the ±90° band of a phase plot."""
+    """Horizontal stripes across the panel, e.g. the ±90° band of a phase plot.
+
+    Parameters
+    ----------
+    y_low, y_high : float or array_like
+        Lower and upper edge of each stripe, in the panel's y units.
+    panel : int
+        Index of the panel.
+    color : str
+        CSS fill colour.
+    alpha : float
+        Opacity in [0, 1].
+    label : str, optional
+        Legend entry.
+    z : float, optional
+        Drawing order (default below everything else).
+
+    Returns
+    -------
+    dict
+        The series (it does not set the axis limits).
+    """
     return _series("hspan", panel, y=np.atleast_1d(y_low), y2=np.atleast_1d(y_high),
                    fill=color, color=color, alpha=alpha, label=label, z=z, nolimits=True)
 
@@ -114,7 +275,32 @@ def hspan(y_low, y_high, panel: int = 0, color: str = "#1f5fa8", alpha: float = 
 def rect(x0, x1, y0, y1, panel: int = 0, color: str = "#1f5fa8", colors=None,
          alpha: float = 0.3, edge: str | None = None, label: str | None = None,
          z: float | None = -1) -> dict:
-    """Boxes [x0[i], x1[i]] × [y0[i], y1[i]]; ``colors`` one fill per box."""
+    """Boxes [x0[i], x1[i]] × [y0[i], y1[i]]; ``colors`` one fill per box.
+
+    Parameters
+    ----------
+    x0, x1, y0, y1 : array_like
+        The boxes' edges, in the panel's data units.
+    panel : int
+        Index of the panel.
+    color : str
+        CSS fill colour of every box (unless ``colors``).
+    colors : sequence of str, optional
+        One fill colour per box.
+    alpha : float
+        Opacity in [0, 1].
+    edge : str, optional
+        Edge colour; None no edge.
+    label : str, optional
+        Legend entry.
+    z : float, optional
+        Drawing order.
+
+    Returns
+    -------
+    dict
+        The series.
+    """
     return _series("rect", panel, x=x0, x2=x1, y=y0, y2=y1, fill=color, color=color,
                    colors=list(colors) if colors is not None else None, alpha=alpha,
                    edge=edge, label=label, z=z)
@@ -122,7 +308,32 @@ def rect(x0, x1, y0, y1, panel: int = 0, color: str = "#1f5fa8", colors=None,
 
 def text(x, y, strings, panel: int = 0, color: str = "#222222", size: float = 11,
          align: str = "left", dx: float = 0, dy: float = 0, z: float | None = 5) -> dict:
-    """Text at data coordinates."""
+    """Text at data coordinates.
+
+    Parameters
+    ----------
+    x, y : float or array_like
+        Anchor of each string, in the panel's data units.
+    strings : str or sequence of str
+        The texts, one per anchor.
+    panel : int
+        Index of the panel.
+    color : str
+        CSS colour.
+    size : float
+        Font size [CSS px].
+    align : str
+        ``"left"``, ``"center"`` or ``"right"`` of the anchor.
+    dx, dy : float
+        Offset from the anchor [CSS px].
+    z : float, optional
+        Drawing order.
+
+    Returns
+    -------
+    dict
+        The series.
+    """
     return _series("text", panel, x=np.atleast_1d(x), y=np.atleast_1d(y),
                    text=[str(s) for s in np.atleast_1d(strings)], color=color, size=size,
                    align=align, dx=dx, dy=dy, z=z)
@@ -136,6 +347,37 @@ def panel(rect=(0.0, 0.0, 1.0, 1.0), title: str = "", xlabel: str = "", ylabel: 
 
     ``xticks``/``yticks``: explicit ``[(value, label), …]``; ``legend``: ``"upper right"``,
     ``"upper left"``, ``"lower left"``, ``"lower right"`` or ``"none"``.
+
+    Parameters
+    ----------
+    rect : (float, float, float, float)
+        (x0, y0, x1, y1), fractions of the figure, origin top left.
+    title : str
+        Panel title (an ``on_change`` result's ``titles`` may replace it).
+    xlabel, ylabel : str
+        Axis labels, with their units.
+    xscale, yscale : {"linear", "log"}
+        Axis scales.
+    xlim, ylim : (float, float), optional
+        Fixed limits; None: from the data.
+    xticks, yticks : sequence of (float, str), optional
+        Explicit ticks (value, label).
+    legend : str
+        Where the legend goes, or ``"none"``.
+    margin : mapping, optional
+        Margins in CSS px (``left``, ``right``, ``top``, ``bottom``).
+    grid : bool
+        Draw the light grid.
+
+    Returns
+    -------
+    dict
+        The panel, for :class:`LiveFigure`'s ``panels``.
+
+    Raises
+    ------
+    ValueError
+        If a scale is neither ``"linear"`` nor ``"log"``.
     """
     for name, scale in (("xscale", xscale), ("yscale", yscale)):
         if scale not in ("linear", "log"):
@@ -157,7 +399,35 @@ def panel(rect=(0.0, 0.0, 1.0, 1.0), title: str = "", xlabel: str = "", ylabel: 
 
 def slider(name: str, label: str, min: float, max: float, value: float, step: float | None = None,
            unit: str = "", digits: int = 3) -> dict:
-    """A linear slider (arrow keys move it by ``step``)."""
+    """A linear slider (arrow keys move it by ``step``).
+
+    Parameters
+    ----------
+    name : str
+        The key of its value in ``on_change(values)``.
+    label : str
+        Text shown beside it.
+    min, max : float
+        Range, in the unit ``unit``.
+    value : float
+        Starting value, in [min, max].
+    step : float, optional
+        Arrow-key step; None: any value.
+    unit : str
+        Unit shown after the value.
+    digits : int
+        Significant digits of the value shown.
+
+    Returns
+    -------
+    dict
+        The control, for :class:`LiveFigure`'s ``controls``.
+
+    Raises
+    ------
+    ValueError
+        Unless min < max and min ≤ value ≤ max.
+    """
     if not min < max or not min <= value <= max:
         raise ValueError(f"slider {name!r}: need min < max and min ≤ value ≤ max, got "
                          f"{min!r}, {max!r}, {value!r}")
@@ -168,7 +438,33 @@ def slider(name: str, label: str, min: float, max: float, value: float, step: fl
 
 def logslider(name: str, label: str, min: float, max: float, value: float,
               step_decades: float = 0.02, unit: str = "") -> dict:
-    """A slider on a log scale (``step_decades`` per arrow key)."""
+    """A slider on a log scale (``step_decades`` per arrow key).
+
+    Parameters
+    ----------
+    name : str
+        The key of its value in ``on_change(values)``.
+    label : str
+        Text shown beside it.
+    min, max : float
+        Range (positive), in the unit ``unit``.
+    value : float
+        Starting value, in [min, max].
+    step_decades : float
+        Arrow-key step [decades].
+    unit : str
+        Unit shown after the value.
+
+    Returns
+    -------
+    dict
+        The control.
+
+    Raises
+    ------
+    ValueError
+        Unless 0 < min < max and min ≤ value ≤ max.
+    """
     if not 0 < min < max or not min <= value <= max:
         raise ValueError(f"logslider {name!r}: need 0 < min < max and min ≤ value ≤ max, got "
                          f"{min!r}, {max!r}, {value!r}")
@@ -177,7 +473,29 @@ def logslider(name: str, label: str, min: float, max: float, value: float,
 
 
 def toggle(name: str, label: str, options, value) -> dict:
-    """Toggle buttons, one pressed: ``options`` = [(label, value), …]."""
+    """Toggle buttons, one pressed: ``options`` = [(label, value), …].
+
+    Parameters
+    ----------
+    name : str
+        The key of its value in ``on_change(values)``.
+    label : str
+        Text shown beside it.
+    options : sequence of (str, object)
+        (button label, value) pairs.
+    value : object
+        The value pressed at the start, one of the options' values.
+
+    Returns
+    -------
+    dict
+        The control.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not among the options.
+    """
     options = [[str(lbl), v] for lbl, v in options]
     if value not in [v for _, v in options]:
         raise ValueError(f"toggle {name!r}: value {value!r} is not among the options")
@@ -185,18 +503,64 @@ def toggle(name: str, label: str, options, value) -> dict:
 
 
 def dropdown(name: str, label: str, options, value) -> dict:
-    """A dropdown: ``options`` = [(label, value), …]."""
+    """A dropdown: ``options`` = [(label, value), …].
+
+    Parameters
+    ----------
+    name : str
+        The key of its value in ``on_change(values)``.
+    label : str
+        Text shown beside it.
+    options : sequence of (str, object)
+        (entry label, value) pairs.
+    value : object
+        The value chosen at the start, one of the options' values.
+
+    Returns
+    -------
+    dict
+        The control.
+    """
     spec = toggle(name, label, options, value)
     spec["kind"] = "dropdown"
     return spec
 
 
 def checkbox(name: str, label: str, value: bool = False) -> dict:
+    """A check box.
+
+    Parameters
+    ----------
+    name : str
+        The key of its value in ``on_change(values)``.
+    label : str
+        Text shown beside it.
+    value : bool
+        Checked at the start.
+
+    Returns
+    -------
+    dict
+        The control.
+    """
     return {"name": name, "kind": "checkbox", "label": label, "value": bool(value)}
 
 
 def button(name: str, text: str) -> dict:
-    """A push button: its value counts the clicks."""
+    """A push button: its value counts the clicks.
+
+    Parameters
+    ----------
+    name : str
+        The key of its click count in ``on_change(values)``.
+    text : str
+        The button's caption.
+
+    Returns
+    -------
+    dict
+        The control.
+    """
     return {"name": name, "kind": "button", "label": "", "text": text, "value": 0}
 
 
@@ -291,13 +655,29 @@ class LiveFigure(anywidget.AnyWidget):
         return int(value)   # button click count
 
     def set_value(self, name: str, value, ack=None) -> None:
-        """Set one control (as the browser does) and update the figure."""
+        """Set one control (as the browser does) and update the figure.
+
+        Parameters
+        ----------
+        name : str
+            The control's name.
+        value : object
+            Its new value (a slider's is clipped to its range).
+        ack : int, optional
+            The browser request this answers (sent back with the update).
+        """
         values = dict(self.values)
         values[name] = self._coerce(name, value)
         self._apply(values, seq=self.seq + 1, ack=ack)
 
     def set_values(self, **changes) -> None:
-        """Set several controls at once and update the figure once."""
+        """Set several controls at once and update the figure once.
+
+        Parameters
+        ----------
+        **changes
+            Control name → new value.
+        """
         values = dict(self.values)
         for name, value in changes.items():
             values[name] = self._coerce(name, value)

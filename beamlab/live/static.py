@@ -66,7 +66,21 @@ def _draw(ax, s: dict) -> None:
 
 
 def to_matplotlib(widget) -> Figure:
-    """A matplotlib Figure of a :class:`~beamlab.live.LiveFigure`'s current state."""
+    """A matplotlib Figure of a :class:`~beamlab.live.LiveFigure`'s current state.
+
+    The same panels, series, titles and status banner as the browser draws, in the
+    workbook's static style (:func:`beamlab.figures.style`): for saved figures and tests.
+
+    Parameters
+    ----------
+    widget : beamlab.live.LiveFigure
+        The figure to copy.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        A new figure of the widget's size at 100 dpi (not attached to pyplot).
+    """
     spec = widget.figure
     width, height = spec.get("width", 760), spec.get("height", 320)
     with figures.style():
