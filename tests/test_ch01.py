@@ -14,7 +14,7 @@ import beamlab
 from beamlab import materials as mat
 from beamlab import published
 from beamlab.exercises import ch01
-from beamlab.figures import MODE_COLOURS, draw_testbed_diagram
+from beamlab.figures import MODE_COLOURS
 from beamlab.interactive.testbed import (FREQ_AXIS_HZ, LENGTH_RANGE_M, THICKNESS_RANGE_M,
                                          MaterialExplorer, material_view_data)
 
@@ -280,8 +280,9 @@ def test_invalid_position_shows_a_status_and_does_not_raise(explorer):
 
 def test_block_diagram_draws_the_gain_chain(hughes):
     from beamlab import figures
+    from beamlab.plotting import testbed as testbed_figures
     fig, ax = figures.new_figure(figsize=(9, 4))
-    draw_testbed_diagram(ax, hughes)
+    testbed_figures.testbed_diagram_plot(hughes, ax)
     texts = " ".join(t.get_text() for t in ax.texts)
     for word in ("12-bit D/A", "potentiometer", "signal conditioner", "1333", "204.8",
                  "3.183", "500 Hz"):

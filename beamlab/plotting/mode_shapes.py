@@ -130,7 +130,7 @@ def mode_shape_grid_plot(modes: Modes, axes=None, *, shown=(0, 1, 2, 3)) -> dict
     if axes.size < len(shown):
         raise ValueError(f"axes must hold at least {len(shown)} Axes, got {axes.size}")
     fig = axes[0].figure
-    lines = figures.plot_mode_shape_grid(modes, axes, modes=shown)
+    lines = _draw_mode_shape_grid(modes, axes, modes=shown)
     fig.suptitle("First four normal modes, scaled to unit modal mass (cf. thesis Fig. 3.3)")
     return {"figure": fig, "lines": lines}
 
@@ -168,10 +168,59 @@ def modal_curvature_plot(modes: Modes, ax=None, *, gauge_x_m: float,
         fig, ax = figures.new_figure(figsize=(7.0, 3.2))
     else:
         fig = ax.figure
-    lines = figures.plot_mode_shapes(modes, ax, modes=tuple(shown), derivative=2)
+    lines = _draw_mode_shapes(modes, ax, modes=tuple(shown), derivative=2)
     gauge = ax.axvline(gauge_x_m, color="0.3", lw=0.8, ls="--")
     ax.annotate("gauge #0", (gauge_x_m, 0), xytext=(0.08, 0.9),
                 textcoords="axes fraction", arrowprops={"arrowstyle": "->", "color": "0.3"})
     ax.set_title("Modal curvatures $\\phi_i''(x)$: what a strain gauge at $x$ measures")
     ax.legend(loc="upper right")
     return {"figure": fig, "lines": lines, "gauge": gauge}
+
+
+# --- drawing helpers (moved here from beamlab.figures, their only user) ------------------
+
+def _mode_label(i: int, m: Modes) -> str:
+    if i == 0:
+        return "rigid body (0)"
+    return f"mode {i}: {m.freq_hz[i]:.2f} Hz"
+
+
+def _draw_mode_shapes(m: Modes, ax, modes=(0, 1, 2, 3), n_points: int = 301,
+                      derivative: int = 0, **line_kw) -> list:
+    """Draw mode shapes φ_i(x) (or a derivative) along the beam; returns the Line2D list.
+
+    Parameters
+    ----------
+    m : Modes
+        From :func:`beamlab.modes`.
+    ax : matplotlib Axes
+        Where to draw.
+    modes : sequence of int
+        Mode numbers (0 = rigid body).
+    derivative : int
+        0 shapes, 1 slopes, 2 curvatures.
+    """
+    x = np.linspace(0.0, m.params.length, n_points)
+    phi = m.shape(x, derivative)
+    lines = []
+    for i in modes:
+        kw = {"color": figures.MODE_COLOURS[i % len(figures.MODE_COLOURS)],
+              "label": _mode_label(i, m)}
+        kw.update(line_kw)
+        lines += ax.plot(x, phi[i], **kw)
+    ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
+    ax.set_xlabel("distance from the hub $x$ (m)")
+    ylabel = {0: r"$\phi_i(x)$", 1: r"$\phi_i'(x)$", 2: r"$\phi_i''(x)$"}.get(derivative, "")
+    ax.set_ylabel(ylabel + " (unit modal mass)")
+    ax.set_xlim(0.0, m.params.length)
+    return lines
+
+
+def _draw_mode_shape_grid(m: Modes, axes, modes=(0, 1, 2, 3)) -> list:
+    """Fig. 3.3 of the thesis: one panel per mode, scaled so that a_i = 1."""
+    lines = []
+    for ax, i in zip(np.ravel(axes), modes):
+        lines += _draw_mode_shapes(m, ax, modes=(i,))
+        ax.set_title("rigid-body mode" if i == 0 else
+                     f"flexible mode {i} ({m.freq_hz[i]:.2f} Hz)")
+    return lines
