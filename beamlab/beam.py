@@ -297,7 +297,7 @@ class Modes:
     def input_gain(self) -> np.ndarray:
         return self.slope_at_hub() / (self.modal_mass * self.params.mass_per_length)
 
-    def gram(self, n_points: int | None = None) -> np.ndarray:
+    def gram(self, *, n_points: int | None = None) -> np.ndarray:
         """The matrix ⟨φ_i, φ_j⟩ + (I_h/ρ) φ_i'(0) φ_j'(0) of eq. 3.11 by Gauss–Legendre
         quadrature: diagonal (= a_i) by orthogonality, identity for ``unit_modal_mass``.
 
@@ -441,7 +441,7 @@ def frequency_scale_hz(params: Testbed) -> float:
                  / (2 * np.pi * params.length**2))
 
 
-def hub_inertia_sweep(params: Testbed, hub_inertia, n: int = 4) -> HubInertiaSweep:
+def hub_inertia_sweep(params: Testbed, hub_inertia, *, n: int = 4) -> HubInertiaSweep:
     """Frequencies of the first ``n`` flexible modes for each hub inertia [kg·m²] given.
 
     Only the roots of eq. 3.7 are needed, so this skips the shapes (cheap for many values).

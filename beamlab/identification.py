@@ -271,7 +271,7 @@ def _pair(u, y) -> tuple[np.ndarray, np.ndarray]:
     return u, y
 
 
-def frf_welch(u, y, sample_rate_hz: float, nperseg: int = 4096, *, window: str = "hann",
+def frf_welch(u, y, sample_rate_hz: float, *, nperseg: int = 4096, window: str = "hann",
               band_hz=None) -> FrequencyResponseEstimate:
     r"""The H1 estimate :math:`\hat H = \hat P_{uy}/\hat P_{uu}` by Welch averaging (PRBN).
 
@@ -458,7 +458,7 @@ def frf_error_db(estimate: FrequencyResponseEstimate, truth, band_hz=None) -> fl
     return float(np.sqrt(np.mean((20 * np.log10(ratio)) ** 2)))
 
 
-def peak_height_error_db(estimate: FrequencyResponseEstimate, truth, freq_hz,
+def peak_height_error_db(estimate: FrequencyResponseEstimate, truth, freq_hz, *,
                          half_width_hz: float = 0.4) -> np.ndarray:
     """For each resonance in ``freq_hz`` [Hz]: 20 log10 of the estimate's highest |Ĥ| over
     the truth's highest |H| within ±``half_width_hz`` [dB] — how well a Bode estimate keeps

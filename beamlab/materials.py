@@ -189,7 +189,7 @@ def wave_speed_m_s(youngs_modulus: float, density: float) -> float:
 def _limit_kl(n_modes: int) -> tuple[np.ndarray, np.ndarray]:
     # The limits of eq. 3.7 do not depend on the beam; any testbed gives the same k_n L.
     ref = testbed("hughes1992")
-    sweep = hub_inertia_sweep(ref, [0.0], n_modes)
+    sweep = hub_inertia_sweep(ref, [0.0], n=n_modes)
     scale = frequency_scale_hz(ref)
     pinned, clamped = np.sqrt(sweep.pinned_hz / scale), np.sqrt(sweep.clamped_hz / scale)
     for arr in (pinned, clamped):
@@ -256,7 +256,7 @@ class FrequencyBand:
         return len(self.pinned_hz)
 
 
-def frequency_band_hz(material_key, thickness_m: float, length_m: float,
+def frequency_band_hz(material_key, thickness_m: float, length_m: float, *,
                       n_modes: int = 4) -> FrequencyBand:
     """The eq. 1.1 limits of modes 1 … ``n_modes`` for a beam of one material.
 
@@ -318,7 +318,7 @@ def beam_testbed(material_key, thickness_m: float, length_m: float,
                         length=length_m, gauge_positions=gauges)
 
 
-def hub_frequencies_hz(material_key, thickness_m: float, length_m: float,
+def hub_frequencies_hz(material_key, thickness_m: float, length_m: float, *,
                        hub_inertia: float | None = None, base: Testbed | None = None,
                        n_modes: int = 4) -> np.ndarray:
     """Frequencies [Hz] of modes 1 … ``n_modes`` with a real hub (eqs 3.7–3.8).
@@ -346,7 +346,7 @@ def hub_frequencies_hz(material_key, thickness_m: float, length_m: float,
     p = beam_testbed(material_key, thickness_m, length_m, base)
     ih = p.hub_inertia if hub_inertia is None else hub_inertia
     ih = check_value("hub_inertia", ih, "nonnegative", "kg m^2")
-    return hub_inertia_sweep(p, [ih], _mode_count(n_modes)).freq_hz[0]
+    return hub_inertia_sweep(p, [ih], n=_mode_count(n_modes)).freq_hz[0]
 
 
 def beam_mass_kg(material_key, thickness_m: float, length_m: float, depth_m: float) -> float:
@@ -373,7 +373,7 @@ def beam_mass_kg(material_key, thickness_m: float, length_m: float, depth_m: flo
             * _positive("depth_m", depth_m, "m") * _positive("length_m", length_m, "m"))
 
 
-def self_weight_sag_m(material_key, length_m: float, depth_m: float,
+def self_weight_sag_m(material_key, length_m: float, depth_m: float, *,
                       gravity: float = STANDARD_GRAVITY) -> float:
     r"""A proxy for gravity sag: the tip deflection of the beam under its own weight [m].
 

@@ -82,7 +82,7 @@ def gain_chain(params: Testbed) -> GainChain:
     return GainChain(**{n: getattr(params, n) for n in names})
 
 
-def infer_amp_motor_gain(params: Testbed, p: float, d: float, zeta_r: float = 1.0,
+def infer_amp_motor_gain(params: Testbed, p: float, d: float, *, zeta_r: float = 1.0,
                          band_hz: tuple[float, float] = (0.5, 4.0)) -> float:
     r"""k_a·k_m [N·m/V] implied by published PD gains through the rigid-body design (4.14–4.20).
 

@@ -115,7 +115,7 @@ def nonlinear_strain(curvature_per_m, slope, half_depth_m: float) -> np.ndarray:
     return linear_strain(curvature_per_m, half_depth_m) * (1.0 + w1**2) ** -1.5
 
 
-def nonlinear_strain_series(curvature_per_m, slope, half_depth_m: float,
+def nonlinear_strain_series(curvature_per_m, slope, half_depth_m: float, *,
                             order: int = 2) -> np.ndarray:
     """The power series of eqs 3.53 and 3.55: ε ≈ (d/2)·w''·Σ_k C(−3/2, k)·w'^{2k} [1].
 
@@ -250,7 +250,7 @@ def relative_slope(m: Modes, q, x) -> np.ndarray:
     return rel.T @ q
 
 
-def gauge_rate_row(m: Modes, x_m: float, n_flex: int, gain: float = 1.0) -> np.ndarray:
+def gauge_rate_row(m: Modes, x_m: float, n_flex: int, *, gain: float = 1.0) -> np.ndarray:
     """The C row of a gauge's rate: gain·[0, φ_0''(x), 0, φ_1''(x), …] (eqs 3.26–3.27, 3.74).
 
     ``gain`` converts curvature to the signal (e.g. d/2 for strain, k_s for volts, the gain
@@ -330,7 +330,7 @@ class GaugeSignPattern:
         return not self.negative_modes
 
 
-def gauge_sign_pattern(m: Modes, x_m: float, n_flex: int,
+def gauge_sign_pattern(m: Modes, x_m: float, n_flex: int, *,
                        gain: float | None = None) -> GaugeSignPattern:
     """c_i·b_i = gain·φ_i''(x)·b_i for the flexible modes 1…n of a gauge at ``x_m`` [m].
 

@@ -124,7 +124,7 @@ def test_gram_is_identity(hughes, ih, n, atol):
 def test_gram_does_not_depend_on_quadrature(hughes):
     """The default quadrature order is converged: 400 points give the same matrix."""
     m = modes(hughes, 20)
-    np.testing.assert_allclose(m.gram(), m.gram(400), rtol=0, atol=1e-13)
+    np.testing.assert_allclose(m.gram(), m.gram(n_points=400), rtol=0, atol=1e-13)
 
 
 @pytest.mark.parametrize("i, j", [(1, 2), (0, 3), (2, 2), (0, 0), (4, 7)])

@@ -57,8 +57,8 @@ def test_limit_roots_are_the_textbook_ones(clamped_free_kl, pinned_free_kl):
 
 
 def test_eq_1_1_is_eq_3_8_in_the_two_limits(hughes):
-    band = mat.frequency_band_hz(AL, hughes.thickness, hughes.length, 4)
-    sweep = beamlab.hub_inertia_sweep(hughes, [hughes.hub_inertia], 4)
+    band = mat.frequency_band_hz(AL, hughes.thickness, hughes.length, n_modes=4)
+    sweep = beamlab.hub_inertia_sweep(hughes, [hughes.hub_inertia], n=4)
     np.testing.assert_allclose(band.pinned_hz, sweep.pinned_hz, rtol=1e-12)
     np.testing.assert_allclose(band.clamped_hz, sweep.clamped_hz, rtol=1e-12)
     # The real hub lies between the limits, and reproduces Table 3.1's calculated column.

@@ -140,7 +140,8 @@ def test_plain_fit_is_exact_without_friction_and_biased_with_it():
     row = {r.id: r for r in identification_rows.rows()}["hughes1992.ident.zeta_plain_no_friction.1"]
     quiet = identification_rows.frictionless_mode1_plain_fit()
     assert row.computed == quiet.damping_ratio == pytest.approx(zeta1, rel=0.01)
-    with_friction = identification_rows.lab_identification(True, False).damping_ratio[0]
+    plain = identification_rows.lab_identification(bandpass=True, coulomb=False)
+    with_friction = plain.damping_ratio[0]
     assert with_friction > 1.10 * zeta1
     assert f"{with_friction:.4f}" in row.note
 
@@ -156,7 +157,8 @@ def test_band_pass_no_longer_biases_the_coulomb_fit(lab):
         zeta = P.measured_damping_ratio[i - 1]
         fit = ident.decay_envelope(*args, bandpass=True, coulomb=True)
         assert fit.damping_ratio == pytest.approx(zeta, rel=0.01)
-        assert fit.damping_ratio == identification_rows.lab_identification(True, True).damping_ratio[i - 1]
+        best = identification_rows.lab_identification(bandpass=True, coulomb=True)
+        assert fit.damping_ratio == best.damping_ratio[i - 1]
         if i == 1:
             early = ident.decay_envelope(*args, bandpass=True, coulomb=True,
                                          settle_s=3 / (math.pi * 0.4 * f))
@@ -167,7 +169,7 @@ def test_identification_struggles_where_the_chapter_says(lab):
     """Without the friction model modes 1-2 read too much damping; the hub angle without
     the band pass cannot give mode 4's damping; PRBN's Bode is worse than the multisine's
     at mode 1's peak (window and friction)."""
-    plain = identification_rows.lab_identification(True, False)
+    plain = identification_rows.lab_identification(bandpass=True, coulomb=False)
     assert plain.damping_ratio[0] > 1.08 * P.measured_damping_ratio[0]
     d4 = lab.dwell[3]
     args = (d4.t_s, d4.signal("hub_angle"), d4.meta["t_off_s"], d4.meta["dwell_freq_hz"])
@@ -245,7 +247,7 @@ def test_explorer_signal_and_noise(explorer):
     # the PRBN arithmetic equals a direct Welch estimate of the noisy record
     rec = explorer.lab.prbn
     noisy = rec.gauge0 + 40.0 * explorer._noise["prbn"]
-    direct = ident.frf_welch(rec.command, noisy, 500.0, 4096, band_hz=(0.5, 100.0))
+    direct = ident.frf_welch(rec.command, noisy, 500.0, nperseg=4096, band_hz=(0.5, 100.0))
     np.testing.assert_allclose(explorer.bode.magnitude, direct.magnitude, rtol=1e-9)
     np.testing.assert_allclose(w.series["estimate"]["y"], direct.magnitude, rtol=1e-5)
     w.set_value("noise", 0.0)

@@ -335,17 +335,17 @@ def test_nonlinear_strain_and_its_series():
     theta = np.arctan(slope)
     exact = sensors.nonlinear_strain(2.0, slope, 1e-3)
     np.testing.assert_allclose(exact, 2e-3 * np.cos(theta) ** 3, rtol=1e-14)
-    np.testing.assert_allclose(sensors.nonlinear_strain_series(2.0, slope, 1e-3, 0),
+    np.testing.assert_allclose(sensors.nonlinear_strain_series(2.0, slope, 1e-3, order=0),
                                sensors.linear_strain(2.0, 1e-3) * np.ones_like(slope))
-    np.testing.assert_allclose(sensors.nonlinear_strain_series(2.0, slope, 1e-3, 2),
+    np.testing.assert_allclose(sensors.nonlinear_strain_series(2.0, slope, 1e-3, order=2),
                                2e-3 * (1 - 1.5 * slope**2), rtol=1e-14)
-    errs = [np.abs(sensors.nonlinear_strain_series(2.0, slope, 1e-3, k) - exact).max()
+    errs = [np.abs(sensors.nonlinear_strain_series(2.0, slope, 1e-3, order=k) - exact).max()
             for k in (0, 2, 4, 6, 8)]
     assert all(a > b for a, b in zip(errs, errs[1:]))
     rel = sensors.linear_strain_relative_error(slope)
     np.testing.assert_allclose(rel, sensors.linear_strain(2.0, 1e-3) / exact - 1, rtol=1e-12)
     with pytest.raises(ValueError, match="order"):
-        sensors.nonlinear_strain_series(1.0, 0.1, 1e-3, 3)
+        sensors.nonlinear_strain_series(1.0, 0.1, 1e-3, order=3)
     with pytest.raises(ValueError, match="half_depth_m"):
         sensors.linear_strain(1.0, -1e-3)
 

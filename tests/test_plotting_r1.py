@@ -136,8 +136,9 @@ def test_strain_law_error_plot(params):
     slope = np.linspace(1e-3, 0.4, 50)
     exact = sensors.nonlinear_strain(1.0, slope, params.gauge_half_depth)
     lin = sensors.linear_strain_relative_error(slope)
-    series = {k: np.abs(sensors.nonlinear_strain_series(1.0, slope, params.gauge_half_depth, k)
-                        / exact - 1) for k in (2, 4)}
+    d = params.gauge_half_depth
+    series = {k: np.abs(sensors.nonlinear_strain_series(1.0, slope, d, order=k) / exact - 1)
+              for k in (2, 4)}
     out = positive_real.strain_law_error_plot(slope, lin, series)
     np.testing.assert_array_equal(out["linear"].get_ydata(), 100 * lin)
     assert len(out["series"]) == 2

@@ -185,7 +185,7 @@ def check_fourth_frequency(freq_hz) -> CheckResult:
     p = _thesis()
     m = modes(p, 4)
     expected = float(m.freq_hz[4])
-    band = mat.frequency_band_hz(_ALUMINIUM, p.thickness, p.length, 4)
+    band = mat.frequency_band_hz(_ALUMINIUM, p.thickness, p.length, n_modes=4)
     res = check_number("Exercise 1.5", freq_hz, expected, unit="Hz", rtol=2e-4,
                        hint="beamlab.modes(p, 4).freq_hz holds the rigid mode at index 0, "
                             "then flexible modes 1–4.")

@@ -172,7 +172,7 @@ def _welch_estimate(parts: dict, sigma: float) -> ident.FrequencyResponseEstimat
                                            coherence=np.clip(coh, 0.0, 1.0))
 
 
-def decay_view_data(lab: labdata.LabData, mode: int, bandpass: bool, noise_ad: float,
+def decay_view_data(lab: labdata.LabData, mode: int, *, bandpass: bool, noise_ad: float,
                     unit_noise: np.ndarray | None = None) -> DecayView:
     """Both decay fits of mode ``mode``'s dwell (gauge #0, ``noise_ad`` added).
 
@@ -266,7 +266,7 @@ class IdentificationExplorer:
         self._decay_cache: dict = {}
         for mode in range(1, len(self.lab.dwell) + 1):
             for bp in (False, True):
-                view = decay_view_data(self.lab, mode, bp, 0.0)
+                view = decay_view_data(self.lab, mode, bandpass=bp, noise_ad=0.0)
                 self._decay_cache[(mode, bp, 0.0)] = (view, self._decay_series(view))
         self.bode: BodeView | None = None
         self.decay: DecayView | None = None
@@ -303,9 +303,9 @@ class IdentificationExplorer:
 
     def _on_change(self, values: dict) -> dict:
         return self.update(values["signal"], int(round(values["periods"])), values["noise"],
-                           int(values["mode"]), bool(values["bandpass"]))
+                           int(values["mode"]), bandpass=bool(values["bandpass"]))
 
-    def update(self, signal: str, periods: int, noise_ad: float, mode: int,
+    def update(self, signal: str, periods: int, noise_ad: float, mode: int, *,
                bandpass: bool) -> dict:
         """Show the estimate and the decay for these control values; returns the changes.
 

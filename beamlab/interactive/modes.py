@@ -42,7 +42,7 @@ def _limit_shapes(params: Testbed, n: int, n_points: int):
     return x, pinned.shape(x), clamped.shape(x), pinned.freq_hz, clamped.freq_hz
 
 
-def hub_inertia_view_data(params: Testbed, hub_inertia: float, mode: int, n_modes: int = 4,
+def hub_inertia_view_data(params: Testbed, hub_inertia: float, mode: int, *, n_modes: int = 4,
                           n_points: int = 201) -> HubInertiaView:
     """Compute the chapter-2 view: mode ``mode``'s shape and frequency at ``hub_inertia``.
 
@@ -91,11 +91,11 @@ class HubInertiaExplorer:
     marked. Use ``display(explorer.widget)``; :meth:`update` is what the controls call.
     """
 
-    def __init__(self, params: Testbed, n_modes: int = 4):
+    def __init__(self, params: Testbed, *, n_modes: int = 4):
         self.params, self.n_modes = params, n_modes
         lo, hi = HUB_INERTIA_RANGE
         self.sweep = hub_inertia_sweep(params, np.logspace(np.log10(lo), np.log10(hi), 181),
-                                       n_modes)
+                                       n=n_modes)
         base = {"zero": live.hline(0.0, panel=0, color="#999999", width=0.8)}
         for i in range(1, n_modes + 1):
             colour = figures.MODE_COLOURS[i]
@@ -139,7 +139,7 @@ class HubInertiaExplorer:
         dict
             The :class:`beamlab.live.LiveFigure` update: ``series``, ``titles``, ``text``.
         """
-        view = hub_inertia_view_data(self.params, hub_inertia, mode, self.n_modes)
+        view = hub_inertia_view_data(self.params, hub_inertia, mode, n_modes=self.n_modes)
         self.view = view
         colour = figures.MODE_COLOURS[mode]
         where = (view.freq_hz - view.clamped_hz) / (view.pinned_hz - view.clamped_hz)

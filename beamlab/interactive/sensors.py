@@ -274,7 +274,7 @@ class GaugeExplorer:
     rate is positive real and, when not, which mode breaks it and why.
     """
 
-    def __init__(self, params: Testbed, x_mm: float | None = None, n_flex: int = 5):
+    def __init__(self, params: Testbed, *, x_mm: float | None = None, n_flex: int = 5):
         self.params = params
         L_mm = params.length * 1e3
         if x_mm is None:

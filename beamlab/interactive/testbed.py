@@ -57,7 +57,7 @@ class MaterialView:
         return len(self.hub_hz)
 
 
-def material_view_data(params: Testbed, material_key, thickness_m: float, length_m: float,
+def material_view_data(params: Testbed, material_key, thickness_m: float, length_m: float, *,
                        n_modes: int = 4) -> MaterialView:
     """Compute the chapter-1 view; ``ValueError`` (naming the parameter) for bad input.
 
@@ -78,7 +78,7 @@ def material_view_data(params: Testbed, material_key, thickness_m: float, length
         The eq. 1.1 bands and the hub frequencies [Hz], the mass [kg], the beam's inertia
         about the hub [kg·m²] and the sag proxy [m].
     """
-    band = mat.frequency_band_hz(material_key, thickness_m, length_m, n_modes)
+    band = mat.frequency_band_hz(material_key, thickness_m, length_m, n_modes=n_modes)
     beam = mat.beam_testbed(material_key, thickness_m, length_m, params)
     hub_hz = mat.hub_frequencies_hz(material_key, thickness_m, length_m, base=params,
                                     n_modes=n_modes)
@@ -120,10 +120,10 @@ class MaterialExplorer:
     what the controls call.
     """
 
-    def __init__(self, params: Testbed, n_modes: int = 4):
+    def __init__(self, params: Testbed, *, n_modes: int = 4):
         self.params, self.n_modes = params, n_modes
         self.reference = material_view_data(params, THESIS_MATERIAL, params.thickness,
-                                            params.length, n_modes)
+                                            params.length, n_modes=n_modes)
         self.nyquist_hz = (params.sample_rate_hz or 500.0) / 2
         self.view: MaterialView | None = None
         ref, modes_ = self.reference, np.arange(1, n_modes + 1)
@@ -241,7 +241,7 @@ class MaterialExplorer:
         """
         try:
             view = material_view_data(self.params, material_key, thickness_m, length_m,
-                                      self.n_modes)
+                                      n_modes=self.n_modes)
         except ValueError as exc:
             self.view = None
             return {

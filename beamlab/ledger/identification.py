@@ -33,7 +33,7 @@ _HONEST = ("the lab data are synthesised from these measured values (data/lab/RE
 
 
 @lru_cache(maxsize=None)
-def lab_identification(bandpass: bool = True, coulomb: bool = True) -> ident.Identification:
+def lab_identification(*, bandpass: bool = True, coulomb: bool = True) -> ident.Identification:
     """The §3.8 procedure on ``data/lab`` (multisine peaks, dwell decays, gauge #0)."""
     lab = labdata.load_lab()
     return ident.identify_modes(lab.multisine_random, lab.dwell, sensor="gauge0",
@@ -64,8 +64,8 @@ def rows() -> list[Row]:
         mode-1 plain-fit row.
     """
     t = published.load("hughes1992_table3_1")
-    best = lab_identification(True, True)
-    plain = lab_identification(True, False)
+    best = lab_identification(bandpass=True, coulomb=True)
+    plain = lab_identification(bandpass=True, coulomb=False)
     half_line = best.resolution_hz / 2
     out = []
     for m in best.modes:

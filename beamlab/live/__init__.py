@@ -80,7 +80,7 @@ def with_y(series: dict, y) -> dict:
     return {**series, "y": _numbers(y)}
 
 
-def line(x, y, panel: int = 0, color: str = "#222222", width: float = 1.6, dash=None,
+def line(x, y, *, panel: int = 0, color: str = "#222222", width: float = 1.6, dash=None,
          label: str | None = None, marker: str | None = None, size: float | None = None,
          alpha: float | None = None, z: float | None = None, nolimits: bool | None = None) -> dict:
     """A polyline (NaN breaks it); ``dash`` e.g. :data:`DASHED`.
@@ -119,7 +119,7 @@ def line(x, y, panel: int = 0, color: str = "#222222", width: float = 1.6, dash=
                    marker=marker, size=size, alpha=alpha, z=z, nolimits=nolimits)
 
 
-def scatter(x, y, panel: int = 0, color: str = "#222222", marker: str = "o", size: float = 4,
+def scatter(x, y, *, panel: int = 0, color: str = "#222222", marker: str = "o", size: float = 4,
             label: str | None = None, markerfill: str | None = None, edge: str | None = None,
             z: float | None = None) -> dict:
     """Markers: ``"o"`` circle, ``"D"`` diamond, ``"s"`` square, ``"x"`` cross.
@@ -154,7 +154,7 @@ def scatter(x, y, panel: int = 0, color: str = "#222222", marker: str = "o", siz
                    label=label, markerfill=markerfill, edge=edge, z=z)
 
 
-def vline(x, panel: int = 0, color: str = "#333333", width: float = 1.0, dash=None,
+def vline(x, *, panel: int = 0, color: str = "#333333", width: float = 1.0, dash=None,
           label: str | None = None, z: float | None = None) -> dict:
     """Vertical lines at each x (they do not set the axis limits).
 
@@ -184,7 +184,7 @@ def vline(x, panel: int = 0, color: str = "#333333", width: float = 1.0, dash=No
                    label=label, z=z)
 
 
-def hline(y, panel: int = 0, color: str = "#333333", width: float = 1.0, dash=None,
+def hline(y, *, panel: int = 0, color: str = "#333333", width: float = 1.0, dash=None,
           label: str | None = None, z: float | None = None, nolimits: bool = True) -> dict:
     """Horizontal lines at each y.
 
@@ -216,7 +216,7 @@ def hline(y, panel: int = 0, color: str = "#333333", width: float = 1.0, dash=No
                    label=label, z=z, nolimits=nolimits)
 
 
-def band(x, y_low, y_high, panel: int = 0, color: str = "#1f5fa8", alpha: float = 0.2,
+def band(x, y_low, y_high, *, panel: int = 0, color: str = "#1f5fa8", alpha: float = 0.2,
          label: str | None = None, z: float | None = -1) -> dict:
     """A filled band between two curves.
 
@@ -244,7 +244,7 @@ def band(x, y_low, y_high, panel: int = 0, color: str = "#1f5fa8", alpha: float 
                    alpha=alpha, label=label, z=z)
 
 
-def hspan(y_low, y_high, panel: int = 0, color: str = "#1f5fa8", alpha: float = 0.12,
+def hspan(y_low, y_high, *, panel: int = 0, color: str = "#1f5fa8", alpha: float = 0.12,
           label: str | None = None, z: float | None = -2) -> dict:
     """Horizontal stripes across the panel, e.g. the ±90° band of a phase plot.
 
@@ -272,7 +272,7 @@ def hspan(y_low, y_high, panel: int = 0, color: str = "#1f5fa8", alpha: float = 
                    fill=color, color=color, alpha=alpha, label=label, z=z, nolimits=True)
 
 
-def rect(x0, x1, y0, y1, panel: int = 0, color: str = "#1f5fa8", colors=None,
+def rect(x0, x1, y0, y1, *, panel: int = 0, color: str = "#1f5fa8", colors=None,
          alpha: float = 0.3, edge: str | None = None, label: str | None = None,
          z: float | None = -1) -> dict:
     """Boxes [x0[i], x1[i]] × [y0[i], y1[i]]; ``colors`` one fill per box.
@@ -306,7 +306,7 @@ def rect(x0, x1, y0, y1, panel: int = 0, color: str = "#1f5fa8", colors=None,
                    edge=edge, label=label, z=z)
 
 
-def text(x, y, strings, panel: int = 0, color: str = "#222222", size: float = 11,
+def text(x, y, strings, *, panel: int = 0, color: str = "#222222", size: float = 11,
          align: str = "left", dx: float = 0, dy: float = 0, z: float | None = 5) -> dict:
     """Text at data coordinates.
 
@@ -339,7 +339,7 @@ def text(x, y, strings, panel: int = 0, color: str = "#222222", size: float = 11
                    align=align, dx=dx, dy=dy, z=z)
 
 
-def panel(rect=(0.0, 0.0, 1.0, 1.0), title: str = "", xlabel: str = "", ylabel: str = "",
+def panel(rect=(0.0, 0.0, 1.0, 1.0), *, title: str = "", xlabel: str = "", ylabel: str = "",
           xscale: str = "linear", yscale: str = "linear", xlim=None, ylim=None,
           xticks=None, yticks=None, legend: str = "upper right", margin: Mapping | None = None,
           grid: bool = True) -> dict:
@@ -397,8 +397,8 @@ def panel(rect=(0.0, 0.0, 1.0, 1.0), title: str = "", xlabel: str = "", ylabel: 
 
 # --- controls -------------------------------------------------------------------------------
 
-def slider(name: str, label: str, min: float, max: float, value: float, step: float | None = None,
-           unit: str = "", digits: int = 3) -> dict:
+def slider(name: str, label: str, min: float, max: float, value: float, *,
+           step: float | None = None, unit: str = "", digits: int = 3) -> dict:
     """A linear slider (arrow keys move it by ``step``).
 
     Parameters
@@ -436,7 +436,7 @@ def slider(name: str, label: str, min: float, max: float, value: float, step: fl
             "digits": digits}
 
 
-def logslider(name: str, label: str, min: float, max: float, value: float,
+def logslider(name: str, label: str, min: float, max: float, value: float, *,
               step_decades: float = 0.02, unit: str = "") -> dict:
     """A slider on a log scale (``step_decades`` per arrow key).
 
