@@ -309,7 +309,7 @@ class Modes:
         Returns
         -------
         numpy.ndarray, shape (n_flex + 1, n_flex + 1)
-            The Gram matrix [m³ per unit amplitude², i.e. a_i on the diagonal].
+            The Gram matrix, a_i on the diagonal in the modes' normalisation.
         """
         L = self.params.length
         n_points = n_points or int(2 * self.kl[-1]) + 64

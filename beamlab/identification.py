@@ -1054,8 +1054,8 @@ def lab_frf(record, sensor: str = "gauge0", *, n_periods: int | None = None,
             n_samples: int | None = None, nperseg: int = 4096) -> FrequencyResponseEstimate:
     """The frequency response command → ``sensor`` of a lab record: :func:`frf_periodic`
     for a multisine (its ``period_samples`` and ``lines``, first period skipped, ``n_periods``
-    averaged), :func:`frf_welch` for PRBN (the first ``n_samples``, ``nperseg`` segments,
-    limited to the multisine's band when one is given).
+    averaged), :func:`frf_welch` for PRBN (the first ``n_samples``, segments of ``nperseg``
+    samples or the whole record if shorter; every positive frequency of the segment DFT).
 
     Parameters
     ----------

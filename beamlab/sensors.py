@@ -212,8 +212,8 @@ def curvature(m: Modes, q, x) -> np.ndarray:
     m : Modes
         From :func:`beamlab.modes`.
     q : array_like, shape (k,) or (k, n_times)
-        Modal amplitudes q_0 … q_{k−1} (k ≤ n_flex + 1; q_0 [rad], the others in the
-        modes' normalisation), optionally over time along the second axis.
+        Modal amplitudes q_0 … q_{k−1} (k ≤ n_flex + 1, in the modes' normalisation),
+        optionally over time along the second axis.
     x : array_like
         Positions from the hub [m].
 

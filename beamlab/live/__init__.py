@@ -131,7 +131,7 @@ def scatter(x, y, *, panel: int = 0, color: str = "#222222", marker: str = "o", 
     panel : int
         Index of the panel.
     color : str
-        CSS colour of the markers' edge (and fill unless ``markerfill``).
+        CSS colour of the markers (fill and edge, unless ``markerfill`` or ``edge``).
     marker : str
         ``"o"``, ``"D"``, ``"s"`` or ``"x"``.
     size : float
@@ -139,7 +139,7 @@ def scatter(x, y, *, panel: int = 0, color: str = "#222222", marker: str = "o", 
     label : str, optional
         Legend entry.
     markerfill : str, optional
-        Fill colour (``"none"`` for hollow markers).
+        Fill colour, if other than ``color``.
     edge : str, optional
         Edge colour, if other than ``color``.
     z : float, optional
