@@ -7,7 +7,7 @@ with a material dropdown, thickness/length sliders and a reset button, in a
 :class:`beamlab.live.LiveFigure` drawn in the browser.
 
 (The chapter's static block diagram of the testbed is
-:func:`beamlab.figures.draw_testbed_diagram`.)
+:func:`beamlab.plotting.testbed.testbed_diagram_plot`.)
 """
 from __future__ import annotations
 
@@ -57,7 +57,7 @@ class MaterialView:
         return len(self.hub_hz)
 
 
-def material_view_data(params: Testbed, material_key, thickness_m: float, length_m: float,
+def material_view_data(params: Testbed, material_key, thickness_m: float, length_m: float, *,
                        n_modes: int = 4) -> MaterialView:
     """Compute the chapter-1 view; ``ValueError`` (naming the parameter) for bad input.
 
@@ -69,8 +69,16 @@ def material_view_data(params: Testbed, material_key, thickness_m: float, length
         A row of Table 1.1.
     thickness_m, length_m : float
         The beam's thickness in the bending direction and its length [m].
+    n_modes : int
+        Flexible modes shown.
+
+    Returns
+    -------
+    MaterialView
+        The eq. 1.1 bands and the hub frequencies [Hz], the mass [kg], the beam's inertia
+        about the hub [kg·m²] and the sag proxy [m].
     """
-    band = mat.frequency_band_hz(material_key, thickness_m, length_m, n_modes)
+    band = mat.frequency_band_hz(material_key, thickness_m, length_m, n_modes=n_modes)
     beam = mat.beam_testbed(material_key, thickness_m, length_m, params)
     hub_hz = mat.hub_frequencies_hz(material_key, thickness_m, length_m, base=params,
                                     n_modes=n_modes)
@@ -112,10 +120,10 @@ class MaterialExplorer:
     what the controls call.
     """
 
-    def __init__(self, params: Testbed, n_modes: int = 4):
+    def __init__(self, params: Testbed, *, n_modes: int = 4):
         self.params, self.n_modes = params, n_modes
         self.reference = material_view_data(params, THESIS_MATERIAL, params.thickness,
-                                            params.length, n_modes)
+                                            params.length, n_modes=n_modes)
         self.nyquist_hz = (params.sample_rate_hz or 500.0) / 2
         self.view: MaterialView | None = None
         ref, modes_ = self.reference, np.arange(1, n_modes + 1)
@@ -215,10 +223,25 @@ class MaterialExplorer:
         The data shown is kept in :attr:`view`. An invalid position does not raise: the
         changes hide the bands and bars and carry a ``status`` message saying what is wrong
         (and :attr:`view` is ``None``).
+
+        Parameters
+        ----------
+        material_key : str or Material
+            A row of Table 1.1.
+        thickness_m : float
+            Thickness in the bending direction [m].
+        length_m : float
+            Length [m].
+
+        Returns
+        -------
+        dict
+            The :class:`beamlab.live.LiveFigure` update (``series``, ``titles``, ``text``,
+            ``status``).
         """
         try:
             view = material_view_data(self.params, material_key, thickness_m, length_m,
-                                      self.n_modes)
+                                      n_modes=self.n_modes)
         except ValueError as exc:
             self.view = None
             return {

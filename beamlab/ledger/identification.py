@@ -33,7 +33,7 @@ _HONEST = ("the lab data are synthesised from these measured values (data/lab/RE
 
 
 @lru_cache(maxsize=None)
-def lab_identification(bandpass: bool = True, coulomb: bool = True) -> ident.Identification:
+def lab_identification(*, bandpass: bool = True, coulomb: bool = True) -> ident.Identification:
     """The §3.8 procedure on ``data/lab`` (multisine peaks, dwell decays, gauge #0)."""
     lab = labdata.load_lab()
     return ident.identify_modes(lab.multisine_random, lab.dwell, sensor="gauge0",
@@ -55,9 +55,17 @@ def frictionless_mode1_plain_fit() -> ident.DecayFit:
 
 
 def rows() -> list[Row]:
+    """Table 3.1's measured f_i and ζ_i recovered from ``data/lab`` (§3.8), all self-tests.
+
+    Returns
+    -------
+    list of Row
+        One frequency row [Hz] and one damping-ratio row per mode, and the frictionless
+        mode-1 plain-fit row.
+    """
     t = published.load("hughes1992_table3_1")
-    best = lab_identification(True, True)
-    plain = lab_identification(True, False)
+    best = lab_identification(bandpass=True, coulomb=True)
+    plain = lab_identification(bandpass=True, coulomb=False)
     half_line = best.resolution_hz / 2
     out = []
     for m in best.modes:
