@@ -3,11 +3,12 @@
 Every module of ``beamlab`` is read with ``ast`` (nothing is imported) and classified:
 
 * **core**: the models (``beam``, ``plant``, ``pd``, ``spr``, ``observers``, ``simulate``, ...);
-* **design**: one module per testbed's published design (``thesis``);
+* **design**: one module per testbed's published design (``thesis``, ``fibre_report``,
+  ``pzt_paper``);
 * **consumers**: ``interactive`` (explorers), ``exercises`` (checks), ``ledger`` (ledger rows),
   which never import each other;
-* **tools**: the top-level programs (``reproduce``, ``student``, the package ``__init__``),
-  which may import anything but are imported by nothing below them.
+* **tools**: the top-level programs (``reproduce``, ``student``, ``labserver``, the package
+  ``__init__``), which may import anything but are imported by nothing below them.
 
 The tests fail on (a) an import against that direction, (b) an import cycle among modules,
 (c) a cross-module private import (``from X import _name`` or ``X._name`` of another
@@ -24,7 +25,7 @@ PACKAGE = Path(__file__).resolve().parents[1] / "beamlab"
 
 DESIGN = {"beamlab.thesis", "beamlab.fibre_report", "beamlab.pzt_paper"}
 CONSUMERS = ("beamlab.interactive", "beamlab.exercises", "beamlab.ledger")
-TOOLS = {"beamlab", "beamlab.reproduce", "beamlab.student"}
+TOOLS = {"beamlab", "beamlab.reproduce", "beamlab.student", "beamlab.labserver"}
 RANK = {"core": 0, "design": 1, "consumer": 2, "tool": 3}
 
 
