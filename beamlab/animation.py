@@ -1,7 +1,7 @@
 r"""The beam's deflected shape during a slew, as an HTML5/JavaScript animation.
 
 :func:`slew_animation_html` draws two views of one or more simulated steps
-(:class:`beamlab.simulate.StepResponse`): the beam seen from above, turning through the step
+(:class:`beamlab.responses.TimeResponse`): the beam seen from above, turning through the step
 with its bending magnified, and the bending itself, :math:`w(x,t) - x\,\theta(t)` [mm]
 (:func:`beamlab.simulate.deflected_shape`), to scale. The output is a self-contained HTML
 block: the sampled shapes as numbers (≈ 100 kB, not images) and a few lines of JavaScript that
@@ -23,7 +23,8 @@ import numpy as np
 
 from .figures import MODE_COLOURS
 from .params import Testbed, check_value
-from .simulate import StepResponse, deflected_shape
+from .responses import TimeResponse
+from .simulate import deflected_shape
 
 __all__ = ["slew_frames", "SlewFrames", "slew_animation_data", "slew_animation_html"]
 
@@ -47,7 +48,7 @@ class SlewFrames:
                 along * np.sin(th) + across * np.cos(th))
 
 
-def slew_frames(params: Testbed, response: StepResponse, *, frame_interval_s: float = 0.05,
+def slew_frames(params: Testbed, response: TimeResponse, *, frame_interval_s: float = 0.05,
                 duration_s: float | None = None) -> SlewFrames:
     """Resample a step response to animation frames every ``frame_interval_s`` [s]."""
     check_value("frame_interval_s", frame_interval_s, "positive", "s")
@@ -75,7 +76,7 @@ def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: f
     ----------
     params : Testbed
     responses : dict
-        ``{label: StepResponse}`` with states (from :func:`beamlab.simulate.simulate_step` or
+        ``{label: TimeResponse}`` with states (from :func:`beamlab.simulate.simulate_step` or
         :func:`~beamlab.simulate.simulate_continuous_step`), e.g. ``{"PD": r1, "PD + SPR": r2}``.
     frame_interval_s : float
         Time between frames [s] (0.05 s: 61 frames for 3 s).
@@ -89,7 +90,7 @@ def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: f
         ``[CONTROLLER_COLOURS["pd"], CONTROLLER_COLOURS["pd+spr"]]`` to match chapter 8.
     """
     if not isinstance(responses, dict) or not responses:
-        raise ValueError("responses: give a dict {label: StepResponse}, at least one")
+        raise ValueError("responses: give a dict {label: TimeResponse}, at least one")
     frames = {k: slew_frames(params, r, frame_interval_s=frame_interval_s,
                              duration_s=duration_s) for k, r in responses.items()}
     n = min(len(f.t_s) for f in frames.values())

@@ -28,6 +28,7 @@ from scipy.optimize import linear_sum_assignment
 from . import published
 from .linsys import is_complex, modal_step_response, track_branches
 from .params import check_count
+from .responses import TimeResponse
 from .tables import Table
 
 __all__ = ["RigidBodyPlant", "PDFamily", "rigid_body_plant", "pd_family", "minimum_omega_r",
@@ -496,8 +497,8 @@ def pole_table_view(poles: list[ModePole], compare: str | None = "pd",
 
 # --- the step response -------------------------------------------------------------------------
 
-def pd_step_response(sys: ct.StateSpace, p: float, d: float, t_s, reference: float,
-                     output: str = "hub_angle") -> np.ndarray:
+def pd_step_response(sys: ct.StateSpace, p: float, d: float, t_s, *, reference: float,
+                     output: str = "hub_angle") -> TimeResponse:
     r"""One output's response to a step of the hub-angle reference, under the PD law.
 
     The law is :math:`u = p\,(\psi_{ref} - y_h) - d\,\dot y_h`, i.e. eq. 4.25 with
@@ -510,21 +511,30 @@ def pd_step_response(sys: ct.StateSpace, p: float, d: float, t_s, reference: flo
     Parameters
     ----------
     sys : control.StateSpace
-        A :func:`beamlab.plant` with ``hub_angle`` and ``hub_rate`` outputs.
+        A :func:`beamlab.plant` with ``hub_angle`` and ``hub_rate`` outputs (input
+        ``command``, AD units, or ``torque``, SI units).
     p, d : float
         The PD gains (finite).
     t_s : array_like
         Uniformly spaced times from 0 [s].
-    reference : float
+    reference : float, keyword-only
         The step of the hub-angle reference, in the hub angle's units.
-    output : str
+    output : str, keyword-only
         Which output to return (default the hub angle).
 
     Returns
     -------
-    numpy.ndarray
-        The output at ``t_s`` (in its own units); it grows without bound for an unstable
-        design.
+    beamlab.responses.TimeResponse
+        One signal, the output named with its unit: ``hub_angle_ad`` (``hub_angle_rad`` for
+        an SI plant), ``tip_m``, ``gauge0_ad`` (``gauge0`` strain), a rate with ``_s``
+        appended (``hub_rate_ad_s``); info ``reference``, ``p``, ``d``. It grows without
+        bound for an unstable design.
+
+    Raises
+    ------
+    ValueError
+        For an output the plant does not have, a plant input other than ``command`` or
+        ``torque``, gains or a reference that are not finite.
     """
     c_hub, c_rate = _pd_rows(sys)
     if output not in sys.output_labels:
@@ -534,7 +544,20 @@ def pd_step_response(sys: ct.StateSpace, p: float, d: float, t_s, reference: flo
         raise ValueError(f"p = {p!r}, d = {d!r}: the PD gains must be finite")
     if not np.isfinite(reference):
         raise ValueError(f"reference = {reference!r}: the step must be finite")
+    units = {"command": {"hub": "ad", "gauge": "ad", "m": "m"},
+             "torque": {"hub": "rad", "gauge": "", "m": "m"}}.get(sys.input_labels[0])
+    if units is None:
+        raise ValueError(f"the plant's input is {sys.input_labels[0]!r}: need a beamlab.plant "
+                         "(input 'command' or 'torque'), whose outputs' units are known")
+    base = output[:-len("_rate")] if output.endswith("_rate") else output
+    unit = units["hub" if base == "hub_angle" else "gauge" if base.startswith("gauge")
+                 else "m"]
+    if output.endswith("_rate"):
+        unit = f"{unit}_s" if unit else "1_s"
+    name = f"{output}_{unit}" if unit else output
     A = sys.A - sys.B @ (p * c_hub + d * c_rate)[None, :]
     b = sys.B[:, 0] * (p * reference)
     c = sys.C[sys.output_labels.index(output)]
-    return modal_step_response(A, b, c, t_s)
+    t = np.asarray(t_s, dtype=float)
+    return TimeResponse(t, {name: modal_step_response(A, b, c, t)},
+                        info={"reference": float(reference), "p": float(p), "d": float(d)})

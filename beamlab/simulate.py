@@ -8,20 +8,32 @@ exactly that:
 
 * :func:`discretise_controller` — the observer and the law :math:`u = r - (K_{pd} + C_{spr})
   \hat x` as one continuous state space, converted by ``control.c2d(method="tustin")``.
-* :func:`simulate_step` — a *true* plant with more flexible modes than the design model,
+* :func:`simulate_steps` — a *true* plant with more flexible modes than the design model,
   integrated exactly between samples (zero-order hold on the D/A output:
   :math:`x_{k+1} = \Phi x_k + \Gamma u_k` with :math:`\Phi, \Gamma` from one
   ``scipy.linalg.expm`` of the augmented matrix), the discrete controller at :math:`f_s`,
   and between them the nonlinearities of :class:`SimulationOptions`: 12-bit A/D and D/A
-  rounding, hub Coulomb friction, the strain-gauge conditioner's low pass, sensor noise.
+  rounding, hub Coulomb friction, the strain-gauge conditioner's low pass, sensor noise —
+  many cases in one pass; :func:`simulate_step` is its case of one.
 * :func:`simulate_continuous_step` — the ideal continuous closed loop (no sampling), for the
-  discrete-versus-continuous comparison.
+  discrete-versus-continuous comparison (``control.forced_response``).
 * :func:`ideal_law_row` — the law with the ideal observer of §5.1: the hub PD on the true
   plant's hub angle and rate (every mode), the SPR row on the design modes' states, the loop
   chapters 5–6 reproduce.
-* :func:`step_metrics` (``control.step_info``: rise, settling, overshoot, conventions stated)
-  and :func:`damped_components` (the matrix pencil: each mode's decay rate, the same from any
-  window) for reading a step.
+* :func:`damped_components` (the matrix pencil: each mode's decay rate, the same from any
+  window) and :func:`half_count_time_s` for reading a step; the step metrics are
+  :func:`beamlab.responses.step_metrics`'s.
+
+Every simulation returns a :class:`beamlab.responses.TimeResponse` with the signals
+``hub_angle_deg`` [deg], ``gauge0_ad`` [AD units, as the A/D reads it: after the conditioner
+filter and rounding when those are on], ``tip_mm`` [mm] and ``command_ad`` [AD units, the D/A
+command]; ``info`` ``step_deg`` (the commanded hub step [deg]), ``n_true`` (the true plant's
+flexible modes) and ``sample_rate_hz``; ``states`` the true plant's modal states at each
+sample (rows; hub-angle normalisation, AD units, as ``beamlab.plant(params, n_true,
+units="ad", normalisation="hub_angle")``), for :func:`deflected_shape`.
+
+The gains are the caller's (:class:`LoopGains`: the PD gains and the SPR row): this module
+carries no design of its own (the thesis's is :func:`beamlab.thesis.controller_gains`).
 
 The reference ("modal", the thesis's choice): the open-loop plant's modal state of a hub at
 rest at the step angle is :math:`x_{ref} = [q_{0,ref}, 0, 0, \dots]` — the rigid-body mode
@@ -29,7 +41,7 @@ displaced so that the hub angle row reads the step, every rate and flexible ampl
 It is an equilibrium of the open-loop plant (the rigid column of A is zero), and the law
 :math:`u = K(x_{ref} - \hat x)`, i.e. :math:`r = K x_{ref}` held constant from t = 0, makes it
 the closed loop's equilibrium too, whatever K (PD or PD + SPR). ``reference="hub"`` instead
-feeds :math:`r = p\,\psi_{ref}` (the PD convention of :func:`beamlab.pd.pd_step_response`).
+feeds :math:`r = k_p\,\psi_{ref}` (the PD convention of :func:`beamlab.pd.pd_step_response`).
 
 Timing convention: the sensors are read at :math:`t_k`, the command computed from them and
 written to the D/A at the same :math:`t_k` (computation delay neglected, as the thesis's
@@ -46,22 +58,21 @@ from dataclasses import dataclass
 
 import control as ct
 import numpy as np
-import scipy.signal as sig
 
 from .linsys import is_complex, zoh
 from .observers import FullStateObserver, ReducedOrderObserver
 from .params import Testbed, check_count, check_value
-from .pd import table4_1_gains
 from .plant import gain_chain, plant
+from .responses import TimeResponse
+from .spr import feedback_gains
 
-__all__ = ["SimulationOptions", "StepResponse", "controller_state_space",
-           "discretise_controller", "design_gains", "ideal_law_row", "simulate_step",
+__all__ = ["SimulationOptions", "LoopGains", "controller_state_space",
+           "discretise_controller", "ideal_law_row", "simulate_step",
            "simulate_continuous_step", "closed_loop_system", "deflected_shape",
            "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "StepCase",
            "simulate_steps", "AD_FULL_SCALE", "CONDITIONER_FREQ_HZ",
-           "CONDITIONER_DAMPING", "StepMetrics", "step_metrics",
-           "DampedComponent", "damped_components", "component_near", "DECAY_FROM_S",
-           "half_count_time_s"]
+           "CONDITIONER_DAMPING", "DampedComponent", "damped_components", "component_near",
+           "DECAY_FROM_S", "half_count_time_s"]
 
 #: Half the 12-bit range: the A/D and D/A read and write integers in [−2048, 2047] (eqs 3.63–3.66,
 #: 2048 AD units per 10 V).
@@ -117,182 +128,53 @@ class SimulationOptions:
 
 
 @dataclass(frozen=True, eq=False)
-class StepResponse:
-    """A simulated hub step, sampled (in the units a student reads).
+class LoopGains:
+    r"""The gains of the two-loop law :math:`u = r - (p\,y_{hub} + d\,\dot y_{hub}) -
+    C_{spr}\hat x_1` (eqs 4.25, 4.40), in controller (AD) units: the caller's design (the
+    thesis's: :func:`beamlab.thesis.step_gains`).
 
-    ``t_s`` [s]; ``hub_angle_deg`` [deg]; ``gauge0_ad`` [AD units, as the A/D reads it: after
-    the conditioner filter and rounding when those are on]; ``tip_mm`` [mm]; ``command_ad``
-    [AD units, the D/A command]; ``step_deg`` the commanded hub step [deg]; ``states`` the
-    true plant's modal states at each sample (rows; hub-angle normalisation, AD units, as
-    ``beamlab.plant(params, n_true, units="ad", normalisation="hub_angle")``), for
-    :func:`deflected_shape`; ``n_true`` its number of flexible modes.
-    """
-
-    t_s: np.ndarray
-    hub_angle_deg: np.ndarray
-    gauge0_ad: np.ndarray
-    tip_mm: np.ndarray
-    command_ad: np.ndarray
-    step_deg: float
-    states: np.ndarray | None = None
-    n_true: int = 0
-
-    def _signal(self, signal: str) -> np.ndarray:
-        table = {"hub": self.hub_angle_deg, "gauge0": self.gauge0_ad, "tip": self.tip_mm,
-                 "command": self.command_ad}
-        if signal not in table:
-            raise ValueError(f"signal = {signal!r}: choose one of {', '.join(table)}")
-        return table[signal]
-
-    def rise_time_s(self, level: float = 0.9, signal: str = "hub") -> float:
-        """First time [s] the signal reaches ``level`` × its target (the thesis's 90 % rise
-        time, §5.1), linearly interpolated between samples; NaN if it never does.
-
-        The target is the commanded step for the hub (``step_deg``); for the tip, the tip
-        displacement of a rigid beam at that angle is not returned here, so the tip's target
-        is its final sample.
-        """
-        if not 0 < level <= 1:
-            raise ValueError(f"level = {level!r}: must lie in (0, 1]")
-        y = self._signal(signal)
-        target = self.step_deg if signal == "hub" else float(y[-1])
-        if target == 0:
-            return math.nan
-        frac = y / target
-        above = np.nonzero(frac >= level)[0]
-        if above.size == 0:
-            return math.nan
-        k = int(above[0])
-        if k == 0:
-            return float(self.t_s[0])
-        f0, f1 = frac[k - 1], frac[k]
-        return float(self.t_s[k - 1] + (level - f0) / (f1 - f0) * (self.t_s[k] - self.t_s[k - 1]))
-
-    def residual_amplitude(self, t_from_s: float = 4.0, signal: str = "gauge0",
-                           highpass_hz: float | None = None,
-                           t_to_s: float | None = None) -> float:
-        """Half the peak-to-peak of the signal from ``t_from_s`` on (to ``t_to_s``, default the
-        end), in the signal's units: what a close-up such as Fig. 5.3 (from 3.8 s) shows.
-
-        It depends on where the window starts — each mode decays at its own rate — so it is
-        no measure of damping; :func:`damped_components` gives the window-independent decay
-        rates.
-
-        ``highpass_hz`` first removes the slow part — the rigid body still creeping to its
-        final angle and the heavily damped first mode — with a 4th-order Butterworth high pass
-        run forwards and backwards (``scipy.signal.sosfiltfilt``, no phase shift), so that
-        what is measured is the *oscillation*, not the settling. Without it the tip's
-        "residual" from 4 s is mostly the last 0.02 mm of creep.
-        """
-        y = self._signal(signal)
-        if highpass_hz is not None:
-            nyq = 0.5 / (self.t_s[1] - self.t_s[0])
-            if not 0 < highpass_hz < nyq:
-                raise ValueError(f"highpass_hz = {highpass_hz!r} Hz: must lie in (0, {nyq:g}) "
-                                 "Hz, below the Nyquist frequency")
-            sos = sig.butter(4, highpass_hz / nyq, "highpass", output="sos")
-            y = sig.sosfiltfilt(sos, y - y[-1])
-        keep = self.t_s >= t_from_s
-        if t_to_s is not None:
-            keep &= self.t_s <= t_to_s
-        y = y[keep]
-        if y.size == 0:
-            raise ValueError(f"t_from_s = {t_from_s!r} s: after the end of the response "
-                             f"({self.t_s[-1]:.3g} s)")
-        return float((y.max() - y.min()) / 2)
-
-    def steady_state(self, signal: str = "hub", last_s: float = 0.5) -> float:
-        """Mean of the signal over the last ``last_s`` seconds."""
-        y = self._signal(signal)
-        return float(np.mean(y[self.t_s >= self.t_s[-1] - last_s]))
-
-
-# --- step metrics and decay rates --------------------------------------------------------------
-
-@dataclass(frozen=True)
-class StepMetrics:
-    """The standard step-response metrics of one signal, by ``control.step_info``.
-
-    Conventions (python-control 0.10 ``step_info`` on sampled data; no interpolation between
-    samples, so every time is a sample time, to ±1/f_s):
-
-    ``rise_0_90_s``
-        0 → 90 % rise time: ``RiseTimeLimits=(0.0, 0.9)``, from t = 0 to the first sample at
-        or above 90 % of the target (the thesis's "90 % rise time", §5.1).
-    ``rise_10_90_s``
-        10 → 90 % rise time: python-control's default ``RiseTimeLimits=(0.1, 0.9)``.
-    ``settling_2pct_s``, ``settling_5pct_s``
-        2 % (5 %) settling time (``SettlingTimeThreshold=0.02``, ``0.05``): the first sample
-        after the last one outside ±2 % (±5 %) of the target; NaN if the signal is still
-        outside at the end.
-    ``overshoot_pct``, ``undershoot_pct``
-        Peak beyond the target, and excursion to the wrong side of zero, in % of the target.
-    ``time_to_target_s``
-        First sample at or beyond 100 % of the target (``RiseTimeLimits=(0.0, 1.0)``); NaN if
-        the record never gets there (a response that creeps in without overshoot).
-    ``target``
-        The steady-state value used (``final_output`` of ``step_info``), in the signal's unit.
-    """
-
-    rise_0_90_s: float
-    rise_10_90_s: float
-    settling_2pct_s: float
-    settling_5pct_s: float
-    overshoot_pct: float
-    undershoot_pct: float
-    time_to_target_s: float
-    target: float
-
-
-def step_metrics(response: "StepResponse", signal: str = "hub", *,
-                 target: float | None = None) -> StepMetrics:
-    """:class:`StepMetrics` of one signal of a simulated step (``control.step_info``).
-
-    Parameters
+    Attributes
     ----------
-    response : StepResponse
-    signal : {"hub", "tip", "gauge0", "command"}
-        Which signal; the hub angle in degrees, the tip in mm.
-    target : float, optional
-        The steady-state value the metrics refer to, in the signal's unit. Default: the
-        commanded step for the hub (``response.step_deg``), the last sample otherwise (for
-        the tip pass the rigid arc L·step, 1e3·L·radians(step) mm).
-
-    Returns
-    -------
-    StepMetrics
+    kp : float
+        The PD law's proportional gain p [AD per AD of hub angle] (Table 4.1's for the thesis).
+    kd : float
+        The PD law's rate gain d [AD per AD/s of hub rate, i.e. s].
+    C_spr : array_like or None
+        The SPR row on the design model's states (length 2(design_modes + 1), or the true
+        plant's 2(n_true + 1)); None: the PD law alone.
 
     Raises
     ------
     ValueError
-        For an unknown signal, a zero or non-finite target, or a signal that is not finite.
+        If a gain is not finite or ``C_spr`` is not a finite row.
     """
-    y = response._signal(signal)
-    if target is None:
-        target = response.step_deg if signal == "hub" else float(y[-1])
-    if not (math.isfinite(target) and target != 0):
-        raise ValueError(f"target = {target!r} (unit of {signal}): must be finite and non-zero")
-    if not np.all(np.isfinite(y)):
-        raise ValueError(f"signal = {signal!r}: the response is not finite (an unstable loop)")
-    t = response.t_s
 
-    def info(**kw):
-        return ct.step_info(y, t, final_output=target, **kw)
+    kp: float
+    kd: float
+    C_spr: np.ndarray | None = None
 
-    def reaching(level: float) -> float:
-        # step_info indexes the first sample at the level and fails if there is none
-        if not np.any(np.sign(target) * (y - level * target) >= 0):
-            return math.nan
-        return float(info(RiseTimeLimits=(0.0, level))["RiseTime"])
+    def __post_init__(self):
+        for name in ("kp", "kd"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) \
+                    or not math.isfinite(v):
+                raise ValueError(f"{name} = {v!r} (controller units): must be a finite number")
+            object.__setattr__(self, name, float(v))
+        if self.C_spr is not None:
+            c = np.array(np.ravel(np.asarray(self.C_spr, dtype=float)))
+            if c.size == 0 or not np.all(np.isfinite(c)):
+                raise ValueError(f"C_spr has {c.size} entries, not all finite: need a finite "
+                                 "row on the design states (AD units)")
+            c.setflags(write=False)
+            object.__setattr__(self, "C_spr", c)
 
-    base = info(SettlingTimeThreshold=0.02)
-    return StepMetrics(rise_0_90_s=reaching(0.9), rise_10_90_s=float(base["RiseTime"]),
-                       settling_2pct_s=float(base["SettlingTime"]),
-                       settling_5pct_s=float(info(SettlingTimeThreshold=0.05)["SettlingTime"]),
-                       overshoot_pct=float(base["Overshoot"]),
-                       undershoot_pct=float(base["Undershoot"]),
-                       time_to_target_s=reaching(1.0), target=float(target))
+    @property
+    def label(self) -> str:
+        """``"pd"`` or ``"pd_spr"`` (with an SPR row): the name the closed loop carries."""
+        return "pd" if self.C_spr is None else "pd_spr"
 
+
+# --- decay rates --------------------------------------------------------------------------------
 
 @dataclass(frozen=True)
 class DampedComponent:
@@ -317,7 +199,7 @@ class DampedComponent:
         return self.amplitude * np.exp(-self.decay_rate_1_s * (t - self.t_ref_s))
 
 
-def damped_components(response: "StepResponse", signal: str = "gauge0", *,
+def damped_components(response: TimeResponse, signal: str = "gauge0_ad", *,
                       t_from_s: float = DECAY_FROM_S, t_to_s: float | None = None,
                       every: int = 2, rel_tol: float = 1e-10) -> tuple[DampedComponent, ...]:
     r"""The damped exponentials a simulated step is made of, by the matrix-pencil method.
@@ -340,14 +222,17 @@ def damped_components(response: "StepResponse", signal: str = "gauge0", *,
 
     Parameters
     ----------
-    response : StepResponse
-    signal : {"gauge0", "hub", "tip", "command"}
-    t_from_s, t_to_s : float
+    response : TimeResponse
+        A simulated step (:func:`simulate_step`).
+    signal : str
+        The signal's name (``"gauge0_ad"``, ``"hub_angle_deg"``, ``"tip_mm"``,
+        ``"command_ad"``).
+    t_from_s, t_to_s : float, keyword-only
         The span read [s] (default from :data:`DECAY_FROM_S` to the end).
-    every : int
+    every : int, keyword-only
         Use every ``every``-th sample (2: 250 Hz from 500 Hz, Nyquist 125 Hz, above the six
         modes of Table 3.1).
-    rel_tol : float
+    rel_tol : float, keyword-only
         Relative singular-value threshold for the number of components.
 
     Returns
@@ -362,7 +247,7 @@ def damped_components(response: "StepResponse", signal: str = "gauge0", *,
         For a span outside the record or too short, a bad ``every`` or ``rel_tol``, or a
         signal that is not finite.
     """
-    y = response._signal(signal)
+    y = response.signal(signal)
     t = response.t_s
     t_to = t[-1] if t_to_s is None else float(t_to_s)
     check_count("every", every, minimum=1, rule="a whole number of samples ≥ 1")
@@ -416,7 +301,26 @@ def damped_components(response: "StepResponse", signal: str = "gauge0", *,
 
 def component_near(components, freq_hz: float, *, rel_tol: float = 0.1) -> DampedComponent | None:
     """The oscillating component of :func:`damped_components` whose natural frequency is
-    nearest ``freq_hz`` [Hz] (within ``rel_tol`` of it), or None."""
+    nearest ``freq_hz`` [Hz] (within ``rel_tol`` of it), or None.
+
+    Parameters
+    ----------
+    components : sequence of DampedComponent
+        From :func:`damped_components`.
+    freq_hz : float
+        The frequency looked for [Hz], positive.
+    rel_tol : float, keyword-only
+        How far (a fraction of ``freq_hz``) the nearest component may lie.
+
+    Returns
+    -------
+    DampedComponent or None
+
+    Raises
+    ------
+    ValueError
+        If ``freq_hz`` is not positive and finite.
+    """
     if not (math.isfinite(freq_hz) and freq_hz > 0):
         raise ValueError(f"freq_hz = {freq_hz!r} Hz: must be positive")
     osc = [c for c in components if c.damped_freq_hz > 0]
@@ -426,17 +330,15 @@ def component_near(components, freq_hz: float, *, rel_tol: float = 0.1) -> Dampe
     return best if abs(best.freq_hz - freq_hz) <= rel_tol * freq_hz else None
 
 
-# --- the exact zero-order-hold step -----------------------------------------------------------
-
-def half_count_time_s(response: "StepResponse") -> float:
+def half_count_time_s(response: TimeResponse) -> float:
     """The last time [s] at which gauge #0 is half an A/D count or more away from its final
     value: after it, a 12-bit reading (rounded to whole counts, eqs 3.63–3.66) no longer
     changes.
 
     Parameters
     ----------
-    response : StepResponse
-        A simulated step (:func:`simulate_step`).
+    response : TimeResponse
+        A simulated step (:func:`simulate_step`), with the signal ``gauge0_ad``.
 
     Returns
     -------
@@ -473,6 +375,7 @@ def _gain_row(observer, K, C_spr) -> np.ndarray:
     return k
 
 
+
 def controller_state_space(observer, K, C_spr=None) -> ct.StateSpace:
     r"""The continuous compensator: observer + law :math:`u = r - (K_{pd} + C_{spr})\hat x`
     (eqs 4.46–4.50, 4.67–4.70), inputs ``[reference, *sensors]``, output ``command``.
@@ -481,6 +384,26 @@ def controller_state_space(observer, K, C_spr=None) -> ct.StateSpace:
     and :math:`u = r - K\hat x` substituted:
     :math:`\dot w = (A_o - B_uKC_o)w + B_u r + (B_y - B_uKD_y)y`,
     :math:`u = -KC_o w + r - KD_y y`.
+
+    Parameters
+    ----------
+    observer : FullStateObserver or ReducedOrderObserver
+        The observer (:mod:`beamlab.observers`) of the design model.
+    K : array_like
+        The PD row on the design model's states (AD units).
+    C_spr : array_like, optional
+        The SPR row on the design model's states (at least as long; None: PD alone).
+
+    Returns
+    -------
+    control.StateSpace
+        Named inputs ``reference`` and the observer's sensors, output ``command``.
+
+    Raises
+    ------
+    ValueError
+        For something that is not an observer of :mod:`beamlab.observers`, or rows of
+        another length than the design model's states.
     """
     _check_observer(observer)
     k = _gain_row(observer, K, C_spr)[None, :]
@@ -499,38 +422,57 @@ def controller_state_space(observer, K, C_spr=None) -> ct.StateSpace:
                  outputs=["command"], name="compensator")
 
 
-def discretise_controller(observer, K, C_spr=None, fs: float = 500.0) -> ct.StateSpace:
+def discretise_controller(observer, K, C_spr=None, *, fs: float) -> ct.StateSpace:
     """The compensator of :func:`controller_state_space` in discrete form by the bilinear
-    Tustin transformation at ``fs`` [Hz] (thesis §5: Tustin, 500 Hz), ``control.c2d``."""
+    Tustin transformation at ``fs`` [Hz] (thesis §5: Tustin, 500 Hz), ``control.c2d``.
+
+    Parameters
+    ----------
+    observer : FullStateObserver or ReducedOrderObserver
+    K : array_like
+        The PD row on the design model's states.
+    C_spr : array_like, optional
+        The SPR row on the design model's states.
+    fs : float, keyword-only
+        The sample rate [Hz].
+
+    Returns
+    -------
+    control.StateSpace
+        Discrete (``dt`` = 1/fs), with the inputs and output of :func:`controller_state_space`.
+
+    Raises
+    ------
+    ValueError
+        For a sample rate that is not positive (and as :func:`controller_state_space`).
+    """
     check_value("fs", fs, "positive", "Hz")
     return ct.c2d(controller_state_space(observer, K, C_spr), 1.0 / fs, method="tustin")
 
 
-def ideal_law_row(params: Testbed, *, n_true: int, design_modes: int, controller: str = "pd",
-                  K=None, C_spr=None) -> np.ndarray:
+def ideal_law_row(params: Testbed, *, n_true: int, design_modes: int,
+                  gains: LoopGains) -> np.ndarray:
     r"""The ideal-observer law's feedback row on the true plant's states (§5.1, eqs 4.25, 4.40).
 
     The law is :math:`u = r - (p\,y_{hub} + d\,\dot y_{hub}) - C_{spr}x_1`: the hub PD acts on
     the hub angle and rate as the potentiometer measures them — the hub-angle and hub-rate rows
     of the *true* plant, every flexible mode of it included (eq. 4.25 on the full plant,
-    :math:`p\,B_{shift}^T + d\,B^T`) — and the SPR row on the states of the design model's
-    modes :math:`x_1` (zero on the modes it leaves out). This is the loop whose poles chapter 5
-    (Table 4.2's PD column, :func:`beamlab.pd.pd_closed_loop`) and chapter 6 (the PD + SPR
-    column, :func:`beamlab.spr.spr_closed_loop`) reproduce.
+    :math:`p\,B_{shift}^T + d\,B^T`, :func:`beamlab.spr.feedback_gains`) — and the SPR row on
+    the states of the design model's modes :math:`x_1` (zero on the modes it leaves out). This
+    is the loop whose poles chapter 5 (Table 4.2's PD column,
+    :func:`beamlab.pd.pd_closed_loop`) and chapter 6 (the PD + SPR column,
+    :func:`beamlab.spr.spr_closed_loop`) reproduce.
 
     Parameters
     ----------
     params : Testbed
-    n_true : int
+    n_true : int, keyword-only
         Flexible modes of the true plant.
-    design_modes : int
+    design_modes : int, keyword-only
         Flexible modes of the design model (the SPR row's states), 1 ≤ design_modes ≤ n_true.
-    controller : {"pd", "pd+spr"}
-        Which gains (Table 4.1; Table 4.3's coupled SPR row), unless ``K`` is given.
-    K, C_spr : array_like, optional
-        Rows to use instead: of the design model's length 2(design_modes + 1) (the law then
-        reads the design-mode states only, zero beyond) or of the true plant's
-        2(n_true + 1).
+    gains : LoopGains, keyword-only
+        The PD gains and the SPR row (of the design model's length 2(design_modes + 1) or the
+        true plant's 2(n_true + 1)).
 
     Returns
     -------
@@ -540,54 +482,48 @@ def ideal_law_row(params: Testbed, *, n_true: int, design_modes: int, controller
     Raises
     ------
     ValueError
-        For an unknown controller, inconsistent mode counts or rows of another length.
+        For inconsistent mode counts, gains that are not a :class:`LoopGains` or an SPR row of
+        another length.
     """
-    if K is None:
-        K, C_spr = design_gains(params, design_modes, controller)
-        return _ideal_row(params, n_true, design_modes, None, C_spr)
-    return _ideal_row(params, n_true, design_modes, K, C_spr)
+    return _ideal_row(params, n_true, design_modes, gains)
 
 
-def _ideal_row(params, n_true, design_modes, K, C_spr) -> np.ndarray:
-    """The row of :func:`ideal_law_row`; ``K = None``: Table 4.1's PD on the true plant's
-    hub-angle and hub-rate rows."""
+def _check_gains(gains) -> None:
+    if not isinstance(gains, LoopGains):
+        raise ValueError(f"gains = {type(gains).__name__}: pass a LoopGains (the thesis's: "
+                         "beamlab.thesis.step_gains)")
+
+
+def _ideal_row(params, n_true, design_modes, gains) -> np.ndarray:
+    """The row of :func:`ideal_law_row`."""
     _check_modes(n_true, design_modes)
+    _check_gains(gains)
     n1, n = 2 * (design_modes + 1), 2 * (int(n_true) + 1)
-
-    def padded(row, name):
-        row = np.ravel(np.asarray(row, float))
-        if row.size not in (n1, n):
-            raise ValueError(f"{name} has {row.size} entries; the design model has {n1} "
-                             f"states and the true plant {n}")
-        return np.r_[row, np.zeros(n - row.size)]
-
-    if K is None:
-        from .spr import feedback_gains
-        kp, kd = table4_1_gains()
-        row = feedback_gains(plant(params, int(n_true), units="ad", normalisation="hub_angle"),
-                             kp, kd)
-    else:
-        row = padded(K, "K")
-    if C_spr is not None:
-        c = np.ravel(np.asarray(C_spr, float))
-        row = row + padded(c if c.size == n else c[:n1], "C_spr")
+    row = feedback_gains(plant(params, int(n_true), units="ad", normalisation="hub_angle"),
+                         gains.kp, gains.kd)
+    if gains.C_spr is not None:
+        c = gains.C_spr
+        if c.size not in (n1, n):
+            raise ValueError(f"C_spr has {c.size} entries; the design model has {n1} states "
+                             f"and the true plant {n}")
+        c = c if c.size == n else c[:n1]
+        row = row + np.r_[c, np.zeros(n - c.size)]
     return row
 
 
-def _law(params, n_true, design_modes, controller, K=None, C_spr=None):
-    """(K, C_spr, K_x): the design-model gains (given or :func:`design_gains`'s), which an
-    observer's compensator uses, and the ideal-observer row on the true plant's states
+def _law(params, n_true, design_modes, gains):
+    """(K, C_spr, K_x): the design model's PD row and SPR row, which an observer's
+    compensator uses, and the ideal-observer row on the true plant's states
     (:func:`ideal_law_row`)."""
-    if K is None:
-        K, C_spr = design_gains(params, design_modes, controller)
-        return K, C_spr, _ideal_row(params, n_true, design_modes, None, C_spr)
-    return K, C_spr, _ideal_row(params, n_true, design_modes, K, C_spr)
+    Kx = _ideal_row(params, n_true, design_modes, gains)
+    model = plant(params, int(design_modes), units="ad", normalisation="hub_angle")
+    return feedback_gains(model, gains.kp, gains.kd), gains.C_spr, Kx
 
 
 def _sampled_controller(observer, K, C_spr, fs):
     """The Tustin compensator's matrices and the sensors it reads (which must be among
     :data:`SENSORS`, the ones the simulations provide)."""
-    ctrl = discretise_controller(observer, K, C_spr, fs)
+    ctrl = discretise_controller(observer, K, C_spr, fs=fs)
     sensors = list(ctrl.input_labels[1:])
     unknown = [s for s in sensors if s not in SENSORS]
     if unknown:
@@ -595,22 +531,6 @@ def _sampled_controller(observer, K, C_spr, fs):
                          f"{', '.join(SENSORS)}")
     Ad, Bd, Cd, Dd = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
     return Ad, Bd, Cd, Dd, sensors
-
-
-def design_gains(params: Testbed, design_modes: int, controller: str = "pd") -> tuple[np.ndarray, np.ndarray | None]:
-    """(K_pd, C_spr) on the design model: Table 4.1's PD row (eq. 4.25) and, for
-    ``controller="pd+spr"``, the coupled SPR row with Table 4.3's weights (eqs 4.38–4.40).
-
-    ``C_spr`` is None for ``"pd"``. Both are in controller (AD) units on the design model of
-    ``design_modes`` flexible modes (hub-angle normalisation).
-    """
-    from .spr import pd_spr_gains, table4_3_weights
-    if controller not in ("pd", "pd+spr"):
-        raise ValueError(f"controller = {controller!r}: choose 'pd' or 'pd+spr'")
-    model = plant(params, design_modes, units="ad", normalisation="hub_angle")
-    kp, kd = table4_1_gains()
-    weights = None if controller == "pd" else table4_3_weights("coupled", design_modes)
-    return pd_spr_gains(model, kp, kd, weights, "coupled")
 
 
 # --- the simulation ---------------------------------------------------------------------------
@@ -622,6 +542,15 @@ def _check_modes(n_true, design_modes) -> None:
     except ValueError:
         raise ValueError(f"n_true = {n_true!r}, design_modes = {design_modes!r}: need whole "
                          "numbers with 1 ≤ design_modes ≤ n_true") from None
+
+
+def _check_step(step_deg, duration_s) -> None:
+    for name, v, unit in (("step_deg", step_deg, "deg"), ("duration_s", duration_s, "s")):
+        if isinstance(v, bool) or not isinstance(v, (int, float, np.floating, np.integer)) \
+                or not math.isfinite(v):
+            raise ValueError(f"{name} = {v!r} {unit}: must be a finite number")
+    if not duration_s > 0:
+        raise ValueError(f"duration_s = {duration_s!r} s: must be positive")
 
 
 def _true_plant(params, n_true, design_modes, conditioner: bool):
@@ -643,46 +572,93 @@ def _true_plant(params, n_true, design_modes, conditioner: bool):
     return sys, A, B, C
 
 
-def _reference(sys, K, step_ad: float, reference: str) -> float:
+def _reference(sys, Kx, step_ad: float, reference: str, gains: LoopGains) -> float:
     if reference == "modal":
         # x_ref: the rigid-body modal amplitude that makes the hub read the step (§5: "open
         # loop plant modal states"); r = K x_ref.
         c_hub = np.asarray(sys.C)[0]
-        return float(K[0] * step_ad / c_hub[0])
+        return float(Kx[0] * step_ad / c_hub[0])
     if reference == "hub":
-        kp, _ = table4_1_gains()
-        return float(kp * step_ad)
+        return float(gains.kp * step_ad)
     raise ValueError(f"reference = {reference!r}: choose 'modal' or 'hub'")
 
 
-def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=None,
-                  options: SimulationOptions = SimulationOptions(), step_deg: float = 45.0,
-                  duration_s: float = 6.0, reference: str = "modal", controller: str = "pd",
-                  K=None, C_spr=None) -> StepResponse:
+def _step_response(t, hub_ad, gauge_ad, tip_m, command_ad, *, chain, step_deg, n_true,
+                   sample_rate_hz, states=None) -> TimeResponse:
+    """The simulations' one result: AD and metres converted to what a student reads."""
+    to_deg = 180.0 / math.pi / chain.angle_to_ad
+    return TimeResponse(t, {"hub_angle_deg": hub_ad * to_deg, "gauge0_ad": gauge_ad,
+                            "tip_mm": tip_m * 1e3, "command_ad": command_ad},
+                        states=states, info={"step_deg": float(step_deg), "n_true": int(n_true),
+                                             "sample_rate_hz": float(sample_rate_hz)})
+
+
+@dataclass(frozen=True)
+class StepCase:
+    """One simulation of :func:`simulate_steps`: what may differ from case to case.
+
+    Attributes
+    ----------
+    n_true : int
+        Flexible modes of the true plant (≥ ``design_modes``; ≤ 6, the measured dampings).
+    design_modes : int
+        Flexible modes of the design model (the observer's and the SPR row's).
+    gains : LoopGains
+        The law's gains (the thesis's: :func:`beamlab.thesis.step_gains`).
+    observer : FullStateObserver, ReducedOrderObserver or None
+        ``None``: the ideal observer of §5.1 (see :func:`simulate_step`).
+    options : SimulationOptions
+        The hardware between the controller and the beam.
+    """
+
+    n_true: int
+    design_modes: int
+    gains: LoopGains
+    observer: object = None
+    options: SimulationOptions = SimulationOptions()
+
+
+def simulate_step(params: Testbed, *, n_true: int, design_modes: int, gains: LoopGains,
+                  observer=None, options: SimulationOptions = SimulationOptions(),
+                  step_deg: float = 45.0, duration_s: float = 6.0,
+                  reference: str = "modal") -> TimeResponse:
     r"""A hub step of the sampled loop (thesis §5.1, Fig. 5.2): true plant, D/A, A/D, digital
-    compensator.
+    compensator — :func:`simulate_steps` for one case, with the modal states kept.
 
     Parameters
     ----------
     params : Testbed
-    n_true : int
+    n_true : int, keyword-only
         Flexible modes of the true plant (≥ ``design_modes``; ≤ 6, the measured dampings).
-    design_modes : int
+    design_modes : int, keyword-only
         Flexible modes of the design model (the observer's; the thesis: 3).
-    observer : FullStateObserver, ReducedOrderObserver or None
+    gains : LoopGains, keyword-only
+        The law's gains (the thesis's: :func:`beamlab.thesis.step_gains`).
+    observer : FullStateObserver, ReducedOrderObserver or None, keyword-only
         ``None``: the ideal observer of §5.1 — the law of :func:`ideal_law_row`: the PD on
         the true plant's hub angle and rate (every mode), the SPR row on the true design-mode
         states x_1 (no estimator, still sampled and held; the A/D rounding and noise then
         reach only the returned gauge reading, not the law; the D/A rounding still applies).
-    options : SimulationOptions
-    step_deg : float
+    options : SimulationOptions, keyword-only
+    step_deg : float, keyword-only
         The hub step [deg] (the thesis: 45°).
-    duration_s : float
+    duration_s : float, keyword-only
         Length [s].
-    reference : {"modal", "hub"}
+    reference : {"modal", "hub"}, keyword-only
         See the module notes (the thesis's "modal" is the default).
-    controller : {"pd", "pd+spr"}
-        Which gains (:func:`design_gains`), unless ``K`` (and ``C_spr``) are given.
+
+    Returns
+    -------
+    TimeResponse
+        Signals ``hub_angle_deg``, ``gauge0_ad``, ``tip_mm``, ``command_ad``; info
+        ``step_deg``, ``n_true``, ``sample_rate_hz``; the true plant's modal states.
+
+    Raises
+    ------
+    ValueError
+        For options that are not a :class:`SimulationOptions`, a step or duration that is not
+        finite (or a duration not positive), inconsistent mode counts, gains that are not a
+        :class:`LoopGains`, an unknown reference or an observer the loop cannot use.
 
     Notes
     -----
@@ -702,258 +678,53 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, observer=N
     """
     if not isinstance(options, SimulationOptions):
         raise ValueError(f"options = {type(options).__name__}: pass a SimulationOptions")
-    for name, v in (("step_deg", step_deg), ("duration_s", duration_s)):
-        if not math.isfinite(v):
-            raise ValueError(f"{name} = {v!r}: must be finite")
-    if not duration_s > 0:
-        raise ValueError(f"duration_s = {duration_s!r} s: must be positive")
-    sys, A, B, C = _true_plant(params, n_true, design_modes, options.conditioner_filter)
-    K, C_spr, Kx = _law(params, n_true, design_modes, controller, K, C_spr)
-    chain = gain_chain(params)
-    step_ad = math.radians(step_deg) * chain.angle_to_ad
-    r = _reference(sys, Kx, step_ad, reference)
-
-    fs = options.sample_rate_hz
-    dt = 1.0 / fs
-    n_steps = int(round(duration_s * fs)) + 1
-    Phi, Gam = zoh(A, B, dt)
-    gam = Gam[:, 0]
-    if observer is not None:
-        Ad, Bd, Cd, Dd, sensors = _sampled_controller(observer, K, C_spr, fs)
-        rows = [SENSORS.index(s) for s in sensors]
-        w = np.zeros(Ad.shape[0])
-
-    quant = options.quantise
-    lim_lo, lim_hi = -AD_FULL_SCALE, AD_FULL_SCALE - 1
-    u_c = options.coulomb_friction_nm / chain.command_to_torque   # friction in command units
-    dw = abs(B[1, 0]) * u_c * dt
-    rng = np.random.default_rng(options.seed)
-    noise = options.sensor_noise
-
-    x = np.zeros(A.shape[0])
-    nx_plant = sys.nstates
-    states = np.empty((n_steps, nx_plant))
-    out = np.empty((n_steps, 4))
-    cmd = np.empty(n_steps)
-    read = np.empty((n_steps, 2))                  # what the A/D reads
-    for k in range(n_steps):
-        y = C @ x                                  # hub_angle, hub_rate, gauge0(filtered), tip
-        out[k] = y
-        states[k] = x[:nx_plant]
-        meas = y[[0, 2]]
-        if noise:
-            meas = meas + rng.normal(0.0, noise, 2)
-        if quant:
-            meas = np.clip(np.round(meas), lim_lo, lim_hi)
-        read[k] = meas
-        if observer is None:
-            u = r - Kx @ x[:nx_plant]
-        else:
-            yin = np.concatenate([[r], meas[rows]])
-            u = float(Cd[0] @ w + Dd[0] @ yin)
-            w = Ad @ w + Bd @ yin
-        if quant:
-            u = float(np.clip(np.round(u), lim_lo, lim_hi))
-        cmd[k] = u
-        u_eff = u
-        if u_c > 0:
-            rate = x[1]
-            if abs(rate) <= dw and abs(u) <= u_c:
-                u_eff = 0.0                        # stick: friction cancels the motor
-                x[1] = 0.0
-            else:
-                s = np.sign(rate) if rate != 0 else np.sign(u)
-                u_eff = u - u_c * s
-        x = Phi @ x + gam * u_eff
-
-    to_deg = 180.0 / math.pi / chain.angle_to_ad
-    gauge = read[:, 1]
-    return StepResponse(t_s=np.arange(n_steps) * dt, hub_angle_deg=out[:, 0] * to_deg,
-                        gauge0_ad=gauge, tip_mm=out[:, 3] * 1e3, command_ad=cmd,
-                        step_deg=float(step_deg), states=states, n_true=int(n_true))
-
-
-def closed_loop_system(params: Testbed, *, n_true: int, design_modes: int, observer=None,
-                       controller: str = "pd", K=None, C_spr=None) -> ct.StateSpace:
-    r"""The continuous closed loop: true plant of ``n_true`` flexible modes, the observer and
-    the law :math:`u = r - (K_{pd} + C_{spr})\hat x` (eqs 4.46–4.50, 4.67–4.70) — or, with
-    the ideal observer, the law of :func:`ideal_law_row`, whose poles are Table 4.2's (chapters
-    5–6) — no sampling, no nonlinearities.
-
-    Returns
-    -------
-    control.StateSpace
-        Input ``reference`` r [AD units, the command the law adds]; outputs ``hub_angle``
-        [AD], ``hub_rate`` [AD/s], ``gauge0`` [AD], ``tip`` [m], ``command`` [AD]; states the
-        plant's ``q0, q0_dot, …`` then the observer's ``w0, …``. Its ``gauge0`` frequency
-        response is the closed-loop Bode plot of Fig. 5.11 (for a reference excitation).
-    """
-    if observer is not None:
-        _check_observer(observer)
-    sys, A, B, C = _true_plant(params, n_true, design_modes, False)
-    K, C_spr, Kx = _law(params, n_true, design_modes, controller, K, C_spr)
-    if observer is None:
-        A_cl, B_cl = A - B @ Kx[None, :], B
-        C_cl = C
-        u_row, u_r = -Kx[None, :], 1.0
-        names = list(sys.state_labels)
-    else:
-        c = controller_state_space(observer, K, C_spr)
-        Ac, Bc, Cc, Dc = (np.asarray(m, float) for m in (c.A, c.B, c.C, c.D))
-        Cs = C[[SENSORS.index(s) * 2 for s in c.input_labels[1:]]]   # rows 0 and 2 of C
-        # u = Cc w + Dc_r r + Dc_y Cs x
-        Dr, Dy = Dc[:, :1], Dc[:, 1:]
-        Br, By = Bc[:, :1], Bc[:, 1:]
-        A_cl = np.block([[A + B @ Dy @ Cs, B @ Cc], [By @ Cs, Ac]])
-        B_cl = np.vstack([B @ Dr, Br])
-        C_cl = np.hstack([C, np.zeros((C.shape[0], Ac.shape[0]))])
-        u_row, u_r = np.hstack([Dy @ Cs, Cc]), float(Dr[0, 0])
-        names = list(sys.state_labels) + [f"w{j}" for j in range(Ac.shape[0])]
-    C_all = np.vstack([C_cl, u_row])
-    D_all = np.zeros((C_all.shape[0], 1))
-    D_all[-1, 0] = u_r
-    return ct.ss(A_cl, B_cl, C_all, D_all, states=names, inputs=["reference"],
-                 outputs=["hub_angle", "hub_rate", "gauge0", "tip", "command"],
-                 name=f"{params.name}_closed_loop_{controller.replace('+', '_')}")
-
-
-def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int, observer=None,
-                             step_deg: float = 45.0, duration_s: float = 6.0,
-                             sample_rate_hz: float = 500.0, reference: str = "modal",
-                             controller: str = "pd", K=None, C_spr=None) -> StepResponse:
-    """The ideal continuous closed loop (:func:`closed_loop_system`: plant + continuous
-    observer + law, no sampling, no nonlinearities), evaluated exactly at ``sample_rate_hz``
-    for comparison with :func:`simulate_step` (the step is constant, so the expm stepping is
-    exact)."""
-    SimulationOptions(sample_rate_hz=sample_rate_hz)          # validates the rate
-    if not (math.isfinite(step_deg) and math.isfinite(duration_s) and duration_s > 0):
-        raise ValueError(f"step_deg = {step_deg!r} deg, duration_s = {duration_s!r} s: need "
-                         "a finite step and a positive duration")
-    K, C_spr, Kx = _law(params, n_true, design_modes, controller, K, C_spr)
-    cl = closed_loop_system(params, n_true=n_true, design_modes=design_modes,
-                            observer=observer, controller=controller, K=K, C_spr=C_spr)
-    chain = gain_chain(params)
-    step_ad = math.radians(step_deg) * chain.angle_to_ad
-    sys = plant(params, int(n_true), units="ad", normalisation="hub_angle", outputs=["hub_angle"])
-    r = _reference(sys, Kx, step_ad, reference)
-    A_cl, B_cl, C_cl, D_cl = (np.asarray(m, float) for m in (cl.A, cl.B, cl.C, cl.D))
-    dt = 1.0 / sample_rate_hz
-    n_steps = int(round(duration_s * sample_rate_hz)) + 1
-    Phi, Gam = zoh(A_cl, B_cl, dt)
-    # The sampled trajectory z_k = Phi^k z_0 + (sum Phi^j) Gam r, by recursion (cheap, exact).
-    z = np.zeros(A_cl.shape[0])
-    traj = np.empty((n_steps, A_cl.shape[0]))
-    for k in range(n_steps):
-        traj[k] = z
-        z = Phi @ z + Gam[:, 0] * r
-    out = traj @ C_cl.T + D_cl[:, 0] * r
-    to_deg = 180.0 / math.pi / chain.angle_to_ad
-    return StepResponse(t_s=np.arange(n_steps) * dt, hub_angle_deg=out[:, 0] * to_deg,
-                        gauge0_ad=out[:, 2], tip_mm=out[:, 3] * 1e3, command_ad=out[:, 4],
-                        step_deg=float(step_deg), states=traj[:, :sys.nstates],
-                        n_true=int(n_true))
-
-
-def deflected_shape(params: Testbed, response: StepResponse, stations_m) -> np.ndarray:
-    r"""The beam's flexural deflection during a simulated step [mm], rows = samples,
-    columns = ``stations_m``.
-
-    :math:`w(x,t) - x\,\theta(t)`: the lateral displacement of eq. 3.13 (all the true
-    plant's modes) minus the line tangent to the beam at the hub, i.e. the bending the strain
-    gauges see, with the hub's rotation taken out. Add :math:`x\,\theta` back (and draw it
-    in the rotating frame) for the picture of the whole beam.
-    """
-    if response.states is None or response.n_true < 1:
-        raise ValueError("response has no modal states: use a StepResponse from simulate_step "
-                         "or simulate_continuous_step")
-    x = np.ravel(np.asarray(stations_m, float))
-    sys = plant(params, response.n_true, units="ad", normalisation="hub_angle",
-                stations_m=x, outputs=[f"disp{j}" for j in range(x.size)])
-    w_m = response.states @ np.asarray(sys.C, float).T
-    theta_rad = np.radians(response.hub_angle_deg)
-    return 1e3 * (w_m - theta_rad[:, None] * x[None, :])
-
-
-def sample_rate_sweep(params: Testbed, rates_hz, *, n_true: int, design_modes: int,
-                      observer=None, controller: str = "pd", duration_s: float = 6.0,
-                      progress=None) -> list[StepResponse]:
-    """:func:`simulate_step` at each sample rate of ``rates_hz`` (ideal A/D, D/A), e.g. for
-    the discrete-versus-continuous comparison of §5.
-
-    ``progress``: ``True`` shows a progress bar (:func:`beamlab.progress.progress_bar`), or a
-    callable ``progress(done, total)``; ``None`` is silent.
-    """
-    from .progress import progress_bar
-    rates = [float(r) for r in np.ravel(rates_hz)]
-    for r in rates:
-        SimulationOptions(sample_rate_hz=r)
-    report = progress_bar(len(rates), "sample rates") if progress is True else progress
-    out = []
-    for k, rate in enumerate(rates):
-        out.append(simulate_step(params, n_true=n_true, design_modes=design_modes,
-                                 observer=observer, controller=controller,
-                                 duration_s=duration_s,
-                                 options=SimulationOptions(sample_rate_hz=rate)))
-        if report is not None:
-            report(k + 1, len(rates))
-    return out
-
-
-def gauge0_frequency_response(params: Testbed, freq_hz, *, n_true: int, design_modes: int,
-                              observer=None, controller: str = "pd") -> ct.FrequencyResponseData:
-    """Closed-loop frequency response reference r → strain gauge #0 [AD/AD] (Fig. 5.11 of the
-    thesis: the experimental Bode magnitude at gauge #0, PD vs PD + SPR), from
-    :func:`closed_loop_system` by ``control.frequency_response``."""
-    f = np.ravel(np.asarray(freq_hz, float))
-    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
-        raise ValueError("freq_hz: need positive, finite frequencies [Hz]")
-    cl = closed_loop_system(params, n_true=n_true, design_modes=design_modes,
-                            observer=observer, controller=controller)
-    g = cl[cl.output_index["gauge0"], cl.input_index["reference"]]
-    return ct.frequency_response(g, 2 * np.pi * f)
-
-
-def mode_peaks(freq_hz, magnitude, bands_hz) -> np.ndarray:
-    """The largest ``magnitude`` within each band ``(lo_hz, hi_hz)`` of ``bands_hz`` — the
-    closed-loop peak gain of an isolated flexible mode, which under differential feedback is
-    inversely proportional to its damping ratio (§5.3 of the thesis, on Fig. 5.11)."""
-    f = np.ravel(np.asarray(freq_hz, float))
-    m = np.ravel(np.asarray(magnitude, float))
-    peaks = []
-    for lo, hi in bands_hz:
-        sel = (f >= lo) & (f <= hi)
-        if not sel.any():
-            raise ValueError(f"band ({lo!r}, {hi!r}) Hz holds no frequency of freq_hz")
-        peaks.append(float(m[sel].max()))
-    return np.array(peaks)
-
-
-# --- many steps at once -------------------------------------------------------------------
-
-@dataclass(frozen=True)
-class StepCase:
-    """One simulation of :func:`simulate_steps`: the arguments of :func:`simulate_step` that
-    may differ from case to case."""
-
-    n_true: int
-    design_modes: int = 3
-    observer: object = None
-    options: SimulationOptions = SimulationOptions()
-    controller: str = "pd"
+    case = StepCase(n_true=n_true, design_modes=design_modes, gains=gains, observer=observer,
+                    options=options)
+    return simulate_steps(params, [case], step_deg=step_deg, duration_s=duration_s,
+                          reference=reference, keep_states=True)[0]
 
 
 def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s: float = 6.0,
-                   reference: str = "modal") -> list[StepResponse]:
-    """:func:`simulate_step` for many cases in lockstep: the same results (tested to
-    round-off), one pass over the samples for all of them.
+                   reference: str = "modal", keep_states: bool = False) -> list[TimeResponse]:
+    """The sampled loop of :func:`simulate_step` for many cases in lockstep: one pass over
+    the samples for all of them.
 
     A sampled loop with quantisation or friction has to be stepped sample by sample in
-    Python, and one 6 s step at 500 Hz costs 20–180 ms that way — too slow for an explorer
-    that shows any of 64 settings. Here every case's plant, compensator and nonlinearity
-    parameters are padded to common sizes and stacked, so each sample is a handful of
-    batched ``numpy.matmul`` calls for all cases: 128 cases cost about as much as a few
-    single runs. All cases must share the sample rate; ``states`` are not kept (use
-    :func:`simulate_step` for the animation).
+    Python — the rounding and the stick rule act between samples, so no linear solver
+    (``control.forced_response`` of the discrete loop) does it — and one 6 s step at 500 Hz
+    costs 20–180 ms that way, too slow for an explorer that shows any of 64 settings. Here
+    every case's plant, compensator and nonlinearity parameters are padded to common sizes
+    and stacked, so each sample is a handful of batched ``numpy.matmul`` calls for all
+    cases: 128 cases cost about as much as a few single runs. This loop is the only one:
+    :func:`simulate_step` is its case of one, and the linear cases ride along in it.
+
+    Parameters
+    ----------
+    params : Testbed
+    cases : sequence of StepCase
+        The cases; all must share the sample rate.
+    step_deg : float, keyword-only
+        The hub step [deg].
+    duration_s : float, keyword-only
+        Length [s].
+    reference : {"modal", "hub"}, keyword-only
+        See the module notes.
+    keep_states : bool, keyword-only
+        Keep each case's modal states (for :func:`deflected_shape`; 3001 × 2(n_true + 1)
+        numbers a case at 500 Hz for 6 s).
+
+    Returns
+    -------
+    list of TimeResponse
+        One per case, in order, as :func:`simulate_step`'s (``states`` None unless
+        ``keep_states``).
+
+    Raises
+    ------
+    ValueError
+        For an empty or mistyped sequence of cases, cases at different sample rates, a step
+        or duration that is not finite (or a duration not positive), and as
+        :func:`simulate_step`.
     """
     cases = list(cases)
     if not cases or not all(isinstance(c, StepCase) for c in cases):
@@ -961,9 +732,7 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
     rates = {c.options.sample_rate_hz for c in cases}
     if len(rates) != 1:
         raise ValueError(f"cases: all must share one sample_rate_hz (got {sorted(rates)} Hz)")
-    if not (math.isfinite(step_deg) and math.isfinite(duration_s) and duration_s > 0):
-        raise ValueError(f"step_deg = {step_deg!r} deg, duration_s = {duration_s!r} s: need "
-                         "a finite step and a positive duration")
+    _check_step(step_deg, duration_s)
     fs = rates.pop()
     dt = 1.0 / fs
     n_steps = int(round(duration_s * fs)) + 1
@@ -973,14 +742,17 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
 
     parts = []
     for c in cases:
+        if c.observer is not None:
+            _check_observer(c.observer)
         sys, A, B, C = _true_plant(params, c.n_true, c.design_modes, c.options.conditioner_filter)
-        K, C_spr, Kx = _law(params, c.n_true, c.design_modes, c.controller)
+        K, C_spr, Kx = _law(params, c.n_true, c.design_modes, c.gains)
         Phi, Gam = zoh(A, B, dt)
-        part = dict(Phi=Phi, gam=Gam[:, 0], C=C, r=_reference(sys, Kx, step_ad, reference),
+        part = dict(Phi=Phi, gam=Gam[:, 0], C=C,
+                    r=_reference(sys, Kx, step_ad, reference, c.gains),
                     Kx=np.r_[Kx, np.zeros(A.shape[0] - Kx.size)], ideal=c.observer is None,
                     u_c=c.options.coulomb_friction_nm / chain.command_to_torque,
                     b0=abs(B[1, 0]), quant=c.options.quantise, noise=c.options.sensor_noise,
-                    seed=c.options.seed)
+                    seed=c.options.seed, nx_plant=sys.nstates)
         if c.observer is not None:
             Ad, Bd, Cd, Dd, sensors = _sampled_controller(c.observer, K, C_spr, fs)
             # Inputs reordered to [r, hub_angle, gauge0]; a sensor it does not read gets zeros.
@@ -1018,10 +790,13 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
     out = np.empty((n_steps, nb, 4))
     cmd = np.empty((n_steps, nb))
     read = np.empty((n_steps, nb, 2))
+    states = np.empty((n_steps, nb, nx)) if keep_states else None
     with np.errstate(over="ignore", invalid="ignore"):     # an unstable case may overflow
         for k in range(n_steps):
             y = np.matmul(Cm, x[:, :, None])[:, :, 0]
             out[k] = y
+            if keep_states:
+                states[k] = x
             meas = y[:, [0, 2]] + noise[:, k]
             meas = np.where(quant[:, None], np.clip(np.round(meas), lim_lo, lim_hi), meas)
             read[k] = meas
@@ -1038,8 +813,283 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
             x[:, 1] = np.where(stick, 0.0, rate)
             x = np.matmul(Phi, x[:, :, None])[:, :, 0] + gam * u_eff[:, None]
 
-    to_deg = 180.0 / math.pi / chain.angle_to_ad
     t = np.arange(n_steps) * dt
-    return [StepResponse(t_s=t, hub_angle_deg=out[:, b, 0] * to_deg, gauge0_ad=read[:, b, 1],
-                         tip_mm=out[:, b, 3] * 1e3, command_ad=cmd[:, b], step_deg=float(step_deg),
-                         n_true=int(cases[b].n_true)) for b in range(nb)]
+    return [_step_response(t, out[:, b, 0], read[:, b, 1], out[:, b, 3], cmd[:, b], chain=chain,
+                           step_deg=step_deg, n_true=cases[b].n_true, sample_rate_hz=fs,
+                           states=None if states is None
+                           else states[:, b, :parts[b]["nx_plant"]])
+            for b in range(nb)]
+
+
+def closed_loop_system(params: Testbed, *, n_true: int, design_modes: int, gains: LoopGains,
+                       observer=None) -> ct.StateSpace:
+    r"""The continuous closed loop: true plant of ``n_true`` flexible modes, the observer and
+    the law :math:`u = r - (K_{pd} + C_{spr})\hat x` (eqs 4.46–4.50, 4.67–4.70) — or, with
+    the ideal observer, the law of :func:`ideal_law_row`, whose poles are Table 4.2's (chapters
+    5–6) — no sampling, no nonlinearities.
+
+    Parameters
+    ----------
+    params : Testbed
+    n_true : int, keyword-only
+        Flexible modes of the true plant.
+    design_modes : int, keyword-only
+        Flexible modes of the design model.
+    gains : LoopGains, keyword-only
+        The law's gains.
+    observer : FullStateObserver, ReducedOrderObserver or None, keyword-only
+        None: the ideal observer of §5.1.
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``reference`` r [AD units, the command the law adds]; outputs ``hub_angle``
+        [AD], ``hub_rate`` [AD/s], ``gauge0`` [AD], ``tip`` [m], ``command`` [AD]; states the
+        plant's ``q0, q0_dot, …`` then the observer's ``w0, …``. Its ``gauge0`` frequency
+        response is the closed-loop Bode plot of Fig. 5.11 (for a reference excitation).
+
+    Raises
+    ------
+    ValueError
+        For an observer not of :mod:`beamlab.observers`, and as :func:`ideal_law_row`.
+    """
+    if observer is not None:
+        _check_observer(observer)
+    sys, A, B, C = _true_plant(params, n_true, design_modes, False)
+    K, C_spr, Kx = _law(params, n_true, design_modes, gains)
+    if observer is None:
+        A_cl, B_cl = A - B @ Kx[None, :], B
+        C_cl = C
+        u_row, u_r = -Kx[None, :], 1.0
+        names = list(sys.state_labels)
+    else:
+        c = controller_state_space(observer, K, C_spr)
+        Ac, Bc, Cc, Dc = (np.asarray(m, float) for m in (c.A, c.B, c.C, c.D))
+        Cs = C[[SENSORS.index(s) * 2 for s in c.input_labels[1:]]]   # rows 0 and 2 of C
+        # u = Cc w + Dc_r r + Dc_y Cs x
+        Dr, Dy = Dc[:, :1], Dc[:, 1:]
+        Br, By = Bc[:, :1], Bc[:, 1:]
+        A_cl = np.block([[A + B @ Dy @ Cs, B @ Cc], [By @ Cs, Ac]])
+        B_cl = np.vstack([B @ Dr, Br])
+        C_cl = np.hstack([C, np.zeros((C.shape[0], Ac.shape[0]))])
+        u_row, u_r = np.hstack([Dy @ Cs, Cc]), float(Dr[0, 0])
+        names = list(sys.state_labels) + [f"w{j}" for j in range(Ac.shape[0])]
+    C_all = np.vstack([C_cl, u_row])
+    D_all = np.zeros((C_all.shape[0], 1))
+    D_all[-1, 0] = u_r
+    return ct.ss(A_cl, B_cl, C_all, D_all, states=names, inputs=["reference"],
+                 outputs=["hub_angle", "hub_rate", "gauge0", "tip", "command"],
+                 name=f"{params.name}_closed_loop_{gains.label}")
+
+
+def simulate_continuous_step(params: Testbed, *, n_true: int, design_modes: int,
+                             gains: LoopGains, observer=None, step_deg: float = 45.0,
+                             duration_s: float = 6.0, sample_rate_hz: float = 500.0,
+                             reference: str = "modal") -> TimeResponse:
+    """The ideal continuous closed loop (:func:`closed_loop_system`: plant + continuous
+    observer + law, no sampling, no nonlinearities), evaluated at ``sample_rate_hz`` for
+    comparison with :func:`simulate_step`, by ``control.forced_response`` (exact for the
+    constant reference).
+
+    Parameters
+    ----------
+    params : Testbed
+    n_true, design_modes : int, keyword-only
+        Flexible modes of the true plant and of the design model.
+    gains : LoopGains, keyword-only
+        The law's gains.
+    observer : FullStateObserver, ReducedOrderObserver or None, keyword-only
+        None: the ideal observer of §5.1.
+    step_deg : float, keyword-only
+        The hub step [deg].
+    duration_s : float, keyword-only
+        Length [s].
+    sample_rate_hz : float, keyword-only
+        The rate [Hz] at which the response is evaluated.
+    reference : {"modal", "hub"}, keyword-only
+        See the module notes.
+
+    Returns
+    -------
+    TimeResponse
+        As :func:`simulate_step`'s (the gauge unrounded, unfiltered).
+
+    Raises
+    ------
+    ValueError
+        For a rate that is not positive, a step or duration that is not finite (or a duration
+        not positive), and as :func:`closed_loop_system`.
+    """
+    SimulationOptions(sample_rate_hz=sample_rate_hz)          # validates the rate
+    _check_step(step_deg, duration_s)
+    cl = closed_loop_system(params, n_true=n_true, design_modes=design_modes, gains=gains,
+                            observer=observer)
+    _, _, Kx = _law(params, n_true, design_modes, gains)
+    chain = gain_chain(params)
+    step_ad = math.radians(step_deg) * chain.angle_to_ad
+    sys = plant(params, int(n_true), units="ad", normalisation="hub_angle", outputs=["hub_angle"])
+    r = _reference(sys, Kx, step_ad, reference, gains)
+    n_steps = int(round(duration_s * sample_rate_hz)) + 1
+    t = np.arange(n_steps) / sample_rate_hz
+    res = ct.forced_response(cl, T=t, U=np.full(n_steps, r), return_x=True)
+    y, x = np.asarray(res.outputs), np.asarray(res.states)
+    return _step_response(t, y[0], y[2], y[3], y[4], chain=chain, step_deg=step_deg,
+                          n_true=n_true, sample_rate_hz=sample_rate_hz,
+                          states=x[:sys.nstates].T)
+
+
+def deflected_shape(params: Testbed, response: TimeResponse, stations_m) -> np.ndarray:
+    r"""The beam's flexural deflection during a simulated step [mm], rows = samples,
+    columns = ``stations_m``.
+
+    :math:`w(x,t) - x\,\theta(t)`: the lateral displacement of eq. 3.13 (all the true
+    plant's modes) minus the line tangent to the beam at the hub, i.e. the bending the strain
+    gauges see, with the hub's rotation taken out. Add :math:`x\,\theta` back (and draw it
+    in the rotating frame) for the picture of the whole beam.
+
+    Parameters
+    ----------
+    params : Testbed
+    response : TimeResponse
+        A step with modal states and ``n_true`` in its info (:func:`simulate_step`,
+        :func:`simulate_continuous_step`).
+    stations_m : array_like
+        Positions along the beam [m], within [0, L].
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (samples, stations) [mm].
+
+    Raises
+    ------
+    ValueError
+        For a response without modal states, or a station off the beam.
+    """
+    n_true = response.info.get("n_true", 0)
+    if response.states is None or n_true < 1:
+        raise ValueError("response has no modal states: use a TimeResponse from simulate_step "
+                         "or simulate_continuous_step")
+    x = np.ravel(np.asarray(stations_m, float))
+    sys = plant(params, n_true, units="ad", normalisation="hub_angle",
+                stations_m=x, outputs=[f"disp{j}" for j in range(x.size)])
+    w_m = response.states @ np.asarray(sys.C, float).T
+    theta_rad = np.radians(response.hub_angle_deg)
+    return 1e3 * (w_m - theta_rad[:, None] * x[None, :])
+
+
+def sample_rate_sweep(params: Testbed, rates_hz, *, n_true: int, design_modes: int,
+                      gains: LoopGains, observer=None, duration_s: float = 6.0,
+                      progress=None) -> list[TimeResponse]:
+    """:func:`simulate_step` at each sample rate of ``rates_hz`` (ideal A/D, D/A), e.g. for
+    the discrete-versus-continuous comparison of §5.
+
+    Parameters
+    ----------
+    params : Testbed
+    rates_hz : array_like
+        The sample rates [Hz].
+    n_true, design_modes : int, keyword-only
+        Flexible modes of the true plant and of the design model.
+    gains : LoopGains, keyword-only
+        The law's gains.
+    observer : FullStateObserver, ReducedOrderObserver or None, keyword-only
+    duration_s : float, keyword-only
+        Length [s].
+    progress : True, callable or None, keyword-only
+        ``True`` shows a progress bar (:func:`beamlab.progress.progress_bar`), a callable is
+        called ``progress(done, total)``; ``None`` is silent.
+
+    Returns
+    -------
+    list of TimeResponse
+        One per rate, in order.
+
+    Raises
+    ------
+    ValueError
+        For a rate that is not positive, and as :func:`simulate_step`.
+    """
+    from .progress import progress_bar
+    rates = [float(r) for r in np.ravel(rates_hz)]
+    for r in rates:
+        SimulationOptions(sample_rate_hz=r)
+    report = progress_bar(len(rates), "sample rates") if progress is True else progress
+    out = []
+    for k, rate in enumerate(rates):
+        out.append(simulate_step(params, n_true=n_true, design_modes=design_modes,
+                                 gains=gains, observer=observer, duration_s=duration_s,
+                                 options=SimulationOptions(sample_rate_hz=rate)))
+        if report is not None:
+            report(k + 1, len(rates))
+    return out
+
+
+def gauge0_frequency_response(params: Testbed, freq_hz, *, n_true: int, design_modes: int,
+                              gains: LoopGains, observer=None) -> ct.FrequencyResponseData:
+    """Closed-loop frequency response reference r → strain gauge #0 [AD/AD] (Fig. 5.11 of the
+    thesis: the experimental Bode magnitude at gauge #0, PD vs PD + SPR), from
+    :func:`closed_loop_system` by ``control.frequency_response``.
+
+    Parameters
+    ----------
+    params : Testbed
+    freq_hz : array_like
+        Frequencies [Hz], positive.
+    n_true, design_modes : int, keyword-only
+        Flexible modes of the true plant and of the design model.
+    gains : LoopGains, keyword-only
+        The law's gains.
+    observer : FullStateObserver, ReducedOrderObserver or None, keyword-only
+
+    Returns
+    -------
+    control.FrequencyResponseData
+
+    Raises
+    ------
+    ValueError
+        For frequencies that are not positive and finite, and as :func:`closed_loop_system`.
+    """
+    f = np.ravel(np.asarray(freq_hz, float))
+    if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f <= 0):
+        raise ValueError("freq_hz: need positive, finite frequencies [Hz]")
+    cl = closed_loop_system(params, n_true=n_true, design_modes=design_modes, gains=gains,
+                            observer=observer)
+    g = cl[cl.output_index["gauge0"], cl.input_index["reference"]]
+    return ct.frequency_response(g, 2 * np.pi * f)
+
+
+def mode_peaks(freq_hz, magnitude, bands_hz) -> np.ndarray:
+    """The largest ``magnitude`` within each band ``(lo_hz, hi_hz)`` of ``bands_hz`` — the
+    closed-loop peak gain of an isolated flexible mode, which under differential feedback is
+    inversely proportional to its damping ratio (§5.3 of the thesis, on Fig. 5.11).
+
+    Parameters
+    ----------
+    freq_hz : array_like
+        Frequencies [Hz].
+    magnitude : array_like
+        The magnitude at each frequency.
+    bands_hz : sequence of (float, float)
+        The bands [Hz].
+
+    Returns
+    -------
+    numpy.ndarray
+        One peak per band.
+
+    Raises
+    ------
+    ValueError
+        For a band that holds no frequency.
+    """
+    f = np.ravel(np.asarray(freq_hz, float))
+    m = np.ravel(np.asarray(magnitude, float))
+    peaks = []
+    for lo, hi in bands_hz:
+        sel = (f >= lo) & (f <= hi)
+        if not sel.any():
+            raise ValueError(f"band ({lo!r}, {hi!r}) Hz holds no frequency of freq_hz")
+        peaks.append(float(m[sel].max()))
+    return np.array(peaks)

@@ -52,7 +52,8 @@ from .observers import (OBSERVER_KINDS, FullStateObserver, SynthesizedResponse, 
 from .params import Testbed, check_count, testbed
 from .pd import pd_closed_loop, table4_1_gains
 from .plant import gain_chain, plant, split_modes
-from .simulate import (SimulationOptions, StepCase, StepResponse, controller_state_space,
+from .responses import TimeResponse
+from .simulate import (LoopGains, SimulationOptions, StepCase, controller_state_space,
                        simulate_step, simulate_steps)
 from .spr import (DESIGNS, SPRDesign, SPRWeights, coupled_spr, mode_summary, pd_spr_gains,
                   spr_closed_loop, spr_design, table4_3_weights)
@@ -63,7 +64,7 @@ __all__ = ["PLANT_FLEX", "DESIGN_FLEX", "SENSORS", "SPR_DESIGN", "table4_1_gains
            "SPEED_RANGE", "SPEED_STEP_DECADES", "speed_grid", "ObserverView",
            "ideal_response", "observer_view_data", "STEP_OBSERVERS", "CONTROLLERS", "FRICTION_NM",
            "N_TRUE_RANGE", "DEFAULT_N_TRUE", "STEP_DEG", "DURATION_S", "step_observer",
-           "step_options", "step_settings", "precompute_runs", "step_run",
+           "step_gains", "step_options", "step_settings", "precompute_runs", "step_run",
            "friction_dead_band_deg"]
 
 # --- sizes and gains ---------------------------------------------------------------------------
@@ -835,6 +836,16 @@ def step_observer(params: Testbed, name: str):
     """The step runs' observer ``name`` (:data:`STEP_OBSERVERS`): ``None`` for ``"ideal"``,
     else the stated design of that kind with :data:`FAST_PLACE_MAXITER` sweeps.
 
+    Parameters
+    ----------
+    params : Testbed
+    name : str
+        One of :data:`STEP_OBSERVERS`.
+
+    Returns
+    -------
+    FullStateObserver, ReducedOrderObserver or None
+
     Raises
     ------
     ValueError
@@ -849,14 +860,60 @@ def step_observer(params: Testbed, name: str):
                            place_maxiter=FAST_PLACE_MAXITER)
 
 
+@lru_cache(maxsize=8)
+def step_gains(params: Testbed, controller: str) -> LoopGains:
+    """The law of the step runs (:class:`beamlab.simulate.LoopGains`): Table 4.1's PD gains
+    (:func:`table4_1_gains`) and, for ``"pd+spr"``, the SPR row of :func:`controller_gains`
+    (Table 4.3's :data:`SPR_DESIGN` row on the :data:`DESIGN_FLEX`-mode design model).
+
+    Parameters
+    ----------
+    params : Testbed
+    controller : {"pd", "pd+spr"}
+
+    Returns
+    -------
+    LoopGains
+        Cached; its SPR row is read-only.
+
+    Raises
+    ------
+    ValueError
+        For an unknown controller.
+    """
+    if controller not in CONTROLLERS:
+        raise ValueError(f"controller = {controller!r}: choose one of {', '.join(CONTROLLERS)}")
+    kp, kd = table4_1_gains()
+    _, C_spr = controller_gains(params, controller)
+    return LoopGains(kp=kp, kd=kd, C_spr=C_spr)
+
+
 def step_options(*, quantise: bool, friction: bool) -> SimulationOptions:
-    """The hardware effects of a step run: 12-bit converters, hub friction :data:`FRICTION_NM`."""
+    """The hardware effects of a step run: 12-bit converters, hub friction :data:`FRICTION_NM`.
+
+    Parameters
+    ----------
+    quantise : bool, keyword-only
+        12-bit A/D and D/A.
+    friction : bool, keyword-only
+        Hub Coulomb friction :data:`FRICTION_NM`.
+
+    Returns
+    -------
+    SimulationOptions
+    """
     return SimulationOptions(quantise=bool(quantise),
                              coulomb_friction_nm=FRICTION_NM if friction else 0.0)
 
 
 def step_settings() -> list[tuple]:
-    """Every step setting: (observer, quantise, friction, n_true)."""
+    """Every step setting: (observer, quantise, friction, n_true).
+
+    Returns
+    -------
+    list of tuple
+        :data:`STEP_OBSERVERS` × converters off/on × friction off/on × :data:`N_TRUE_RANGE`.
+    """
     return [(o, q, f, n) for o in STEP_OBSERVERS for q in (False, True) for f in (False, True)
             for n in range(N_TRUE_RANGE[0], N_TRUE_RANGE[1] + 1)]
 
@@ -864,12 +921,23 @@ def step_settings() -> list[tuple]:
 @lru_cache(maxsize=4)
 def precompute_runs(params: Testbed) -> Mapping:
     """Every step setting × controller, read-only ``{(observer, quantise, friction, n_true,
-    controller): StepResponse}``, from one :func:`beamlab.simulate.simulate_steps` call (≈ 1 s:
-    one pass over the 3001 samples for all 128 runs)."""
+    controller): TimeResponse}``, from one :func:`beamlab.simulate.simulate_steps` call (≈ 1 s:
+    one pass over the 3001 samples for all 128 runs; no modal states).
+
+    Parameters
+    ----------
+    params : Testbed
+
+    Returns
+    -------
+    Mapping
+        Keyed by :func:`step_settings`'s tuples with the controller appended.
+    """
     observers = {name: step_observer(params, name) for name in STEP_OBSERVERS}
+    gains = {c: step_gains(params, c) for c in CONTROLLERS}
     keys = [(*s, c) for s in step_settings() for c in CONTROLLERS]
-    cases = [StepCase(n_true=n, design_modes=DESIGN_FLEX, observer=observers[o],
-                      options=step_options(quantise=q, friction=f), controller=c)
+    cases = [StepCase(n_true=n, design_modes=DESIGN_FLEX, gains=gains[c],
+                      observer=observers[o], options=step_options(quantise=q, friction=f))
              for o, q, f, n, c in keys]
     with np.errstate(over="ignore", invalid="ignore"):     # an unstable loop may overflow
         runs = simulate_steps(params, cases, step_deg=STEP_DEG, duration_s=DURATION_S)
@@ -879,7 +947,7 @@ def precompute_runs(params: Testbed) -> Mapping:
 @lru_cache(maxsize=256)
 def step_run(params: Testbed, observer: str = "ideal", *, quantise: bool = False,
              friction: bool = False, n_true: int = DEFAULT_N_TRUE,
-             controller: str = "pd") -> StepResponse:
+             controller: str = "pd") -> TimeResponse:
     """One 45° step, 6 s at 500 Hz, by :func:`beamlab.simulate.simulate_step` (cached; with
     the modal states, which :func:`beamlab.animation.slew_animation_html` draws). It never
     reads :func:`precompute_runs`, so a result does not depend on what ran before; a caller
@@ -898,7 +966,8 @@ def step_run(params: Testbed, observer: str = "ideal", *, quantise: bool = False
 
     Returns
     -------
-    StepResponse
+    TimeResponse
+        :func:`beamlab.simulate.simulate_step`'s, with the modal states.
 
     Raises
     ------
@@ -913,13 +982,14 @@ def step_run(params: Testbed, observer: str = "ideal", *, quantise: bool = False
         raise ValueError(f"controller = {controller!r}: choose one of {', '.join(CONTROLLERS)}")
     with np.errstate(over="ignore", invalid="ignore"):     # an unstable loop may overflow
         return simulate_step(params, n_true=int(n_true), design_modes=DESIGN_FLEX,
+                             gains=step_gains(params, controller),
                              observer=step_observer(params, observer),
                              options=step_options(quantise=quantise, friction=friction),
-                             step_deg=STEP_DEG, duration_s=DURATION_S, controller=controller)
+                             step_deg=STEP_DEG, duration_s=DURATION_S)
 
 
-def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, observer=None,
-                           controller: str = "pd", *, design_modes: int = DESIGN_FLEX) -> float:
+def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, *, observer=None,
+                           controller: str = "pd", design_modes: int = DESIGN_FLEX) -> float:
     r"""Half-width [deg] of the band of hub angles around the reference in which a hub at
     rest stays stuck under Coulomb friction τ_c (the stick rule of
     :func:`beamlab.simulate.simulate_step`: stuck while the motor command is within
@@ -938,9 +1008,9 @@ def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, observer
     params : Testbed
     coulomb_friction_nm : float
         τ_c [N·m], nonnegative.
-    observer : optional
+    observer : optional, keyword-only
         An observer (e.g. :func:`step_observer`), or None for the ideal one.
-    controller : {"pd", "pd+spr"}
+    controller : {"pd", "pd+spr"}, keyword-only
     design_modes : int, keyword-only
         Flexible modes of the design model (default :data:`DESIGN_FLEX`).
 

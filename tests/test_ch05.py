@@ -276,7 +276,8 @@ def test_text_claims_are_tried_on_every_reading_before_not_reproducible():
     sys = beamlab.plant(P, N_FLEX, units="ad", normalisation="hub_angle")
     p, d = table4_1_gains()
     t = np.arange(3001) / 500.0
-    settle = ct.step_info(pd_step_response(sys, p, d, t, 1.0), t, final_output=1.0)[
+    settle = ct.step_info(pd_step_response(sys, p, d, t, reference=1.0).hub_angle_ad, t,
+                           final_output=1.0)[
         "SettlingTime"]
     assert f"2 % settling time {settle:.2f} s" in tau.note
     assert abs(settle - tau.published) > tau.tolerance

@@ -288,11 +288,13 @@ def test_step_response_matches_forced_response(sys, gains):
     """The eigenvalue evaluation agrees with control.forced_response of Σ_pd (r = p·ψ_ref)."""
     p, d = gains
     t = np.linspace(0.0, 6.0, 601)
-    y = pd_step_response(sys, p, d, t, 100.0)
+    r = pd_step_response(sys, p, d, t, reference=100.0)
+    assert r.signal_names == ("hub_angle_ad",) and r.reference == 100.0
+    y = r.hub_angle_ad
     ref = ct.forced_response(pd_closed_loop(sys, p, d), t, np.full_like(t, p * 100.0))
     np.testing.assert_allclose(y, ref.outputs[0], rtol=0, atol=1e-6 * 100)
     assert y[0] == 0.0 and y[-1] == pytest.approx(100.0, rel=1e-4)    # settles at ψ_ref
-    tip = pd_step_response(sys, p, d, t, 100.0, output="tip")
+    tip = pd_step_response(sys, p, d, t, reference=100.0, output="tip").tip_m
     np.testing.assert_allclose(tip, ref.outputs[sys.output_labels.index("tip")], atol=1e-9)
 
 
@@ -306,7 +308,7 @@ def test_step_response_near_a_double_pole_uses_exact_stepping(sys, rigid):
     lam, V = np.linalg.eig(pd_closed_loop(sys, p, d).A)
     assert np.linalg.cond(V) > 1e8                          # the fallback is exercised
     t = np.linspace(0.0, 3.0, 301)
-    y = pd_step_response(sys, p, d, t, 1.0)
+    y = pd_step_response(sys, p, d, t, reference=1.0).hub_angle_ad
     ref = ct.forced_response(pd_closed_loop(sys, p, d), t, np.full_like(t, p))
     np.testing.assert_allclose(y, ref.outputs[0], atol=1e-6)
 
@@ -314,12 +316,12 @@ def test_step_response_near_a_double_pole_uses_exact_stepping(sys, rigid):
 def test_step_response_bad_inputs(sys, gains):
     t = np.linspace(0.0, 1.0, 11)
     with pytest.raises(ValueError, match="uniformly"):
-        pd_step_response(sys, *gains, np.array([0.0, 0.1, 0.3]), 1.0)
+        pd_step_response(sys, *gains, np.array([0.0, 0.1, 0.3]), reference=1.0)
     with pytest.raises(ValueError, match="starting at 0"):
-        pd_step_response(sys, *gains, t + 1.0, 1.0)
+        pd_step_response(sys, *gains, t + 1.0, reference=1.0)
     with pytest.raises(ValueError, match="output = 'nope'"):
-        pd_step_response(sys, *gains, t, 1.0, output="nope")
+        pd_step_response(sys, *gains, t, reference=1.0, output="nope")
     with pytest.raises(ValueError, match="reference"):
-        pd_step_response(sys, *gains, t, float("inf"))
+        pd_step_response(sys, *gains, t, reference=float("inf"))
     with pytest.raises(ValueError, match="finite"):
-        pd_step_response(sys, float("nan"), 1.0, t, 1.0)
+        pd_step_response(sys, float("nan"), 1.0, t, reference=1.0)

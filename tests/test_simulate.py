@@ -2,6 +2,7 @@
 A/D–D/A (eqs 3.63–3.66), hub friction and the conditioner filter (eq. 3.61)."""
 import math
 
+import control as ct
 import numpy as np
 import pytest
 
@@ -11,8 +12,10 @@ from beamlab import observers as ob
 from beamlab import plant
 from beamlab import simulate as sm
 from beamlab import linsys
-from beamlab.pd import table4_1_gains
 from beamlab.plant import gain_chain
+from beamlab.responses import TimeResponse, residual_amplitude, rise_time_s, steady_state
+from beamlab.spr import feedback_gains
+from beamlab.thesis import controller_gains, step_gains, table4_1_gains
 
 K1, N_TRUE = 3, 5          # the thesis's design model and a true plant with two more modes
 
@@ -27,16 +30,18 @@ def setup():
     design = plant(p, K1, units="ad", normalisation="hub_angle", outputs=["hub_angle", "gauge0"])
     flex = 2 * np.pi * np.asarray(p.measured_freq_hz[:K1])
     obs = ob.place_observer(design, _pairs(np.r_[2 * np.pi * 2.0, 1.5 * flex], 0.7))
-    return dict(p=p, obs=obs)
+    return dict(p=p, obs=obs, gains={c: step_gains(p, c) for c in ("pd", "pd+spr")})
 
 
-def _step(setup, observer="obs", **kw):
+def _step(setup, observer="obs", controller="pd", **kw):
     return sm.simulate_step(setup["p"], n_true=N_TRUE, design_modes=K1,
+                            gains=setup["gains"][controller],
                             observer=setup["obs"] if observer == "obs" else observer, **kw)
 
 
-def _cont(setup, observer="obs", **kw):
+def _cont(setup, observer="obs", controller="pd", **kw):
     return sm.simulate_continuous_step(setup["p"], n_true=N_TRUE, design_modes=K1,
+                                       gains=setup["gains"][controller],
                                        observer=setup["obs"] if observer == "obs" else observer,
                                        **kw)
 
@@ -65,12 +70,42 @@ def test_ideal_observer_loop_and_20_hz_instability(setup):
 def test_modal_reference_settles_at_the_step(setup):
     for controller in ("pd", "pd+spr"):
         r = _step(setup, controller=controller, duration_s=10.0)
-        assert abs(r.steady_state() - 45.0) < 1e-3
-        assert 0.5 < r.rise_time_s() < 3.0
+        assert isinstance(r, TimeResponse) and r.step_deg == 45.0 and r.n_true == N_TRUE
+        assert abs(steady_state(r, "hub_angle_deg") - 45.0) < 1e-3
+        assert 0.5 < rise_time_s(r, "hub_angle_deg", target=r.step_deg) < 3.0
+
+
+def test_hub_reference_feeds_kp_times_the_step(setup):
+    """reference='hub': r = k_p ψ_ref, the PD convention; for PD alone it is the modal r
+    (K x_ref = k_p ψ_ref when K is the PD row), with the SPR row it is not."""
+    for controller, same in (("pd", True), ("pd+spr", False)):
+        modal = _step(setup, observer=None, controller=controller, duration_s=0.5)
+        hub = _step(setup, observer=None, controller=controller, duration_s=0.5,
+                    reference="hub")
+        kp = setup["gains"][controller].kp
+        step_ad = math.radians(45.0) * gain_chain(setup["p"]).angle_to_ad
+        assert hub.command_ad[0] == pytest.approx(kp * step_ad, rel=1e-12)
+        assert bool(hub.command_ad[0] == pytest.approx(modal.command_ad[0], rel=1e-9)) is same
+
+
+def test_loop_gains_come_from_the_caller(setup):
+    """The core builds no design: the gains are a LoopGains, checked; the thesis's are
+    Table 4.1's PD gains and controller_gains' SPR row."""
+    g = setup["gains"]["pd+spr"]
+    assert (g.kp, g.kd) == table4_1_gains()
+    np.testing.assert_array_equal(g.C_spr, controller_gains(setup["p"], "pd+spr")[1])
+    assert setup["gains"]["pd"].C_spr is None and g.label == "pd_spr"
+    with pytest.raises(ValueError):
+        g.C_spr[0] = 1.0
+    with pytest.raises(ValueError, match="kd = nan"):
+        sm.LoopGains(kp=1.0, kd=float("nan"))
+    with pytest.raises(ValueError, match="gains = tuple"):
+        sm.simulate_step(setup["p"], n_true=3, design_modes=3, gains=table4_1_gains())
+    assert not hasattr(sm, "design_gains") and not hasattr(sm, "StepResponse")
 
 
 def test_discretisation_is_tustin(setup):
-    K, _ = sm.design_gains(setup["p"], K1)
+    K, _ = controller_gains(setup["p"], "pd")
     cont = sm.controller_state_space(setup["obs"], K)
     disc = sm.discretise_controller(setup["obs"], K, fs=500.0)
     T = 1 / 500.0
@@ -86,7 +121,8 @@ def test_quantisation_changes_steady_state_by_at_most_one_count(setup):
     off = _step(setup)
     on = _step(setup, options=sm.SimulationOptions(quantise=True))
     count_deg = 180 / math.pi / gain_chain(setup["p"]).angle_to_ad      # one AD count [deg]
-    assert abs(on.steady_state() - off.steady_state()) <= 1.0 * count_deg
+    assert abs(steady_state(on, "hub_angle_deg")
+               - steady_state(off, "hub_angle_deg")) <= 1.0 * count_deg
     assert np.all(on.command_ad == np.round(on.command_ad))
     assert np.all(np.abs(on.command_ad) <= sm.AD_FULL_SCALE)
 
@@ -151,11 +187,11 @@ def test_bad_input_names_parameter(setup):
     with pytest.raises(ValueError, match="coulomb_friction_nm"):
         sm.SimulationOptions(coulomb_friction_nm=-1)
     with pytest.raises(ValueError, match="design_modes"):
-        sm.simulate_step(setup["p"], n_true=2, design_modes=3)
+        sm.simulate_step(setup["p"], n_true=2, design_modes=3, gains=setup["gains"]["pd"])
     with pytest.raises(ValueError, match="reference"):
         _step(setup, reference="ramp")
     with pytest.raises(ValueError, match="observer"):
-        sm.discretise_controller("nope", np.zeros(8))
+        sm.discretise_controller("nope", np.zeros(8), fs=500.0)
 
 
 # --- closed loop, deflected shape, frequency response, sweeps (chapter 8) ----------------
@@ -163,7 +199,8 @@ def test_bad_input_names_parameter(setup):
 def test_closed_loop_system_is_named_and_matches_the_step(setup):
     """closed_loop_system has named input/outputs and its step is simulate_continuous_step's."""
     p = setup["p"]
-    cl = sm.closed_loop_system(p, n_true=N_TRUE, design_modes=K1, observer=setup["obs"])
+    cl = sm.closed_loop_system(p, n_true=N_TRUE, design_modes=K1, gains=setup["gains"]["pd"],
+                               observer=setup["obs"])
     assert cl.input_labels == ["reference"]
     assert cl.output_labels == ["hub_angle", "hub_rate", "gauge0", "tip", "command"]
     assert cl.state_labels[0] == "q0" and cl.state_labels[-1].startswith("w")
@@ -185,7 +222,7 @@ def test_deflected_shape_is_the_tip_minus_the_rigid_line(setup):
     np.testing.assert_allclose(d[:, 1], expected, rtol=1e-9, atol=1e-9)
     # The beam lags the hub at the start (tip behind the rigid line) and is straight at rest.
     assert d[100, 1] < -10 and abs(d[-1, 1]) < 1.0
-    bare = sm.StepResponse(r.t_s, r.hub_angle_deg, r.gauge0_ad, r.tip_mm, r.command_ad, 45.0)
+    bare = TimeResponse(r.t_s, dict(r.signals), info=dict(r.info))
     with pytest.raises(ValueError, match="no modal states"):
         sm.deflected_shape(p, bare, [0.5])
     with pytest.raises(ValueError, match="stations_m\\[0\\] = 2.0 m lies outside"):
@@ -199,8 +236,10 @@ def test_gauge0_bode_attenuation_is_the_damping_ratio_gain(setup):
     att = bode_attenuation(setup["p"])
     p = setup["p"]
     model = plant(p, N_TRUE, units="ad", normalisation="hub_angle")
-    cl_pd = sm.closed_loop_system(p, n_true=N_TRUE, design_modes=K1, controller="pd")
-    cl_spr = sm.closed_loop_system(p, n_true=N_TRUE, design_modes=K1, controller="pd+spr")
+    cl_pd = sm.closed_loop_system(p, n_true=N_TRUE, design_modes=K1,
+                                  gains=setup["gains"]["pd"])
+    cl_spr = sm.closed_loop_system(p, n_true=N_TRUE, design_modes=K1,
+                                   gains=setup["gains"]["pd+spr"])
 
     def zeta_near(cl, f_hz):
         ev = np.linalg.eigvals(np.asarray(cl.A))
@@ -219,28 +258,31 @@ def test_mode_peaks_and_bad_frequencies(setup):
     with pytest.raises(ValueError, match="holds no frequency"):
         sm.mode_peaks(f, [1, 2, 3, 4], [(10, 20)])
     with pytest.raises(ValueError, match="freq_hz"):
-        sm.gauge0_frequency_response(setup["p"], [0.0, 1.0], n_true=N_TRUE, design_modes=K1)
+        sm.gauge0_frequency_response(setup["p"], [0.0, 1.0], n_true=N_TRUE, design_modes=K1,
+                                     gains=setup["gains"]["pd"])
 
 
 def test_residual_highpass_removes_the_settling(setup):
     """Without the high pass the tip's 'residual' from 4 s is the rigid creep; with it, the
     oscillation only; a high pass above Nyquist is refused."""
     r = _cont(setup, observer=None)
-    raw = r.residual_amplitude(4.0, "tip")
-    hp = r.residual_amplitude(4.0, "tip", highpass_hz=3.0)
+    raw = residual_amplitude(r, "tip_mm", t_from_s=4.0)
+    hp = residual_amplitude(r, "tip_mm", t_from_s=4.0, highpass_hz=3.0)
     assert hp < raw
     with pytest.raises(ValueError, match="highpass_hz = 400"):
-        r.residual_amplitude(4.0, "tip", highpass_hz=400.0)
+        residual_amplitude(r, "tip_mm", t_from_s=4.0, highpass_hz=400.0)
 
 
 def test_sample_rate_sweep_reports_progress(setup):
     seen = []
     out = sm.sample_rate_sweep(setup["p"], [500, 100], n_true=N_TRUE, design_modes=K1,
-                               duration_s=1.0, progress=lambda done, total: seen.append((done, total)))
+                               gains=setup["gains"]["pd"], duration_s=1.0,
+                               progress=lambda done, total: seen.append((done, total)))
     assert [len(r.t_s) for r in out] == [501, 101]
     assert seen == [(1, 2), (2, 2)]
     with pytest.raises(ValueError, match="sample_rate_hz"):
-        sm.sample_rate_sweep(setup["p"], [500, -1], n_true=N_TRUE, design_modes=K1)
+        sm.sample_rate_sweep(setup["p"], [500, -1], n_true=N_TRUE, design_modes=K1,
+                             gains=setup["gains"]["pd"])
 
 
 def test_progress_bar_outside_a_kernel(capsys):
@@ -254,35 +296,55 @@ def test_progress_bar_outside_a_kernel(capsys):
 
 
 def test_simulate_steps_equals_simulate_step(setup):
-    """The batched simulation gives simulate_step's numbers (to round-off) for a mix of
-    observers, converters, friction, noise, filter and plant sizes; bad batches are refused."""
-    p, obs = setup["p"], setup["obs"]
+    """A case gives the same numbers (to round-off) batched with others of other sizes as run
+    alone (simulate_step), for a mix of observers, converters, friction, noise, filter and
+    plant sizes; bad batches are refused."""
+    p, obs, G = setup["p"], setup["obs"], setup["gains"]
     reduced = ob.reduced_order_observer(
         plant(p, K1, units="ad", normalisation="hub_angle", outputs=["hub_angle", "gauge0"]),
         _pairs(0.5 * 2 * np.pi * np.asarray(p.measured_freq_hz[:K1]), 0.7))
-    cases = [sm.StepCase(n_true=3),
-             sm.StepCase(n_true=6, controller="pd+spr"),
-             sm.StepCase(n_true=5, observer=obs, options=sm.SimulationOptions(quantise=True)),
-             sm.StepCase(n_true=4, observer=reduced, controller="pd+spr",
+    cases = [sm.StepCase(n_true=3, design_modes=K1, gains=G["pd"]),
+             sm.StepCase(n_true=6, design_modes=K1, gains=G["pd+spr"]),
+             sm.StepCase(n_true=5, design_modes=K1, gains=G["pd"], observer=obs,
+                         options=sm.SimulationOptions(quantise=True)),
+             sm.StepCase(n_true=4, design_modes=K1, gains=G["pd+spr"], observer=reduced,
                          options=sm.SimulationOptions(coulomb_friction_nm=0.005, quantise=True)),
-             sm.StepCase(n_true=5, observer=reduced,
+             sm.StepCase(n_true=5, design_modes=K1, gains=G["pd"], observer=reduced,
                          options=sm.SimulationOptions(sensor_noise=1.5, seed=7,
                                                       conditioner_filter=True)),
-             sm.StepCase(n_true=5, options=sm.SimulationOptions(coulomb_friction_nm=0.01))]
+             sm.StepCase(n_true=5, design_modes=K1, gains=G["pd"],
+                         options=sm.SimulationOptions(coulomb_friction_nm=0.01))]
     batch = sm.simulate_steps(p, cases, duration_s=3.0)
     for c, b in zip(cases, batch):
-        one = sm.simulate_step(p, n_true=c.n_true, design_modes=c.design_modes,
-                               observer=c.observer, options=c.options, controller=c.controller,
-                               duration_s=3.0)
+        one = sm.simulate_step(p, n_true=c.n_true, design_modes=c.design_modes, gains=c.gains,
+                               observer=c.observer, options=c.options, duration_s=3.0)
+        assert b.states is None and one.states.shape == (1501, 2 * (c.n_true + 1))
         for name in ("hub_angle_deg", "gauge0_ad", "tip_mm", "command_ad"):
-            np.testing.assert_allclose(getattr(b, name), getattr(one, name), rtol=1e-9,
-                                       atol=1e-9, err_msg=f"{c}: {name}")
+            np.testing.assert_allclose(b[name], one[name], rtol=1e-9, atol=1e-9,
+                                       err_msg=f"{c}: {name}")
     with pytest.raises(ValueError, match="sample_rate_hz"):
-        sm.simulate_steps(p, [sm.StepCase(n_true=3),
-                              sm.StepCase(n_true=3, options=sm.SimulationOptions(
-                                  sample_rate_hz=100))])
+        sm.simulate_steps(p, [sm.StepCase(n_true=3, design_modes=K1, gains=G["pd"]),
+                              sm.StepCase(n_true=3, design_modes=K1, gains=G["pd"],
+                                          options=sm.SimulationOptions(sample_rate_hz=100))])
     with pytest.raises(ValueError, match="StepCase"):
         sm.simulate_steps(p, [])
+
+
+def test_linear_sampled_loop_is_python_controls_discrete_response(setup):
+    """Ideal observer, no nonlinearity: the hand-stepped loop is the discrete closed loop
+    x_{k+1} = (Φ − ΓK_x) x_k + Γ r of control.forced_response (to round-off)."""
+    p = setup["p"]
+    r = _step(setup, observer=None, controller="pd+spr", duration_s=2.0)
+    true = plant(p, N_TRUE, units="ad", normalisation="hub_angle",
+                 outputs=["hub_angle", "hub_rate", "gauge0", "tip"])
+    Phi, Gam = linsys.zoh(np.asarray(true.A), np.asarray(true.B), 1 / 500.0)
+    Kx = sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1, gains=setup["gains"]["pd+spr"])
+    ref = r.command_ad[0]            # u_0 = r − K_x·0: the plant starts at rest
+    cl = ct.ss(Phi - Gam @ Kx[None, :], Gam, np.asarray(true.C), 0, 1 / 500.0)
+    y = ct.forced_response(cl, T=r.t_s, U=np.full(r.t_s.size, ref)).outputs
+    to_deg = 180 / math.pi / gain_chain(p).angle_to_ad
+    np.testing.assert_allclose(r.hub_angle_deg, y[0] * to_deg, rtol=1e-9, atol=1e-9)
+    np.testing.assert_allclose(r.gauge0_ad, y[2], rtol=1e-9, atol=1e-7)
 
 
 # --- the ideal-observer law, step metrics and decay rates (issue 10) -------------------------
@@ -295,37 +357,39 @@ def test_ideal_law_row_feeds_the_pd_back_from_every_true_mode(setup):
     C = np.asarray(true.C)
     pd_row = kp * C[true.output_labels.index("hub_angle")] + kd * C[
         true.output_labels.index("hub_rate")]
-    np.testing.assert_allclose(sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1), pd_row)
-    spr = sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1, controller="pd+spr") - pd_row
-    _, c_spr = sm.design_gains(p, K1, "pd+spr")
-    np.testing.assert_allclose(spr[:2 * (K1 + 1)], c_spr[:2 * (K1 + 1)])
+    np.testing.assert_allclose(sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1,
+                                                gains=setup["gains"]["pd"]), pd_row, rtol=1e-12)
+    spr = sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1,
+                           gains=setup["gains"]["pd+spr"]) - pd_row
+    _, c_spr = controller_gains(p, "pd+spr")
+    np.testing.assert_allclose(spr[:2 * (K1 + 1)], c_spr[:2 * (K1 + 1)], rtol=1e-9)
     assert np.all(spr[2 * (K1 + 1):] == 0)
-    with pytest.raises(ValueError, match="K has 5 entries"):
-        sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1, K=np.zeros(5))
-    with pytest.raises(ValueError, match="controller"):
-        sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1, controller="lqr")
+    with pytest.raises(ValueError, match="C_spr has 5 entries"):
+        sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1,
+                         gains=sm.LoopGains(kp=kp, kd=kd, C_spr=np.zeros(5)))
 
 
 def _first_order(tau_s=0.5, duration_s=6.0, fs=500.0):
     t = np.arange(int(duration_s * fs) + 1) / fs
-    y = 45.0 * (1 - np.exp(-t / tau_s))
-    return sm.StepResponse(t, y, np.zeros_like(t), np.zeros_like(t), np.zeros_like(t), 45.0)
+    return TimeResponse(t, {"hub_angle_deg": 45.0 * (1 - np.exp(-t / tau_s))},
+                        info={"step_deg": 45.0})
 
 
 def test_step_metrics_follow_step_info_conventions():
     """A first-order step 1 − e^{−t/τ}: 0–90 % rise τ ln 10, 10–90 % τ ln 9, 2 % settling
     τ ln 50, 5 % τ ln 20, no overshoot, 45° never reached; each to one sample (2 ms)."""
+    from beamlab.responses import step_metrics
     tau = 0.5
-    m = sm.step_metrics(_first_order(tau))
+    m = step_metrics(_first_order(tau), "hub_angle_deg", target=45.0)
     assert m.rise_0_90_s == pytest.approx(tau * math.log(10), abs=2e-3)
     assert m.rise_10_90_s == pytest.approx(tau * math.log(9), abs=2e-3)
     assert m.settling_2pct_s == pytest.approx(tau * math.log(50), abs=2e-3)
     assert m.settling_5pct_s == pytest.approx(tau * math.log(20), abs=2e-3)
     assert m.overshoot_pct == 0 and math.isnan(m.time_to_target_s) and m.target == 45.0
     with pytest.raises(ValueError, match="target = 0"):
-        sm.step_metrics(_first_order(), target=0.0)
+        step_metrics(_first_order(), "hub_angle_deg", target=0.0)
     with pytest.raises(ValueError, match="signal = 'elbow'"):
-        sm.step_metrics(_first_order(), "elbow")
+        step_metrics(_first_order(), "elbow", target=45.0)
 
 
 def test_damped_components_are_window_independent_and_the_sampled_loops_poles(setup):
@@ -334,10 +398,10 @@ def test_damped_components_are_window_independent_and_the_sampled_loops_poles(se
     p = setup["p"]
     r = _step(setup, observer=None, controller="pd")
     starts = (1.0, 2.0, 3.0)
-    fits = [sm.damped_components(r, "gauge0", t_from_s=t0) for t0 in starts]
+    fits = [sm.damped_components(r, "gauge0_ad", t_from_s=t0) for t0 in starts]
     true = plant(p, N_TRUE, units="ad", normalisation="hub_angle")
     Phi, Gam = linsys.zoh(np.asarray(true.A), np.asarray(true.B), 1 / 500.0)
-    Kx = sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1)
+    Kx = sm.ideal_law_row(p, n_true=N_TRUE, design_modes=K1, gains=setup["gains"]["pd"])
     lam = np.log(np.linalg.eigvals(Phi - Gam @ Kx[None, :]).astype(complex)) * 500.0
     amplitudes = []
     for f in np.asarray(p.measured_freq_hz[1:N_TRUE]):

@@ -6,15 +6,13 @@ from __future__ import annotations
 import math
 from functools import lru_cache
 
-import control as ct
 import numpy as np
 
 from .. import published
 from ..params import testbed
-from ..simulate import (closed_loop_system, component_near, damped_components,
-                        half_count_time_s, step_metrics)
-from ..thesis import FRICTION_NM, friction_dead_band_deg, step_run
-from ..thesis import step_observer as observer_for
+from ..responses import rise_time_s, settling_time_s, steady_state, step_metrics
+from ..simulate import closed_loop_system, component_near, damped_components, half_count_time_s
+from ..thesis import FRICTION_NM, friction_dead_band_deg, step_gains, step_observer, step_run
 from . import CheckResult, check_number, near, not_done, pending
 
 __all__ = ["check_delay_time", "check_settling_time", "check_residual_frequency",
@@ -46,18 +44,21 @@ def check_delay_time(delay_time_s) -> CheckResult:
     ideal observer, 5 true modes, 500 Hz, within 1 %."""
     p = _thesis()
     r = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
-    expected = r.rise_time_s(DELAY_LEVEL, "hub")
-    hint = ("step_run(p, 'ideal', quantise=False, friction=False, n_true=5, "
-            "controller='pd').rise_time_s(0.5, 'hub'): the first "
-            "time the hub reaches 0.5 × 45° = 22.5°.")
-    m = step_metrics(r, "hub")
+    expected = rise_time_s(r, "hub_angle_deg", target=r.step_deg, level=DELAY_LEVEL)
+    hint = ("rise_time_s(r, 'hub_angle_deg', target=r.step_deg, level=0.5) "
+            "(beamlab.responses) of r = step_run(p, 'ideal', quantise=False, friction=False, "
+            "n_true=5, controller='pd'): the first sample at which the hub reaches "
+            "0.5 × 45° = 22.5°.")
+    m = step_metrics(r, "hub_angle_deg", target=r.step_deg)
     return check_number("Exercise 8.1", delay_time_s, expected, unit="s", rtol=0.01, hint=hint,
                         mistakes=[(m.rise_0_90_s, "that is the 0–90 % rise time of §8.2; the "
                                                   "delay time is the time to 50 %.", 0.01),
                                   (m.rise_10_90_s, "that is step_info's RiseTime, from 10 to "
                                                    "90 %.", 0.01),
-                                  (r.rise_time_s(DELAY_LEVEL, "tip"), "that is the tip's; the "
-                                   "exercise asks for the hub angle's.", 0.005)])
+                                  (rise_time_s(r, "tip_mm", target=float(r.tip_mm[-1]),
+                                               level=DELAY_LEVEL),
+                                   "that is the tip's; the exercise asks for the hub angle's.",
+                                   0.005)])
 
 
 def check_settling_time(settling_s) -> CheckResult:
@@ -65,14 +66,15 @@ def check_settling_time(settling_s) -> CheckResult:
     (``control.step_info``, ``SettlingTimeThreshold=0.01``), to the sample (2 ms)."""
     p = _thesis()
     r = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
-    expected = _settling_time_s(r, SETTLING_BAND)
-    m = step_metrics(r, "hub")
-    spr = _settling_time_s(step_run(p, "ideal", quantise=False, friction=False, n_true=5,
-                                    controller="pd+spr"), SETTLING_BAND)
+    expected = settling_time_s(r, "hub_angle_deg", target=r.step_deg, threshold=SETTLING_BAND)
+    m = step_metrics(r, "hub_angle_deg", target=r.step_deg)
+    r_spr = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller="pd+spr")
+    spr = settling_time_s(r_spr, "hub_angle_deg", target=r_spr.step_deg,
+                          threshold=SETTLING_BAND)
     thesis = published.load("hughes1992_text").value("quantity", "step_rise_time_s", "value")
-    hint = ("control.step_info(r.hub_angle_deg, r.t_s, final_output=45.0, "
-            "SettlingTimeThreshold=0.01)['SettlingTime']: the first sample after the hub last "
-            "lay outside 45° ± 1 %.")
+    hint = ("settling_time_s(r, 'hub_angle_deg', target=r.step_deg, threshold=0.01) "
+            "(beamlab.responses; control.step_info's SettlingTimeThreshold=0.01): the first "
+            "sample after the hub last lay outside 45° ± 1 %.")
     # ±3 ms, a sample and a half; the 2 % settling time and the thesis's number lie outside
     return check_number("Exercise 8.2", settling_s, expected, unit="s", atol=3e-3, rtol=0,
                         hint=hint, mistakes=[
@@ -87,15 +89,21 @@ def check_settling_time(settling_s) -> CheckResult:
                             (spr, "that is PD + SPR's; the exercise asks for PD's.", 1e-3)])
 
 
-def _settling_time_s(response, band: float) -> float:
-    return float(ct.step_info(response.hub_angle_deg, response.t_s,
-                              final_output=response.step_deg,
-                              SettlingTimeThreshold=band)["SettlingTime"])
-
-
 def residual_frequency_hz(response, t_from_s: float = RESIDUAL_FROM_S) -> float:
     """The frequency [Hz] of the largest peak in the spectrum of gauge #0 from ``t_from_s``
-    (mean removed, Hann window, zero-padded to 0.05 Hz bins)."""
+    (mean removed, Hann window, zero-padded to 0.05 Hz bins).
+
+    Parameters
+    ----------
+    response : TimeResponse
+        A simulated step (signal ``gauge0_ad``).
+    t_from_s : float
+        Where the spectrum's record starts [s].
+
+    Returns
+    -------
+    float
+    """
     t, g = response.t_s, response.gauge0_ad
     y = g[t >= t_from_s]
     y = (y - y.mean()) * np.hanning(y.size)
@@ -110,11 +118,24 @@ def residual_frequency_hz(response, t_from_s: float = RESIDUAL_FROM_S) -> float:
 def ringing_mode(params=None, n_true: int = 5) -> tuple[int, float, float]:
     """What rings on after the step (PD, ideal observer, ``n_true`` true modes): (flexible mode
     number, frequency of gauge #0's residual [Hz] by :func:`residual_frequency_hz`, damping
-    ratio of the closed-loop pole nearest to it)."""
+    ratio of the closed-loop pole nearest to it).
+
+    Parameters
+    ----------
+    params : Testbed, optional
+        Default the thesis's testbed.
+    n_true : int
+        Flexible modes of the true plant.
+
+    Returns
+    -------
+    tuple
+        (mode, frequency [Hz], damping ratio).
+    """
     p = params or _thesis()
     f = residual_frequency_hz(step_run(p, "ideal", quantise=False, friction=False,
                                        n_true=n_true, controller="pd"))
-    cl = closed_loop_system(p, n_true=n_true, design_modes=3, controller="pd")
+    cl = closed_loop_system(p, n_true=n_true, design_modes=3, gains=step_gains(p, "pd"))
     lam = np.linalg.eigvals(np.asarray(cl.A, float))
     osc = lam[lam.imag > 1e-6]
     pole = osc[np.argmin(np.abs(osc.imag / (2 * np.pi) - f))]
@@ -123,7 +144,17 @@ def ringing_mode(params=None, n_true: int = 5) -> tuple[int, float, float]:
 
 
 def check_residual_frequency(freq_hz) -> CheckResult:
-    """Exercise 8.3: the frequency [Hz] of gauge #0's residual from 4 s, PD, 5 true modes."""
+    """Exercise 8.3: the frequency [Hz] of gauge #0's residual from 4 s, PD, 5 true modes.
+
+    Parameters
+    ----------
+    freq_hz : float
+        The student's answer [Hz].
+
+    Returns
+    -------
+    CheckResult
+    """
     ex = "Exercise 8.3"
     hint = ("take the FFT of r.gauge0_ad[r.t_s >= 4] (minus its mean) and find the largest "
             "peak above 3 Hz (residual_frequency_hz(r) in beamlab.exercises.ch08 does it).")
@@ -149,10 +180,21 @@ def check_residual_frequency(freq_hz) -> CheckResult:
 def mode4_decay(params=None, controller: str = "pd"):
     """The :class:`beamlab.simulate.DampedComponent` of mode 4 in gauge #0 of the 45° step
     (ideal observer, 5 true modes, ``controller``), by the matrix pencil of
-    :func:`beamlab.simulate.damped_components`."""
+    :func:`beamlab.simulate.damped_components`.
+
+    Parameters
+    ----------
+    params : Testbed, optional
+        Default the thesis's testbed.
+    controller : {"pd", "pd+spr"}
+
+    Returns
+    -------
+    DampedComponent or None
+    """
     p = params or _thesis()
     r = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller=controller)
-    return component_near(damped_components(r, "gauge0"), float(p.measured_freq_hz[3]))
+    return component_near(damped_components(r, "gauge0_ad"), float(p.measured_freq_hz[3]))
 
 
 @lru_cache(maxsize=2)
@@ -164,7 +206,18 @@ def _thesis_mode4(controller: str):
 def mode4_half_count_time_s(params=None, controller: str = "pd") -> float:
     """When mode 4's envelope in gauge #0 of the 45° step (ideal observer, 5 true modes,
     ``controller``) falls below half an A/D count [s]: t_ref + τ ln(A / ½) of
-    :func:`mode4_decay` (eq. 3.75's envelope)."""
+    :func:`mode4_decay` (eq. 3.75's envelope).
+
+    Parameters
+    ----------
+    params : Testbed, optional
+        Default the thesis's testbed (cached).
+    controller : {"pd", "pd+spr"}
+
+    Returns
+    -------
+    float
+    """
     comp = _thesis_mode4(controller) if params is None else mode4_decay(params, controller)
     return float(comp.t_ref_s + comp.time_constant_s * math.log(comp.amplitude / HALF_COUNT_AD))
 
@@ -177,7 +230,7 @@ def check_half_count_time(t_s) -> CheckResult:
     comp = _thesis_mode4("pd")
     r = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
     rq = step_run(p, "ideal", quantise=True, friction=False, n_true=5, controller="pd")
-    hint = ("c = component_near(damped_components(r, 'gauge0'), 35.4) gives the envelope "
+    hint = ("c = component_near(damped_components(r, 'gauge0_ad'), 35.4) gives the envelope "
             "c.envelope(t) = A e^(−(t − t_ref)/τ); solve A e^(−(t − t_ref)/τ) = 0.5 for t. Or "
             "fit a straight line to the log of the band-passed envelope around 35.4 Hz "
             "(chapter 4's beamlab.identification.decay_envelope, eq. 3.75).")
@@ -199,11 +252,12 @@ def check_friction_error(error_deg) -> CheckResult:
     stick band), within 1 %."""
     p = _thesis()
     r = step_run(p, FRICTION_OBSERVER, quantise=False, friction=True, n_true=5, controller="pd")
-    simulated = r.step_deg - r.steady_state("hub")
-    band = friction_dead_band_deg(p, FRICTION_NM, observer_for(p, FRICTION_OBSERVER), "pd")
-    hint = ("45 − step_run(p, 'place', quantise=False, friction=True, n_true=5, "
-            "controller='pd').steady_state('hub'), or the stick "
-            "band friction_dead_band_deg(p, FRICTION_NM, observer_for(p, 'place')).")
+    simulated = r.step_deg - steady_state(r, "hub_angle_deg")
+    band = friction_dead_band_deg(p, FRICTION_NM, observer=step_observer(p, FRICTION_OBSERVER),
+                                  controller="pd")
+    hint = ("45 − steady_state(step_run(p, 'place', quantise=False, friction=True, n_true=5, "
+            "controller='pd'), 'hub_angle_deg') (beamlab.responses), or the stick band "
+            "friction_dead_band_deg(p, FRICTION_NM, observer=step_observer(p, 'place')).")
     res = check_number("Exercise 8.5", error_deg, simulated, unit="deg", rtol=0.01, hint=hint)
     if res.ok is False and near(error_deg, band, 0.01):
         return CheckResult(res.exercise, True, f"{float(error_deg):.4g}° is the stick band's "
@@ -215,9 +269,11 @@ def check_friction_error(error_deg) -> CheckResult:
                   ("reduced", "that is the reduced-order observer's of §8.6; the exercise "
                               "asks for the pole-placement observer's")]
         for obs, meaning in others:
-            sim = r.step_deg - step_run(p, obs, quantise=False, friction=True, n_true=5,
-                                        controller="pd").steady_state("hub")
-            edge = friction_dead_band_deg(p, FRICTION_NM, observer_for(p, obs), "pd")
+            sim = r.step_deg - steady_state(step_run(p, obs, quantise=False, friction=True,
+                                                     n_true=5, controller="pd"),
+                                            "hub_angle_deg")
+            edge = friction_dead_band_deg(p, FRICTION_NM, observer=step_observer(p, obs),
+                                          controller="pd")
             if near(error_deg, sim, 0.02) or near(error_deg, edge, 0.02):
                 return CheckResult(res.exercise, False, meaning + ".", hint)
         if near(error_deg, -simulated, 0.01):

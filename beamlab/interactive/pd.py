@@ -22,6 +22,7 @@ from ..pd import (ModePole, PDRootLocus, pd_matrices, minimum_omega_r, pd_family
                   pd_root_locus, pd_step_response, pole_table, rigid_body_design,
                   rigid_body_plant)
 from ..plant import gain_chain, plant
+from ..responses import TimeResponse, rise_time_s, settling_time_s
 from ..plotting.hub_pd import mode_polyline, pd_root_locus_plot
 from ..thesis import table4_1_gains
 
@@ -138,7 +139,7 @@ def pd_view_data(params: Testbed, omega_r_hz: float, zeta_r: float = 1.0, n_flex
     valid = d >= 0
     t = np.asarray(t_s, dtype=float)
     deg_to_ad = gain_chain(params).angle_to_ad * np.pi / 180.0
-    hub = pd_step_response(sys, p, d, t, STEP_DEG * deg_to_ad) / deg_to_ad
+    hub = pd_step_response(sys, p, d, t, reference=STEP_DEG * deg_to_ad).hub_angle_ad / deg_to_ad
     notes = []
     if not stable:
         worst = max(poles, key=lambda mp: mp.pole.real)
@@ -379,18 +380,23 @@ def _colour_mode(mp: ModePole) -> int:
 
 
 def _rise_time(view: PDView) -> float:
-    """The first time the hub reaches 90 % of the step [s] (NaN if it does not)."""
-    above = np.nonzero(view.hub_deg >= 0.9 * STEP_DEG)[0]
-    return float(view.t_s[above[0]]) if above.size else float("nan")
+    """The 0–90 % rise time of the hub [s], by the workbook's one convention
+    (:func:`beamlab.responses.rise_time_s`: the first sample at or above 90 % of the step);
+    NaN if it does not get there or the response overflowed."""
+    if not np.all(np.isfinite(view.hub_deg)):
+        return math.nan
+    return rise_time_s(TimeResponse(view.t_s, {"hub_angle_deg": view.hub_deg}),
+                       "hub_angle_deg", target=STEP_DEG)
 
 
 def _settling_time(view: PDView) -> float:
-    """The 2 % settling time [s] of the hub (``control.step_info``'s convention: the first
-    sample after the last one outside 45° ± 2 %); NaN if it is still outside at the end."""
-    y = np.asarray(view.hub_deg, float)
-    outside = np.nonzero(np.abs(y / STEP_DEG - 1) >= 0.02)[0]
-    k = 0 if outside.size == 0 else outside[-1] + 1
-    return float(view.t_s[k]) if k < y.size else float("nan")
+    """The 2 % settling time [s] of the hub (:func:`beamlab.responses.settling_time_s`: the
+    first sample after the last one outside 45° ± 2 %); NaN if it is still outside at the
+    end or the response overflowed."""
+    if not np.all(np.isfinite(view.hub_deg)):
+        return math.nan
+    return settling_time_s(TimeResponse(view.t_s, {"hub_angle_deg": view.hub_deg}),
+                           "hub_angle_deg", target=STEP_DEG)
 
 
 def _pole_html(view: PDView) -> str:

@@ -8,7 +8,7 @@ chapter 7 (:data:`OBSERVERS`: the ideal observer of §5.1, or the stated designs
 :data:`beamlab.thesis.STATED_DESIGNS`), and optionally the 12-bit A/D–D/A
 rounding and hub Coulomb friction of :class:`beamlab.simulate.SimulationOptions`.
 :class:`StepExplorer` shows it in a :class:`beamlab.live.LiveFigure`, with the step metrics
-(:func:`beamlab.simulate.step_metrics`), the envelope time constant of each flexible mode in
+(:func:`beamlab.responses.step_metrics`), the envelope time constant of each flexible mode in
 gauge #0 (:func:`beamlab.simulate.damped_components`, window-independent) and the time after
 which gauge #0 stays within half an A/D count of its final value (what a 12-bit reading still
 shows).
@@ -18,8 +18,8 @@ quantisation or friction). So the explorer's constructor runs all 64 settings ×
 at once with :func:`beamlab.simulate.simulate_steps` (≈ 1 s: one pass over the samples for
 all 128 runs, :func:`precompute_runs`) and prepares every figure update; a move then costs
 only the drawing. The explorer reads its steps from that table, explicitly;
-:func:`step_run` (shared with the checks of ``beamlab.exercises.ch08``, in
-:mod:`beamlab.thesis`) never does, so its result does not depend on whether the explorer ran.
+:func:`beamlab.thesis.step_run` (shared with the checks of ``beamlab.exercises.ch08``)
+never does, so its result does not depend on whether the explorer ran.
 
 The friction torque is a workbook **choice** (:data:`beamlab.thesis.FRICTION_NM`): the thesis
 prints none.
@@ -35,17 +35,13 @@ import numpy as np
 from .. import live
 from ..figures import CONTROLLER_COLOURS
 from ..params import Testbed, testbed
-from ..simulate import StepResponse, component_near, damped_components, half_count_time_s, \
-    step_metrics
+from ..responses import TimeResponse, step_metrics, steady_state
+from ..simulate import component_near, damped_components, half_count_time_s
 from ..thesis import (CONTROLLERS, DEFAULT_N_TRUE, DURATION_S, FRICTION_NM, N_TRUE_RANGE,
-                      STEP_DEG, STEP_OBSERVERS, friction_dead_band_deg, precompute_runs,
-                      step_observer, step_run)
-from ..thesis import step_settings as settings
+                      STEP_DEG, precompute_runs, step_run, step_settings)
 
-__all__ = ["OBSERVERS", "CONTROLLERS", "FRICTION_NM", "N_TRUE_RANGE", "DEFAULT_N_TRUE",
-           "STEP_DEG", "DURATION_S", "StepView", "observer_for", "step_run", "precompute_runs",
-           "settings", "is_settling", "CLOSEUP_FROM_S", "half_count_time_s",
-           "friction_dead_band_deg", "steps_view_data", "StepExplorer"]
+__all__ = ["OBSERVERS", "StepView", "is_settling", "CLOSEUP_FROM_S", "steps_view_data",
+           "StepExplorer"]
 
 #: The explorer's observer choices: value → label (:data:`beamlab.thesis.STEP_OBSERVERS`).
 #: "ideal" is §5.1's (the law reads the true design-mode states); the others are the stated
@@ -64,15 +60,20 @@ _LABELS = {"pd": "PD", "pd+spr": "PD + SPR"}
 # (250 Hz: mode 4, 35 Hz, gets 7). A move then sends ~3500 points (~55 kB) instead of 18000.
 _EVERY_GAUGE, _EVERY_SMOOTH, _EVERY_CLOSE = 6, 10, 2
 
-#: The observer called ``name`` in :data:`OBSERVERS` (``None`` for ``"ideal"``):
-#: :func:`beamlab.thesis.step_observer`.
-observer_for = step_observer
-
-
-def is_settling(response: StepResponse) -> bool:
+def is_settling(response: TimeResponse) -> bool:
     """False if the sampled loop diverges or sustains a limit cycle: gauge #0 over the last
     second swings more than half its peak during the manoeuvre (first 2 s). A stable loop's
-    residual is a few AD units against a peak of about 1000."""
+    residual is a few AD units against a peak of about 1000.
+
+    Parameters
+    ----------
+    response : TimeResponse
+        A simulated step (signals ``gauge0_ad``, ``hub_angle_deg``).
+
+    Returns
+    -------
+    bool
+    """
     g = response.gauge0_ad
     if not np.all(np.isfinite(g)) or not np.all(np.isfinite(response.hub_angle_deg)):
         return False
@@ -87,13 +88,15 @@ class StepView:
     """What the chapter-8 explorer shows for one setting: both controllers' steps and numbers.
 
     Dicts are keyed by controller (``"pd"``, ``"pd+spr"``); NaN (or empty) where the loop does
-    not settle. ``metrics``: the hub's :class:`beamlab.simulate.StepMetrics`
-    (``control.step_info``); ``rise_time_s``: its 0–90 % rise time; ``decay_tau_s``:
+    not settle. ``metrics``: the hub's :class:`beamlab.responses.StepMetrics`
+    (``control.step_info``, against the commanded step); ``rise_time_s``: its 0–90 % rise
+    time (:func:`beamlab.responses.rise_time_s`); ``decay_tau_s``:
     ``{mode: envelope time constant [s]}`` of flexible modes 2…n_true in gauge #0, by
     :func:`beamlab.simulate.damped_components` — the same whichever window it is read from,
     and only for a linear setting (no 12-bit rounding, no friction: otherwise the record is
     not a sum of damped sinusoids and the dict is empty); ``half_count_s``:
-    :func:`half_count_time_s`; ``final_hub_deg``: the mean hub angle over the last 0.5 s.
+    :func:`beamlab.simulate.half_count_time_s`; ``final_hub_deg``: the mean hub angle over
+    the last 0.5 s (:func:`beamlab.responses.steady_state`).
     """
 
     observer: str
@@ -118,8 +121,8 @@ class StepView:
         return not (self.quantise or self.friction)
 
 
-def _decay_taus(params: Testbed, response: StepResponse) -> dict:
-    comps = damped_components(response, "gauge0")
+def _decay_taus(params: Testbed, response: TimeResponse) -> dict:
+    comps = damped_components(response, "gauge0_ad")
     out = {}
     for m in range(2, response.n_true + 1):
         c = component_near(comps, float(params.measured_freq_hz[m - 1]))
@@ -133,8 +136,24 @@ def steps_view_data(params: Testbed, observer: str = "ideal", *, quantise: bool 
     """Both controllers' 45° steps for one setting, with their step metrics, the envelope
     time constants of the flexible modes, the half-count time and the final hub angles.
 
-    ``runs`` (keyword-only): a table of :func:`precompute_runs` to read the steps from (the
-    explorer's); by default they are simulated by :func:`step_run` (cached)."""
+    Parameters
+    ----------
+    params : Testbed
+    observer : str
+        One of :data:`OBSERVERS`.
+    quantise, friction : bool, keyword-only
+        12-bit converters; hub friction :data:`beamlab.thesis.FRICTION_NM`.
+    n_true : int, keyword-only
+        Flexible modes of the true plant (:data:`beamlab.thesis.N_TRUE_RANGE`).
+    runs : Mapping, optional, keyword-only
+        A table of :func:`beamlab.thesis.precompute_runs` to read the steps from (the
+        explorer's); by default they are simulated by :func:`beamlab.thesis.step_run`
+        (cached).
+
+    Returns
+    -------
+    StepView
+    """
     n_true = int(round(float(n_true)))
     table = runs
     runs, ok, met, rise, taus, half, final = {}, {}, {}, {}, {}, {}, {}
@@ -146,11 +165,11 @@ def steps_view_data(params: Testbed, observer: str = "ideal", *, quantise: bool 
             r = step_run(params, observer, quantise=bool(quantise), friction=bool(friction),
                          n_true=n_true, controller=c)
         runs[c], ok[c] = r, is_settling(r)
-        met[c] = step_metrics(r, "hub") if ok[c] else None
+        met[c] = step_metrics(r, "hub_angle_deg", target=r.step_deg) if ok[c] else None
         rise[c] = met[c].rise_0_90_s if ok[c] else math.nan
         taus[c] = _decay_taus(params, r) if ok[c] and not (quantise or friction) else {}
         half[c] = half_count_time_s(r) if ok[c] else math.nan
-        final[c] = r.steady_state("hub") if ok[c] else math.nan
+        final[c] = steady_state(r, "hub_angle_deg") if ok[c] else math.nan
     return StepView(observer, bool(quantise), bool(friction), n_true, runs, ok, met, rise, taus,
                     half, final)
 
@@ -218,7 +237,7 @@ class StepExplorer:
         """Simulate every setting at once (:func:`precompute_runs`, ≈ 1 s) and prepare its
         figure update (≈ 0.3 s for all 64), so that every move costs only the drawing."""
         self._runs = precompute_runs(self.params)
-        for s in settings():
+        for s in step_settings():
             self._outputs[s] = (self._update_setting(s), self.view)
         default = ("ideal", False, False, DEFAULT_N_TRUE)
         self.view = self._outputs[default][1]
@@ -262,7 +281,22 @@ class StepExplorer:
         return out
 
     def update(self, observer: str, *, quantise: bool, friction: bool, n_true) -> dict:
-        """Show one setting (the close-up is added by the callback)."""
+        """Show one setting (the close-up is added by the callback).
+
+        Parameters
+        ----------
+        observer : str
+            One of :data:`OBSERVERS`.
+        quantise, friction : bool, keyword-only
+            12-bit converters; hub friction.
+        n_true : int, keyword-only
+            Flexible modes of the true plant.
+
+        Returns
+        -------
+        dict
+            The figure's changes (``series``, ``status``, ``text``, ``titles``).
+        """
         try:
             v = steps_view_data(self.params, observer, quantise=quantise, friction=friction,
                                 n_true=n_true, runs=self._runs)

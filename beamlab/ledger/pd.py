@@ -129,7 +129,7 @@ def _hub_step_times(sys) -> dict:
     PD (control.step_info on :func:`beamlab.pd.pd_step_response`, 500 Hz, 6 s)."""
     kp, kd = table4_1_gains()
     t = np.arange(3001) / 500.0
-    y = pd_step_response(sys, kp, kd, t, 1.0)
+    y = pd_step_response(sys, kp, kd, t, reference=1.0).hub_angle_ad
     return {"0-90 % rise": ct.step_info(y, t, final_output=1.0,
                                          RiseTimeLimits=(0.0, 0.9))["RiseTime"],
             "10-90 % rise": ct.step_info(y, t, final_output=1.0)["RiseTime"],

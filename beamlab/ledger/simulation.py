@@ -24,10 +24,11 @@ import numpy as np
 from .. import published
 from ..params import testbed
 from . import Row
+from ..responses import residual_amplitude, step_metrics
 from ..simulate import (AD_FULL_SCALE, DECAY_FROM_S, closed_loop_system,
                         component_near, damped_components, gauge0_frequency_response,
-                        mode_peaks, simulate_step, step_metrics)
-from ..thesis import CONTROLLERS
+                        mode_peaks, simulate_step)
+from ..thesis import CONTROLLERS, step_gains
 from ..thesis import DESIGN_FLEX as DESIGN_MODES
 
 
@@ -51,13 +52,26 @@ _CONTROLLERS = CONTROLLERS
 
 
 def bode_attenuation(params=None, n_true: int = 5) -> np.ndarray:
-    """PD peak gain / PD+SPR peak gain of r → gauge #0 at closed-loop modes 2 and 3."""
+    """PD peak gain / PD+SPR peak gain of r → gauge #0 at closed-loop modes 2 and 3.
+
+    Parameters
+    ----------
+    params : Testbed, optional
+        Default the thesis's testbed.
+    n_true : int
+        Flexible modes of the true plant.
+
+    Returns
+    -------
+    numpy.ndarray
+        The two ratios (modes 2 and 3, :data:`MODE_BANDS_HZ`).
+    """
     p = params or testbed("hughes1992")
     f = np.logspace(0, 2, 2001)
     peaks = []
     for c in _CONTROLLERS:
         fr = gauge0_frequency_response(p, f, n_true=n_true, design_modes=DESIGN_MODES,
-                                       controller=c)
+                                       gains=step_gains(p, c))
         peaks.append(mode_peaks(f, np.abs(fr.complex).ravel(), MODE_BANDS_HZ))
     return peaks[0] / peaks[1]
 
@@ -66,7 +80,7 @@ def _closed_loop_freq_hz(params, n_true: int, controller: str) -> dict:
     """Natural frequency [Hz] of each flexible mode's closed-loop pair (Table 4.2's labels)."""
     from ..pd import pole_table
     cl = closed_loop_system(params, n_true=n_true, design_modes=DESIGN_MODES,
-                            controller=controller)
+                            gains=step_gains(params, controller))
     return {int(mp.mode): mp.freq_hz for mp in pole_table(np.asarray(cl.A, float), n_true)
             if mp.mode.isdigit() and mp.mode != "0"}
 
@@ -74,9 +88,29 @@ def _closed_loop_freq_hz(params, n_true: int, controller: str) -> dict:
 def mode_decay(params, response, mode: int, controller: str):
     """The :class:`beamlab.simulate.DampedComponent` of flexible ``mode`` in gauge #0 of a
     simulated step (matrix pencil from :data:`beamlab.simulate.DECAY_FROM_S`), matched to the
-    closed-loop pole of that mode by frequency."""
+    closed-loop pole of that mode by frequency.
+
+    Parameters
+    ----------
+    params : Testbed
+    response : TimeResponse
+        A simulated step (:func:`simulated_runs`).
+    mode : int
+        The flexible mode.
+    controller : {"pd", "pd+spr"}
+        The controller the step ran with.
+
+    Returns
+    -------
+    DampedComponent
+
+    Raises
+    ------
+    ValueError
+        If the mode is not among gauge #0's components.
+    """
     f = _closed_loop_freq_hz(params, response.n_true, controller)[mode]
-    comp = component_near(damped_components(response, "gauge0"), f)
+    comp = component_near(damped_components(response, "gauge0_ad"), f)
     if comp is None:
         raise ValueError(f"mode {mode} ({f:.3g} Hz) is not among gauge #0's components")
     return comp
@@ -84,7 +118,21 @@ def mode_decay(params, response, mode: int, controller: str):
 
 def slowest_mode_decay(params, runs: dict, n_true: int) -> tuple[int, float, float]:
     """(mode, τ PD [s], τ PD+SPR [s]) of the flexible mode that rings longest in gauge #0 of
-    the PD step (the largest envelope time constant among modes 2…n_true)."""
+    the PD step (the largest envelope time constant among modes 2…n_true).
+
+    Parameters
+    ----------
+    params : Testbed
+    runs : dict
+        ``{(controller, n_true): TimeResponse}`` (:func:`simulated_runs`).
+    n_true : int
+        Flexible modes of the true plant.
+
+    Returns
+    -------
+    tuple
+        (mode, τ PD [s], τ PD+SPR [s]).
+    """
     taus = {c: {m: mode_decay(params, runs[(c, n_true)], m, c).time_constant_s
                 for m in range(2, n_true + 1)} for c in _CONTROLLERS}
     mode = max(taus["pd"], key=taus["pd"].get)
@@ -101,9 +149,9 @@ def _rise_rows(p, t, runs) -> list[Row]:
         r, r5 = runs[(c, n)], runs[(c, 5)]
         peak_cmd = float(np.max(np.abs(r.command_ad)))
         for sig, what in (("hub", "hub angle"), ("tip", "tip displacement")):
-            target = arc_mm if sig == "tip" else None
-            m = step_metrics(r, sig, target=target)
-            m5 = step_metrics(r5, sig, target=target)
+            name, target = ("tip_mm", arc_mm) if sig == "tip" else ("hub_angle_deg", r.step_deg)
+            m = step_metrics(r, name, target=target)
+            m5 = step_metrics(r5, name, target=target)
             reach = (f"the {'45 deg' if sig == 'hub' else 'rigid arc'} is not reached within "
                      f"6 s (no overshoot: it creeps in)" if math.isnan(m.time_to_target_s) else
                      f"the target is reached at {m.time_to_target_s:.2f} s")
@@ -181,10 +229,10 @@ def _fig5_3_row(p, t, runs) -> list[Row]:
     except KeyError:
         return []
     lo_t, hi_t = FIG5_3_WINDOW_S
-    amp = {k: runs[("pd", k)].residual_amplitude(lo_t, "gauge0", t_to_s=hi_t)
+    amp = {k: residual_amplitude(runs[("pd", k)], "gauge0_ad", t_from_s=lo_t, t_to_s=hi_t)
            for k in N_TRUE_SCANNED}
-    amp_spr = {k: runs[("pd+spr", k)].residual_amplitude(lo_t, "gauge0", t_to_s=hi_t)
-               for k in N_TRUE_SCANNED}
+    amp_spr = {k: residual_amplitude(runs[("pd+spr", k)], "gauge0_ad", t_from_s=lo_t,
+                                     t_to_s=hi_t) for k in N_TRUE_SCANNED}
     n = THESIS_SIM_TRUE_MODES
     listing = "; ".join(f"{k} true modes: PD {amp[k]:.3f} AD, PD+SPR {amp_spr[k]:.3f} AD"
                         for k in N_TRUE_SCANNED)
@@ -223,14 +271,31 @@ def _attenuation_rows(p, t) -> list[Row]:
 
 
 def simulated_runs(params=None) -> dict:
-    """The ledger's simulations: ``{(controller, n_true): StepResponse}`` for the 45° step,
-    ideal observer, 500 Hz, 6 s, n_true in :data:`N_TRUE_SCANNED`."""
+    """The ledger's simulations: ``{(controller, n_true): TimeResponse}`` for the 45° step,
+    ideal observer, 500 Hz, 6 s, n_true in :data:`N_TRUE_SCANNED`.
+
+    Parameters
+    ----------
+    params : Testbed, optional
+        Default the thesis's testbed.
+
+    Returns
+    -------
+    dict
+    """
     p = params or testbed("hughes1992")
-    return {(c, n): simulate_step(p, n_true=n, design_modes=DESIGN_MODES, controller=c)
+    return {(c, n): simulate_step(p, n_true=n, design_modes=DESIGN_MODES,
+                                  gains=step_gains(p, c))
             for c in _CONTROLLERS for n in N_TRUE_SCANNED}
 
 
 def rows() -> list[Row]:
+    """The step-response simulations' rows of the ledger (§§5.1, 5.3).
+
+    Returns
+    -------
+    list of Row
+    """
     p = testbed("hughes1992")
     t = published.load("hughes1992_text")
     runs = simulated_runs(p)
