@@ -210,6 +210,12 @@ def _info(response, y, target, **kw) -> dict:
     return ct.step_info(y, response.t_s, final_output=float(target), **kw)
 
 
+def _reaches(y, target, level) -> bool:
+    """Whether some sample lies at or beyond ``level`` × ``target`` (on the target's side):
+    step_info indexes the first such sample, and fails if there is none."""
+    return bool(np.any(np.sign(target) * (y - level * target) >= 0))
+
+
 def rise_time_s(response: TimeResponse, signal: str, *, target: float,
                 level: float = 0.9) -> float:
     """The time [s] a signal takes to reach ``level`` × ``target`` (the thesis's "90 % rise
@@ -245,8 +251,7 @@ def rise_time_s(response: TimeResponse, signal: str, *, target: float,
     if not (isinstance(level, (int, float)) and 0 < level <= 1):
         raise ValueError(f"level = {level!r}: must lie in (0, 1] (a fraction of the target)")
     y = _step_signal(response, signal, target)
-    # step_info indexes the first sample at the level and fails if there is none
-    if not np.any(np.sign(target) * (y - level * target) >= 0):
+    if not _reaches(y, target, level):
         return math.nan
     return float(_info(response, y, target, RiseTimeLimits=(0.0, level))["RiseTime"])
 
@@ -282,7 +287,11 @@ def settling_time_s(response: TimeResponse, signal: str, *, target: float,
         raise ValueError(f"threshold = {threshold!r}: must lie in (0, 1) (a fraction of the "
                          "target)")
     y = _step_signal(response, signal, target)
-    return float(_info(response, y, target, SettlingTimeThreshold=threshold)["SettlingTime"])
+    if not _reaches(y, target, 0.0):        # never on the target's side: outside at the end
+        return math.nan
+    # the rise limits play no part in the settling time; (0, 0) asks only for a sample there
+    return float(_info(response, y, target, RiseTimeLimits=(0.0, 0.0),
+                       SettlingTimeThreshold=threshold)["SettlingTime"])
 
 
 @dataclass(frozen=True)
@@ -294,9 +303,11 @@ class StepMetrics:
 
     ``rise_0_90_s``
         0 → 90 % rise time: ``RiseTimeLimits=(0.0, 0.9)``, from t = 0 to the first sample at
-        or above 90 % of the target (the thesis's "90 % rise time", §5.1).
+        or above 90 % of the target (the thesis's "90 % rise time", §5.1); NaN if it never
+        gets there.
     ``rise_10_90_s``
-        10 → 90 % rise time: python-control's default ``RiseTimeLimits=(0.1, 0.9)``.
+        10 → 90 % rise time: python-control's default ``RiseTimeLimits=(0.1, 0.9)``; NaN if
+        the signal never reaches 90 %.
     ``settling_2pct_s``, ``settling_5pct_s``
         2 % (5 %) settling time (``SettlingTimeThreshold=0.02``, ``0.05``): the first sample
         after the last one outside ±2 % (±5 %) of the target; NaN if the signal is still
@@ -341,13 +352,18 @@ def step_metrics(response: TimeResponse, signal: str, *, target: float) -> StepM
     Raises
     ------
     ValueError
-        For an unknown or batched signal, a zero or non-finite target, or a signal that is
-        not finite.
+        For an unknown or batched signal, a zero or non-finite target, a signal that is not
+        finite or never on the target's side of zero.
     """
     y = _step_signal(response, signal, target)
-    base = _info(response, y, target, SettlingTimeThreshold=0.02)
+    if not _reaches(y, target, 0.0):
+        raise ValueError(f"signal = {signal!r} never lies on the side of target = {target!r} "
+                         "(its unit): no step towards it")
+    base = _info(response, y, target, RiseTimeLimits=(0.0, 0.0), SettlingTimeThreshold=0.02)
+    rise_10_90 = (float(_info(response, y, target)["RiseTime"]) if _reaches(y, target, 0.9)
+                  else math.nan)
     return StepMetrics(rise_0_90_s=rise_time_s(response, signal, target=target, level=0.9),
-                       rise_10_90_s=float(base["RiseTime"]),
+                       rise_10_90_s=rise_10_90,
                        settling_2pct_s=float(base["SettlingTime"]),
                        settling_5pct_s=settling_time_s(response, signal, target=target,
                                                        threshold=0.05),

@@ -194,7 +194,17 @@ class DampedComponent:
     t_ref_s: float
 
     def envelope(self, t_s) -> np.ndarray:
-        """The envelope A e^{−(t − t_ref)/τ} at ``t_s`` [s], in the signal's unit."""
+        """The envelope A e^{−(t − t_ref)/τ} at ``t_s`` [s], in the signal's unit.
+
+        Parameters
+        ----------
+        t_s : array_like
+            Times [s].
+
+        Returns
+        -------
+        numpy.ndarray
+        """
         t = np.asarray(t_s, float)
         return self.amplitude * np.exp(-self.decay_rate_1_s * (t - self.t_ref_s))
 

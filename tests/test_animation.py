@@ -7,14 +7,16 @@ import pytest
 
 import beamlab
 from beamlab import simulate as sm
+from beamlab.thesis import step_gains
 from beamlab.animation import slew_animation_data, slew_animation_html, slew_frames
 
 
 @pytest.fixture(scope="module")
 def runs():
     p = beamlab.testbed("hughes1992")
-    r1 = sm.simulate_step(p, n_true=3, design_modes=3, duration_s=3.0)
-    r2 = sm.simulate_step(p, n_true=3, design_modes=3, duration_s=3.0, controller="pd+spr")
+    r1 = sm.simulate_step(p, n_true=3, design_modes=3, gains=step_gains(p, "pd"), duration_s=3.0)
+    r2 = sm.simulate_step(p, n_true=3, design_modes=3, gains=step_gains(p, "pd+spr"),
+                          duration_s=3.0)
     return p, {"PD": r1, "PD + SPR": r2}
 
 

@@ -89,6 +89,7 @@ CALLS = {
     "beamlab.interactive.pd._plant": ("hughes1992", (5,)),
     "beamlab.interactive.sensors.gauge_model": ("hughes1992", (5,)),
     "beamlab.thesis.design_setup": ("hughes1992", (2,)),
+    "beamlab.thesis.step_gains": ("hughes1992", ("pd+spr",)),
     "beamlab.drivetrain.simulate": ("rpi_pzt1994", ()),
 }
 #: Cached functions whose call is costly; their cache key is the same (params, ...) tuple, so

@@ -14,14 +14,16 @@ import pytest
 import beamlab
 from beamlab.exercises import ch08
 from beamlab.ledger import simulation as simulation_rows
-from beamlab.interactive.steps import (CLOSEUP_FROM_S, FRICTION_NM, OBSERVERS, StepExplorer,
-                                       friction_dead_band_deg, half_count_time_s, is_settling,
-                                       observer_for, step_run, steps_view_data)
-from beamlab.pd import pd_closed_loop, table4_1_gains
-from beamlab.simulate import (SimulationOptions, closed_loop_system, simulate_continuous_step,
-                              simulate_step, step_metrics)
+from beamlab.interactive.steps import (CLOSEUP_FROM_S, OBSERVERS, StepExplorer, is_settling,
+                                       steps_view_data)
+from beamlab.pd import pd_closed_loop
+from beamlab.responses import rise_time_s, settling_time_s, steady_state, step_metrics
+from beamlab.simulate import (SimulationOptions, closed_loop_system, half_count_time_s,
+                              simulate_continuous_step, simulate_step)
 from beamlab.spr import spr_closed_loop
-from beamlab.thesis import thesis_spr_design
+from beamlab.thesis import (FRICTION_NM, friction_dead_band_deg, step_gains, step_run,
+                            step_settings, table4_1_gains, thesis_spr_design)
+from beamlab.thesis import step_observer as observer_for
 
 P = beamlab.testbed("hughes1992")
 
@@ -69,8 +71,7 @@ def test_every_setting_is_prepared(explorer, monkeypatch):
     """The constructor prepared every setting (speed itself is measured in benchmarks/): no
     move simulates anything, whatever the path through the controls."""
     from beamlab import thesis
-    from beamlab.interactive import steps
-    assert set(explorer._outputs) == set(steps.settings())
+    assert set(explorer._outputs) == set(step_settings())
 
     def refuse(*args, **kwargs):
         raise AssertionError("a move ran a simulation")
@@ -89,7 +90,8 @@ def test_friction_toggle_leaves_the_stick_band_error(explorer):
     """Friction on, reduced-order observer: the hub stops short of 45° at the band's edge."""
     w = explorer.widget
     w.set_values(observer="reduced", friction=True, quantise=False, n_true=5)
-    band = friction_dead_band_deg(P, FRICTION_NM, observer_for(P, "reduced"), "pd")
+    band = friction_dead_band_deg(P, FRICTION_NM, observer=observer_for(P, "reduced"),
+                                  controller="pd")
     final = _y(w, "hub_pd")[-1]
     assert 45.0 - final == pytest.approx(band, rel=0.02)
     assert f"final hub PD {final:.2f}°" in w.text
@@ -146,13 +148,13 @@ def test_chapter_8_closed_loop_poles_are_chapter_5_and_6s():
         return np.sort_complex(np.linalg.eigvals(np.asarray(A, float)))
 
     for n in (3, 5, 6):
-        pd = closed_loop_system(P, n_true=n, design_modes=3, controller="pd")
+        pd = closed_loop_system(P, n_true=n, design_modes=3, gains=step_gains(P, "pd"))
         ch5 = pd_closed_loop(beamlab.plant(P, n, units="ad", normalisation="hub_angle"), kp, kd)
         np.testing.assert_allclose(poles(pd.A), poles(ch5.A), rtol=1e-9, atol=1e-9)
-        spr = closed_loop_system(P, n_true=n, design_modes=3, controller="pd+spr")
+        spr = closed_loop_system(P, n_true=n, design_modes=3, gains=step_gains(P, "pd+spr"))
         ch6 = spr_closed_loop(thesis_spr_design("coupled", P, n_flex=n))
         np.testing.assert_allclose(poles(spr.A), poles(ch6.A), rtol=1e-9, atol=1e-9)
-    lam = poles(closed_loop_system(P, n_true=5, design_modes=3, controller="pd").A)
+    lam = poles(closed_loop_system(P, n_true=5, design_modes=3, gains=step_gains(P, "pd")).A)
     pole4 = lam[np.argmin(np.abs(lam - 2j * np.pi * P.measured_freq_hz[3]))]
     assert -pole4.real / abs(pole4) == pytest.approx(0.0032, abs=5e-5)
 
@@ -161,14 +163,15 @@ def test_discrete_follows_continuous_at_500_hz_and_departs_at_low_rates():
     """500 Hz: within 0.1° and 15 AD of the continuous loop; 50 Hz: ≥ 0.3°; 20 Hz unstable."""
     diffs = {}
     for rate in (500.0, 50.0):
-        d = simulate_step(P, n_true=5, design_modes=3,
+        d = simulate_step(P, n_true=5, design_modes=3, gains=step_gains(P, "pd"),
                           options=SimulationOptions(sample_rate_hz=rate))
-        c = simulate_continuous_step(P, n_true=5, design_modes=3, sample_rate_hz=rate)
+        c = simulate_continuous_step(P, n_true=5, design_modes=3, gains=step_gains(P, "pd"),
+                                     sample_rate_hz=rate)
         diffs[rate] = (np.max(np.abs(d.hub_angle_deg - c.hub_angle_deg)),
                        np.max(np.abs(d.gauge0_ad - c.gauge0_ad)))
     assert diffs[500.0][0] < 0.1 and diffs[500.0][1] < 15.0
     assert diffs[50.0][0] > 0.3
-    r20 = simulate_step(P, n_true=5, design_modes=3, duration_s=6.0,
+    r20 = simulate_step(P, n_true=5, design_modes=3, gains=step_gains(P, "pd"), duration_s=6.0,
                         options=SimulationOptions(sample_rate_hz=20.0))
     assert not is_settling(r20)
 
@@ -177,8 +180,9 @@ def test_dead_band_prediction_matches_the_simulation():
     """u = G_ψ(0)Δψ within ±u_c: the band predicts where the hub sticks, for each observer."""
     for obs in ("ideal", "reduced"):
         r = step_run(P, obs, quantise=False, friction=True, n_true=5, controller="pd")
-        band = friction_dead_band_deg(P, FRICTION_NM, observer_for(P, obs), "pd")
-        assert 45.0 - r.steady_state() == pytest.approx(band, rel=0.02)
+        band = friction_dead_band_deg(P, FRICTION_NM, observer=observer_for(P, obs),
+                                      controller="pd")
+        assert 45.0 - steady_state(r, "hub_angle_deg") == pytest.approx(band, rel=0.02)
     with pytest.raises(ValueError, match="coulomb_friction_nm"):
         friction_dead_band_deg(P, -1.0)
 
@@ -193,15 +197,24 @@ def test_bad_choices_raise_named_errors():
 
 def test_checks_accept_the_solutions_and_name_slips():
     r = step_run(P, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
-    m = step_metrics(r)
-    # 8.1: the delay time (to 50 %)
-    assert ch08.check_delay_time(r.rise_time_s(0.5, "hub")).ok is True
+    m = step_metrics(r, "hub_angle_deg", target=r.step_deg)
+    # 8.1: the delay time (to 50 %), a sample time; a time interpolated between the samples
+    # (the convention the workbook no longer uses) lies within the check's 1 % too
+    delay = rise_time_s(r, "hub_angle_deg", target=45.0, level=0.5)
+    assert ch08.check_delay_time(delay).ok is True
+    k = int(np.argmax(r.hub_angle_deg >= 22.5))
+    y0, y1 = r.hub_angle_deg[k - 1:k + 1]
+    between = r.t_s[k - 1] + (22.5 - y0) / (y1 - y0) * r.dt_s
+    assert r.t_s[k] == delay and 0 < delay - between < r.dt_s
+    assert ch08.check_delay_time(between).ok is True
     assert ch08.check_delay_time(...).ok is None
     assert "0–90 %" in ch08.check_delay_time(m.rise_0_90_s).message
-    assert "tip" in ch08.check_delay_time(r.rise_time_s(0.5, "tip")).message
-    # 8.2: the 1 % settling time
+    tip = rise_time_s(r, "tip_mm", target=float(r.tip_mm[-1]), level=0.5)
+    assert "tip" in ch08.check_delay_time(tip).message
+    # 8.2: the 1 % settling time, as control.step_info has it
     one = ct.step_info(r.hub_angle_deg, r.t_s, final_output=45.0,
                        SettlingTimeThreshold=0.01)["SettlingTime"]
+    assert one == settling_time_s(r, "hub_angle_deg", target=45.0, threshold=0.01)
     assert ch08.check_settling_time(one).ok is True
     assert "typed in" in ch08.check_settling_time(1.8).message       # the thesis's value
     assert "2 %" in ch08.check_settling_time(m.settling_2pct_s).message
@@ -226,14 +239,16 @@ def test_checks_accept_the_solutions_and_name_slips():
     assert ch08.check_half_count_time(1.5 * crossing).ok is False
     # 8.5: the pole-placement observer's friction error
     rp = step_run(P, "place", quantise=False, friction=True, n_true=5, controller="pd")
-    assert ch08.check_friction_error(45.0 - rp.steady_state()).ok is True
-    band = friction_dead_band_deg(P, FRICTION_NM, observer_for(P, "place"), "pd")
+    assert ch08.check_friction_error(45.0 - steady_state(rp, "hub_angle_deg")).ok is True
+    band = friction_dead_band_deg(P, FRICTION_NM, observer=observer_for(P, "place"),
+                                  controller="pd")
     assert ch08.check_friction_error(band).ok is True                # the band's edge
-    ideal_band = friction_dead_band_deg(P, FRICTION_NM, None, "pd")
+    ideal_band = friction_dead_band_deg(P, FRICTION_NM, observer=None, controller="pd")
     assert "ideal observer" in ch08.check_friction_error(ideal_band).message
     rr = step_run(P, "reduced", quantise=False, friction=True, n_true=5, controller="pd")
-    assert "reduced-order" in ch08.check_friction_error(45.0 - rr.steady_state()).message
-    assert "sign" in ch08.check_friction_error(rp.steady_state() - 45.0).message
+    assert "reduced-order" in ch08.check_friction_error(
+        45.0 - steady_state(rr, "hub_angle_deg")).message
+    assert "sign" in ch08.check_friction_error(steady_state(rp, "hub_angle_deg") - 45.0).message
 
 
 def test_halving_the_settling_band_costs_tau0_ln2():
@@ -246,12 +261,14 @@ def test_halving_the_settling_band_costs_tau0_ln2():
                         *table4_1_gains())
     ev = np.linalg.eigvals(cl.A)
     tau0 = -1 / max(ev[np.abs(ev.imag) < 1e-9].real)
-    assert one - step_metrics(r).settling_2pct_s == pytest.approx(tau0 * math.log(2), rel=0.05)
+    two = step_metrics(r, "hub_angle_deg", target=45.0).settling_2pct_s
+    assert one - two == pytest.approx(tau0 * math.log(2), rel=0.05)
 
 
 def test_pole_placement_friction_error_lies_between_the_ideal_and_reduced_ones():
     """Exercise 8.5's solution: each observer widens the stick band by its own amount."""
-    err = {o: 45.0 - step_run(P, o, quantise=False, friction=True, n_true=5, controller="pd").steady_state()
+    err = {o: 45.0 - steady_state(step_run(P, o, quantise=False, friction=True, n_true=5,
+                                           controller="pd"), "hub_angle_deg")
            for o in ("ideal", "place", "reduced")}
     assert err["ideal"] < err["place"] < err["reduced"]
 
@@ -260,8 +277,11 @@ def test_quantised_friction_runs_as_section_8_6_says():
     """§8.6: with 12-bit converters and friction the ideal loop barely moves, the reduced-order
     loop keeps hunting (gauge #0 swings by several counts after 5 s, the hub stops elsewhere)."""
     for c in ("pd", "pd+spr"):
-        moved = {o: step_run(P, o, quantise=True, friction=True, n_true=5, controller=c).steady_state()
-                 - step_run(P, o, quantise=False, friction=True, n_true=5, controller=c).steady_state() for o in ("ideal", "reduced")}
+        moved = {o: steady_state(step_run(P, o, quantise=True, friction=True, n_true=5,
+                                          controller=c), "hub_angle_deg")
+                 - steady_state(step_run(P, o, quantise=False, friction=True, n_true=5,
+                                         controller=c), "hub_angle_deg")
+                 for o in ("ideal", "reduced")}
         assert abs(moved["ideal"]) < 0.01 and abs(moved["reduced"]) > 0.1
         rq = step_run(P, "reduced", quantise=True, friction=True, n_true=5, controller=c)
         assert np.max(np.abs(rq.gauge0_ad[rq.t_s >= 5.0])) >= 5
@@ -282,8 +302,9 @@ def test_rise_time_rows_hold_only_as_the_settling_time(sec5_rows):
     for c in ("pd", "pd+spr"):
         for sig in ("hub", "tip"):
             row = sec5_rows[f"hughes1992.sec5_1.rise_time_s.{sig}.{c.replace('+', '_')}"]
-            m = step_metrics(runs[(c, simulation_rows.THESIS_SIM_TRUE_MODES)], sig,
-                             target=arc if sig == "tip" else None)
+            r = runs[(c, simulation_rows.THESIS_SIM_TRUE_MODES)]
+            m = (step_metrics(r, "tip_mm", target=arc) if sig == "tip" else
+                 step_metrics(r, "hub_angle_deg", target=r.step_deg))
             assert row.kind == "reading" and row.ok and "read" in row.note
             assert row.computed == m.settling_2pct_s
             assert abs(m.rise_0_90_s - row.published) > 0.5          # the literal reading fails

@@ -22,11 +22,12 @@ import pytest
 import beamlab
 from beamlab.exercises import ch05, ch08
 from beamlab.interactive.pd import design_locus
-from beamlab.interactive.steps import (FRICTION_NM, friction_dead_band_deg, observer_for,
-                                       step_run)
 from beamlab.pd import (pd_closed_loop, pole_table, rigid_body_design, rigid_body_plant,
                         table4_1_gains)
+from beamlab.responses import steady_state
 from beamlab.simulate import simulate_continuous_step
+from beamlab.thesis import FRICTION_NM, friction_dead_band_deg, step_gains, step_run
+from beamlab.thesis import step_observer as observer_for
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 CH05, CH08 = "05_hub_pd_root_locus.ipynb", "08_step_responses.ipynb"
@@ -100,20 +101,21 @@ def typed_ch05():
 
 @pytest.fixture(scope="module")
 def typed_ch08():
-    cont = simulate_continuous_step(P, n_true=5, design_modes=3, sample_rate_hz=500.0)
+    cont = simulate_continuous_step(P, n_true=5, design_modes=3, gains=step_gains(P, "pd"),
+                                    sample_rate_hz=500.0)
     peak = np.max(np.abs(cont.gauge0_ad))
     f2, f4 = P.measured_freq_hz[1], P.measured_freq_hz[3]
     lqe_hz = np.max(np.abs(np.asarray(observer_for(P, "lqe").poles))) / (2 * np.pi)
-    ideal_band = friction_dead_band_deg(P, FRICTION_NM, None, "pd")
+    ideal_band = friction_dead_band_deg(P, FRICTION_NM, observer=None, controller="pd")
     reduced = step_run(P, "reduced", quantise=False, friction=True, n_true=5, controller="pd")
+    error_deg = 45 - steady_state(reduced, "hub_angle_deg")
     return [
         ("the continuous gauge #0 peak", f"{round(peak, -2):.0f}", f"{peak:.0f}"),
         ("500 Hz over mode 2", f"{500 / f2:.0f}", f"{500 / f2:.0f}"),
         ("500 Hz over mode 4", f"{500 / f4:.0f}", f"{500 / f4:.0f}"),
         ("the LQE's fastest observer pair, Hz", f"{lqe_hz:.0f}", f"{lqe_hz:.0f}"),
         ("the ideal observer's stick band", f"{ideal_band:.2f}", f"{ideal_band:.2f}"),
-        ("the reduced-order PD loop's friction error", f"{45 - reduced.steady_state():.2f}",
-         f"{45 - reduced.steady_state():.3f}"),
+        ("the reduced-order PD loop's friction error", f"{error_deg:.2f}", f"{error_deg:.3f}"),
     ]
 
 

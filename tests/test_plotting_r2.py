@@ -138,7 +138,7 @@ def test_step_close_up_plot_draws_the_window_only(runs, p):
 
 def test_envelope_plot_draws_one_envelope_per_flexible_mode(runs, p):
     t_env = np.linspace(1.0, 6.0, 50)
-    env = {n: {c: [component_near(damped_components(r, "gauge0"),
+    env = {n: {c: [component_near(damped_components(r, "gauge0_ad"),
                                   p.measured_freq_hz[m - 1]).envelope(t_env)
                    for m in range(2, n + 1)] for c, r in rn.items()} for n, rn in runs.items()}
     out = step_runs.envelope_plot(runs, env, t_env_s=t_env, window_s=(3.8, 5.0))
@@ -183,9 +183,11 @@ def test_friction_plot_draws_the_runs_and_the_stick_bands(p):
 
 def test_gauge0_frequency_plot_draws_linear_and_db(p):
     from beamlab.simulate import gauge0_frequency_response
+    from beamlab.thesis import step_gains
     f_hz = np.logspace(0, 2, 201)
     mag = {c: np.abs(gauge0_frequency_response(p, f_hz, n_true=5, design_modes=3,
-                                               controller=c).complex).ravel() for c in CONTROLLERS}
+                                               gains=step_gains(p, c)).complex).ravel()
+           for c in CONTROLLERS}
     out = step_runs.gauge0_frequency_plot(f_hz, mag, mode_freq_hz={2: 7.0, 3: 20.0})
     assert len(out["linear"]) == len(out["db"]) == 2
     assert np.array_equal(out["linear"][1].get_ydata(), mag["pd+spr"])

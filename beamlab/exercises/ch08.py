@@ -41,7 +41,17 @@ def _thesis():
 
 def check_delay_time(delay_time_s) -> CheckResult:
     """Exercise 8.1: the hub's delay time [s], the time to reach half the step (0–50 %), PD,
-    ideal observer, 5 true modes, 500 Hz, within 1 %."""
+    ideal observer, 5 true modes, 500 Hz, within 1 %.
+
+    Parameters
+    ----------
+    delay_time_s : float
+        The student's answer [s].
+
+    Returns
+    -------
+    CheckResult
+    """
     p = _thesis()
     r = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
     expected = rise_time_s(r, "hub_angle_deg", target=r.step_deg, level=DELAY_LEVEL)
@@ -63,7 +73,17 @@ def check_delay_time(delay_time_s) -> CheckResult:
 
 def check_settling_time(settling_s) -> CheckResult:
     """Exercise 8.2: the hub's 1 % settling time [s], PD, ideal observer, 5 true modes, 500 Hz
-    (``control.step_info``, ``SettlingTimeThreshold=0.01``), to the sample (2 ms)."""
+    (``control.step_info``, ``SettlingTimeThreshold=0.01``), to the sample (2 ms).
+
+    Parameters
+    ----------
+    settling_s : float
+        The student's answer [s].
+
+    Returns
+    -------
+    CheckResult
+    """
     p = _thesis()
     r = step_run(p, "ideal", quantise=False, friction=False, n_true=5, controller="pd")
     expected = settling_time_s(r, "hub_angle_deg", target=r.step_deg, threshold=SETTLING_BAND)
@@ -224,7 +244,17 @@ def mode4_half_count_time_s(params=None, controller: str = "pd") -> float:
 
 def check_half_count_time(t_s) -> CheckResult:
     """Exercise 8.4: the time [s] at which mode 4's envelope in gauge #0 (PD, ideal observer,
-    5 true modes) falls below half an A/D count, within 3 %."""
+    5 true modes) falls below half an A/D count, within 3 %.
+
+    Parameters
+    ----------
+    t_s : float
+        The student's answer [s].
+
+    Returns
+    -------
+    CheckResult
+    """
     p = _thesis()
     expected = mode4_half_count_time_s()
     comp = _thesis_mode4("pd")
@@ -249,7 +279,17 @@ def check_half_count_time(t_s) -> CheckResult:
 def check_friction_error(error_deg) -> CheckResult:
     """Exercise 8.5: 45° − final hub angle [deg], PD, chapter 7's pole-placement observer
     (1.5×), friction FRICTION_NM, 5 true modes (read from the simulation or predicted by the
-    stick band), within 1 %."""
+    stick band), within 1 %.
+
+    Parameters
+    ----------
+    error_deg : float
+        The student's answer [deg].
+
+    Returns
+    -------
+    CheckResult
+    """
     p = _thesis()
     r = step_run(p, FRICTION_OBSERVER, quantise=False, friction=True, n_true=5, controller="pd")
     simulated = r.step_deg - steady_state(r, "hub_angle_deg")

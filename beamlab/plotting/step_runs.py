@@ -1,9 +1,9 @@
 """Chapter 8's figures: the 45° step with PD and PD + SPR (thesis Figs 5.2, 5.3, 5.10, 5.11).
 
-Each function draws step runs the chapter simulated (objects with ``t_s`` [s],
-``hub_angle_deg``, ``gauge0_ad`` [A/D units] and ``tip_mm`` arrays, e.g. from
-:func:`beamlab.simulate.simulate_continuous_step`) or responses it computed, and returns its
-artists; none simulates or designs anything.
+Each function draws step runs the chapter simulated (:class:`beamlab.responses.TimeResponse`
+with the signals ``hub_angle_deg``, ``gauge0_ad`` [A/D units] and ``tip_mm``, e.g. from
+:func:`beamlab.thesis.step_run` or :func:`beamlab.simulate.simulate_continuous_step`) or
+responses it computed, and returns its artists; none simulates or designs anything.
 """
 from __future__ import annotations
 
@@ -31,7 +31,7 @@ def step_response_plot(runs, axes=None, *, reference_deg=45.0, t_max_s=6.0,
 
     Parameters
     ----------
-    runs : dict of str to step run
+    runs : dict of str to TimeResponse
         Controller ("pd", "pd+spr") → run with ``t_s`` (s), ``hub_angle_deg`` (deg),
         ``gauge0_ad`` (A/D units), ``tip_mm`` (mm).
     axes : three matplotlib Axes, optional
@@ -86,7 +86,7 @@ def step_close_up_plot(runs_by_modes, axes=None, *, window_s, arc_mm, fig_axis_a
 
     Parameters
     ----------
-    runs_by_modes : dict of int to dict of str to step run
+    runs_by_modes : dict of int to dict of str to TimeResponse
         Number of true modes → controller → run (``t_s`` s, ``gauge0_ad`` A/D units,
         ``tip_mm`` mm); one column per entry, controllers drawn in the order given.
     axes : 2 × n array of matplotlib Axes, optional
@@ -144,7 +144,7 @@ def envelope_plot(runs_by_modes, envelopes, axes=None, *, t_env_s, window_s, t_f
 
     Parameters
     ----------
-    runs_by_modes : dict of int to dict of str to step run
+    runs_by_modes : dict of int to dict of str to TimeResponse
         Number of true modes → controller → run (``t_s`` s, ``gauge0_ad`` A/D units); one
         panel per entry.
     envelopes : dict of int to dict of str to list of array
@@ -276,7 +276,7 @@ def friction_plot(runs_by_observer, dead_band_deg, axes=None, *, observer_names,
 
     Parameters
     ----------
-    runs_by_observer : dict of str to dict of str to step run
+    runs_by_observer : dict of str to dict of str to TimeResponse
         Observer → controller → run (``t_s`` s, ``hub_angle_deg`` deg); one panel per observer.
     dead_band_deg : dict of str to dict of str to float
         The same keys → half-width of the stick band u_c/|G_ψ(0)| (deg), drawn dotted below
