@@ -12,7 +12,8 @@ from .. import published
 from ..params import testbed
 from ..responses import rise_time_s, settling_time_s, steady_state, step_metrics
 from ..simulate import closed_loop_system, component_near, damped_components, half_count_time_s
-from ..thesis import FRICTION_NM, friction_dead_band_deg, step_gains, step_observer, step_run
+from ..thesis import (DESIGN_FLEX, FRICTION_NM, friction_dead_band_deg, step_gains, step_observer,
+                      step_run)
 from . import CheckResult, check_number, near, not_done, pending
 
 __all__ = ["check_delay_time", "check_settling_time", "check_residual_frequency",
@@ -109,7 +110,7 @@ def check_settling_time(settling_s) -> CheckResult:
                             (spr, "that is PD + SPR's; the exercise asks for PD's.", 1e-3)])
 
 
-def residual_frequency_hz(response, t_from_s: float = RESIDUAL_FROM_S) -> float:
+def residual_frequency_hz(response, *, t_from_s: float = RESIDUAL_FROM_S) -> float:
     """The frequency [Hz] of the largest peak in the spectrum of gauge #0 from ``t_from_s``
     (mean removed, Hann window, zero-padded to 0.05 Hz bins).
 
@@ -117,7 +118,7 @@ def residual_frequency_hz(response, t_from_s: float = RESIDUAL_FROM_S) -> float:
     ----------
     response : TimeResponse
         A simulated step (signal ``gauge0_ad``).
-    t_from_s : float
+    t_from_s : float, keyword-only
         Where the spectrum's record starts [s].
 
     Returns
@@ -135,7 +136,7 @@ def residual_frequency_hz(response, t_from_s: float = RESIDUAL_FROM_S) -> float:
     return float(f[np.argmax(spec)])
 
 
-def ringing_mode(params=None, n_true: int = 5) -> tuple[int, float, float]:
+def ringing_mode(params=None, *, n_true: int = 5) -> tuple[int, float, float]:
     """What rings on after the step (PD, ideal observer, ``n_true`` true modes): (flexible mode
     number, frequency of gauge #0's residual [Hz] by :func:`residual_frequency_hz`, damping
     ratio of the closed-loop pole nearest to it).
@@ -144,7 +145,7 @@ def ringing_mode(params=None, n_true: int = 5) -> tuple[int, float, float]:
     ----------
     params : Testbed, optional
         Default the thesis's testbed.
-    n_true : int
+    n_true : int, keyword-only
         Flexible modes of the true plant.
 
     Returns
@@ -155,7 +156,7 @@ def ringing_mode(params=None, n_true: int = 5) -> tuple[int, float, float]:
     p = params or _thesis()
     f = residual_frequency_hz(step_run(p, "ideal", quantise=False, friction=False,
                                        n_true=n_true, controller="pd"))
-    cl = closed_loop_system(p, n_true=n_true, design_modes=3, gains=step_gains(p, "pd"))
+    cl = closed_loop_system(p, n_true=n_true, design_modes=DESIGN_FLEX, gains=step_gains(p, "pd"))
     lam = np.linalg.eigvals(np.asarray(cl.A, float))
     osc = lam[lam.imag > 1e-6]
     pole = osc[np.argmin(np.abs(osc.imag / (2 * np.pi) - f))]

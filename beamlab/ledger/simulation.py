@@ -51,14 +51,14 @@ MODE_BANDS_HZ = ((5.0, 9.0), (14.0, 22.0))
 _CONTROLLERS = CONTROLLERS
 
 
-def bode_attenuation(params=None, n_true: int = 5) -> np.ndarray:
+def bode_attenuation(params=None, *, n_true: int = 5) -> np.ndarray:
     """PD peak gain / PD+SPR peak gain of r → gauge #0 at closed-loop modes 2 and 3.
 
     Parameters
     ----------
     params : Testbed, optional
         Default the thesis's testbed.
-    n_true : int
+    n_true : int, keyword-only
         Flexible modes of the true plant.
 
     Returns
@@ -85,7 +85,7 @@ def _closed_loop_freq_hz(params, n_true: int, controller: str) -> dict:
             if mp.mode.isdigit() and mp.mode != "0"}
 
 
-def mode_decay(params, response, mode: int, controller: str):
+def mode_decay(params, response, *, mode: int, controller: str):
     """The :class:`beamlab.simulate.DampedComponent` of flexible ``mode`` in gauge #0 of a
     simulated step (matrix pencil from :data:`beamlab.simulate.DECAY_FROM_S`), matched to the
     closed-loop pole of that mode by frequency.
@@ -95,9 +95,9 @@ def mode_decay(params, response, mode: int, controller: str):
     params : Testbed
     response : TimeResponse
         A simulated step (:func:`simulated_runs`).
-    mode : int
+    mode : int, keyword-only
         The flexible mode.
-    controller : {"pd", "pd+spr"}
+    controller : {"pd", "pd+spr"}, keyword-only
         The controller the step ran with.
 
     Returns
@@ -116,7 +116,7 @@ def mode_decay(params, response, mode: int, controller: str):
     return comp
 
 
-def slowest_mode_decay(params, runs: dict, n_true: int) -> tuple[int, float, float]:
+def slowest_mode_decay(params, runs: dict, *, n_true: int) -> tuple[int, float, float]:
     """(mode, τ PD [s], τ PD+SPR [s]) of the flexible mode that rings longest in gauge #0 of
     the PD step (the largest envelope time constant among modes 2…n_true).
 
@@ -125,7 +125,7 @@ def slowest_mode_decay(params, runs: dict, n_true: int) -> tuple[int, float, flo
     params : Testbed
     runs : dict
         ``{(controller, n_true): TimeResponse}`` (:func:`simulated_runs`).
-    n_true : int
+    n_true : int, keyword-only
         Flexible modes of the true plant.
 
     Returns
@@ -133,7 +133,7 @@ def slowest_mode_decay(params, runs: dict, n_true: int) -> tuple[int, float, flo
     tuple
         (mode, τ PD [s], τ PD+SPR [s]).
     """
-    taus = {c: {m: mode_decay(params, runs[(c, n_true)], m, c).time_constant_s
+    taus = {c: {m: mode_decay(params, runs[(c, n_true)], mode=m, controller=c).time_constant_s
                 for m in range(2, n_true + 1)} for c in _CONTROLLERS}
     mode = max(taus["pd"], key=taus["pd"].get)
     return mode, taus["pd"][mode], taus["pd+spr"][mode]
@@ -179,8 +179,8 @@ def _decay_rows(p, t, runs) -> list[Row]:
     n = THESIS_SIM_TRUE_MODES
     out = []
     for mode in (2, 3):
-        tau = {c: mode_decay(p, runs[(c, n)], mode, c).time_constant_s for c in _CONTROLLERS}
-        tau5 = {c: mode_decay(p, runs[(c, 5)], mode, c).time_constant_s for c in _CONTROLLERS}
+        tau = {c: mode_decay(p, runs[(c, n)], mode=mode, controller=c).time_constant_s for c in _CONTROLLERS}
+        tau5 = {c: mode_decay(p, runs[(c, 5)], mode=mode, controller=c).time_constant_s for c in _CONTROLLERS}
         ratio = tau["pd+spr"] / tau["pd"]
         common = (f"envelope time constants PD {tau['pd']:.3f} s, PD+SPR {tau['pd+spr']:.3f} s "
                   f"(ratio {tau5['pd+spr'] / tau5['pd']:.3f} with 5 true modes), by the matrix "
@@ -202,7 +202,7 @@ def _decay_rows(p, t, runs) -> list[Row]:
                 f"envelope time constant of mode {mode} in gauge #0, PD+SPR / PD, "
                 f"{n} true modes", "1", bound, ratio, 0.1, "below", kind="prediction",
                 note=common))
-    scan = {k: slowest_mode_decay(p, runs, k) for k in N_TRUE_SCANNED}
+    scan = {k: slowest_mode_decay(p, runs, n_true=k) for k in N_TRUE_SCANNED}
     ratios = {k: v[2] / v[1] for k, v in scan.items()}
     lo, hi = min(ratios.values()), max(ratios.values())
     listing = "; ".join(f"{k} true modes: mode {scan[k][0]}, PD {scan[k][1]:.3f} s, PD+SPR "
