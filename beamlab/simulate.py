@@ -801,27 +801,62 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
     cmd = np.empty((n_steps, nb))
     read = np.empty((n_steps, nb, 2))
     states = np.empty((n_steps, nb, nx)) if keep_states else None
+    # What no case of the batch has is skipped (the same numbers, fewer numpy calls a sample).
+    any_noise, any_quant, any_friction = bool(noise.any()), bool(quant.any()), bool(np.any(u_c > 0))
+    any_ideal, any_observer = bool(ideal.any()), not bool(ideal.all())
+    all_quant, all_friction = bool(quant.all()), bool(np.all(u_c > 0))
+    if nb == 1:
+        # A case of one (simulate_step) drops the batch axis: plain matrix-vector products
+        # cost a third of the batched ones a sample.
+        Phi, gam, Kx, Cm, Ad, Bd, Cd, Dd, r, ideal, quant, u_c, dw, noise, x, w = (
+            a[0] for a in (Phi, gam, Kx, Cm, Ad, Bd, Cd, Dd, r, ideal, quant, u_c, dw, noise,
+                           x, w))
+
+        def mv(M, v):
+            return M @ v
+
+        def dot(a, b):
+            return a @ b
+    else:
+        def mv(M, v):
+            return np.matmul(M, v[:, :, None])[:, :, 0]
+
+        def dot(a, b):
+            return np.einsum("bi,bi->b", a, b)
     with np.errstate(over="ignore", invalid="ignore"):     # an unstable case may overflow
         for k in range(n_steps):
-            y = np.matmul(Cm, x[:, :, None])[:, :, 0]
+            y = mv(Cm, x)
             out[k] = y
             if keep_states:
                 states[k] = x
-            meas = y[:, [0, 2]] + noise[:, k]
-            meas = np.where(quant[:, None], np.clip(np.round(meas), lim_lo, lim_hi), meas)
+            meas = y[..., [0, 2]]
+            if any_noise:
+                meas = meas + noise[..., k, :]
+            if any_quant:
+                rounded = np.clip(np.round(meas), lim_lo, lim_hi)
+                meas = rounded if all_quant else np.where(quant[..., None], rounded, meas)
             read[k] = meas
-            yin = np.concatenate([r[:, None], meas], axis=1)
-            u = np.where(ideal, r - np.einsum("bi,bi->b", Kx, x),
-                         np.einsum("bi,bi->b", Cd, w) + np.einsum("bi,bi->b", Dd, yin))
-            w = np.matmul(Ad, w[:, :, None])[:, :, 0] + np.matmul(Bd, yin[:, :, None])[:, :, 0]
-            u = np.where(quant, np.clip(np.round(u), lim_lo, lim_hi), u)
+            if any_ideal:
+                u = r - dot(Kx, x)
+            if any_observer:
+                yin = np.concatenate([r[..., None], meas], axis=-1)
+                u_obs = dot(Cd, w) + dot(Dd, yin)
+                w = mv(Ad, w) + mv(Bd, yin)
+                u = np.where(ideal, u, u_obs) if any_ideal else u_obs
+            if any_quant:
+                rounded = np.clip(np.round(u), lim_lo, lim_hi)
+                u = rounded if all_quant else np.where(quant, rounded, u)
             cmd[k] = u
-            rate = x[:, 1]
-            stick = (u_c > 0) & (np.abs(rate) <= dw) & (np.abs(u) <= u_c)
-            s = np.where(rate != 0, np.sign(rate), np.sign(u))
-            u_eff = np.where(u_c > 0, np.where(stick, 0.0, u - u_c * s), u)
-            x[:, 1] = np.where(stick, 0.0, rate)
-            x = np.matmul(Phi, x[:, :, None])[:, :, 0] + gam * u_eff[:, None]
+            u_eff = u
+            if any_friction:
+                rate = x[..., 1]
+                stick = (u_c > 0) & (np.abs(rate) <= dw) & (np.abs(u) <= u_c)
+                s = np.where(rate != 0, np.sign(rate), np.sign(u))
+                u_eff = np.where(stick, 0.0, u - u_c * s)
+                if not all_friction:
+                    u_eff = np.where(u_c > 0, u_eff, u)
+                x[..., 1] = np.where(stick, 0.0, rate)
+            x = mv(Phi, x) + gam * u_eff[..., None]
 
     t = np.arange(n_steps) * dt
     return [_step_response(t, out[:, b, 0], read[:, b, 1], out[:, b, 3], cmd[:, b], chain=chain,
