@@ -92,6 +92,7 @@ CALLS = {
     "beamlab.interactive.pd._plant": ("hughes1992", (5,)),
     "beamlab.interactive.sensors.gauge_model": ("hughes1992", (5,)),
     "beamlab.thesis._observer_problem": ("hughes1992", (2, "coupled")),
+    "beamlab.thesis.step_gains": ("hughes1992", ("pd+spr",)),
     "beamlab.drivetrain.simulate": ("rpi_pzt1994", (beamlab.drivetrain.DriveTrainOptions(
         n_modes=2, duration_s=0.1),)),
 }
