@@ -14,11 +14,17 @@ at heart; the pieces of numerics that several modules need are written once here
 * :func:`pole_tolerance` and :func:`is_complex` — when an eigenvalue counts as complex (its
   imaginary part beyond the rounding of the largest eigenvalue);
 * :func:`track_branches` — the root-locus branches continued from gain to gain by an optimal
-  nearest-neighbour assignment.
+  nearest-neighbour assignment, and :class:`RootLocus`, the one root-locus type of the
+  workbook (the hub PD family of thesis Fig. 4.4, :func:`beamlab.pd.pd_root_locus`, and the
+  loop-gain loci of the fibre report's App. A, :func:`beamlab.phase_compensation.root_locus`).
 
 Only numpy, scipy and python-control are imported: every model module may use this one.
 """
 from __future__ import annotations
+
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Mapping
 
 import control as ct
 import numpy as np
@@ -26,7 +32,7 @@ from scipy.optimize import linear_sum_assignment
 from scipy.signal import fftconvolve
 
 __all__ = ["COND_MAX", "COMPLEX_RTOL", "zoh", "modal_frequency_response", "modal_step_response",
-           "discrete_forced_response", "pole_tolerance", "is_complex", "track_branches"]
+           "discrete_forced_response", "pole_tolerance", "is_complex", "track_branches", "RootLocus"]
 
 #: Condition number of the eigenvector matrix V above which a modal (eigen-decomposition)
 #: response is not trusted and the plain computation is used instead.
@@ -339,3 +345,169 @@ def track_branches(ev, start) -> np.ndarray:
         tracked[k] = ev[k][cols]
         previous = tracked[k]
     return tracked
+
+
+def _read_only(a, dtype) -> np.ndarray:
+    out = np.array(a, dtype=dtype)
+    out.setflags(write=False)
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class RootLocus:
+    """The closed-loop poles of a feedback loop as one parameter moves (a root locus).
+
+    Row ``i`` is the loop at ``parameter[i]``; column ``j`` of ``poles`` is one branch, tracked
+    from row to row (:func:`track_branches`) so that it can be drawn as one line. Branch ``j``
+    leaves from ``open_loop_poles[j]``. The parameter is a loop gain ``k`` (1 + k L(s) = 0,
+    App. A of the fibre report) or, for the hub PD family of the thesis (Fig. 4.4), the
+    rigid-body pole frequency ω_r [rad/s], along which the two gains p and d move together.
+
+    Parameters
+    ----------
+    parameter : array_like, shape (k,)
+        The locus parameter at each row, finite.
+    poles : array_like, shape (k, n)
+        The closed-loop poles [1/s], branch by branch.
+    open_loop_poles : array_like, shape (n,)
+        Where each branch starts [1/s] (the loop at zero gain); ``inf`` for a branch that
+        comes in from infinity (an improper loop).
+    parameter_name : str
+        The parameter's name, an identifier carrying its unit (``"k"`` for a loop gain,
+        ``"omega_r_rad_s"``); the parameter is also read as this attribute.
+    parameter_unit : str
+        Its unit as text (``""`` for a loop gain, ``"rad/s"``).
+    along : mapping of str to array_like, optional
+        Other quantities at each row, shape (k,), read as attributes too (the PD family's
+        gains ``p`` and ``d``).
+    branch_mode : tuple of int, optional
+        The mode each branch leaves from (0 for the rigid body's real poles, i for the i-th
+        flexible pair in frequency order).
+    modes : array_like of int, shape (k, n), optional
+        A mode label for every pole (Table 4.2's labelling, :func:`beamlab.pd.pole_table`).
+    info : mapping of str to object, optional
+        Scalars describing the locus (the PD family's damping ratio ``zeta_r``), read as
+        attributes too.
+
+    Raises
+    ------
+    ValueError
+        If the shapes do not agree, the parameter is not finite, or a name is not an
+        identifier or is used twice.
+    """
+
+    parameter: np.ndarray
+    poles: np.ndarray
+    open_loop_poles: np.ndarray
+    parameter_name: str = "k"
+    parameter_unit: str = ""
+    along: Mapping[str, np.ndarray] = field(default_factory=dict)
+    branch_mode: tuple[int, ...] | None = None
+    modes: np.ndarray | None = None
+    info: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        par = _read_only(self.parameter, float)
+        if par.ndim != 1 or par.size == 0 or not np.all(np.isfinite(par)):
+            raise ValueError(f"parameter has shape {par.shape}: need a 1-D array of finite "
+                             f"values of {self.parameter_name!r}")
+        poles = _read_only(self.poles, complex)
+        if poles.ndim != 2 or poles.shape[0] != par.size:
+            raise ValueError(f"poles has shape {poles.shape}: need ({par.size}, n), one row "
+                             "per parameter value")
+        ol = _read_only(self.open_loop_poles, complex)
+        if ol.shape != (poles.shape[1],):
+            raise ValueError(f"open_loop_poles has shape {ol.shape}: need one pole per branch "
+                             f"({poles.shape[1]},)")
+        names = [self.parameter_name, *self.along, *self.info]
+        for name in names:
+            if not str(name).isidentifier() or hasattr(type(self), name) \
+                    or name in self.__dataclass_fields__:
+                raise ValueError(f"name {name!r}: must be an identifier other than the "
+                                 "RootLocus fields and properties")
+        if len(set(names)) != len(names):
+            raise ValueError(f"names {names}: each may be used once")
+        along = {}
+        for name, values in self.along.items():
+            a = _read_only(values, float)
+            if a.shape != par.shape:
+                raise ValueError(f"along[{name!r}] has shape {a.shape}: need {par.shape}")
+            along[name] = a
+        if self.branch_mode is not None:
+            bm = tuple(int(m) for m in self.branch_mode)
+            if len(bm) != poles.shape[1]:
+                raise ValueError(f"branch_mode has {len(bm)} entries for {poles.shape[1]} "
+                                 "branches")
+            object.__setattr__(self, "branch_mode", bm)
+        if self.modes is not None:
+            modes = _read_only(self.modes, int)
+            if modes.shape != poles.shape:
+                raise ValueError(f"modes has shape {modes.shape}: need that of poles, "
+                                 f"{poles.shape}")
+            object.__setattr__(self, "modes", modes)
+        object.__setattr__(self, "parameter", par)
+        object.__setattr__(self, "poles", poles)
+        object.__setattr__(self, "open_loop_poles", ol)
+        object.__setattr__(self, "along", MappingProxyType(along))
+        object.__setattr__(self, "info", MappingProxyType(dict(self.info)))
+
+    def __getattr__(self, name: str):
+        # Only called when normal lookup fails: the parameter, then `along`, then `info`.
+        if name.startswith("_"):
+            raise AttributeError(name)
+        d = self.__dict__
+        if name == d.get("parameter_name"):
+            return d["parameter"]
+        if name in d.get("along", {}):
+            return d["along"][name]
+        if name in d.get("info", {}):
+            return d["info"][name]
+        raise AttributeError(f"{type(self).__name__} along {d.get('parameter_name')!r} has "
+                             f"no {name!r}; along: {', '.join(d.get('along', {})) or 'none'}; "
+                             f"info: {', '.join(d.get('info', {})) or 'none'}")
+
+    def __reduce__(self):
+        return (type(self), (self.parameter, self.poles, self.open_loop_poles,
+                             self.parameter_name, self.parameter_unit, dict(self.along),
+                             self.branch_mode, self.modes, dict(self.info)))
+
+    def __dir__(self):
+        return sorted(set(super().__dir__()) | {self.parameter_name} | set(self.along)
+                      | set(self.info))
+
+    @property
+    def gains(self) -> np.ndarray:
+        """The loop gain k at each row, for a locus along a loop gain (``parameter_name`` "k")."""
+        if self.parameter_name != "k":
+            raise AttributeError(f"this locus runs along {self.parameter_name!r}, not one loop "
+                                 f"gain k; its parameter is .{self.parameter_name}")
+        return self.parameter
+
+    @property
+    def n_flex(self) -> int:
+        """The highest mode a branch leaves from (the flexible modes, mode 0 the rigid body)."""
+        if self.branch_mode is None:
+            raise AttributeError("this locus has no branch_mode labels")
+        return max(self.branch_mode)
+
+    def branches(self, mode: int) -> np.ndarray:
+        """The columns of the branches that leave from one mode's open-loop poles.
+
+        Parameters
+        ----------
+        mode : int
+            The mode (0 the rigid body, i the i-th flexible pair in frequency order).
+
+        Returns
+        -------
+        numpy.ndarray of int
+
+        Raises
+        ------
+        ValueError
+            If the locus has no branch_mode labels.
+        """
+        if self.branch_mode is None:
+            raise ValueError("this locus has no branch_mode labels: pass branch_mode to "
+                             "RootLocus")
+        return np.array([j for j, m in enumerate(self.branch_mode) if m == mode], dtype=int)

@@ -14,8 +14,12 @@ On the full plant the same law is :math:`u = r - (p\,B_{shift}^T + d\,B^T)x` (4.
 the hub-angle normalisation, and :math:`A_{pd} = A - B(p\,B_{shift}^T + d\,B^T)` (4.29).
 
 The root locus of §4.4.3 (Fig. 4.4) follows the closed-loop poles as :math:`\omega_r` sweeps
-the family (:func:`pd_root_locus`); :func:`pole_table` labels a closed loop's poles the way
-Table 4.2 does, and :func:`pd_step_response` gives the hub angle's step response.
+the family (:func:`pd_root_locus`, a :class:`beamlab.linsys.RootLocus` along ω_r);
+:func:`pole_table` labels a closed loop's poles the way Table 4.2 does, and
+:func:`pd_step_response` gives the hub angle's step response.
+
+Everything here is generic in the gains: Table 4.1's published pair and the comparison with
+Table 4.2 are the thesis's design (:mod:`beamlab.thesis`).
 """
 from __future__ import annotations
 
@@ -25,15 +29,12 @@ import control as ct
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from . import published
-from .linsys import is_complex, modal_step_response, track_branches
+from .linsys import RootLocus, is_complex, modal_step_response, track_branches
 from .params import check_count
-from .tables import Table
 
 __all__ = ["RigidBodyPlant", "PDFamily", "rigid_body_plant", "pd_family", "minimum_omega_r",
-           "pd_closed_loop", "RigidBodyDesign", "rigid_body_design", "table4_1_gains",
-           "PDRootLocus", "pd_root_locus", "ModePole", "pole_table", "pole_table_view",
-           "pd_step_response", "pd_matrices"]
+           "pd_gains", "pd_row", "pd_closed_loop", "RigidBodyDesign", "rigid_body_design",
+           "pd_root_locus", "ModePole", "pole_table", "pd_step_response", "pd_matrices"]
 
 
 @dataclass(frozen=True)
@@ -55,10 +56,24 @@ class PDFamily:
 
 
 def rigid_body_plant(sys: ct.StateSpace) -> RigidBodyPlant:
-    """a and b of the rigid-body mode of a :func:`beamlab.plant` model.
+    """a and b of the rigid-body mode of a :func:`beamlab.plant` model (eq. 4.14).
 
-    ``sys`` must have the ``hub_angle`` output; its units are those of the plant (``units="ad"``
-    for the thesis's controller units). a = C_hub[0]·B[1], b = −A[1, 1].
+    a = C_hub[0]·B[1], b = −A[1, 1].
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The plant, with a ``hub_angle`` output; its units are those of the plant
+        (``units="ad"`` for the thesis's controller units).
+
+    Returns
+    -------
+    RigidBodyPlant
+
+    Raises
+    ------
+    ValueError
+        If the plant has no ``hub_angle`` output.
     """
     if "hub_angle" not in sys.output_labels:
         raise ValueError("the plant has no 'hub_angle' output: build it with outputs "
@@ -67,41 +82,135 @@ def rigid_body_plant(sys: ct.StateSpace) -> RigidBodyPlant:
     return RigidBodyPlant(a=float(sys.C[i, 0] * sys.B[1, 0]), b=float(-sys.A[1, 1]))
 
 
-def minimum_omega_r(rigid: RigidBodyPlant, zeta_r: float = 1.0) -> float:
-    """ω_r1 = b/(2ζ_r) [rad/s], below which d < 0 (eq. 4.23)."""
+def minimum_omega_r(rigid: RigidBodyPlant, *, zeta_r: float = 1.0) -> float:
+    """ω_r1 = b/(2ζ_r) [rad/s], below which d < 0 (eq. 4.23).
+
+    Parameters
+    ----------
+    rigid : RigidBodyPlant
+        From :func:`rigid_body_plant`.
+    zeta_r : float, keyword-only
+        The rigid-body damping ratio (default 1, critical).
+
+    Returns
+    -------
+    float
+        ω_r1 [rad/s].
+    """
     return rigid.b / (2.0 * zeta_r)
 
 
-def pd_family(rigid: RigidBodyPlant, omega_r_rad_s, zeta_r: float = 1.0) -> PDFamily:
-    """The design family of eqs 4.19–4.20 for the given rigid-body pole frequencies [rad/s]."""
+def pd_gains(rigid: RigidBodyPlant, omega_r_rad_s, *, zeta_r: float = 1.0
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """The PD gains that place the rigid-body poles at ω_r, ζ_r: eqs 4.19–4.20, unchecked.
+
+    p = ω_r²/a and d = (2ζ_rω_r − b)/a, also below the family's start (d < 0), which an
+    explorer shows; :func:`pd_family` is the checked design family.
+
+    Parameters
+    ----------
+    rigid : RigidBodyPlant
+        From :func:`rigid_body_plant`.
+    omega_r_rad_s : array_like
+        The rigid-body pole frequencies ω_r [rad/s].
+    zeta_r : float, keyword-only
+        The rigid-body damping ratio (default 1).
+
+    Returns
+    -------
+    p, d : numpy.ndarray
+        The gains (controller units), the shape of ``omega_r_rad_s``.
+    """
+    w = np.asarray(omega_r_rad_s, dtype=float)
+    return w**2 / rigid.a, (2 * zeta_r * w - rigid.b) / rigid.a
+
+
+def pd_family(rigid: RigidBodyPlant, omega_r_rad_s, *, zeta_r: float = 1.0) -> PDFamily:
+    """The design family of eqs 4.19–4.20 for the given rigid-body pole frequencies.
+
+    p = ω_r²/a and d = (2ζ_rω_r − b)/a.
+
+    Parameters
+    ----------
+    rigid : RigidBodyPlant
+        From :func:`rigid_body_plant`.
+    omega_r_rad_s : array_like
+        The rigid-body pole frequencies ω_r [rad/s], positive, not below :func:`minimum_omega_r`.
+    zeta_r : float, keyword-only
+        The rigid-body damping ratio (default 1).
+
+    Returns
+    -------
+    PDFamily
+
+    Raises
+    ------
+    ValueError
+        If ``zeta_r`` is not positive, or an ω_r is not positive and finite or lies below
+        b/(2ζ_r) (eq. 4.23), where d would be negative.
+    """
     w = np.atleast_1d(np.asarray(omega_r_rad_s, dtype=float))
     if not 0 < zeta_r:
         raise ValueError(f"zeta_r = {zeta_r!r}: the rigid-body damping ratio must be positive")
     if np.any(~np.isfinite(w)) or np.any(w <= 0):
         raise ValueError("omega_r_rad_s must be positive and finite (rad/s)")
-    lowest = minimum_omega_r(rigid, zeta_r)
+    lowest = minimum_omega_r(rigid, zeta_r=zeta_r)
     if np.any(w < lowest * (1 - 1e-12)):
         raise ValueError(f"omega_r = {w.min()!r} rad/s is below the smallest useful "
                          f"{lowest:.4g} rad/s = b/(2 zeta_r) (eq. 4.23): d would be negative")
-    return PDFamily(omega_r_rad_s=w, zeta_r=float(zeta_r), p=w**2 / rigid.a,
-                    d=(2 * zeta_r * w - rigid.b) / rigid.a)
+    p, d = pd_gains(rigid, w, zeta_r=zeta_r)
+    return PDFamily(omega_r_rad_s=w, zeta_r=float(zeta_r), p=p, d=d)
+
+
+def pd_row(sys: ct.StateSpace, p: float, d: float) -> np.ndarray:
+    """The PD law's state-feedback row p·C_hub + d·C_rate (eq. 4.25).
+
+    With ``normalisation="hub_angle"`` the hub-angle and hub-rate rows of C are B_shiftᵀ and
+    Bᵀ, so this is p·B_shiftᵀ + d·Bᵀ.
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The open-loop plant, with ``hub_angle`` and ``hub_rate`` outputs and one input.
+    p, d : float
+        The proportional and derivative gains (in the plant's units), finite.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+
+    Raises
+    ------
+    ValueError
+        If the plant lacks the hub outputs or has more than one input, or a gain is not finite.
+    """
+    c_hub, c_rate = _pd_rows(sys)
+    if not (np.isfinite(p) and np.isfinite(d)):
+        raise ValueError(f"p = {p!r}, d = {d!r}: the PD gains must be finite")
+    return p * c_hub + d * c_rate
 
 
 def pd_closed_loop(sys: ct.StateSpace, p: float, d: float) -> ct.StateSpace:
     """The PD-compensated plant Σ_pd (eqs 4.28–4.29): reference r in, the same outputs.
 
-    u = r − (p·hub_angle + d·hub_rate); with ``normalisation="hub_angle"`` this is
-    u = r − (p·B_shiftᵀ + d·Bᵀ)x of eq. 4.25.
+    u = r − (p·hub_angle + d·hub_rate) (:func:`pd_row`); with ``normalisation="hub_angle"``
+    this is u = r − (p·B_shiftᵀ + d·Bᵀ)x of eq. 4.25, and A_pd = A − B(p·B_shiftᵀ + d·Bᵀ).
+
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The open-loop plant, with ``hub_angle`` and ``hub_rate`` outputs.
+    p, d : float
+        The PD gains (in the plant's units).
+
+    Returns
+    -------
+    control.StateSpace
+        Σ_pd, input ``reference``, the plant's outputs.
     """
-    for name in ("hub_angle", "hub_rate"):
-        if name not in sys.output_labels:
-            raise ValueError(f"the plant has no {name!r} output, which the PD law needs")
-    if not (np.isfinite(p) and np.isfinite(d)):
-        raise ValueError(f"p = {p!r}, d = {d!r}: the PD gains must be finite")
-    C = sys.C
-    K = p * C[sys.output_labels.index("hub_angle")] + d * C[sys.output_labels.index("hub_rate")]
+    K = pd_row(sys, p, d)
     A_pd = sys.A - sys.B @ K[None, :]
-    return ct.ss(A_pd, sys.B, C, sys.D, states=sys.state_labels, inputs=["reference"],
+    return ct.ss(A_pd, sys.B, sys.C, sys.D, states=sys.state_labels, inputs=["reference"],
                  outputs=sys.output_labels, name=f"{sys.name}_pd")
 
 
@@ -127,6 +236,17 @@ def rigid_body_design(rigid: RigidBodyPlant, p: float, d: float) -> RigidBodyDes
     same gains at ζ_r = 1, ``data/hughes1992.toml``) this gives ζ_r = 1 up to the rounding of
     the stored gain, and ω_r = 3.19 rad/s (0.507 Hz).
 
+    Parameters
+    ----------
+    rigid : RigidBodyPlant
+        From :func:`rigid_body_plant`.
+    p, d : float
+        The PD gains (controller units).
+
+    Returns
+    -------
+    RigidBodyDesign
+
     Raises
     ------
     ValueError
@@ -139,16 +259,6 @@ def rigid_body_design(rigid: RigidBodyPlant, p: float, d: float) -> RigidBodyDes
         raise ValueError(f"d = {d!r} (AD units per AD unit/s): the rate gain must be finite")
     w = float(np.sqrt(rigid.a * p))
     return RigidBodyDesign(omega_r_rad_s=w, zeta_r=float((rigid.b + rigid.a * d) / (2 * w)))
-
-
-def table4_1_gains() -> tuple[float, float]:
-    """(p, d) of thesis Table 4.1, read from ``data/published/hughes1992_table4_1.csv``.
-
-    In the thesis's controller units: AD units of command per AD unit of hub angle, and per
-    AD unit per second of hub rate.
-    """
-    row = published.load("hughes1992_table4_1").rows[0]
-    return float(row["p"]), float(row["d"])
 
 
 # --- the root locus of §4.4.3 (Fig. 4.4) -------------------------------------------------------
@@ -204,41 +314,6 @@ def _open_loop_order(ev: np.ndarray) -> tuple[np.ndarray, list[int]]:
     return np.array(ordered, dtype=complex), modes
 
 
-@dataclass(frozen=True)
-class PDRootLocus:
-    """The closed-loop poles of the hub PD loop along a design family (thesis Fig. 4.4).
-
-    ``poles[k, j]`` is branch ``j`` at ``omega_r_rad_s[k]`` (gains ``p[k]``, ``d[k]``); the
-    columns are tracked from gain to gain so that each can be drawn as one line. Branch ``j``
-    leaves from ``open_loop_poles[j]``, which belongs to mode ``branch_mode[j]`` (0 for the
-    rigid body's real poles 0 and −b, i for the i-th flexible pair in frequency order).
-    ``modes[k, j]`` labels each pole as Table 4.2 does: a complex pole by its pair's place in
-    frequency order (see :func:`pole_table`), a real pole by the branch it is on.
-    """
-
-    omega_r_rad_s: np.ndarray
-    zeta_r: float
-    p: np.ndarray
-    d: np.ndarray
-    poles: np.ndarray
-    open_loop_poles: np.ndarray
-    branch_mode: tuple[int, ...]
-    modes: np.ndarray
-
-    @property
-    def omega_r_hz(self) -> np.ndarray:
-        return self.omega_r_rad_s / (2 * np.pi)
-
-    @property
-    def n_flex(self) -> int:
-        """The number of flexible modes (open-loop complex pairs)."""
-        return max(self.branch_mode)
-
-    def branches(self, mode: int) -> np.ndarray:
-        """Column indices of the branches that leave from ``mode``'s open-loop poles."""
-        return np.array([j for j, m in enumerate(self.branch_mode) if m == mode], dtype=int)
-
-
 def _row_modes(poles: np.ndarray, branch_mode, n_flex: int) -> np.ndarray:
     """Table 4.2's label of every pole (vectorised over rows): complex pairs by frequency
     order, taking the highest mode numbers if some pair has reached the real axis; real poles
@@ -271,7 +346,7 @@ def _refine(sys, rigid, zeta_r, w, p, d, ev, tracked, max_step):
         if not intervals:
             break
         mids = np.array([0.5 * (wl + wr) for wl, _, wr, _ in intervals])
-        extra = pd_family(rigid, mids, zeta_r)
+        extra = pd_family(rigid, mids, zeta_r=zeta_r)
         ev_mid = np.linalg.eigvals(pd_matrices(sys, extra.p, extra.d))
         new_w.append(mids), new_p.append(extra.p), new_d.append(extra.d), new_ev.append(ev_mid)
         following = []
@@ -286,8 +361,8 @@ def _refine(sys, rigid, zeta_r, w, p, d, ev, tracked, max_step):
     return w[order], p[order], d[order], ev[order]
 
 
-def pd_root_locus(sys: ct.StateSpace, family: PDFamily, max_step: float | None = None
-                  ) -> PDRootLocus:
+def pd_root_locus(sys: ct.StateSpace, family: PDFamily, *, max_step: float | None = None
+                  ) -> RootLocus:
     """The root locus of §4.4.3: eig(A − B(p_i·C_hub + d_i·C_rate)) for each member of a family.
 
     The thesis varies p and d in tandem along the design family of eqs 4.19–4.20, so the
@@ -311,7 +386,7 @@ def pd_root_locus(sys: ct.StateSpace, family: PDFamily, max_step: float | None =
     family : PDFamily
         From :func:`pd_family` on this plant's :func:`rigid_body_plant`; its ω_r must
         increase strictly (consecutive members are matched).
-    max_step : float, optional
+    max_step : float, optional, keyword-only
         If given, members are inserted (halving intervals, up to 12 times) wherever a pole
         moves by more than ``max_step`` × max(|s|, 1 s⁻¹) between consecutive members, so that
         the branches are smooth where the poles move fast (where two meet on the real axis).
@@ -319,7 +394,22 @@ def pd_root_locus(sys: ct.StateSpace, family: PDFamily, max_step: float | None =
 
     Returns
     -------
-    PDRootLocus
+    RootLocus
+        Along ``omega_r_rad_s`` [rad/s] (read as ``.omega_r_rad_s``), with the family's gains
+        ``.p``, ``.d`` and frequency ``.omega_r_hz`` at each row (``along``) and its damping
+        ratio ``.zeta_r`` (``info``). ``poles[k, j]`` is branch ``j`` at ``omega_r_rad_s[k]``;
+        branch ``j`` leaves from ``open_loop_poles[j]``, which belongs to mode
+        ``branch_mode[j]`` (0 for the rigid body's real poles 0 and −b, i for the i-th
+        flexible pair in frequency order); ``modes[k, j]`` labels each pole as Table 4.2
+        does: a complex pole by its pair's place in frequency order (see
+        :func:`pole_table`), a real pole by the branch it is on.
+
+    Raises
+    ------
+    ValueError
+        If ``family`` is not a :class:`PDFamily` with strictly increasing ω_r, ``max_step``
+        is not positive, the plant lacks the hub outputs, or (when refining) the family was
+        not made from this plant's rigid body.
     """
     if not isinstance(family, PDFamily):
         raise ValueError(f"family = {type(family).__name__}: pass a PDFamily from pd_family(...)")
@@ -344,12 +434,11 @@ def pd_root_locus(sys: ct.StateSpace, family: PDFamily, max_step: float | None =
         w, p, d, ev = _refine(sys, rigid, family.zeta_r, w, p, d, ev, tracked, max_step)
         tracked = track_branches(ev, open_loop)
     modes = _row_modes(tracked, branch_mode, max(branch_mode))
-    arrays = [w.copy(), p.copy(), d.copy(), tracked, open_loop, modes]
-    for a in arrays:
-        a.setflags(write=False)
-    return PDRootLocus(omega_r_rad_s=arrays[0], zeta_r=float(family.zeta_r), p=arrays[1],
-                       d=arrays[2], poles=arrays[3], open_loop_poles=arrays[4],
-                       branch_mode=tuple(branch_mode), modes=arrays[5])
+    return RootLocus(parameter=w, poles=tracked, open_loop_poles=open_loop,
+                     parameter_name="omega_r_rad_s", parameter_unit="rad/s",
+                     along={"omega_r_hz": w / (2 * np.pi), "p": p, "d": d},
+                     branch_mode=tuple(branch_mode), modes=modes,
+                     info={"zeta_r": float(family.zeta_r)})
 
 
 # --- the pole table of Table 4.2 --------------------------------------------------------------
@@ -436,6 +525,12 @@ def pole_table(sys_or_A, n_flex: int) -> list[ModePole]:
     -------
     list of ModePole
         Mode 0, then the flexible modes in order, then the extra real poles.
+
+    Raises
+    ------
+    ValueError
+        If the state matrix is not square, real and finite, ``n_flex`` is not a whole
+        number ≥ 0, or there are more complex pairs than ``n_flex`` + 1.
     """
     A = sys_or_A.A if isinstance(sys_or_A, ct.StateSpace) else sys_or_A
     try:
@@ -449,49 +544,6 @@ def pole_table(sys_or_A, n_flex: int) -> list[ModePole]:
         raise ValueError("sys_or_A has non-finite entries (NaN or inf)")
     n_flex = check_count("n_flex", n_flex, minimum=0, unit="flexible modes")
     return _label_poles(np.linalg.eigvals(A), n_flex)
-
-
-_TABLE4_2_COLUMNS = {"ol": ("f_ol_hz", "zeta_ol", "tau_ol_s"),
-                     "pd": ("f_pd_hz", "zeta_pd", "tau_pd_s"),
-                     "spr": ("f_spr_hz", "zeta_spr", "tau_spr_s")}
-
-
-def pole_table_view(poles: list[ModePole], compare: str | None = "pd",
-                    caption: str = "") -> Table:
-    """A :class:`beamlab.tables.Table` of labelled poles, beside a column of thesis Table 4.2.
-
-    Parameters
-    ----------
-    poles : list of ModePole
-        From :func:`pole_table`.
-    compare : {"pd", "ol", "spr"} or None
-        Which of Table 4.2's columns (open loop, PD, PD + SPR) to set beside the computed
-        values, read from ``data/published/hughes1992_table4_2.csv``; None for none.
-    caption : str
-        The table's caption.
-
-    Real poles show a time constant only, as Table 4.2 does.
-    """
-    if compare is not None and compare not in _TABLE4_2_COLUMNS:
-        raise ValueError(f"compare = {compare!r}: choose 'pd', 'ol', 'spr' or None")
-    t = published.load("hughes1992_table4_2") if compare else None
-    keys = {r["mode"] for r in t.rows} if t else set()
-    rows = []
-    for mp in poles:
-        row = [mp.mode, None if mp.is_real else mp.freq_hz,
-               None if mp.is_real else mp.damping_ratio, mp.time_constant_s]
-        if t is not None:
-            row += [t.text("mode", mp.mode, c) or None if mp.mode in keys else None
-                    for c in _TABLE4_2_COLUMNS[compare]]
-        rows.append(row)
-    columns = ["mode", "f (Hz)", "ζ", "τ (s)"]
-    formats = ["s", "#.4g", "#.3g", "#.3g"]
-    if t is not None:
-        columns += ["thesis f", "thesis ζ", "thesis τ"]
-        formats += ["s", "s", "s"]
-    return Table(columns, rows, formats, caption=caption or (
-        "Closed-loop poles by mode" + (f" beside thesis Table 4.2 ({compare} column)"
-                                       if t is not None else "")))
 
 
 # --- the step response -------------------------------------------------------------------------

@@ -36,14 +36,14 @@ import control as ct
 import numpy as np
 
 from . import published
-from .linsys import is_complex, track_branches
+from .linsys import RootLocus, is_complex, track_branches
 from .params import Testbed, check_count, check_value
 
 __all__ = ["report_factors", "report_tf", "report_compensator", "wrap_deg", "READINGS",
            "DepartureAngles", "departure_angles", "required_phase", "compensator_phase",
            "ActuatorPair", "cofs_factors", "actuator_angle_deg", "cofs_departures",
            "fit_cofs_actuator", "CofsActuatorScan", "cofs_actuator_scan",
-           "RootLocus", "root_locus", "damping_ratio", "loop_system", "report_gains",
+           "root_locus", "damping_ratio", "loop_system", "report_gains",
            "infer_report_gains", "VELOCITY_GAINS_V_S_RAD", "VelocityGainScan",
            "velocity_gain_scan", "stability_limit", "DAMPING_READINGS", "DampingScan",
            "damping_scan", "report_damping_scan", "slewing_beam_damping_scan",
@@ -500,24 +500,37 @@ def cofs_actuator_scan(tolerance_deg: float = 5.0, *, n_omega: int = 400, n_damp
 
 # --- root locus -------------------------------------------------------------------------------
 
-@dataclass(frozen=True, eq=False)
-class RootLocus:
-    """Closed-loop poles of 1 + k L(s) = 0 along ``gains``; ``poles[i, j]`` branch j at gain
-    i, tracked so each column is continuous (branch j leaves ``poles[0, j]`` if gains[0] = 0)."""
-
-    gains: np.ndarray
-    poles: np.ndarray
-
-
 def root_locus(loop, gains) -> RootLocus:
     r"""The negative-feedback root locus 1 + k L(s) = 0 for each gain k, branches tracked by
-    nearest-neighbour assignment (as :func:`beamlab.pd.pd_root_locus`).
+    nearest-neighbour assignment (:func:`beamlab.linsys.track_branches`, as
+    :func:`beamlab.pd.pd_root_locus`).
 
     A state space (or a proper transfer function) gives eig(A − k B (1 + kD)^{-1} C), one
     batched ``numpy.linalg.eigvals``. An improper transfer function (App. A eq. 5 as printed
     has a numerator of degree 9 over a denominator of degree 8) has no state space; then the
     roots of den(s) + k num(s) are taken, and every gain must be non-zero (at k = 0 a branch
     comes in from infinity).
+
+    Parameters
+    ----------
+    loop : control.StateSpace or control.TransferFunction
+        The SISO loop L(s).
+    gains : array_like, shape (k,)
+        The loop gains k, finite; negative for positive feedback.
+
+    Returns
+    -------
+    beamlab.linsys.RootLocus
+        Along ``k`` (also read as ``.gains``); ``poles[i, j]`` is branch j at gain i, tracked
+        so each column is continuous; ``open_loop_poles[j]`` the open-loop pole branch j
+        leaves from (the poles of L; ``inf`` for a branch of an improper loop, which comes in
+        from infinity).
+
+    Raises
+    ------
+    ValueError
+        If ``gains`` is not a 1-D array of finite numbers, the loop is not SISO, an improper
+        loop's gains include 0, or 1 + kD = 0 for some gain.
     """
     k = np.atleast_1d(np.asarray(gains, dtype=float))
     if k.ndim != 1 or np.any(~np.isfinite(k)):
@@ -536,8 +549,15 @@ def root_locus(loop, gains) -> RootLocus:
             num_p, den_p = num, np.concatenate([np.zeros(width - den.size), den])
             ev = np.array([np.roots(den_p + kk * num_p) for kk in k])
             tracked = track_branches(ev, ev[0])
-            tracked.setflags(write=False)
-            return RootLocus(gains=k.copy(), poles=tracked)
+            # the poles of L go to the branches nearest them at the smallest gain; the others
+            # come in from infinity
+            from scipy.optimize import linear_sum_assignment
+            near = tracked[int(np.argmin(np.abs(k)))]
+            ol = np.roots(den).astype(complex)
+            start = np.full(tracked.shape[1], complex(np.inf, 0.0))
+            _, cols = linear_sum_assignment(np.abs(ol[:, None] - near[None, :]))
+            start[cols] = ol
+            return RootLocus(parameter=k, poles=tracked, open_loop_poles=start)
         loop = ct.ss(loop)
     if not isinstance(loop, ct.StateSpace):
         raise ValueError(f"loop = {type(loop).__name__}: pass a SISO control system")
@@ -551,10 +571,12 @@ def root_locus(loop, gains) -> RootLocus:
     kk = (k / (1 + k * d))[:, None, None]
     mats = A[None] - kk * (B @ C)[None]
     ev = np.linalg.eigvals(mats)
-    start = np.linalg.eigvals(A) if k[0] == 0 else ev[0]
+    open_loop = np.linalg.eigvals(A)
+    start = open_loop if k[0] == 0 else ev[0]
     tracked = track_branches(ev, start)
-    tracked.setflags(write=False)
-    return RootLocus(gains=k.copy(), poles=tracked)
+    if k[0] != 0:          # the open-loop poles in the order of the branches they start
+        open_loop = track_branches(open_loop[None, :], tracked[0])[0]
+    return RootLocus(parameter=k, poles=tracked, open_loop_poles=open_loop)
 
 
 # --- the fibre testbed's design (sec. 4.1) ----------------------------------------------------

@@ -20,13 +20,15 @@ block diagonal, :math:`\hat B = M^{-1}B`, one Lyapunov equation per block, and
 
 Choices this module makes where the thesis is silent (each documented where it is made):
 
-* the absolute scale :math:`\alpha_0` is not printed; it is inferred once from Table 4.2
-  (:func:`beamlab.thesis.infer_alpha0`, recorded in ``data/hughes1992.toml`` ``[other] spr_alpha0``);
-* the design model is the thesis's "four mode plant model (eight states)" (§4.1): modes 0–3,
-  the four weights of Table 4.3; the synthesized row is zero on the states of the modes left
-  out (:data:`EXTRA_MODE_RULE` gives the weight used when a design model includes more modes);
+* the design model is the leading modes of :math:`\Sigma_{pd}`, one weight per mode; the
+  synthesized row is zero on the states of the modes left out;
 * the decoupled design depends on how the columns of :math:`M` are scaled, which the thesis
   does not say (:func:`modal_form`).
+
+The thesis's own weights (Table 4.3, with the inferred scale :math:`\alpha_0` and the rule for
+modes beyond the four it prints) and its PD gains (Table 4.1) are its published design, in
+:mod:`beamlab.thesis` (:func:`beamlab.thesis.spr_weights`, :func:`beamlab.thesis.table4_1_gains`);
+this module synthesizes the output for any weights.
 
 All gains are in the thesis's controller units: the plant of ``beamlab.plant(params, n_flex,
 units="ad", normalisation="hub_angle")`` (command in A/D units, states scaled so that the
@@ -41,16 +43,14 @@ import control as ct
 import numpy as np
 import scipy.linalg as sla
 
-from . import passivity, published
+from . import passivity
 from .linsys import pole_tolerance
-from .params import Testbed, check_count, testbed
-from .pd import pd_closed_loop, pole_table
+from .pd import pd_row, pole_table
 
-__all__ = ["DESIGNS", "SCALINGS", "EXTRA_MODE_RULE", "SPRWeights", "ModalForm", "SPRDesign",
-           "table4_3_weights", "alpha0_inferred", "overdamping_factor", "modal_form",
-           "coupled_spr", "decoupled_spr", "spr_design", "spr_output", "spr_closed_loop",
-           "feedback_gains", "pd_spr_gains", "spr_pr_test", "spr_output_zeros", "ModeSummary",
-           "mode_summary"]
+__all__ = ["DESIGNS", "SCALINGS", "SPRWeights", "ModalForm", "SPRDesign", "overdamping_factor",
+           "modal_form", "coupled_spr", "decoupled_spr", "spr_design", "spr_output",
+           "spr_closed_loop", "feedback_gains", "spr_pr_test", "spr_output_zeros",
+           "ModeSummary", "mode_summary"]
 
 #: The two designs of §4.5: on Σ_pd itself (4.30, 4.41) or in its real modal basis (4.31–4.43).
 DESIGNS = ("coupled", "decoupled")
@@ -58,13 +58,8 @@ DESIGNS = ("coupled", "decoupled")
 #: Column scalings of the real modal matrix M (see :func:`modal_form`).
 SCALINGS = ("eig", "own_mode")
 
-#: The rule for a mode beyond the four of Table 4.3 when a design model includes it: L must
-#: be positive definite, so it needs a weight; it gets the smallest relative weight printed
-#: in either row of Table 4.3, which is 1 (= α_0, the rigid-body mode's weight).
-EXTRA_MODE_RULE = "smallest printed relative weight (1, i.e. alpha_0)"
 
-
-# --- weights (eq. 4.35, Table 4.3) -----------------------------------------------------------
+# --- weights (eq. 4.35) ----------------------------------------------------------------------
 
 @dataclass(frozen=True)
 class SPRWeights:
@@ -125,7 +120,17 @@ class SPRWeights:
         return a / a[0]
 
     def block(self, i: int) -> np.ndarray:
-        """α_i l_i, the weight of mode i (2×2)."""
+        """α_i l_i, the weight of mode i (2×2).
+
+        Parameters
+        ----------
+        i : int
+            The mode, 0 to ``n_modes`` − 1.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2, 2)
+        """
         li = np.eye(2) if self.l is None else np.asarray(self.l[i])
         return self.alpha[i] * li
 
@@ -135,57 +140,44 @@ class SPRWeights:
         return sla.block_diag(*[self.block(i) for i in range(self.n_modes)])
 
     def scaled(self, factor: float) -> "SPRWeights":
-        """Every α_i times ``factor`` (> 0)."""
+        """Every α_i times ``factor``.
+
+        Parameters
+        ----------
+        factor : float
+            The common factor, positive.
+
+        Returns
+        -------
+        SPRWeights
+            The same per-mode blocks l_i.
+        """
         return SPRWeights(tuple(factor * a for a in self.alpha), self.l)
 
     @classmethod
-    def from_relative(cls, relative, alpha0: float | None = None) -> "SPRWeights":
-        """Weights α_i = α_0·relative[i] (relative[0] is normally 1); α_0 default inferred."""
-        a0 = alpha0_inferred() if alpha0 is None else float(alpha0)
+    def from_relative(cls, relative, *, alpha0: float) -> "SPRWeights":
+        """Weights α_i = α_0·relative[i], from relative weights as Table 4.3 prints them.
+
+        Parameters
+        ----------
+        relative : sequence of float
+            α_i/α_0 for modes 0..k (relative[0] is normally 1).
+        alpha0 : float, keyword-only
+            The absolute scale α_0 (controller units), positive.
+
+        Returns
+        -------
+        SPRWeights
+
+        Raises
+        ------
+        ValueError
+            If ``alpha0`` is not positive and finite (or a weight is not positive).
+        """
+        a0 = float(alpha0)
         if not np.isfinite(a0) or a0 <= 0:
             raise ValueError(f"alpha0 = {alpha0!r} (controller units): must be positive")
         return cls(tuple(a0 * float(r) for r in np.atleast_1d(relative)))
-
-
-def _table4_3_relative(design: str) -> np.ndarray:
-    if design not in DESIGNS:
-        raise ValueError(f"design = {design!r}: choose 'coupled' or 'decoupled' (Table 4.3)")
-    t = published.load("hughes1992_table4_3")
-    cols = [c for c in t.columns if c.startswith("alpha")]
-    return np.array([t.value("design", design, c) for c in cols])
-
-
-def table4_3_weights(design: str = "coupled", n_flex: int | None = None,
-                     alpha0: float | None = None) -> SPRWeights:
-    """The Lyapunov weights of Table 4.3 for modes 0..``n_flex``, absolute.
-
-    Parameters
-    ----------
-    design : {"coupled", "decoupled"}
-        The row of Table 4.3.
-    n_flex : int, optional
-        Flexible modes of the design model; default the modes the table prints (0–3, the
-        thesis's four-mode design model). Modes beyond get the weight of :data:`EXTRA_MODE_RULE`
-        (α_0 times the smallest printed relative weight, 1); fewer modes take the first ones.
-    alpha0 : float, optional
-        The absolute scale α_0 (controller units); default the inferred
-        :func:`alpha0_inferred`.
-    """
-    rel = _table4_3_relative(design)
-    if n_flex is None:
-        n_flex = rel.size - 1
-    check_count("n_flex", n_flex, minimum=1, unit="flexible modes")
-    extra = np.full(max(0, n_flex + 1 - rel.size), rel.min())
-    return SPRWeights.from_relative(np.concatenate([rel, extra])[:n_flex + 1], alpha0)
-
-
-def alpha0_inferred(params: Testbed | None = None) -> float:
-    """α_0 of the SPR weights, inferred once (``data/hughes1992.toml`` [other] spr_alpha0)."""
-    p = testbed("hughes1992") if params is None else params
-    if "spr_alpha0" not in p.other:
-        raise ValueError(f"testbed {p.name!r} has no [other] spr_alpha0: the SPR weight "
-                         "scale is inferred for the thesis testbed only")
-    return float(p.other["spr_alpha0"].value)
 
 
 # --- the real modal form of A_pd (eqs 4.31, 4.35) -------------------------------------------
@@ -212,7 +204,17 @@ class ModalForm:
         return self.A_hat.shape[0] // 2
 
     def block(self, i: int) -> np.ndarray:
-        """The 2×2 block a_i of mode i (eq. 4.35)."""
+        """The 2×2 block a_i of mode i (eq. 4.35).
+
+        Parameters
+        ----------
+        i : int
+            The mode, 0 to ``n_modes`` − 1.
+
+        Returns
+        -------
+        numpy.ndarray, shape (2, 2)
+        """
         s = slice(2 * i, 2 * i + 2)
         return self.A_hat[s, s]
 
@@ -225,18 +227,18 @@ def _require_hurwitz(A: np.ndarray, what: str = "A_pd") -> np.ndarray:
             f"{what} has the eigenvalue {worst.real:.4g}{worst.imag:+.4g}j rad/s with a real "
             "part ≥ 0: the PD-compensated plant is not exponentially stable, so no SPR output "
             "exists (Theorem 1a, eq. 4.30); choose PD gains p > 0, d > 0 that stabilise it "
-            "(Table 4.1: p = 2.472, d = 1.287)")
+            "(e.g. Table 4.1's, beamlab.thesis.table4_1_gains())")
     return ev
 
 
-def modal_form(A, scaling: str = "eig") -> ModalForm:
+def modal_form(A, *, scaling: str = "eig") -> ModalForm:
     """The real block-diagonal modal form of A_pd, grouped and ordered by mode (eq. 4.31).
 
     Parameters
     ----------
     A : (2n, 2n) array
         A Hurwitz A_pd of modes 0..n−1 (states q0, q0_dot, q1, …).
-    scaling : {"eig", "own_mode"}
+    scaling : {"eig", "own_mode"}, keyword-only
         How each pair of columns of M is scaled; the decoupled design's weights mean
         something only together with it, and the thesis does not say. ``"eig"``: the
         eigenvectors as ``numpy.linalg.eig`` returns them (LAPACK: unit 2-norm, as MATLAB's
@@ -245,6 +247,10 @@ def modal_form(A, scaling: str = "eig") -> ModalForm:
         ``"own_mode"``: each pair right-multiplied so that its mode's own 2×2 part of M is
         I₂; then x̂_i ≈ (q_i, q̇_i) wherever the PD coupling is weak, and α_i weighs
         nearly the same states as in the coupled design.
+
+    Returns
+    -------
+    ModalForm
 
     Raises
     ------
@@ -338,7 +344,7 @@ class SPRDesign:
 def _design_model(sys_pd: ct.StateSpace, weights: SPRWeights):
     if not isinstance(weights, SPRWeights):
         raise ValueError(f"weights = {weights!r}: pass an SPRWeights (e.g. "
-                         "table4_3_weights('coupled'))")
+                         "beamlab.thesis.spr_weights('coupled'))")
     n = 2 * weights.n_modes
     if sys_pd.ninputs != 1:
         raise ValueError(f"Σ_pd has {sys_pd.ninputs} inputs: the SPR synthesis is SISO (one "
@@ -367,6 +373,16 @@ def coupled_spr(sys_pd: ct.StateSpace, weights: SPRWeights) -> SPRDesign:
     weights : SPRWeights
         One α_i per mode of the design model; the design model is Σ_pd's leading
         2·``weights.n_modes`` states (the thesis: modes 0–3). The row is zero beyond it.
+
+    Returns
+    -------
+    SPRDesign
+
+    Raises
+    ------
+    ValueError
+        If ``weights`` is not an SPRWeights, covers more modes than Σ_pd has, Σ_pd is not
+        SISO, or the design model is not exponentially stable.
     """
     A, B, n = _design_model(sys_pd, weights)
     _require_hurwitz(A)
@@ -376,7 +392,7 @@ def coupled_spr(sys_pd: ct.StateSpace, weights: SPRWeights) -> SPRDesign:
                      L)
 
 
-def decoupled_spr(sys_pd: ct.StateSpace, weights: SPRWeights,
+def decoupled_spr(sys_pd: ct.StateSpace, weights: SPRWeights, *,
                   scaling: str = "eig") -> SPRDesign:
     r"""The decoupled SPR output (eqs 4.31–4.39, 4.43).
 
@@ -387,10 +403,21 @@ def decoupled_spr(sys_pd: ct.StateSpace, weights: SPRWeights,
 
     Parameters
     ----------
-    sys_pd, weights
+    sys_pd : control.StateSpace
+        Σ_pd, as for :func:`coupled_spr`.
+    weights : SPRWeights
         As for :func:`coupled_spr`.
-    scaling : {"eig", "own_mode"}
+    scaling : {"eig", "own_mode"}, keyword-only
         The column scaling of M (see :func:`modal_form`).
+
+    Returns
+    -------
+    SPRDesign
+
+    Raises
+    ------
+    ValueError
+        As :func:`coupled_spr`, or if the modal form does not exist (:func:`modal_form`).
     """
     A, B, n = _design_model(sys_pd, weights)
     mf = _modal_form_cached(A.tobytes(), A.shape[0], scaling)
@@ -409,16 +436,37 @@ def decoupled_spr(sys_pd: ct.StateSpace, weights: SPRWeights,
 @lru_cache(maxsize=16)
 def _modal_form_cached(a_bytes: bytes, n: int, scaling: str) -> ModalForm:
     # A_pd is fixed while the weights move (the explorer): decompose it once.
-    return modal_form(np.frombuffer(a_bytes, dtype=float).reshape(n, n), scaling)
+    return modal_form(np.frombuffer(a_bytes, dtype=float).reshape(n, n), scaling=scaling)
 
 
-def spr_design(sys_pd: ct.StateSpace, weights: SPRWeights, design: str = "coupled",
+def spr_design(sys_pd: ct.StateSpace, weights: SPRWeights, design: str = "coupled", *,
                scaling: str = "eig") -> SPRDesign:
-    """:func:`coupled_spr` or :func:`decoupled_spr` by name (``scaling``: decoupled only)."""
+    """:func:`coupled_spr` (eqs 4.30, 4.41) or :func:`decoupled_spr` (eqs 4.31–4.43) by name.
+
+    Parameters
+    ----------
+    sys_pd : control.StateSpace
+        Σ_pd (eqs 4.28–4.29).
+    weights : SPRWeights
+        One Lyapunov weight per mode of the design model (eq. 4.35).
+    design : {"coupled", "decoupled"}
+        Which synthesis.
+    scaling : {"eig", "own_mode"}, keyword-only
+        The decoupled design's column scaling (:func:`modal_form`); unused when coupled.
+
+    Returns
+    -------
+    SPRDesign
+
+    Raises
+    ------
+    ValueError
+        For an unknown design, or as the design itself raises.
+    """
     if design == "coupled":
         return coupled_spr(sys_pd, weights)
     if design == "decoupled":
-        return decoupled_spr(sys_pd, weights, scaling)
+        return decoupled_spr(sys_pd, weights, scaling=scaling)
     raise ValueError(f"design = {design!r}: choose 'coupled' or 'decoupled'")
 
 
@@ -427,9 +475,24 @@ def spr_design(sys_pd: ct.StateSpace, weights: SPRWeights, design: str = "couple
 def spr_output(design: SPRDesign, model: str = "full") -> ct.StateSpace:
     """The synthesized output r → y_spr = C_spr x of Σ_pd (the SISO P_spr of eq. 4.30).
 
-    ``model="full"``: on all of Σ_pd (the modes outside the design model included, whose
-    states the row does not weigh); ``"design"``: on the design model alone, where Theorem 1a
-    guarantees strict positive realness.
+    Parameters
+    ----------
+    design : SPRDesign
+        From :func:`spr_design`.
+    model : {"full", "design"}
+        ``"full"``: on all of Σ_pd (the modes outside the design model included, whose
+        states the row does not weigh); ``"design"``: on the design model alone, where
+        Theorem 1a guarantees strict positive realness.
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``reference``, output ``spr_output``.
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``model``.
     """
     if model not in ("full", "design"):
         raise ValueError(f"model = {model!r}: choose 'full' or 'design'")
@@ -443,8 +506,17 @@ def spr_output(design: SPRDesign, model: str = "full") -> ct.StateSpace:
 def spr_closed_loop(design: SPRDesign) -> ct.StateSpace:
     """The PD + SPR closed loop, u = r − (p·B_shiftᵀ + d·Bᵀ + C_spr)x (eqs 4.40, 4.42).
 
-    Σ_pd already holds the PD part, so A_cl = A_pd − B·C_spr. Input ``reference``; outputs
-    Σ_pd's and ``spr_output``.
+    Σ_pd already holds the PD part, so A_cl = A_pd − B·C_spr.
+
+    Parameters
+    ----------
+    design : SPRDesign
+        From :func:`spr_design`.
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``reference``; outputs Σ_pd's and ``spr_output``.
     """
     sys_pd = design.sys_pd
     A = np.asarray(sys_pd.A) - np.asarray(sys_pd.B) @ design.C[None, :]
@@ -459,15 +531,27 @@ def feedback_gains(sys: ct.StateSpace, p: float, d: float,
                    design: SPRDesign | None = None) -> np.ndarray:
     """The whole state-feedback row p·B_shiftᵀ + d·Bᵀ (+ C_spr) of eqs 4.25, 4.40, 4.42.
 
-    ``sys`` is the open-loop plant (with ``hub_angle`` and ``hub_rate`` outputs, hub-angle
-    normalisation, where those rows are B_shiftᵀ and Bᵀ).
+    Parameters
+    ----------
+    sys : control.StateSpace
+        The open-loop plant (with ``hub_angle`` and ``hub_rate`` outputs, hub-angle
+        normalisation, where those rows are B_shiftᵀ and Bᵀ).
+    p, d : float
+        The PD gains (controller units).
+    design : SPRDesign, optional
+        The SPR output whose row is added (on the same states); None: the PD row alone
+        (:func:`beamlab.pd.pd_row`).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+
+    Raises
+    ------
+    ValueError
+        If the plant lacks the hub outputs or the design has another number of states.
     """
-    labels = list(sys.output_labels)
-    for name in ("hub_angle", "hub_rate"):
-        if name not in labels:
-            raise ValueError(f"the plant has no {name!r} output, which the PD law needs")
-    C = np.asarray(sys.C)
-    K = p * C[labels.index("hub_angle")] + d * C[labels.index("hub_rate")]
+    K = pd_row(sys, p, d)
     if design is not None:
         if design.C.size != K.size:
             raise ValueError(f"the design has {design.C.size} states, the plant {K.size}")
@@ -475,45 +559,22 @@ def feedback_gains(sys: ct.StateSpace, p: float, d: float,
     return K
 
 
-def pd_spr_gains(model: ct.StateSpace, p: float, d: float, weights: SPRWeights | None = None,
-                 design: str = "coupled") -> tuple[np.ndarray, np.ndarray | None]:
-    r"""The PD row and the SPR row of the two-loop law on a design model (eqs 4.25, 4.40–4.43).
-
-    :math:`K_{pd} = p\,B_{shift}^T + d\,B^T` (:func:`feedback_gains`) and, with ``weights``,
-    the synthesized row :math:`C_{spr}` of ``design`` (:func:`spr_design`) around
-    :math:`\Sigma_{pd}` = ``model`` closed by that PD law (:func:`beamlab.pd.pd_closed_loop`).
+def spr_pr_test(design: SPRDesign, model: str = "design", *, omega_rad_s=None):
+    """The frequency-domain positive-realness test (eqs 4.11–4.12) of the synthesized output.
 
     Parameters
     ----------
-    model : control.StateSpace
-        The design model (hub-angle normalisation, with ``hub_angle`` and ``hub_rate`` outputs).
-    p, d : float
-        The PD gains (controller units).
-    weights : SPRWeights, optional
-        The Lyapunov weights; None: the PD law alone.
-    design : {"coupled", "decoupled"}
+    design : SPRDesign
+        From :func:`spr_design`.
+    model : {"design", "full"}
+        As for :func:`spr_output` (``"design"``: PR by construction; ``"full"``: with the
+        modes the design left out).
+    omega_rad_s : array_like, optional, keyword-only
+        The frequency grid [rad/s]; default :func:`beamlab.passivity.pr_frequency_test`'s.
 
     Returns
     -------
-    tuple
-        ``(K, C_spr)`` on the model's states; ``C_spr`` is None without weights.
-
-    Raises
-    ------
-    ValueError
-        For a model without the hub outputs, a PD loop that is not stable or an unknown design.
-    """
-    K = feedback_gains(model, p, d)
-    if weights is None:
-        return K, None
-    return K, np.asarray(spr_design(pd_closed_loop(model, p, d), weights, design).C, float)
-
-
-def spr_pr_test(design: SPRDesign, model: str = "design", omega_rad_s=None):
-    """The frequency-domain positive-realness test (eqs 4.11–4.12) of the synthesized output.
-
-    Returns :class:`beamlab.passivity.PRFrequencyResult`; ``model`` as for :func:`spr_output`
-    (``"design"``: PR by construction; ``"full"``: with the modes the design left out).
+    beamlab.passivity.PRFrequencyResult
     """
     return passivity.pr_frequency_test(spr_output(design, model), omega_rad_s)
 
@@ -525,6 +586,18 @@ def spr_output_zeros(design: SPRDesign, model: str = "full") -> np.ndarray:
     in the open left half plane; a zero with a positive real part (non-minimum phase) appears
     only when the output is formed from something other than the ideal design-model states
     (the unmodelled modes and observers of §4.6, Fig. 5.8).
+
+    Parameters
+    ----------
+    design : SPRDesign
+        From :func:`spr_design`.
+    model : {"full", "design"}
+        As for :func:`spr_output`.
+
+    Returns
+    -------
+    numpy.ndarray of complex
+        The zeros [rad/s], by decreasing real part, then increasing modulus.
     """
     z = np.asarray(spr_output(design, model).zeros(), dtype=complex)
     return z[np.lexsort((np.abs(z), -z.real))]
@@ -555,6 +628,17 @@ def mode_summary(sys_or_A, n_flex: int | None = None) -> ModeSummary:
     Mode 0 (the rigid body, whose PD loop leaves two real poles) is described by its slowest
     time constant, as Table 4.2 does; each flexible mode by its pole pair
     (:func:`beamlab.pd.pole_table` labels them).
+
+    Parameters
+    ----------
+    sys_or_A : control.StateSpace or array_like
+        The closed loop or its state matrix (states q0, q0_dot, q1, …).
+    n_flex : int, optional
+        Its flexible modes; default half the states less the rigid mode.
+
+    Returns
+    -------
+    ModeSummary
     """
     A = np.asarray(sys_or_A.A if isinstance(sys_or_A, ct.StateSpace) else sys_or_A)
     n = A.shape[0] // 2 - 1 if n_flex is None else n_flex
@@ -586,7 +670,7 @@ def overdamping_factor(sys_pd: ct.StateSpace, weights: SPRWeights, index: int,
     sys_pd : control.StateSpace
         Σ_pd (eqs 4.28–4.29).
     weights : SPRWeights
-        The weights at factor 1 (e.g. :func:`table4_3_weights`).
+        The weights at factor 1 (e.g. :func:`beamlab.thesis.spr_weights`).
     index : int
         The mode whose weight is scaled.
     design : {"coupled", "decoupled"}

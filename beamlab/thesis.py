@@ -6,8 +6,11 @@ from here, never from a constant of its own:
 * the sizes: :data:`PLANT_FLEX` flexible modes in the plant the loops are closed around
   (Table 4.2 lists modes 0–5) and :data:`DESIGN_FLEX` in the design model (§4.1: "a four mode
   plant model (eight states)");
-* the gains: Table 4.1's PD gains (:func:`table4_1_gains`) and Table 4.3's SPR weights, of
-  which the workbook's SPR controller uses the :data:`SPR_DESIGN` row (:func:`spr_weights`);
+* the gains: Table 4.1's PD gains (:func:`table4_1_gains`) and Table 4.3's SPR weights
+  (:func:`spr_weights`, with the one inferred scale α_0, :func:`alpha0_inferred`, and the
+  workbook's rule for modes beyond the four printed, :data:`EXTRA_MODE_RULE`), of which the
+  workbook's SPR controller uses the :data:`SPR_DESIGN` row; Table 4.2's columns beside a
+  computed pole table (:func:`pole_table_view`);
 * the observers, which the thesis never prints (§5.2: "designed through trial and error"): the
   stated choices :data:`STATED_DESIGNS` and the chapter-7 problem they solve
   (:func:`design_setup`), with the observer speed grid of chapter 7 (:func:`speed_grid`) and
@@ -23,10 +26,11 @@ This is the *published-design* layer: built on the core modules (``beam``, ``pla
 each other (``tests/test_layers.py``).
 
 The core defines none of these: its functions take the sizes, gains and weights as arguments.
-The thesis's controller (Table 4.1's PD row and Table 4.3's SPR row on the design states) is
-assembled in :func:`controller_gains` alone, on the core's :func:`beamlab.spr.pd_spr_gains`;
-Σ_pd and the SPR design of chapter 6 are :func:`thesis_pd_system` and
-:func:`thesis_spr_design`, and the one inferred value, α_0, is :func:`infer_alpha0`'s.
+Σ_pd is :func:`thesis_pd_system`; Table 4.3's weights become an SPR design in one place
+(a private helper), which both :func:`thesis_spr_design` (chapter 6) and
+:func:`controller_gains` (the thesis's controller: Table 4.1's PD row and Table 4.3's SPR row
+on the design states, for the observers and the step runs) call; the one inferred value,
+α_0, is :func:`infer_alpha0`'s.
 """
 from __future__ import annotations
 
@@ -50,15 +54,18 @@ from .observers import (OBSERVER_KINDS, FullStateObserver, SynthesizedResponse, 
                         observer_state_space, pole_pairs, reduced_order_observer,
                         rhp_zero_count, synthesized_output_tf, unmodelled_mode_poles)
 from .params import Testbed, check_count, testbed
-from .pd import pd_closed_loop, table4_1_gains
+from .pd import ModePole, pd_closed_loop
 from .plant import gain_chain, plant, split_modes
 from .simulate import (SimulationOptions, StepCase, StepResponse, controller_state_space,
                        simulate_step, simulate_steps)
-from .spr import (DESIGNS, SPRDesign, SPRWeights, coupled_spr, mode_summary, pd_spr_gains,
-                  spr_closed_loop, spr_design, table4_3_weights)
+from .spr import (DESIGNS, SPRDesign, SPRWeights, coupled_spr, feedback_gains, mode_summary,
+                  spr_closed_loop, spr_design)
+from .tables import Table
 
-__all__ = ["PLANT_FLEX", "DESIGN_FLEX", "SENSORS", "SPR_DESIGN", "table4_1_gains",
-           "spr_weights", "controller_gains", "STATED_DESIGNS", "StatedObserver",
+__all__ = ["PLANT_FLEX", "DESIGN_FLEX", "SENSORS", "SPR_DESIGN", "EXTRA_MODE_RULE",
+           "table4_1_gains", "weights_from_relative", "spr_weights", "alpha0_inferred", "controller_gains",
+           "thesis_pd_system", "thesis_spr_design", "pole_table_view", "ALPHA0_QUANTITIES",
+           "infer_alpha0", "alpha0_rounding_range", "STATED_DESIGNS", "StatedObserver",
            "STATED_OBSERVERS", "FAST_PLACE_MAXITER", "PLACE_MAXITER", "design_setup",
            "SPEED_RANGE", "SPEED_STEP_DECADES", "speed_grid", "ObserverView",
            "ideal_response", "observer_view_data", "STEP_OBSERVERS", "CONTROLLERS", "FRICTION_NM",
@@ -78,15 +85,79 @@ DESIGN_FLEX = 3
 SPR_DESIGN = "coupled"
 
 
-def spr_weights(design: str = SPR_DESIGN, *, alpha0: float | None = None) -> SPRWeights:
-    """Table 4.3's weights of ``design`` on the :data:`DESIGN_FLEX`-mode design model.
+#: The rule for a mode beyond the four of Table 4.3 when a design model includes it: L must
+#: be positive definite, so it needs a weight; it gets the smallest relative weight printed
+#: in either row of Table 4.3, which is 1 (= α_0, the rigid-body mode's weight)
+#: (:func:`weights_from_relative`).
+EXTRA_MODE_RULE = "smallest printed relative weight (1, i.e. alpha_0)"
+
+
+def table4_1_gains() -> tuple[float, float]:
+    """(p, d) of thesis Table 4.1, read from ``data/published/hughes1992_table4_1.csv``.
+
+    In the thesis's controller units: AD units of command per AD unit of hub angle, and per
+    AD unit per second of hub rate (eqs 4.19–4.20 at the thesis's design point).
+
+    Returns
+    -------
+    tuple of float
+        ``(p, d)``.
+    """
+    row = published.load("hughes1992_table4_1").rows[0]
+    return float(row["p"]), float(row["d"])
+
+
+def _table4_3_relative(design: str) -> np.ndarray:
+    if design not in DESIGNS:
+        raise ValueError(f"design = {design!r}: choose 'coupled' or 'decoupled' (Table 4.3)")
+    t = published.load("hughes1992_table4_3")
+    cols = [c for c in t.columns if c.startswith("alpha")]
+    return np.array([t.value("design", design, c) for c in cols])
+
+
+def alpha0_inferred(params: Testbed | None = None) -> float:
+    """α_0 of Table 4.3's weights, inferred once (``data/hughes1992.toml`` [other] spr_alpha0).
+
+    Table 4.3 prints only the relative weights α_i/α_0; the absolute scale was inferred from
+    Table 4.2 by :func:`infer_alpha0` and recorded.
 
     Parameters
     ----------
-    design : {"coupled", "decoupled"}
-        Table 4.3's row (eq. 4.41 or 4.43).
+    params : Testbed, optional
+        The thesis testbed (default ``hughes1992``).
+
+    Returns
+    -------
+    float
+        α_0 (controller units).
+
+    Raises
+    ------
+    ValueError
+        If the testbed has no recorded ``spr_alpha0``.
+    """
+    p = testbed("hughes1992") if params is None else params
+    if "spr_alpha0" not in p.other:
+        raise ValueError(f"testbed {p.name!r} has no [other] spr_alpha0: the SPR weight "
+                         "scale is inferred for the thesis testbed only")
+    return float(p.other["spr_alpha0"].value)
+
+
+def weights_from_relative(relative, *, n_flex: int = DESIGN_FLEX,
+                          alpha0: float | None = None) -> SPRWeights:
+    """Lyapunov weights for modes 0..``n_flex`` from relative weights of the first modes.
+
+    The modes beyond those given get the weight of :data:`EXTRA_MODE_RULE` (α_0 times the
+    smallest relative weight printed in Table 4.3, 1); fewer modes take the first ones.
+
+    Parameters
+    ----------
+    relative : sequence of float
+        α_i/α_0 for modes 0, 1, … (as Table 4.3 prints them; relative[0] is normally 1).
+    n_flex : int, keyword-only
+        Flexible modes of the design model (default :data:`DESIGN_FLEX`).
     alpha0 : float, optional, keyword-only
-        The rigid-body weight α_0 (default: the inferred one, ``data/README.md``).
+        The rigid-body weight α_0 (controller units); default :func:`alpha0_inferred`.
 
     Returns
     -------
@@ -95,9 +166,51 @@ def spr_weights(design: str = SPR_DESIGN, *, alpha0: float | None = None) -> SPR
     Raises
     ------
     ValueError
-        For an unknown design (from :func:`beamlab.spr.table4_3_weights`).
+        If ``n_flex`` is not a whole number ≥ 1, or a weight or ``alpha0`` is not positive.
     """
-    return table4_3_weights(design, DESIGN_FLEX, alpha0)
+    check_count("n_flex", n_flex, minimum=1, unit="flexible modes")
+    rel = np.atleast_1d(np.asarray(relative, dtype=float))
+    smallest = min(float(_table4_3_relative(d).min()) for d in DESIGNS)
+    extra = np.full(max(0, n_flex + 1 - rel.size), smallest)
+    return SPRWeights.from_relative(np.concatenate([rel, extra])[:n_flex + 1],
+                                    alpha0=alpha0_inferred() if alpha0 is None else alpha0)
+
+
+def spr_weights(design: str = SPR_DESIGN, *, n_flex: int = DESIGN_FLEX,
+                alpha0: float | None = None) -> SPRWeights:
+    """Table 4.3's Lyapunov weights of ``design`` for modes 0..``n_flex``, absolute (eq. 4.35).
+
+    Parameters
+    ----------
+    design : {"coupled", "decoupled"}
+        Table 4.3's row (eq. 4.41 or 4.43); default :data:`SPR_DESIGN`.
+    n_flex : int, keyword-only
+        Flexible modes of the design model; default :data:`DESIGN_FLEX`, the modes the table
+        prints (0–3, the thesis's four-mode design model). Modes beyond get the weight of
+        :data:`EXTRA_MODE_RULE` (α_0 times the smallest printed relative weight, 1); fewer
+        modes take the first ones.
+    alpha0 : float, optional, keyword-only
+        The rigid-body weight α_0 (controller units); default the inferred
+        :func:`alpha0_inferred`.
+
+    Returns
+    -------
+    SPRWeights
+
+    Raises
+    ------
+    ValueError
+        For an unknown design, an ``n_flex`` that is not a whole number ≥ 1, or an ``alpha0``
+        that is not positive.
+    """
+    return weights_from_relative(_table4_3_relative(design), n_flex=n_flex, alpha0=alpha0)
+
+
+def _spr_design_of(sys_pd: ct.StateSpace, design: str, *, n_design_flex: int = DESIGN_FLEX,
+                   alpha0: float | None = None, scaling: str = "eig") -> SPRDesign:
+    # The one construction of the thesis's SPR loop: Table 4.3's row on Σ_pd's leading modes.
+    weights = spr_weights(design, n_flex=n_design_flex, alpha0=alpha0)
+    return spr_design(sys_pd, weights, design, scaling=scaling)
 
 
 def controller_gains(params: Testbed, controller: str = "pd", *, spr: str = SPR_DESIGN,
@@ -105,14 +218,18 @@ def controller_gains(params: Testbed, controller: str = "pd", *, spr: str = SPR_
     """(K_pd, C_spr) of the thesis's controller: Table 4.1's PD row (eq. 4.25) and, for
     ``"pd+spr"``, Table 4.3's ``spr`` row (eqs 4.38–4.43) on the design states.
 
-    The one place the thesis's controller is assembled (:func:`beamlab.spr.pd_spr_gains`):
-    the observers' set-up (:func:`design_setup`), the step runs (:func:`step_run`,
-    :func:`precompute_runs`) and the stick band (:func:`friction_dead_band_deg`) read it.
+    The PD row is :func:`beamlab.spr.feedback_gains`; the SPR row comes from the same
+    construction as :func:`thesis_spr_design`'s, around the design model closed by Table
+    4.1's gains. The observers' set-up (:func:`design_setup`), the step runs
+    (:func:`step_run`, :func:`precompute_runs`) and the stick band
+    (:func:`friction_dead_band_deg`) read it.
 
     Parameters
     ----------
     params : Testbed
+        The thesis testbed.
     controller : {"pd", "pd+spr"}
+        The PD loop alone, or with the SPR loop.
     spr : {"coupled", "decoupled"}, keyword-only
         Table 4.3's row (default :data:`SPR_DESIGN`).
     model : control.StateSpace, optional, keyword-only
@@ -133,21 +250,38 @@ def controller_gains(params: Testbed, controller: str = "pd", *, spr: str = SPR_
         raise ValueError(f"controller = {controller!r}: choose one of {', '.join(CONTROLLERS)}")
     if spr not in DESIGNS:
         raise ValueError(f"spr = {spr!r}: choose 'coupled' or 'decoupled' (Table 4.3)")
+    kp, kd = table4_1_gains()
     if model is None:
         model = plant(params, DESIGN_FLEX, units="ad", normalisation="hub_angle")
-    kp, kd = table4_1_gains()
-    weights = None if controller == "pd" else table4_3_weights(spr, DESIGN_FLEX)
-    return pd_spr_gains(model, kp, kd, weights, spr)
+        sys_pd = thesis_pd_system(params, n_flex=DESIGN_FLEX)
+    else:
+        sys_pd = pd_closed_loop(model, kp, kd)
+    K = feedback_gains(model, kp, kd)
+    if controller == "pd":
+        return K, None
+    return K, np.asarray(_spr_design_of(sys_pd, spr).C, float)
 
 
 # --- the PD-compensated plant Σ_pd of the thesis (eqs 4.28–4.29, Table 4.1) -------------
 
-def thesis_pd_system(params: Testbed | None = None,
+def thesis_pd_system(params: Testbed | None = None, *,
                      n_flex: int = PLANT_FLEX) -> ct.StateSpace:
     """Σ_pd of eqs 4.28–4.29: the thesis plant in controller units with Table 4.1's PD gains.
 
     The plant is ``beamlab.plant(params, n_flex, units="ad", normalisation="hub_angle")`` (the
-    form of eqs 3.23, 4.25–4.27), the PD gains those of Table 4.1.
+    form of eqs 3.23, 4.25–4.27), the PD gains those of Table 4.1 (cached per testbed and size).
+
+    Parameters
+    ----------
+    params : Testbed, optional
+        The thesis testbed (default ``hughes1992``).
+    n_flex : int, keyword-only
+        Flexible modes of the plant (default :data:`PLANT_FLEX`, as Table 4.2).
+
+    Returns
+    -------
+    control.StateSpace
+        Input ``reference``, the plant's outputs.
     """
     p = testbed("hughes1992") if params is None else params
     return _thesis_pd_system(p, n_flex)
@@ -159,15 +293,90 @@ def _thesis_pd_system(params: Testbed, n_flex: int) -> ct.StateSpace:
     return pd_closed_loop(plant(params, n_flex, units="ad", normalisation="hub_angle"), kp, kd)
 
 
-
-def thesis_spr_design(design: str = "coupled", params: Testbed | None = None,
+def thesis_spr_design(design: str = SPR_DESIGN, params: Testbed | None = None, *,
                       n_flex: int = PLANT_FLEX, n_design_flex: int = DESIGN_FLEX,
                       alpha0: float | None = None, scaling: str = "eig") -> SPRDesign:
     """The thesis's SPR design: Table 4.3's weights on the four-mode design model (§4.1),
-    around Σ_pd of Table 4.1 with ``n_flex`` flexible modes (default 5, as Table 4.2)."""
-    sys_pd = thesis_pd_system(params, n_flex)
-    return spr_design(sys_pd, table4_3_weights(design, n_design_flex, alpha0), design, scaling)
+    around Σ_pd of Table 4.1 (:func:`thesis_pd_system`).
 
+    Parameters
+    ----------
+    design : {"coupled", "decoupled"}
+        Table 4.3's row, the synthesis of eq. 4.41 or 4.43 (default :data:`SPR_DESIGN`).
+    params : Testbed, optional
+        The thesis testbed (default ``hughes1992``).
+    n_flex : int, keyword-only
+        Flexible modes of Σ_pd (default :data:`PLANT_FLEX`, as Table 4.2).
+    n_design_flex : int, keyword-only
+        Flexible modes of the design model (default :data:`DESIGN_FLEX`).
+    alpha0 : float, optional, keyword-only
+        The weights' scale (default :func:`alpha0_inferred`).
+    scaling : {"eig", "own_mode"}, keyword-only
+        The decoupled design's column scaling (:func:`beamlab.spr.modal_form`).
+
+    Returns
+    -------
+    SPRDesign
+
+    Raises
+    ------
+    ValueError
+        For an unknown design or scaling, or a design model larger than Σ_pd.
+    """
+    return _spr_design_of(thesis_pd_system(params, n_flex=n_flex), design,
+                          n_design_flex=n_design_flex, alpha0=alpha0, scaling=scaling)
+
+
+_TABLE4_2_COLUMNS = {"ol": ("f_ol_hz", "zeta_ol", "tau_ol_s"),
+                     "pd": ("f_pd_hz", "zeta_pd", "tau_pd_s"),
+                     "spr": ("f_spr_hz", "zeta_spr", "tau_spr_s")}
+
+
+def pole_table_view(poles: list[ModePole], *, compare: str | None = "pd",
+                    caption: str = "") -> Table:
+    """A :class:`beamlab.tables.Table` of labelled poles, beside a column of thesis Table 4.2.
+
+    Real poles show a time constant only, as Table 4.2 does.
+
+    Parameters
+    ----------
+    poles : list of ModePole
+        From :func:`beamlab.pd.pole_table`.
+    compare : {"pd", "ol", "spr"} or None, keyword-only
+        Which of Table 4.2's columns (open loop, PD, PD + SPR) to set beside the computed
+        values, read from ``data/published/hughes1992_table4_2.csv``; None for none.
+    caption : str, keyword-only
+        The table's caption (default: one naming the comparison).
+
+    Returns
+    -------
+    beamlab.tables.Table
+
+    Raises
+    ------
+    ValueError
+        For an unknown ``compare``.
+    """
+    if compare is not None and compare not in _TABLE4_2_COLUMNS:
+        raise ValueError(f"compare = {compare!r}: choose 'pd', 'ol', 'spr' or None")
+    t = published.load("hughes1992_table4_2") if compare else None
+    keys = {r["mode"] for r in t.rows} if t else set()
+    rows = []
+    for mp in poles:
+        row = [mp.mode, None if mp.is_real else mp.freq_hz,
+               None if mp.is_real else mp.damping_ratio, mp.time_constant_s]
+        if t is not None:
+            row += [t.text("mode", mp.mode, c) or None if mp.mode in keys else None
+                    for c in _TABLE4_2_COLUMNS[compare]]
+        rows.append(row)
+    columns = ["mode", "f (Hz)", "ζ", "τ (s)"]
+    formats = ["s", "#.4g", "#.3g", "#.3g"]
+    if t is not None:
+        columns += ["thesis f", "thesis ζ", "thesis τ"]
+        formats += ["s", "s", "s"]
+    return Table(columns, rows, formats, caption=caption or (
+        "Closed-loop poles by mode" + (f" beside thesis Table 4.2 ({compare} column)"
+                                       if t is not None else "")))
 
 
 # --- the one inference (α_0 of Table 4.3, from Table 4.2) --------------------------------------------------------------------
@@ -177,8 +386,8 @@ def thesis_spr_design(design: str = "coupled", params: Testbed | None = None,
 ALPHA0_QUANTITIES = {"damping_ratio": "zeta_spr", "time_constant_s": "tau_spr_s"}
 
 
-def infer_alpha0(params: Testbed | None = None, mode: int = 2,
-                 target: float | None = None, *, quantity: str = "damping_ratio") -> float:
+def infer_alpha0(params: Testbed | None = None, *, mode: int = 2, target: float | None = None,
+                 quantity: str = "damping_ratio") -> float:
     r"""α_0 from one published number: Table 4.2's PD + SPR damping ratio of ``mode`` (2).
 
     With the coupled design of Table 4.3's relative weights on the four-mode design model
@@ -193,9 +402,9 @@ def infer_alpha0(params: Testbed | None = None, mode: int = 2,
     ----------
     params : Testbed, optional
         The thesis testbed (default ``hughes1992``).
-    mode : int
+    mode : int, keyword-only
         Table 4.2's mode whose PD + SPR number is matched (default 2).
-    target : float, optional
+    target : float, optional, keyword-only
         The value to match (damping ratio, or time constant in s); default Table 4.2's
         printed one.
     quantity : {"damping_ratio", "time_constant_s"}, keyword-only
@@ -223,7 +432,7 @@ def infer_alpha0(params: Testbed | None = None, mode: int = 2,
         target = published.load("hughes1992_table4_2").value("mode", mode,
                                                             ALPHA0_QUANTITIES[quantity])
     sys_pd = thesis_pd_system(p)
-    rel = table4_3_weights("coupled", DESIGN_FLEX, alpha0=1.0)
+    rel = spr_weights("coupled", alpha0=1.0)
 
     def excess(log_a0: float) -> float:
         s = mode_summary(spr_closed_loop(coupled_spr(sys_pd, rel.scaled(10.0 ** log_a0))).A,
@@ -240,7 +449,7 @@ def infer_alpha0(params: Testbed | None = None, mode: int = 2,
     return float(10.0 ** brentq(excess, lo, hi, xtol=1e-10))
 
 
-def alpha0_rounding_range(params: Testbed | None = None, mode: int = 2, *,
+def alpha0_rounding_range(params: Testbed | None = None, *, mode: int = 2,
                           quantity: str = "damping_ratio") -> tuple[float, float]:
     """The α_0 allowed by the printed rounding of one Table 4.2 PD + SPR number.
 
@@ -251,8 +460,11 @@ def alpha0_rounding_range(params: Testbed | None = None, mode: int = 2, *,
     Parameters
     ----------
     params : Testbed, optional
-    mode : int
+        The thesis testbed (default ``hughes1992``).
+    mode : int, keyword-only
+        Table 4.2's mode (default 2).
     quantity : {"damping_ratio", "time_constant_s"}, keyword-only
+        Which of Table 4.2's columns (:data:`ALPHA0_QUANTITIES`).
 
     Returns
     -------
@@ -269,7 +481,7 @@ def alpha0_rounding_range(params: Testbed | None = None, mode: int = 2, *,
     printed = published.load("hughes1992_table4_2").text("mode", mode,
                                                          ALPHA0_QUANTITIES[quantity])
     h = published.half_unit(printed)
-    ends = [infer_alpha0(params, mode, float(printed) + s * h, quantity=quantity)
+    ends = [infer_alpha0(params, mode=mode, target=float(printed) + s * h, quantity=quantity)
             for s in (-1, 1)]
     return min(ends), max(ends)
 

@@ -142,3 +142,88 @@ def test_track_branches_follows_two_crossing_lines():
     np.testing.assert_array_equal(tracked, np.c_[a, b])
     with pytest.raises(ValueError, match="need"):
         linsys.track_branches(rows, np.zeros(3))
+
+
+# --- the one root-locus type -------------------------------------------------------------------
+
+def _second_order_locus(gains):
+    """1 + k/(s(s+2)) = 0: s = −1 ± sqrt(1 − k), the closed form of every row."""
+    k = np.asarray(gains, dtype=float)
+    root = np.sqrt((1 - k).astype(complex))
+    return np.column_stack([-1 + root, -1 - root])
+
+
+def test_root_locus_reads_its_parameter_along_and_info_by_name():
+    k = np.linspace(0.0, 4.0, 9)
+    poles = _second_order_locus(k)
+    rl = linsys.RootLocus(k, poles, poles[0], parameter_name="k",
+                          along={"k_db": 20 * np.log10(k + 1)}, info={"plant": "1/s(s+2)"})
+    assert rl.gains is rl.parameter and rl.k is rl.parameter
+    np.testing.assert_allclose(rl.k_db, 20 * np.log10(k + 1), rtol=1e-15)
+    assert rl.plant == "1/s(s+2)" and rl.parameter_unit == ""
+    np.testing.assert_allclose(rl.poles[2], [-1, -1], atol=1e-12)      # k = 1: double pole
+    with pytest.raises(ValueError):
+        rl.poles[0, 0] = 0.0                                            # read-only
+    with pytest.raises(AttributeError, match="no 'zeta_r'"):
+        rl.zeta_r
+    with pytest.raises(ValueError, match="branch_mode"):
+        rl.branches(0)
+
+
+def test_root_locus_along_omega_r_has_no_loop_gain():
+    w = np.array([1.0, 2.0])
+    rl = linsys.RootLocus(w, np.ones((2, 2)), np.zeros(2), parameter_name="omega_r_rad_s",
+                          parameter_unit="rad/s", branch_mode=(0, 1))
+    assert rl.omega_r_rad_s is rl.parameter and rl.n_flex == 1
+    assert list(rl.branches(1)) == [1]
+    with pytest.raises(AttributeError):
+        rl.gains
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"poles": np.ones((3, 2))}, "one row per parameter"),
+    ({"open_loop_poles": np.zeros(3)}, "one pole per branch"),
+    ({"parameter": [0.0, np.inf]}, "finite"),
+    ({"parameter_name": "poles"}, "identifier other than"),
+    ({"parameter_name": "gains"}, "identifier other than"),
+    ({"along": {"k": [1.0, 2.0]}}, "used once"),
+    ({"along": {"x": [1.0]}}, r"along\['x'\]"),
+    ({"branch_mode": (0,)}, "branch_mode has 1"),
+    ({"modes": np.zeros((2, 3))}, "modes has shape"),
+])
+def test_root_locus_rejects_inconsistent_parts(kwargs, match):
+    args = {"parameter": [0.0, 1.0], "poles": np.ones((2, 2)), "open_loop_poles": np.zeros(2)}
+    args.update(kwargs)
+    with pytest.raises(ValueError, match=match):
+        linsys.RootLocus(**args)
+
+
+def test_root_locus_pickles():
+    import pickle
+    k = np.linspace(0.0, 2.0, 3)
+    rl = linsys.RootLocus(k, _second_order_locus(k), _second_order_locus(k)[0],
+                          info={"zeta_r": 1.0})
+    back = pickle.loads(pickle.dumps(rl))
+    np.testing.assert_array_equal(back.poles, rl.poles)
+    assert back.zeta_r == 1.0 and back.gains[-1] == 2.0
+
+
+def test_phase_compensation_root_locus_is_the_same_type_with_its_open_loop_poles():
+    """pc.root_locus of 1/(s(s+2)) gives the closed form; the open-loop poles 0, −2 are in
+    the order of the branches even when the gains start above 0; an improper loop's extra
+    branch comes in from infinity."""
+    import control as ct
+    from beamlab import phase_compensation as pc
+    k = np.linspace(0.5, 4.0, 8)
+    rl = pc.root_locus(ct.tf([1.0], [1.0, 2.0, 0.0]), k)
+    assert isinstance(rl, linsys.RootLocus) and rl.parameter_name == "k"
+    np.testing.assert_array_equal(rl.gains, k)
+    np.testing.assert_allclose(np.sort_complex(rl.poles), np.sort_complex(_second_order_locus(k)),
+                               atol=1e-9)
+    ol = rl.open_loop_poles
+    assert np.allclose(np.sort(ol.real), [-2.0, 0.0]) and np.allclose(ol.imag, 0.0)
+    assert np.all(np.abs(rl.poles[0] - ol) < np.abs(rl.poles[0] - ol[::-1]))
+    improper = pc.root_locus(ct.tf([1.0, 3.0, 0.0], [1.0, 1.0]), [0.1, 0.2])
+    assert np.isinf(improper.open_loop_poles).sum() == 1
+    np.testing.assert_allclose(improper.open_loop_poles[np.isfinite(improper.open_loop_poles)],
+                               [-1.0])

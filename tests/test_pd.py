@@ -13,9 +13,11 @@ import pytest
 
 import beamlab
 from beamlab import published
+from beamlab.linsys import RootLocus
 from beamlab.pd import (ModePole, PDFamily, minimum_omega_r, pd_closed_loop, pd_family,
-                        pd_root_locus, pd_step_response, pole_table, pole_table_view,
-                        rigid_body_design, rigid_body_plant, table4_1_gains)
+                        pd_gains, pd_root_locus, pd_row, pd_step_response, pole_table,
+                        rigid_body_design, rigid_body_plant)
+from beamlab.thesis import pole_table_view, table4_1_gains
 
 N_FLEX = 5
 
@@ -57,7 +59,7 @@ def test_table4_1_gains_come_from_the_published_file():
 def test_rigid_body_design_inverts_the_family(rigid, gains):
     """eqs 4.16–4.17 inverted: the family member at the recovered ω_r, ζ_r gives back p, d."""
     design = rigid_body_design(rigid, *gains)
-    fam = pd_family(rigid, [design.omega_r_rad_s], design.zeta_r)
+    fam = pd_family(rigid, [design.omega_r_rad_s], zeta_r=design.zeta_r)
     assert fam.p[0] == pytest.approx(gains[0], rel=1e-12)
     assert fam.d[0] == pytest.approx(gains[1], rel=1e-12)
     # k_a k_m was inferred from the same gains at ζ_r = 1: only its stored rounding remains.
@@ -69,12 +71,57 @@ def test_rigid_body_design_inverts_the_family(rigid, gains):
         rigid_body_design(rigid, 1.0, float("nan"))
 
 
+def test_pd_gains_are_eqs_4_19_4_20_also_below_the_family(rigid):
+    """p = ω_r²/a, d = (2ζ_rω_r − b)/a; pd_family is the same where d ≥ 0 and refuses d < 0."""
+    w = np.array([0.5, 2.0, 7.0]) * minimum_omega_r(rigid, zeta_r=0.7)
+    p, d = pd_gains(rigid, w, zeta_r=0.7)
+    np.testing.assert_allclose(p, w**2 / rigid.a, rtol=1e-15)
+    np.testing.assert_allclose(d, (1.4 * w - rigid.b) / rigid.a, rtol=1e-15)
+    assert d[0] < 0 < d[1]
+    fam = pd_family(rigid, w[1:], zeta_r=0.7)
+    np.testing.assert_allclose(fam.p, p[1:], rtol=0)
+    np.testing.assert_allclose(fam.d, d[1:], rtol=0)
+    with pytest.raises(ValueError, match="below the smallest useful"):
+        pd_family(rigid, w, zeta_r=0.7)
+
+
+def test_pd_row_is_what_pd_closed_loop_feeds_back(sys, gains):
+    """A_pd = A − B·pd_row (eq. 4.29), and the row is p·C_hub + d·C_rate (eq. 4.25)."""
+    row = pd_row(sys, *gains)
+    C = sys.C
+    expected = gains[0] * C[sys.output_labels.index("hub_angle")] \
+        + gains[1] * C[sys.output_labels.index("hub_rate")]
+    np.testing.assert_allclose(row, expected, rtol=1e-15)
+    np.testing.assert_allclose(pd_closed_loop(sys, *gains).A, sys.A - np.outer(sys.B, row),
+                               rtol=1e-15)
+    with pytest.raises(ValueError, match="finite"):
+        pd_row(sys, float("inf"), 1.0)
+
+
 # --- the root locus ----------------------------------------------------------------------------
+
+def test_locus_is_the_one_root_locus_type_along_omega_r(locus, rigid):
+    """pd_root_locus returns beamlab.linsys.RootLocus with ω_r as its named parameter, the
+    family's p, d at every row and ζ_r; it is not a loop-gain locus (no .gains)."""
+    assert isinstance(locus, RootLocus)
+    assert (locus.parameter_name, locus.parameter_unit) == ("omega_r_rad_s", "rad/s")
+    assert locus.omega_r_rad_s is locus.parameter
+    np.testing.assert_allclose(locus.p, locus.omega_r_rad_s**2 / rigid.a, rtol=1e-12)
+    np.testing.assert_allclose(locus.d, (2 * locus.omega_r_rad_s - rigid.b) / rigid.a,
+                               rtol=1e-12)
+    np.testing.assert_allclose(locus.omega_r_hz, locus.omega_r_rad_s / (2 * np.pi), rtol=1e-15)
+    assert locus.zeta_r == 1.0 and locus.n_flex == N_FLEX
+    assert locus.modes.shape == locus.poles.shape
+    with pytest.raises(AttributeError):
+        locus.gains
+    with pytest.raises(AttributeError, match="no 'q'"):
+        locus.q
+
 
 def test_locus_at_the_design_equals_eig_of_a_pd(sys, rigid, gains):
     """The locus member at Table 4.1's ω_r is eig(A_pd) of pd_closed_loop (eq. 4.29)."""
     design = rigid_body_design(rigid, *gains)
-    loc = pd_root_locus(sys, pd_family(rigid, [design.omega_r_rad_s], design.zeta_r))
+    loc = pd_root_locus(sys, pd_family(rigid, [design.omega_r_rad_s], zeta_r=design.zeta_r))
     _same_poles(loc.poles[0], np.linalg.eigvals(pd_closed_loop(sys, *gains).A))
 
 
@@ -272,14 +319,14 @@ def test_mode_pole_is_frozen():
 def test_pole_table_view_sets_the_published_column_beside(sys, gains):
     poles = pole_table(pd_closed_loop(sys, *gains), N_FLEX)
     t = published.load("hughes1992_table4_2")
-    text = str(pole_table_view(poles, "pd"))
+    text = str(pole_table_view(poles, compare="pd"))
     for col in ("f_pd_hz", "zeta_pd", "tau_pd_s"):
         assert t.text("mode", 3, col) in text
     assert "0b" in text and "thesis ζ" in text
-    assert "thesis" not in str(pole_table_view(poles, None)).split("\n", 1)[1]
+    assert "thesis" not in str(pole_table_view(poles, compare=None)).split("\n", 1)[1]
     assert "<table" in pole_table_view(poles)._repr_html_()
     with pytest.raises(ValueError, match="compare = 'xx'"):
-        pole_table_view(poles, "xx")
+        pole_table_view(poles, compare="xx")
 
 
 # --- the step response --------------------------------------------------------------------------

@@ -6,7 +6,8 @@ import beamlab
 from beamlab import observers as ob
 from beamlab import passivity, published, spr, thesis
 from beamlab.ledger import spr as spr_rows
-from beamlab.pd import pd_closed_loop, table4_1_gains
+from beamlab.pd import pd_closed_loop
+from beamlab.thesis import table4_1_gains
 
 P = beamlab.testbed("hughes1992")
 SYS_PD = thesis.thesis_pd_system(P)
@@ -22,9 +23,9 @@ def _random_weights(rng, n_modes):
 def test_table4_3_weights_read_from_the_csv():
     """Relative weights are Table 4.3's; the absolute scale is the inferred α_0."""
     t = published.load("hughes1992_table4_3")
-    a0 = spr.alpha0_inferred()
+    a0 = thesis.alpha0_inferred()
     for design in spr.DESIGNS:
-        w = spr.table4_3_weights(design)
+        w = thesis.spr_weights(design)
         printed = [t.value("design", design, f"alpha{i}") for i in range(4)]
         np.testing.assert_allclose(w.relative, printed)
         assert w.alpha[0] == pytest.approx(a0)
@@ -34,17 +35,47 @@ def test_table4_3_weights_read_from_the_csv():
 def test_extra_modes_get_the_smallest_printed_weight():
     """Modes beyond Table 4.3 get α_0 × its smallest relative weight (1), never zero."""
     for design in spr.DESIGNS:
-        w = spr.table4_3_weights(design, n_flex=5)
+        w = thesis.spr_weights(design, n_flex=5)
         rel = published.load("hughes1992_table4_3")
         smallest = min(rel.value("design", design, f"alpha{i}") for i in range(4))
         np.testing.assert_allclose(w.relative[4:], [smallest, smallest])
         assert np.linalg.eigvalsh(w.L).min() > 0
-    assert spr.table4_3_weights("coupled", n_flex=2).n_modes == 3
+    assert thesis.spr_weights("coupled", n_flex=2).n_modes == 3
+
+
+def test_weights_from_relative_extend_by_the_extra_mode_rule():
+    """Slider weights for modes 0–3 on a 6-mode model get α_0 × 1 for modes 4–5; the core's
+    from_relative asks for α_0 (no thesis default)."""
+    w = thesis.weights_from_relative([1.0, 5.0, 7.0, 9.0], n_flex=5, alpha0=2.0)
+    np.testing.assert_allclose(w.alpha, [2.0, 10.0, 14.0, 18.0, 2.0, 2.0], rtol=1e-15)
+    assert "1, i.e. alpha_0" in thesis.EXTRA_MODE_RULE
+    assert thesis.weights_from_relative([1.0, 5.0, 7.0, 9.0]).alpha[0] == pytest.approx(
+        thesis.alpha0_inferred(), rel=1e-15)
+    with pytest.raises(TypeError):
+        spr.SPRWeights.from_relative([1.0, 2.0])
+    with pytest.raises(ValueError, match="alpha0 = -1"):
+        spr.SPRWeights.from_relative([1.0, 2.0], alpha0=-1.0)
+
+
+@pytest.mark.parametrize("spr_row", spr.DESIGNS)
+def test_controller_gains_and_thesis_spr_design_are_one_construction(spr_row):
+    """The controller's rows are Table 4.1's PD row and the SPR row of thesis_spr_design on
+    the design-sized Σ_pd (the same weights, the same synthesis)."""
+    K, C_spr = thesis.controller_gains(P, "pd+spr", spr=spr_row)
+    d = thesis.thesis_spr_design(spr_row, P, n_flex=thesis.DESIGN_FLEX)
+    np.testing.assert_array_equal(C_spr, d.C)
+    np.testing.assert_allclose(d.weights.alpha, thesis.spr_weights(spr_row).alpha, rtol=0)
+    g = beamlab.plant(P, thesis.DESIGN_FLEX, units="ad", normalisation="hub_angle")
+    np.testing.assert_allclose(K, spr.feedback_gains(g, *table4_1_gains()), rtol=1e-15)
+    # the five-mode design's row on the design states is the same synthesis
+    np.testing.assert_allclose(thesis.thesis_spr_design(spr_row, P).C[:N_D], d.C[:N_D],
+                               rtol=1e-9, atol=1e-12 * np.abs(d.C).max())
+    assert thesis.controller_gains(P, "pd")[1] is None
 
 
 def test_alpha0_is_the_recorded_inference():
     """infer_alpha0 recomputes the value in data/hughes1992.toml (to its 4 digits)."""
-    assert thesis.infer_alpha0(P) == pytest.approx(spr.alpha0_inferred(P), rel=2e-4)
+    assert thesis.infer_alpha0(P) == pytest.approx(thesis.alpha0_inferred(P), rel=2e-4)
     assert P.other["spr_alpha0"].source == "inferred"
     assert "0.133" in P.other["spr_alpha0"].inferred
 
@@ -74,7 +105,7 @@ def test_bad_l_blocks_are_refused():
 
 def test_table4_3_bad_design_name():
     with pytest.raises(ValueError, match="'coupled' or 'decoupled'"):
-        spr.table4_3_weights("both")
+        thesis.spr_weights("both")
 
 
 # --- coupled design (eqs 4.30, 4.41) --------------------------------------------------------
@@ -118,7 +149,7 @@ def test_modal_form_is_block_diagonal_and_ordered_by_mode(scaling):
     """M⁻¹A_pdM is block diagonal; block 0 holds the two real rigid-mode poles, then the
     flexible pairs by frequency; own_mode scaling makes M's own blocks I₂."""
     A = SYS_PD.A
-    mf = spr.modal_form(A, scaling)
+    mf = spr.modal_form(A, scaling=scaling)
     assert mf.residual < 1e-10
     np.testing.assert_allclose(mf.M @ mf.A_hat @ mf.M_inv, A, atol=1e-8 * np.abs(A).max())
     ev = [sorted(np.linalg.eigvals(mf.block(i)), key=lambda z: z.imag) for i in range(6)]
@@ -137,7 +168,7 @@ def test_modal_form_is_block_diagonal_and_ordered_by_mode(scaling):
 def test_eig_scaling_ignores_the_eigenvector_phase():
     """With l_i = I₂ a rotation within a block leaves C_sprd unchanged, so LAPACK's choice of
     phase does not matter (only the unit-norm scaling does)."""
-    w = spr.table4_3_weights("decoupled")
+    w = thesis.spr_weights("decoupled")
     d = spr.decoupled_spr(SYS_PD, w)
     mf = d.modal
     B_hat = mf.M_inv @ SYS_PD.B[:N_D]
@@ -164,7 +195,7 @@ def test_synthesized_output_is_pr_for_any_positive_weights(design):
     for _ in range(6):
         for n_modes in (4, 6):
             d = spr.spr_design(SYS_PD, _random_weights(rng, n_modes), design)
-            res = spr.spr_pr_test(d, "design", omega)
+            res = spr.spr_pr_test(d, "design", omega_rad_s=omega)
             assert res.ok, res.reason
             assert -90.0 - 1e-6 <= res.phase_min_deg and res.phase_max_deg <= 90.0 + 1e-6
             n = d.n_design_states
@@ -177,7 +208,7 @@ def test_thesis_output_on_the_full_plant_is_not_pr():
     res = spr.spr_pr_test(thesis.thesis_spr_design("coupled"), "full")
     assert not res.ok and res.phase_min_deg < -90
     assert 30 < res.omega_at_min_rad_s / (2 * np.pi) < 40
-    full = spr.spr_design(SYS_PD, spr.table4_3_weights("coupled", n_flex=5))
+    full = spr.spr_design(SYS_PD, thesis.spr_weights("coupled", n_flex=5))
     assert spr.spr_pr_test(full, "full").ok
 
 
@@ -280,7 +311,7 @@ def test_decoupled_weight_raises_its_modes_damping_monotonically(mode):
     """In the decoupled design α_i acts on mode i's block (eq. 4.39): over a factor of 300
     around Table 4.3's weight (up to where the mode would become overdamped), raising α_i
     raises ζ_i monotonically and moves the other modes' damping by less than 10 %."""
-    base = spr.table4_3_weights("decoupled")
+    base = thesis.spr_weights("decoupled")
     top = {1: 0.2, 2: 1.0, 3: 2.0}[mode]           # log10 of the largest factor
     zetas = []
     for factor in np.logspace(top - 2.5, top, 11):
@@ -305,20 +336,20 @@ def test_non_hurwitz_a_pd_is_refused(design, p, d):
     g = beamlab.plant(P, 3, units="ad", normalisation="hub_angle")
     bad = pd_closed_loop(g, p, d)
     with pytest.raises(ValueError, match=r"eigenvalue .* rad/s .*not exponentially stable"):
-        spr.spr_design(bad, spr.table4_3_weights(design), design)
+        spr.spr_design(bad, thesis.spr_weights(design), design)
 
 
 def test_design_model_larger_than_the_plant_is_refused():
     g = beamlab.plant(P, 2, units="ad", normalisation="hub_angle")
     small = pd_closed_loop(g, *table4_1_gains())
     with pytest.raises(ValueError, match="only 3 modes"):
-        spr.coupled_spr(small, spr.table4_3_weights("coupled"))
+        spr.coupled_spr(small, thesis.spr_weights("coupled"))
     with pytest.raises(ValueError, match="SPRWeights"):
         spr.coupled_spr(small, (1.0, 2.0))
     with pytest.raises(ValueError, match="'coupled' or 'decoupled'"):
         spr.spr_design(small, spr.SPRWeights((1.0, 1.0)), "both")
     with pytest.raises(ValueError, match="scaling"):
-        spr.modal_form(small.A, "unit")
+        spr.modal_form(small.A, scaling="unit")
     with pytest.raises(ValueError, match="model"):
         spr.spr_output(thesis.thesis_spr_design(), "half")
 
@@ -327,11 +358,11 @@ def test_design_model_larger_than_the_plant_is_refused():
 
 def test_alpha0_from_the_time_constant_matches_tau0_and_differs_from_the_recorded_one():
     a_tau = thesis.infer_alpha0(mode=0, quantity="time_constant_s")
-    d = spr.coupled_spr(thesis.thesis_pd_system(), spr.table4_3_weights("coupled", alpha0=a_tau))
+    d = spr.coupled_spr(thesis.thesis_pd_system(), thesis.spr_weights("coupled", alpha0=a_tau))
     tau0 = spr.mode_summary(spr.spr_closed_loop(d)).time_constant_s[0]
     assert tau0 == pytest.approx(published.load("hughes1992_table4_2").value(
         "mode", 0, "tau_spr_s"), rel=1e-8)
-    assert a_tau > 1.1 * spr.alpha0_inferred()        # mode 0 asks for a larger alpha_0
+    assert a_tau > 1.1 * thesis.alpha0_inferred()        # mode 0 asks for a larger alpha_0
 
 
 def test_alpha0_rounding_ranges_bracket_their_inference_and_order_by_information():
@@ -358,7 +389,7 @@ def test_alpha0_inference_refuses_bad_requests():
 
 def test_overdamping_factor_is_where_mode_1_leaves_the_summary():
     sys_pd = thesis.thesis_pd_system()
-    w = spr.table4_3_weights("decoupled")
+    w = thesis.spr_weights("decoupled")
     f = spr.overdamping_factor(sys_pd, w, 1, "decoupled")
     assert 1 < f < 10
 
@@ -369,7 +400,7 @@ def test_overdamping_factor_is_where_mode_1_leaves_the_summary():
         return spr.mode_summary(spr.spr_closed_loop(d)).missing
 
     assert missing(f * 1.001) == (1,) and missing(f / 1.001) == ()
-    assert spr.overdamping_factor(sys_pd, spr.table4_3_weights("coupled"), 3) is None
+    assert spr.overdamping_factor(sys_pd, thesis.spr_weights("coupled"), 3) is None
     with pytest.raises(ValueError, match="index"):
         spr.overdamping_factor(sys_pd, w, 4, "decoupled")
     overdamped = spr.SPRWeights(np.array(w.alpha) * [1, 3, 1, 1])    # α1 × 3 > the limit

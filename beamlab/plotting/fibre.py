@@ -13,7 +13,8 @@ import numpy as np
 
 from . import axes_of_shape
 from ..figures import new_figure
-from ..phase_compensation import DAMPING_READINGS, DampingScan, RootLocus
+from ..linsys import RootLocus
+from ..phase_compensation import DAMPING_READINGS, DampingScan
 
 __all__ = ["FibreResponse", "Locus", "fibre_response_plot", "root_locus_plot",
            "damping_scan_plot", "slew_plot"]

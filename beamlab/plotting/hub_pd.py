@@ -1,7 +1,7 @@
 """Chapter 5's figures: the rigid-body PD design family and its root locus (thesis §4.4, Fig. 4.4).
 
 Every function draws what the chapter computed (a :class:`beamlab.pd.PDFamily`, a
-:class:`beamlab.pd.PDRootLocus`, arrays with unit-bearing names, or :class:`PDFamilyTrends`)
+:class:`beamlab.linsys.RootLocus` along ω_r from :func:`beamlab.pd.pd_root_locus`, arrays with unit-bearing names, or :class:`PDFamilyTrends`)
 and returns its artists; none computes a design.
 """
 from __future__ import annotations
@@ -12,7 +12,8 @@ import numpy as np
 
 from .. import figures
 from . import figure_and_axes
-from ..pd import PDFamily, PDRootLocus
+from ..linsys import RootLocus
+from ..pd import PDFamily
 
 __all__ = ["pd_family_plot", "mode_polyline", "pd_root_locus_plot", "pd_root_loci_plot",
            "PDFamilyTrends", "pd_family_trends_plot"]
@@ -75,7 +76,7 @@ def pd_family_plot(family: PDFamily, axes=None, *, printed_p: float, printed_d: 
     return out
 
 
-def mode_polyline(locus: PDRootLocus, mode: int) -> tuple[np.ndarray, np.ndarray]:
+def mode_polyline(locus: RootLocus, mode: int) -> tuple[np.ndarray, np.ndarray]:
     """Every branch's stretches labelled ``mode`` (Table 4.2's label), as one polyline.
 
     The stretches are separated by NaN; a stretch keeps the next pole after it, so a branch
@@ -83,8 +84,8 @@ def mode_polyline(locus: PDRootLocus, mode: int) -> tuple[np.ndarray, np.ndarray
 
     Parameters
     ----------
-    locus : PDRootLocus
-        From :func:`beamlab.pd.pd_root_locus`.
+    locus : beamlab.linsys.RootLocus
+        From :func:`beamlab.pd.pd_root_locus` (with its Table 4.2 labels ``modes``).
     mode : int
         The mode label (0 = rigid body).
 
@@ -92,7 +93,15 @@ def mode_polyline(locus: PDRootLocus, mode: int) -> tuple[np.ndarray, np.ndarray
     -------
     (ndarray, ndarray)
         Real parts [1/s] and imaginary parts [rad/s]; empty when no pole carries the label.
+
+    Raises
+    ------
+    ValueError
+        If the locus has no per-pole mode labels.
     """
+    if locus.modes is None:
+        raise ValueError("the locus has no mode labels (modes): pass one from "
+                         "beamlab.pd.pd_root_locus")
     xs, ys = [], []
     nan = np.array([np.nan])
     for j in range(locus.poles.shape[1]):
@@ -108,7 +117,7 @@ def mode_polyline(locus: PDRootLocus, mode: int) -> tuple[np.ndarray, np.ndarray
     return np.concatenate(xs), np.concatenate(ys)
 
 
-def pd_root_locus_plot(locus: PDRootLocus, ax=None, *, modes=None, xlim=None, ylim=None,
+def pd_root_locus_plot(locus: RootLocus, ax=None, *, modes=None, xlim=None, ylim=None,
                        markers=None, open_loop: bool = True, marker_size: float = 2.2) -> dict:
     """One panel of thesis Fig. 4.4: the PD root locus along the design family.
 
@@ -118,8 +127,8 @@ def pd_root_locus_plot(locus: PDRootLocus, ax=None, *, modes=None, xlim=None, yl
 
     Parameters
     ----------
-    locus : PDRootLocus
-        From :func:`beamlab.pd.pd_root_locus`.
+    locus : beamlab.linsys.RootLocus
+        From :func:`beamlab.pd.pd_root_locus` (with its Table 4.2 labels ``modes``).
     ax : Axes, optional
         A new figure when None.
     modes : sequence of int, optional
@@ -127,10 +136,10 @@ def pd_root_locus_plot(locus: PDRootLocus, ax=None, *, modes=None, xlim=None, yl
     xlim, ylim : (float, float), optional
         Real [1/s] and imaginary [rad/s] axis limits.
     markers : array_like, optional
-        ω_r [rad/s] of the locus rows to mark with dots.
-    open_loop : bool
+        The locus parameter (ω_r [rad/s]) of the rows to mark with dots.
+    open_loop : bool, keyword-only
         Mark the open-loop poles with ×.
-    marker_size : float
+    marker_size : float, keyword-only
         Size of the dots [points].
 
     Returns
@@ -141,7 +150,7 @@ def pd_root_locus_plot(locus: PDRootLocus, ax=None, *, modes=None, xlim=None, yl
     Raises
     ------
     ValueError
-        If ``marker_size`` is not positive.
+        If ``marker_size`` is not positive or the locus has no mode labels.
     """
     if not marker_size > 0:
         raise ValueError(f"marker_size must be positive, got {marker_size!r} points")
@@ -149,7 +158,7 @@ def pd_root_locus_plot(locus: PDRootLocus, ax=None, *, modes=None, xlim=None, yl
         ax = figures.new_figure(figsize=(6.4, 4.0))[1]
     modes = range(locus.n_flex + 1) if modes is None else modes
     out = {"lines": [], "dots": [], "open_loop": None}
-    rows = None if markers is None else np.isin(locus.omega_r_rad_s,
+    rows = None if markers is None else np.isin(locus.parameter,
                                                 np.asarray(markers, dtype=float))
     for m in modes:
         colour = figures.MODE_COLOURS[m % len(figures.MODE_COLOURS)]
@@ -175,14 +184,14 @@ def pd_root_locus_plot(locus: PDRootLocus, ax=None, *, modes=None, xlim=None, yl
     return out
 
 
-def pd_root_loci_plot(locus: PDRootLocus, axes=None, *, views, design_poles, markers=None,
+def pd_root_loci_plot(locus: RootLocus, axes=None, *, views, design_poles, markers=None,
                       modes=range(3), annotations=()) -> dict:
     """Thesis Fig. 4.4: the PD root locus in a close-up and a wider view, with a design's poles.
 
     Parameters
     ----------
-    locus : PDRootLocus
-        From :func:`beamlab.pd.pd_root_locus`.
+    locus : beamlab.linsys.RootLocus
+        From :func:`beamlab.pd.pd_root_locus` (with its Table 4.2 labels ``modes``).
     axes : pair of Axes, optional
         A new 1×2 figure (widths 1 : 1.4) when None.
     views : ((xlim, ylim), (xlim, ylim))
