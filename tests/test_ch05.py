@@ -13,10 +13,9 @@ import beamlab
 from beamlab import published
 from beamlab.exercises import ch05
 from beamlab.ledger import pd as pd_rows
-from beamlab.interactive.pd import (CLOSE_UP, STEP_DEG, HubPDExplorer, design_locus,
-                                    pd_view_data, plot_root_locus)
-from beamlab.pd import (pd_closed_loop, pd_family, pole_table, rigid_body_design,
-                        rigid_body_plant, table4_1_gains)
+from beamlab.interactive.pd import CLOSE_UP, HubPDExplorer, design_locus, pd_view_data
+from beamlab.pd import pd_closed_loop, pd_family, pole_table, rigid_body_design, rigid_body_plant
+from beamlab.thesis import STEP_DEG, table4_1_gains
 
 P = beamlab.testbed("hughes1992")
 N_FLEX = 5
@@ -118,7 +117,7 @@ def test_check_mode1_real_axis(sys):
 def test_view_data_at_the_design(sys):
     p, d = table4_1_gains()
     design = rigid_body_design(rigid_body_plant(sys), p, d)
-    view = pd_view_data(P, design.omega_r_hz, design.zeta_r)
+    view = pd_view_data(P, design.omega_r_hz, zeta_r=design.zeta_r)
     assert view.p == pytest.approx(p, rel=1e-12) and view.d == pytest.approx(d, rel=1e-12)
     assert view.valid and view.stable and view.message == ""
     assert [mp.mode for mp in view.poles] == [mp.mode for mp in
@@ -127,7 +126,7 @@ def test_view_data_at_the_design(sys):
     with pytest.raises(ValueError, match="omega_r_hz = -1"):
         pd_view_data(P, -1.0)
     with pytest.raises(ValueError, match="zeta_r = 0"):
-        pd_view_data(P, 1.0, 0.0)
+        pd_view_data(P, 1.0, zeta_r=0.0)
 
 
 def test_explorer_starts_at_table_4_1(explorer, sys):
@@ -145,7 +144,7 @@ def test_explorer_starts_at_table_4_1(explorer, sys):
                             for m in range(N_FLEX + 1)])
     # The slider shows the family at ζ_r = 1 exactly; Table 4.1's d differs from it only by
     # the rounding of the stored amplifier gain (inferred from the same gains).
-    fam = pd_family(rigid_body_plant(sys), [2 * np.pi * design.omega_r_hz], 1.0)
+    fam = pd_family(rigid_body_plant(sys), [2 * np.pi * design.omega_r_hz], zeta_r=1.0)
     ev = np.linalg.eigvals(pd_closed_loop(sys, fam.p[0], fam.d[0]).A)
     np.testing.assert_allclose(np.sort_complex(shown), np.sort_complex(ev), rtol=1e-5)
     ev_table = np.linalg.eigvals(pd_closed_loop(sys, p, d).A)
@@ -182,7 +181,7 @@ def test_explorer_zeta_slider_redraws_the_locus(explorer, monkeypatch):
     fig.set_value("zeta_r", 0.5)
     assert fig.last_error is None and fig.status == ""
     assert "locus0_1" in sent[-1]["series"]
-    locus, _ = design_locus(P, N_FLEX, 0.5)
+    locus, _ = design_locus(P, n_flex=N_FLEX, zeta_r=0.5)
     assert locus.zeta_r == 0.5
     assert fig.series["locus0_1"]["x"] != before
     assert "design0" in fig.base_series            # the static figure stays
@@ -210,11 +209,12 @@ def test_locus_series_stay_inside_their_views(explorer):
     assert x.size and x.min() >= x0 - 0.5 * (x1 - x0)
 
 
-def test_plot_root_locus_returns_its_artists():
+def test_pd_root_locus_plot_returns_its_artists():
     from beamlab import figures
+    from beamlab.plotting.hub_pd import pd_root_locus_plot
     locus, dots = design_locus(P)
     fig, ax = figures.new_figure()
-    art = plot_root_locus(locus, ax, xlim=CLOSE_UP[0], ylim=CLOSE_UP[1], markers=dots)
+    art = pd_root_locus_plot(locus, ax, xlim=CLOSE_UP[0], ylim=CLOSE_UP[1], markers=dots)
     assert len(art["lines"]) == N_FLEX + 1 and len(art["dots"]) == N_FLEX + 1
     assert art["open_loop"] is not None
     n_dots = sum(len(line.get_xdata()) for line in art["dots"])

@@ -24,7 +24,7 @@ def explorer():
 def test_check_alpha0_against_an_independent_root_find():
     """Exercise 6.1 matches mode 0's printed τ0 = 0.40 s (not the recorded ζ2 inference)."""
     sys_pd = thesis.thesis_pd_system()
-    unit = spr.table4_3_weights("coupled", alpha0=1.0)
+    unit = thesis.spr_weights("coupled", alpha0=1.0)
     tau0 = published.load("hughes1992_table4_2").value("mode", 0, "tau_spr_s")
 
     def excess(log_a):
@@ -37,16 +37,16 @@ def test_check_alpha0_against_an_independent_root_find():
     slip = ch06.check_alpha0(a0 / 20)
     assert slip.ok is False and "relative" in slip.message
     assert ch06.check_alpha0(2 * a0).ok is False
-    recorded = ch06.check_alpha0(spr.alpha0_inferred())
+    recorded = ch06.check_alpha0(thesis.alpha0_inferred())
     assert recorded.ok is False and "0.133" in recorded.message
     # the two inferences differ by far more than the check's tolerance
-    assert abs(a0 / spr.alpha0_inferred() - 1) > 0.1
+    assert abs(a0 / thesis.alpha0_inferred() - 1) > 0.1
 
 
 def test_check_coupled_row_and_its_slips():
     sys_pd = thesis.thesis_pd_system()
     A, B = sys_pd.A[:8, :8], sys_pd.B[:8]
-    L = spr.table4_3_weights("coupled").L
+    L = thesis.spr_weights("coupled").L
     C = B.T @ sla.solve_continuous_lyapunov(A.T, -L)
     assert ch06.check_coupled_row(C).ok is True
     assert ch06.check_coupled_row(np.concatenate([C.ravel(), np.zeros(4)])).ok is True
@@ -92,7 +92,7 @@ def test_explorer_opens_on_the_table4_3_coupled_design(explorer):
     w = explorer.widget
     assert w.last_error is None and w.status == ""
     assert w.values["preset"] == "coupled" and w.values["alpha0"] == pytest.approx(
-        spr.alpha0_inferred())
+        thesis.alpha0_inferred())
     s = spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design("coupled")))
     np.testing.assert_allclose(w.series["zeta"]["y"], [s.damping_ratio[i] for i in range(1, 6)],
                                rtol=1e-5)
@@ -124,7 +124,7 @@ def test_slider_moves_change_the_design_and_the_preset(explorer):
     w.set_value("preset", "coupled")
     w.set_value("r3", 240.0)
     assert w.last_error is None and w.values["preset"] == "custom"
-    weights = spr.SPRWeights.from_relative([1, 20, 60, 240])
+    weights = thesis.weights_from_relative([1, 20, 60, 240])
     s = spr.mode_summary(spr.spr_closed_loop(spr.coupled_spr(thesis.thesis_pd_system(), weights)))
     assert w.series["zeta"]["y"][2] == pytest.approx(s.damping_ratio[3], rel=1e-5)
     assert f"{s.damping_ratio[3]:.3g}" in w.text

@@ -24,9 +24,9 @@ from beamlab.exercises import ch05, ch08
 from beamlab.interactive.pd import design_locus
 from beamlab.interactive.steps import (FRICTION_NM, friction_dead_band_deg, observer_for,
                                        step_run)
-from beamlab.pd import (pd_closed_loop, pole_table, rigid_body_design, rigid_body_plant,
-                        table4_1_gains)
+from beamlab.pd import pd_closed_loop, pole_table, rigid_body_design, rigid_body_plant
 from beamlab.simulate import simulate_continuous_step
+from beamlab.thesis import table4_1_gains
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 CH05, CH08 = "05_hub_pd_root_locus.ipynb", "08_step_responses.ipynb"

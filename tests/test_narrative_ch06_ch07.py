@@ -142,7 +142,7 @@ def _ch06_moved() -> list[tuple[str, str]]:
     """(as the prose typed it, as a cell now prints it) for chapter 6, computed here."""
     sys_pd = thesis.thesis_pd_system()
     pd_rows = {r.mode: r for r in spr.mode_summary(sys_pd).poles}
-    a0 = spr.alpha0_inferred()
+    a0 = thesis.alpha0_inferred()
     a3 = thesis.infer_alpha0(mode=3)
     band = {m: thesis.alpha0_rounding_range(mode=m, quantity=q)
             for m, q in ((2, "damping_ratio"), (3, "damping_ratio"), (0, "time_constant_s"))}
@@ -157,7 +157,7 @@ def _ch06_moved() -> list[tuple[str, str]]:
     gains = {i: [100 * (spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design(
         "decoupled", scaling=sc))).damping_ratio[i] / pdm.damping_ratio[i] - 1)
         for sc in spr.SCALINGS] for i in (2, 3)}
-    limit = spr.overdamping_factor(sys_pd, spr.table4_3_weights("decoupled"), 1, "decoupled")
+    limit = spr.overdamping_factor(sys_pd, thesis.spr_weights("decoupled"), 1, "decoupled")
     spill = spr.spr_pr_test(thesis.thesis_spr_design("coupled"), "full")
     return [
         ('"0b" at 0.035 s', f"{pd_rows['0b'].time_constant_s:.4f}"),

@@ -11,7 +11,8 @@ import pytest  # noqa: E402
 import beamlab  # noqa: E402
 from beamlab import figures  # noqa: E402
 from beamlab.pd import (pd_closed_loop, pd_family, pd_root_locus, minimum_omega_r,  # noqa: E402
-                        rigid_body_design, rigid_body_plant, table4_1_gains)
+                        rigid_body_design, rigid_body_plant)
+from beamlab.thesis import table4_1_gains  # noqa: E402
 from beamlab.plotting import hub_pd  # noqa: E402
 
 
@@ -34,7 +35,7 @@ def ch05(params):
     rigid = rigid_body_plant(sys)
     p, d = table4_1_gains()
     design = rigid_body_design(rigid, p, d)
-    w0 = minimum_omega_r(rigid, 1.0)
+    w0 = minimum_omega_r(rigid, zeta_r=1.0)
     dots = w0 + 2 * np.pi * 0.1 * np.arange(30)          # a coarse family, fast to compute
     locus = pd_root_locus(sys, pd_family(rigid, dots))
     return {"sys": sys, "rigid": rigid, "p": p, "d": d, "design": design, "w0": w0,

@@ -9,9 +9,9 @@ from scipy.optimize import minimize_scalar
 
 from ..params import testbed
 from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pole_table, rigid_body_design,
-                  rigid_body_plant, table4_1_gains)
+                  rigid_body_plant)
 from ..plant import plant
-from ..thesis import PLANT_FLEX
+from ..thesis import PLANT_FLEX, table4_1_gains
 from . import CheckResult, check_number, near
 
 __all__ = ["check_minimum_omega_r", "check_design_omega_r", "check_faster_design_time_constant",
@@ -44,9 +44,20 @@ def _mode(poles, label):
 
 
 def check_minimum_omega_r(omega_rad_s) -> CheckResult:
-    """Exercise 5.1: the smallest useful ω_r of the design family [rad/s] (eq. 4.23, ζ_r = 1)."""
+    """Exercise 5.1: the smallest useful ω_r of the design family [rad/s] (eq. 4.23, ζ_r = 1).
+
+    Parameters
+    ----------
+    omega_rad_s : float
+        The student's ω_r1 [rad/s]; ``...`` while not done.
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
+    """
     _, rigid = _setup()
-    expected = minimum_omega_r(rigid, 1.0)
+    expected = minimum_omega_r(rigid, zeta_r=1.0)
     return check_number("Exercise 5.1", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
                         hint="d_i = (2 ζ_r ω_r − b)/a must not be negative (eq. 4.20); b is "
                              "the rigid-body pole 1/τ_0, rigid_body_plant(sys).b.",
@@ -55,20 +66,46 @@ def check_minimum_omega_r(omega_rad_s) -> CheckResult:
 
 
 def check_design_omega_r(omega_rad_s) -> CheckResult:
-    """Exercise 5.2: the rigid-body design ω_r [rad/s] behind Table 4.1's gains (eq. 4.16)."""
+    """Exercise 5.2: the rigid-body design ω_r [rad/s] behind Table 4.1's gains (eq. 4.16).
+
+    Parameters
+    ----------
+    omega_rad_s : float
+        The student's ω_r [rad/s]; ``...`` while not done.
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
+    """
     _, rigid = _setup()
     p, d = table4_1_gains()
     expected = rigid_body_design(rigid, p, d).omega_r_rad_s
     return check_number("Exercise 5.2", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
                         hint="eq. 4.16 says ω_r² = a p; a is rigid_body_plant(sys).a and p is "
-                             "Table 4.1's (table4_1_gains()).",
+                             "Table 4.1's (beamlab.thesis.table4_1_gains()).",
                         mistakes=[(np.sqrt(p / rigid.a), "that is √(p/a): eq. 4.16 is "
                                                          "ω_r² = a·p.", 2e-3)])
 
 
 def faster_design_poles(omega_r_hz: float = FASTER_DESIGN_HZ):
     """The pole table (as :func:`beamlab.pd.pole_table`) of the family's gains at ``omega_r_hz``
-    [Hz] (ζ_r = 1, eqs 4.19–4.20) on the full 5-mode plant: Exercise 5.3's design."""
+    [Hz] (ζ_r = 1, eqs 4.19–4.20) on the full 5-mode plant: Exercise 5.3's design.
+
+    Parameters
+    ----------
+    omega_r_hz : float
+        The design's ω_r [Hz] (default :data:`FASTER_DESIGN_HZ`).
+
+    Returns
+    -------
+    list of beamlab.pd.ModePole
+
+    Raises
+    ------
+    ValueError
+        If ``omega_r_hz`` is not a positive frequency.
+    """
     if not np.isfinite(omega_r_hz) or omega_r_hz <= 0:
         raise ValueError(f"omega_r_hz = {omega_r_hz!r} Hz: must be a positive frequency")
     return _poles_at(2 * np.pi * float(omega_r_hz))
@@ -77,7 +114,18 @@ def faster_design_poles(omega_r_hz: float = FASTER_DESIGN_HZ):
 def check_faster_design_time_constant(tau_s) -> CheckResult:
     """Exercise 5.3: the time constant [s] of the slowest real closed-loop pole with the
     family's gains at ω_r = :data:`FASTER_DESIGN_HZ` (ζ_r = 1, eqs 4.19–4.20) on the full
-    (5-mode) plant, to four significant figures (0.1 %)."""
+    (5-mode) plant, to four significant figures (0.1 %).
+
+    Parameters
+    ----------
+    tau_s : float
+        The student's time constant [s]; ``...`` while not done.
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
+    """
     sys, rigid = _setup()
     poles = faster_design_poles()
     expected = _mode(poles, "0").time_constant_s
@@ -120,7 +168,7 @@ def _zeta2(omega_r_rad_s: float) -> float:
 def _mode2_peak() -> tuple[float, float]:
     """(ω_r [rad/s], ζ_2) where mode 2's damping ratio peaks along the family."""
     _, rigid = _setup()
-    grid = np.linspace(minimum_omega_r(rigid, 1.0), _OMEGA_MAX_RAD_S, 400)
+    grid = np.linspace(minimum_omega_r(rigid, zeta_r=1.0), _OMEGA_MAX_RAD_S, 400)
     zeta = np.array([_zeta2(w) for w in grid])
     k = int(np.nanargmax(zeta))
     lo, hi = grid[max(k - 1, 0)], grid[min(k + 1, len(grid) - 1)]
@@ -130,7 +178,18 @@ def _mode2_peak() -> tuple[float, float]:
 
 
 def check_mode2_peak_damping(omega_rad_s) -> CheckResult:
-    """Exercise 5.4: the ω_r [rad/s] along the family at which mode 2's damping ratio peaks."""
+    """Exercise 5.4: the ω_r [rad/s] along the family at which mode 2's damping ratio peaks.
+
+    Parameters
+    ----------
+    omega_rad_s : float
+        The student's ω_r [rad/s]; ``...`` while not done.
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
+    """
     w_peak, _ = _mode2_peak()
     # The peak is flat: 1 % in ω_r changes ζ_2 by far less than 1 %.
     return check_number("Exercise 5.4", omega_rad_s, w_peak, unit="rad/s", rtol=1e-2,
@@ -147,7 +206,7 @@ def _mode1_break_in() -> float:
     def on_axis(w: float) -> bool:           # fewer complex pairs than flexible modes
         return sum(1 for mp in _poles_at(w) if not mp.is_real) < N_FLEX
 
-    grid = np.linspace(minimum_omega_r(rigid, 1.0), _OMEGA_MAX_RAD_S, 800)
+    grid = np.linspace(minimum_omega_r(rigid, zeta_r=1.0), _OMEGA_MAX_RAD_S, 800)
     k = next(i for i, w in enumerate(grid) if on_axis(w))
     lo, hi = grid[k - 1], grid[k]
     for _ in range(60):                      # bisection on the event itself
@@ -157,7 +216,18 @@ def _mode1_break_in() -> float:
 
 
 def check_mode1_real_axis(omega_rad_s) -> CheckResult:
-    """Exercise 5.5: the smallest ω_r [rad/s] at which mode 1's poles meet on the real axis."""
+    """Exercise 5.5: the smallest ω_r [rad/s] at which mode 1's poles meet on the real axis.
+
+    Parameters
+    ----------
+    omega_rad_s : float
+        The student's ω_r [rad/s]; ``...`` while not done.
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
+    """
     expected = _mode1_break_in()
     return check_number("Exercise 5.5", omega_rad_s, expected, unit="rad/s", rtol=2e-3,
                         hint="along the family, count the complex pairs of pole_table(...): "

@@ -14,11 +14,22 @@ __all__ = ["check_alpha0", "check_coupled_row", "check_mode3_doubling",
 
 def check_alpha0(alpha0) -> CheckResult:
     """Exercise 6.1: α_0 for which the coupled design (Table 4.3's relative weights) gives
-    mode 0 Table 4.2's PD + SPR time constant, 0.40 s (its slowest real pole)."""
+    mode 0 Table 4.2's PD + SPR time constant, 0.40 s (its slowest real pole).
+
+    Parameters
+    ----------
+    alpha0 : float
+        The student's α_0 (controller units); ``...`` while not done.
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
+    """
     expected = thesis.infer_alpha0(mode=0, quantity="time_constant_s")
     recorded = thesis.infer_alpha0()
     return check_number("Exercise 6.1", alpha0, expected, rtol=2e-3,
-                        hint="scale spr.table4_3_weights('coupled', alpha0=1.0) by a trial "
+                        hint="scale thesis.spr_weights('coupled', alpha0=1.0) by a trial "
                              "alpha_0 (.scaled(a)), design with spr.coupled_spr(sys_pd, w), "
                              "read mode 0's time constant from "
                              "spr.mode_summary(spr.spr_closed_loop(d)).time_constant_s[0] and "
@@ -34,12 +45,24 @@ def check_alpha0(alpha0) -> CheckResult:
 
 def check_coupled_row(c_row) -> CheckResult:
     """Exercise 6.2: C_spr = BᵀP of eq. 4.41 on the eight-state design model (Table 4.3
-    coupled weights), solved with ``scipy.linalg.solve_continuous_lyapunov``."""
+    coupled weights), solved with ``scipy.linalg.solve_continuous_lyapunov``.
+
+    Parameters
+    ----------
+    c_row : array_like
+        The student's row, on the eight design states (or on all of Σ_pd, zero beyond
+        them); ``...`` while not done.
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
+    """
     d = thesis.thesis_spr_design("coupled")
     n = d.n_design_states
     expected = d.C[:n]
     hint = ("sys_pd = thesis.thesis_pd_system(); A = sys_pd.A[:8, :8], B = sys_pd.B[:8]; "
-            "L = spr.table4_3_weights('coupled').L; scipy's solve_continuous_lyapunov(a, q) "
+            "L = thesis.spr_weights('coupled').L; scipy's solve_continuous_lyapunov(a, q) "
             "solves a X + X aᵀ = q, so pass a = Aᵀ and q = −L; then C = Bᵀ P.")
     if not_done(c_row):
         return CheckResult("Exercise 6.2", None, "not done yet: replace the `...` with your "
@@ -81,7 +104,19 @@ def _relative_weights(weights) -> np.ndarray:
 
 def check_mode3_doubling(weights) -> CheckResult:
     """Exercise 6.3: relative weights for the coupled design that double mode 3's damping
-    ratio of the Table 4.3 design while keeping modes 1 and 2 within 10 % of theirs."""
+    ratio of the Table 4.3 design while keeping modes 1 and 2 within 10 % of theirs.
+
+    Parameters
+    ----------
+    weights : array_like or SPRWeights
+        Three relative weights α_1/α_0, α_2/α_0, α_3/α_0 (or four absolute ones, or an
+        :class:`beamlab.spr.SPRWeights`); ``...`` while not done.
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
+    """
     ex = "Exercise 6.3"
     hint = ("start from Table 4.3's (20, 60, 80) in the explorer and raise alpha_3/alpha_0 "
             "alone: in the coupled design each weight still acts mostly on its own mode, and "
@@ -90,7 +125,7 @@ def check_mode3_doubling(weights) -> CheckResult:
         return pending(ex, hint)
     try:
         rel = _relative_weights(weights)
-        w = spr.SPRWeights.from_relative([1.0, *rel])
+        w = thesis.weights_from_relative([1.0, *rel])
     except (TypeError, ValueError) as exc:
         return CheckResult(ex, False, f"{exc}.", hint)
     sys_pd = thesis.thesis_pd_system()
@@ -121,7 +156,18 @@ def check_mode3_doubling(weights) -> CheckResult:
 def check_spillover_phase(phase_deg) -> CheckResult:
     """Exercise 6.4: the lowest phase [deg] of r → C_sprd x for the thesis's decoupled row
     (Table 4.3, unit-length eigenvectors, ``scaling="eig"``) on the five-mode Σ_pd (modes 4–5
-    outside the design model)."""
+    outside the design model).
+
+    Parameters
+    ----------
+    phase_deg : float
+        The student's lowest phase [deg]; ``...`` while not done.
+
+    Returns
+    -------
+    CheckResult
+        ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
+    """
     d = thesis.thesis_spr_design("decoupled")
     expected = spr.spr_pr_test(d, "full").phase_min_deg
     ideal = spr.spr_pr_test(d, "design").phase_min_deg

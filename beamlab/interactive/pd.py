@@ -4,8 +4,9 @@
 the PD gains of eqs 4.19–4.20, the closed-loop poles of the full plant labelled as in
 Table 4.2, and the hub angle's response to a 45° step; :class:`HubPDExplorer` shows them on the
 precomputed root locus with an ω_r slider, a ζ_r slider and a button back to the Table 4.1
-design, in a :class:`beamlab.live.LiveFigure`. :func:`plot_root_locus` draws a locus on a
-matplotlib axes for the chapter's static figures.
+design, in a :class:`beamlab.live.LiveFigure`. The chapter's static figures are drawn by
+:mod:`beamlab.plotting.hub_pd`; the plant size, the Table 4.1 design and the 45° step are the
+thesis's (:mod:`beamlab.thesis`).
 """
 from __future__ import annotations
 
@@ -14,20 +15,18 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
-from matplotlib.axes import Axes
 
 from .. import figures, live
+from ..linsys import RootLocus
 from ..params import Testbed
-from ..pd import (ModePole, PDRootLocus, pd_matrices, minimum_omega_r, pd_family,
-                  pd_root_locus, pd_step_response, pole_table, rigid_body_design,
-                  rigid_body_plant)
+from ..pd import (ModePole, minimum_omega_r, pd_family, pd_gains, pd_matrices, pd_root_locus,
+                  pd_step_response, pole_table, rigid_body_design, rigid_body_plant)
 from ..plant import gain_chain, plant
-from ..plotting.hub_pd import mode_polyline, pd_root_locus_plot
-from ..thesis import table4_1_gains
+from ..plotting.hub_pd import mode_polyline
+from ..thesis import DURATION_S, PLANT_FLEX, STEP_DEG, table4_1_gains
 
-__all__ = ["DESIGN_BAND_HZ", "OMEGA_R_MAX_HZ", "MARKER_STEP_HZ", "STEP_DEG", "CLOSE_UP",
-           "WIDE_VIEW", "PDView", "pd_view_data", "design_locus", "plot_root_locus",
-           "HubPDExplorer"]
+__all__ = ["DESIGN_BAND_HZ", "OMEGA_R_MAX_HZ", "MARKER_STEP_HZ", "CLOSE_UP", "WIDE_VIEW",
+           "PDView", "pd_view_data", "design_locus", "HubPDExplorer"]
 
 #: The thesis's range of interest for ω_r, "0.5 → 4 Hz" (§4.4.2) [Hz].
 DESIGN_BAND_HZ = (0.5, 4.0)
@@ -35,13 +34,12 @@ DESIGN_BAND_HZ = (0.5, 4.0)
 OMEGA_R_MAX_HZ = 4.0
 #: The locus's dots: one per this step of ω_r [Hz] (their spacing shows the sensitivity).
 MARKER_STEP_HZ = 0.02
-#: The reference step of the simulations (§5.1) [deg].
-STEP_DEG = 45.0
 #: Axis limits (real, imaginary) [1/s] of Fig. 4.4's close-up and wider view.
 CLOSE_UP = ((-10.0, 0.5), (-10.0, 10.0))
 WIDE_VIEW = ((-40.0, 1.0), (-50.0, 50.0))
-#: The step response's time grid [s]: 0–6 s as Fig. 5.2, 601 points.
-T_S = np.linspace(0.0, 6.0, 601)
+#: The step response's time grid [s]: 0–6 s (:data:`beamlab.thesis.DURATION_S`) as Fig. 5.2,
+#: 601 points.
+T_S = np.linspace(0.0, DURATION_S, 601)
 #: The locus's smoothness: largest relative pole move between drawn points.
 LOCUS_MAX_STEP = 0.05
 
@@ -54,14 +52,36 @@ def _plant(params: Testbed, n_flex: int):
     return plant(params, n_flex, units="ad", normalisation="hub_angle")
 
 
-def design_locus(params: Testbed, n_flex: int = 5, zeta_r: float = 1.0,
+def design_locus(params: Testbed, *, n_flex: int = PLANT_FLEX, zeta_r: float = 1.0,
                  omega_max_hz: float = OMEGA_R_MAX_HZ, marker_step_hz: float = MARKER_STEP_HZ,
-                 max_step: float | None = LOCUS_MAX_STEP) -> tuple[PDRootLocus, np.ndarray]:
-    """The root locus of the design family and the ω_r of its dots [rad/s].
+                 max_step: float | None = LOCUS_MAX_STEP) -> tuple[RootLocus, np.ndarray]:
+    """The root locus of the design family (Fig. 4.4) and the ω_r of its dots [rad/s].
 
     The family runs from the smallest useful ω_r = b/(2ζ_r) (eq. 4.23) to ``omega_max_hz``
     in equal steps of ``marker_step_hz`` (the dots), refined between them where the poles
     move fast (``max_step``, see :func:`beamlab.pd.pd_root_locus`) for smooth lines.
+
+    Parameters
+    ----------
+    params : Testbed
+        The thesis testbed.
+    n_flex : int, keyword-only
+        Flexible modes of the plant (default :data:`beamlab.thesis.PLANT_FLEX`).
+    zeta_r : float, keyword-only
+        The family's rigid-body damping ratio.
+    omega_max_hz : float, keyword-only
+        The largest ω_r [Hz].
+    marker_step_hz : float, keyword-only
+        The step of ω_r between dots [Hz].
+    max_step : float or None, keyword-only
+        The refinement of :func:`beamlab.pd.pd_root_locus`.
+
+    Returns
+    -------
+    locus : beamlab.linsys.RootLocus
+        Along ω_r (cached: read-only).
+    dots : numpy.ndarray
+        The dots' ω_r [rad/s], rows of the locus.
     """
     return _design_locus(params, int(n_flex), float(zeta_r), float(omega_max_hz),
                          float(marker_step_hz), max_step)
@@ -71,10 +91,10 @@ def design_locus(params: Testbed, n_flex: int = 5, zeta_r: float = 1.0,
 def _design_locus(params, n_flex, zeta_r, omega_max_hz, marker_step_hz, max_step):
     sys = _plant(params, n_flex)
     rigid = rigid_body_plant(sys)
-    w0 = minimum_omega_r(rigid, zeta_r)
+    w0 = minimum_omega_r(rigid, zeta_r=zeta_r)
     dots = w0 + 2 * np.pi * marker_step_hz * np.arange(
         int(np.floor((2 * np.pi * omega_max_hz - w0) / (2 * np.pi * marker_step_hz))) + 1)
-    locus = pd_root_locus(sys, pd_family(rigid, dots, zeta_r), max_step=max_step)
+    locus = pd_root_locus(sys, pd_family(rigid, dots, zeta_r=zeta_r), max_step=max_step)
     dots.setflags(write=False)
     return locus, dots
 
@@ -105,16 +125,44 @@ class PDView:
         return self.omega_r_rad_s / (2 * np.pi)
 
     def mode(self, label: str) -> ModePole | None:
-        """The labelled pole of ``label`` ("0", "1", …, "0b"), or None if absent."""
+        """The labelled pole of one mode.
+
+        Parameters
+        ----------
+        label : str
+            Table 4.2's label: "0", "1", …, or "0b" for an extra real pole.
+
+        Returns
+        -------
+        ModePole or None
+            None if the mode is absent (a pair on the real axis).
+        """
         return next((mp for mp in self.poles if mp.mode == label), None)
 
 
-def pd_view_data(params: Testbed, omega_r_hz: float, zeta_r: float = 1.0, n_flex: int = 5,
-                 t_s=T_S) -> PDView:
+def pd_view_data(params: Testbed, omega_r_hz: float, *, zeta_r: float = 1.0,
+                 n_flex: int = PLANT_FLEX, t_s=T_S) -> PDView:
     """Compute the chapter-5 view: gains (eqs 4.19–4.20), poles (4.29) and the 45° step.
 
     Gains below the family's start (d < 0) are computed and shown, not refused: the view says
     so in ``message`` and ``valid``; an unstable loop is reported in ``stable``.
+
+    Parameters
+    ----------
+    params : Testbed
+        The thesis testbed.
+    omega_r_hz : float
+        The rigid-body pole frequency ω_r [Hz].
+    zeta_r : float, keyword-only
+        The rigid-body damping ratio.
+    n_flex : int, keyword-only
+        Flexible modes of the plant (default :data:`beamlab.thesis.PLANT_FLEX`).
+    t_s : array_like, keyword-only
+        Uniform times from 0 [s] of the step response.
+
+    Returns
+    -------
+    PDView
 
     Raises
     ------
@@ -129,8 +177,7 @@ def pd_view_data(params: Testbed, omega_r_hz: float, zeta_r: float = 1.0, n_flex
     sys = _plant(params, n_flex)
     rigid = rigid_body_plant(sys)
     w = 2 * np.pi * omega_r_hz
-    p = w**2 / rigid.a                              # eq. 4.19
-    d = (2 * zeta_r * w - rigid.b) / rigid.a        # eq. 4.20, even if negative
+    p, d = (float(g) for g in pd_gains(rigid, w, zeta_r=zeta_r))   # eqs 4.19–4.20, even d < 0
     A = pd_matrices(sys, [p], [d])[0]             # the same A_pd as the locus (4.29)
     ev = np.linalg.eigvals(A)
     poles = tuple(pole_table(A, n_flex))
@@ -145,34 +192,12 @@ def pd_view_data(params: Testbed, omega_r_hz: float, zeta_r: float = 1.0, n_flex
         notes.append(f"UNSTABLE: mode {worst.mode} has a pole at Re s = "
                      f"{worst.pole.real:+.3g} 1/s")
     if not valid:
-        lowest_hz = minimum_omega_r(rigid, zeta_r) / (2 * np.pi)
+        lowest_hz = minimum_omega_r(rigid, zeta_r=zeta_r) / (2 * np.pi)
         notes.append(f"d = {d:.3g} < 0: ω_r is below b/(2ζ_r) = {lowest_hz:.3g} Hz (eq. 4.23)"
                      if stable else f"d = {d:.3g} < 0, below the family (eq. 4.23)")
     return PDView(omega_r_rad_s=float(w), zeta_r=float(zeta_r), p=float(p), d=float(d),
                   poles=poles, eigenvalues=ev, valid=bool(valid), stable=stable, t_s=t,
                   hub_deg=hub, message="; ".join(notes))
-
-
-# --- static figure --------------------------------------------------------------------------
-
-def plot_root_locus(locus: PDRootLocus, ax: Axes, modes=None, xlim=None, ylim=None,
-                    markers=None, open_loop: bool = True, marker_size: float = 2.2) -> dict:
-    """Draw a PD root locus (Fig. 4.4) on ``ax``: :func:`beamlab.plotting.hub_pd.pd_root_locus_plot`.
-
-    Parameters
-    ----------
-    locus : PDRootLocus
-    ax : matplotlib Axes
-    modes, xlim, ylim, markers, open_loop, marker_size
-        As for :func:`beamlab.plotting.hub_pd.pd_root_locus_plot`.
-
-    Returns
-    -------
-    dict
-        ``{"lines": [...], "dots": [...], "open_loop": Line2D or None}``.
-    """
-    return pd_root_locus_plot(locus, ax, modes=modes, xlim=xlim, ylim=ylim, markers=markers,
-                              open_loop=open_loop, marker_size=marker_size)
 
 
 _INK = "#222222"
@@ -190,13 +215,13 @@ class HubPDExplorer:
     ``display(explorer.widget)``; :meth:`update` is what the controls call.
     """
 
-    def __init__(self, params: Testbed, n_flex: int = 5):
+    def __init__(self, params: Testbed, *, n_flex: int = PLANT_FLEX):
         self.params, self.n_flex = params, int(n_flex)
         sys = _plant(params, self.n_flex)
         self.rigid = rigid_body_plant(sys)
         p, d = table4_1_gains()
         self.design = rigid_body_design(self.rigid, p, d)
-        self.design_view = pd_view_data(params, self.design.omega_r_hz, 1.0, self.n_flex)
+        self.design_view = pd_view_data(params, self.design.omega_r_hz, n_flex=self.n_flex)
         self._zeta_shown: float | None = None
         self.view: PDView | None = None
         # Every ζ_r position's locus, computed now (about 15 ms each, 0.3 s in all), so that
@@ -211,7 +236,7 @@ class HubPDExplorer:
         # start at ζ_r = 1 (d = 0) to 4 Hz.
         e0 = math.log10(self.design.omega_r_hz)
         step = _OMEGA_STEP_DECADES
-        lo_hz = minimum_omega_r(self.rigid, 1.0) / (2 * np.pi)
+        lo_hz = minimum_omega_r(self.rigid) / (2 * np.pi)
         lo = e0 - step * math.floor((e0 - math.log10(lo_hz)) / step)
         hi = e0 + step * math.floor((math.log10(OMEGA_R_MAX_HZ) - e0) / step)
         self.omega_range_hz = (10 ** lo, 10 ** hi)
@@ -263,7 +288,7 @@ class HubPDExplorer:
 
     @property
     def _ol(self) -> np.ndarray:
-        return design_locus(self.params, self.n_flex, 1.0)[0].open_loop_poles
+        return design_locus(self.params, n_flex=self.n_flex)[0].open_loop_poles
 
     # --- controls ------------------------------------------------------------------------
     def _on_change(self, values: dict) -> dict:
@@ -274,13 +299,26 @@ class HubPDExplorer:
         return self.update(values["omega_r"], values["zeta_r"])
 
     def update(self, omega_r_hz: float, zeta_r: float = 1.0) -> dict:
-        """Show the design ω_r = ``omega_r_hz`` [Hz], ζ_r = ``zeta_r``; returns the changes.
+        """Show one design; what the controls call.
 
         The locus depends on ζ_r only (cached per value), so a move of ω_r leaves it alone;
         the view is kept in :attr:`view`. An invalid or unstable design is drawn and named in
         ``status``.
+
+        Parameters
+        ----------
+        omega_r_hz : float
+            The rigid-body pole frequency ω_r [Hz].
+        zeta_r : float
+            The rigid-body damping ratio.
+
+        Returns
+        -------
+        dict
+            The changes for :class:`beamlab.live.LiveFigure`: ``series``, ``titles``,
+            ``status``, ``text``.
         """
-        view = pd_view_data(self.params, omega_r_hz, zeta_r, self.n_flex)
+        view = pd_view_data(self.params, omega_r_hz, zeta_r=zeta_r, n_flex=self.n_flex)
         self.view = view
         # The family's locus: unchanged series are not resent (LiveFigure compares them).
         series = dict(_locus_series(self.params, self.n_flex, round(float(zeta_r), 9)))
@@ -314,7 +352,7 @@ class HubPDExplorer:
 def _locus_series(params: Testbed, n_flex: int, zeta_r: float) -> dict:
     """The locus's lines and dots for both panels, clipped to each panel's view (what lies
     far outside is not sent)."""
-    locus, dots = design_locus(params, n_flex, zeta_r)
+    locus, dots = design_locus(params, n_flex=n_flex, zeta_r=zeta_r)
     rows = np.isin(locus.omega_r_rad_s, dots)
     out = {}
     for k, (xlim, ylim) in enumerate((CLOSE_UP, WIDE_VIEW)):

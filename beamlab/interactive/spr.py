@@ -2,7 +2,7 @@
 
 :func:`spr_view_data` computes, for one set of weights α_0…α_3 (Table 4.3's modes), one
 design (coupled, eq. 4.30, or decoupled, eqs 4.31–4.43) and one design model (the thesis's
-modes 0–3, or all six modes with :data:`beamlab.spr.EXTRA_MODE_RULE` for modes 4–5), the
+modes 0–3, or all six modes with :data:`beamlab.thesis.EXTRA_MODE_RULE` for modes 4–5), the
 closed-loop damping ratio of every mode beside the PD-only loop, the Bode phase of the
 synthesized output r → C_spr x and the gain row C_spr. :class:`SPRExplorer` shows them in a
 :class:`beamlab.live.LiveFigure` with a preset dropdown, the design and model toggles and four
@@ -23,7 +23,8 @@ import numpy as np
 from .. import figures, live, passivity, published, spr
 from ..params import Testbed, testbed
 from ..plant import plant
-from ..thesis import DESIGN_FLEX, PLANT_FLEX, table4_1_gains, thesis_pd_system
+from ..thesis import (DESIGN_FLEX, PLANT_FLEX, alpha0_inferred, spr_weights, table4_1_gains,
+                      thesis_pd_system, weights_from_relative)
 
 __all__ = ["ALPHA0_RANGE", "RELATIVE_RANGE", "PRESETS", "SPRView", "SPRContext",
            "spr_context", "spr_view_data", "SPRExplorer"]
@@ -64,11 +65,23 @@ class SPRContext:
     thesis_tau0_s: float
 
 
-def spr_context(params: Testbed | None = None, n_flex: int = PLANT_FLEX
+def spr_context(params: Testbed | None = None, *, n_flex: int = PLANT_FLEX
                 ) -> SPRContext:
-    """Precompute the weight-independent parts of the chapter-6 view (about 0.1 s)."""
+    """Precompute the weight-independent parts of the chapter-6 view (about 0.1 s).
+
+    Parameters
+    ----------
+    params : Testbed, optional
+        The thesis testbed (default ``hughes1992``).
+    n_flex : int, keyword-only
+        Flexible modes of Σ_pd (default :data:`beamlab.thesis.PLANT_FLEX`).
+
+    Returns
+    -------
+    SPRContext
+    """
     p = testbed("hughes1992") if params is None else params
-    sys_pd = thesis_pd_system(p, n_flex)
+    sys_pd = thesis_pd_system(p, n_flex=n_flex)
     n_d = 2 * (DESIGN_FLEX + 1)
     A, B = np.asarray(sys_pd.A), np.asarray(sys_pd.B)
     design_model = ct.ss(A[:n_d, :n_d], B[:n_d], np.eye(n_d), np.zeros((n_d, 1)))
@@ -118,13 +131,12 @@ class SPRView:
 
 
 def _weights(model: str, alpha0: float, relative) -> spr.SPRWeights:
-    rel = [1.0, *(float(r) for r in relative)]
-    if model == "full":
-        # Modes 4-5 are not in Table 4.3: EXTRA_MODE_RULE gives them α_0 (relative 1).
-        rel += [1.0] * (PLANT_FLEX - DESIGN_FLEX)
-    elif model != "thesis":
+    if model not in ("thesis", "full"):
         raise ValueError(f"model = {model!r}: choose 'thesis' (modes 0–3) or 'full' (0–5)")
-    return spr.SPRWeights.from_relative(rel, alpha0)
+    # Modes 4-5 are not in Table 4.3: EXTRA_MODE_RULE gives them their weight.
+    return weights_from_relative([1.0, *(float(r) for r in relative)],
+                                 n_flex=DESIGN_FLEX if model == "thesis" else PLANT_FLEX,
+                                 alpha0=alpha0)
 
 
 def _row_times(row: np.ndarray, states: np.ndarray) -> np.ndarray:
@@ -141,7 +153,7 @@ def _phase(h: np.ndarray) -> np.ndarray:
     return np.degrees(np.unwrap(np.angle(h)))
 
 
-def spr_view_data(ctx: SPRContext, design: str, model: str, alpha0: float, relative,
+def spr_view_data(ctx: SPRContext, design: str, model: str, alpha0: float, relative, *,
                   loop: bool = True) -> SPRView:
     """Compute the chapter-6 view for one setting.
 
@@ -150,14 +162,19 @@ def spr_view_data(ctx: SPRContext, design: str, model: str, alpha0: float, relat
     ctx : SPRContext
         From :func:`spr_context`.
     design : {"coupled", "decoupled"}
+        The synthesis (eq. 4.30 or eqs 4.31–4.43).
     model : {"thesis", "full"}
         Design model: modes 0–3 (the thesis's, §4.1) or all modes of Σ_pd.
     alpha0 : float
         The absolute weight α_0 (controller units).
     relative : sequence of three floats
         α_1/α_0, α_2/α_0, α_3/α_0.
-    loop : bool
+    loop : bool, keyword-only
         False for the PD-only loop (no second loop).
+
+    Returns
+    -------
+    SPRView
 
     Raises
     ------
@@ -207,9 +224,8 @@ class SPRExplorer:
         self.params = testbed("hughes1992") if params is None else params
         self.ctx = spr_context(self.params)
         self.view: SPRView | None = None
-        self.alpha0 = spr.alpha0_inferred(self.params)
-        self.table = {k: spr.table4_3_weights(k, DESIGN_FLEX).relative[1:]
-                      for k in spr.DESIGNS}
+        self.alpha0 = alpha0_inferred(self.params)
+        self.table = {k: spr_weights(k).relative[1:] for k in spr.DESIGNS}
         ctx, n = self.ctx, self.ctx.n_flex
         x = np.arange(1, n + 1, dtype=float)
         pd_row = spr.feedback_gains(self._open_loop_plant(), *table4_1_gains())
@@ -295,16 +311,34 @@ class SPRExplorer:
             result["values"] = changes
         return result
 
-    def update(self, design: str, model: str, alpha0: float, relative, loop: bool = True
+    def update(self, design: str, model: str, alpha0: float, relative, *, loop: bool = True
                ) -> dict:
-        """Show one setting; returns the figure's changes (see :func:`spr_view_data`).
+        """Show one setting; what the controls call.
 
         An invalid or unstable setting does not raise: the figure shows what it can and a
         ``status`` line says what is wrong (:attr:`view` is None when nothing could be
         computed).
+
+        Parameters
+        ----------
+        design : {"coupled", "decoupled"}
+            The synthesis.
+        model : {"thesis", "full"}
+            The design model.
+        alpha0 : float
+            The absolute weight α_0 (controller units).
+        relative : sequence of three floats
+            α_1/α_0, α_2/α_0, α_3/α_0.
+        loop : bool, keyword-only
+            False for the PD-only loop.
+
+        Returns
+        -------
+        dict
+            The changes for :class:`beamlab.live.LiveFigure` (see :func:`spr_view_data`).
         """
         try:
-            view = spr_view_data(self.ctx, design, model, alpha0, relative, loop)
+            view = spr_view_data(self.ctx, design, model, alpha0, relative, loop=loop)
         except (ValueError, np.linalg.LinAlgError) as exc:
             self.view = None
             return {"series": self._hidden(), "status": f"cannot synthesize this design: {exc}",

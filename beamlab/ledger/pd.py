@@ -26,9 +26,10 @@ from scipy.optimize import brentq
 from .. import published
 from ..params import testbed
 from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pd_step_response, pole_table,
-                  rigid_body_plant, table4_1_gains)
+                  rigid_body_plant)
 from ..plant import plant
-from ..thesis import PLANT_FLEX
+from ..spr import mode_summary, spr_closed_loop
+from ..thesis import PLANT_FLEX, table4_1_gains, thesis_pd_system, thesis_spr_design
 from . import Row
 
 
@@ -43,9 +44,10 @@ _PREDICTION = ("a prediction: k_a k_m was inferred from Table 4.1 at zeta_r = 1 
 
 
 def _closed_loop():
-    sys = plant(testbed("hughes1992"), N_FLEX, units="ad", normalisation="hub_angle")
-    p, d = table4_1_gains()
-    return sys, {mp.mode: mp for mp in pole_table(pd_closed_loop(sys, p, d), N_FLEX)}
+    params = testbed("hughes1992")
+    sys = plant(params, N_FLEX, units="ad", normalisation="hub_angle")
+    return sys, {mp.mode: mp for mp in pole_table(thesis_pd_system(params, n_flex=N_FLEX),
+                                                  N_FLEX)}
 
 
 def _table4_2(poles) -> list[Row]:
@@ -101,7 +103,7 @@ def _decay_rate(mp) -> float:
     return mp.damping_ratio * 2 * np.pi * mp.freq_hz
 
 
-def _mode2_peak_gain(sys, n_flex, rate: bool = False) -> tuple[float, float, float]:
+def _mode2_peak_gain(sys, n_flex, *, rate: bool = False) -> tuple[float, float, float]:
     """(ω_r at the peak [rad/s], mode 2's largest damping ratio along the family over its
     open-loop one, the same at Table 4.1's gains); ``rate``: decay rates ζω instead."""
     rigid = rigid_body_plant(sys)
@@ -159,8 +161,6 @@ def _text_claims(sys, poles) -> list[Row]:
     alt_poles = {k: _poles(s, kp, kd, s.nstates // 2 - 1) for k, s in alt.items()}
 
     # mode 1's damping ratio "close to 1/2"
-    from ..spr import mode_summary, spr_closed_loop
-    from ..thesis import thesis_spr_design
     z1_spr = mode_summary(spr_closed_loop(thesis_spr_design("coupled", params)).A
                           ).damping_ratio[1]
     design_w = float(np.sqrt(rigid.a * kp))
@@ -254,6 +254,12 @@ def _peak(f, lo: float, hi: float) -> tuple[float, float]:
 
 
 def rows() -> list[Row]:
-    """Table 4.2's PD column, and the text's claims present in the published file."""
+    """Table 4.2's PD column, and the text's claims present in the published file.
+
+    Returns
+    -------
+    list of Row
+        The ``hughes1992.table4_2.*_pd*`` rows and the ``hughes1992.text.pd_*`` rows.
+    """
     sys, poles = _closed_loop()
     return _table4_2(poles) + _text_claims(sys, poles)

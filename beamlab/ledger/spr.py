@@ -56,6 +56,20 @@ def observer_ranges(quantity: str, mode: int, params=None) -> dict:
     scan (designs whose PD + SPR loop is stable); ``"ideal"``, the ideal-state loop's value
     (twice); and ``"all"``, the range over all of them.
 
+    Parameters
+    ----------
+    quantity : {"freq_hz", "damping", "tau_s"}
+        Natural frequency [Hz], damping ratio, or decay time constant 1/(ζω) [s].
+    mode : int
+        The unmodelled mode (4 or 5).
+    params : Testbed, optional
+        The thesis testbed (default ``hughes1992``).
+
+    Returns
+    -------
+    dict
+        ``{kind: (min, max), "ideal": (v, v), "all": (min, max)}``.
+
     Raises
     ------
     ValueError
@@ -73,7 +87,19 @@ def observer_ranges(quantity: str, mode: int, params=None) -> dict:
 
 def joint_matches(params=None, scan=None) -> list:
     """The designs of ``scan`` (default the ledger's; PD + SPR loop stable) that give Table
-    4.2's f, ζ and τ of both modes 4 and 5 within the rows' tolerances at once."""
+    4.2's f, ζ and τ of both modes 4 and 5 within the rows' tolerances at once.
+
+    Parameters
+    ----------
+    params : Testbed, optional
+        The thesis testbed (default ``hughes1992``).
+    scan : beamlab.thesis.ObserverScan, optional
+        The designs to look through (default :func:`beamlab.thesis.ledger_scan`'s).
+
+    Returns
+    -------
+    list of beamlab.thesis.ObserverDesign
+    """
     t = published.load("hughes1992_table4_2")
     scan = ledger_scan(params or testbed("hughes1992")) if scan is None else scan
     return [d for k in OBSERVER_KINDS for d in scan.of_kind(k, loop="spr")
@@ -133,7 +159,14 @@ def _unmodelled_rows(t) -> list[Row]:
 
 
 def rows() -> list[Row]:
-    """Table 4.2's PD + SPR column recomputed from the coupled design (eqs 4.30, 4.40–4.41)."""
+    """Table 4.2's PD + SPR column recomputed from the coupled design (eqs 4.30, 4.40–4.41).
+
+    Returns
+    -------
+    list of Row
+        The ``hughes1992.table4_2.*_spr*`` rows (mode 2's damping ratio ``fitted``, the
+        unmodelled modes 4–5 ``undetermined`` over the observer scan).
+    """
     t = published.load("hughes1992_table4_2")
     s = _ideal_summary()
     out = [Row(
