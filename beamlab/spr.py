@@ -622,7 +622,7 @@ class ModeSummary:
     missing: tuple
 
 
-def mode_summary(sys_or_A, n_flex: int | None = None) -> ModeSummary:
+def mode_summary(sys_or_A, *, n_flex: int | None = None) -> ModeSummary:
     """Per-mode frequency [Hz], damping ratio and time constant [s] of a closed loop.
 
     Mode 0 (the rigid body, whose PD loop leaves two real poles) is described by its slowest
@@ -633,7 +633,7 @@ def mode_summary(sys_or_A, n_flex: int | None = None) -> ModeSummary:
     ----------
     sys_or_A : control.StateSpace or array_like
         The closed loop or its state matrix (states q0, q0_dot, q1, …).
-    n_flex : int, optional
+    n_flex : int, optional, keyword-only
         Its flexible modes; default half the states less the rigid mode.
 
     Returns

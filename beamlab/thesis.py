@@ -436,7 +436,7 @@ def infer_alpha0(params: Testbed | None = None, *, mode: int = 2, target: float 
 
     def excess(log_a0: float) -> float:
         s = mode_summary(spr_closed_loop(coupled_spr(sys_pd, rel.scaled(10.0 ** log_a0))).A,
-                         sys_pd.nstates // 2 - 1)
+                         n_flex=sys_pd.nstates // 2 - 1)
         return getattr(s, quantity)[mode] - target
 
     lo, hi = -3.0, 1.0

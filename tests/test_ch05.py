@@ -76,7 +76,7 @@ def test_check_faster_design_time_constant(sys):
     assert "1/ω_r" in ch05.check_faster_design_time_constant(1 / w).message
     assert "open-loop" in ch05.check_faster_design_time_constant(P.rigid_time_constant_s).message
     with pytest.raises(ValueError, match="omega_r_hz"):
-        ch05.faster_design_poles(-1.0)
+        ch05.faster_design_poles(omega_r_hz=-1.0)
 
 
 def test_faster_design_is_faster_and_less_damped(sys):

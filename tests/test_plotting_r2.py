@@ -39,7 +39,7 @@ def test_table4_2_damping_plot_draws_the_bars_and_the_printed_values(p, coupled)
     sys_pd = thesis.thesis_pd_system(p)
     modes = np.arange(1, 6)
     damping = {label: [s.damping_ratio[i] for i in modes] for s, label in (
-        (spr.mode_summary(beamlab.plant(p, 5, units="ad", normalisation="hub_angle"), 5), "open"),
+        (spr.mode_summary(beamlab.plant(p, 5, units="ad", normalisation="hub_angle"), n_flex=5), "open"),
         (spr.mode_summary(sys_pd), "PD"), (spr.mode_summary(spr.spr_closed_loop(coupled)), "PD + SPR"))}
     t42 = published.load("hughes1992_table4_2")
     zpd = [t42.value("mode", i, "zeta_pd") for i in modes]

@@ -88,13 +88,13 @@ def check_design_omega_r(omega_rad_s) -> CheckResult:
                                                          "ω_r² = a·p.", 2e-3)])
 
 
-def faster_design_poles(omega_r_hz: float = FASTER_DESIGN_HZ):
+def faster_design_poles(*, omega_r_hz: float = FASTER_DESIGN_HZ):
     """The pole table (as :func:`beamlab.pd.pole_table`) of the family's gains at ``omega_r_hz``
     [Hz] (ζ_r = 1, eqs 4.19–4.20) on the full 5-mode plant: Exercise 5.3's design.
 
     Parameters
     ----------
-    omega_r_hz : float
+    omega_r_hz : float, keyword-only
         The design's ω_r [Hz] (default :data:`FASTER_DESIGN_HZ`).
 
     Returns

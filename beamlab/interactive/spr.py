@@ -97,7 +97,7 @@ def spr_context(params: Testbed | None = None, *, n_flex: int = PLANT_FLEX
                              dtype=complex)
     t = published.load("hughes1992_table4_2")
     return SPRContext(
-        sys_pd=sys_pd, n_flex=n_flex, pd_modes=spr.mode_summary(sys_pd, n_flex),
+        sys_pd=sys_pd, n_flex=n_flex, pd_modes=spr.mode_summary(sys_pd, n_flex=n_flex),
         omega_rad_s=grid, states_full=states_full, states_design=states_design,
         thesis_zeta={i: t.value("mode", i, "zeta_spr") for i in range(1, 6)},
         thesis_tau0_s=t.value("mode", 0, "tau_spr_s"))
@@ -190,7 +190,7 @@ def spr_view_data(ctx: SPRContext, design: str, model: str, alpha0: float, relat
     weights = _weights(model, alpha0, relative)
     d = spr.spr_design(ctx.sys_pd, weights, design)
     A_cl = np.asarray(ctx.sys_pd.A) - np.outer(np.asarray(ctx.sys_pd.B)[:, 0], d.C)
-    modes = spr.mode_summary(A_cl, ctx.n_flex)
+    modes = spr.mode_summary(A_cl, n_flex=ctx.n_flex)
     h_full = _row_times(d.C, ctx.states_full)
     h_design = (_row_times(d.C[:ctx.states_design.shape[0]], ctx.states_design)
                 if model == "thesis" else h_full)
