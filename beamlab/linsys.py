@@ -462,6 +462,11 @@ class RootLocus:
             return d["along"][name]
         if name in d.get("info", {}):
             return d["info"][name]
+        if name == "gains":          # the property refused: say why
+            raise AttributeError(f"this locus runs along {d.get('parameter_name')!r}, not one "
+                                 f"loop gain k; its parameter is .{d.get('parameter_name')}")
+        if name == "n_flex":
+            raise AttributeError("this locus has no branch_mode labels, so no n_flex")
         raise AttributeError(f"{type(self).__name__} along {d.get('parameter_name')!r} has "
                              f"no {name!r}; along: {', '.join(d.get('along', {})) or 'none'}; "
                              f"info: {', '.join(d.get('info', {})) or 'none'}")

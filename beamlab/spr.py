@@ -368,7 +368,7 @@ def coupled_spr(sys_pd: ct.StateSpace, weights: SPRWeights) -> SPRDesign:
     Parameters
     ----------
     sys_pd : control.StateSpace
-        Σ_pd (from :func:`beamlab.pd.pd_closed_loop` or :func:`thesis_pd_system`), states
+        Σ_pd (from :func:`beamlab.pd.pd_closed_loop` or :func:`beamlab.thesis.thesis_pd_system`), states
         q0, q0_dot, q1, …
     weights : SPRWeights
         One α_i per mode of the design model; the design model is Σ_pd's leading

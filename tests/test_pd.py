@@ -112,7 +112,7 @@ def test_locus_is_the_one_root_locus_type_along_omega_r(locus, rigid):
     np.testing.assert_allclose(locus.omega_r_hz, locus.omega_r_rad_s / (2 * np.pi), rtol=1e-15)
     assert locus.zeta_r == 1.0 and locus.n_flex == N_FLEX
     assert locus.modes.shape == locus.poles.shape
-    with pytest.raises(AttributeError):
+    with pytest.raises(AttributeError, match="not one loop gain k"):
         locus.gains
     with pytest.raises(AttributeError, match="no 'q'"):
         locus.q
