@@ -43,6 +43,7 @@ def test_testbed_diagram_plot_rejects_a_non_testbed():
 # --- chapter 9 ---------------------------------------------------------------------------------
 
 from beamlab import fibre  # noqa: E402
+from beamlab import fibre_report as fr  # noqa: E402
 from beamlab import phase_compensation as pc  # noqa: E402
 from beamlab.plotting import fibre as fplot  # noqa: E402
 
@@ -58,7 +59,7 @@ def test_fibre_response_plot_draws_eqs_6_and_12():
     quad = np.radians([270, 630])
     data = fplot.FibreResponse(gamma, fibre.intensity(gamma), quad, fibre.intensity(quad), dg,
                                fibre.fibre_output(dg), linear_output=0.5 * dg,
-                               linear_range_rad=fibre.linear_range(0.05))
+                               linear_range_rad=fibre.linear_range(fr.LINEAR_RANGE_ERROR))
     out = fplot.fibre_response_plot(data)
     a0, a1 = out["axes"]
     assert len(a0.lines) == 2 and len(a1.lines) == 2
@@ -78,11 +79,12 @@ def test_fibre_response_plot_draws_eqs_6_and_12():
 
 
 def test_root_locus_plot_draws_every_branch(vt):
-    kp, kv, k_fibre = pc.report_gains(vt)
-    loop3 = pc.loop_system(vt, 3, kp, kv)
+    kp, kv, k_fibre = fr.report_gains(vt)
+    loop3 = pc.loop_system(vt, fr.DESIGN_MODES, kp_v_rad=kp, kv_v_s_rad=kv)
     gains = np.r_[0, np.logspace(0, 3.6, 50)]
     up, down = pc.root_locus(loop3, gains), pc.root_locus(loop3, -gains)
-    marked = pc.fibre_compensated_poles(vt, 3, kp, kv, k_fibre)
+    marked = pc.fibre_compensated_poles(vt, fr.DESIGN_MODES, kp_v_rad=kp, kv_v_s_rad=kv,
+                                        loop_gain=k_fibre, compensator=fr.compensator())
     zeros = np.array([-1.0 + 2.0j])
     out = fplot.root_locus_plot([fplot.Locus(up), fplot.Locus(down, "#c0392b", "k < 0")],
                                 zeros=zeros, marked_poles=marked, marked_label="marked",
@@ -106,8 +108,8 @@ def test_root_locus_plot_draws_every_branch(vt):
 
 @pytest.fixture(scope="module")
 def damping_scans(vt):
-    return (("model", pc.report_damping_scan(vt, 3, n_gains=121)),
-            ("eq. 9", pc.slewing_beam_damping_scan(reading="33", compensator=50)))
+    return (("model", fr.report_damping_scan(vt, n_gains=121)),
+            ("eq. 9", fr.slewing_beam_damping_scan()))
 
 
 def test_damping_scan_plot_draws_both_readings(damping_scans):
@@ -130,8 +132,7 @@ def test_damping_scan_plot_draws_both_readings(damping_scans):
 
 
 def test_slew_plot_draws_fibre_and_tip(vt):
-    from beamlab.interactive.fibre import slew_view_data
-    views = [slew_view_data(vt, 1.0, 0.0), slew_view_data(vt, 5.0, 2.0)]
+    views = [fr.slew_view_data(vt, 1.0, 0.0), fr.slew_view_data(vt, 5.0, 2.0)]
     out = fplot.slew_plot(views, ["a", "b"], fibre_band=0.3)
     assert out["axes"].shape == (2, 2) and len(out["fibre"]) == 2 and len(out["tip"]) == 2
     for v, (fo, fc), (to, tc, target) in zip(views, out["fibre"], out["tip"]):
@@ -149,7 +150,7 @@ def test_slew_plot_draws_fibre_and_tip(vt):
 # --- chapter 10 --------------------------------------------------------------------------------
 
 from beamlab import drivetrain as dt  # noqa: E402
-from beamlab import pzt  # noqa: E402
+from beamlab import pzt, pzt_paper  # noqa: E402
 from beamlab.plotting import drivetrain as dt_plot  # noqa: E402
 from beamlab.plotting import pzt as pzt_plot  # noqa: E402
 
@@ -185,11 +186,12 @@ def test_modal_strain_plot_draws_modes_superposition_and_sites(rpi):
 def test_lqr_disturbance_plot_draws_both_loops(rpi):
     from beamlab.interactive.pzt import lqr_view_data
     kinds = ("step", "sine", "square", "step+sine")
-    views = [lqr_view_data(rpi, 1.0, 1.0, kind, 10.0) for kind in kinds]
+    views = [lqr_view_data(rpi, modal_weight=1.0, pzt_weight=1.0, disturbance=kind, freq_hz=10.0)
+             for kind in kinds]
     out = pzt_plot.lqr_disturbance_plot(views, list(kinds), suptitle="s")
     assert out["axes"].shape == (2, 2) and len(out["with"]) == len(out["without"]) == 4
     for v, w, wo in zip(views, out["with"], out["without"]):
-        np.testing.assert_array_equal(w.get_xdata(), v.with_pzt.t)
+        np.testing.assert_array_equal(w.get_xdata(), v.with_pzt.t_s)
         np.testing.assert_array_equal(w.get_ydata(), 1e3 * v.with_pzt.tip_m)
         np.testing.assert_array_equal(wo.get_ydata(), 1e3 * v.without_pzt.tip_m)
     assert out["axes"][1, 0].get_xlabel() == "time t (s)"
@@ -199,13 +201,13 @@ def test_lqr_disturbance_plot_draws_both_loops(rpi):
 
 
 def test_drivetrain_slew_plot_draws_error_and_strain(rpi):
-    runs = {("none", u): dt.simulate(rpi, dt.case_options(rpi, "none", u, duration_s=1.0))
+    runs = {("none", u): pzt_paper.slew(rpi, "none", use_pzt=u, duration_s=1.0)
             for u in (False, True)}
     out = dt_plot.drivetrain_slew_plot(runs, ["none"], {"none": "t"}, every=2)
     assert out["axes"].shape == (1, 2) and len(out["error"]) == len(out["strain"]) == 2
     for use in (False, True):
         r = runs["none", use]
-        np.testing.assert_array_equal(out["error"]["none", use].get_xdata(), r.t[::2])
+        np.testing.assert_array_equal(out["error"]["none", use].get_xdata(), r.t_s[::2])
         np.testing.assert_allclose(out["error"]["none", use].get_ydata(),
                                    90.0 - np.degrees(r.tip_angle_rad[::2]))
         np.testing.assert_allclose(out["strain"]["none", use].get_ydata(), 1e6 * r.strain1[::2])
@@ -214,12 +216,15 @@ def test_drivetrain_slew_plot_draws_error_and_strain(rpi):
         dt_plot.drivetrain_slew_plot(runs, ["none"], {"none": "t"}, every=0)
     with pytest.raises(KeyError, match="backlash"):
         dt_plot.drivetrain_slew_plot(runs, ["backlash"], {"backlash": "t"})
+    with pytest.raises(TypeError, match="TimeResponse"):
+        dt_plot.drivetrain_slew_plot({("none", False): runs["none", False], ("none", True): 1},
+                                     ["none"], {"none": "t"})
 
 
 def test_gear_scan_plot_draws_the_three_verdicts(rpi):
-    scan = dt.gear_scan(rpi, n=3, duration_s=1.0)
+    scan = pzt_paper.gear_scan(rpi, n=3, duration_s=1.0)
     N = scan.gear_ratio
-    rotor = np.array([dt.rotor_spring_frequency_hz(rpi, n) for n in N])
+    rotor = np.array([pzt_paper.rotor_spring_hz(rpi, gear_ratio=n) for n in N])
     out = dt_plot.gear_scan_plot(scan, rotor_spring_hz=rotor, breakaway_gear_ratio=2.0,
                                  beam_modes_hz=[1.0, 5.0, 15.0], nyquist_hz=250.0)
     np.testing.assert_array_equal(out["friction"].get_xdata(), N)
@@ -229,6 +234,11 @@ def test_gear_scan_plot_draws_the_three_verdicts(rpi):
     assert len(out["modes"]) == 3 and out["nyquist"].get_ydata()[0] == 250.0
     labels = [t.get_text() for t in out["axes"][1].get_legend().get_texts()]
     assert labels[-1] == "Nyquist (500 Hz sampling)"
+    assert out["axes"][0].get_ylabel() == "fraction of the 90° slew done at 1 s"
+    assert pzt_paper.gear_scan(rpi, n=3, duration_s=1.0) is scan      # computed once
+    with pytest.raises(TypeError, match="residual_none"):
+        dt_plot.gear_scan_plot(object(), rotor_spring_hz=rotor, breakaway_gear_ratio=2.0,
+                               beam_modes_hz=[], nyquist_hz=250.0)
     with pytest.raises(ValueError, match="rotor_spring_hz"):
         dt_plot.gear_scan_plot(scan, rotor_spring_hz=rotor[:2], breakaway_gear_ratio=2.0,
                                beam_modes_hz=[], nyquist_hz=250.0)
