@@ -32,7 +32,8 @@ from scipy.optimize import linear_sum_assignment
 from scipy.signal import fftconvolve
 
 __all__ = ["COND_MAX", "COMPLEX_RTOL", "zoh", "modal_frequency_response", "modal_step_response",
-           "discrete_forced_response", "pole_tolerance", "is_complex", "track_branches", "RootLocus"]
+           "discrete_forced_response", "pole_tolerance", "is_complex", "track_branches",
+           "RootLocus"]
 
 #: Condition number of the eigenvector matrix V above which a modal (eigen-decomposition)
 #: response is not trusted and the plain computation is used instead.

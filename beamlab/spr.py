@@ -368,8 +368,8 @@ def coupled_spr(sys_pd: ct.StateSpace, weights: SPRWeights) -> SPRDesign:
     Parameters
     ----------
     sys_pd : control.StateSpace
-        Σ_pd (from :func:`beamlab.pd.pd_closed_loop` or :func:`beamlab.thesis.thesis_pd_system`), states
-        q0, q0_dot, q1, …
+        Σ_pd (from :func:`beamlab.pd.pd_closed_loop` or
+        :func:`beamlab.thesis.thesis_pd_system`), states q0, q0_dot, q1, …
     weights : SPRWeights
         One α_i per mode of the design model; the design model is Σ_pd's leading
         2·``weights.n_modes`` states (the thesis: modes 0–3). The row is zero beyond it.

@@ -1,7 +1,8 @@
 """Chapter 5's figures: the rigid-body PD design family and its root locus (thesis §4.4, Fig. 4.4).
 
 Every function draws what the chapter computed (a :class:`beamlab.pd.PDFamily`, a
-:class:`beamlab.linsys.RootLocus` along ω_r from :func:`beamlab.pd.pd_root_locus`, arrays with unit-bearing names, or :class:`PDFamilyTrends`)
+:class:`beamlab.linsys.RootLocus` along ω_r from :func:`beamlab.pd.pd_root_locus`, arrays
+with unit-bearing names, or :class:`PDFamilyTrends`)
 and returns its artists; none computes a design.
 """
 from __future__ import annotations
