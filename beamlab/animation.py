@@ -71,7 +71,7 @@ def slew_frames(params: Testbed, response: TimeResponse, *, frame_interval_s: fl
     ----------
     params : Testbed
         The testbed simulated (its length sets the stations).
-    response : StepResponse
+    response : beamlab.responses.TimeResponse
         A simulated step with its states.
     frame_interval_s : float
         Time between frames [s], rounded to a whole number of samples.
@@ -173,7 +173,7 @@ def slew_animation_html(params: Testbed, responses: dict, *, frame_interval_s: f
     params : Testbed
         The testbed simulated.
     responses : dict
-        ``{label: StepResponse}`` with states.
+        ``{label: beamlab.responses.TimeResponse}`` with states.
     frame_interval_s : float
         Time between frames [s].
     duration_s : float or None

@@ -52,7 +52,7 @@ Model (the model values are stated once; see ``data/rpi_pzt1994.toml`` [other]):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np

@@ -22,11 +22,11 @@ import pytest
 import beamlab
 from beamlab.exercises import ch05, ch08
 from beamlab.interactive.pd import design_locus
-from beamlab.pd import (pd_closed_loop, pole_table, rigid_body_design, rigid_body_plant,
-                        table4_1_gains)
+from beamlab.pd import pd_closed_loop, pole_table, rigid_body_design, rigid_body_plant
 from beamlab.responses import steady_state
 from beamlab.simulate import simulate_continuous_step
-from beamlab.thesis import FRICTION_NM, friction_dead_band_deg, step_gains, step_run
+from beamlab.thesis import (FRICTION_NM, friction_dead_band_deg, step_gains, step_run,
+                            table4_1_gains)
 from beamlab.thesis import step_observer as observer_for
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"

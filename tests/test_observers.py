@@ -11,8 +11,8 @@ from beamlab import thesis
 from beamlab.observers import pole_pairs
 from beamlab import observers as ob
 from beamlab import plant, split_modes
-from beamlab.pd import pd_closed_loop, table4_1_gains
-from beamlab.spr import coupled_spr, feedback_gains, table4_3_weights
+from beamlab.pd import pd_closed_loop
+from beamlab.spr import coupled_spr, feedback_gains
 
 K1, K2 = 3, 2
 SENSORS = ("hub_angle", "gauge0")      # the thesis's sensors, AD units
@@ -34,9 +34,10 @@ def setup():
     full = plant(p, K1 + K2, units="ad", normalisation="hub_angle")
     modelled = split_modes(full, K1).modelled
     design = _sensor_model(modelled)
-    kp, kd = table4_1_gains()
+    kp, kd = thesis.table4_1_gains()
     K = feedback_gains(modelled, kp, kd)
-    c_spr = coupled_spr(pd_closed_loop(modelled, kp, kd), table4_3_weights("coupled", K1)).C
+    c_spr = coupled_spr(pd_closed_loop(modelled, kp, kd),
+                        thesis.spr_weights("coupled", n_flex=K1)).C
     flex = 2 * np.pi * np.asarray(p.measured_freq_hz[:K1])
     return dict(p=p, full=full, modelled=modelled, design=design, K=K, C_spr=c_spr,
                 poles_full=_pairs(np.r_[2 * np.pi * 2.0, 1.5 * flex], 0.7),

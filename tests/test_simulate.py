@@ -14,7 +14,6 @@ from beamlab import simulate as sm
 from beamlab import linsys
 from beamlab.plant import gain_chain
 from beamlab.responses import TimeResponse, residual_amplitude, rise_time_s, steady_state
-from beamlab.spr import feedback_gains
 from beamlab.thesis import controller_gains, step_gains, table4_1_gains
 
 K1, N_TRUE = 3, 5          # the thesis's design model and a true plant with two more modes

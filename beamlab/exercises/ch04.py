@@ -9,7 +9,7 @@ import numpy as np
 
 from .. import identification as ident
 from .. import labdata, published
-from . import CheckResult, check_number, near, not_done
+from . import CheckResult, check_number
 
 __all__ = ["check_crest_factor", "check_decay_time_constant", "check_mode2_damping",
            "check_mode5_offset", "schroeder_period"]

@@ -105,7 +105,7 @@ def drivetrain_slew_plot(runs, cases, titles, axes=None, *, every: int = 4, supt
     return out
 
 
-def gear_scan_plot(scan: GearScan, axes=None, *, rotor_spring_hz, breakaway_gear_ratio,
+def gear_scan_plot(scan, axes=None, *, rotor_spring_hz, breakaway_gear_ratio,
                    beam_modes_hz, nyquist_hz, suptitle=None, figsize=(9.6, 3.3)) -> dict:
     """The drive-train verdicts over the gear ratio N (direct drive = 1): the friction case's
     completed slew (Figs 13–14), where the rotor-on-compliance mode lands, and the residual
