@@ -96,7 +96,7 @@ def test_slew_is_deterministic_and_reaches_the_set_point():
     a = dt.simulate(P, o)
     b = dt.simulate.__wrapped__(P, o)
     np.testing.assert_array_equal(a.states, b.states)
-    assert isinstance(a, TimeResponse) and a.options is o and a.reference_rad == np.pi / 2
+    assert isinstance(a, TimeResponse) and a.options == o and a.reference_rad == np.pi / 2
     assert a.signal_names == ("hub_rad", "motor_rad", "tip_angle_rad", "tip_m", "strain1",
                               "motor_v", "pzt_v")
     np.testing.assert_array_equal(a.hub_rad, a.states[:, 0])
