@@ -242,7 +242,7 @@ class Modes:
     def freq_hz(self) -> np.ndarray:
         return self.omega_rad_s / (2 * np.pi)
 
-    def shape(self, x, derivative: int = 0) -> np.ndarray:
+    def shape(self, x, *, derivative: int = 0) -> np.ndarray:
         """φ_i^{(m)}(x) for every mode, shape ``(n_flex + 1, len(x))`` [SI: m⁻ᵐ per metre].
 
         Parameters

@@ -157,7 +157,7 @@ class ClampedModes:
     _modes: object
     _sign: np.ndarray
 
-    def shape(self, z, derivative: int = 0) -> np.ndarray:
+    def shape(self, z, *, derivative: int = 0) -> np.ndarray:
         """ψ_n^{(m)}(z) for n = 1…N (eq. 23).
 
         Parameters
@@ -172,7 +172,7 @@ class ClampedModes:
         numpy.ndarray
             Shape (N, len(z)), in 1/m^m.
         """
-        raw = self._modes.shape(z, derivative)[1:]
+        raw = self._modes.shape(z, derivative=derivative)[1:]
         return raw * (self._sign * math.sqrt(self.params.length))[:, None]
 
 
@@ -203,13 +203,13 @@ def clamped_modes(params: Testbed, n: int) -> ClampedModes:
     check_count("n", n, minimum=1, unit="modes")
     m = _beam_modes(_clamped(params), int(n))
     L = params.length
-    sign = np.sign(m.shape([0.0], 2)[1:, 0])
+    sign = np.sign(m.shape([0.0], derivative=2)[1:, 0])
     nodes, weights = np.polynomial.legendre.leggauss(int(2 * m.kl[-1]) + 64)
     z = 0.5 * L * (nodes + 1.0)
     psi = m.shape(z)[1:] * (sign * math.sqrt(L))[:, None]
     coupling = params.mass_per_length * (psi * z) @ (0.5 * L * weights)
-    tip_slope = m.shape([L], 1)[1:, 0] * sign * math.sqrt(L)
-    tip = m.shape([L], 0)[1:, 0] * sign * math.sqrt(L)
+    tip_slope = m.shape([L], derivative=1)[1:, 0] * sign * math.sqrt(L)
+    tip = m.shape([L], derivative=0)[1:, 0] * sign * math.sqrt(L)
     k = m.wavenumber[1:]
     omega = k**2 * math.sqrt(params.flexural_rigidity / params.mass_per_length)
     arrays = [np.array(a) for a in (k, omega, coupling, tip_slope, tip)]

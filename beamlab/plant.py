@@ -285,12 +285,12 @@ def plant(params: Testbed, n_flex: int, *, frequencies: str = "measured", dampin
 
     add("hub_angle", "hub_rate", angle_gain * m.slope_at_hub()[:n])
     if gauges:
-        curv = m.shape(np.array(gauges), 2)[:n]
+        curv = m.shape(np.array(gauges), derivative=2)[:n]
         for j in range(len(gauges)):
             add(f"gauge{j}", f"gauge{j}_rate", gauge_gain * curv[:, j])
-    add("tip", "tip_rate", m.shape([params.length], 0)[:n, 0])
+    add("tip", "tip_rate", m.shape([params.length], derivative=0)[:n, 0])
     if stations:
-        disp = m.shape(np.array(stations), 0)[:n]
+        disp = m.shape(np.array(stations), derivative=0)[:n]
         for j in range(len(stations)):
             add(f"disp{j}", f"disp{j}_rate", disp[:, j])
 

@@ -226,7 +226,7 @@ def superposed_strain(params: Testbed, n_modes: int, x) -> np.ndarray:
         The superposed surface strain at ``x``.
     """
     m = clamped_free_modes(params, n_modes)
-    return 0.5 * params.thickness * m.shape(x, 2)[1:].sum(axis=0)
+    return 0.5 * params.thickness * m.shape(x, derivative=2)[1:].sum(axis=0)
 
 
 @dataclass(frozen=True)
@@ -537,7 +537,7 @@ def pzt_model(params: Testbed, n_modes: int, *, pzt_positions_m: tuple[float, ..
     x = 0.5 * L * (nodes + 1.0)
     wq = 0.5 * L * weights
     psi = m.shape(x)[1:]
-    psi2 = m.shape(x, 2)[1:]
+    psi2 = m.shape(x, derivative=2)[1:]
     beam_inertia = rhoA * ((R + L) ** 3 - R**3) / 3.0
     hub = params.hub_inertia + (other_value(params, "motor_inertia") if include_motor_inertia
                                 else 0)
@@ -560,11 +560,11 @@ def pzt_model(params: Testbed, n_modes: int, *, pzt_positions_m: tuple[float, ..
     if ends:
         k_pzt = other_value(params, "pzt_moment_per_volt")
         for j, (a, b) in enumerate(ends):
-            F[1:, 1 + j] = k_pzt * (m.shape([a], 1)[1:, 0] - m.shape([b], 1)[1:, 0])  # eq. 26
+            F[1:, 1 + j] = k_pzt * (m.shape([a], derivative=1)[1:, 0] - m.shape([b], derivative=1)[1:, 0])  # eq. 26
     F[0, -1] = R + L                                                  # tip force: its moment
     F[1:, -1] = 1.0                                                   # ψ_i(l) = 1
     gauges = tuple(params.gauge_positions)
-    strain_rows = 0.5 * params.thickness * m.shape(np.array(gauges), 2)[1:].T
+    strain_rows = 0.5 * params.thickness * m.shape(np.array(gauges), derivative=2)[1:].T
     Jinv = np.linalg.inv(J)
     nz = n + 1
     A = np.block([[np.zeros((nz, nz)), np.eye(nz)], [-Jinv @ K, -Jinv @ C]])   # eq. 27

@@ -223,7 +223,7 @@ def curvature(m: Modes, q, x) -> np.ndarray:
         The curvature w''(x) [1/m].
     """
     q = _modal_amplitudes(m, q)
-    return m.shape(x, 2)[:q.shape[0]].T @ q
+    return m.shape(x, derivative=2)[:q.shape[0]].T @ q
 
 
 def relative_slope(m: Modes, q, x) -> np.ndarray:
@@ -246,7 +246,7 @@ def relative_slope(m: Modes, q, x) -> np.ndarray:
     """
     q = _modal_amplitudes(m, q)
     k = q.shape[0]
-    rel = m.shape(x, 1)[:k] - m.slope_at_hub()[:k, None]
+    rel = m.shape(x, derivative=1)[:k] - m.slope_at_hub()[:k, None]
     return rel.T @ q
 
 
@@ -285,7 +285,7 @@ def _curvatures(m: Modes, x_m: float, n_flex: int) -> np.ndarray:
     if not (isinstance(x_m, (int, float, np.floating)) and 0 <= x_m <= L):
         raise ValueError(f"x_m = {x_m!r} m: a gauge must lie on the beam, 0 to {L} m from "
                          "the hub")
-    curv = m.shape([float(x_m)], 2)[:n_flex + 1, 0].copy()
+    curv = m.shape([float(x_m)], derivative=2)[:n_flex + 1, 0].copy()
     curv[0] = 0.0          # the rigid mode has no curvature (eq. 3.28)
     return curv
 
@@ -368,7 +368,7 @@ def gauge_sign_pattern(m: Modes, x_m: float, n_flex: int, *,
         raise ValueError(f"gain = {gain!r}: must be a non-zero finite number")
     b = m.input_gain[1:n_flex + 1]
     curv = _curvatures(m, x_m, n_flex)[1:]
-    hub = m.shape([0.0], 2)[1:n_flex + 1, 0]
+    hub = m.shape([0.0], derivative=2)[1:n_flex + 1, 0]
     products = g * curv * b
     return GaugeSignPattern(x_m=float(x_m), products=products,
                             relative=products / np.abs(g * hub * b), gain=g)
@@ -415,7 +415,7 @@ def positive_real_limit(m: Modes, n_flex: int) -> GaugeLimit:
     # ≥ 40 points per half wavelength π/k of the highest mode.
     n_pts = max(2001, int(40 * m.kl[n_flex]) + 1)
     x = np.linspace(0.0, L, n_pts)[:-1]            # the tip itself is left out
-    curv = m.shape(x, 2)[1:n_flex + 1]
+    curv = m.shape(x, derivative=2)[1:n_flex + 1]
     flipped = np.signbit(curv[:, 1:]) != np.signbit(curv[:, :1])
     has = flipped.any(axis=1)
     zeros = np.full(n_flex, np.nan)
@@ -428,13 +428,13 @@ def positive_real_limit(m: Modes, n_flex: int) -> GaugeLimit:
     sign0 = np.signbit(curv[rows, 0])
     for _ in range(50):
         mid = 0.5 * (a + b)
-        same = np.signbit(m.shape(mid, 2)[rows + 1, np.arange(rows.size)]) == sign0
+        same = np.signbit(m.shape(mid, derivative=2)[rows + 1, np.arange(rows.size)]) == sign0
         a, b = np.where(same, mid, a), np.where(same, b, mid)
     zeros[rows] = 0.5 * (a + b)
     k = int(np.nanargmin(zeros))
     # x* itself, polished with brentq on its own bracket (the mode found above).
     r = int(np.nonzero(rows == k)[0][0])
     lo, hi = x[j[r]], x[j[r] + 1]
-    x_star = brentq(lambda s: float(m.shape([s], 2)[k + 1, 0]), lo, hi, xtol=1e-13, rtol=1e-13)
+    x_star = brentq(lambda s: float(m.shape([s], derivative=2)[k + 1, 0]), lo, hi, xtol=1e-13, rtol=1e-13)
     zeros[k] = x_star
     return GaugeLimit(x_m=float(x_star), mode=k + 1, first_zero_m=zeros)

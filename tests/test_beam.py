@@ -103,7 +103,7 @@ def test_fifty_modes_are_finite_and_increasing(hughes, ih):
     assert np.all(np.diff(m.freq_hz) > 0)
     x = np.linspace(0, hughes.length, 501)
     for d in range(4):
-        assert np.all(np.isfinite(m.shape(x, d)))
+        assert np.all(np.isfinite(m.shape(x, derivative=d)))
     assert np.all(np.isfinite(m.input_gain)) and np.all(np.isfinite(m.modal_mass))
 
 
@@ -161,15 +161,15 @@ def test_free_end_and_pinned_hub_conditions(hughes, ih):
     """φ(0) = 0, φ''(L) = 0, φ'''(L) = 0, relative to the shape's scale k^m·max|φ|."""
     m = modes(hughes.replace(hub_inertia=ih), 50)
     amp, k, L = _amplitude(m), _k(m), hughes.length
-    assert np.all(np.abs(m.shape([0.0], 0)[:, 0]) <= 1e-12 * amp)
-    assert np.all(np.abs(m.shape([L], 2)[:, 0]) <= 1e-12 * k**2 * amp)
-    assert np.all(np.abs(m.shape([L], 3)[:, 0]) <= 1e-12 * k**3 * amp)
+    assert np.all(np.abs(m.shape([0.0], derivative=0)[:, 0]) <= 1e-12 * amp)
+    assert np.all(np.abs(m.shape([L], derivative=2)[:, 0]) <= 1e-12 * k**2 * amp)
+    assert np.all(np.abs(m.shape([L], derivative=3)[:, 0]) <= 1e-12 * k**3 * amp)
 
 
 def test_pinned_hub_has_no_moment(hughes):
     """With I_h = 0 the hub carries no moment: φ''(0) = 0 (relative to k²·max|φ|)."""
     m = modes(hughes.replace(hub_inertia=0.0), 50)
-    assert np.all(np.abs(m.shape([0.0], 2)[1:, 0]) <= 1e-12 * _k(m)[1:] ** 2 * _amplitude(m)[1:])
+    assert np.all(np.abs(m.shape([0.0], derivative=2)[1:, 0]) <= 1e-12 * _k(m)[1:] ** 2 * _amplitude(m)[1:])
 
 
 @pytest.mark.parametrize("ih", [0.025, 1.0, 1e3, 1e6, 1e9])
@@ -181,7 +181,7 @@ def test_hub_condition(hughes, ih):
     """
     q = hughes.replace(hub_inertia=ih)
     m = modes(q, 10)
-    lhs = q.flexural_rigidity * m.shape([0.0], 2)[1:, 0]
+    lhs = q.flexural_rigidity * m.shape([0.0], derivative=2)[1:, 0]
     rhs = -m.omega_rad_s[1:] ** 2 * ih * m.slope_at_hub()[1:]
     np.testing.assert_allclose(rhs, lhs, rtol=1e-6, atol=0)
 
@@ -194,7 +194,7 @@ def test_shape_satisfies_the_beam_equation(hughes):
     amp = _amplitude(m)[1:]
     for i in range(len(k)):
         h = 1e-3 / k[i]
-        d4 = (m.shape(x + h, 3)[i + 1] - m.shape(x - h, 3)[i + 1]) / (2 * h)
+        d4 = (m.shape(x + h, derivative=3)[i + 1] - m.shape(x - h, derivative=3)[i + 1]) / (2 * h)
         np.testing.assert_allclose(d4, k[i] ** 4 * m.shape(x)[i + 1], rtol=0,
                                    atol=1e-6 * k[i] ** 4 * amp[i])
 
@@ -207,8 +207,8 @@ def test_derivatives_match_finite_differences(hughes, order):
     k, amp = _k(m), _amplitude(m)
     for i in range(m.n_flex + 1):
         h = 1e-3 / k[i]
-        fd = (m.shape(x + h, order - 1)[i] - m.shape(x - h, order - 1)[i]) / (2 * h)
-        np.testing.assert_allclose(fd, m.shape(x, order)[i], rtol=0,
+        fd = (m.shape(x + h, derivative=order - 1)[i] - m.shape(x - h, derivative=order - 1)[i]) / (2 * h)
+        np.testing.assert_allclose(fd, m.shape(x, derivative=order)[i], rtol=0,
                                    atol=1e-6 * k[i] ** order * amp[i])
 
 
@@ -231,8 +231,8 @@ def test_rigid_mode(hughes):
     x = np.linspace(0, p.length, 11)
     scale = 1 / math.sqrt(p.length**3 / 3 + p.hub_inertia / p.mass_per_length)
     np.testing.assert_allclose(m.shape(x)[0], scale * x, rtol=1e-14, atol=0)
-    np.testing.assert_allclose(m.shape(x, 1)[0], scale, rtol=1e-14)
-    assert np.all(m.shape(x, 2)[0] == 0) and np.all(m.shape(x, 3)[0] == 0)
+    np.testing.assert_allclose(m.shape(x, derivative=1)[0], scale, rtol=1e-14)
+    assert np.all(m.shape(x, derivative=2)[0] == 0) and np.all(m.shape(x, derivative=3)[0] == 0)
     assert m.input_gain[0] == pytest.approx(1 / math.sqrt(p.mass_per_length * p.total_inertia),
                                             rel=1e-13)
     # rigid-body hub-angle response to torque: φ_0'(0)·b_0 = 1/J
@@ -286,7 +286,7 @@ def test_shape_rejects_points_off_the_beam_and_bad_derivative(hughes):
         with pytest.raises(ValueError, match="outside the beam"):
             m.shape([x])
     with pytest.raises(ValueError, match="derivative"):
-        m.shape([0.5], 4)
+        m.shape([0.5], derivative=4)
 
 
 def test_sweep_rejects_bad_hub_inertia(hughes):

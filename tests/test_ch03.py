@@ -34,14 +34,14 @@ def test_check_limit_three_modes():
     """Mode 3's first curvature zero (the nearest of modes 1–3), found independently."""
     m = beamlab.modes(P, 3)
     x = np.linspace(1e-4, 0.5, 5001)
-    c = m.shape(x, 2)[3]
+    c = m.shape(x, derivative=2)[3]
     k = np.nonzero(np.sign(c) != np.sign(c[0]))[0][0]
-    x3 = brentq(lambda s: m.shape([s], 2)[3, 0], x[k - 1], x[k])
+    x3 = brentq(lambda s: m.shape([s], derivative=2)[3, 0], x[k - 1], x[k])
     assert ch03.check_limit_three_modes(x3 * 1e3).ok is True
     assert "metres" in ch03.check_limit_three_modes(x3).message
-    c2 = m.shape(x, 2)[2]
+    c2 = m.shape(x, derivative=2)[2]
     k2 = np.nonzero(np.sign(c2) != np.sign(c2[0]))[0][0]
-    x2 = brentq(lambda s: m.shape([s], 2)[2, 0], x[k2 - 1], x[k2])
+    x2 = brentq(lambda s: m.shape([s], derivative=2)[2, 0], x[k2 - 1], x[k2])
     wrong = ch03.check_limit_three_modes(x2 * 1e3)
     assert wrong.ok is False and "mode 2" in wrong.message
 
@@ -50,7 +50,7 @@ def test_check_gauge0_mode_count():
     """The first mode whose curvature changes sign before 6.5 mm, by a direct scan."""
     m = beamlab.modes(P, 70)
     x = np.linspace(0.0, P.gauge_positions[0], 400)
-    curv = m.shape(x, 2)[1:]
+    curv = m.shape(x, derivative=2)[1:]
     first = 1 + int(np.argmax(np.any(np.sign(curv) != np.sign(curv[:, :1]), axis=1)))
     assert ch03.check_gauge0_mode_count(first).ok is True
     off = ch03.check_gauge0_mode_count(first - 1)

@@ -34,7 +34,7 @@ def test_check_five_mode_site():
         assert abs(x2 - site) > 1.0
         assert f"modes 1–{n}" in ch10.check_five_mode_site(x2).message
     unsigned = _first_interior_max_cm(
-        np.abs(pzt.clamped_free_modes(P, 5).shape(x, 2)[1:]).sum(axis=0), x)
+        np.abs(pzt.clamped_free_modes(P, 5).shape(x, derivative=2)[1:]).sum(axis=0), x)
     assert abs(unsigned - site) > 1.0
     assert "|ψ_i''|" in ch10.check_five_mode_site(unsigned).message
     assert "metres" in ch10.check_five_mode_site(site / 100).message

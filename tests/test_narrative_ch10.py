@@ -74,7 +74,7 @@ def typed_values():
     static_mm = 1e3 * DISTURBANCE_N * P.length**3 / (3 * ei)
     x = np.linspace(0.0, P.length, 20001)
     unsigned3 = _first_interior_max_cm(
-        np.abs(pzt.clamped_free_modes(P, 3).shape(x, 2)[1:]).sum(axis=0), x)
+        np.abs(pzt.clamped_free_modes(P, 3).shape(x, derivative=2)[1:]).sum(axis=0), x)
     lit = {r.key: r.freq_hz for r in pzt.table_b_readings(P)}[pzt_paper.TABLE_B_READING]
     rows = [
         ("hub inertia, clamp + spindle (kg m²)", f"{hub:.3f} kg m", f"{hub:.3f}"),

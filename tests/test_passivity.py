@@ -36,11 +36,11 @@ def _x_star_independent(n_flex: int) -> float:
     x = np.linspace(1e-6, P.length * (1 - 1e-6), 20001)
     zeros = []
     for i in range(1, n_flex + 1):
-        c = M9.shape(x, 2)[i]
+        c = M9.shape(x, derivative=2)[i]
         flips = np.nonzero(np.sign(c) != np.sign(c[0]))[0]
         if flips.size:
             k = flips[0]
-            zeros.append(brentq(lambda s: M9.shape([s], 2)[i, 0], x[k - 1], x[k], xtol=1e-14))
+            zeros.append(brentq(lambda s: M9.shape([s], derivative=2)[i, 0], x[k - 1], x[k], xtol=1e-14))
     return min(zeros)
 
 
@@ -110,7 +110,7 @@ def test_hub_condition_makes_the_hub_curvature_oppose_the_slope():
     """EI φ_i''(0) = −ω_i² I_h φ_i'(0) (eq. 3.2 as a boundary condition): every mode's curvature
     at the hub has the opposite sign to its slope, so with the bridge's negative k_s (eq. 3.60)
     a gauge at the hub reads a positive combination; the plain strain (d/2)w'' a negative one."""
-    curv0 = M9.shape([0.0], 2)[1:, 0]
+    curv0 = M9.shape([0.0], derivative=2)[1:, 0]
     expected = -M9.omega_rad_s[1:] ** 2 * P.hub_inertia / P.flexural_rigidity \
         * M9.slope_at_hub()[1:]
     np.testing.assert_allclose(curv0, expected, rtol=1e-8)
@@ -366,7 +366,7 @@ def test_curvature_and_relative_slope_of_modal_amplitudes():
     assert np.allclose(sensors.relative_slope(M9, q, [0.1, 0.5]), 0.0, atol=1e-12)
     q = np.array([0.0, 0.01, -0.02])
     x = [0.0065, 0.4]
-    expected = 0.01 * M9.shape(x, 2)[1] - 0.02 * M9.shape(x, 2)[2]
+    expected = 0.01 * M9.shape(x, derivative=2)[1] - 0.02 * M9.shape(x, derivative=2)[2]
     np.testing.assert_allclose(sensors.curvature(M9, q, x), expected)
     with pytest.raises(ValueError, match="q has shape"):
         sensors.curvature(M9, np.ones(12), x)

@@ -107,7 +107,7 @@ def test_sensor_rows_are_the_mode_shapes(hughes):
     sys = plant(hughes, 5)
     m = modes(hughes, 5)
     np.testing.assert_allclose(_row(sys, "hub_angle")[0::2], m.slope_at_hub(), rtol=1e-14)
-    gauge = hughes.gauge_half_depth * m.shape(list(hughes.gauge_positions), 2)[:, 0]
+    gauge = hughes.gauge_half_depth * m.shape(list(hughes.gauge_positions), derivative=2)[:, 0]
     np.testing.assert_allclose(_row(sys, "gauge0")[0::2], gauge, rtol=1e-14)
     assert _row(sys, "gauge0")[0] == 0
     np.testing.assert_allclose(_row(sys, "tip")[0::2], m.shape([hughes.length])[:, 0],

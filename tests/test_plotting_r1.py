@@ -181,7 +181,7 @@ def test_pr_nyquist_plot(plant5):
 def test_curvature_sign_plot(params):
     m = beamlab.modes(params, 6)
     xs = np.linspace(0.0, 0.35, 101)
-    curv = m.shape(xs, 2)[1:6]
+    curv = m.shape(xs, derivative=2)[1:6]
     ratio = curv / curv[:, :1]
     out = positive_real.curvature_sign_plot(xs, ratio, limit_x_m=0.05,
                                             gauge_x_m=params.gauge_positions[0])
@@ -327,7 +327,7 @@ def test_modal_curvature_plot(params, modes9):
     out = mode_shapes.modal_curvature_plot(modes9, gauge_x_m=x0)
     assert len(out["lines"]) == 4
     x = out["lines"][0].get_xdata()
-    np.testing.assert_allclose(out["lines"][0].get_ydata(), modes9.shape(x, 2)[1])
+    np.testing.assert_allclose(out["lines"][0].get_ydata(), modes9.shape(x, derivative=2)[1])
     assert out["gauge"].get_xdata()[0] == x0
     _png(out["figure"])
     with pytest.raises(ValueError, match="gauge_x_m"):

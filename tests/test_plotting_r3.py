@@ -166,7 +166,7 @@ def test_modal_strain_plot_draws_modes_superposition_and_sites(rpi):
     for n in (3, 4):
         res = pzt.placement(rpi, n)
         panels.append(pzt_plot.ModalStrain(
-            x, 0.5 * rpi.thickness * pzt.clamped_free_modes(rpi, n).shape(x, 2)[1:n + 1],
+            x, 0.5 * rpi.thickness * pzt.clamped_free_modes(rpi, n).shape(x, derivative=2)[1:n + 1],
             pzt.superposed_strain(rpi, n, x), res.x_m, res.strain))
     actual = [0.0254, 0.3269]
     out = pzt_plot.modal_strain_plot(panels, actual_x_m=actual)

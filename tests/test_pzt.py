@@ -31,13 +31,13 @@ def test_shapes_match_eq12_and_satisfy_the_boundary_conditions():
     for i, a in enumerate(pzt.clamped_free_roots(4), start=1):
         tip = pzt.eq12_shape(a, L, L)
         np.testing.assert_allclose(m.shape(x)[i], pzt.eq12_shape(a, x, L) / tip, atol=1e-9)
-        np.testing.assert_allclose(m.shape(x, 2)[i], pzt.eq12_shape(a, x, L, derivative=2) / tip,
+        np.testing.assert_allclose(m.shape(x, derivative=2)[i], pzt.eq12_shape(a, x, L, derivative=2) / tip,
                                    atol=1e-8 * a**2)
         k = a / L
         assert abs(m.shape([0.0])[i, 0]) < 1e-12
-        assert abs(m.shape([0.0], 1)[i, 0]) < 1e-10 * k
-        assert abs(m.shape([L], 2)[i, 0]) < 1e-10 * k**2
-        assert abs(m.shape([L], 3)[i, 0]) < 1e-10 * k**3
+        assert abs(m.shape([0.0], derivative=1)[i, 0]) < 1e-10 * k
+        assert abs(m.shape([L], derivative=2)[i, 0]) < 1e-10 * k**2
+        assert abs(m.shape([L], derivative=3)[i, 0]) < 1e-10 * k**3
     # ∫ψ² = l/4 for a unit-tip clamped-free shape: the two normalisations differ by one factor.
     for i in range(1, 5):
         val, _ = quad(lambda s: m.shape([s])[i, 0] ** 2, 0, L, limit=200)
@@ -116,8 +116,8 @@ def test_coupled_model_structure_and_frequencies():
     assert m.pzt_ends[0] == pytest.approx((0.0, 0.0508), abs=1e-6)
     mm = pzt.clamped_free_modes(P, 3)
     a, b = m.pzt_ends[1]
-    expected = P.other["pzt_moment_per_volt"].value * (mm.shape([a], 1)[1:, 0]
-                                                        - mm.shape([b], 1)[1:, 0])
+    expected = P.other["pzt_moment_per_volt"].value * (mm.shape([a], derivative=1)[1:, 0]
+                                                        - mm.shape([b], derivative=1)[1:, 0])
     np.testing.assert_allclose(m.F[1:, 2], expected)
     np.testing.assert_array_equal(m.pzt_force_n_per_v, m.F[1:, 1:3])
     # A current amplifier: the hub's damping is Table A's viscous friction alone (eq. 24's

@@ -86,7 +86,7 @@ def pending(exercise: str, hint: str = "") -> CheckResult:
     return CheckResult(exercise, None, "not done yet: replace the `...` with your answer.", hint)
 
 
-def near(answer, value: float, rtol: float = 1e-4) -> bool:
+def near(answer, value: float, *, rtol: float = 1e-4) -> bool:
     """True if ``answer`` is a number within ``rtol`` of ``value`` (False for non-numbers);
     for recognising a specific wrong answer in a check.
 
@@ -180,7 +180,7 @@ def check_number(exercise: str, answer, expected: float, *, unit: str = "", rtol
     if abs(value - expected) <= tol:
         return CheckResult(exercise, True, f"{value:.6g}{u} is right (expected {expected:.6g}{u}).")
     for wrong, meaning, *tol in mistakes:
-        if near(value, wrong, tol[0] if tol else rtol):
+        if near(value, wrong, rtol=tol[0] if tol else rtol):
             return CheckResult(exercise, False, f"{value:.6g}{u}: {meaning}", hint)
     if expected != 0:
         for factor, meaning in _slips(unit):

@@ -23,7 +23,7 @@ def _thesis():
 
 
 def _near(answer, value: float, rtol: float = 1e-3) -> bool:
-    return near(answer, value, rtol)
+    return near(answer, value, rtol=rtol)
 
 
 def _slip(res: CheckResult, answer, slips) -> CheckResult:

@@ -67,12 +67,12 @@ def check_limit_three_modes(x_mm) -> CheckResult:
     limit = positive_real_limit(m, 3)
     expected = limit.x_m * 1e3
     res = check_number("Exercise 3.2", x_mm, expected, unit="mm", rtol=1e-4,
-                       hint="evaluate m.shape(x, 2)[i] for i = 1, 2, 3 on a fine grid of x, find "
+                       hint="evaluate m.shape(x, derivative=2)[i] for i = 1, 2, 3 on a fine grid of x, find "
                             "each mode's first sign change away from the hub, refine it with "
                             "brentq, and take the smallest; give it in millimetres.")
     if res.ok is False:
         for i, z in enumerate(limit.first_zero_m, 1):
-            if np.isfinite(z) and i != limit.mode and near(x_mm, z * 1e3, 1e-3):
+            if np.isfinite(z) and i != limit.mode and near(x_mm, z * 1e3, rtol=1e-3):
                 return CheckResult(res.exercise, False, f"{float(x_mm):.6g} mm is where mode "
                                    f"{i} changes sign; another mode does so nearer the hub.",
                                    res.hint)

@@ -77,7 +77,7 @@ def check_place_distortion(distortion) -> CheckResult:
     res = check_number("Exercise 7.2", distortion, v.distortion, rtol=1e-3,
                        hint="observer_view_data(p, 'place', speed=2.0, k2=2).distortion, a "
                             "fraction (not a percentage).")
-    if res.ok is False and near(distortion, 100 * v.distortion, 1e-3):
+    if res.ok is False and near(distortion, 100 * v.distortion, rtol=1e-3):
         return CheckResult(res.exercise, False, "that is the percentage: give the fraction "
                            "(divide by 100).", res.hint)
     if res.ok is False and _is_small(distortion, 1e-6 + ideal.distortion):
@@ -231,7 +231,7 @@ def check_fom_frequency(freq_hz) -> CheckResult:
                        mistakes=[(in_band, "that is the lowest Re T inside 0.5–20 Hz; eq. "
                                            "4.66 takes the infimum over all frequencies.",
                                   1e-3)])
-    if res.ok is False and near(freq_hz, expected, 0.03):
+    if res.ok is False and near(freq_hz, expected, rtol=0.03):
         return CheckResult(res.exercise, False, "close (within 3 %), but not the grid point: "
                            "give the element of FREQ_HZ at which Re T is lowest.", res.hint)
     return res

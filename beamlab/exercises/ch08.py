@@ -192,7 +192,7 @@ def check_residual_frequency(freq_hz) -> CheckResult:
                            "designed on modes 0–3, not at all.")
     p = _thesis()
     for k, fk in enumerate(p.measured_freq_hz[:3], start=1):
-        if near(freq_hz, float(fk), 0.1):
+        if near(freq_hz, float(fk), rtol=0.1):
             return CheckResult(ex, False, f"that is near mode {k}, which both loops damp; "
                                "look for the largest peak of the spectrum.", hint)
     return res
@@ -300,7 +300,7 @@ def check_friction_error(error_deg) -> CheckResult:
             "controller='pd'), 'hub_angle_deg') (beamlab.responses), or the stick band "
             "friction_dead_band_deg(p, FRICTION_NM, observer=step_observer(p, 'place')).")
     res = check_number("Exercise 8.5", error_deg, simulated, unit="deg", rtol=0.01, hint=hint)
-    if res.ok is False and near(error_deg, band, 0.01):
+    if res.ok is False and near(error_deg, band, rtol=0.01):
         return CheckResult(res.exercise, True, f"{float(error_deg):.4g}° is the stick band's "
                            f"half-width; the simulated hub stops {simulated:.4g}° short — at "
                            "its edge.")
@@ -315,9 +315,9 @@ def check_friction_error(error_deg) -> CheckResult:
                                             "hub_angle_deg")
             edge = friction_dead_band_deg(p, FRICTION_NM, observer=step_observer(p, obs),
                                           controller="pd")
-            if near(error_deg, sim, 0.02) or near(error_deg, edge, 0.02):
+            if near(error_deg, sim, rtol=0.02) or near(error_deg, edge, rtol=0.02):
                 return CheckResult(res.exercise, False, meaning + ".", hint)
-        if near(error_deg, -simulated, 0.01):
+        if near(error_deg, -simulated, rtol=0.01):
             return CheckResult(res.exercise, False, "the sign is flipped: the hub stops "
                                "short of 45°, so 45° − final angle is positive.", hint)
     return res

@@ -43,7 +43,7 @@ def check_five_mode_site(x_cm) -> CheckResult:
     x = np.linspace(0.0, p.length, 20001)
     mistakes = []
     # The sum of |ψ_i''| (no signs) peaks elsewhere: a common slip.
-    abs_sum = np.abs(clamped_free_modes(p, n5).shape(x, 2)[1:]).sum(axis=0)
+    abs_sum = np.abs(clamped_free_modes(p, n5).shape(x, derivative=2)[1:]).sum(axis=0)
     inner = np.nonzero((abs_sum[1:-1] > abs_sum[:-2]) & (abs_sum[1:-1] >= abs_sum[2:]))[0]
     if inner.size:
         mistakes.append((float(x[inner[0] + 1] * 100), "that is the maximum of the sum of "

@@ -296,7 +296,7 @@ class IdentificationExplorer:
             live.slider("noise", "extra noise on the Bode record", NOISE_RANGE_AD[0], NOISE_RANGE_AD[1],
                         0.0, step=0.5, unit="AD RMS", digits=3),
             live.dropdown("mode", "decay of mode", [(f"mode {i}", i) for i in range(1, 7)], 1),
-            live.checkbox("bandpass", "band pass before the envelope", True),
+            live.checkbox("bandpass", "band pass before the envelope", value=True),
         ]
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
                                       width=840, height=400)

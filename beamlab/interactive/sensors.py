@@ -128,7 +128,7 @@ def gauge_model(params: Testbed, n_flex: int) -> GaugeModel:
     # q̇_0 = b_0 u/(s + 1/τ_0): the rigid body's term in the hub rate.
     hub = b[0] * hub_row[0] / (1j * w_show - A[1, 1]) + (hub_row[1:] * b[1:]) @ modal_show
     x = np.linspace(0.0, params.length, 221)        # 5 mm steps: ≥ 40 per wavelength of mode 9
-    curv = m.shape(x, 2)[1:n_flex + 1]
+    curv = m.shape(x, derivative=2)[1:n_flex + 1]
     n_measured = min(n_flex, len(params.measured_freq_hz or ()))
     for arr in (w, modal, w_show, modal_show, b, hub, x, curv):
         arr.setflags(write=False)
@@ -198,7 +198,7 @@ def gauge_view_data(params: Testbed, x_m: float, n_flex: int) -> GaugeView:
     if not (isinstance(x_m, (int, float, np.floating)) and np.isfinite(x_m) and 0 <= x_m <= L):
         raise ValueError(f"x_m = {x_m!r} m: the gauge must lie on the beam, 0 to {L} m")
     pattern = gauge_sign_pattern(model.modes, float(x_m), model.n_flex, gain=model.gain)
-    c = model.gain * model.modes.shape([float(x_m)], 2)[1:model.n_flex + 1, 0]
+    c = model.gain * model.modes.shape([float(x_m)], derivative=2)[1:model.n_flex + 1, 0]
     weights = c * model.b[1:]
     # einsum rather than @: a 9 × 1000 product is microseconds either way, but BLAS may wake
     # its thread pool for it, which on a busy two-core machine costs milliseconds.

@@ -223,8 +223,8 @@ class StepExplorer:
         controls = [
             live.dropdown("observer", "observer", [(v, k) for k, v in OBSERVERS.items()],
                           "ideal"),
-            live.checkbox("quantise", "12-bit A/D and D/A", False),
-            live.checkbox("friction", f"hub friction {FRICTION_NM:g} N·m", False),
+            live.checkbox("quantise", "12-bit A/D and D/A", value=False),
+            live.checkbox("friction", f"hub friction {FRICTION_NM:g} N·m", value=False),
             live.slider("n_true", "true flexible modes", N_TRUE_RANGE[0], N_TRUE_RANGE[1],
                         DEFAULT_N_TRUE, step=1, digits=1),
             live.toggle("closeup", "close-up", [("gauge #0", "gauge0"), ("tip", "tip")],

@@ -526,7 +526,7 @@ def dropdown(name: str, label: str, options, value) -> dict:
     return spec
 
 
-def checkbox(name: str, label: str, value: bool = False) -> dict:
+def checkbox(name: str, label: str, *, value: bool = False) -> dict:
     """A check box.
 
     Parameters

@@ -201,7 +201,7 @@ def _draw_mode_shapes(m: Modes, ax, modes=(0, 1, 2, 3), n_points: int = 301,
         0 shapes, 1 slopes, 2 curvatures.
     """
     x = np.linspace(0.0, m.params.length, n_points)
-    phi = m.shape(x, derivative)
+    phi = m.shape(x, derivative=derivative)
     lines = []
     for i in modes:
         kw = {"color": figures.MODE_COLOURS[i % len(figures.MODE_COLOURS)],
