@@ -1,15 +1,21 @@
-"""Every notebook in a real JupyterLab, in headless Chromium: runs clean, widgets render,
-every control updates its figure when moved, and every slew animation draws and plays.
+"""Every notebook of the student edition in a real JupyterLab, in headless Chromium, as a
+student opens it: runs clean, every exercise check says "not done yet", widgets render, every
+control updates its figure when moved, and every slew animation draws and plays.
 
-It starts JupyterLab on 127.0.0.1 with a token in a throwaway home, opens each notebook in a
+It builds the student edition (``beamlab.student.build``) into a temporary folder, starts
+JupyterLab there on 127.0.0.1 with a token in a throwaway home, opens each notebook in a
 fresh workspace, runs all cells, and fails on any error output, any "Error displaying
-widget", any uncaught page error or console error from the workbook's own code, or a control
-that does not update its figure when moved once. One screenshot per notebook (and per live
-figure) goes to ``test-output/browser/``.
+widget", any uncaught page error or console error from the workbook's own code, an exercise
+check that does not say "not done yet", or a control that does not update its figure when
+moved once. One screenshot per notebook (and per live figure) goes to
+``test-output/browser/``. The instructor's edition runs under nbval; the student edition's
+static properties (no solution left, placeholders and checks kept) are
+``tests/test_student_edition.py``'s.
 
 Chromium is Debian's package; under ``CI=true`` the test installs it with apt-get when it is
 missing and must run. Elsewhere (a student's laptop without Chromium) it skips, saying why.
 """
+import json
 import math
 import os
 from pathlib import Path
@@ -17,6 +23,7 @@ from pathlib import Path
 import pytest
 
 import labdriver as ld
+from beamlab.student import build
 
 OUT = ld.ROOT / "test-output" / "browser"
 NOTEBOOKS = sorted(p.name for p in ld.NOTEBOOKS.glob("*.ipynb"))
@@ -34,8 +41,14 @@ def _chromium():
     pytest.skip(reason)
 
 
+def _exercise_count(name: str) -> int:
+    """Exercise cells of the instructor's notebook ``name`` (cells with a worked solution)."""
+    nb = json.loads((ld.NOTEBOOKS / name).read_text())
+    return sum("# BEGIN SOLUTION" in "".join(c["source"]) for c in nb["cells"])
+
+
 @pytest.fixture(scope="module")
-def page():
+def page(tmp_path_factory):
     chromium = _chromium()
     try:
         import playwright  # noqa: F401
@@ -44,7 +57,10 @@ def page():
             pytest.fail("playwright is not installed (it is in environment.txt)")
         pytest.skip("playwright is not installed")
     OUT.mkdir(parents=True, exist_ok=True)
-    with ld.running_lab() as lab, ld.browser(chromium) as ctx:
+    edition = tmp_path_factory.mktemp("student")
+    report = build(ld.NOTEBOOKS, edition)
+    assert report.ok and sorted(report.written) == NOTEBOOKS, report
+    with ld.running_lab(notebook_dir=edition) as lab, ld.browser(chromium) as ctx:
         pg = ctx.new_page()
         pg.lab = lab
         pg.problems = []
@@ -64,12 +80,18 @@ def _ours(message) -> bool:
 
 @pytest.mark.parametrize("name", NOTEBOOKS)
 def test_notebook_in_jupyterlab(page, name):
-    """The notebook runs clean in JupyterLab and each live control updates its figure."""
+    """The student's notebook runs clean in JupyterLab, every exercise check says "not done
+    yet" (the solutions are out), and each live control updates its figure."""
     before = len(page.problems)
     run = ld.open_and_run(page, page.lab, name)
     stem = Path(name).stem
     page.screenshot(path=str(OUT / f"{stem}.png"))
     assert not run.errors, f"{name}: error outputs in JupyterLab:\n" + "\n".join(run.errors)
+    shown = "\n".join(page.eval_on_selector_all(".jp-OutputArea-output",
+                                                "els => els.map(e => e.innerText)"))
+    assert shown.count("not done yet") >= _exercise_count(name), (
+        f"{name}: {shown.count('not done yet')} checks say 'not done yet', "
+        f"{_exercise_count(name)} exercises")
     widgets = ld.live_widgets(page)
     for k, widget in enumerate(widgets):
         widget.scroll_into_view_if_needed()

@@ -1,15 +1,21 @@
-"""The student edition of the real notebooks runs top to bottom without an error.
+"""The student edition of the real notebooks: every solution out, every exercise left to do.
 
-Solutions are removed, so every exercise check must say "not done yet" instead of failing.
+For each exercise cell of the instructor's notebook (a cell with ``# BEGIN SOLUTION``), the
+student's cell keeps the placeholder line above the solution (``name = ...``) and the check
+below it, and loses every line between the markers; solution explanations are replaced by a
+note; outputs are cleared.
+
+That the student edition *runs* — top to bottom without an error, each check saying "not done
+yet" — is checked where a student runs it: in JupyterLab in headless Chromium, by
+``tests/test_browser.py``, which opens this same build of every notebook (under ``CI=true``
+it must run). Running it here too would execute every chapter a third time.
 """
 import json
 from pathlib import Path
 
-import nbformat
 import pytest
-from nbclient import NotebookClient
 
-from beamlab.student import BEGIN, build
+from beamlab.student import BEGIN, END, REMOVED_NOTE, build
 
 NOTEBOOKS = Path(__file__).resolve().parent.parent / "notebooks"
 NAMES = sorted(p.name for p in NOTEBOOKS.glob("*.ipynb"))
@@ -27,17 +33,33 @@ def test_there_are_notebooks():
     assert "00_index.ipynb" in NAMES and "02_mode_shapes.ipynb" in NAMES
 
 
+def _source(cell) -> str:
+    return "".join(cell["source"])
+
+
 @pytest.mark.parametrize("name", NAMES)
-def test_student_notebook_runs_and_has_no_solutions(edition, name):
+def test_student_notebook_has_no_solutions_and_keeps_every_check(edition, name):
     text = (edition / name).read_text()
-    assert BEGIN not in text
-    nb = nbformat.reads(text, as_version=4)
-    NotebookClient(nb, timeout=300, kernel_name="python3",
-                   resources={"metadata": {"path": str(edition)}}).execute()
-    outputs = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs]
-    assert not [o for o in outputs if o.output_type == "error"]
-    instructor = json.loads((NOTEBOOKS / name).read_text())
-    n_checks = sum("BEGIN SOLUTION" in "".join(c["source"]) for c in instructor["cells"])
-    shown = "\n".join(str(o.get("data", {}).get("text/plain", o.get("text", "")))
-                      for o in outputs)
-    assert shown.count("not done yet") >= n_checks
+    assert BEGIN not in text and END not in text
+    student = json.loads(text)["cells"]
+    instructor = json.loads((NOTEBOOKS / name).read_text())["cells"]
+    assert len(student) == len(instructor)
+    exercises = 0
+    for i, (ic, sc) in enumerate(zip(instructor, student)):
+        if sc["cell_type"] == "code":
+            assert sc["outputs"] == [] and sc["execution_count"] is None, f"{name} cell {i}"
+        src = _source(ic)
+        if BEGIN in src:
+            exercises += 1
+            above, rest = src.split(BEGIN, 1)
+            solution, below = rest.split(END, 1)
+            got = _source(sc)
+            assert got.startswith(above) and "..." in above, f"{name} cell {i}: placeholder"
+            assert got.rstrip().endswith(below.strip()), f"{name} cell {i}: the check is gone"
+            body = [ln for ln in solution.splitlines() if ln.strip()]
+            assert not any(ln in got.splitlines() for ln in body), (
+                f"{name} cell {i}: a solution line is left")
+        if "solution" in ic.get("metadata", {}).get("tags", []):
+            assert _source(sc).strip() == REMOVED_NOTE, f"{name} cell {i}: explanation left"
+    if name != "00_index.ipynb":
+        assert exercises >= 3, f"{name}: {exercises} exercises"
