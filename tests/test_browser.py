@@ -41,6 +41,23 @@ def _chromium():
     pytest.skip(reason)
 
 
+#: Every code cell's outputs as text, read from the notebook's model (not the page: JupyterLab
+#: does not keep cells far outside the viewport in the DOM).
+_OUTPUT_TEXT_JS = """() => {
+  const cells = window.jupyterapp.shell.currentWidget.content.model.cells;
+  const out = [];
+  for (let i = 0; i < cells.length; i++) {
+    const c = cells.get(i);
+    if (c.type !== 'code') continue;
+    for (const o of c.outputs.toJSON()) {
+      if (o.text) out.push([].concat(o.text).join(''));
+      if (o.data && o.data['text/plain']) out.push([].concat(o.data['text/plain']).join(''));
+    }
+  }
+  return out.join('\\n');
+}"""
+
+
 def _exercise_count(name: str) -> int:
     """Exercise cells of the instructor's notebook ``name`` (cells with a worked solution)."""
     nb = json.loads((ld.NOTEBOOKS / name).read_text())
@@ -87,8 +104,7 @@ def test_notebook_in_jupyterlab(page, name):
     stem = Path(name).stem
     page.screenshot(path=str(OUT / f"{stem}.png"))
     assert not run.errors, f"{name}: error outputs in JupyterLab:\n" + "\n".join(run.errors)
-    shown = "\n".join(page.eval_on_selector_all(".jp-OutputArea-output",
-                                                "els => els.map(e => e.innerText)"))
+    shown = page.evaluate(_OUTPUT_TEXT_JS)
     assert shown.count("not done yet") >= _exercise_count(name), (
         f"{name}: {shown.count('not done yet')} checks say 'not done yet', "
         f"{_exercise_count(name)} exercises")
