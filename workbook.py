@@ -140,10 +140,8 @@ def install_packages():
     """pip install environment.txt and the beamlab package (editable) into .venv."""
     say("installing packages from %s and beamlab (editable); the first time takes a minute or two"
         % REQUIREMENTS.name)
-    # --no-compile: Python compiles each module on its first import instead of pip compiling
-    # every file it installs (43 s of the 108 s install measured here, most never imported).
     run([venv_bin("python"), "-m", "pip", "install", "--disable-pip-version-check",
-         "--no-compile", "-r", REQUIREMENTS, "-e", ROOT], cwd=ROOT)
+         "-r", REQUIREMENTS, "-e", ROOT], cwd=ROOT)
 
 
 def write_lab_overrides():
