@@ -31,7 +31,7 @@ import anywidget
 import numpy as np
 import traitlets
 
-__all__ = ["LiveFigure", "panel", "line", "scatter", "vline", "hline", "band", "hspan",
+__all__ = ["LiveFigure", "packed_series", "unpacked_series", "panel", "line", "scatter", "vline", "hline", "band", "hspan",
            "rect", "text", "slider", "logslider", "toggle", "dropdown", "checkbox", "button",
            "with_y", "DASHED", "DOTTED", "DASHDOT"]
 
@@ -39,13 +39,104 @@ _HERE = Path(__file__).resolve().parent
 DASHED, DOTTED, DASHDOT = [6, 4], [1.5, 3], [7, 3, 1.5, 3]
 
 
+#: Exact powers of ten (10**22 is the largest a float holds exactly).
+_POW10 = 10.0 ** np.arange(23)
+#: Below this many numbers, :func:`_numbers` formats each (faster than numpy's overhead).
+_SHORT = 48
+#: The number lists of a series, sent as binary float32 in updates.
+_ARRAY_KEYS = ("x", "y", "x2", "y2")
+
+
 def _numbers(values, digits: int = 6) -> list:
     """A JSON-safe list of floats, each to ``digits`` significant digits (far finer than a
-    pixel, on linear and log axes alike; short numbers keep the messages small). NaN and ±inf
-    become None: JSON has neither."""
+    pixel, on linear and log axes alike; rounded values let an update skip the series that did
+    not change). NaN and ±inf become None: JSON has neither.
+
+    The value is ``float(f"{v:.6g}")``. Long lists are rounded at once, from an exact power of
+    ten (per number, chapter 5's 7000 numbers took 7.7 ms, at once 0.5 ms; the tests compare
+    the two); short ones per number, which is faster below about fifty."""
     arr = np.asarray(values, dtype=float).ravel()
-    fmt = f"{{:.{digits}g}}".format
-    return [float(fmt(v)) if math.isfinite(v) else None for v in arr.tolist()]
+    if arr.size < _SHORT:
+        fmt = f"{{:.{digits}g}}".format
+        return [float(fmt(v)) if math.isfinite(v) else None for v in arr.tolist()]
+    finite = np.isfinite(arr)
+    out = np.where(finite, arr, 0.0)
+    nonzero = np.flatnonzero(out)
+    if nonzero.size:
+        a = out[nonzero]
+        shift = digits - 1 - np.floor(np.log10(np.abs(a))).astype(int)
+        power = _POW10[np.minimum(np.abs(shift), 22)]
+        rounded = np.where(shift >= 0, np.round(a * power) / power, np.round(a / power) * power)
+        far = np.abs(shift) > 22                   # below 1e-17 or so: no exact power of ten
+        if far.any():
+            fmt = f"{{:.{digits}g}}".format
+            rounded[far] = [float(fmt(v)) for v in a[far].tolist()]
+        out[nonzero] = rounded
+    numbers = out.tolist()
+    for i in np.flatnonzero(~finite).tolist():
+        numbers[i] = None
+    return numbers
+
+
+def packed_series(series: Mapping[str, dict]) -> tuple[dict, list]:
+    """Series for an update message: their number lists as one binary float32 buffer.
+
+    JSON text of a few thousand numbers cost more than the figure's computing (formatting and
+    parsing them took 12 ms for chapter 5's locus); float32 keeps 7 significant digits, more
+    than the 6 the series are rounded to. Each list becomes ``{"f32": [offset, length]}`` into
+    the buffer; None (a break in a line) becomes NaN.
+
+    Parameters
+    ----------
+    series : mapping of str to dict
+        Series (from :func:`line`, :func:`scatter`, ...), by id.
+
+    Returns
+    -------
+    series : dict
+        The same series with their lists replaced by references.
+    buffers : list of bytes
+        One buffer (none if no series has numbers).
+    """
+    chunks, offset, out = [], 0, {}
+    for key, s in series.items():
+        s = dict(s)
+        for name in _ARRAY_KEYS:
+            values = s.get(name)
+            if isinstance(values, list) and values:
+                chunks.append(np.array(values, dtype=np.float32))  # None → NaN
+                s[name] = {"f32": [offset, len(values)]}
+                offset += len(values)
+        out[key] = s
+    return out, ([np.concatenate(chunks).tobytes()] if chunks else [])
+
+
+def unpacked_series(series: Mapping[str, dict], buffers: list) -> dict:
+    """The inverse of :func:`packed_series` (what the browser does), for tests.
+
+    Parameters
+    ----------
+    series : mapping of str to dict
+        Series as sent.
+    buffers : list of bytes
+        The message's buffers.
+
+    Returns
+    -------
+    dict
+        The series with lists of floats again (NaN where None was).
+    """
+    data = np.frombuffer(buffers[0], dtype=np.float32) if buffers else np.empty(0, np.float32)
+    out = {}
+    for key, s in series.items():
+        s = dict(s)
+        for name in _ARRAY_KEYS:
+            ref = s.get(name)
+            if isinstance(ref, dict) and "f32" in ref:
+                start, n = ref["f32"]
+                s[name] = data[start:start + n].astype(float).tolist()
+        out[key] = s
+    return out
 
 
 def _series(kind: str, panel: int, **kw) -> dict:
@@ -627,13 +718,14 @@ class LiveFigure(anywidget.AnyWidget):
         if content.get("type") == "control":
             self.set_value(content.get("name"), content.get("value"), ack=content.get("seq"))
         elif content.get("type") == "sync":          # a new view: send the whole state
-            self.send(self._state_message(self.series, full=True))
+            self._send_state(self.series, full=True)
 
-    def _state_message(self, series: dict, full: bool = False, ack=None) -> dict:
+    def _send_state(self, series: dict, full: bool = False, ack=None) -> None:
         # seq counts the kernel's updates; ack names the browser request this one answers
-        return {"type": "update", "full": full, "series": series, "titles": self.titles,
-                "text": self.text, "status": self.status, "values": self.values,
-                "seq": self.seq, "ack": ack, "kernel_ms": self.kernel_ms}
+        sent, buffers = packed_series(series)
+        self.send({"type": "update", "full": full, "series": sent, "titles": self.titles,
+                   "text": self.text, "status": self.status, "values": self.values,
+                   "seq": self.seq, "ack": ack, "kernel_ms": self.kernel_ms}, buffers=buffers)
 
     def _coerce(self, name: str, value):
         spec = self._specs.get(name)
@@ -704,5 +796,5 @@ class LiveFigure(anywidget.AnyWidget):
         self.status = result.get("status", "")
         self.kernel_ms = round((time.perf_counter() - t0) * 1e3, 3)
         self.seq = seq
-        self.send(self._state_message(changed, ack=ack))
+        self._send_state(changed, ack=ack)
         self.n_updates += 1

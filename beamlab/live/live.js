@@ -83,8 +83,8 @@ function dataRange(series, key, scale) {
   return [lo, hi];
 }
 
-function drawMarker(ctx, marker, x, y, size) {
-  ctx.beginPath();
+// Adds one marker's outline to the current path ("x": two strokes, no area).
+function markerPath(ctx, marker, x, y, size) {
   if (marker === "D") {
     ctx.moveTo(x, y - size); ctx.lineTo(x + size, y); ctx.lineTo(x, y + size); ctx.lineTo(x - size, y);
     ctx.closePath();
@@ -93,12 +93,40 @@ function drawMarker(ctx, marker, x, y, size) {
   } else if (marker === "x") {
     ctx.moveTo(x - size, y - size); ctx.lineTo(x + size, y + size);
     ctx.moveTo(x - size, y + size); ctx.lineTo(x + size, y - size);
-    ctx.stroke(); return;
   } else {
-    ctx.arc(x, y, size, 0, 2 * Math.PI);
+    ctx.moveTo(x + size, y); ctx.arc(x, y, size, 0, 2 * Math.PI);
   }
-  ctx.fill(); ctx.stroke();
 }
+
+function drawMarker(ctx, marker, x, y, size) {
+  ctx.beginPath();
+  markerPath(ctx, marker, x, y, size);
+  if (marker !== "x") ctx.fill();
+  ctx.stroke();
+}
+
+// All markers of a series as one path, filled and stroked once: a path per marker made
+// chapter 5's 1500 locus dots the slowest thing on the page (the software rasteriser took
+// 20 ms for them). Where the fill and the edge have one colour, the edge is folded into the
+// fill (the outline grown by half the line width, exactly what the stroke covers), so the
+// path is filled only.
+function drawMarkers(ctx, marker, xs, ys, sx, sy, size, oneColour) {
+  const grow = !oneColour || marker === "x" ? 0
+    : marker === "D" ? ctx.lineWidth * Math.SQRT1_2 : ctx.lineWidth / 2;
+  ctx.beginPath();
+  for (let i = 0; i < xs.length; i++) {
+    if (Number.isFinite(xs[i]) && Number.isFinite(ys[i])) markerPath(ctx, marker, sx(xs[i]), sy(ys[i]), size + grow);
+  }
+  if (marker === "x") { ctx.stroke(); return; }
+  ctx.fill();
+  if (!grow) ctx.stroke();
+}
+
+// Solid polylines are stroked in pieces of this many segments: one path of hundreds of
+// segments crossing each other (a lightly damped oscillation) cost the software rasteriser
+// far more than the same segments in pieces (chapter 8's figure: 18 ms against 11 ms).
+// Dashed lines stay one path, so that their pattern runs on.
+const STROKE_PIECE = 64;
 
 function drawSeries(ctx, s, sx, sy, box, axes) {
   const xs = s.x || [], ys = s.y || [];
@@ -110,30 +138,31 @@ function drawSeries(ctx, s, sx, sy, box, axes) {
   ctx.setLineDash(s.dash || []);
   const kind = s.kind || "line";
   if (kind === "line") {
+    const piece = s.dash && s.dash.length ? Infinity : STROKE_PIECE;
     ctx.beginPath();
-    let pen = false;
+    let pen = false, segments = 0;
     for (let i = 0; i < xs.length; i++) {
       const ok = xs[i] !== null && ys[i] !== null && Number.isFinite(xs[i]) && Number.isFinite(ys[i]) &&
         !(axes.x.scale === "log" && xs[i] <= 0) && !(axes.y.scale === "log" && ys[i] <= 0);
       if (!ok) { pen = false; continue; }
       const X = sx(xs[i]), Y = sy(ys[i]);
-      if (pen) ctx.lineTo(X, Y); else { ctx.moveTo(X, Y); pen = true; }
+      if (!pen) { ctx.moveTo(X, Y); pen = true; continue; }
+      ctx.lineTo(X, Y);
+      if (++segments >= piece) { ctx.stroke(); ctx.beginPath(); ctx.moveTo(X, Y); segments = 0; }
     }
     ctx.stroke();
     if (s.marker) {
       ctx.setLineDash([]);
-      ctx.fillStyle = s.markerfill || s.color || "#222";
-      for (let i = 0; i < xs.length; i++) {
-        if (Number.isFinite(xs[i]) && Number.isFinite(ys[i])) drawMarker(ctx, s.marker, sx(xs[i]), sy(ys[i]), s.size ?? 4);
-      }
+      const fill = s.markerfill || s.color || "#222";
+      ctx.fillStyle = fill;
+      drawMarkers(ctx, s.marker, xs, ys, sx, sy, s.size ?? 4, fill === (s.color || "#222"));
     }
   } else if (kind === "scatter") {
     ctx.setLineDash([]);
-    ctx.fillStyle = s.markerfill || s.color || "#222";
-    ctx.strokeStyle = s.edge || s.color || "#222";
-    for (let i = 0; i < xs.length; i++) {
-      if (Number.isFinite(xs[i]) && Number.isFinite(ys[i])) drawMarker(ctx, s.marker || "o", sx(xs[i]), sy(ys[i]), s.size ?? 4);
-    }
+    const fill = s.markerfill || s.color || "#222", edge = s.edge || s.color || "#222";
+    ctx.fillStyle = fill;
+    ctx.strokeStyle = edge;
+    drawMarkers(ctx, s.marker || "o", xs, ys, sx, sy, s.size ?? 4, fill === edge);
   } else if (kind === "vline") {
     for (const v of xs) { if (!Number.isFinite(v)) continue; ctx.beginPath(); ctx.moveTo(sx(v), box.y0); ctx.lineTo(sx(v), box.y1); ctx.stroke(); }
   } else if (kind === "hline") {
@@ -229,6 +258,21 @@ function drawPanel(ctx, panel, series, W, H) {
   }
 }
 
+// An update's number lists arrive as one float32 buffer (beamlab.live.packed_series): each
+// {f32: [offset, length]} becomes a view of it (NaN where a line breaks).
+function unpack(series, buffers) {
+  if (!buffers || !buffers.length) return;
+  const b = buffers[0];
+  const bytes = b instanceof ArrayBuffer ? b : b.buffer.slice(b.byteOffset, b.byteOffset + b.byteLength);
+  const all = new Float32Array(bytes);
+  for (const s of Object.values(series)) {
+    for (const key of ["x", "y", "x2", "y2"]) {
+      const ref = s[key];
+      if (ref && ref.f32) s[key] = all.subarray(ref.f32[0], ref.f32[0] + ref.f32[1]);
+    }
+  }
+}
+
 function makeControl(spec, onValue) {
   const wrap = document.createElement("label");
   wrap.className = "beamlab-control";
@@ -315,7 +359,7 @@ function render({ model, el }) {
   controlsBox.addEventListener("keydown", e => e.stopPropagation());
   const ctx = canvas.getContext("2d");
 
-  let frame = 0, scheduled = false;
+  let frame = 0, scheduled = false, shownText = null;
   // The changing state arrives in "update" messages (only the series that changed).
   const state = { series: {}, titles: {}, text: "", status: "", values: {}, seq: 0, kernel_ms: 0 };
   let inFlight = false, pending = null, sentAt = 0, seqSent = 0;
@@ -366,7 +410,7 @@ function render({ model, el }) {
       ctx.fillStyle = "#fff"; ctx.textAlign = "center"; ctx.textBaseline = "middle";
       ctx.fillText(status, W / 2, 18);
     }
-    readout.innerHTML = state.text;
+    if (shownText !== state.text) { readout.innerHTML = state.text; shownText = state.text; }   // else no re-parse
     frame += 1;
     el.dataset.drawMs = (performance.now() - t0).toFixed(2);
     el.dataset.frame = String(frame);
@@ -379,8 +423,9 @@ function render({ model, el }) {
   // (a microtask, not the next animation frame, which would add up to a frame of latency).
   function schedule() { if (!scheduled) { scheduled = true; queueMicrotask(draw); } }
 
-  model.on("msg:custom", (msg) => {
+  model.on("msg:custom", (msg, buffers) => {
     if (!msg || msg.type !== "update") return;
+    unpack(msg.series, buffers);
     state.series = msg.full ? msg.series : Object.assign({}, state.series, msg.series);
     for (const key of ["titles", "text", "status", "values", "kernel_ms"]) state[key] = msg[key];
     const acknowledged = msg.ack !== null && msg.ack === seqSent;
