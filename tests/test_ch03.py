@@ -131,7 +131,7 @@ def test_explorer_moving_the_gauge_past_x_star():
     assert fig.series["gauge_x"]["x"] == [pytest.approx(x_star_mm + 5.0, abs=0.06)]
 
 
-def test_explorer_number_of_modes():
+def test_explorer_number_of_modes(monkeypatch):
     """More modes: x* moves to the hub (dashed marker), the text names the assumption for
     modes beyond the measured six; one mode: PR wherever the gauge is (but not at the tip)."""
     e = GaugeExplorer(P)
@@ -139,15 +139,19 @@ def test_explorer_number_of_modes():
     fig.set_value("n_flex", 9)
     assert fig.last_error is None
     x9 = sensors.positive_real_limit(beamlab.modes(P, 9), 9).x_m * 1e3
-    assert fig.base_series["xstar"]["x"] == [pytest.approx(x9, rel=1e-5)]
+    assert fig.series["xstar"]["x"] == [pytest.approx(x9, rel=1e-5)]
     assert "calculated frequencies" in fig.text and "smallest measured damping" in fig.text
     assert len(fig.series["bars"]["x"]) == 9
-    assert fig.base_series["curv9"]["y"] and "band" in fig.base_series
+    assert fig.series["curv9"]["y"] and "band" in fig.base_series
     fig.set_values(n_flex=1, x_mm=800.0)
     assert "positive real" in fig.text and "not" not in fig.text.split("—")[0]
-    assert fig.base_series["curv2"]["y"] == [] and fig.base_series["xstar"]["x"] == []
-    assert "curv1" not in fig.series                # per-n data is not resent on each move
+    assert fig.series["curv2"]["y"] == [] and fig.series["xstar"]["x"] == []
     assert "no sign change" in fig.text
+    sent = []
+    monkeypatch.setattr(fig, "send", lambda msg, buffers=None: sent.append(msg))
+    fig.set_value("x_mm", 700.0)
+    assert "gauge" in sent[-1]["series"]
+    assert not {"curv1", "hub", "xstar"} & set(sent[-1]["series"])   # per-n data: not resent
     fig.set_value("n_flex", 3.6)                 # the slider's float is rounded to a count
     assert len(fig.series["bars"]["x"]) == 4
 

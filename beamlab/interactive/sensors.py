@@ -307,13 +307,11 @@ class GaugeExplorer:
                         digits=4),
             live.slider("n_flex", "modelled modes", 1, MAX_MODES, n_flex, step=1, digits=1),
         ]
-        self._static = base
-        self._shown_n = int(n_flex)
         # Everything that depends only on the number of modes, for every number of modes, now
-        # (about 0.1 s): moving the mode slider then only swaps cached series.
+        # (about 0.1 s): moving the mode slider then only swaps cached series, and a gauge
+        # move leaves them out of its message (LiveFigure sends only the series that changed).
         self._per_n = {n: self._mode_series(gauge_model(params, n))
                        for n in range(1, MAX_MODES + 1)}
-        base = {**base, **self._per_n[int(n_flex)]}
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
                                       width=840, height=540)
 
@@ -353,8 +351,8 @@ class GaugeExplorer:
     def update(self, x_mm: float, n_flex: int) -> dict:
         """Show a gauge at ``x_mm`` [mm from the hub] with ``n_flex`` modes; the changes.
 
-        The series that depend only on ``n_flex`` live in ``widget.base_series`` and are
-        replaced when it changes; the view is kept in :attr:`view`.
+        The series that depend only on ``n_flex`` come from a cache, so the widget sends
+        them only when ``n_flex`` changes; the view is kept in :attr:`view`.
 
         Parameters
         ----------
@@ -372,12 +370,7 @@ class GaugeExplorer:
         view = gauge_view_data(self.params, float(x_mm) * 1e-3, int(n_flex))
         self.view = view
         model = view.model
-        series = {}
-        if self._shown_n != model.n_flex and hasattr(self, "widget"):
-            # What depends only on n (hub rate, curvatures, x*) is static: it replaces the
-            # base series in a message of its own, so a gauge move sends only the gauge's data.
-            self.widget.base_series = {**self._static, **self._per_n[model.n_flex]}
-            self._shown_n = model.n_flex
+        series = dict(self._per_n[model.n_flex])   # hub rate, curvatures, x*: per n only
         colour = "#7f7f7f" if view.silent else _GOOD if view.ok else _BAD
         freq = model.display_freq_hz
         series["gauge"] = live.line(freq, np.abs(view.display_response), panel=0,
