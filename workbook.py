@@ -58,12 +58,17 @@ SANITIZE_CFG = ROOT / "tests" / "nbval_sanitize.cfg"
 LABSERVER = ROOT / "beamlab" / "labserver.py"
 STAMP = VENV / "beamlab-install.sha256"
 
-# JupyterLab settings: no "be notified about news?" prompt, no update check.
+# JupyterLab settings: no "be notified about news?" prompt, no update check; notebooks drawn
+# whole ("windowingMode": "none"). JupyterLab's default windowing (content-visibility) rewrote
+# every cell's style on every frame for 20 s and more after chapter 6 was first run here,
+# holding the page's main thread 70 % busy, which made every slider of the chapter slow; the
+# chapters have about fifty cells, which JupyterLab draws whole without trouble.
 LAB_OVERRIDES = {
     "@jupyterlab/apputils-extension:notification": {
         "fetchNews": "false",
         "checkForUpdates": False,
-    }
+    },
+    "@jupyterlab/notebook-extension:tracker": {"windowingMode": "none"},
 }
 
 # Backend of the notebook kernels under test: the one JupyterLab uses, so that

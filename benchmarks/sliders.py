@@ -91,19 +91,22 @@ def show(**values):
 w.interact(show, **{{c["name"]: ipy_control(c) for c in fig.controls}})
 '''
 
-# Baseline timing: the first paint after a new figure image has loaded into the output.
+# Baseline timing: the first paint after a new figure image has loaded into the output
+# (awaited through window.__painted, as the live figures' timing in tests/labdriver.py).
 _WATCH_IMG_JS = """(out) => {
   window.__t0 = null; window.__t1 = null;
   const old = out.querySelector('img');
-  const obs = new MutationObserver(() => {
-    const img = out.querySelector('img');
-    if (img && img !== old) {
-      obs.disconnect();
-      (img.decode ? img.decode() : Promise.resolve()).catch(() => {}).then(() =>
-        requestAnimationFrame(() => { window.__t1 = performance.now(); }));
-    }
+  window.__painted = new Promise(resolve => {
+    const obs = new MutationObserver(() => {
+      const img = out.querySelector('img');
+      if (img && img !== old) {
+        obs.disconnect();
+        (img.decode ? img.decode() : Promise.resolve()).catch(() => {}).then(() =>
+          requestAnimationFrame(() => { window.__t1 = performance.now(); resolve(true); }));
+      }
+    });
+    obs.observe(out, {childList: true, subtree: true});
   });
-  obs.observe(out, {childList: true, subtree: true});
 }"""
 
 
@@ -150,7 +153,7 @@ def measure_baseline(page, lab, target: str, moves: int) -> dict:
                           ".jp-OutputArea-output .widget-slider input").first
     out = page.locator(".jp-OutputArea-output .widget-output").first
     out.scroll_into_view_if_needed()
-    page.evaluate(ld._ARM_JS)
+    page.evaluate(ld.ARM_JS)
     # Start away from the nearer end, so that no key press is lost at a slider's limit
     # (an integer slider of a few steps, e.g. chapter 4's record length, may start at its
     # maximum); then back and forth in runs of up to ten.
@@ -163,7 +166,8 @@ def measure_baseline(page, lab, target: str, moves: int) -> dict:
         handle.focus()
         right = first_right == ((i // 10) % 2 == 0) if hi - lo >= 10 else first_right == (i % 2 == 0)
         page.keyboard.press("ArrowRight" if right else "ArrowLeft")
-        page.wait_for_function("() => window.__t1 !== null", timeout=20000, polling="raf")
+        if not page.evaluate(ld.AWAIT_PAINT_JS, 20000):
+            raise AssertionError(f"the baseline figure of {target} did not redraw within 20 s")
         if i:                                              # the first move is a warm-up
             samples.append(page.evaluate("() => window.__t1 - window.__t0"))
     return {"target": target, "latency_ms": _summary(samples)}

@@ -8,6 +8,7 @@ Debian's (``/usr/bin/chromium``); Playwright's own browser download does not wor
 from __future__ import annotations
 
 import contextlib
+import importlib.util
 import json
 import os
 import secrets
@@ -26,13 +27,23 @@ from pathlib import Path
 from beamlab.labserver import SERVER_ARG
 
 ROOT = Path(__file__).resolve().parent.parent
+
+
+def _launcher_settings() -> dict:
+    """The JupyterLab settings ``workbook.py open`` writes (its LAB_OVERRIDES, which say
+    why), so that the tests and the benchmark run the lab a student gets."""
+    spec = importlib.util.spec_from_file_location("beamlab_launcher", ROOT / "workbook.py")
+    launcher = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(launcher)
+    return launcher.LAB_OVERRIDES
+
+
+LAB_OVERRIDES = _launcher_settings()
 NOTEBOOKS = ROOT / "notebooks"
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic",
                  "--no-first-run", "--disable-background-networking",
                  "--disable-component-update", "--disable-sync"]
-LAB_OVERRIDES = {"@jupyterlab/apputils-extension:notification":
-                 {"fetchNews": "false", "checkForUpdates": False}}
 
 
 def find_chromium() -> str | None:
@@ -206,27 +217,39 @@ def open_and_run(page, lab: Lab, name: str, timeout_s: float = 180.0) -> Noteboo
 
 # --- driving LiveFigure controls -------------------------------------------------------------
 
-_ARM_JS = """() => {
+ARM_JS = """() => {
   if (window.__beamlabArmed) return;
   window.__beamlabArmed = true;
   window.__t0 = null;
-  // The first input event after arming starts the clock (capture phase: before any handler).
-  for (const type of ['keydown', 'pointerdown', 'mousedown', 'input', 'change']) {
+  // The first event that changes a control starts the clock (capture phase: before any
+  // handler): a key press, a click, a selection. A click, not the mouse button going down:
+  // a button acts on release, and the time the button is held (Playwright's two protocol
+  // round trips here, a person's finger) is not the figure's latency.
+  for (const type of ['keydown', 'click', 'input', 'change']) {
     document.addEventListener(type, () => { if (window.__t0 === null) window.__t0 = performance.now(); }, true);
   }
 }"""
 
+# Arms a watch on one figure: window.__painted resolves at the first animation frame after the
+# figure has redrawn (the next paint). Awaited, not polled: a polling predicate (Playwright's
+# polling="raf") runs on the page's main thread every frame and forces frames of its own, which
+# on a slow machine added a third to the latency it measured.
 _WATCH_JS = """(el) => {
   window.__t0 = null; window.__t1 = null;
   const start = Number(el.dataset.frame);
-  const obs = new MutationObserver(() => {
-    if (Number(el.dataset.frame) > start) {
-      obs.disconnect();
-      requestAnimationFrame(() => { window.__t1 = performance.now(); });   // the next paint
-    }
+  window.__painted = new Promise(resolve => {
+    const obs = new MutationObserver(() => {
+      if (Number(el.dataset.frame) > start) {
+        obs.disconnect();
+        requestAnimationFrame(() => { window.__t1 = performance.now(); resolve(true); });
+      }
+    });
+    obs.observe(el, {attributes: true, attributeFilter: ['data-frame']});
   });
-  obs.observe(el, {attributes: true, attributeFilter: ['data-frame']});
 }"""
+# Waits for window.__painted (or gives up after ms): true if the figure redrew.
+AWAIT_PAINT_JS = """(ms) => Promise.race([window.__painted,
+  new Promise(resolve => setTimeout(() => resolve(false), ms))])"""
 
 
 def live_widgets(page):
@@ -275,16 +298,14 @@ def move(widget, control: dict, i: int = 0) -> None:
 def timed_move(widget, control: dict, i: int = 0, timeout_ms: float = 10000) -> dict:
     """Move a control once and time input event → the updated figure's next paint."""
     page = widget.page
-    page.evaluate(_ARM_JS)
+    page.evaluate(ARM_JS)
     seq0 = int(widget.get_attribute("data-seq") or 0)
     handle = widget.element_handle()
     page.evaluate(_WATCH_JS, handle)
     move(widget, control, i)
-    try:
-        page.wait_for_function("() => window.__t1 !== null", timeout=timeout_ms, polling="raf")
-    except Exception as exc:   # name the control: "a timeout" alone says nothing
+    if not page.evaluate(AWAIT_PAINT_JS, timeout_ms):   # name the control: "a timeout" says nothing
         raise AssertionError(f"moving control {control['name']!r} ({control['kind']}, move {i}) "
-                             f"did not redraw its figure within {timeout_ms} ms") from exc
+                             f"did not redraw its figure within {timeout_ms} ms")
     out = page.evaluate("() => ({latency_ms: window.__t1 - window.__t0})")
     out.update(kernel_ms=float(widget.get_attribute("data-kernel-ms") or "nan"),
                round_trip_ms=float(widget.get_attribute("data-round-trip-ms") or "nan"),
