@@ -5,8 +5,9 @@
 Starts JupyterLab on 127.0.0.1 with a token (as ``workbook.py open`` does, TCP_NODELAY
 included), opens each chapter in headless Chromium through Playwright (Debian's
 ``/usr/bin/chromium``), runs all cells, and moves each control of each live figure ``--moves``
-times, timing each move from the input event (captured on the document before any handler) to
-the first paint after the figure has redrawn. For each figure it also builds, in a scratch
+times, timing each move from the event that changes the control (a key press, a click or a
+selection, captured on the document before any handler) to the first paint after the figure has
+redrawn (awaited, not polled, so that the harness adds no work to the page). For each figure it also builds, in a scratch
 folder, the usual ``ipywidgets.interact`` + inline-matplotlib version of the same figure (the
 same explorer computing the same view, drawn by :func:`beamlab.live.static.to_matplotlib`) and
 times its first slider the same way in the same run: the baseline ratio.
@@ -206,14 +207,15 @@ def run(moves: int = 20, only: str = "") -> dict:
 
 def format_controls(result: dict) -> str:
     head = ("chapter", "control", "kind", "median ms", "p95 ms", "kernel ms", "round trip ms",
-            "target")
+            "draw ms", "target")
     rows = [head]
     for r in result["controls"]:
         ok = r["latency_ms"]["median"] <= 60 and r["latency_ms"]["p95"] <= 100 \
             and r["kernel_ms"]["median"] <= 15
         rows.append((r["chapter"], r["control"], r["kind"], f"{r['latency_ms']['median']:.1f}",
                      f"{r['latency_ms']['p95']:.1f}", f"{r['kernel_ms']['median']:.2f}",
-                     f"{r['round_trip_ms']['median']:.1f}", "met" if ok else "MISSED"))
+                     f"{r['round_trip_ms']['median']:.1f}", f"{r['draw_ms']['median']:.1f}",
+                     "met" if ok else "MISSED"))
     widths = [max(len(str(row[j])) for row in rows) for j in range(len(head))]
     lines = ["| " + " | ".join(str(c).ljust(w) for c, w in zip(row, widths)) + " |"
              for row in rows]
