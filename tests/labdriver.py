@@ -233,7 +233,8 @@ ARM_JS = """() => {
 # Arms a watch on one figure: window.__painted resolves at the first animation frame after the
 # figure has redrawn (the next paint). Awaited, not polled: a polling predicate (Playwright's
 # polling="raf") runs on the page's main thread every frame and forces frames of its own, which
-# on a slow machine added a third to the latency it measured.
+# on a slow machine added a fifth to the latency it measured (chapter 5's ω_r: 73 ms polled, 59
+# awaited, the same code).
 _WATCH_JS = """(el) => {
   window.__t0 = null; window.__t1 = null;
   const start = Number(el.dataset.frame);
