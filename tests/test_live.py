@@ -5,7 +5,22 @@ import numpy as np
 import pytest
 
 from beamlab import live
-from beamlab.live import LiveFigure, packed_series, unpacked_series
+from beamlab.live import LiveFigure, packed_series
+
+
+def unpacked_series(series, buffers):
+    """The inverse of packed_series, as live.js reads it: references back to lists."""
+    data = np.frombuffer(buffers[0], dtype=np.float32) if buffers else np.empty(0, np.float32)
+    out = {}
+    for key, s in series.items():
+        s = dict(s)
+        for name in ("x", "y", "x2", "y2"):
+            ref = s.get(name)
+            if isinstance(ref, dict) and "f32" in ref:
+                start, n = ref["f32"]
+                s[name] = data[start:start + n].astype(float).tolist()
+        out[key] = s
+    return out
 
 
 def _formatted(values, digits=6):

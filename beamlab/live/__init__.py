@@ -31,7 +31,7 @@ import anywidget
 import numpy as np
 import traitlets
 
-__all__ = ["LiveFigure", "packed_series", "unpacked_series", "panel", "line", "scatter", "vline", "hline", "band", "hspan",
+__all__ = ["LiveFigure", "packed_series", "panel", "line", "scatter", "vline", "hline", "band", "hspan",
            "rect", "text", "slider", "logslider", "toggle", "dropdown", "checkbox", "button",
            "with_y", "DASHED", "DOTTED", "DASHDOT"]
 
@@ -109,34 +109,6 @@ def packed_series(series: Mapping[str, dict]) -> tuple[dict, list]:
                 offset += len(values)
         out[key] = s
     return out, ([np.concatenate(chunks).tobytes()] if chunks else [])
-
-
-def unpacked_series(series: Mapping[str, dict], buffers: list) -> dict:
-    """The inverse of :func:`packed_series` (what the browser does), for tests.
-
-    Parameters
-    ----------
-    series : mapping of str to dict
-        Series as sent.
-    buffers : list of bytes
-        The message's buffers.
-
-    Returns
-    -------
-    dict
-        The series with lists of floats again (NaN where None was).
-    """
-    data = np.frombuffer(buffers[0], dtype=np.float32) if buffers else np.empty(0, np.float32)
-    out = {}
-    for key, s in series.items():
-        s = dict(s)
-        for name in _ARRAY_KEYS:
-            ref = s.get(name)
-            if isinstance(ref, dict) and "f32" in ref:
-                start, n = ref["f32"]
-                s[name] = data[start:start + n].astype(float).tolist()
-        out[key] = s
-    return out
 
 
 def _series(kind: str, panel: int, **kw) -> dict:
