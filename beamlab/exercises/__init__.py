@@ -15,13 +15,19 @@ Chapter checks live in ``beamlab.exercises.chNN``.
 """
 from __future__ import annotations
 
-import math
+import importlib
+import pkgutil
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
-__all__ = ["CheckResult", "check_number", "check_array", "check_choice", "not_done", "pending",
-           "near"]
+from .rules import Expected, answer_value, judge_number, precision_text, slips, tolerance
+
+__all__ = ["CheckResult", "Expected", "Registered", "Reveal", "check_number", "check_array",
+           "check_choice", "check_text", "judge", "judge_parts", "not_done", "pending", "near",
+           "exercise", "registered", "hint", "model_answer", "precision_text", "slips",
+           "tolerance"]
 
 
 @dataclass(frozen=True)
@@ -112,29 +118,12 @@ def near(answer, value: float, *, rtol: float = 1e-4) -> bool:
         return False
 
 
-# Factors a wrong answer is often off by, with what they usually mean.
-def _slips(unit: str) -> list[tuple[float, str]]:
-    slips = [(-1.0, "the sign is flipped")]
-    if unit == "Hz":
-        slips.append((2 * math.pi, "looks like rad/s where Hz was expected (divide by 2π)"))
-    if unit == "rad/s":
-        slips.append((1 / (2 * math.pi), "looks like Hz where rad/s was expected (multiply by 2π)"))
-    if unit in ("rad", "rad/s"):
-        slips.append((180 / math.pi, "looks like degrees where radians were expected"))
-    if unit in ("deg", "°"):
-        slips.append((math.pi / 180, "looks like radians where degrees were expected"))
-    if unit == "m":
-        slips += [(1e3, "looks like millimetres where metres were expected"),
-                  (1e2, "looks like centimetres where metres were expected")]
-    if unit == "mm":
-        slips.append((1e-3, "looks like metres where millimetres were expected"))
-    slips += [(2.0, "it is twice the expected value"), (0.5, "it is half the expected value")]
-    return slips
-
-
-def check_number(exercise: str, answer, expected: float, *, unit: str = "", rtol: float = 1e-3,
-                 atol: float = 0.0, hint: str = "", mistakes=()) -> CheckResult:
-    """Compare a numeric answer with the expected value and explain a near miss.
+def check_number(exercise: str, answer, expected: float, *, unit: str = "",
+                 sig_figs: int | None = None, decimals: int | None = None,
+                 rtol: float | None = None, atol: float = 0.0, hint: str = "", mistakes=(),
+                 given=()) -> CheckResult:
+    """Compare a numeric answer with the expected value and explain a miss (see
+    :mod:`beamlab.exercises.rules` for the rules, in order).
 
     Parameters
     ----------
@@ -145,50 +134,129 @@ def check_number(exercise: str, answer, expected: float, *, unit: str = "", rtol
     expected : float
         The value computed from the parameters.
     unit : str
-        The expected unit ("Hz", "rad/s", "m", "mm", "deg", "rad", …), used to recognise slips.
+        The expected unit ("Hz", "rad/s", "m", "mm", "cm", "deg", "rad", "s", "ms", "dB",
+        "%", "µε", "" …), used to recognise slips and to compare angles modulo 360°.
+    sig_figs, decimals : int, optional
+        The precision the question states; an answer within half a unit of its last digit
+        is right.
     rtol, atol : float
-        Accepted relative and absolute deviation.
+        A relative tolerance instead of a stated precision (for a value read off a figure),
+        and an absolute one added to either.
     mistakes : sequence of (value, message) or (value, message, rtol)
         Specific wrong answers this exercise invites (the printed value where the chapter
-        shows it is wrong, the uncorrected fit, …), each recognised within its ``rtol``
-        (default: the check's) and explained by its message before the generic slips.
+        shows it is wrong, the uncorrected fit, …), explained by their message before the
+        generic slips.
+    given : sequence of float
+        Numbers printed in the question, never accepted as the answer.
     hint : str
         Shown with a verdict that is not "correct".
 
     Returns
     -------
     CheckResult
-        Correct, not done yet, or not yet right with what the answer looks like (a listed
-        mistake, a unit slip such as Hz for rad/s, a flipped sign, too large or too small).
+        Correct, not done yet, or not yet right with what the answer looks like.
+    """
+    return judge(exercise, answer, Expected(expected, unit=unit, sig_figs=sig_figs,
+                                            decimals=decimals, rtol=rtol, atol=atol,
+                                            mistakes=tuple(mistakes), given=tuple(given)),
+                 hint=hint)
+
+
+def judge(exercise: str, answer, spec: Expected, *, hint: str = "") -> CheckResult:
+    """The verdict on one answer against what is expected, by the kind of answer.
+
+    Parameters
+    ----------
+    exercise : str
+        The exercise's label.
+    answer : object
+        The student's answer; ``...`` or ``None`` means not done yet.
+    spec : Expected
+        What is expected (a number, a whole number, a choice or a text).
+    hint : str
+        Shown with a verdict that is not "correct".
+
+    Returns
+    -------
+    CheckResult
+        The verdict and its message.
+
+    Raises
+    ------
+    ValueError
+        For ``spec.kind`` "array" or "design", which have checks of their own.
     """
     if not_done(answer):
         return pending(exercise, hint)
-    u = f" {unit}" if unit else ""
-    if isinstance(answer, (str, bytes, bool)):
-        return CheckResult(exercise, False, f"the answer should be one number, not "
+    if spec.kind in ("choice", "text"):
+        return _judge_text(exercise, answer, spec, hint)
+    if spec.kind not in ("number", "count"):
+        raise ValueError(f"judge() takes number, count, choice or text answers, not "
+                         f"{spec.kind!r}")
+    value, problem = answer_value(answer)
+    if value is None:
+        return CheckResult(exercise, False, problem, hint)
+    if spec.kind == "count" and value != int(value):
+        return CheckResult(exercise, False, f"{value:g} is not a whole number.", hint)
+    ok, message = judge_number(value, spec)
+    return CheckResult(exercise, ok, message, "" if ok else hint)
+
+
+def _normal(text) -> str:
+    return " ".join(str(text).split()).casefold()
+
+
+def _judge_text(exercise, answer, spec, hint):
+    if not isinstance(answer, str):
+        return CheckResult(exercise, False, f"the answer should be text, not "
                            f"{type(answer).__name__} {answer!r}.", hint)
-    try:
-        value = float(np.asarray(answer, dtype=float).squeeze())
-    except (TypeError, ValueError):
-        size = np.size(answer) if not isinstance(answer, str) else 1
-        what = "one number" + (f", not {size} values" if size > 1 else
-                               f", not {type(answer).__name__} {answer!r}")
-        return CheckResult(exercise, False, f"the answer should be {what}.", hint)
-    if not math.isfinite(value):
-        return CheckResult(exercise, False, f"the answer is {value}, not a finite number.", hint)
-    tol = max(atol, rtol * abs(expected))
-    if abs(value - expected) <= tol:
-        return CheckResult(exercise, True, f"{value:.6g}{u} is right (expected {expected:.6g}{u}).")
-    for wrong, meaning, *tol in mistakes:
-        if near(value, wrong, rtol=tol[0] if tol else rtol):
-            return CheckResult(exercise, False, f"{value:.6g}{u}: {meaning}", hint)
-    if expected != 0:
-        for factor, meaning in _slips(unit):
-            if abs(value - factor * expected) <= max(atol, rtol * abs(factor * expected)):
-                return CheckResult(exercise, False, f"{value:.6g}{u}: {meaning}.", hint)
-    rel = f" ({(value - expected) / expected:+.1%})" if expected else ""
-    direction = "too large" if value > expected else "too small"
-    return CheckResult(exercise, False, f"{value:.6g}{u} is {direction}{rel}.", hint)
+    given = _normal(answer)
+    options = [o for o in spec.options] or [spec.value]
+    match = [o for o in options if _normal(o) == given]
+    if not match:
+        if spec.kind == "choice":
+            return CheckResult(exercise, False, f"{answer!r} is not one of {list(options)}.",
+                               hint)
+        for wrong, meaning, *_ in spec.mistakes:
+            if _normal(wrong) == given:
+                return CheckResult(exercise, False, f"{answer!r}: {meaning}", hint)
+        return CheckResult(exercise, False, f"{answer!r} is not it.", hint)
+    if _normal(match[0]) == _normal(spec.value):
+        return CheckResult(exercise, True, f"{match[0]!r} is right.")
+    for wrong, meaning, *_ in spec.mistakes:
+        if _normal(wrong) == given:
+            return CheckResult(exercise, False, f"{match[0]!r}: {meaning}", hint)
+    return CheckResult(exercise, False, f"{match[0]!r} is not it.", hint)
+
+
+def judge_parts(exercise: str, answers, specs, *, hint: str = "") -> CheckResult:
+    """The verdict on an exercise with several answers (e.g. a frequency and a phase).
+
+    Parameters
+    ----------
+    exercise : str
+        The exercise's label.
+    answers : mapping
+        Part name → the student's answer.
+    specs : mapping
+        Part name → :class:`Expected`, in the order the question asks.
+    hint : str
+        Shown with a verdict that is not "correct".
+
+    Returns
+    -------
+    CheckResult
+        Correct when every part is; not done yet while a part is ``...`` and none is wrong;
+        otherwise not yet right, with each part's message.
+    """
+    results = {name: judge(exercise, answers[name], spec) for name, spec in specs.items()}
+    oks = [r.ok for r in results.values()]
+    text = "; ".join(f"{name}: {r.message}" for name, r in results.items())
+    if all(ok is True for ok in oks):
+        return CheckResult(exercise, True, text)
+    if any(ok is False for ok in oks):
+        return CheckResult(exercise, False, text, hint)
+    return CheckResult(exercise, None, text, hint)
 
 
 def check_array(exercise: str, answer, expected, *, unit: str = "", rtol: float = 1e-3,
@@ -235,8 +303,10 @@ def check_array(exercise: str, answer, expected, *, unit: str = "", rtol: float 
     return CheckResult(exercise, False, f"element {i}: {sub.message}", hint)
 
 
-def check_choice(exercise: str, answer, expected, *, options, hint: str = "") -> CheckResult:
-    """Check a multiple-choice answer given as one of ``options``.
+def check_choice(exercise: str, answer, expected, *, options, hint: str = "",
+                 mistakes=()) -> CheckResult:
+    """Check a multiple-choice answer given as one of ``options`` (text compared ignoring
+    case and surrounding spaces).
 
     Parameters
     ----------
@@ -250,6 +320,8 @@ def check_choice(exercise: str, answer, expected, *, options, hint: str = "") ->
         Every allowed option.
     hint : str
         Shown with a verdict that is not "correct".
+    mistakes : sequence of (option, message)
+        Wrong options worth explaining.
 
     Returns
     -------
@@ -258,8 +330,187 @@ def check_choice(exercise: str, answer, expected, *, options, hint: str = "") ->
     """
     if not_done(answer):
         return pending(exercise, hint)
+    if all(isinstance(o, str) for o in options):
+        return _judge_text(exercise, answer, Expected(expected, options=tuple(options),
+                                                      kind="choice", mistakes=tuple(mistakes)),
+                           hint)
     if answer not in options:
         return CheckResult(exercise, False, f"{answer!r} is not one of {list(options)}.", hint)
     if answer == expected:
         return CheckResult(exercise, True, f"{answer!r} is right.")
+    for wrong, meaning, *_ in mistakes:
+        if answer == wrong:
+            return CheckResult(exercise, False, f"{answer!r}: {meaning}", hint)
     return CheckResult(exercise, False, f"{answer!r} is not it.", hint)
+
+
+def check_text(exercise: str, answer, expected: str, *, accept=(), hint: str = "",
+               mistakes=()) -> CheckResult:
+    """Check a short text answer, ignoring case and surrounding (and repeated) spaces.
+
+    Parameters
+    ----------
+    exercise : str
+        The exercise's label.
+    answer : object
+        The student's text; ``...`` or ``None`` means not done yet.
+    expected : str
+        The right answer.
+    accept : sequence of str
+        Other spellings that are right too.
+    hint : str
+        Shown with a verdict that is not "correct".
+    mistakes : sequence of (text, message)
+        Wrong answers worth explaining.
+
+    Returns
+    -------
+    CheckResult
+        Correct, not done yet, or not it (with a named mistake's message).
+    """
+    if not_done(answer):
+        return pending(exercise, hint)
+    if isinstance(answer, str) and any(_normal(answer) == _normal(a) for a in accept):
+        return CheckResult(exercise, True, f"{answer.strip()!r} is right.")
+    return _judge_text(exercise, answer, Expected(expected, kind="text",
+                                                  mistakes=tuple(mistakes)), hint)
+
+
+# --- hints and model answers that a student unfolds ----------------------------------------
+@dataclass(frozen=True)
+class Reveal:
+    """A folded block (a hint or a model answer) that a student opens with a click.
+
+    Parameters
+    ----------
+    summary : str
+        The line shown folded, e.g. "Hint for Exercise 3.5".
+    body : str
+        The text shown unfolded (Markdown with inline math is kept as text).
+    """
+
+    summary: str
+    body: str
+
+    def __str__(self) -> str:
+        return f"{self.summary}: {self.body}"
+
+    __repr__ = __str__
+
+    def _repr_html_(self) -> str:
+        import html
+        return (f'<details style="border-left:4px solid #6b6b6b;padding:4px 8px;margin:4px 0">'
+                f"<summary><b>{html.escape(self.summary)}</b> (click to open)</summary>"
+                f"{html.escape(self.body)}</details>")
+
+
+def hint(exercise: str, text: str) -> Reveal:
+    """A hint to a "why" question, folded until the student opens it.
+
+    Parameters
+    ----------
+    exercise : str
+        The exercise's label.
+    text : str
+        The hint.
+
+    Returns
+    -------
+    Reveal
+        Shown folded in a notebook output.
+    """
+    return Reveal(f"Hint for {exercise}", text)
+
+
+def model_answer(exercise: str, text: str) -> Reveal:
+    """A model answer, folded so the student reads it only after trying.
+
+    Parameters
+    ----------
+    exercise : str
+        The exercise's label.
+    text : str
+        The model answer.
+
+    Returns
+    -------
+    Reveal
+        Shown folded in a notebook output.
+    """
+    return Reveal(f"Model answer to {exercise} (try it first)", text)
+
+
+# --- the registry of every check, for the tests that feed each one its unit's slips ---------
+@dataclass(frozen=True)
+class Registered:
+    """A self-check with the function that gives what it expects.
+
+    Attributes
+    ----------
+    exercise : str
+        The exercise's label.
+    check : callable
+        The check, called with the answer (or the answers, by part name).
+    expected : callable
+        ``expected() -> Expected`` or a mapping part name → Expected for a check of several
+        answers, computed from the parameters.
+    """
+
+    exercise: str
+    check: Callable
+    expected: Callable
+
+
+_REGISTRY: dict[str, Registered] = {}
+
+
+def exercise(label: str, *, expected: Callable):
+    """Decorator registering a check under its exercise's label with what it expects.
+
+    Parameters
+    ----------
+    label : str
+        The exercise's label, e.g. ``"Exercise 2.1"``.
+    expected : callable
+        ``expected() -> Expected`` (or a mapping part name → Expected when the check takes
+        several answers as keyword arguments).
+
+    Returns
+    -------
+    callable
+        The decorator; the check is returned unchanged, with ``check.expected`` and
+        ``check.exercise`` set.
+
+    Raises
+    ------
+    ValueError
+        If another check is already registered under ``label``.
+    """
+    def register(check):
+        known = _REGISTRY.get(label)
+        if known is not None and (known.check.__module__, known.check.__qualname__) != \
+                (check.__module__, check.__qualname__):
+            raise ValueError(f"{label} is already registered by {known.check.__qualname__}")
+        check.expected = expected
+        check.exercise = label
+        _REGISTRY[label] = Registered(label, check, expected)
+        return check
+    return register
+
+
+def registered() -> list[Registered]:
+    """Every registered check of every chapter module, in label order.
+
+    Returns
+    -------
+    list of Registered
+        After importing every module of this package.
+    """
+    for info in pkgutil.iter_modules(__path__):
+        if info.name != "rules":
+            importlib.import_module(f"{__name__}.{info.name}")
+
+    def key(r):
+        parts = r.exercise.split()[-1].split(".")
+        return tuple(int(p) if p.isdigit() else 0 for p in parts), r.exercise
+    return sorted(_REGISTRY.values(), key=key)
