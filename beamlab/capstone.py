@@ -54,7 +54,7 @@ consumers (``beamlab.interactive.capstone``, ``beamlab.exercises.capstone``).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import control as ct
@@ -197,6 +197,21 @@ class CapstoneDesign:
         object.__setattr__(self, "noise_ratio", _number(
             "noise_ratio", self.noise_ratio, "(sensor-to-process noise ratio)", lo, hi,
             f"the LQE noise ratio must lie in {lo:g}–{hi:g}"))
+
+    def canonical(self) -> "CapstoneDesign":
+        """The same law with the choices it does not use set to fixed values (α_0 = 1 and
+        relative weights 1 for PD alone, speed 1.5 for the ideal observer and the LQE, noise
+        ratio 1e-4 for all but the LQE): two designs that build the same law are equal.
+
+        Returns
+        -------
+        CapstoneDesign
+        """
+        spr_used, speed_used = self.spr != "none", self.observer in ("place", "reduced")
+        return replace(self, alpha0=self.alpha0 if spr_used else 1.0,
+                       relative=self.relative if spr_used else (1.0,) * DESIGN_FLEX,
+                       speed=self.speed if speed_used else 1.5,
+                       noise_ratio=self.noise_ratio if self.observer == "lqe" else 1e-4)
 
     @property
     def omega_r_rad_s(self) -> float:
@@ -787,7 +802,8 @@ def _cached_report(params: Testbed, design: CapstoneDesign) -> CapstoneReport:
 
 
 def capstone_report(params: Testbed, design: CapstoneDesign) -> CapstoneReport:
-    """Judge one design on the thesis testbed (cached per design: a report is read-only).
+    """Judge one design on the thesis testbed (cached per law: the report of
+    ``design.canonical()``, :meth:`CapstoneDesign.canonical`; a report is read-only).
 
     Parameters
     ----------
@@ -807,7 +823,7 @@ def capstone_report(params: Testbed, design: CapstoneDesign) -> CapstoneReport:
     """
     if not isinstance(design, CapstoneDesign):
         raise ValueError(f"design = {type(design).__name__}: pass a CapstoneDesign(...)")
-    return _cached_report(params, design)
+    return _cached_report(params, design.canonical())
 
 
 # --- against the specification -----------------------------------------------------------------
