@@ -1,0 +1,303 @@
+"""The capstone (notebook 08b): the law built from a student's choices, its report against
+independent computations, the specification check, the explorer over its whole range, the
+figures."""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import control as ct
+import numpy as np
+import pytest
+
+import beamlab
+from beamlab import capstone as cs
+from beamlab.exercises.capstone import check_design
+from beamlab.pd import pole_table
+from beamlab.simulate import (LoopGains, SimulationOptions, StepCase, closed_loop_system,
+                              component_near, damped_components, simulate_steps)
+from beamlab.thesis import step_gains, table4_1_gains
+
+P = beamlab.testbed("hughes1992")
+#: The notebook's solution (found by hand, see the notebook's "How to approach it").
+SOLUTION = cs.CapstoneDesign(omega_r_hz=0.6, zeta_r=0.8, spr="coupled", alpha0=0.5,
+                             relative=(20.0, 60.0, 80.0), observer="place", speed=1.5)
+
+
+@pytest.fixture(scope="module")
+def thesis():
+    return cs.thesis_design(P)
+
+
+@pytest.fixture(scope="module")
+def reports(thesis):
+    designs = {"thesis": thesis,
+               "ideal": dataclasses.replace(thesis, observer="ideal"),
+               "pd": dataclasses.replace(thesis, spr="none", observer="ideal"),
+               "lqe": dataclasses.replace(thesis, observer="lqe", noise_ratio=1e-4),
+               "fast": dataclasses.replace(thesis, omega_r_hz=1.6 * thesis.omega_r_hz),
+               "solution": SOLUTION}
+    return dict(zip(designs, cs.capstone_reports(P, list(designs.values()))))
+
+
+# --- the law -----------------------------------------------------------------------------------
+
+def test_thesis_design_rebuilds_table4_1_and_the_step_gains(thesis):
+    law = cs.capstone_law(P, thesis)
+    kp, kd = table4_1_gains()
+    assert law.kp == pytest.approx(kp, rel=1e-12) and law.kd == pytest.approx(kd, rel=1e-12)
+    # the SPR row is the thesis's (chapter 8's step_gains, Table 4.3 coupled, inferred alpha0)
+    np.testing.assert_allclose(law.C_spr, step_gains(P, "pd+spr").C_spr, rtol=1e-9)
+    assert thesis.relative == (20.0, 60.0, 80.0) and thesis.alpha0 == pytest.approx(0.3349)
+
+
+def test_pd_gains_follow_chapter5_rule():
+    d = cs.CapstoneDesign(0.7, 0.6, "none", 1.0, (1, 1, 1), "ideal")
+    law = cs.capstone_law(P, d)
+    rigid = beamlab.pd.rigid_body_plant(beamlab.plant(P, 3, units="ad", normalisation="hub_angle"))
+    w = 2 * math.pi * 0.7
+    assert law.kp == pytest.approx(w ** 2 / rigid.a, rel=1e-12)
+    assert law.kd == pytest.approx((2 * 0.6 * w - rigid.b) / rigid.a, rel=1e-12)
+    assert law.C_spr is None and law.observer is None
+
+
+def test_bad_designs_are_refused_with_the_parameter_named():
+    with pytest.raises(ValueError, match="omega_r_hz"):
+        cs.CapstoneDesign(-1.0, 1.0, "coupled", 0.3, (20, 60, 80), "ideal")
+    with pytest.raises(ValueError, match="spr"):
+        cs.CapstoneDesign(0.5, 1.0, "lyapunov", 0.3, (20, 60, 80), "ideal")
+    with pytest.raises(ValueError, match="relative"):
+        cs.CapstoneDesign(0.5, 1.0, "coupled", 0.3, (20, 60), "ideal")
+    with pytest.raises(ValueError, match="observer"):
+        cs.CapstoneDesign(0.5, 1.0, "coupled", 0.3, (20, 60, 80), "kalman")
+    with pytest.raises(ValueError, match="alpha0"):
+        cs.CapstoneDesign(0.5, 1.0, "coupled", 0.0, (20, 60, 80), "ideal")
+    # below eq. 4.23's omega_r = b / (2 zeta_r): d would be negative
+    with pytest.raises(ValueError, match="4.23"):
+        cs.capstone_law(P, cs.CapstoneDesign(0.05, 1.0, "none", 1.0, (1, 1, 1), "ideal"))
+
+
+def test_canonical_ignores_unused_choices(thesis):
+    a = dataclasses.replace(thesis, observer="ideal", speed=3.0, noise_ratio=1e-2)
+    b = dataclasses.replace(thesis, observer="ideal")
+    assert a.canonical() == b.canonical() and a != b
+    assert cs.capstone_report(P, a) is cs.capstone_report(P, b)
+
+
+# --- the report against independent computations -------------------------------------------
+
+def test_rise_time_of_pd_on_the_rigid_body_matches_the_closed_form():
+    """PD on a rigid-body-only beam (ideal observer, no effects, reference r = K x_ref): the
+    hub follows 1 - (1 + w t) e^{-w t} for zeta_r = 1 only if the friction pole is part of
+    the design, which it is (eq. 4.14); the 90 % point is w t = 3.8897..."""
+    from scipy.optimize import brentq
+    law = cs.capstone_law(P, cs.CapstoneDesign(0.5, 1.0, "none", 1.0, (1, 1, 1), "ideal"))
+    # the step of the rigid body alone (a 1-mode true plant, hub angle of mode 0 only)
+    sys = beamlab.plant(P, 1, units="ad", normalisation="hub_angle")
+    rigid = beamlab.pd.rigid_body_plant(sys)
+    w = 2 * math.pi * 0.5
+    x90 = brentq(lambda x: 1 - (1 + x) * math.exp(-x) - 0.9, 1.0, 10.0)
+    # closed loop of the rigid body: s^2 + (b + a d) s + a p, numerator a p: critically damped
+    assert rigid.b + rigid.a * law.kd == pytest.approx(2 * w, rel=1e-12)
+    assert rigid.a * law.kp == pytest.approx(w ** 2, rel=1e-12)
+    t = np.arange(0, 6.0, 1e-3)
+    y = ct.step_response(ct.tf([rigid.a * law.kp], [1, rigid.b + rigid.a * law.kd,
+                                                    rigid.a * law.kp]), T=t).outputs
+    t90 = t[np.argmax(y >= 0.9)]
+    assert t90 == pytest.approx(x90 / w, abs=1.5e-3)
+    # and the simulated step of the report (5 flexible modes, 500 Hz) is close to it: the
+    # flexible modes and the sampling move it by a few per cent only
+    rep = cs.capstone_reports(P, [cs.CapstoneDesign(0.5, 1.0, "none", 1.0, (1, 1, 1), "ideal")])[0]
+    lin = rep.linear_response
+    t90_lin = lin.t_s[np.argmax(lin.hub_angle_deg >= 0.9 * 45.0)]
+    assert t90_lin == pytest.approx(x90 / w, rel=0.05)
+
+
+def test_mode_labels_agree_with_the_pole_table_for_the_ideal_observer(reports):
+    for key in ("ideal", "pd"):
+        rep = reports[key]
+        cl = closed_loop_system(P, n_true=5, design_modes=3, gains=rep.law.gains)
+        rows = {r.mode: r for r in pole_table(cl, 5)}
+        for m in range(1, 6):
+            assert rep.mode_damping[m] == pytest.approx(rows[str(m)].damping_ratio, rel=1e-9)
+    # PD alone with the thesis's gains: Table 4.2's PD column for mode 2 (0.066)
+    assert reports["pd"].mode_damping[2] == pytest.approx(0.066, abs=5e-4)
+    assert reports["pd"].mode2_factor == pytest.approx(1.0, rel=1e-12)
+    # the thesis's SPR row doubles mode 2 (alpha0 was inferred from Table 4.2's 0.133)
+    assert reports["ideal"].mode_damping[2] == pytest.approx(0.133, abs=5e-4)
+
+
+def test_envelope_time_constants_match_the_sampled_step(reports):
+    """The report's tau_2 (continuous poles) against the matrix pencil on the sampled linear
+    step: equal to the sampling's few per cent."""
+    for key in ("ideal", "solution"):
+        rep = reports[key]
+        comps = damped_components(rep.linear_response, "gauge0_ad")
+        c2 = component_near(comps, rep.mode_freq_hz[2])
+        assert c2 is not None
+        assert c2.time_constant_s == pytest.approx(rep.mode_tau_s[2], rel=0.05)
+
+
+def test_sampled_loop_matrix_reproduces_the_simulation(reports):
+    """The sampled loop's state matrix steps the same linear response as simulate_steps."""
+    rep = reports["solution"]
+    M = cs.sampled_loop_matrix(P, rep.law)
+    radius = max(abs(np.linalg.eigvals(M)))
+    assert radius == pytest.approx(rep.sampled_radius, rel=1e-12) and radius < 1
+    # the LQE example: the continuous loop is stable, the sampled one is not
+    lqe = reports["lqe"]
+    assert lqe.stable_continuous and not lqe.stable_sampled
+    r = simulate_steps(P, [StepCase(5, 3, lqe.law.gains, lqe.law.observer, SimulationOptions())],
+                       duration_s=6.0)[0]
+    assert np.max(np.abs(r.command_ad[-500:])) > np.max(np.abs(r.command_ad[:500]))
+
+
+def test_margins_bracket_the_destabilising_gain(reports):
+    rep = reports["thesis"]
+    L = cs.loop_transfer(P, rep.law)
+    gm = rep.gain_margin
+    assert 1.0 < gm < 2.0
+
+    def max_real(k):
+        return float(np.max(np.linalg.eigvals(np.asarray(ct.feedback(k * L, 1).A)).real))
+
+    assert max_real(1.0) == pytest.approx(rep.continuous_max_real, abs=1e-6)
+    assert max_real(0.99 * gm) < 0 < max_real(1.01 * gm)
+    # the ideal observer: state feedback through the hub's B, no -180 deg crossing
+    assert math.isinf(reports["ideal"].gain_margin)
+    assert reports["ideal"].stability_margin == pytest.approx(1.0, abs=0.05)
+
+
+def test_peak_command_and_saturation(reports):
+    th, fast = reports["thesis"], reports["fast"]
+    # the first command of the step is r = K_x[0] * step / c_hub: about p x 512 AD
+    assert th.peak_command_ad == pytest.approx(np.max(np.abs(th.linear_response.command_ad)))
+    assert not th.saturated and th.peak_command_ad < 2047
+    assert fast.saturated and fast.peak_command_ad > 2047
+    assert fast.saturated_s > 0
+
+
+# --- the check ---------------------------------------------------------------------------------
+
+def test_check_accepts_the_solution():
+    res = check_design(SOLUTION, cs.SPEC)
+    assert res.ok is True, res.message
+    assert "0-90 % rise" in res.message and " s " in res.message and "AD" in res.message
+
+
+def test_check_pending_and_wrong_types():
+    assert check_design(...).ok is None
+    assert check_design(None).ok is None
+    res = check_design({"omega_r_hz": 0.6})
+    assert res.ok is False and "CapstoneDesign" in res.message and res.hint
+
+
+def test_check_rejects_the_thesis_design(thesis):
+    res = check_design(thesis)
+    assert res.ok is False and "thesis's own design" in res.message
+
+
+def test_check_rejects_a_saturating_design(thesis):
+    res = check_design(dataclasses.replace(thesis, omega_r_hz=1.6 * thesis.omega_r_hz))
+    assert res.ok is False
+    assert "command" in res.message.split(".")[0] and "FAIL command" in res.message
+    assert "limit 2047 AD" in res.message and res.hint
+
+
+def test_check_rejects_an_unstable_design(thesis):
+    res = check_design(dataclasses.replace(thesis, observer="lqe", noise_ratio=1e-4))
+    assert res.ok is False and "FAIL stability" in res.message
+    assert "sampled loop at 500 Hz unstable" in res.message
+
+
+def test_check_reads_the_stated_specification():
+    strict = cs.Specification(rise_90_max_s=0.5)
+    res = check_design(SOLUTION, strict)
+    assert res.ok is False and "FAIL rise" in res.message and "limit 0.5 s" in res.message
+
+
+def test_check_reports_a_law_that_cannot_be_built():
+    res = check_design(cs.CapstoneDesign(0.05, 1.0, "none", 1.0, (1, 1, 1), "ideal"))
+    assert res.ok is False and "cannot be built" in res.message
+
+
+# --- the explorer ------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def explorer():
+    from beamlab.interactive.capstone import CapstoneExplorer
+    return CapstoneExplorer(P)
+
+
+def _finite_series(widget):
+    for key, s in widget.series.items():
+        for k in ("x", "y"):
+            v = np.asarray([np.nan if a is None else a for a in s.get(k, [])], float)
+            # NaN only as a break in a line, never the whole of a drawn curve
+            assert v.size == 0 or np.isfinite(v).any(), key
+
+
+def test_explorer_starts_at_the_thesis_design(explorer):
+    w = explorer.widget
+    assert w.last_error is None and "meets the specification: yes" in w.text
+    assert w.status == ""
+
+
+def test_explorer_every_control_through_its_range(explorer):
+    w = explorer.widget
+    for name, spec in w._specs.items():
+        if spec["kind"] in ("slider", "logslider"):
+            values = (spec["min"], spec["max"])
+        elif spec["kind"] == "dropdown":
+            values = [v for _, v in spec["options"]]
+        else:
+            values = (w.values[name] + 1,)
+        for v in values:
+            w.set_value(name, v)
+            assert w.last_error is None, (name, v, w.last_error)
+            assert "cannot show" not in w.status
+            rep = explorer.view.report
+            if rep is None:
+                assert w.status.startswith("cannot build this design"), (name, v)
+                continue
+            assert "meets the specification: " in w.text
+            _finite_series(w)
+            if not rep.stable:
+                assert "UNSTABLE" in w.status, (name, v)
+            if rep.saturated:
+                assert "D/A SATURATED" in w.status, (name, v)
+            for key in ("cmd", "demand"):
+                y = np.asarray([np.nan if a is None else a for a in w.series[key]["y"]], float)
+                assert np.all(np.abs(y[np.isfinite(y)]) <= 1.5 * 2048 + 1e-6)
+        w.set_value("reset", w.values["reset"] + 1)
+    assert "meets the specification: yes" in w.text
+
+
+def test_explorer_states_saturation_and_instability(explorer):
+    w = explorer.widget
+    w.set_value("omega_r", w._specs["omega_r"]["max"])
+    assert "D/A SATURATED" in w.status and "clipped in the drawing" in w.status
+    w.set_value("reset", w.values["reset"] + 1)
+    w.set_value("observer", "lqe")
+    assert "UNSTABLE" in w.status and "no (" in w.text
+    w.set_value("reset", w.values["reset"] + 1)
+    assert w.status == ""
+
+
+# --- the figures --------------------------------------------------------------------------------
+
+def test_plots_draw(reports):
+    import matplotlib
+    matplotlib.use("Agg")
+    from beamlab.plotting.capstone import capstone_damping_plot, capstone_plot
+    out = capstone_plot(reports["lqe"], reference=reports["thesis"])
+    assert len(out["hub"]) == 2 and len(out["command"]) == 2
+    assert out["demand"] and out["notes"]              # the asked-for command leaves the range
+    ymax = max(np.nanmax(np.abs(line.get_ydata())) for line in out["demand"])
+    assert ymax <= 1.5 * 2047 + 1e-6
+    assert "D/A command" in out["command"][0].axes.get_title()
+    out = capstone_plot(reports["solution"])
+    assert not out["demand"]
+    out = capstone_damping_plot(reports["solution"], reference=reports["thesis"])
+    assert len(out["design"][0].get_ydata()) == 5
+    assert out["design"][0].axes.get_yscale() == "log"
