@@ -602,7 +602,7 @@ def pd_step_response(sys: ct.StateSpace, p: float, d: float, t_s, *, reference: 
         raise ValueError(f"the plant's input is {sys.input_labels[0]!r}: need a beamlab.plant "
                          "(input 'command' or 'torque'), whose outputs' units are known")
     base = output[:-len("_rate")] if output.endswith("_rate") else output
-    unit = units["hub" if base == "hub_angle" else "gauge" if base.startswith("gauge")
+    unit = units["hub" if base in ("hub", "hub_angle") else "gauge" if base.startswith("gauge")
                  else "m"]
     if output.endswith("_rate"):
         unit = f"{unit}_s" if unit else "1_s"

@@ -12,11 +12,67 @@ from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pole_table, rigid_
                   rigid_body_plant)
 from ..plant import plant
 from ..thesis import PLANT_FLEX, table4_1_gains
-from . import CheckResult, check_number, near
+from . import CheckResult, Expected, Reveal, exercise, judge
+from . import hint as _reveal
 
 __all__ = ["check_minimum_omega_r", "check_design_omega_r", "check_faster_design_time_constant",
            "faster_design_poles", "FASTER_DESIGN_HZ",
-           "check_mode2_peak_damping", "check_mode1_real_axis"]
+           "check_mode2_peak_damping", "check_mode1_real_axis", "hint", "HINTS"]
+
+#: The hint of each exercise's check (shown with a verdict that is not "correct").
+HINTS = {
+    "Exercise 5.1": "d_i = (2 ζ_r ω_r − b)/a must not be negative (eq. 4.20); b is the "
+                    "rigid-body pole 1/τ_0, rigid_body_plant(sys).b.",
+    "Exercise 5.2": "eq. 4.16 says ω_r² = a·p; a is rigid_body_plant(sys).a and p is Table "
+                    "4.1's proportional gain (p_gain, from beamlab.thesis.table4_1_gains()).",
+    "Exercise 5.3": "take the family's gains at ω_r = 2π·1 rad/s, fam = pd_family(rigid, "
+                    "[2 * np.pi * 1.0]), build pd_closed_loop(sys, fam.p[0], fam.d[0]), and "
+                    "among the real eigenvalues of its A take the one nearest the origin: "
+                    "τ = −1/Re s.",
+    "Exercise 5.4": "scan ω_r from minimum_omega_r(rigid) to 2π·4 rad/s, take the pole "
+                    "labelled '2' from pole_table at each, and refine the largest "
+                    "damping_ratio (scipy.optimize.minimize_scalar).",
+    "Exercise 5.5": "along the family, count the complex pairs of pole_table(...): the first "
+                    "ω_r with only four flexible pairs is where mode 1 has reached the real "
+                    "axis; refine it by bisection.",
+}
+#: Hints to the questions each exercise asks in words (after its check).
+WHY_HINTS = {
+    "Exercise 5.1": "Put ω_r a little below your answer into eq. 4.20: what sign does d take, "
+                    "and what does a negative rate gain do to the loop?",
+    "Exercise 5.2": "Convert your ω_r to Hz and compare it with the 0.5–4 Hz of §4.4.2.",
+    "Exercise 5.3": "Look at mode 1's damping ratio in pole_table(...) of the same loop, and "
+                    "at the D/A command the 45° step asks for at t = 0 (p·ψ_ref) against the "
+                    "±2047 AD the converter has.",
+    "Exercise 5.4": "Compare your ω_r with Table 4.1's design (Exercise 5.2) and ζ_2 at both "
+                    "(§5.4 printed the ratios to the open loop).",
+    "Exercise 5.5": "The pair leaves the real axis again a little higher (the band shaded in "
+                    "§5.3): compare the band's width with the distance from its top to Table "
+                    "4.1's design.",
+}
+
+
+def hint(label: str) -> Reveal:
+    """The folded hint to the question an exercise asks in words.
+
+    Parameters
+    ----------
+    label : str
+        The exercise's label, e.g. ``"Exercise 5.1"``.
+
+    Returns
+    -------
+    beamlab.exercises.Reveal
+        Shown folded in the notebook.
+
+    Raises
+    ------
+    KeyError
+        If chapter 5 has no such exercise.
+    """
+    if label not in HINTS:
+        raise KeyError(f"{label!r}: chapter 5's exercises are {', '.join(HINTS)}")
+    return _reveal(label, WHY_HINTS.get(label, HINTS[label]))
 
 #: Flexible modes of the plant (:data:`beamlab.thesis.PLANT_FLEX`).
 N_FLEX = PLANT_FLEX
@@ -43,8 +99,18 @@ def _mode(poles, label):
 
 
 
+def _minimum_expected() -> Expected:
+    _, rigid = _setup()
+    return Expected(minimum_omega_r(rigid, zeta_r=1.0), unit="rad/s", sig_figs=4,
+                    given=(1.0,), mistakes=(
+                        (rigid.b, "that is b = 1/τ_0 itself: d = 0 where 2 ζ_r ω_r = b, so "
+                                  "divide by 2 ζ_r.", 2e-3),))
+
+
+@exercise("Exercise 5.1", expected=_minimum_expected)
 def check_minimum_omega_r(omega_rad_s) -> CheckResult:
-    """Exercise 5.1: the smallest useful ω_r of the design family [rad/s] (eq. 4.23, ζ_r = 1).
+    """Exercise 5.1: the smallest useful ω_r of the design family [rad/s] (eq. 4.23, ζ_r = 1),
+    to 4 significant figures.
 
     Parameters
     ----------
@@ -56,17 +122,21 @@ def check_minimum_omega_r(omega_rad_s) -> CheckResult:
     CheckResult
         ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
     """
+    return judge("Exercise 5.1", omega_rad_s, _minimum_expected(), hint=HINTS["Exercise 5.1"])
+
+
+def _design_expected() -> Expected:
     _, rigid = _setup()
-    expected = minimum_omega_r(rigid, zeta_r=1.0)
-    return check_number("Exercise 5.1", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
-                        hint="d_i = (2 ζ_r ω_r − b)/a must not be negative (eq. 4.20); b is "
-                             "the rigid-body pole 1/τ_0, rigid_body_plant(sys).b.",
-                        mistakes=[(rigid.b, "that is b = 1/τ_0 itself: d = 0 where "
-                                            "2 ζ_r ω_r = b, so divide by 2 ζ_r.", 2e-3)])
+    p_gain, d_gain = table4_1_gains()
+    expected = rigid_body_design(rigid, p_gain, d_gain).omega_r_rad_s
+    return Expected(expected, unit="rad/s", sig_figs=4, mistakes=(
+        (np.sqrt(p_gain / rigid.a), "that is √(p/a): eq. 4.16 is ω_r² = a·p.", 2e-3),))
 
 
+@exercise("Exercise 5.2", expected=_design_expected)
 def check_design_omega_r(omega_rad_s) -> CheckResult:
-    """Exercise 5.2: the rigid-body design ω_r [rad/s] behind Table 4.1's gains (eq. 4.16).
+    """Exercise 5.2: the rigid-body design ω_r [rad/s] behind Table 4.1's gains (eq. 4.16),
+    to 4 significant figures.
 
     Parameters
     ----------
@@ -78,14 +148,7 @@ def check_design_omega_r(omega_rad_s) -> CheckResult:
     CheckResult
         ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
     """
-    _, rigid = _setup()
-    p, d = table4_1_gains()
-    expected = rigid_body_design(rigid, p, d).omega_r_rad_s
-    return check_number("Exercise 5.2", omega_rad_s, expected, unit="rad/s", rtol=1e-4,
-                        hint="eq. 4.16 says ω_r² = a p; a is rigid_body_plant(sys).a and p is "
-                             "Table 4.1's (beamlab.thesis.table4_1_gains()).",
-                        mistakes=[(np.sqrt(p / rigid.a), "that is √(p/a): eq. 4.16 is "
-                                                         "ω_r² = a·p.", 2e-3)])
+    return judge("Exercise 5.2", omega_rad_s, _design_expected(), hint=HINTS["Exercise 5.2"])
 
 
 def faster_design_poles(*, omega_r_hz: float = FASTER_DESIGN_HZ):
@@ -111,10 +174,34 @@ def faster_design_poles(*, omega_r_hz: float = FASTER_DESIGN_HZ):
     return _poles_at(2 * np.pi * float(omega_r_hz))
 
 
+def _faster_expected() -> Expected:
+    sys, rigid = _setup()
+    poles = faster_design_poles()
+    p_gain, d_gain = table4_1_gains()
+    design = _mode(pole_table(pd_closed_loop(sys, p_gain, d_gain), N_FLEX), "0").time_constant_s
+    w_r = 2 * np.pi * FASTER_DESIGN_HZ
+    return Expected(_mode(poles, "0").time_constant_s, unit="s", sig_figs=4,
+                    given=(FASTER_DESIGN_HZ, 0.38, 1.85), mistakes=(
+        (design, "that is Table 4.1's design (Table 4.2's mode 0), not the family's member "
+                 f"at {FASTER_DESIGN_HZ:g} Hz.", 2e-3),
+        (_mode(poles, "1").time_constant_s, "that is mode 1's pair (τ = 1/(ζω)), not a real "
+                                            "pole.", 2e-3),
+        (_mode(poles, "0b").time_constant_s, "that is the fast real pole far to the left; "
+                                             "the slowest is the one nearest the origin.",
+         2e-3),
+        (1.0 / w_r, "that is 1/ω_r, the rigid-body-only double pole: with the flexible "
+                    "modes the pair splits.", 2e-3),
+        (1.0 / rigid.b, "that is the open-loop τ_0 of the hub friction (Table 3.1), not the "
+                        "closed loop's.", 2e-3)))
+
+
+@exercise("Exercise 5.3", expected=_faster_expected)
 def check_faster_design_time_constant(tau_s) -> CheckResult:
     """Exercise 5.3: the time constant [s] of the slowest real closed-loop pole with the
     family's gains at ω_r = :data:`FASTER_DESIGN_HZ` (ζ_r = 1, eqs 4.19–4.20) on the full
-    (5-mode) plant, to four significant figures (0.1 %).
+    (5-mode) plant, to 4 significant figures. Recognised slips: Table 4.1's design, mode 1's
+    pair, the fast real pole, 1/ω_r, the open-loop τ_0; the question's 0.38 s and 1.85 s are
+    refused.
 
     Parameters
     ----------
@@ -126,37 +213,7 @@ def check_faster_design_time_constant(tau_s) -> CheckResult:
     CheckResult
         ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
     """
-    sys, rigid = _setup()
-    poles = faster_design_poles()
-    expected = _mode(poles, "0").time_constant_s
-    res = check_number("Exercise 5.3", tau_s, expected, unit="s", rtol=1e-3,
-                       hint="take the family's gains at ω_r = 2π·1 rad/s, "
-                            "fam = pd_family(rigid, [2 * np.pi * 1.0]), build "
-                            "pd_closed_loop(sys, fam.p[0], fam.d[0]), and among the real "
-                            "eigenvalues of its A take the one nearest the origin: "
-                            "τ = −1/Re s.")
-    if res.ok is not False:
-        return res
-    p, d = table4_1_gains()
-    design = _mode(pole_table(pd_closed_loop(sys, p, d), N_FLEX), "0").time_constant_s
-    w_r = 2 * np.pi * FASTER_DESIGN_HZ
-    slips = [
-        (design, "that is Table 4.1's design (Table 4.2's mode 0), not the family's member at "
-                 f"{FASTER_DESIGN_HZ:g} Hz"),
-        (_mode(poles, "1").time_constant_s, "that is mode 1's pair (τ = 1/(ζω)), not a real "
-                                            "pole"),
-        (_mode(poles, "0b").time_constant_s, "that is the fast real pole far to the left; the "
-                                             "slowest is the one nearest the origin"),
-        (1.0 / w_r, "that is 1/ω_r, the rigid-body-only double pole: with the flexible modes "
-                    "the pair splits"),
-        (1.0 / rigid.b, "that is the open-loop τ_0 of the hub friction (Table 3.1), not the "
-                        "closed loop's"),
-    ]
-    for value, meaning in slips:
-        if near(tau_s, value, rtol=2e-3):
-            return CheckResult(res.exercise, False, f"{float(tau_s):.4g} s: {meaning}.",
-                               res.hint)
-    return res
+    return judge("Exercise 5.3", tau_s, _faster_expected(), hint=HINTS["Exercise 5.3"])
 
 
 def _zeta2(omega_r_rad_s: float) -> float:
@@ -177,8 +234,18 @@ def _mode2_peak() -> tuple[float, float]:
     return float(best.x), float(-best.fun)
 
 
+def _peak_expected() -> Expected:
+    w_peak, _ = _mode2_peak()
+    # The peak is flat: 1 % in ω_r changes ζ_2 by far less than 1 %.
+    return Expected(w_peak, unit="rad/s", rtol=1e-2, mistakes=(
+        (w_peak / (2 * np.pi), "that is the peak's ω_r in Hz (or, by coincidence, the log10 "
+                               "of it in rad/s): give ω_r in rad/s (multiply the Hz by 2π)."),))
+
+
+@exercise("Exercise 5.4", expected=_peak_expected)
 def check_mode2_peak_damping(omega_rad_s) -> CheckResult:
-    """Exercise 5.4: the ω_r [rad/s] along the family at which mode 2's damping ratio peaks.
+    """Exercise 5.4: the ω_r [rad/s] along the family at which mode 2's damping ratio peaks,
+    within 1 % (the peak is flat).
 
     Parameters
     ----------
@@ -190,12 +257,7 @@ def check_mode2_peak_damping(omega_rad_s) -> CheckResult:
     CheckResult
         ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
     """
-    w_peak, _ = _mode2_peak()
-    # The peak is flat: 1 % in ω_r changes ζ_2 by far less than 1 %.
-    return check_number("Exercise 5.4", omega_rad_s, w_peak, unit="rad/s", rtol=1e-2,
-                        hint="scan ω_r from minimum_omega_r(rigid) to 2π·4 rad/s, take the "
-                             "pole labelled '2' from pole_table at each, and refine the "
-                             "largest damping_ratio (scipy.optimize.minimize_scalar).")
+    return judge("Exercise 5.4", omega_rad_s, _peak_expected(), hint=HINTS["Exercise 5.4"])
 
 
 @lru_cache(maxsize=1)
@@ -215,8 +277,14 @@ def _mode1_break_in() -> float:
     return 0.5 * (lo + hi)
 
 
+def _meet_expected() -> Expected:
+    return Expected(_mode1_break_in(), unit="rad/s", sig_figs=3)
+
+
+@exercise("Exercise 5.5", expected=_meet_expected)
 def check_mode1_real_axis(omega_rad_s) -> CheckResult:
-    """Exercise 5.5: the smallest ω_r [rad/s] at which mode 1's poles meet on the real axis.
+    """Exercise 5.5: the smallest ω_r [rad/s] at which mode 1's poles meet on the real axis,
+    to 3 significant figures.
 
     Parameters
     ----------
@@ -228,8 +296,4 @@ def check_mode1_real_axis(omega_rad_s) -> CheckResult:
     CheckResult
         ``ok`` True, False, or None while the answer is still ``...``; a message and a hint.
     """
-    expected = _mode1_break_in()
-    return check_number("Exercise 5.5", omega_rad_s, expected, unit="rad/s", rtol=2e-3,
-                        hint="along the family, count the complex pairs of pole_table(...): "
-                             "the first ω_r with only four flexible pairs is where mode 1 has "
-                             "reached the real axis; refine it by bisection.")
+    return judge("Exercise 5.5", omega_rad_s, _meet_expected(), hint=HINTS["Exercise 5.5"])

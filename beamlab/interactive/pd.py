@@ -2,14 +2,17 @@
 
 :func:`pd_view_data` computes, for one rigid-body pole frequency ω_r and damping ratio ζ_r,
 the PD gains of eqs 4.19–4.20, the closed-loop poles of the full plant labelled as in
-Table 4.2, and the hub angle's response to a 45° step; :class:`HubPDExplorer` shows them on the
-precomputed root locus with an ω_r slider, a ζ_r slider and a button back to the Table 4.1
-design, in a :class:`beamlab.live.LiveFigure`. The chapter's static figures are drawn by
+Table 4.2, the hub angle's response to a 45° step and the D/A command u(t) that step asks for;
+:class:`HubPDExplorer` shows them on the precomputed root locus with an ω_r slider, a ζ_r
+slider and a button back to the Table 4.1 design, in a :class:`beamlab.live.LiveFigure`. The
+command is drawn against the converter's ±2047 AD: a design that asks for more is drawn clipped
+and named in the status line (the linear loop is simulated; the real one would saturate). The chapter's static figures are drawn by
 :mod:`beamlab.plotting.hub_pd`; the plant size, the Table 4.1 design and the 45° step are the
 thesis's (:mod:`beamlab.thesis`).
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from functools import lru_cache
@@ -22,12 +25,14 @@ from ..params import Testbed
 from ..pd import (ModePole, minimum_omega_r, pd_family, pd_gains, pd_matrices, pd_root_locus,
                   pd_step_response, pole_table, rigid_body_design, rigid_body_plant)
 from ..plant import gain_chain, plant
+from ..simulate import AD_FULL_SCALE
 from ..responses import TimeResponse, rise_time_s, settling_time_s
 from ..plotting.hub_pd import mode_polyline
 from ..thesis import DURATION_S, PLANT_FLEX, STEP_DEG, table4_1_gains
 
 __all__ = ["DESIGN_BAND_HZ", "OMEGA_R_MAX_HZ", "MARKER_STEP_HZ", "CLOSE_UP", "WIDE_VIEW",
-           "PDView", "pd_view_data", "design_locus", "HubPDExplorer"]
+           "DA_LIMIT_AD", "COMMAND_SHOWN_AD", "PDView", "pd_view_data", "design_locus",
+           "largest_unsaturated_omega_r", "HubPDExplorer"]
 
 #: The thesis's range of interest for ω_r, "0.5 → 4 Hz" (§4.4.2) [Hz].
 DESIGN_BAND_HZ = (0.5, 4.0)
@@ -43,6 +48,10 @@ WIDE_VIEW = ((-40.0, 1.0), (-50.0, 50.0))
 T_S = np.linspace(0.0, DURATION_S, 601)
 #: The locus's smoothness: largest relative pole move between drawn points.
 LOCUS_MAX_STEP = 0.05
+#: The D/A converter's largest command [AD units]: 12 bits, [−2048, 2047] (eqs 3.63–3.66).
+DA_LIMIT_AD = AD_FULL_SCALE - 1
+#: The command panel's half range [AD units]: a command beyond it is drawn clipped there.
+COMMAND_SHOWN_AD = 3000.0
 
 _ZETA_RANGE = (0.1, 2.0, 0.1)       # min, max, step of the ζ_r slider
 _OMEGA_STEP_DECADES = 0.004          # log10 step of the ω_r slider
@@ -106,7 +115,10 @@ class PDView:
 
     ``valid`` is False when d < 0 (ω_r below b/(2ζ_r), eq. 4.23); ``stable`` says whether
     every closed-loop pole is in the open left half-plane. ``hub_deg`` is the hub angle's
-    response to a :data:`STEP_DEG` step of the reference [deg] at ``t_s`` [s].
+    response to a :data:`STEP_DEG` step of the reference [deg] at ``t_s`` [s], and
+    ``command_ad`` the D/A command u = p(ψ_ref − y_hub) − d ẏ_hub it takes [AD units], from
+    the linear loop (no saturation); ``saturated`` says whether its peak exceeds the
+    converter's ±:data:`DA_LIMIT_AD`.
     """
 
     omega_r_rad_s: float
@@ -119,7 +131,19 @@ class PDView:
     stable: bool
     t_s: np.ndarray
     hub_deg: np.ndarray
+    command_ad: np.ndarray
     message: str
+
+    @property
+    def peak_command_ad(self) -> float:
+        """The largest |u(t)| of the step [AD units] (inf if the response overflowed)."""
+        u = np.abs(self.command_ad)
+        return float(np.max(u)) if np.all(np.isfinite(u)) else math.inf
+
+    @property
+    def saturated(self) -> bool:
+        """Whether the step asks the D/A for more than ±:data:`DA_LIMIT_AD`."""
+        return self.peak_command_ad > DA_LIMIT_AD
 
     @property
     def omega_r_hz(self) -> float:
@@ -186,7 +210,12 @@ def pd_view_data(params: Testbed, omega_r_hz: float, *, zeta_r: float = 1.0,
     valid = d >= 0
     t = np.asarray(t_s, dtype=float)
     deg_to_ad = gain_chain(params).angle_to_ad * np.pi / 180.0
-    hub = pd_step_response(sys, p, d, t, reference=STEP_DEG * deg_to_ad).hub_angle_ad / deg_to_ad
+    ref_ad = STEP_DEG * deg_to_ad
+    hub_ad = pd_step_response(sys, p, d, t, reference=ref_ad).hub_angle_ad
+    rate = pd_step_response(sys, p, d, t, reference=ref_ad, output="hub_rate").hub_rate_ad_s
+    with np.errstate(over="ignore", invalid="ignore"):
+        command = p * (ref_ad - hub_ad) - d * rate        # the law of the step (eq. 4.25)
+    hub = hub_ad / deg_to_ad
     notes = []
     if not stable:
         worst = max(poles, key=lambda mp: mp.pole.real)
@@ -196,9 +225,51 @@ def pd_view_data(params: Testbed, omega_r_hz: float, *, zeta_r: float = 1.0,
         lowest_hz = minimum_omega_r(rigid, zeta_r=zeta_r) / (2 * np.pi)
         notes.append(f"d = {d:.3g} < 0: ω_r is below b/(2ζ_r) = {lowest_hz:.3g} Hz (eq. 4.23)"
                      if stable else f"d = {d:.3g} < 0, below the family (eq. 4.23)")
-    return PDView(omega_r_rad_s=float(w), zeta_r=float(zeta_r), p=float(p), d=float(d),
+    view = PDView(omega_r_rad_s=float(w), zeta_r=float(zeta_r), p=float(p), d=float(d),
                   poles=poles, eigenvalues=ev, valid=bool(valid), stable=stable, t_s=t,
-                  hub_deg=hub, message="; ".join(notes))
+                  hub_deg=hub, command_ad=command, message="")
+    if view.saturated:
+        peak = view.peak_command_ad
+        asked = (f"{peak:,.0f}".replace(",", " ") + " AD" if math.isfinite(peak)
+                 else "an unbounded command")
+        notes.append(f"D/A SATURATED: the step asks for {asked}, beyond the converter's "
+                     f"±{DA_LIMIT_AD} AD (drawn clipped; a real loop would saturate)")
+    return dataclasses.replace(view, message="; ".join(notes))
+
+
+def largest_unsaturated_omega_r(params: Testbed, *, zeta_r: float = 1.0,
+                                n_flex: int = PLANT_FLEX) -> float:
+    """The largest ω_r [rad/s] of the family whose 45° step keeps the D/A command within
+    ±:data:`DA_LIMIT_AD`.
+
+    At the step's first instant the hub has not moved, so u(0⁺) = p ψ_ref = ω_r² ψ_ref / a
+    (eq. 4.19); for the family's well-damped designs this is the command's peak, and the
+    limit is ω_r = √(a · 2047 / ψ_ref).
+
+    Parameters
+    ----------
+    params : Testbed
+        The thesis testbed.
+    zeta_r : float, keyword-only
+        The family's rigid-body damping ratio (p does not depend on it).
+    n_flex : int, keyword-only
+        Flexible modes of the plant.
+
+    Returns
+    -------
+    float
+        ω_r [rad/s].
+
+    Raises
+    ------
+    ValueError
+        If ``zeta_r`` is not positive and finite.
+    """
+    if not (math.isfinite(zeta_r) and zeta_r > 0):
+        raise ValueError(f"zeta_r = {zeta_r!r}: the rigid-body damping ratio must be positive")
+    rigid = rigid_body_plant(_plant(params, int(n_flex)))
+    ref_ad = STEP_DEG * gain_chain(params).angle_to_ad * np.pi / 180.0
+    return float(np.sqrt(rigid.a * DA_LIMIT_AD / ref_ad))
 
 
 _INK = "#222222"
@@ -211,8 +282,12 @@ class HubPDExplorer:
 
     Top: the root locus of the design family (the close-up and the wider view of Fig. 4.4),
     one colour per mode, dots at equal steps of ω_r, × at the open-loop poles, hollow
-    diamonds at the Table 4.1 design and filled ones at the slider's design. Bottom: the hub
-    angle's response to a 45° step. The text line is the live pole table. Use
+    diamonds at the Table 4.1 design and filled ones at the slider's design; the s-plane's axes
+    are in 1/s and rad/s (the pole table gives f = |s|/2π in Hz, as Table 4.2). Below: the hub
+    angle's response to a 45° step with its 90 % line, and the D/A command u(t) against the
+    converter's ±2047 AD (clipped in the drawing beyond ±:data:`COMMAND_SHOWN_AD`, and named in
+    the status line when it exceeds the converter's range). The text line is the live pole
+    table. Use
     ``display(explorer.widget)``; :meth:`update` is what the controls call.
     """
 
@@ -257,22 +332,41 @@ class HubPDExplorer:
                 label="Table 4.1 design" if k == 1 else None)
         base["target"] = live.hline(STEP_DEG, panel=2, color="#999999", width=0.9,
                                     dash=live.DASHED, nolimits=False)
+        base["rise90"] = live.hline(0.9 * STEP_DEG, panel=2, color="#c0392b", width=0.9,
+                                    dash=live.DOTTED,
+                                    label=f"90 % of the step ({0.9 * STEP_DEG:g}°)")
+        base["da_range"] = live.hspan(-DA_LIMIT_AD, DA_LIMIT_AD, panel=3, color="#2e8b57",
+                                      alpha=0.12, label=f"D/A range ±{DA_LIMIT_AD} AD")
+        base["da_zero"] = live.hline(0.0, panel=3, color="#999999", width=0.8, z=-3)
+        base["design_command"] = live.line(T_S, np.clip(dv.command_ad, -COMMAND_SHOWN_AD,
+                                                        COMMAND_SHOWN_AD),
+                                           panel=3, color=_DESIGN, width=1.2,
+                                           dash=live.DOTTED, label="Table 4.1 design")
         base["design_step"] = live.line(T_S, dv.hub_deg, panel=2, color=_DESIGN, width=1.2,
                                         dash=live.DOTTED, label="Table 4.1 design")
         # The locus (thousands of points) is sent when ζ_r changes only: LiveFigure sends just
         # the series that changed, so the per-move messages carry the markers and the step.
         self._static = dict(base)
         (cx, cy), (wx, wy) = CLOSE_UP, WIDE_VIEW
+        t_ticks = [(v, f"{v:g}") for v in np.arange(0.0, float(T_S[-1]) + 1e-9, 0.5)]
         panels = [
-            live.panel((0.0, 0.0, 0.44, 0.62), title="close-up near the origin",
+            live.panel((0.0, 0.0, 0.44, 0.5), title="close-up near the origin (s-plane, rad/s)",
                        xlabel="real part (1/s)", ylabel="imaginary part (rad/s)", xlim=cx,
                        ylim=cy, legend="none"),
-            live.panel((0.44, 0.0, 1.0, 0.62), title="wider view",
+            live.panel((0.44, 0.0, 1.0, 0.5), title="wider view (f = |s|/2π Hz in the table)",
                        xlabel="real part (1/s)", xlim=wx, ylim=wy, legend="lower left",
                        margin={"left": 44}),
-            live.panel((0.0, 0.62, 1.0, 1.0), xlabel="time (s)",
+            live.panel((0.0, 0.5, 1.0, 0.76), xlabel="time (s)",
                        ylabel="hub angle (deg)", xlim=(0.0, float(T_S[-1])),
-                       ylim=(-5.0, 60.0), legend="lower right", margin={"top": 26}),
+                       ylim=(-5.0, 60.0), xticks=t_ticks,
+                       yticks=[(v, f"{v:g}") for v in (0, 10, 20, 30, 40, 50, 60)],
+                       legend="lower right", margin={"top": 26}),
+            live.panel((0.0, 0.76, 1.0, 1.0), xlabel="time (s)",
+                       ylabel="D/A command u (AD)", xlim=(0.0, float(T_S[-1])),
+                       ylim=(-COMMAND_SHOWN_AD, COMMAND_SHOWN_AD), xticks=t_ticks,
+                       yticks=[(v, f"{v:g}") for v in (-DA_LIMIT_AD, -1000, 0, 1000,
+                                                       DA_LIMIT_AD)],
+                       legend="lower right", margin={"top": 26}),
         ]
         controls = [
             live.logslider("omega_r", "ω_r", self.omega_range_hz[0], self.omega_range_hz[1],
@@ -285,7 +379,7 @@ class HubPDExplorer:
         for z in np.arange(zmin, zmax + zstep / 2, zstep):
             _locus_series(params, self.n_flex, round(float(z), 9))
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
-                                      width=840, height=600)
+                                      width=840, height=780)
 
     @property
     def _ol(self) -> np.ndarray:
@@ -331,9 +425,23 @@ class HubPDExplorer:
                 series[f"now{k}_{m}"] = live.scatter(
                     z.real, z.imag, panel=k, color=figures.MODE_COLOURS[m], marker="D",
                     size=5.5, edge=_INK, z=6)
-        series["step"] = live.line(view.t_s, np.clip(view.hub_deg, -1e4, 1e4), panel=2,
+        series["step"] = live.line(view.t_s, np.nan_to_num(np.clip(view.hub_deg, -1e4, 1e4)), panel=2,
                                    color=figures.MODE_COLOURS[1], width=2.0,
                                    label="this design")
+        shown = np.clip(view.command_ad, -COMMAND_SHOWN_AD, COMMAND_SHOWN_AD)
+        series["command"] = live.line(view.t_s, np.nan_to_num(shown, nan=0.0), panel=3,
+                                      color=figures.MODE_COLOURS[1], width=2.0,
+                                      label="this design")
+        peak = view.peak_command_ad
+        k = int(np.nanargmax(np.abs(np.nan_to_num(view.command_ad, nan=0.0))))
+        series["command_peak"] = live.scatter(
+            [view.t_s[k]], [float(np.nan_to_num(shown[k], nan=0.0))], panel=3,
+            color="#c0392b" if view.saturated else figures.MODE_COLOURS[1], marker="o",
+            size=5.0, label="peak |u|" + (" (beyond the range)" if view.saturated else ""), z=7)
+        peak_txt = (f"{peak:.0f} AD" if math.isfinite(peak) else "unbounded")
+        command_title = (f"D/A command of the step: peak {peak_txt}" + (
+            f" — beyond ±{DA_LIMIT_AD} AD, drawn clipped" if view.saturated else
+            f", within ±{DA_LIMIT_AD} AD"))
         rise = _rise_time(view)
         over = (np.max(view.hub_deg) / STEP_DEG - 1) * 100 if view.stable else np.nan
         settle = _settling_time(view) if view.stable else np.nan
@@ -344,7 +452,7 @@ class HubPDExplorer:
             ("no 90 % rise within 6 s" if view.stable else "unstable")))
         return {
             "series": series,
-            "titles": {2: title},
+            "titles": {2: title, 3: command_title},
             "status": view.message,
             "text": _pole_html(view),
         }
@@ -449,7 +557,7 @@ def _pole_html(view: PDView) -> str:
     f = row("f (Hz)", lambda mp: "—" if mp.is_real else f"{mp.freq_hz:#.3g}")
     z = row("ζ", lambda mp: "—" if mp.is_real else f"{mp.damping_ratio:#.3g}")
     t = row("τ (s)", lambda mp: f"{mp.time_constant_s:#.3g}")
-    gains = (f"ω<sub>r</sub> = {view.omega_r_rad_s:.3f} rad/s ({view.omega_r_hz:.3f} Hz), "
+    gains = (f"ω<sub>r</sub> = {view.omega_r_hz:.3f} Hz, "
              f"ζ<sub>r</sub> = {view.zeta_r:.2f}: p = {view.p:.4g}, d = {view.d:.4g}")
     return (f"{gains}<table style=\"border-collapse:collapse;font-size:12px;margin-top:2px\">"
             f"<tr><th {cell}>mode</th>{head}</tr>{f}{z}{t}</table>")

@@ -233,7 +233,8 @@ def pd_root_loci_plot(locus: RootLocus, axes=None, *, views, design_poles, marke
         out["annotations"].append(axes[panel].annotate(
             text, xy, xytext=xytext, arrowprops={"arrowstyle": "->", "color": "0.3"}))
     axes[1].legend(loc="lower left")
-    fig.suptitle(r"Hub PD root loci as $\omega_r$ sweeps the design family (cf. thesis Fig. 4.4)")
+    fig.suptitle(r"Hub PD root loci as $\omega_r$ sweeps the design family (cf. thesis Fig. 4.4)"
+                 "\n" r"s-plane in 1/s and rad/s; Table 4.2's $f = |s|/2\pi$ is in Hz")
     return out
 
 
