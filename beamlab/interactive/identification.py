@@ -2,8 +2,11 @@
 
 Left: the Bode magnitude command → gauge #0 estimated from one lab record (PRBN by Welch's
 H1, or a multisine by the DFT ratio over its periods) against the true plant's, with the
-picked peaks; right: the free decay of one sine dwell after switch-off, its envelope and the
-two fits of eq. 3.75 (plain exponential, and viscous + Coulomb). Controls: the test signal,
+picked peaks (a pick near no true mode is drawn as a noise peak, and a mode the picking missed
+is named in the status line, with why); right: the free decay of one sine dwell after
+switch-off with its envelope (top), and the envelope with the two fits of eq. 3.75 (plain
+exponential, and viscous + Coulomb) on a log axis (bottom), where a decay over decades is a
+straight line. Controls: the test signal,
 the record length (in multisine periods of 4096 samples), extra sensor noise on the Bode record's
 gauge, the mode, and the band pass.
 
@@ -27,7 +30,7 @@ from .. import labdata
 from ..params import Testbed, testbed
 
 __all__ = ["SIGNALS", "PERIODS_RANGE", "NOISE_RANGE_AD", "BAND_HZ", "DECAY_SPAN_S",
-           "BodeView", "DecayView", "bode_view_data", "decay_view_data",
+           "PEAK_MATCH_HZ", "BodeView", "DecayView", "bode_view_data", "decay_view_data",
            "IdentificationExplorer"]
 
 #: The test-signal choices: (label, record name).
@@ -42,6 +45,9 @@ BAND_HZ = (0.5, 100.0)
 #: The decay panel's span after switch-off [s].
 DECAY_SPAN_S = (-0.5, 9.5)
 _NOISE_SEED = 4
+#: A picked peak within this of a true mode's frequency [Hz] is that mode's (four lines of
+#: 0.122 Hz, the Hann window's spread); any other is a peak of the noise.
+PEAK_MATCH_HZ = 0.5
 #: The lab's true frequencies (Table 3.1, measured), where peak heights are judged [Hz].
 _MODES_HZ = tuple(testbed("hughes1992").measured_freq_hz)
 
@@ -63,6 +69,28 @@ class BodeView:
     peak_error_db: np.ndarray
     crest: float
     error: str = ""
+    averages: int = 0
+
+    def matched(self, modes_hz) -> tuple[np.ndarray, np.ndarray]:
+        """Which true modes the picked peaks found, and which picks are noise.
+
+        Parameters
+        ----------
+        modes_hz : array_like
+            The true modal frequencies [Hz].
+
+        Returns
+        -------
+        found : numpy.ndarray of bool
+            Per mode: a pick lies within :data:`PEAK_MATCH_HZ` of it.
+        spurious : numpy.ndarray of bool
+            Per pick: no mode lies within :data:`PEAK_MATCH_HZ` of it.
+        """
+        modes = np.asarray(modes_hz, dtype=float)
+        if self.peaks_hz.size == 0:
+            return np.zeros(modes.size, dtype=bool), np.zeros(0, dtype=bool)
+        near = np.abs(self.peaks_hz[None, :] - modes[:, None]) <= PEAK_MATCH_HZ
+        return near.any(axis=1), ~near.any(axis=0)
 
 
 @dataclass(frozen=True, eq=False)
@@ -132,6 +160,7 @@ def bode_view_data(lab: labdata.LabData, truth_at, signal: str, periods: int, no
 
 
 def _bode_view(est, truth_at, signal, periods, noise_ad, crest) -> BodeView:
+    averages = int(getattr(est, "n_averages", 0) or 0)
     truth = truth_at(est.freq_hz)
     err = ""
     peaks = np.array([])
@@ -146,7 +175,7 @@ def _bode_view(est, truth_at, signal, periods, noise_ad, crest) -> BodeView:
         "reliable)")
     return BodeView(signal, int(periods), float(noise_ad), est.freq_hz, est.magnitude,
                     np.abs(truth), peaks, ident.frf_error_db(est, truth, BAND_HZ),
-                    ident.peak_height_error_db(est, truth, _MODES_HZ), crest, err)
+                    ident.peak_height_error_db(est, truth, _MODES_HZ), crest, err, averages)
 
 
 def _welch_parts(u, y0, n, fs: float, nperseg: int) -> dict:
@@ -279,14 +308,19 @@ class IdentificationExplorer:
             "zero": live.hline([0.0], panel=1, color="#00000040", width=1.0, z=-3),
             "off": live.vline([0.0], panel=1, color="#00000060", width=1.0, dash=live.DOTTED,
                               z=-3),
+            "off_log": live.vline([0.0], panel=2, color="#00000060", width=1.0,
+                                  dash=live.DOTTED, z=-3),
         }
         ticks = [(v, f"{v:g}") for v in (0.5, 1, 2, 5, 10, 20, 50, 100)]
         panels = [
             live.panel((0.0, 0.0, 0.55, 1.0), xlabel="frequency (Hz)",
                        ylabel="|gauge #0 / command| (AD/AD)", xscale="log", yscale="log",
                        xlim=BAND_HZ, ylim=(1e-4, 60.0), xticks=ticks, legend="lower left"),
-            live.panel((0.57, 0.0, 1.0, 1.0), xlabel="time after switch-off (s)",
+            live.panel((0.57, 0.0, 1.0, 0.5), xlabel="time after switch-off (s)",
                        ylabel="gauge #0 (AD units)", legend="upper right"),
+            live.panel((0.57, 0.5, 1.0, 1.0), title="envelope and eq. 3.75 fits (log axis)",
+                       xlabel="time after switch-off (s)", ylabel="envelope (AD units)",
+                       yscale="log", legend="upper right", margin={"top": 26}),
         ]
         controls = [
             live.dropdown("signal", "test signal", SIGNALS, "multisine_random"),
@@ -299,7 +333,7 @@ class IdentificationExplorer:
             live.checkbox("bandpass", "band pass before the envelope", value=True),
         ]
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
-                                      width=840, height=400)
+                                      width=840, height=520)
 
     def _on_change(self, values: dict) -> dict:
         return self.update(values["signal"], int(round(values["periods"])), values["noise"],
@@ -347,7 +381,10 @@ class IdentificationExplorer:
 
         b, d = self.bode, self.decay
         status = []
-        if b.error:
+        missed_txt = self._missed_text(b)
+        if missed_txt:
+            status.append(missed_txt)
+        elif b.error:
             status.append(b.error)
         if d.error:
             status.append(f"decay fit failed: {d.error}")
@@ -363,11 +400,40 @@ class IdentificationExplorer:
         return {
             "series": {**bode_series, **decay_series},
             "titles": {0: f"{label} · {b.periods * 8.192:.0f} s · crest factor {b.crest:.2f}",
-                       1: f"mode {mode} decay" + (" (band-passed)" if bandpass else "")},
+                       1: f"mode {mode} decay" + (" (band-passed)" if bandpass else ""),
+                       2: f"mode {mode}: envelope and eq. 3.75 fits (log axis)"},
             "text": (f"peaks (Hz): {peaks} · peak heights {_db_text(b.peak_error_db)} dB, "
                      f"{b.error_db:.1f} dB rms over the band<br>{zeta_txt}"),
             "status": " · ".join(status),
         }
+
+    def _missed_text(self, b: BodeView) -> str:
+        """What the status line says when the picking missed a true mode: which, which picks
+        are noise instead, and why (too few averages, or the added noise)."""
+        found, spurious = b.matched(self.true_freq_hz)
+        if found.all():
+            return ""
+        missed = [i + 1 for i in range(found.size) if not found[i]]
+        names = ", ".join(f"mode {i} ({self.true_freq_hz[i - 1]:g} Hz)" for i in missed)
+        noise = b.peaks_hz[spurious]
+        picks = (f"; the pick{'s' if noise.size > 1 else ''} at "
+                 + ", ".join(f"{f:.2f}" for f in noise) + " Hz "
+                 + ("are peaks" if noise.size > 1 else "is a peak") + " of the noise"
+                 if noise.size else "")
+        df = b.freq_hz[1] - b.freq_hz[0] if b.freq_hz.size > 1 else float("nan")
+        them = "it" if len(missed) == 1 else "them"
+        if b.noise_ad > 0:
+            return f"{names} not found{picks}: the added noise hides {them}"
+        if b.averages <= 1:
+            why = ("one period after the transient is averaged, so no scatter between periods "
+                   "is known to reject noise peaks by")
+        else:
+            why = (f"{b.averages} averages leave the scatter near the antiresonances as "
+                   f"prominent as the missed peak{'s' if len(missed) > 1 else ''}")
+        return (f"{names} not found{picks}: the record is too short to resolve {them} — {why} "
+                f"(the line spacing, {df:.3f} Hz, is the same for every record length and far "
+                "finer than the mode spacing: more averages, not a finer resolution, are "
+                "needed)")
 
     def _bode_view(self, signal: str, periods: int, noise_ad: float) -> BodeView:
         if signal == "prbn":
@@ -377,18 +443,26 @@ class IdentificationExplorer:
                               self._noise[signal])
 
     def _bode_series(self, v: BodeView) -> dict:
-        top = np.interp(v.peaks_hz, v.freq_hz, v.magnitude) if v.peaks_hz.size else []
+        top = (np.interp(v.peaks_hz, v.freq_hz, v.magnitude) if v.peaks_hz.size
+               else np.zeros(0))
+        _, spurious = v.matched(self.true_freq_hz)
         return {
             "estimate": live.line(v.freq_hz, v.magnitude, color=_EST, width=1.2,
                                   label="estimate", z=2),
-            "peaks": live.scatter(v.peaks_hz, top, color=_PEAK, marker="D", size=4.5,
-                                  markerfill="white", label="picked peaks", z=4),
+            "peaks": live.scatter(v.peaks_hz[~spurious], top[~spurious], color=_PEAK,
+                                  marker="D", size=4.5, markerfill="white",
+                                  label="picked peaks", z=4),
+            "noise_peaks": live.scatter(v.peaks_hz[spurious], top[spurious], color=_PEAK,
+                                        marker="x", size=6.0,
+                                        label="picked, but a noise peak" if spurious.any()
+                                        else None, z=5),
         }
 
     def _decay_series(self, v: DecayView) -> dict:
         if v.coulomb is None:
-            empty = live.line([], [], panel=1)
-            return {"signal": empty, "envelope": empty, "fit_plain": empty, "fit_coulomb": empty}
+            empty, empty_log = live.line([], [], panel=1), live.line([], [], panel=2)
+            return {"signal": empty, "envelope": empty, "envelope_log": empty_log,
+                    "fit_plain": empty_log, "fit_coulomb": empty_log}
         t_off = v.plain.t_off_s
         rec = self.lab.dwell[v.mode - 1]
         lo = t_off + DECAY_SPAN_S[0]
@@ -408,17 +482,24 @@ class IdentificationExplorer:
         w0, w1 = v.coulomb.fit_window_s
         tf = np.linspace(w0, min(w1, hi), 120)
         env_t, env_y = td[in_span][::step] - t_off, v.plain.envelope[in_span][::step]
+        floor = 1e-3 * float(np.max(env_y)) if env_y.size else 1e-3
+
+        def positive(y):                      # a log axis: clip at a thousandth of the top
+            return np.maximum(np.nan_to_num(y, nan=floor), floor)
+
         return {
             "signal": live.line(t_show, y_show, panel=1, color=_SIG, width=0.8,
                                 label="gauge #0" + (", band-passed" if v.bandpass else ""), z=1),
             "envelope": live.line(env_t, env_y, panel=1,
                                   color=_ENV, width=1.3, label="envelope",
                                   z=2),
-            "fit_plain": live.line(tf - t_off, v.plain.fitted_envelope(tf), panel=1,
+            "envelope_log": live.line(env_t, positive(env_y), panel=2, color=_ENV, width=1.3,
+                                      label="envelope", z=2),
+            "fit_plain": live.line(tf - t_off, positive(v.plain.fitted_envelope(tf)), panel=2,
                                    color=_PLAIN, width=1.6, dash=live.DASHED,
                                    label="exponential (3.75)", z=3),
-            "fit_coulomb": live.line(tf - t_off, v.coulomb.fitted_envelope(tf), panel=1,
-                                     color=_COUL, width=1.6, dash=live.DOTTED,
+            "fit_coulomb": live.line(tf - t_off, positive(v.coulomb.fitted_envelope(tf)),
+                                     panel=2, color=_COUL, width=1.6, dash=live.DOTTED,
                                      label="viscous + Coulomb", z=4),
         }
 
