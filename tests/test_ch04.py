@@ -230,6 +230,9 @@ def test_checks(lab):
     assert "random-phase" in ch04.check_mode5_offset(
         (other - P.measured_freq_hz[4]) / spacing).message
     assert ch04.check_mode5_offset(0.0).ok is False          # Table 3.1's own value
+    r = ch04.check_mode5_offset(58.0)                        # a number from the question
+    assert r.ok is False and "given in the question" in r.message
+    assert "give more digits" in ch04.check_mode5_offset(round(offset, 2)).message
     assert ch04.check_mode5_offset(...).ok is None
 
 
@@ -267,3 +270,63 @@ def test_explorer_decay_mode_and_bandpass(explorer):
     w.set_value("periods", 3)
     assert "25 s" in w.titles["0"] and "dB rms" in w.text
     w.set_values(mode=1, bandpass=True, periods=8)
+
+
+def test_word_questions_have_folded_hints():
+    for i in range(1, 5):
+        h = ch04.hint(f"Exercise 4.{i}")
+        assert h.summary == f"Hint for Exercise 4.{i}" and h.body
+    with pytest.raises(KeyError, match="Exercise 4.9"):
+        ch04.hint("Exercise 4.9")
+
+
+def test_short_record_names_the_missed_mode_and_the_noise_peak(explorer):
+    """Two periods of PRBN (three Welch segments) or of the random-phase multisine (one
+    period averaged): the picking misses mode 1 and picks a noise peak; the figure draws that
+    pick as noise and the status says the record is too short, and why (the averaging, not
+    the line spacing)."""
+    w = explorer.widget
+    for signal in ("prbn", "multisine_random"):
+        w.set_values(signal=signal, periods=2, noise=0.0)
+        found, spurious = explorer.bode.matched(P.measured_freq_hz)
+        assert not found[0] and spurious.any()
+        assert "mode 1 (2.83 Hz) not found" in w.status and "too short" in w.status
+        assert "noise" in w.status and "line spacing" in w.status
+        assert len(w.series["noise_peaks"]["x"]) == int(spurious.sum())
+    w.set_values(signal="multisine_random", periods=8, noise=0.0)
+    assert w.status == "" and len(w.series["noise_peaks"]["x"]) == 0
+
+
+def test_decay_envelope_is_on_a_log_axis(explorer):
+    w = explorer.widget
+    assert w.figure["panels"][2]["y"]["scale"] == "log"
+    for key in ("envelope_log", "fit_plain", "fit_coulomb"):
+        assert w.series[key]["panel"] == 2
+        assert min(w.series[key]["y"]) > 0
+
+
+def test_every_control_over_its_whole_range(explorer):
+    """Every control at its ends and at 20 seeded random combinations: no error, nothing
+    non-finite drawn, and a mode the picking misses said in the status."""
+    w = explorer.widget
+    rng = np.random.default_rng(0)
+    signals = [v for _, v in w._specs["signal"]["options"]]
+    cases = [dict(signal=s, periods=k, noise=n, mode=m, bandpass=b)
+             for s in signals for k in (2, 8) for n in (0.0, 40.0)
+             for m, b in ((1, True), (6, False))]
+    cases += [dict(signal=str(rng.choice(signals)), periods=int(rng.integers(2, 9)),
+                   noise=float(rng.uniform(0, 40)), mode=int(rng.integers(1, 7)),
+                   bandpass=bool(rng.integers(0, 2))) for _ in range(20)]
+    for case in cases:
+        w.set_values(**case)
+        assert w.last_error is None, (case, w.last_error)
+        for key, s in w.series.items():
+            for axis in ("x", "y"):
+                values = np.array([np.nan if v is None else v for v in s.get(axis, [])],
+                                  dtype=float)
+                assert np.all(np.isfinite(values)), (case, key, axis)
+        found, _ = explorer.bode.matched(P.measured_freq_hz)
+        if not found.all():
+            assert "not found" in w.status, (case, w.status)
+    w.set_values(signal="multisine_random", periods=8, noise=0.0, mode=1, bandpass=True)
+    assert w.status == ""

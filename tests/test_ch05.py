@@ -65,7 +65,10 @@ def test_check_faster_design_time_constant(sys):
     tau = -1.0 / real[np.argmin(np.abs(real))]
     assert ch05.check_faster_design_time_constant(tau).ok is True
     assert ch05.check_faster_design_time_constant(round(tau, 4)).ok is True    # 4 figures
-    assert ch05.check_faster_design_time_constant(round(tau, 3)).ok is False   # 3 are not
+    r = ch05.check_faster_design_time_constant(round(tau, 3))                  # 3 are not
+    assert r.ok is False and "give more digits" in r.message
+    for given in (0.38, 1.85):                # the question's numbers are never accepted
+        assert "given in the question" in ch05.check_faster_design_time_constant(given).message
     assert ch05.check_faster_design_time_constant(...).ok is None
     p, d = table4_1_gains()
     design = {mp.mode: mp for mp in pole_table(pd_closed_loop(sys, p, d), N_FLEX)}
@@ -164,7 +167,8 @@ def test_explorer_slider_moves_poles_and_step(explorer):
     assert not np.allclose(fig.series["step"]["y"], y0)
     m1 = view.mode("1")
     assert f"{m1.damping_ratio:#.3g}" in fig.text
-    assert "(1.000 Hz)" in fig.text
+    assert "ω<sub>r</sub> = 1.000 Hz" in fig.text
+    assert "rad/s" not in fig.text            # Exercise 5.2's answer is not shown in rad/s
     fig.set_value("reset", 1)
     assert fig.values["omega_r"] == pytest.approx(explorer.design.omega_r_hz)
     assert fig.values["reset"] == 0
@@ -297,3 +301,71 @@ def test_step_panel_title_gives_rise_and_settling_as_step_info(explorer):
     explorer.widget.set_value("omega_r", 1.0)
     assert f"2 % settling {info['SettlingTime']:.2f} s" in explorer.widget.titles["2"]
     explorer.widget.set_value("reset", 1)
+
+
+# --- the D/A command, and every control over its whole range ---------------------------------
+
+def test_command_panel_shows_the_law_and_flags_saturation(explorer, sys):
+    """u(t) is the step's law p(ψ_ref − y) − d ẏ; Table 4.1's stays inside ±2047 AD (1265 AD
+    at t = 0⁺ = p ψ_ref), a faster design's is drawn clipped and named in the status."""
+    from beamlab.interactive.pd import COMMAND_SHOWN_AD, DA_LIMIT_AD, largest_unsaturated_omega_r
+    fig = explorer.widget
+    fig.set_value("reset", 1)
+    view = explorer.view
+    assert not view.saturated and fig.status == ""
+    assert view.command_ad[0] == pytest.approx(view.p * STEP_DEG * 512 / 45, rel=1e-9)
+    assert "within ±2047 AD" in fig.titles["3"]
+    w_max = largest_unsaturated_omega_r(P) / (2 * np.pi)
+    assert pd_view_data(P, 0.999 * w_max).saturated is False
+    assert pd_view_data(P, 1.001 * w_max).saturated is True
+    fig.set_value("omega_r", 4.0)
+    assert fig.last_error is None and "D/A SATURATED" in fig.status
+    y = np.array(fig.series["command"]["y"], dtype=float)
+    assert np.all(np.abs(y) <= COMMAND_SHOWN_AD) and y.max() == COMMAND_SHOWN_AD
+    assert explorer.view.peak_command_ad > 10 * DA_LIMIT_AD
+    assert "drawn clipped" in fig.titles["3"]
+    fig.set_value("reset", 1)
+
+
+def test_step_panel_has_a_90_percent_line_and_ticks(explorer):
+    base = explorer.widget.base_series
+    assert base["rise90"]["y"] == [0.9 * STEP_DEG] and "90 %" in base["rise90"]["label"]
+    step_panel = explorer.widget.figure["panels"][2]
+    assert len(step_panel["x"]["ticks"]) >= 10 and len(step_panel["y"]["ticks"]) >= 5
+    assert "rad/s" in explorer.widget.figure["panels"][0]["title"]
+
+
+def _finite_or_said(fig):
+    for key, s in fig.series.items():
+        for axis in ("x", "y"):
+            values = np.array([np.nan if v is None else v for v in s.get(axis, [])], dtype=float)
+            if values.size and not np.all(np.isfinite(values)):
+                # a NaN breaks a polyline on purpose (the locus's branches); nothing else
+                assert key.startswith("locus"), f"{key}.{axis} holds NaN: {fig.status!r}"
+
+
+def test_every_control_over_its_whole_range(explorer):
+    """ω_r and ζ_r at their ends and at 20 seeded random combinations: no error, nothing
+    non-finite drawn, and an unstable, invalid or saturated design said in the status."""
+    fig = explorer.widget
+    lo, hi = explorer.omega_range_hz
+    zs = explorer.zeta_grid
+    rng = np.random.default_rng(0)
+    cases = [(w, z) for w in (lo, hi) for z in (zs[0], zs[-1])]
+    cases += [(float(np.exp(rng.uniform(np.log(lo), np.log(hi)))), float(rng.choice(zs)))
+              for _ in range(20)]
+    for w, z in cases:
+        fig.set_values(omega_r=w, zeta_r=z)
+        assert fig.last_error is None, (w, z, fig.last_error)
+        _finite_or_said(fig)
+        v = explorer.view
+        if not v.stable:
+            assert "UNSTABLE" in fig.status, (w, z)
+        if not v.valid:
+            assert "< 0" in fig.status, (w, z)
+        if v.saturated:
+            assert "D/A SATURATED" in fig.status, (w, z)
+        if v.stable and v.valid and not v.saturated:
+            assert fig.status == "", (w, z, fig.status)
+    fig.set_value("reset", 1)
+    assert fig.last_error is None and fig.status == ""
