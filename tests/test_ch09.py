@@ -125,3 +125,30 @@ def test_check_slewing_departure():
     literal = ch09.check_slewing_departure((a + 180) % 360 - 180)
     assert literal.ok is False and "3.3" in literal.message
     assert ch09.check_slewing_departure(...).ok is None
+
+
+def test_checks_accept_the_precision_their_questions_state():
+    """Exercise 9.1 asks for 3 significant figures, 9.2–9.5 for one decimal place: the rounded
+    answers pass, too few digits is "close", and a number from the question is refused."""
+    x = ch09.check_linear_range.expected().value
+    assert ch09.check_linear_range(round(x, 3)).ok is True
+    short = ch09.check_linear_range(round(x, 2))
+    assert short.ok is False and "give more digits" in short.message
+    assert "given in the question" in ch09.check_linear_range(0.05).message
+    for check in (ch09.check_lag_phase, ch09.check_cofs_departure,
+                  ch09.check_first_pole_compensator_phase, ch09.check_slewing_departure):
+        e = check.expected()
+        assert e.decimals == 1 and check(round(e.value, 1)).ok is True, check.exercise
+    assert "given in the question" in ch09.check_slewing_departure(4.8).message
+    required = ch09.check_first_pole_compensator_phase(
+        beamlab.fibre_report.report_design(P).required_deg[0])
+    assert required.ok is False and "asks for" in required.message
+
+
+def test_hints_of_the_why_parts():
+    for label in ("Exercise 9.4", "Exercise 9.5"):
+        h = ch09.hint(label)
+        assert h.summary == f"Hint for {label}" and h.body
+        assert "<details" in h._repr_html_()
+    with pytest.raises(KeyError, match="Exercise 9.4"):
+        ch09.hint("Exercise 9.1")

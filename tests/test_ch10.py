@@ -135,3 +135,30 @@ def test_slew_explorer_cases():
     assert finals["stiction"] == pytest.approx(90.0) and finals["none"] > 0
     assert "2.271" in s.labels["stiction"]
     assert s.update("gears")["status"].startswith("unknown")
+
+
+def test_checks_accept_the_precision_their_questions_state():
+    """10.1 to 1 decimal place, 10.2–10.4 to 3 significant figures: the rounded answers pass,
+    too few digits is "close", numbers from the question are refused; 10.4 names the rotor
+    on the spring."""
+    e = ch10.check_five_mode_site.expected()
+    assert e.decimals == 1 and ch10.check_five_mode_site(round(e.value, 1)).ok is True
+    for check in (ch10.check_table_b_slip, ch10.check_breakaway_gear_ratio,
+                  ch10.check_torsional_frequency):
+        e = check.expected()
+        assert e.sig_figs == 3 and check(float(f"{e.value:.3g}")).ok is True, check.exercise
+        short = check(float(f"{e.value:.2g}"))
+        assert short.ok is False, check.exercise
+    assert "given in the question" in ch10.check_table_b_slip(
+        P.other["thickness_printed_si"].value).message
+    assert "given in the question" in ch10.check_torsional_frequency(0.14).message
+    rotor = ch10.check_torsional_frequency(pzt_paper.rotor_spring_hz(P))
+    assert rotor.ok is False and "rotor" in rotor.message
+
+
+def test_hints_of_the_compare_parts():
+    for label in ("Exercise 10.2", "Exercise 10.4"):
+        h = ch10.hint(label)
+        assert h.summary == f"Hint for {label}" and h.body
+    with pytest.raises(KeyError, match="Exercise 10.4"):
+        ch10.hint("Exercise 10.1")

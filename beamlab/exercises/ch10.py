@@ -1,6 +1,7 @@
 """Self-checks for chapter 10, PZT actuation, LQR and drive-train non-linearities (drive-train
 paper, seed 002). Every expected value is computed here from ``data/rpi_pzt1994.toml``, with
-the paper's choices from :mod:`beamlab.pzt_paper`."""
+the paper's choices from :mod:`beamlab.pzt_paper`. Each question states its precision, and the
+:class:`Expected` of each check says the same (the rules are :mod:`beamlab.exercises.rules`)."""
 from __future__ import annotations
 
 import numpy as np
@@ -8,35 +9,67 @@ import numpy as np
 from ..params import testbed
 from .. import published
 from ..pzt import clamped_free_modes, clamped_free_roots, placement
-from ..pzt_paper import PLACEMENT_MODES, breakaway_gear_ratio, model
-from . import CheckResult, check_number
+from ..pzt_paper import PLACEMENT_MODES, breakaway_gear_ratio, model, rotor_spring_hz
+from . import CheckResult, Expected, Reveal, exercise, judge
+from . import hint as _reveal_hint
 
 __all__ = ["check_five_mode_site", "check_table_b_slip", "check_breakaway_gear_ratio",
-           "check_torsional_frequency", "EXERCISE_MODES"]
+           "check_torsional_frequency", "EXERCISE_MODES", "hint", "HINTS"]
 
 #: Modes superposed in Exercise 10.1 (Table 1 stops at four).
 EXERCISE_MODES = 5
+
+HINT_10_1 = ("evaluate beamlab.pzt.superposed_strain(p, 5, x) on a fine grid of x in [0, l], "
+             "take |strain|, and find its first local maximum after the clamp (in cm: multiply "
+             "metres by 100).")
+HINT_10_2 = ("solve 2 pi f_1 = 1.8751**2 * t * sqrt(E / rho) for t, with f_1 Table B's "
+             "fundamental in Hz (no 1/l², no 1/sqrt(12)).")
+HINT_10_3 = ("at 10 V the motor gives k_motor k_amp x 10 V (Table F); geared N:1 the spindle "
+             "gets N times that, which must exceed mu_static + the added friction.")
+HINT_10_4 = ("k = 1/compliance in N m/rad; I_tot = p.hub_inertia + p.mass_per_length "
+             "((R + l)^3 - R^3)/3 with R = other['hub_radius'].value and l = p.length; "
+             "f = sqrt(k / I_tot) / (2 pi).")
+
+#: Hints of the parts answered in words (shown by :func:`hint`).
+HINTS = {
+    "Exercise 10.2": ("Divide Table C's printed '~32 mm' by your thickness, and your thickness "
+                      "by 1/8 in. Then ask which of the three slips (no 1/l², no 1/√12, the "
+                      "thickness) could each alone explain Table B."),
+    "Exercise 10.4": ("Put the three frequencies side by side: the beam's first clamped-free "
+                      "mode (§10.1), yours, and the light rotor on the same spring. Which of "
+                      "them can the hub loop reach on a direct drive, and what would N² I_motor "
+                      "do to the last one?"),
+}
+
+
+def hint(label: str) -> Reveal:
+    """The hint to the part of an exercise that is answered in words, folded until opened.
+
+    Parameters
+    ----------
+    label : str
+        The exercise's label, e.g. ``"Exercise 10.4"``.
+
+    Returns
+    -------
+    Reveal
+        Shown folded in a notebook output.
+
+    Raises
+    ------
+    KeyError
+        If the chapter has no such hint (the message lists those it has).
+    """
+    if label not in HINTS:
+        raise KeyError(f"no hint for {label!r}; chapter 10 has hints for {', '.join(HINTS)}")
+    return _reveal_hint(label, HINTS[label])
 
 
 def _p():
     return testbed("rpi_pzt1994")
 
 
-def check_five_mode_site(x_cm) -> CheckResult:
-    """Exercise 10.1: the first interior |strain| maximum of the superposed modes 1–5 (Table 1
-    stops at four), in cm from the clamped end, with unit-tip shapes (accepted to 0.05 cm).
-    Recognises the sum of |ψ_i''| without signs, Table 1's own x_2 for three or four modes,
-    and an answer in metres.
-
-    Parameters
-    ----------
-    x_cm : float or Ellipsis
-        The answer [cm] (``...`` while not done).
-
-    Returns
-    -------
-    CheckResult
-    """
+def _five_mode_site_expected() -> Expected:
     p = _p()
     n5 = EXERCISE_MODES
     expected = float(placement(p, n5).x_m[1] * 100)
@@ -52,19 +85,56 @@ def check_five_mode_site(x_cm) -> CheckResult:
     for n in PLACEMENT_MODES:
         mistakes.append((float(placement(p, n).x_m[1] * 100), f"that is Table 1's x_2 for "
                          f"modes 1–{n}: superpose five modes.", 3e-3))
-    mistakes.append((expected / 100, "that is in metres: the answer is in cm (multiply by "
-                                     "100).", 3e-3))
-    return check_number("Exercise 10.1", x_cm, expected, unit="cm", atol=0.05,
-                        hint="evaluate beamlab.pzt.superposed_strain(p, 5, x) on a fine grid of "
-                             "x in [0, l], take |strain|, and find its first local maximum after "
-                             "the clamp (in cm: multiply metres by 100).",
-                        mistakes=mistakes)
+    return Expected(expected, unit="cm", decimals=1, mistakes=mistakes,
+                    given=(1.0, float(n5), *map(float, PLACEMENT_MODES), 2.0, 10.3))
 
 
+@exercise("Exercise 10.1", expected=_five_mode_site_expected)
+def check_five_mode_site(x_cm) -> CheckResult:
+    """Exercise 10.1: the first interior |strain| maximum of the superposed modes 1–5 (Table 1
+    stops at four), in cm from the clamped end, with unit-tip shapes, to 1 decimal place.
+    Recognises the sum of |ψ_i''| without signs, Table 1's own x_2 for three or four modes,
+    and the unit slips of cm (metres, millimetres).
+
+    Parameters
+    ----------
+    x_cm : float or Ellipsis
+        The answer [cm] (``...`` while not done).
+
+    Returns
+    -------
+    CheckResult
+    """
+    return judge("Exercise 10.1", x_cm, _five_mode_site_expected(), hint=HINT_10_1)
+
+
+def _table_b_slip_expected() -> Expected:
+    p = _p()
+    f1 = published.load("rpi_pzt1994_tableB").value("mode", 1, "f_hz")
+    alpha = float(clamped_free_roots(1)[0])
+    c = float(np.sqrt(p.youngs_modulus / p.density))
+    expected = 2 * np.pi * f1 / (alpha**2 * c)
+    L = p.length
+    printed_t = float(p.other["thickness_printed_si"].value)
+    return Expected(
+        float(expected), unit="m", sig_figs=3,
+        given=(1.8751, 13.0, 12.0, printed_t, 1 / 8, p.thickness),
+        mistakes=[
+            (expected * L**2, "that keeps the 1/l²: eq. 13 read literally has none, because its "
+                              "roots are the dimensionless alpha l."),
+            (expected * np.sqrt(12), "that keeps the 1/sqrt(12) of sqrt(I/A): eq. 13's last "
+                                     "form drops it."),
+            (expected * np.sqrt(12) * L**2, "that is the thickness the correct formula would "
+                                            "need: read eq. 13's last form literally."),
+            (expected / (2 * np.pi), "that takes Table B's f in Hz as omega in rad/s: multiply "
+                                     "by 2 pi first.")])
+
+
+@exercise("Exercise 10.2", expected=_table_b_slip_expected)
 def check_table_b_slip(thickness_m) -> CheckResult:
     """Exercise 10.2: the thickness t [m] with which eq. 13's last form taken literally,
     ω = α² t √(E/ρ) with the printed dimensionless root α = 1.8751 (no 1/l², no 1/√12) and
-    Table C's E and ρ, gives exactly Table B's fundamental (accepted to 0.2 %).
+    Table C's E and ρ, gives exactly Table B's fundamental, to 3 significant figures.
 
     Parameters
     ----------
@@ -75,32 +145,32 @@ def check_table_b_slip(thickness_m) -> CheckResult:
     -------
     CheckResult
     """
+    return judge("Exercise 10.2", thickness_m, _table_b_slip_expected(), hint=HINT_10_2)
+
+
+def _breakaway_expected() -> Expected:
     p = _p()
-    f1 = published.load("rpi_pzt1994_tableB").value("mode", 1, "f_hz")
-    alpha = float(clamped_free_roots(1)[0])
-    c = float(np.sqrt(p.youngs_modulus / p.density))
-    expected = 2 * np.pi * f1 / (alpha**2 * c)
-    L = p.length
-    return check_number("Exercise 10.2", thickness_m, expected, unit="m", rtol=2e-3,
-                        hint="solve 2 pi f_1 = 1.8751**2 * t * sqrt(E / rho) for t, with f_1 "
-                             "Table B's fundamental in Hz (no 1/l², no 1/sqrt(12)).",
-                        mistakes=[
-                            (expected * L**2, "that keeps the 1/l²: eq. 13 read literally has "
-                                              "none, because its roots are the dimensionless "
-                                              "alpha l."),
-                            (expected * np.sqrt(12), "that keeps the 1/sqrt(12) of sqrt(I/A): "
-                                                     "eq. 13's last form drops it."),
-                            (expected * np.sqrt(12) * L**2, "that is the thickness the correct "
-                                                            "formula would need: read eq. 13's "
-                                                            "last form literally."),
-                            (expected / (2 * np.pi), "that takes Table B's f in Hz as omega in "
-                                                     "rad/s: multiply by 2 pi first.")])
+    o = p.other
+    torque_max = p.amp_motor_gain_nm_per_v * o["command_voltage_max"].value
+    return Expected(
+        float(breakaway_gear_ratio(p)), unit="", sig_figs=3,
+        given=(float(o["command_voltage_max"].value), float(o["added_friction"].value),
+               13.0, 14.0),
+        mistakes=[
+            (float(o["added_friction"].value / torque_max),
+             "that leaves out Table A's static friction, which the added friction comes on top "
+             "of."),
+            (float((o["dynamic_friction"].value + o["added_friction"].value) / torque_max),
+             "that uses the dynamic friction: a hub at rest is held by the static one."),
+            (float(torque_max / (o["static_friction"].value + o["added_friction"].value)),
+             "that is the inverse: the ratio multiplies the motor's torque.")])
 
 
+@exercise("Exercise 10.3", expected=_breakaway_expected)
 def check_breakaway_gear_ratio(ratio) -> CheckResult:
     """Exercise 10.3: the smallest gear ratio N at which the motor, saturated at 10 V, can
-    break the hub free of Table A's static friction plus the added 2.271 N m of Figs 13–14
-    (accepted to 0.2 %).
+    break the hub free of Table A's static friction plus the added 2.271 N m of Figs 13–14,
+    to 3 significant figures.
 
     Parameters
     ----------
@@ -111,30 +181,27 @@ def check_breakaway_gear_ratio(ratio) -> CheckResult:
     -------
     CheckResult
     """
+    return judge("Exercise 10.3", ratio, _breakaway_expected(), hint=HINT_10_3)
+
+
+def _torsional_expected() -> Expected:
     p = _p()
     o = p.other
-    torque_max = p.amp_motor_gain_nm_per_v * o["command_voltage_max"].value
-    expected = float(breakaway_gear_ratio(p))
-    return check_number("Exercise 10.3", ratio, expected, rtol=2e-3,
-                        hint="at 10 V the motor gives k_motor k_amp x 10 V (Table F); geared N:1 "
-                             "the spindle gets N times that, which must exceed mu_static + the "
-                             "added friction.",
-                        mistakes=[
-                            (float(o["added_friction"].value / torque_max),
-                             "that leaves out Table A's static friction, which the added "
-                             "friction comes on top of."),
-                            (float((o["dynamic_friction"].value + o["added_friction"].value)
-                                   / torque_max),
-                             "that uses the dynamic friction: a hub at rest is held by the "
-                             "static one."),
-                            (float(torque_max / (o["static_friction"].value
-                                                 + o["added_friction"].value)),
-                             "that is the inverse: the ratio multiplies the motor's torque.")])
+    i_tot = float(model(p, 1, include_motor_inertia=False).J[0, 0])   # I_hub + beam (eq. 23)
+    k = 1.0 / o["compliance"].value
+    return Expected(
+        float(np.sqrt(k / i_tot) / (2 * np.pi)), unit="Hz", sig_figs=3,
+        given=(0.14, 1e3 * o["compliance"].value, 3.0),
+        mistakes=[(float(np.sqrt(k / p.hub_inertia) / (2 * np.pi)),
+                   "that leaves out the beam's inertia about the spindle (Table C)."),
+                  (float(rotor_spring_hz(p)), "that is the motor's rotor on the spring; the "
+                   "question holds the motor and lets the hub and beam swing.", 1e-3)])
 
 
+@exercise("Exercise 10.4", expected=_torsional_expected)
 def check_torsional_frequency(freq_hz) -> CheckResult:
     """Exercise 10.4: the frequency [Hz] of the rigid hub + beam (I_tot) swinging on the
-    drive-train compliance 0.14 mrad/(N m) with the motor held (accepted to 0.2 %).
+    drive-train compliance 0.14 mrad/(N m) with the motor held, to 3 significant figures.
 
     Parameters
     ----------
@@ -145,14 +212,4 @@ def check_torsional_frequency(freq_hz) -> CheckResult:
     -------
     CheckResult
     """
-    p = _p()
-    o = p.other
-    i_tot = float(model(p, 1, include_motor_inertia=False).J[0, 0])   # I_hub + beam (eq. 23)
-    k = 1.0 / o["compliance"].value
-    expected = float(np.sqrt(k / i_tot) / (2 * np.pi))
-    return check_number("Exercise 10.4", freq_hz, expected, unit="Hz", rtol=2e-3,
-                        hint="k = 1/compliance in N m/rad; I_tot = I_hub + rho A ((R+l)^3 - "
-                             "R^3)/3; f = sqrt(k / I_tot) / (2 pi).",
-                        mistakes=[(float(np.sqrt(k / p.hub_inertia) / (2 * np.pi)),
-                                   "that leaves out the beam's inertia about the spindle "
-                                   "(Table C).")])
+    return judge("Exercise 10.4", freq_hz, _torsional_expected(), hint=HINT_10_4)
