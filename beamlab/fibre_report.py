@@ -837,6 +837,30 @@ class SlewView:
     tip_open_m: np.ndarray
     tip_closed_m: np.ndarray
     tip_target_m: float
+    #: The loop's command before the amplifier limit and the deadband, and the motor voltage
+    #: after both [V], open and closed loop (None if not recorded).
+    command_open_v: np.ndarray | None = None
+    command_closed_v: np.ndarray | None = None
+    motor_open_v: np.ndarray | None = None
+    motor_closed_v: np.ndarray | None = None
+
+    @property
+    def peak_command_v(self) -> tuple[float, float]:
+        """The largest |command| [V] before the amplifier limit, open and closed loop."""
+        if self.command_open_v is None or self.command_closed_v is None:
+            raise ValueError("this SlewView was made without its commands")
+        return (float(np.abs(self.command_open_v).max()),
+                float(np.abs(self.command_closed_v).max()))
+
+    @property
+    def clipped_s(self) -> tuple[float, float]:
+        """How long [s] the amplifier limit clips the command, open and closed loop (0 without
+        a limit), counted on the recorded samples."""
+        if self.command_open_v is None or self.command_closed_v is None:
+            raise ValueError("this SlewView was made without its commands")
+        dt = float(self.t_s[1] - self.t_s[0]) if self.t_s.size > 1 else 0.0
+        return tuple(float(np.count_nonzero(np.abs(c) > self.saturation_v) * dt)
+                     for c in (self.command_open_v, self.command_closed_v))
 
     @property
     def peak_phase_rad(self) -> float:
@@ -907,4 +931,6 @@ def slew_view_data(params: Testbed, slew_deg: float, deadband_v: float,
     o, c = (np.ravel_multi_index((i, loop, j, m), r.info["shape"]) for loop in (0, 1))
     return SlewView(float(SLEW_DEG[i]), float(DEADBAND_V[j]), float(SATURATION_V[m]), r.t_s,
                     r.fibre[o], r.fibre[c], r.fibre_linear[o], r.fibre_linear[c], r.tip_m[o],
-                    r.tip_m[c], float(params.length * np.radians(SLEW_DEG[i])))
+                    r.tip_m[c], float(params.length * np.radians(SLEW_DEG[i])),
+                    command_open_v=r.voltage_v[o], command_closed_v=r.voltage_v[c],
+                    motor_open_v=r.motor_v[o], motor_closed_v=r.motor_v[c])

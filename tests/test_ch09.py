@@ -62,7 +62,7 @@ def explorer():
 def test_explorer_updates_and_is_fast(explorer):
     """Moving the slew slider changes the plotted slews; each update is a cheap lookup."""
     fig = explorer.widget
-    fig.set_value("slew", 15.0)
+    fig.set_values(slew=15.0, deadband=0.0, saturation="none")
     assert fig.last_error is None and fig.kernel_ms < 15.0
     v = slew_view_data(P, 15.0, 0.0)
     np.testing.assert_allclose(fig.series["tip_closed"]["y"], 1e3 * v.tip_closed_m,
@@ -80,7 +80,7 @@ def test_explorer_deadband(explorer):
     lines; without it the same slew moves the tip."""
     fig = explorer.widget
     fig.set_values(slew=1.0, deadband=2.5)
-    assert fig.last_error is None
+    assert fig.last_error is None and "the motor never moves" in fig.text
     assert np.all(np.asarray(fig.series["tip_open"]["y"]) == 0.0)
     assert np.all(np.asarray(fig.series["fib_closed"]["y"]) == 0.0)
     fig.set_values(slew=1.0, deadband=0.0)
@@ -88,15 +88,67 @@ def test_explorer_deadband(explorer):
 
 
 def test_explorer_saturation(explorer):
-    """The amplifier limit toggle picks the saturated runs; every motor voltage stays inside."""
+    """The amplifier limit toggle picks the saturated runs; every motor voltage stays inside,
+    and the status line says when the limit clips."""
     fig = explorer.widget
     fig.set_values(slew=15.0, deadband=0.0, saturation="3")
     assert fig.last_error is None and "±3 V" in fig.text
+    assert fig.status.startswith("amplifier saturated") and "±3 V" in fig.status
     limited = slew_view_data(P, 15.0, 0.0, 3.0)
     free = slew_view_data(P, 15.0, 0.0)
     assert limited.peak_phase_rad < free.peak_phase_rad
     np.testing.assert_allclose(fig.series["tip_open"]["y"], 1e3 * limited.tip_open_m,
                                rtol=1e-5, atol=1e-3)
+    assert max(abs(y) for y in fig.series["motor"]["y"]) <= 3.0 + 1e-6
+    assert max(abs(y) for y in fig.series["command"]["y"]) > 3.0
+    assert sorted(fig.series["limit"]["y"]) == [-3.0, 3.0]
+    # at 1° the command (k_p × 1° ≈ 2 V) never reaches ±3 V: the text says why nothing changes
+    fig.set_values(slew=1.0, deadband=0.0, saturation="3")
+    assert fig.status == "" and "not reached" in fig.text
+    fig.set_values(saturation="none")
+    assert fig.series["limit"]["y"] == [] and "no amplifier limit" in fig.text
+
+
+def test_explorer_opens_with_the_limit_working():
+    """The default slew shows the amplifier limit at work (issue 12): clipped command, motor
+    voltage held at the limit, and the status line saying so."""
+    from beamlab.interactive.fibre import DEFAULT_SATURATION, DEFAULT_SLEW_DEG
+    fig = SlewExplorer(P).widget
+    assert fig.values["slew"] == DEFAULT_SLEW_DEG and fig.values["saturation"] == DEFAULT_SATURATION
+    assert fig.last_error is None and fig.status.startswith("amplifier saturated")
+    sat = float(DEFAULT_SATURATION)
+    motor = np.asarray(fig.series["motor"]["y"], dtype=float)
+    assert np.isclose(np.abs(motor).max(), sat, rtol=1e-5)
+    assert np.count_nonzero(np.isclose(np.abs(motor), sat, rtol=1e-5)) > 10
+    limited = slew_view_data(P, DEFAULT_SLEW_DEG, 0.0, sat)
+    free = slew_view_data(P, DEFAULT_SLEW_DEG, 0.0)
+    assert limited.ringing_m()[1] != pytest.approx(free.ringing_m()[1], rel=0.05)
+
+
+def test_every_control_over_its_whole_range(explorer):
+    """Every control at its minimum and maximum and in a seeded random sample of combinations:
+    no error, every series finite, and the status line says when the amplifier saturates."""
+    fig = explorer.widget
+    spec = {c["name"]: c for c in fig.controls}
+    sats = [v for _, v in spec["saturation"]["options"]]
+    settings = [dict(slew=spec["slew"][k], deadband=spec["deadband"][k], saturation=s)
+                for k in ("min", "max") for s in sats]
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        settings.append(dict(slew=float(rng.uniform(spec["slew"]["min"], spec["slew"]["max"])),
+                             deadband=float(rng.uniform(spec["deadband"]["min"],
+                                                        spec["deadband"]["max"])),
+                             saturation=str(rng.choice(sats))))
+    for values in settings:
+        fig.set_values(**values)
+        assert fig.last_error is None, (values, fig.last_error)
+        for name, s in fig.series.items():
+            for key in ("x", "y"):
+                if key in s:
+                    assert np.all(np.isfinite(np.asarray(s[key], dtype=float))), (values, name)
+        v = explorer.view
+        clipped = max(v.clipped_s) > 0
+        assert fig.status.startswith("amplifier saturated") == clipped, (values, fig.status)
 
 
 def test_view_data_grid_checks():
@@ -152,3 +204,23 @@ def test_hints_of_the_why_parts():
         assert "<details" in h._repr_html_()
     with pytest.raises(KeyError, match="Exercise 9.4"):
         ch09.hint("Exercise 9.1")
+
+
+def test_root_locus_plot_says_rad_s_and_shows_hz():
+    """The loci are in the report's rad/s, with a right-hand axis in Hz (Im s / 2π)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from beamlab import phase_compensation as pc
+    from beamlab.fibre_report import locus_gains, report_tf, SLEWING_BEAM_READING
+    from beamlab.plotting import fibre as fplot
+    out = fplot.root_locus_plot([fplot.Locus(pc.root_locus(
+        report_tf(9, reading=SLEWING_BEAM_READING), locus_gains("slewing_beam")))],
+        ylim=(0, 45))
+    assert out["ax"].get_ylabel() == "Im s (rad/s)"
+    sec = out["hz_axis"]
+    assert "Hz" in sec.get_ylabel()
+    # the secondary axis maps rad/s to Hz
+    out["figure"].canvas.draw()
+    assert sec.get_ylim() == pytest.approx((0.0, 45 / (2 * math.pi)))
+    import matplotlib.pyplot as plt
+    plt.close(out["figure"])

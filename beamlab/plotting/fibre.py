@@ -111,12 +111,16 @@ class Locus:
 
 def root_locus_plot(loci, ax=None, *, zeros=None, marked_poles=None, marked_label=None,
                     xlim=None, ylim=None, title=None,
-                    open_loop_label: str = "open-loop poles", figsize=(6.4, 4.2)) -> dict:
+                    open_loop_label: str = "open-loop poles", hz_axis: bool = True,
+                    figsize=(6.4, 4.2)) -> dict:
     """Root loci 1 + k L(s) = 0 in the upper half plane (after App. A Figs 3, 6, 8 and 10).
 
     Every locus draws its branches (one line per branch, the first labelled) and its
     open-loop poles (crosses, labelled ``open_loop_label`` on the first locus only); then the
     open-loop zeros (circles), the marked closed-loop poles (squares) and the imaginary axis.
+    The axes are in the report's units, Re s in 1/s and Im s in rad/s (the report states its
+    frequencies in rad/s: "5 radians per second"); with ``hz_axis`` a right-hand axis gives
+    Im s / 2π in Hz.
 
     Parameters
     ----------
@@ -134,6 +138,8 @@ def root_locus_plot(loci, ax=None, *, zeros=None, marked_poles=None, marked_labe
         Limits of Re s (1/s) and Im s (rad/s).
     title : str, keyword-only, optional
     open_loop_label : str, keyword-only
+    hz_axis : bool, keyword-only
+        Add a right-hand axis with Im s / 2π [Hz].
     figsize : tuple of float, keyword-only
         Used only when ``ax`` is None.
 
@@ -141,7 +147,8 @@ def root_locus_plot(loci, ax=None, *, zeros=None, marked_poles=None, marked_labe
     -------
     dict
         ``{"figure", "ax", "branches": list (one list of Line2D per locus), "open_loop": list
-        of Line2D (one per locus), "zeros": Line2D or None, "marked": Line2D or None}``.
+        of Line2D (one per locus), "zeros": Line2D or None, "marked": Line2D or None,
+        "hz_axis": the secondary Axes or None}``.
 
     Raises
     ------
@@ -186,6 +193,13 @@ def root_locus_plot(loci, ax=None, *, zeros=None, marked_poles=None, marked_labe
     if title is not None:
         ax.set_title(title)
     ax.legend(loc="upper left")
+    out["hz_axis"] = None
+    if hz_axis:
+        two_pi = 2 * np.pi
+        sec = ax.secondary_yaxis("right", functions=(lambda w: w / two_pi,
+                                                     lambda f: f * two_pi))
+        sec.set_ylabel("frequency Im s / 2π (Hz)")
+        out["hz_axis"] = sec
     return out
 
 
