@@ -221,6 +221,6 @@ def test_root_locus_plot_says_rad_s_and_shows_hz():
     assert "Hz" in sec.get_ylabel()
     # the secondary axis maps rad/s to Hz
     out["figure"].canvas.draw()
-    assert sec.get_ylim() == pytest.approx((0.0, 45 / (2 * math.pi)))
+    assert tuple(sec.yaxis.get_view_interval()) == pytest.approx((0.0, 45 / (2 * math.pi)))
     import matplotlib.pyplot as plt
     plt.close(out["figure"])
