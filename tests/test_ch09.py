@@ -220,7 +220,8 @@ def test_root_locus_plot_says_rad_s_and_shows_hz():
     sec = out["hz_axis"]
     assert "Hz" in sec.get_ylabel()
     # the secondary axis maps rad/s to Hz
-    out["figure"].canvas.draw()
+    import io
+    out["figure"].savefig(io.BytesIO(), format="png")      # lays the secondary axis out
     assert tuple(sec.yaxis.get_view_interval()) == pytest.approx((0.0, 45 / (2 * math.pi)))
     import matplotlib.pyplot as plt
     plt.close(out["figure"])
