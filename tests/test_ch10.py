@@ -99,7 +99,9 @@ def test_lqr_explorer_moves():
     y = np.array(w.series["with"]["y"], dtype=float)
     assert np.any(y < 0) and np.any(y > 0)
     w.set_value("freq_hz", 2.5)
-    assert "2.5 Hz" in w.titles["0"] and w.status == ""
+    assert "2.5 Hz" in w.titles["0"]
+    peak = max(abs(v) for key in ("v1", "v2") for v in w.series[key]["y"])
+    assert (w.status.startswith("PZTs saturated") == (peak > e.v_lim)), w.status
     assert f"{DISTURBANCE_N:g} N" in w.titles["0"]
     # Cheaper PZT volts damp mode 2 more (the damping ratios are in the text).
     assert "→" in w.text
@@ -121,13 +123,16 @@ def test_slew_explorer_cases():
     finals = {}
     for case in pzt_paper.CASES:
         w.set_value("case", case)
-        assert w.status == ""
+        # the PD law asks for more than 10 V at the start of every slew: the status says so
+        assert w.status.startswith("motor saturated") and s.views[case].motor_limit_s > 0
         err_with = np.array(w.series["tip_with"]["y"], dtype=float)   # 90° − end-tip angle
         finals[case] = err_with[-1]
         v = s.views[case]
         note = w.series["note"]
         if case == "stiction":
             assert not v.hub_moved and "never moves" in note["text"][0]
+            assert "whole" in w.status and v.motor_limit_s == pytest.approx(
+                pzt_paper.SLEW_DURATION_S, abs=0.01)
             assert v.summary[True]["residual_rms_ue"] == v.summary[False]["residual_rms_ue"] == 0
         else:
             assert v.hub_moved and note["text"] == []
@@ -162,3 +167,72 @@ def test_hints_of_the_compare_parts():
         assert h.summary == f"Hint for {label}" and h.body
     with pytest.raises(KeyError, match="Exercise 10.4"):
         ch10.hint("Exercise 10.1")
+
+
+def _finite_series(w, values):
+    for name, series in w.series.items():
+        for key in ("x", "y"):
+            if key in series:
+                assert np.all(np.isfinite(np.asarray(series[key], dtype=float))), (values, name)
+
+
+def test_lqr_explorer_frequency_is_disabled_under_a_step():
+    """A step disturbance has no frequency: the callback disables the slider (and says so in
+    the text until the widget shows disabled controls); every other shape enables it."""
+    e = LqrExplorer(P)
+    r = e.update(1.0, 1.0, "step", 10.0)
+    assert r["disabled"] == {"freq_hz": True} and "a step has no frequency" in r["text"]
+    for kind in ("sine", "square", "step+sine"):
+        r = e.update(1.0, 1.0, kind, 10.0)
+        assert r["disabled"] == {"freq_hz": False} and "no frequency" not in r["text"]
+
+
+def test_lqr_legend_names_the_limit_and_the_curves_differ_in_dash():
+    e = LqrExplorer(P)
+    w = e.widget
+    band = w.base_series["limit"]
+    assert "150 V" in band["label"] and band["y"] == [-e.v_lim] and band["y2"] == [e.v_lim]
+    assert w.series["without"]["dash"] and not w.series["with"].get("dash")
+
+
+def test_lqr_explorer_every_control_over_its_whole_range():
+    """Every control at its minimum and maximum and in a seeded random sample of combinations:
+    no error, nothing non-finite drawn, and the status says when the PZTs saturate."""
+    e = LqrExplorer(P)
+    w = e.widget
+    spec = {c["name"]: c for c in w.controls}
+    kinds = [v for _, v in spec["disturbance"]["options"]]
+    lo_w, hi_w = spec["modal_weight"]["min"], spec["modal_weight"]["max"]
+    settings = [dict(modal_weight=a, pzt_weight=b, disturbance=d, freq_hz=f)
+                for a, b in ((lo_w, lo_w), (hi_w, hi_w), (lo_w, hi_w))
+                for d, f in (("sine", spec["freq_hz"]["min"]), ("square", spec["freq_hz"]["max"]),
+                             ("step", spec["freq_hz"]["max"]))]
+    rng = np.random.default_rng(0)
+    for _ in range(20):
+        settings.append(dict(modal_weight=float(np.exp(rng.uniform(np.log(lo_w), np.log(hi_w)))),
+                             pzt_weight=float(np.exp(rng.uniform(np.log(lo_w), np.log(hi_w)))),
+                             disturbance=str(rng.choice(kinds)),
+                             freq_hz=float(rng.uniform(spec["freq_hz"]["min"],
+                                                       spec["freq_hz"]["max"]))))
+    for values in settings:
+        w.set_values(**values)
+        assert w.last_error is None, (values, w.last_error)
+        _finite_series(w, values)
+        view = e.view
+        if view.with_pzt is None:
+            assert w.status, values
+        else:
+            peak = float(np.abs(view.with_pzt.pzt_v).max())
+            assert w.status.startswith("PZTs saturated") == (peak > e.v_lim), (values, w.status)
+
+
+def test_slew_explorer_every_case_draws_finite_series():
+    """The drive-train chooser over all its options (it has no other control)."""
+    s = SlewExplorer(P)
+    w = s.widget
+    for _, case in w.controls[0]["options"]:
+        w.set_value("case", case)
+        assert w.last_error is None
+        _finite_series(w, case)
+        assert w.status.startswith("motor saturated")
+        assert w.series["tip_without"]["dash"] and not w.series["tip_with"].get("dash")

@@ -85,8 +85,11 @@ def lqr_view_data(params: Testbed, *, modal_weight: float, pzt_weight: float,
 class LqrExplorer:
     """Chapter 10: Q and R sliders for the LQR of eq. 28, a disturbance chooser.
 
-    Left: the tip deflection (mm) under the tip-force disturbance, LQR with PZTs (blue) and
-    without (red). Right: the PZT commands with the assumed ±150 V limit shaded."""
+    Left: the tip deflection (mm) under the tip-force disturbance, LQR with PZTs (blue, solid)
+    and without (red, dashed). Right: the PZT commands with the assumed ±150 V limit shaded and
+    in the legend. The frequency slider is disabled under a step disturbance, which has no
+    frequency; the status line says when the linear design asks the PZTs for more than the
+    limit."""
 
     def __init__(self, params: Testbed):
         self.params = params
@@ -94,7 +97,8 @@ class LqrExplorer:
         self.v_lim = v_lim
         t_end = LINEAR_DURATION_S
         base = {"zero": live.hline(0.0, panel=0, color="#999999", width=0.8),
-                "limit": live.hspan([-v_lim], [v_lim], panel=1, color="#7f7f7f", alpha=0.10)}
+                "limit": live.hspan([-v_lim], [v_lim], panel=1, color="#7f7f7f", alpha=0.12,
+                                    label=f"assumed ±{v_lim:.0f} V limit")}
         panels = [
             live.panel((0.0, 0.0, 0.56, 1.0), xlabel="time t (s)", ylabel="tip deflection (mm)",
                        xlim=(0.0, t_end), legend="upper right"),
@@ -114,7 +118,8 @@ class LqrExplorer:
         zero = np.zeros_like(t)
         x1, x2 = (100 * x for x in pzt_sites_m(params))
         self._templates = {
-            "without": live.line(t, zero, color=_WITHOUT, label="motor only"),
+            "without": live.line(t, zero, color=_WITHOUT, dash=live.DASHED, z=3,
+                                 label="motor only"),
             "with": live.line(t, zero, color=_WITH, width=2.0, label="motor + PZTs"),
             "v1": live.line(t, zero, panel=1, color="#2a9d8f", label=f"pair 1 (x = {x1:.3g} cm)"),
             "v2": live.line(t, zero, panel=1, color="#e9a23b", label=f"pair 2 (x = {x2:.3g} cm)"),
@@ -142,7 +147,8 @@ class LqrExplorer:
         Returns
         -------
         dict
-            The figure's changes: series, text, status, titles.
+            The figure's changes: series, text, status, titles, and ``disabled``
+            (``freq_hz`` under a step disturbance, which has no frequency).
         """
         view = lqr_view_data(self.params, modal_weight=float(modal_weight),
                              pzt_weight=float(pzt_weight), disturbance=disturbance,
@@ -163,14 +169,22 @@ class LqrExplorer:
                     f"only → with PZTs: {z}; peak PZT command {peak:.0f} V"
                     + (f" (beyond the assumed {self.v_lim:.0f} V limit)"
                        if peak > self.v_lim else ""))
+            status = (f"PZTs saturated: the linear design asks for {peak:.0f} V, beyond the "
+                      f"assumed ±{self.v_lim:.0f} V limit (drawn unclipped; the slews of §10.5 "
+                      "clip it)" if peak > self.v_lim else "")
         else:
             series["with"] = live.line([], [], color=_WITH)
             series["v1"] = live.line([], [], panel=1)
             series["v2"] = live.line([], [], panel=1)
             text = ""
-        return {"series": series, "text": text, "status": view.message,
+            status = view.message
+        step = disturbance == "step"
+        if step:
+            text += ("; " if text else "") + "frequency slider off: a step has no frequency"
+        return {"series": series, "text": text, "status": status,
+                "disabled": {"freq_hz": step},
                 "titles": {0: f"{disturbance} tip force of {DISTURBANCE_N:g} N"
-                              + ("" if disturbance == "step" else f" at {freq_hz:g} Hz")}}
+                              + ("" if step else f" at {freq_hz:g} Hz")}}
 
 
 # --- the slew under drive-train non-linearities -----------------------------------------------
@@ -199,6 +213,8 @@ class SlewView:
     strain_ue: dict
     summary: dict
     hub_moved: bool
+    #: How long [s] the motor command sits at its ±10 V limit (the longer of the two runs).
+    motor_limit_s: float = 0.0
 
 
 def slew_view_data(params: Testbed, case: str) -> SlewView:
@@ -223,15 +239,20 @@ def slew_view_data(params: Testbed, case: str) -> SlewView:
     """
     tip, strain, summary = {}, {}, {}
     moved = False
+    v_max = params.other["command_voltage_max"].value
+    at_limit = 0.0
     for use in (False, True):
         r = slew(params, case, use_pzt=use)
         moved = moved or bool(np.max(np.abs(r.hub_rad)) > 1e-9)
+        step_s = float(r.t_s[1] - r.t_s[0])
+        at_limit = max(at_limit, step_s * np.count_nonzero(np.abs(r.motor_v)
+                                                           >= v_max * (1 - 1e-9)))
         tip[use] = np.degrees(r.tip_angle_rad[::_STRIDE])
         strain[use] = 1e6 * r.strain1[::_STRIDE]
         summary[use] = {"final_tip_deg": float(np.degrees(r.tip_angle_rad[-1])),
                         "residual_rms_ue": 1e6 * residual_strain_rms(r)}
     return SlewView(case=case, t=r.t_s[::_STRIDE], tip_deg=tip, strain_ue=strain,
-                    summary=summary, hub_moved=moved)
+                    summary=summary, hub_moved=moved, motor_limit_s=float(at_limit))
 
 
 class SlewExplorer:
@@ -298,11 +319,12 @@ class SlewExplorer:
         return {
             "series": {
                 "tip_without": live.line(v.t, self.slew_deg - v.tip_deg[False],
-                                         color=_WITHOUT, label="without PZTs"),
+                                         color=_WITHOUT, dash=live.DASHED, z=3,
+                                         label="without PZTs"),
                 "tip_with": live.line(v.t, self.slew_deg - v.tip_deg[True], color=_WITH,
                                       width=2.0, label="with PZTs"),
                 "strain_without": live.line(v.t, v.strain_ue[False], panel=1, color=_WITHOUT,
-                                            label="without PZTs"),
+                                            dash=live.DASHED, z=3, label="without PZTs"),
                 "strain_with": live.line(v.t, v.strain_ue[True], panel=1, color=_WITH,
                                          width=2.0, label="with PZTs"),
                 "note": (live.text([0.5], [3.0], [self._stuck_text], size=10)
@@ -313,5 +335,16 @@ class SlewExplorer:
                      f"with PZTs; residual strain (rms, second half) "
                      f"{s[False]['residual_rms_ue']:.2f} µε without, "
                      f"{s[True]['residual_rms_ue']:.2f} µε with PZTs"),
-            "status": "",
+            "status": self._saturation_text(v),
         }
+
+    def _saturation_text(self, v: "SlewView") -> str:
+        v_max = self.params.other["command_voltage_max"].value
+        t = v.motor_limit_s
+        if not v.hub_moved:
+            return (f"motor saturated: at its ±{v_max:.0f} V limit for the whole "
+                    f"{SLEW_DURATION_S:g} s, and {self._stuck_text}")
+        if t > 0:
+            return (f"motor saturated: the PD command exceeds ±{v_max:.0f} V for the first "
+                    f"{t:.2f} s of the slew (clipped, as on the test bed)")
+        return ""

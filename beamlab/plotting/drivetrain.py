@@ -18,6 +18,9 @@ RED, BLUE, TEAL = "#b3261e", "#1f5fa8", "#2a9d8f"
 
 #: How the two runs of each case are drawn: (uses the PZTs, colour, line width, legend label).
 RUN_STYLES = ((False, RED, 1.2, "without PZTs"), (True, BLUE, 1.8, "with PZTs"))
+#: Line style and drawing order of the two runs: where they overlap (the end-tip error of
+#: every case but friction), the dashed run without PZTs is drawn over the solid one.
+RUN_DASHES = {False: ("--", 3), True: ("-", 2)}
 _SCAN_FIELDS = ("gear_ratio", "friction_fraction", "residual_none", "residual_compliance",
                 "residual_compliance_pzt", "duration_s")
 
@@ -82,11 +85,13 @@ def drivetrain_slew_plot(runs, cases, titles, axes=None, *, every: int = 4, supt
     for row, case in enumerate(cases):
         for use, colour, lw, name in RUN_STYLES:
             r = runs[case, use]
+            ls, z = RUN_DASHES[use]
             out["error"][case, use] = axes[row, 0].plot(
-                r.t_s[k], 90.0 - np.degrees(r.tip_angle_rad[k]), color=colour, lw=lw,
-                label=name)[0]
+                r.t_s[k], 90.0 - np.degrees(r.tip_angle_rad[k]), color=colour, lw=lw, ls=ls,
+                zorder=z, label=name)[0]
             out["strain"][case, use] = axes[row, 1].plot(r.t_s[k], 1e6 * r.strain1[k],
-                                                         color=colour, lw=lw, label=name)[0]
+                                                         color=colour, lw=lw, ls=ls, zorder=z,
+                                                         label=name)[0]
         axes[row, 0].axhline(0, color="0.6", lw=0.6, ls="--")
         moved = np.max(np.abs(runs[case, False].hub_rad)) > 1e-9
         axes[row, 0].set_ylim(-0.5, 6.0 if moved else 95.0)

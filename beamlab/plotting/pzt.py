@@ -147,7 +147,7 @@ def lqr_disturbance_plot(views, titles, axes=None, *, suptitle=None,
     out = {"figure": axes.flat[0].figure, "axes": axes, "without": [], "with": []}
     for ax, v, title in zip(axes.ravel(), views, titles):
         out["without"].append(ax.plot(v.without_pzt.t_s, 1e3 * v.without_pzt.tip_m,
-                                      color=RED, label="without PZTs")[0])
+                                      color=RED, ls="--", zorder=3, label="without PZTs")[0])
         out["with"].append(ax.plot(v.with_pzt.t_s, 1e3 * v.with_pzt.tip_m, color=BLUE, lw=2.0,
                                    label="with PZTs")[0])
         ax.set_title(title)
