@@ -183,3 +183,31 @@ def test_no_answer_above_its_check(nb):
                     if abs(v - expected) <= 0.01 * abs(expected) + 0.5 and check(v).ok:
                         shown.append(text[max(0, m.start() - 60):m.end() + 10])
         assert not shown, f"{name}'s answer appears above its check: {shown}"
+
+
+def test_questions_state_their_precision_and_why_parts_have_hint_and_model_answer(nb):
+    """Ex 9.1 asks for 3 significant figures, 9.2–9.5 for one decimal place, as their checks
+    accept; the parts of 9.4 and 9.5 answered in words are their own cells, each followed by
+    its hint and a markdown model answer tagged ``solution``."""
+    cells = nb.cells
+    md = {m.group(1): c.source for c in cells if c.cell_type == "markdown"
+          for m in [re.search(r"\*\*(Exercise 9\.\d\.)\*\*", c.source)] if m}
+    assert "3 significant figures" in md["Exercise 9.1."]
+    assert ch09.check_linear_range.expected().sig_figs == 3
+    for n, check in ((2, ch09.check_lag_phase), (3, ch09.check_cofs_departure),
+                     (4, ch09.check_first_pole_compensator_phase),
+                     (5, ch09.check_slewing_departure)):
+        assert "1 decimal" in md[f"Exercise 9.{n}."] and check.expected().decimals == 1
+    for n in (4, 5):
+        i = next(j for j, c in enumerate(cells) if c.cell_type == "markdown"
+                 and c.source.lstrip().startswith(f"**Exercise 9.{n}, why.**"))
+        assert cells[i + 1].source.strip() == f'ch09.hint("Exercise 9.{n}")'
+        assert cells[i + 2].cell_type == "markdown"
+        assert "solution" in cells[i + 2].metadata.get("tags", [])
+
+
+def test_the_explorer_text_says_the_limit_works_at_the_default(nb):
+    from beamlab.interactive.fibre import DEFAULT_SATURATION, DEFAULT_SLEW_DEG
+    text = next(c.source for c in nb.cells if c.cell_type == "markdown"
+                and "## 9.6" in c.source)
+    assert f"{DEFAULT_SLEW_DEG:g}° slew" in text and f"±{DEFAULT_SATURATION} V" in text

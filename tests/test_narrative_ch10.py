@@ -206,11 +206,33 @@ def test_no_exercise_answer_appears_above_its_check(cells):
 
 
 def test_the_exercises_ask_the_precision_their_checks_accept(cells):
-    """Each question states the precision its check accepts (0.05 cm, 0.2 %)."""
+    """Each question states the precision its check accepts (1 decimal place, 3 significant
+    figures), and the check's Expected says the same; the parts answered in words are their
+    own cells, each followed by its hint and a model answer."""
+    from beamlab.exercises import ch10
     text = {c.get("id"): _source(c) for c in cells if c["cell_type"] == "markdown"}
     questions = [t for t in text.values() if t.lstrip().startswith("**Exercise 10.")
                  or "**Exercise 10.1" in t]
-    assert len(questions) == 4
-    assert "to 0.05 cm" in next(q for q in questions if "Exercise 10.1" in q)
-    for n in (2, 3, 4):
-        assert "to 0.2 %" in next(q for q in questions if f"Exercise 10.{n}" in q)
+    numeric = [q for q in questions if "compare.**" not in q]
+    assert len(numeric) == 4
+    assert "to 1 decimal place" in next(q for q in numeric if "Exercise 10.1" in q)
+    assert ch10.check_five_mode_site.expected().decimals == 1
+    for n, check in ((2, ch10.check_table_b_slip), (3, ch10.check_breakaway_gear_ratio),
+                     (4, ch10.check_torsional_frequency)):
+        assert "to 3 significant" in next(q for q in numeric if f"Exercise 10.{n}" in q)
+        assert check.expected().sig_figs == 3
+    ids = [c.get("id") for c in cells]
+    for n in (2, 4):
+        i = next(j for j, c in enumerate(cells) if c["cell_type"] == "markdown"
+                 and _source(c).lstrip().startswith(f"**Exercise 10.{n}, compare.**"))
+        assert f'ch10.hint("Exercise 10.{n}")' in _source(cells[i + 1]), ids[i]
+        assert "solution" in cells[i + 2].get("metadata", {}).get("tags", []), ids[i]
+        assert cells[i + 2]["cell_type"] == "markdown"
+
+
+def test_exercise_10_4_says_where_its_symbols_are(cells):
+    q = next(_source(c) for c in cells if c["cell_type"] == "markdown"
+             and _source(c).lstrip().startswith("**Exercise 10.4 "))
+    for where in ("p.mass_per_length", "p.hub_inertia", 'other["hub_radius"]', "Table A",
+                  "Table C", r"\mu = \rho A"):
+        assert where in q, where
