@@ -171,7 +171,7 @@ def test_no_answer_above_its_check(nb):
     assert len(checks) == 5
     for i, name in checks:
         check = getattr(ch09, name)
-        expected = float(re.search(r"expected ([-+\d.e]+)", _outputs(nb.cells[i])).group(1))
+        expected = float(check.expected().value)
         shown = []
         for c in nb.cells[:i]:
             if "solution" in c.metadata.get("tags", []):
