@@ -60,7 +60,9 @@ Published designs
     One module per testbed's document, built on the core, holding what the document chose
     (sizes, gains, weights, runs): :mod:`~beamlab.thesis` (Hughes 1992),
     ``beamlab.fibre_report`` (the fibre-optic report) and ``beamlab.pzt_paper`` (the
-    drive-train paper).
+    drive-train paper); and ``beamlab.capstone``, the capstone's design problem on the
+    thesis's testbed (the student's PD + SPR + observer law, judged on the truth model with the
+    hardware effects against a stated specification).
 
 Consumers
     Three packages on the core and the designs, which never import each other:
