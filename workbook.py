@@ -4,8 +4,11 @@
 Needs only Python 3.11 or newer; everything else is installed into a virtual
 environment, ``.venv/`` beside this file, the first time a command needs it.
 
-    python3 workbook.py open [--no-browser] [--port N]
-        Create or update .venv, then start JupyterLab on notebooks/00_index.ipynb.
+    python3 workbook.py open [--student] [--no-browser] [--port N]
+        Create or update .venv, then start JupyterLab on notebooks/00_index.ipynb
+        (the instructor's edition). With --student, first make or update the student
+        edition in student/ (as `workbook.py student` does: a notebook you edited there
+        is left alone, and named), then start JupyterLab on student/00_index.ipynb.
         The server listens on 127.0.0.1 only and asks for a random token, which
         is part of the URL printed (and opened in the browser unless --no-browser).
         Stop it with Ctrl-C.
@@ -18,9 +21,10 @@ environment, ``.venv/`` beside this file, the first time a command needs it.
         test runs as a second, concurrent pytest process (its report follows).
 
     python3 workbook.py student [--backup]
-        Create or update .venv, then make the student edition (solutions removed)
-        in student/ with `python -m beamlab.student`. A notebook you edited there is
-        never overwritten: it is refused, or with --backup kept as a .bak file.
+        Create or update .venv, then make the student edition (worked solutions
+        removed, model answers folded) in student/ with `python -m beamlab.student`.
+        A notebook you edited there is never overwritten: it is refused, or with
+        --backup kept as a .bak file.
 
 The environment is reinstalled only when environment.txt or pyproject.toml have
 changed since the last successful install (a hash is kept in .venv).
@@ -41,6 +45,7 @@ import ast
 import hashlib
 import json
 import os
+import re
 import secrets
 import shutil
 import socket
@@ -53,6 +58,7 @@ VENV = ROOT / ".venv"
 REQUIREMENTS = ROOT / "environment.txt"
 PYPROJECT = ROOT / "pyproject.toml"
 NOTEBOOKS = ROOT / "notebooks"
+STUDENT = ROOT / "student"
 INDEX_NOTEBOOK = "00_index.ipynb"
 SANITIZE_CFG = ROOT / "tests" / "nbval_sanitize.cfg"
 LABSERVER = ROOT / "beamlab" / "labserver.py"
@@ -206,14 +212,16 @@ def labserver_arg():
     sys.exit("[workbook] %s defines no SERVER_ARG" % LABSERVER)
 
 
-def lab_command(port, no_browser):
-    """The JupyterLab command line (the token is passed in the environment)."""
+def lab_command(port, no_browser, folder=None):
+    """The JupyterLab command line on `folder` (default notebooks/; the token is passed in
+    the environment)."""
+    folder = NOTEBOOKS if folder is None else folder
     cmd = [
         str(venv_bin("jupyter")), "lab",
         "--ServerApp.ip=127.0.0.1",
         "--ServerApp.port=%d" % port,
         "--ServerApp.port_retries=0",
-        "--ServerApp.root_dir=%s" % NOTEBOOKS,
+        "--ServerApp.root_dir=%s" % folder,
         "--LabApp.default_url=/lab/tree/%s" % INDEX_NOTEBOOK,
         # TCP_NODELAY on kernel websockets: ~35 ms less per widget round trip
         # (see beamlab/labserver.py).
@@ -227,10 +235,27 @@ def lab_command(port, no_browser):
 
 
 def cmd_open(args):
-    """Start JupyterLab on the index notebook, on 127.0.0.1 with a token."""
+    """Start JupyterLab on the index notebook, on 127.0.0.1 with a token.
+
+    With ``--student``, the student edition is made or updated first (never overwriting a
+    notebook the student edited: those are named and left as they are) and JupyterLab starts
+    on ``student/``.
+    """
     ensure_environment()
-    if not (NOTEBOOKS / INDEX_NOTEBOOK).exists():
-        say("warning: %s does not exist yet" % (NOTEBOOKS / INDEX_NOTEBOOK))
+    folder = NOTEBOOKS
+    if args.student:
+        code, kept = build_student_edition()
+        if code not in (0, 1):
+            sys.exit("[workbook] the student edition could not be made (exit code %d); "
+                     "see the message above" % code)
+        if kept:
+            say("left alone, because you edited them since they were made: %s. They keep "
+                "your work but not the instructor's latest changes; `python3 workbook.py "
+                "student --backup` keeps them as .bak files and writes fresh copies."
+                % ", ".join(kept))
+        folder = STUDENT
+    if not (folder / INDEX_NOTEBOOK).exists():
+        say("warning: %s does not exist yet" % (folder / INDEX_NOTEBOOK))
     port = free_port(args.port)
     token = secrets.token_urlsafe(32)
     env = dict(os.environ, JUPYTER_TOKEN=token, JUPYTER_PLATFORM_DIRS="1")
@@ -238,12 +263,19 @@ def cmd_open(args):
     # slider faster than two that spin against the browser for the same two cores.
     env.setdefault("OPENBLAS_NUM_THREADS", "1")
     url = "http://127.0.0.1:%d/lab/tree/%s?token=%s" % (port, INDEX_NOTEBOOK, token)
-    say("starting JupyterLab on 127.0.0.1:%d (stop it with Ctrl-C). Open:" % port)
+    edition = "the student edition" if args.student else "the instructor's edition"
+    say("starting JupyterLab on %s (%s) at 127.0.0.1:%d (stop it with Ctrl-C). Open:"
+        % (edition, folder, port))
     print("\n    %s\n" % url, flush=True)
-    cmd = lab_command(port, args.no_browser)
+    launch(lab_command(port, args.no_browser, folder), env, folder)
+
+
+def launch(cmd, env, folder):
+    """Replace this process by JupyterLab (`cmd`) running in `folder` (on Windows: run it and
+    exit with its exit code)."""
     if os.name == "nt":
-        sys.exit(subprocess.run(cmd, env=env, cwd=NOTEBOOKS).returncode)
-    os.chdir(NOTEBOOKS)
+        sys.exit(subprocess.run(cmd, env=env, cwd=folder).returncode)
+    os.chdir(folder)
     os.execve(cmd[0], cmd, env)
 
 
@@ -364,12 +396,37 @@ def _run_split(home):
 # ----------------------------------------------------------------- student
 
 
+# A line of beamlab.student's report naming a notebook it did not overwrite (BuildReport).
+REFUSED_LINE = re.compile(r"^REFUSED to overwrite (\S+?):", re.MULTILINE)
+
+
+def student_command(backup=False):
+    """The command that makes the student edition of notebooks/ in student/."""
+    cmd = [str(venv_bin("python")), "-m", "beamlab.student",
+           "--source", str(NOTEBOOKS), "--dest", str(STUDENT)]
+    if backup:
+        cmd.append("--backup")
+    return cmd
+
+
+def build_student_edition():
+    """Make or update the student edition (for `open --student`), showing its report.
+
+    Returns beamlab.student's exit code (0 all written or up to date, 1 some refused, 2 bad
+    solution markers) and the notebooks it left alone because the student edited them.
+    """
+    cmd = student_command()
+    say("making the student edition: " + " ".join(cmd))
+    result = subprocess.run(cmd, cwd=ROOT, stdout=subprocess.PIPE, text=True)
+    sys.stdout.write(result.stdout)
+    sys.stdout.flush()
+    return result.returncode, REFUSED_LINE.findall(result.stdout)
+
+
 def cmd_student(args):
     """Make the student edition with beamlab.student, inside .venv."""
     ensure_environment()
-    cmd = [str(venv_bin("python")), "-m", "beamlab.student"]
-    if args.backup:
-        cmd.append("--backup")
+    cmd = student_command(args.backup)
     say("running: " + " ".join(cmd))
     sys.exit(subprocess.run(cmd, cwd=ROOT).returncode)
 
@@ -386,6 +443,8 @@ def parse_args(argv):
     commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     open_ = commands.add_parser("open", help="start JupyterLab on the workbook")
+    open_.add_argument("--student", action="store_true",
+                       help="make or update the student edition in student/ and open it")
     open_.add_argument("--no-browser", action="store_true", help="do not open a browser")
     open_.add_argument("--port", type=int, default=8888,
                        help="first port to try on 127.0.0.1 (default 8888)")

@@ -11,15 +11,18 @@ from __future__ import annotations
 
 import csv
 import math
+import re
 from dataclasses import dataclass
 from functools import lru_cache
 
 from .params import DATA_DIR, DataFileError
 
-__all__ = ["SOURCES", "source", "PublishedTable", "load", "half_unit"]
+__all__ = ["SOURCES", "CITATIONS", "SHORT_CITATIONS", "source", "cite", "PublishedTable", "load",
+           "half_unit"]
 
-#: The three seed documents (OCR text in ``/work/shared/seeds/``, indexed in its README), by
-#: the testbed key of ``data/params``: the file name every ledger row's ``source`` starts with.
+#: The file names of the three documents' OCR copies (kept outside this repository), by the
+#: testbed key of ``data/params``: the name every ledger row's ``source`` starts with, and
+#: the data files' sources. For a reader, :func:`cite` turns it into :data:`CITATIONS`.
 SOURCES: dict[str, str] = {
     "hughes1992": "000_53b84f25f8cb6385.txt",      # the thesis (slewing beam, SPR, observers)
     "vt_fiber1989": "001_be06fe2759450d1f.txt",    # the fibre report (COFS-I, phase compensation)
@@ -27,8 +30,62 @@ SOURCES: dict[str, str] = {
 }
 
 
+#: How a reader sees each document: author, year and title (:func:`cite`).
+CITATIONS: dict[str, str] = {
+    "hughes1992": "Hughes 1992, Single Link Flexible Beam Testbed Project (CIRSSE Report #120)",
+    "vt_fiber1989": ("Virginia Tech 1989, Optical Fiber Sensors and Signal Processing for "
+                     "Intelligent Structure Monitoring (NASA grant NAG-1-895)"),
+    "rpi_pzt1994": ("de Marchi, Ma and Craig, Experimental Degradation of Flexible Beam Control "
+                    "in the Presence of Drive-Train Non-Linearities (RPI)"),
+}
+
+#: The short form of :data:`CITATIONS`, for a table's source column.
+SHORT_CITATIONS: dict[str, str] = {
+    "hughes1992": "Hughes 1992",
+    "vt_fiber1989": "VT fibre report 1989",
+    "rpi_pzt1994": "de Marchi, Ma and Craig",
+}
+
+_FILE_NAME = re.compile(r"(?:\bseed\s+)?(" + "|".join(re.escape(n) for n in SOURCES.values()) + ")")
+
+
+def cite(text: str, *, short: bool = False) -> str:
+    """``text`` with every document file name (and a "seed" before it) replaced by its
+    citation (:data:`CITATIONS`).
+
+    Parameters
+    ----------
+    text : str
+        A source as the data files and ledger rows give it, e.g.
+        ``"000_53b84f25f8cb6385.txt Table A.1 (l)"``.
+    short : bool
+        Use :data:`SHORT_CITATIONS` (author and year only), e.g. for a table column.
+
+    Returns
+    -------
+    str
+        The same text for a reader, e.g. ``"Hughes 1992, Single Link Flexible Beam Testbed
+        Project (CIRSSE Report #120), Table A.1 (l)"``; text naming no document is returned
+        unchanged.
+
+    Examples
+    --------
+    >>> cite("000_53b84f25f8cb6385.txt eq. 3.24 (20 V / 2 pi rad)", short=True)
+    'Hughes 1992, eq. 3.24 (20 V / 2 pi rad)'
+    """
+    names = SHORT_CITATIONS if short else CITATIONS
+    by_file = {file: names[key] for key, file in SOURCES.items()}
+
+    def _one(match: re.Match) -> str:
+        rest = text[match.end():match.end() + 1]
+        return by_file[match.group(1)] + ("," if rest.isspace() and rest else "")
+
+    return _FILE_NAME.sub(_one, text)
+
+
 def source(testbed: str) -> str:
-    """The seed file name of ``testbed``'s document (:data:`SOURCES`).
+    """The seed file name of ``testbed``'s document (:data:`SOURCES`; for a reader,
+    :func:`cite` it).
 
     Parameters
     ----------

@@ -1,17 +1,27 @@
-"""Build the student edition of the workbook: solutions removed, self-checks kept.
+"""Build the student edition of the workbook: worked solutions out, model answers folded away.
 
-``python -m beamlab.student`` (or ``python3 workbook.py student``) reads every notebook in
-``notebooks/`` and writes ``student/<same name>``:
+``python -m beamlab.student`` (or ``python3 workbook.py student``, or ``python3 workbook.py open
+--student``, which then opens it) reads every notebook in ``notebooks/`` and writes
+``student/<same name>``:
 
 * in code cells, the lines from ``# BEGIN SOLUTION`` to ``# END SOLUTION`` are deleted, so the
   placeholder answer ``...`` above them stays and the check below reports "not done yet";
-* cells tagged ``solution`` (markdown explanations of answers) are replaced by a short note;
+* markdown cells tagged ``solution`` (the model answers to "why" questions) become a collapsed
+  block the student unfolds after trying, ``<details><summary>Model answer (try the exercise
+  first)</summary>`` + a blank line + the original markdown (equations and all) +
+  ``</details>``; the cell's tag ``solution`` becomes ``model-answer``;
+* code cells tagged ``solution`` (worked computations, which use the student's answers) are
+  replaced by a short note that they are in the instructor's edition;
+* a markdown cell tagged ``edition`` (the index's paragraph saying which edition this is) gets
+  the student edition's paragraph, :data:`STUDENT_EDITION`;
 * all outputs are cleared: the student runs the notebook.
 
 A notebook a student has edited is never overwritten. The build records the hash of what it
 wrote in ``student/.beamlab-student.json``; a file whose content no longer matches (or that the
 build did not write) is left alone and reported, unless ``--backup`` is given, in which case it
-is first renamed to ``NAME.ipynb.bak-YYYYmmdd-HHMMSS`` (and the rename is reported).
+is first renamed to ``NAME.ipynb.bak-YYYYmmdd-HHMMSS`` (and the rename is reported). A file
+the build wrote and nobody changed is rewritten whenever the build's output changes (a new
+instructor notebook, or a new rule such as the folded model answers replacing the older note).
 """
 from __future__ import annotations
 
@@ -24,12 +34,29 @@ import sys
 from dataclasses import dataclass, field
 from pathlib import Path
 
-__all__ = ["BuildReport", "SolutionMarkerError", "build", "strip_notebook", "main"]
+__all__ = ["BuildReport", "SolutionMarkerError", "build", "strip_notebook", "model_answer",
+           "MODEL_ANSWER_SUMMARY", "STUDENT_EDITION", "main"]
 
 ROOT = Path(__file__).resolve().parent.parent
 BEGIN, END = "# BEGIN SOLUTION", "# END SOLUTION"
 MANIFEST = ".beamlab-student.json"
 REMOVED_NOTE = "*(The worked solution is in the instructor's edition.)*"
+#: The label of a folded model answer, which the student clicks to unfold it.
+MODEL_ANSWER_SUMMARY = "Model answer (try the exercise first)"
+#: The tag a model answer carries in the student edition (in place of ``solution``).
+MODEL_ANSWER_TAG = "model-answer"
+#: The tag of the index's paragraph that says which edition this is.
+EDITION_TAG = "edition"
+#: That paragraph in the student edition (the instructor's edition has its own in
+#: ``notebooks/00_index.ipynb``).
+STUDENT_EDITION = """\
+**This is the student edition** (the folder `student/`). The worked solutions are taken out and
+the outputs cleared: run each notebook from the top, and each exercise's check says "not done
+yet" until you answer it. Where an exercise asks *why*, a **Model answer** follows its check,
+folded: click it to unfold it once you have tried. Your edits here are never overwritten:
+`python3 workbook.py open --student` updates only the notebooks you have not changed and opens
+this page. The instructor's edition, with the worked solutions and every output, is in
+`notebooks/` and opens with `python3 workbook.py open`."""
 
 
 class SolutionMarkerError(ValueError):
@@ -57,13 +84,35 @@ def _strip_source(source: str, where: str) -> str:
     return "".join(out)
 
 
+def model_answer(markdown: str) -> str:
+    """A model answer folded into a ``<details>`` block the student unfolds.
+
+    The blank line after ``<summary>`` (and before ``</details>``) makes JupyterLab render the
+    answer as markdown, with its equations, inside the block.
+
+    Parameters
+    ----------
+    markdown : str
+        The model answer (the source of a markdown cell tagged ``solution``).
+
+    Returns
+    -------
+    str
+        ``<details>``, the summary :data:`MODEL_ANSWER_SUMMARY`, the answer, ``</details>``.
+    """
+    return (f"<details>\n<summary>{MODEL_ANSWER_SUMMARY}</summary>\n\n"
+            f"{markdown.strip()}\n\n</details>")
+
+
 def strip_notebook(nb: dict, name: str = "notebook") -> dict:
     """Return the student version of a notebook (a JSON dict); the input is not changed.
 
-    Cells tagged ``solution`` become a note that the solution was taken out; in code cells
-    the lines from ``# BEGIN SOLUTION`` to ``# END SOLUTION`` are deleted (the placeholder
-    answer above them stays); outputs, execution counts and the saved widget state are
-    cleared.
+    Markdown cells tagged ``solution`` become folded model answers (:func:`model_answer`,
+    tagged ``model-answer``); code cells tagged ``solution`` become a note that the worked
+    solution is in the instructor's edition; in other code cells the lines from
+    ``# BEGIN SOLUTION`` to ``# END SOLUTION`` are deleted (the placeholder answer above them
+    stays); a markdown cell tagged ``edition`` gets :data:`STUDENT_EDITION`; outputs,
+    execution counts and the saved widget state are cleared.
 
     Parameters
     ----------
@@ -87,11 +136,18 @@ def strip_notebook(nb: dict, name: str = "notebook") -> dict:
         source = "".join(cell.get("source", ""))
         tags = cell.get("metadata", {}).get("tags", [])
         if "solution" in tags:
-            cell["cell_type"] = "markdown"
-            cell.pop("outputs", None)
-            cell.pop("execution_count", None)
-            source = REMOVED_NOTE
-            cell["metadata"]["tags"] = [t for t in tags if t != "solution"]
+            others = [t for t in tags if t != "solution"]
+            if cell.get("cell_type") == "markdown":
+                source = model_answer(source)
+                others.append(MODEL_ANSWER_TAG)
+            else:
+                cell["cell_type"] = "markdown"
+                cell.pop("outputs", None)
+                cell.pop("execution_count", None)
+                source = REMOVED_NOTE
+            cell.setdefault("metadata", {})["tags"] = others
+        elif EDITION_TAG in tags and cell.get("cell_type") == "markdown":
+            source = STUDENT_EDITION
         elif cell.get("cell_type") == "code":
             source = _strip_source(source, f"{name}, cell {i}")
             cell["outputs"] = []

@@ -1,14 +1,22 @@
-"""The student edition: solutions stripped, outputs cleared, student edits never overwritten."""
+"""The student edition: solutions stripped, model answers folded, outputs cleared, student
+edits never overwritten; and ``workbook.py open --student``, which builds it and opens it."""
 from __future__ import annotations
 
+import copy
 import datetime
+import importlib.util
 import json
+import sys
 import types
+from pathlib import Path
 
 import pytest
 
 from beamlab import student
-from beamlab.student import REMOVED_NOTE, SolutionMarkerError, build, strip_notebook
+from beamlab.student import (MODEL_ANSWER_SUMMARY, REMOVED_NOTE, STUDENT_EDITION,
+                             SolutionMarkerError, build, model_answer, strip_notebook)
+
+ROOT = Path(__file__).resolve().parents[1]
 
 EXERCISE = ("first_frequency_hz = ...          # your answer, in Hz\n"
             "# BEGIN SOLUTION\n"
@@ -34,11 +42,14 @@ def _notebook(*cells):
             "nbformat": 4, "nbformat_minor": 5}
 
 
+MODEL = "The answer is $f_1 = 2.83$ Hz because …\n\n* the hub turns;\n* $$\\omega = 2\\pi f$$\n"
+
+
 def _sample():
     return _notebook(_markdown("# Chapter 2\n"),
                      _code("import beamlab\nm = beamlab.modes(beamlab.testbed(), 3)\n"),
                      _code(EXERCISE),
-                     _markdown("The answer is 2.83 Hz because …\n", tags=["solution"]))
+                     _markdown(MODEL, tags=["solution"]))
 
 
 # --- strip_notebook -------------------------------------------------------------------------
@@ -61,17 +72,50 @@ def test_source_as_list_of_lines_and_indented_markers():
     assert out["cells"][0]["source"] == "def f():\n    x = ...\n    return x\n"
 
 
-def test_solution_tagged_cells_are_replaced():
-    """A cell tagged 'solution' becomes the short markdown note (and loses the tag)."""
+def test_solution_tagged_code_cells_are_replaced():
+    """A code cell tagged 'solution' becomes the short markdown note (and loses the tag)."""
     nb = _sample()
     nb["cells"].append(_code("print('worked answer')\n", tags=["solution", "keep"]))
     out = strip_notebook(nb)
-    for cell in (out["cells"][3], out["cells"][4]):
-        assert cell["cell_type"] == "markdown" and cell["source"] == REMOVED_NOTE
-        assert "solution" not in cell["metadata"]["tags"]
-        assert "outputs" not in cell and "execution_count" not in cell
-    assert out["cells"][4]["metadata"]["tags"] == ["keep"]
-    assert "2.83 Hz because" not in json.dumps(out)
+    cell = out["cells"][4]
+    assert cell["cell_type"] == "markdown" and cell["source"] == REMOVED_NOTE
+    assert cell["metadata"]["tags"] == ["keep"]
+    assert "outputs" not in cell and "execution_count" not in cell
+    assert "worked answer" not in json.dumps(out)
+
+
+def test_solution_tagged_markdown_becomes_a_folded_model_answer():
+    """A markdown cell tagged 'solution' is kept whole inside a collapsed <details> block."""
+    out = strip_notebook(_sample())
+    cell = out["cells"][3]
+    assert cell["cell_type"] == "markdown"
+    assert cell["metadata"]["tags"] == ["model-answer"]
+    assert cell["source"] == model_answer(MODEL)
+    head = f"<details>\n<summary>{MODEL_ANSWER_SUMMARY}</summary>\n\n"
+    assert cell["source"].startswith(head)
+    assert cell["source"].endswith("\n\n</details>")
+    assert "<details open" not in cell["source"]                # collapsed until clicked
+    # the markdown itself, math and list, unchanged between the blank lines
+    assert cell["source"][len(head):-len("\n\n</details>")] == MODEL.strip()
+    assert MODEL_ANSWER_SUMMARY == "Model answer (try the exercise first)"
+
+
+def test_model_answer_of_a_list_of_lines():
+    """nbformat's list-of-lines source gives the same block as the joined text."""
+    nb = _notebook(_markdown(MODEL.splitlines(keepends=True), tags=["solution"]))
+    assert strip_notebook(nb)["cells"][0]["source"] == model_answer(MODEL)
+
+
+def test_edition_paragraph_is_replaced():
+    """The index's markdown cell tagged 'edition' says, in the student edition, which it is."""
+    nb = _notebook(_markdown("**This is the instructor's edition** …\n", tags=["edition"]),
+                   _markdown("Other text.\n"))
+    out = strip_notebook(nb)
+    assert out["cells"][0]["source"] == STUDENT_EDITION
+    assert out["cells"][0]["metadata"]["tags"] == ["edition"]
+    assert "This is the student edition" in STUDENT_EDITION
+    assert "python3 workbook.py open" in STUDENT_EDITION        # how to reach the other one
+    assert out["cells"][1]["source"] == "Other text.\n"
 
 
 def test_outputs_are_cleared_and_input_unchanged():
@@ -219,6 +263,34 @@ def test_broken_manifest_protects_every_differing_file(dirs):
     assert (dest / "ch02.ipynb").read_bytes() == edited
 
 
+def _old_rule(nb, name="notebook"):
+    """strip_notebook as it was before model answers were folded: every solution cell was
+    replaced by REMOVED_NOTE."""
+    nb = copy.deepcopy(nb)
+    for cell in nb["cells"]:
+        if "solution" in cell.get("metadata", {}).get("tags", []):
+            cell["cell_type"], cell["source"] = "markdown", REMOVED_NOTE
+            cell["metadata"]["tags"].remove("solution")
+    return strip_notebook(nb, name)
+
+
+def test_an_edition_built_by_the_old_rule_is_updated(dirs, monkeypatch):
+    """A notebook written by the older build (the note instead of the model answer) and not
+    edited since is rewritten with the folded model answer; an edited one still is not."""
+    src, dest = dirs
+    monkeypatch.setattr(student, "strip_notebook", _old_rule)
+    build(src, dest)
+    old = (dest / "ch01.ipynb").read_text(encoding="utf-8")
+    assert REMOVED_NOTE in old and "<details>" not in old
+    edited = _edit(dest / "ch02.ipynb")
+    monkeypatch.undo()
+    report = build(src, dest)
+    assert report.written == ["ch01.ipynb"] and report.refused == ["ch02.ipynb"]
+    cells = json.loads((dest / "ch01.ipynb").read_text(encoding="utf-8"))["cells"]
+    assert cells[3]["source"] == model_answer(MODEL)
+    assert (dest / "ch02.ipynb").read_bytes() == edited
+
+
 def test_build_stops_on_marker_error(dirs):
     """A notebook with unbalanced markers fails the build, naming it."""
     src, dest = dirs
@@ -241,3 +313,96 @@ def test_command_line_exit_codes(dirs, capsys):
                                     encoding="utf-8")
     assert student.main(args) == 2
     assert "ch03.ipynb" in capsys.readouterr().err
+
+
+# --- workbook.py open --student ----------------------------------------------------------------
+
+def _workbook():
+    spec = importlib.util.spec_from_file_location("workbook_open_test", ROOT / "workbook.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)            # defines functions only; main() is not run
+    return module
+
+
+@pytest.fixture
+def opened(dirs, monkeypatch):
+    """workbook.py with its environment, folders and server start replaced: the student build
+    runs for real (this Python, ``-m beamlab.student`` in the repository), JupyterLab does
+    not start; ``launched`` records what would have been started."""
+    src, dest = dirs
+    wb = _workbook()
+    launched = []
+    monkeypatch.setattr(wb, "ensure_environment", lambda: None)
+    monkeypatch.setattr(wb, "venv_bin", lambda name: Path(sys.executable) if name == "python"
+                        else Path("/venv/bin") / name)
+    monkeypatch.setattr(wb, "NOTEBOOKS", src)
+    monkeypatch.setattr(wb, "STUDENT", dest)
+    monkeypatch.setattr(wb, "launch", lambda cmd, env, folder: launched.append((cmd, env, folder)))
+    return wb, launched
+
+
+def _option(cmd, name):
+    values = [a.split("=", 1)[1] for a in cmd if a.startswith(name + "=")]
+    assert len(values) == 1, (name, cmd)
+    return values[0]
+
+
+def test_open_student_builds_the_edition_and_opens_its_index(opened, dirs, capsys):
+    """open --student --no-browser --port N: the edition is built, JupyterLab is started on it
+    at 127.0.0.1 from port N, with a token in its environment and in the printed URL."""
+    wb, launched = opened
+    src, dest = dirs
+    wb.main(["open", "--student", "--no-browser", "--port", "18931"])
+    assert sorted(p.name for p in dest.glob("*.ipynb")) == ["ch01.ipynb", "ch02.ipynb"]
+    assert "<details>" in (dest / "ch01.ipynb").read_text(encoding="utf-8")
+    (cmd, env, folder), = launched
+    assert folder == dest and _option(cmd, "--ServerApp.root_dir") == str(dest)
+    assert _option(cmd, "--ServerApp.ip") == "127.0.0.1"
+    port = int(_option(cmd, "--ServerApp.port"))
+    assert 18931 <= port < 18981
+    assert "--no-browser" in cmd
+    assert _option(cmd, "--LabApp.default_url") == "/lab/tree/00_index.ipynb"
+    token = env["JUPYTER_TOKEN"]
+    assert len(token) >= 32
+    assert not any("token" in a.lower() or "password" in a.lower() for a in cmd)  # auth kept
+    out = capsys.readouterr().out
+    assert f"http://127.0.0.1:{port}/lab/tree/00_index.ipynb?token={token}" in out
+    assert "student edition" in out
+
+
+def test_open_student_leaves_an_edited_notebook_alone_names_it_and_still_opens(opened, dirs,
+                                                                                capsys):
+    """A notebook the student edited is not overwritten; open --student says which and opens."""
+    wb, launched = opened
+    src, dest = dirs
+    build(src, dest)
+    edited = _edit(dest / "ch02.ipynb")
+    (src / "ch02.ipynb").write_text(json.dumps(_notebook(_code("y = 2\n"))), encoding="utf-8")
+    wb.main(["open", "--student", "--no-browser"])
+    assert (dest / "ch02.ipynb").read_bytes() == edited
+    out = capsys.readouterr().out
+    assert "left alone" in out and "ch02.ipynb" in out.split("left alone", 1)[1]
+    assert len(launched) == 1 and launched[0][2] == dest
+
+
+def test_open_student_stops_when_the_edition_cannot_be_made(opened, dirs):
+    """Unbalanced solution markers: no server, a message, a non-zero exit."""
+    wb, launched = opened
+    src, _ = dirs
+    (src / "ch03.ipynb").write_text(json.dumps(_notebook(_code("# BEGIN SOLUTION\n"))),
+                                    encoding="utf-8")
+    with pytest.raises(SystemExit) as exc:
+        wb.main(["open", "--student", "--no-browser"])
+    assert "student edition could not be made" in str(exc.value.code)
+    assert launched == []
+
+
+def test_open_without_student_opens_the_instructor_edition(opened, dirs):
+    """Plain open: notebooks/ as the root, nothing built."""
+    wb, launched = opened
+    src, dest = dirs
+    wb.main(["open", "--no-browser"])
+    (cmd, env, folder), = launched
+    assert folder == src and _option(cmd, "--ServerApp.root_dir") == str(src)
+    assert not dest.exists()
+    assert "--no-browser" in cmd and env["JUPYTER_TOKEN"]
