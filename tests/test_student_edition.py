@@ -45,6 +45,10 @@ INDEX = "00_index.ipynb"
 #: exists it is checked like every other link.
 PENDING = {"08b_capstone_design.ipynb"}
 
+#: Exercises a notebook has at least: a chapter three, the index none, the capstone its one
+#: design exercise.
+MIN_EXERCISES = {INDEX: 0, "08b_capstone_design.ipynb": 1}
+
 #: Folders a notebook may name that are made, not committed (.gitignore).
 GENERATED = {"student", ".venv", "test-output"}
 
@@ -128,8 +132,7 @@ def test_student_notebook_has_no_solutions_and_keeps_every_check(edition, name):
                 assert MODEL_ANSWER_TAG in _tags(sc)
             else:
                 assert _source(sc).strip() == REMOVED_NOTE, f"{name} cell {i}: computation left"
-    if name != INDEX:
-        assert exercises >= 3, f"{name}: {exercises} exercises"
+    assert exercises >= MIN_EXERCISES.get(name, 3), f"{name}: {exercises} exercises"
 
 
 def test_every_model_answer_is_a_collapsed_details_block(edition):
