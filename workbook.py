@@ -245,7 +245,7 @@ def cmd_open(args):
     folder = NOTEBOOKS
     if args.student:
         code, kept = build_student_edition()
-        if code not in (0, 1):
+        if code != 0 and not (code == 1 and kept):   # 1 with no notebook named: a crash
             sys.exit("[workbook] the student edition could not be made (exit code %d); "
                      "see the message above" % code)
         if kept:

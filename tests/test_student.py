@@ -397,6 +397,17 @@ def test_open_student_stops_when_the_edition_cannot_be_made(opened, dirs):
     assert launched == []
 
 
+def test_open_student_stops_when_the_build_fails_without_naming_a_notebook(opened, monkeypatch):
+    """Exit code 1 but no notebook refused (a crash, e.g. an import error): no server."""
+    wb, launched = opened
+    monkeypatch.setattr(wb, "student_command", lambda backup=False: [
+        sys.executable, "-c", "import sys; print('Traceback ...'); sys.exit(1)"])
+    with pytest.raises(SystemExit) as exc:
+        wb.main(["open", "--student"])
+    assert "could not be made (exit code 1)" in str(exc.value.code)
+    assert launched == []
+
+
 def test_open_without_student_opens_the_instructor_edition(opened, dirs):
     """Plain open: notebooks/ as the root, nothing built."""
     wb, launched = opened
