@@ -298,7 +298,6 @@ def _solutions(hughes):
     w50 = brentq(lambda w: mat.hub_frequencies_hz(AL, w, hughes.length)[3] - 50.0, 1e-3, 3e-3,
                  xtol=1e-14)
     return {
-        ch01.check_corner_frequency: 1 / (2 * math.pi * hughes.electrical_time_constant_s),
         ch01.check_strain_resolution: 1e6 * hughes.gauge_half_depth / abs(chain.curvature_to_ad),
         ch01.check_mass_ratio: (8028 / 2713) * (5041.3 / 4937.3),
         ch01.check_lightest_material: "aluminium_6061",
@@ -307,12 +306,61 @@ def _solutions(hughes):
     }
 
 
+def _corner(hughes):
+    fc = 1 / (2 * math.pi * hughes.electrical_time_constant_s)
+    return fc, math.degrees(math.atan(58.0 / fc))
+
+
 def test_right_answers_pass_and_placeholders_are_not_done(hughes):
     for check, answer in _solutions(hughes).items():
         assert check(answer).ok is True, check.__name__
         res = check(...)
         assert res.ok is None and "not done yet" in res.message
         assert check(None).ok is None
+    fc, lag = _corner(hughes)
+    assert ch01.check_corner_frequency(freq_hz=fc, lag_deg=lag).ok is True
+    assert ch01.check_corner_frequency().ok is None
+
+
+def test_the_stated_precision_accepts_the_texts_rounded_values(hughes):
+    """Each question states its precision; the value rounded to it passes, one digit fewer is
+    'close: give more digits'."""
+    fc, lag = _corner(hughes)
+    assert ch01.check_corner_frequency(freq_hz=79.6, lag_deg=36).ok is True
+    res = ch01.check_corner_frequency(freq_hz=80, lag_deg=36)
+    assert res.ok is False and "give more digits" in res.message
+    assert ch01.check_strain_resolution(0.352).ok is True
+    assert ch01.check_mass_ratio(3.02).ok is True
+    assert ch01.check_fourth_frequency(36.99).ok is True
+    res = ch01.check_fourth_frequency(37.0)       # what the explorer shows: 3 figures
+    assert res.ok is False and "give more digits" in res.message
+    assert ch01.check_thickness_for_50hz(2.143).ok is True
+    res = ch01.check_thickness_for_50hz(2.14)     # the explorer's slider gets this far
+    assert res.ok is False and "give more digits" in res.message
+
+
+def test_exercise_1_1_checks_the_phase_lag_too(hughes):
+    fc, lag = _corner(hughes)
+    res = ch01.check_corner_frequency(freq_hz=fc, lag_deg=...)
+    assert res.ok is None and "lag_deg" in res.message
+    res = ch01.check_corner_frequency(freq_hz=fc, lag_deg=90 - lag)
+    assert res.ok is False and "90° minus the lag" in res.message and res.hint
+    res = ch01.check_corner_frequency(freq_hz=fc, lag_deg=math.radians(lag))
+    assert res.ok is False and "radians" in res.message
+    res = ch01.check_corner_frequency(freq_hz=fc, lag_deg=58.0)
+    assert res.ok is False and "given in the question" in res.message
+    res = ch01.check_corner_frequency(freq_hz=fc,
+                                      lag_deg=math.degrees(math.atan(58.0 * 0.002)))
+    assert res.ok is False and "500 Hz bandwidth" in res.message
+
+
+def test_hints_of_the_chapter():
+    for label in ("Exercise 1.1", "Exercise 1.5"):
+        r = ch01.hint(label)
+        assert label in r.summary and r.body == ch01.HINTS[label]
+        assert "<details" in r._repr_html_()
+    with pytest.raises(KeyError, match="Exercise 1.9"):
+        ch01.hint("Exercise 1.9")
 
 
 def test_the_checks_reproduce_the_thesis_numbers():
@@ -324,9 +372,13 @@ def test_the_checks_reproduce_the_thesis_numbers():
         published.half_unit(t.text("quantity", "hub_angle_resolution_deg", "value"))
 
 
+def _corner_only(freq_hz):
+    return ch01.check_corner_frequency(freq_hz=freq_hz, lag_deg=36)
+
+
 @pytest.mark.parametrize("check, answer, words", [
-    (ch01.check_corner_frequency, 500.0, ["rad/s", "500 Hz bandwidth", "2π"]),
-    (ch01.check_corner_frequency, 40.0, ["too small"]),
+    (_corner_only, 500.0, ["rad/s", "500 Hz bandwidth", "2π"]),
+    (_corner_only, 40.0, ["too small"]),
     (ch01.check_strain_resolution, 3.5223e-7, ["microstrain", "10⁶"]),
     (ch01.check_strain_resolution, 0.3522 * 1333, ["conditioner", "1333"]),
     (ch01.check_strain_resolution, 1e6 / 2395.3, ["curvature", "d/2"]),
@@ -334,12 +386,14 @@ def test_the_checks_reproduce_the_thesis_numbers():
     (ch01.check_mass_ratio, 8028 / 2713, ["density ratio alone"]),
     (ch01.check_mass_ratio, 1 / 3.0214, ["aluminium over steel"]),
     (ch01.check_lightest_material, "plexiglas", ["least dense", "heavier"]),
+    (ch01.check_lightest_material, " Plexiglas ", ["least dense", "heavier"]),
     (ch01.check_lightest_material, "wood", ["not one of"]),
     (ch01.check_fourth_frequency, 36.8735, ["clamped-free limit"]),
     (ch01.check_fourth_frequency, 54.370, ["pinned-free limit"]),
     (ch01.check_fourth_frequency, 35.4, ["measured", "Table 3.1"]),
     (ch01.check_fourth_frequency, 19.0566, ["mode 3", "freq_hz[4]"]),
     (ch01.check_fourth_frequency, 2 * math.pi * 36.9936, ["rad/s"]),
+    (ch01.check_fourth_frequency, 50.0, ["given in the question"]),
     (ch01.check_fourth_frequency, "37 Hz", ["one number"]),
     (ch01.check_thickness_for_50hz, 2.15263, ["clamped-free estimate"]),
     (ch01.check_thickness_for_50hz, 1.45991, ["pinned-free estimate"]),

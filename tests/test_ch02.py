@@ -73,7 +73,7 @@ def test_explorer_slider_updates_the_figure():
     assert not np.allclose(fig.series["shape"]["y"], y0)
     assert fig.series["point"]["y"][0] == pytest.approx(expected.freq_hz[1], rel=1e-5)
     assert fig.series["marker"]["x"] == [10.0]
-    assert f"{expected.freq_hz[1]:.3f} Hz" in fig.text
+    assert f"{expected.freq_hz[1]:#.3g} Hz" in fig.text
     assert fig.values["hub_inertia"] == 10.0 and fig.seq == 1
 
 
@@ -93,4 +93,5 @@ def test_slider_values_are_clamped_to_its_range():
     """A value beyond the slider's end is clamped, not an error."""
     e = HubInertiaExplorer(P)
     e.widget.set_value("hub_inertia", 1e9)
-    assert e.widget.values["hub_inertia"] == HUB_INERTIA_RANGE[1]
+    assert e.widget.values["hub_inertia"] == e.slider_range[1]
+    assert e.slider_range[1] == pytest.approx(HUB_INERTIA_RANGE[1], rel=0.02)

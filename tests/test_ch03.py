@@ -21,13 +21,28 @@ P = beamlab.testbed("hughes1992")
 # --- the exercise checks ---------------------------------------------------------------------
 
 def test_check_one_percent_slope():
-    """(1 + w'²)^{3/2} = 1.01 solved by hand; the small-slope estimate gets its own message."""
+    """(1 + w'²)^{3/2} = 1.01 solved by hand, in radians and degrees; the small-slope estimate
+    gets its own message in degrees (to 4 figures it differs)."""
     exact = np.sqrt(1.01 ** (2 / 3) - 1)
-    assert ch03.check_one_percent_slope(exact).ok is True
-    estimate = ch03.check_one_percent_slope(np.sqrt(0.01 / 1.5))
-    assert estimate.ok is False and "small-slope" in estimate.message
-    assert "degrees" in ch03.check_one_percent_slope(np.degrees(exact)).message
-    assert ch03.check_one_percent_slope(...).ok is None
+    check = ch03.check_one_percent_slope
+    assert check(slope_rad=exact, slope_deg=np.degrees(exact)).ok is True
+    assert check(slope_rad=0.0816, slope_deg=4.674).ok is True       # the precision asked
+    estimate = np.sqrt(0.01 / 1.5)
+    res = check(slope_rad=estimate, slope_deg=np.degrees(estimate))
+    assert res.ok is False and "small-slope" in res.message
+    res = check(slope_rad=np.degrees(exact), slope_deg=np.degrees(exact))
+    assert res.ok is False and "degrees where radians" in res.message
+    res = check(slope_rad=exact, slope_deg=4.67)
+    assert res.ok is False and "give more digits" in res.message
+    assert check(slope_rad=exact).ok is None
+    assert check().ok is None
+
+
+def test_hints_of_the_chapter():
+    r = ch03.hint("Exercise 3.2")
+    assert "Exercise 3.2" in r.summary and r.body == ch03.HINTS["Exercise 3.2"]
+    with pytest.raises(KeyError, match="Exercise 3.9"):
+        ch03.hint("Exercise 3.9")
 
 
 def test_check_limit_three_modes():
@@ -64,12 +79,17 @@ def test_check_critical_gain():
     stable a little below, unstable a little above."""
     sys = pv.drop_hub_angle_state(beamlab.plant(P, 5, units="ad", gauge_positions=[0.1],
                                                 outputs=["gauge0_rate"]))
-    k_c = ch03._critical_gain()
+    k_c, first_order = ch03._critical_gain()
     below, above = pv.feedback_abscissa(sys, [0.99 * k_c, 1.01 * k_c])
     assert below < 0 < above
     assert np.all(pv.feedback_abscissa(sys, np.logspace(-6, np.log10(0.99 * k_c), 50)) < 0)
     assert ch03.check_critical_gain(k_c).ok is True
     assert ch03.check_critical_gain(2 * k_c).ok is False
+    assert ch03.check_critical_gain(float(f"{k_c:.4g}")).ok is True      # 4 figures asked
+    res = ch03.check_critical_gain(first_order)
+    assert res.ok is False and "first-order estimate" in res.message
+    res = ch03.check_critical_gain(0.1)
+    assert res.ok is False and "given in the question" in res.message
 
 
 # --- the explorer ----------------------------------------------------------------------------

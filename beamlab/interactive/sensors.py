@@ -237,7 +237,7 @@ def gauge_view_data(params: Testbed, x_m: float, n_flex: int) -> GaugeView:
         breaking = min(negative, key=lambda i: abs(np.log(f_i[i - 1] / (w_min / 2 / np.pi))))
         zero_mm = limit.first_zero_m[breaking - 1] * 1e3
         why = (f"mode {breaking}: its curvature at {x_m * 1e3:.1f} mm has the opposite sign to "
-               f"its curvature at the hub (it changes sign at {zero_mm:.1f} mm), so "
+               f"its curvature at the hub (it changes sign at about {_mm(zero_mm)}), so "
                f"c<sub>{breaking}</sub>b<sub>{breaking}</sub> &lt; 0")
         if len(negative) > 1:
             why = (f"modes {', '.join(map(str, negative))} all have c<sub>i</sub>b<sub>i</sub> "
@@ -261,6 +261,14 @@ def gauge_view_data(params: Testbed, x_m: float, n_flex: int) -> GaugeView:
 
 
 _GOOD, _BAD = "#2e8b57", "#b3261e"
+#: The curvature panel's colour key: where its mode numbers sit [mm, 1].
+_KEY_X0_MM, _KEY_STEP_MM, _KEY_Y = 690.0, 45.0, 0.93
+
+
+def _mm(x_mm: float) -> str:
+    """A position along the beam to 3 significant figures (the explorer shows x* to 3; the
+    chapter's Exercise 3.2 asks for 4)."""
+    return f"{x_mm:.0f} mm" if x_mm >= 100 else f"{x_mm:#.3g} mm"
 
 
 class GaugeExplorer:
@@ -270,7 +278,8 @@ class GaugeExplorer:
     (always PR) in grey and the ±90° band shaded. Right, top: the sign pattern, c_i·b_i per
     mode relative to its value at the hub (green ≥ 0, red < 0). Right, bottom: the modal
     curvatures φ_i''(x)/φ_i''(0) along the beam — the bars are their values at the gauge — with
-    x* (the first sign change) dashed. The line under the controls says whether the gauge's
+    x* (the first sign change) dashed and each curve's mode number, in its colour, above the
+    curves. The line under the controls says whether the gauge's
     rate is positive real and, when not, which mode breaks it and why.
     """
 
@@ -282,6 +291,8 @@ class GaugeExplorer:
         base = {
             "band": live.hspan(-90.0, 90.0, panel=1, color="#2e8b57", alpha=0.12,
                                label="±90°: positive real"),
+            "key_label": live.text(_KEY_X0_MM - 0.6 * _KEY_STEP_MM, _KEY_Y, "mode", panel=3,
+                                   color="#555555", size=11, align="right"),
             "zero_bars": live.hline(0.0, panel=2, color="#777777", width=0.8),
             "zero_curv": live.hline(0.0, panel=3, color="#777777", width=0.8),
         }
@@ -329,6 +340,13 @@ class GaugeExplorer:
                                             label=f"mode {i}")
             else:
                 out[f"curv{i}"] = live.line([], [], panel=3)
+            # The curvature panel's key: each modelled mode's number in its colour, in the
+            # strip above the curves (|φᵢ''(x)/φᵢ''(0)| < 0.76 beyond 600 mm for every mode).
+            shown = i <= model.n_flex
+            out[f"key{i}"] = live.text(_KEY_X0_MM + _KEY_STEP_MM * (i - 1) if shown else [],
+                                       _KEY_Y if shown else [], str(i) if shown else [],
+                                       panel=3, color=figures.MODE_COLOURS[i], size=12,
+                                       align="center")
         freq = model.display_freq_hz
         out["hub"] = live.line(freq, np.abs(model.hub_response), panel=0, color="#9a9a9a",
                                width=1.2, label="hub rate (PR)")
@@ -341,7 +359,7 @@ class GaugeExplorer:
             out["xstar"] = live.vline(limit.x_m * 1e3, panel=3, color="#b3261e", width=1.2,
                                       dash=live.DASHED)
             out["xstar_text"] = live.text(limit.x_m * 1e3, -0.72,
-                                          f" x* = {limit.x_m * 1e3:.1f} mm", panel=3,
+                                          f" x* ≈ {_mm(limit.x_m * 1e3)}", panel=3,
                                           color="#b3261e", size=11)
         else:
             out["xstar"] = live.vline([], panel=3)
@@ -394,7 +412,7 @@ class GaugeExplorer:
                    "positive real" if view.ok and not view.pattern.negative_modes else
                    "positive real (only thanks to damping)" if view.ok else "not positive real")
         limit = model.limit
-        where = (f"x* = {limit.x_m * 1e3:.1f} mm (mode {limit.mode})" if limit.mode else
+        where = (f"x* ≈ {_mm(limit.x_m * 1e3)} (mode {limit.mode})" if limit.mode else
                  "no sign change before the tip")
         text = (f'<b style="color:{colour}">{verdict}</b> — gauge at {x_mm:.1f} mm, {n} '
                 f"mode{'s' if n > 1 else ''}, {where}: {view.reason}.{extra}")

@@ -49,7 +49,7 @@ class MaterialView:
     clamped_hz: np.ndarray      # eq. 1.1, I_h → ∞
     hub_hz: np.ndarray          # eqs 3.7–3.8 with the hub inertia
     mass_kg: float
-    beam_inertia: float         # ρL³/3 about the hub axis [kg m²]
+    beam_inertia: float         # μL³/3 about the hub axis, μ = ρA [kg m²]
     sag_m: float                # self-weight tip sag proxy (materials.self_weight_sag_m)
 
     @property
@@ -107,6 +107,11 @@ _BAR_COLOURS = ("#1f5fa8", "#d68910")        # mass, sag
 _LABEL_PX = 10.5            # the size of the value labels [CSS px]
 _CHAR_PX = 0.6 * _LABEL_PX  # a generous average width of one of their characters
 _FREQ_TICKS = [(v, f"{v:g}") for v in (0.1, 1.0, 10.0, 100.0, 1000.0)]
+#: A diamond's label closer than this to a horizontal line (the 50 Hz target, the Nyquist
+#: frequency, a grid line) is moved off it, above or below [decades of the frequency axis;
+#: about 8 px at the figure's 70 px per decade].
+_LABEL_CLEARANCE_DEC = 0.11
+_LABEL_SHIFT_PX = 9.0
 
 
 class MaterialExplorer:
@@ -270,8 +275,7 @@ class MaterialExplorer:
             "limits": live.line(limit_x, limit_y, color=_INK, width=1.6, z=3),
             "hub": live.scatter(x, view.hub_hz, color=_INK, marker="D", size=4.5,
                                 markerfill="white", z=4),
-            "hub_labels": live.text(x + _HALF + _OUTLINE + 0.04, view.hub_hz,
-                                    [_hz(f) for f in view.hub_hz], size=10.5, z=5),
+            **self._hub_labels(x + _HALF + _OUTLINE + 0.04, view.hub_hz),
             "ratios": live.rect(np.minimum(ratios, 1.0), np.maximum(ratios, 1.0), rows - 0.17,
                                 rows + 0.17, panel=1, colors=_BAR_COLOURS, alpha=0.8, z=1),
             "ratio_ends": live.scatter(ratios, rows, panel=1, color=_INK, size=3, z=3),
@@ -287,9 +291,30 @@ class MaterialExplorer:
             "text": (
                 f"with the thesis hub: mode {n4} at <b>{_hz(f4)}</b> (its band "
                 f"{_num(view.clamped_hz[n4 - 1])}–{_hz(view.pinned_hz[n4 - 1])}), mode 1 at "
-                f"{_hz(view.hub_hz[0])} · hub/beam inertia I<sub>h</sub>/(ρL³/3) = "
+                f"{_hz(view.hub_hz[0])} · hub/beam inertia I<sub>h</sub>/(μL³/3) = "
                 f"{view.hub_inertia / view.beam_inertia:.3g}"),
         }
+
+    def _hub_labels(self, x, freq_hz) -> dict:
+        """The diamonds' frequency labels, beside each diamond; one that would sit on a
+        horizontal line (the 50 Hz target, the Nyquist frequency, a grid line) is moved just
+        above it (diamond above the line) or below it (diamond below)."""
+        lines = np.array([TARGET_FREQ_HZ, self.nyquist_hz] + [v for v, _ in _FREQ_TICKS])
+        dy = np.zeros(len(freq_hz))
+        for k, f in enumerate(freq_hz):
+            gap = np.log10(f / lines)
+            near = np.abs(gap) < _LABEL_CLEARANCE_DEC
+            if near.any():
+                nearest = gap[near][np.argmin(np.abs(gap[near]))]
+                dy[k] = -_LABEL_SHIFT_PX if nearest >= 0 else _LABEL_SHIFT_PX
+        out = {}
+        for key, shift in (("hub_labels", 0.0), ("hub_labels_up", -_LABEL_SHIFT_PX),
+                           ("hub_labels_down", _LABEL_SHIFT_PX)):
+            keep = dy == shift
+            out[key] = live.text(np.asarray(x)[keep], np.asarray(freq_hz)[keep],
+                                 [_hz(f) for f in np.asarray(freq_hz)[keep]], size=10.5,
+                                 dy=shift, z=5)
+        return out
 
     def _bar_labels(self, ratios, rows, texts) -> dict:
         """The side panel's value labels, beside each bar (after its end if there is room on
@@ -324,6 +349,8 @@ def _hidden() -> dict:
         "limits": live.line([], []),
         "hub": live.scatter([], []),
         "hub_labels": live.text([], [], []),
+        "hub_labels_up": live.text([], [], []),
+        "hub_labels_down": live.text([], [], []),
         "ratios": live.rect([], [], [], [], panel=1),
         "ratio_ends": live.scatter([], [], panel=1),
         **{f"ratio_labels_{key}": live.text([], [], [], panel=1)

@@ -13,8 +13,12 @@ import numpy as np
 from .. import figures
 from ..beam import Modes
 
-__all__ = ["CharacteristicCurves", "characteristic_plot", "mode_shape_grid_plot",
-           "modal_curvature_plot"]
+__all__ = ["CharacteristicCurves", "characteristic_plot", "mode_nodes_m", "mode_shape_grid_plot",
+           "modal_curvature_plot", "NEAR_HUB_FRACTION"]
+
+#: A node closer to the hub than this fraction of the length is too close to see in a panel
+#: of the whole beam; :func:`mode_shape_grid_plot` says where it is in words.
+NEAR_HUB_FRACTION = 0.03
 
 
 @dataclass(frozen=True)
@@ -91,11 +95,44 @@ def characteristic_plot(curves: CharacteristicCurves, ax=None, *,
     ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
     ax.set_xlim(0, kl.max())
     ax.set_xlabel("dimensionless wavenumber $kL$")
-    ax.set_ylabel(r"eq. 3.7 $/\,[\cosh kL\,(1 + I_h k^3/\rho)]$")
+    ax.set_ylabel(r"eq. 3.7 $/\,[\cosh kL\,(1 + I_h k^3/\mu)]$")
     ax.set_title(title)
     out["legend"] = (fig.legend(loc="outside lower center", ncols=4) if figure_legend
                      else ax.legend())
     return out
+
+
+def mode_nodes_m(modes: Modes, mode: int, *, n_points: int = 20001) -> np.ndarray:
+    """The nodes of a mode shape: where φ_mode(x) changes sign along the beam, 0 < x ≤ L.
+
+    The sign changes on a uniform grid, refined by linear interpolation of the shape between
+    the two grid points (good to far better than the grid spacing, L/(n_points − 1)).
+
+    Parameters
+    ----------
+    modes : Modes
+        From :func:`beamlab.modes`.
+    mode : int
+        The mode number (0 = rigid body, which has no node besides the hub).
+    n_points : int
+        Grid points along the beam.
+
+    Returns
+    -------
+    numpy.ndarray
+        The nodes' distances from the hub [m], increasing (the hub itself, x = 0, excluded).
+
+    Raises
+    ------
+    ValueError
+        If ``mode`` is not among the modes computed.
+    """
+    if not 0 <= mode < len(modes.freq_hz):
+        raise ValueError(f"mode = {mode!r}: not among the {len(modes.freq_hz)} modes computed")
+    x = np.linspace(0.0, modes.params.length, int(n_points))[1:]
+    phi = modes.shape(x)[mode]
+    i = np.nonzero(np.signbit(phi[:-1]) != np.signbit(phi[1:]))[0]
+    return x[i] - phi[i] * (x[i + 1] - x[i]) / (phi[i + 1] - phi[i])
 
 
 def mode_shape_grid_plot(modes: Modes, axes=None, *, shown=(0, 1, 2, 3)) -> dict:
@@ -110,10 +147,15 @@ def mode_shape_grid_plot(modes: Modes, axes=None, *, shown=(0, 1, 2, 3)) -> dict
     shown : sequence of int
         The mode numbers drawn (0 = rigid body).
 
+    Each node (a zero of the shape besides the hub) is marked with an open circle; a node
+    within :data:`NEAR_HUB_FRACTION` of the length from the hub is too close to see, and the
+    panel says where it is.
+
     Returns
     -------
     dict
-        ``{"figure", "lines": [Line2D per mode]}``.
+        ``{"figure", "lines": [Line2D per mode], "nodes": [Line2D of node markers per mode],
+        "notes": [Text per near-hub note]}``.
 
     Raises
     ------
@@ -131,8 +173,25 @@ def mode_shape_grid_plot(modes: Modes, axes=None, *, shown=(0, 1, 2, 3)) -> dict
         raise ValueError(f"axes must hold at least {len(shown)} Axes, got {axes.size}")
     fig = axes[0].figure
     lines = _draw_mode_shape_grid(modes, axes, modes=shown)
-    fig.suptitle("First four normal modes, scaled to unit modal mass (cf. thesis Fig. 3.3)")
-    return {"figure": fig, "lines": lines}
+    markers, notes = [], []
+    near = NEAR_HUB_FRACTION * modes.params.length
+    for ax, i in zip(axes, shown):
+        nodes = mode_nodes_m(modes, i)
+        colour = figures.MODE_COLOURS[i % len(figures.MODE_COLOURS)]
+        markers += ax.plot(nodes, np.zeros_like(nodes), "o", ms=5, mfc="white", mec=colour,
+                           mew=1.2, zorder=4, label=None)
+        close = nodes[nodes < near]
+        if close.size:
+            where = " and ".join(f"{1e3 * z:.0f} mm" for z in close)
+            notes.append(ax.annotate(f"{'a node' if close.size == 1 else 'nodes'} {where} from "
+                                     "the hub\n(too close to see here)",
+                                     (close[0], 0.0), xytext=(0.05, 0.95), va="top",
+                                     textcoords="axes fraction", fontsize=8, color="0.25",
+                                     arrowprops={"arrowstyle": "->", "color": "0.4",
+                                                 "lw": 0.8}))
+    fig.suptitle("First four normal modes, scaled to unit modal mass (cf. thesis Fig. 3.3); "
+                 "○ nodes")
+    return {"figure": fig, "lines": lines, "nodes": markers, "notes": notes}
 
 
 def modal_curvature_plot(modes: Modes, ax=None, *, gauge_x_m: float,

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import matplotlib.ticker as mticker
 import numpy as np
 
 from .. import figures
@@ -77,8 +78,12 @@ def strain_law_error_plot(slope_rad, linear_error, series_error: dict, ax=None) 
     return out
 
 
-def pr_bode_plot(tests, axes=None, *, f_lim_hz=(0.1, 100.0)) -> dict:
+def pr_bode_plot(tests, axes=None, *, f_lim_hz=(0.1, 100.0), mode_freq_hz=None) -> dict:
     """Thesis Fig. 3.7: Bode plots of torque command → velocity outputs, PR ones in green.
+
+    Every panel has its own frequency tick labels; the ±90° band (where a positive real
+    phase stays) is shaded and labelled beside each phase panel; with ``mode_freq_hz`` each
+    mode's frequency is a dotted vertical line on every panel, numbered on the top row.
 
     Parameters
     ----------
@@ -88,16 +93,20 @@ def pr_bode_plot(tests, axes=None, *, f_lim_hz=(0.1, 100.0)) -> dict:
         Magnitude and phase columns; a new figure when None.
     f_lim_hz : (float, float)
         Frequency axis limits [Hz].
+    mode_freq_hz : sequence of float, optional
+        The modes' frequencies [Hz] (mode 1 first), marked on every panel.
 
     Returns
     -------
     dict
-        ``{"figure", "magnitude": [Line2D per row], "phase": [Line2D per row]}``.
+        ``{"figure", "magnitude": [Line2D per row], "phase": [Line2D per row],
+        "mode_lines": [Line2D], "band_labels": [Text per row]}``.
 
     Raises
     ------
     ValueError
-        If ``tests`` is empty, or an entry is not a PRFrequencyResult.
+        If ``tests`` is empty, or an entry is not a PRFrequencyResult, or a mode frequency is
+        not a positive number.
     """
     tests = list(tests)
     if not tests:
@@ -106,29 +115,52 @@ def pr_bode_plot(tests, axes=None, *, f_lim_hz=(0.1, 100.0)) -> dict:
         if not isinstance(res, PRFrequencyResult):
             raise ValueError(f"tests[{label!r}] must be a PRFrequencyResult, got "
                              f"{type(res).__name__}")
+    modes_hz = np.asarray([] if mode_freq_hz is None else mode_freq_hz, dtype=float).ravel()
+    if modes_hz.size and not (np.all(np.isfinite(modes_hz)) and np.all(modes_hz > 0)):
+        raise ValueError(f"mode_freq_hz must be positive frequencies in Hz, got {mode_freq_hz!r}")
     n = len(tests)
-    fig, axes = figure_and_axes(axes, n, 2, figsize=(8.6, 2.25 * n), sharex=True)
+    fig, axes = figure_and_axes(axes, n, 2, figsize=(8.6, 2.35 * n), sharex=True)
     axes = np.reshape(axes, (n, 2))
-    out = {"figure": fig, "magnitude": [], "phase": []}
-    for (label, res), (ax_mag, ax_ph) in zip(tests, axes):
+    out = {"figure": fig, "magnitude": [], "phase": [], "mode_lines": [], "band_labels": []}
+    band_colour = figures.MODE_COLOURS[3]
+    for row, ((label, res), (ax_mag, ax_ph)) in enumerate(zip(tests, axes)):
         f_hz = res.omega_rad_s / (2 * np.pi)
-        colour = figures.MODE_COLOURS[3] if res.ok else NOT_PR_COLOUR
+        colour = band_colour if res.ok else NOT_PR_COLOUR
         out["magnitude"] += ax_mag.loglog(f_hz, np.abs(res.response), color=colour)
         out["phase"] += ax_ph.semilogx(f_hz, np.degrees(np.unwrap(np.angle(res.response))),
                                        color=colour)
-        ax_ph.axhspan(-90, 90, color=figures.MODE_COLOURS[3], alpha=0.12, lw=0)
+        ax_ph.axhspan(-90, 90, color=band_colour, alpha=0.12, lw=0)
+        out["band_labels"].append(ax_ph.text(
+            1.02, 0.0, "±90°:\nPR band", transform=ax_ph.get_yaxis_transform(), ha="left",
+            va="center", fontsize=8, color=band_colour))
         ax_mag.set_ylabel("|T| (1/s)")
         ax_ph.set_ylabel("phase (deg)")
         ax_ph.set_yticks(np.arange(90 * np.floor(res.phase_min_deg / 90),
                                    90 * np.ceil(res.phase_max_deg / 90) + 1, 90))
         verdict = "positive real" if res.ok else "not positive real"
-        ax_mag.set_title(f"{label}: magnitude", fontsize=10)
-        ax_ph.set_title(f"{label}: phase ({verdict})", fontsize=10)
+        pad = 17 if row == 0 and modes_hz.size else 6     # room for the mode numbers
+        ax_mag.set_title(f"{label}: magnitude", fontsize=10, pad=pad)
+        ax_ph.set_title(f"{label}: phase ({verdict})", fontsize=10, pad=pad)
+        for ax in (ax_mag, ax_ph):
+            ax.tick_params(labelbottom=True)          # frequency ticks on every panel
+            ax.xaxis.set_major_formatter(mticker.FuncFormatter(lambda v, _: f"{v:g}"))
+            for f in modes_hz:
+                out["mode_lines"].append(ax.axvline(f, color="0.55", lw=0.7, ls=":",
+                                                    zorder=0))
+        if row == 0:
+            for ax in (ax_mag, ax_ph):
+                for i, f in enumerate(modes_hz, 1):
+                    if f_lim_hz[0] <= f <= f_lim_hz[1]:
+                        ax.annotate(f"{i}", (f, 1.0), xycoords=("data", "axes fraction"),
+                                    xytext=(0, 1), textcoords="offset points", ha="center",
+                                    va="bottom", fontsize=7.5, color="0.35")
+    for ax in axes.ravel():
+        ax.set_xlim(*f_lim_hz)
     for ax in axes[-1]:
         ax.set_xlabel("frequency (Hz)")
-        ax.set_xlim(*f_lim_hz)
-    fig.suptitle("Torque command → velocity outputs, five flexible modes (cf. thesis Fig. 3.7); "
-                 "shaded: ±90°")
+    marks = " · dotted: the modes, numbered at the top" if modes_hz.size else ""
+    fig.suptitle("Torque command → velocity outputs, five flexible modes (cf. thesis Fig. 3.7)"
+                 f"\nshaded: the ±90° band of a positive real phase{marks}", fontsize=11)
     return out
 
 
