@@ -95,3 +95,119 @@ def test_slider_values_are_clamped_to_its_range():
     e.widget.set_value("hub_inertia", 1e9)
     assert e.widget.values["hub_inertia"] == e.slider_range[1]
     assert e.slider_range[1] == pytest.approx(HUB_INERTIA_RANGE[1], rel=0.02)
+
+
+# --- every control over its whole range -------------------------------------------------------
+
+def _control_values(spec, rng, n_random):
+    """A control's minimum, maximum and seeded random values (log-uniform on a log slider)."""
+    kind = spec["kind"]
+    if kind in ("slider", "logslider"):
+        lo, hi = spec["min"], spec["max"]
+        if kind == "logslider":
+            draws = 10 ** rng.uniform(np.log10(lo), np.log10(hi), n_random)
+        else:
+            draws = rng.uniform(lo, hi, n_random)
+        return [lo, hi, *draws.tolist()]
+    if kind in ("toggle", "dropdown"):
+        options = [v for _, v in spec["options"]]
+        return options + [options[i] for i in rng.integers(0, len(options), n_random)]
+    if kind == "checkbox":
+        return [False, True]
+    return [1, 2]                                   # a button: two clicks
+
+
+def _undrawable(widget) -> list:
+    """Series with a NaN that is not a break of a line (NaN in one coordinate only), or a
+    value a log axis cannot draw (≤ 0)."""
+    panels = widget.figure["panels"]
+    bad = []
+    for key, s in widget.series.items():
+        axes = panels[s.get("panel", 0)]
+        coords = {name: s[name] for name in ("x", "y", "x2", "y2") if isinstance(s.get(name), list)}
+        lengths = {len(v) for v in coords.values()}
+        if len(coords) > 1 and len(lengths) == 1:
+            gaps = {name: tuple(i for i, v in enumerate(vals) if v is None)
+                    for name, vals in coords.items()}
+            if len(set(gaps.values())) > 1:
+                bad.append(f"{key}: NaN in one coordinate only")
+        elif any(v is None for vals in coords.values() for v in vals):
+            bad.append(f"{key}: NaN")
+        for name, vals in coords.items():
+            scale = axes[name[0]].get("scale", "linear")
+            if scale == "log" and any(v is not None and v <= 0 for v in vals):
+                bad.append(f"{key}: {name} ≤ 0 on a log axis")
+    return bad
+
+
+def _drive_every_control(widget, *, n_random=20, seed=0):
+    """Every control through its minimum, maximum and seeded random values, then random
+    combinations of all controls: no exception, and nothing undrawable without a status."""
+    rng = np.random.default_rng(seed)
+    seen = []
+    specs = [c for c in widget.controls]
+    for spec in specs:
+        for value in _control_values(spec, rng, n_random):
+            widget.set_value(spec["name"], value)
+            assert widget.last_error is None, (spec["name"], value, widget.last_error)
+            bad = _undrawable(widget)
+            assert not bad or widget.status, (spec["name"], value, bad)
+            seen.append(widget.status)
+    for _ in range(n_random):
+        changes = {}
+        for spec in specs:
+            if spec["kind"] == "button":
+                continue
+            values = _control_values(spec, rng, 1)
+            changes[spec["name"]] = values[-1]
+        widget.set_values(**changes)
+        assert widget.last_error is None, (changes, widget.last_error)
+        bad = _undrawable(widget)
+        assert not bad or widget.status, (changes, bad)
+        seen.append(widget.status)
+    return seen
+
+
+def test_every_control_over_its_whole_range():
+    """The hub-inertia explorer: every control at its ends and at random, alone and together."""
+    e = HubInertiaExplorer(P)
+    statuses = _drive_every_control(e.widget)
+    assert not any(statuses)
+
+
+def test_the_slider_reaches_the_thesis_hub_twice_and_half_of_it():
+    """Exercise 2.2's doubled hub is a position of the hub-inertia slider."""
+    from beamlab.interactive.modes import HUB_INERTIA_STEP_DECADES
+    e = HubInertiaExplorer(P)
+    lo = e.slider_range[0]
+    for factor in (0.5, 1.0, 2.0):
+        steps = (np.log10(factor * P.hub_inertia) - np.log10(lo)) / HUB_INERTIA_STEP_DECADES
+        assert steps == pytest.approx(round(steps), abs=1e-9)
+    spec = next(c for c in e.widget.controls if c["name"] == "hub_inertia")
+    assert spec["step"] == HUB_INERTIA_STEP_DECADES
+
+
+def test_frequency_curves_have_direct_labels_and_the_direction_is_pinned_to_clamped():
+    e = HubInertiaExplorer(P)
+    base = e.widget.base_series
+    assert [base[f"label{i}"]["text"] for i in range(1, 5)] == [[f"mode {i}"] for i in range(1, 5)]
+    assert all(base[f"label{i}"]["dy"] < 0 for i in range(1, 5))    # above its line
+    v = e.view
+    share = (v.pinned_hz - v.freq_hz) / (v.pinned_hz - v.clamped_hz)
+    assert f"{share:.0%} of the way from its pinned-free" in e.widget.text
+    assert 0.5 < share < 0.55          # the chapter's "about half of the way from pinned"
+
+
+def test_mode_shape_figure_marks_every_node():
+    """Mode i has i nodes besides the hub: the figure marks all of them and names the one too
+    close to the hub to see."""
+    from beamlab.plotting import mode_shapes as mp
+    m = beamlab.modes(P, 4)
+    out = mp.mode_shape_grid_plot(m)
+    counts = [len(line.get_xdata()) for line in out["nodes"]]
+    assert counts == [0, 1, 2, 3]
+    assert mp.mode_nodes_m(m, 1)[0] == pytest.approx(ch02.check_node_position.expected().value,
+                                                     rel=1e-6)
+    assert len(out["notes"]) == 1 and "14 mm" in out["notes"][0].get_text()
+    with pytest.raises(ValueError, match="mode"):
+        mp.mode_nodes_m(m, 7)

@@ -165,6 +165,26 @@ def test_pr_bode_plot(plant5):
         positive_real.pr_bode_plot([("x", np.ones(3))])
 
 
+def test_pr_bode_plot_ticks_every_panel_marks_the_modes_and_labels_the_band(plant5, params):
+    omega = pv.frequency_grid(plant5, f_min_hz=0.1, f_max_hz=100.0)
+    tests = [(label, pv.pr_frequency_test(plant5, omega, output=out))
+             for out, label in (("hub_rate", "hub rate"), ("gauge1_rate", "gauge at 100 mm"))]
+    modes_hz = params.measured_freq_hz[:5]
+    out = positive_real.pr_bode_plot(tests, mode_freq_hz=modes_hz)
+    fig = out["figure"]
+    fig.canvas.draw()
+    for ax in fig.axes:                      # frequency tick labels on every panel, plain
+        labels = [t.get_text() for t in ax.get_xticklabels() if t.get_visible() and t.get_text()]
+        assert {"0.1", "1", "10", "100"} <= set(labels), labels
+    assert len(out["mode_lines"]) == 4 * len(modes_hz)        # every panel, every mode
+    assert sorted({ln.get_xdata()[0] for ln in out["mode_lines"]}) == sorted(modes_hz)
+    assert len(out["band_labels"]) == 2 and all("±90°" in t.get_text()
+                                                for t in out["band_labels"])
+    _png(fig)
+    with pytest.raises(ValueError, match="mode_freq_hz"):
+        positive_real.pr_bode_plot(tests, mode_freq_hz=[-1.0])
+
+
 def test_pr_nyquist_plot(plant5):
     omega = pv.frequency_grid(plant5, f_min_hz=0.1, f_max_hz=100.0)
     T = pv.pr_frequency_test(plant5, omega, output="gauge0_rate").response

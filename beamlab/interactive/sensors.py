@@ -383,7 +383,7 @@ class GaugeExplorer:
         -------
         dict
             The :class:`beamlab.live.LiveFigure` update (``series``, ``titles``, ``text``,
-            ``status``).
+            ``status``: set at the free tip, where there is no signal to draw).
         """
         view = gauge_view_data(self.params, float(x_mm) * 1e-3, int(n_flex))
         self.view = view
@@ -420,5 +420,7 @@ class GaugeExplorer:
                  + ("no curvature at the tip" if view.silent else
                     "phase within ±90°" if view.ok else
                     f"mode {view.breaking_mode} breaks positive realness"))
+        status = ("at the free tip every curvature vanishes: the gauge reads nothing, so there "
+                  "is no gauge-rate curve to draw" if view.silent else "")
         return {"series": series, "titles": {0: title, 2: "sign pattern of the C row"},
-                "text": text}
+                "text": text, "status": status}

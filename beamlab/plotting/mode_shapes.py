@@ -138,6 +138,10 @@ def mode_nodes_m(modes: Modes, mode: int, *, n_points: int = 20001) -> np.ndarra
 def mode_shape_grid_plot(modes: Modes, axes=None, *, shown=(0, 1, 2, 3)) -> dict:
     """Thesis Fig. 3.3: one panel per normal mode, scaled to unit modal mass.
 
+    Each node (a zero of the shape besides the hub) is marked with an open circle; a node
+    within :data:`NEAR_HUB_FRACTION` of the length from the hub is too close to see, and the
+    panel says where it is.
+
     Parameters
     ----------
     modes : Modes
@@ -146,10 +150,6 @@ def mode_shape_grid_plot(modes: Modes, axes=None, *, shown=(0, 1, 2, 3)) -> dict
         One per shown mode; a new 2×2 figure with a shared x axis when None.
     shown : sequence of int
         The mode numbers drawn (0 = rigid body).
-
-    Each node (a zero of the shape besides the hub) is marked with an open circle; a node
-    within :data:`NEAR_HUB_FRACTION` of the length from the hub is too close to see, and the
-    panel says where it is.
 
     Returns
     -------
