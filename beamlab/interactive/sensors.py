@@ -1,6 +1,6 @@
 r"""Chapter 3's exploration: where along the beam a strain gauge's rate stays positive real.
 
-For a gauge at :math:`x` and :math:`n` modelled flexible modes the torque → gauge-rate
+For a gauge at :math:`x` and :math:`n` modelled flexible modes the D/A command → gauge-rate
 transfer function of the thesis's plant (eq. 3.67, AD units) is
 
 .. math:: T(s) = \sum_{i=1}^{n} c_i b_i\,\frac{s}{s^2 + 2\zeta_i\omega_i s + \omega_i^2},
@@ -168,7 +168,7 @@ class GaugeView:
 
 
 def gauge_view_data(params: Testbed, x_m: float, n_flex: int) -> GaugeView:
-    """The torque → gauge-rate response and sign pattern for a gauge at ``x_m`` [m].
+    """The D/A command → gauge-rate response and sign pattern for a gauge at ``x_m`` [m].
 
     T(jω) = Σ c_ib_i jω/(ω_i² − ω² + 2jζ_iω_iω) (§3.7), its frequency test (eq. 4.11) and
     the signs of c_i·b_i (eq. 4.13), with the mode that breaks positive realness.
@@ -274,7 +274,7 @@ def _mm(x_mm: float) -> str:
 class GaugeExplorer:
     """Chapter 3: a gauge's position along the beam and the number of modelled modes.
 
-    Left: the Bode magnitude and phase of torque (D/A command) → gauge rate, with the hub rate
+    Left: the Bode magnitude and phase of D/A command → gauge rate, with the hub rate
     (always PR) in grey and the ±90° band shaded. Right, top: the sign pattern, c_i·b_i per
     mode relative to its value at the hub (green ≥ 0, red < 0). Right, bottom: the modal
     curvatures φ_i''(x)/φ_i''(0) along the beam — the bars are their values at the gauge — with
@@ -416,7 +416,7 @@ class GaugeExplorer:
                  "no sign change before the tip")
         text = (f'<b style="color:{colour}">{verdict}</b> — gauge at {x_mm:.1f} mm, {n} '
                 f"mode{'s' if n > 1 else ''}, {where}: {view.reason}.{extra}")
-        title = (f"torque → gauge rate at {x_mm:.1f} mm: "
+        title = (f"D/A command → gauge rate at {x_mm:.1f} mm: "
                  + ("no curvature at the tip" if view.silent else
                     "phase within ±90°" if view.ok else
                     f"mode {view.breaking_mode} breaks positive realness"))

@@ -79,7 +79,7 @@ def strain_law_error_plot(slope_rad, linear_error, series_error: dict, ax=None) 
 
 
 def pr_bode_plot(tests, axes=None, *, f_lim_hz=(0.1, 100.0), mode_freq_hz=None) -> dict:
-    """Thesis Fig. 3.7: Bode plots of torque command → velocity outputs, PR ones in green.
+    """Thesis Fig. 3.7: Bode plots of D/A command → velocity outputs, PR ones in green.
 
     Every panel has its own frequency tick labels; the ±90° band (where a positive real
     phase stays) is shaded and labelled beside each phase panel; with ``mode_freq_hz`` each
@@ -159,7 +159,7 @@ def pr_bode_plot(tests, axes=None, *, f_lim_hz=(0.1, 100.0), mode_freq_hz=None) 
     for ax in axes[-1]:
         ax.set_xlabel("frequency (Hz)")
     marks = " · dotted: the modes, numbered at the top" if modes_hz.size else ""
-    fig.suptitle("Torque command → velocity outputs, five flexible modes (cf. thesis Fig. 3.7)"
+    fig.suptitle("D/A command → velocity outputs, five flexible modes (cf. thesis Fig. 3.7)"
                  f"\nshaded: the ±90° band of a positive real phase{marks}", fontsize=11)
     return out
 
