@@ -21,13 +21,28 @@ P = beamlab.testbed("hughes1992")
 # --- the exercise checks ---------------------------------------------------------------------
 
 def test_check_one_percent_slope():
-    """(1 + w'²)^{3/2} = 1.01 solved by hand; the small-slope estimate gets its own message."""
+    """(1 + w'²)^{3/2} = 1.01 solved by hand, in radians and degrees; the small-slope estimate
+    gets its own message in degrees (to 4 figures it differs)."""
     exact = np.sqrt(1.01 ** (2 / 3) - 1)
-    assert ch03.check_one_percent_slope(exact).ok is True
-    estimate = ch03.check_one_percent_slope(np.sqrt(0.01 / 1.5))
-    assert estimate.ok is False and "small-slope" in estimate.message
-    assert "degrees" in ch03.check_one_percent_slope(np.degrees(exact)).message
-    assert ch03.check_one_percent_slope(...).ok is None
+    check = ch03.check_one_percent_slope
+    assert check(slope_rad=exact, slope_deg=np.degrees(exact)).ok is True
+    assert check(slope_rad=0.0816, slope_deg=4.674).ok is True       # the precision asked
+    estimate = np.sqrt(0.01 / 1.5)
+    res = check(slope_rad=estimate, slope_deg=np.degrees(estimate))
+    assert res.ok is False and "small-slope" in res.message
+    res = check(slope_rad=np.degrees(exact), slope_deg=np.degrees(exact))
+    assert res.ok is False and "degrees where radians" in res.message
+    res = check(slope_rad=exact, slope_deg=4.67)
+    assert res.ok is False and "give more digits" in res.message
+    assert check(slope_rad=exact).ok is None
+    assert check().ok is None
+
+
+def test_hints_of_the_chapter():
+    r = ch03.hint("Exercise 3.2")
+    assert "Exercise 3.2" in r.summary and r.body == ch03.HINTS["Exercise 3.2"]
+    with pytest.raises(KeyError, match="Exercise 3.9"):
+        ch03.hint("Exercise 3.9")
 
 
 def test_check_limit_three_modes():
@@ -64,12 +79,17 @@ def test_check_critical_gain():
     stable a little below, unstable a little above."""
     sys = pv.drop_hub_angle_state(beamlab.plant(P, 5, units="ad", gauge_positions=[0.1],
                                                 outputs=["gauge0_rate"]))
-    k_c = ch03._critical_gain()
+    k_c, first_order = ch03._critical_gain()
     below, above = pv.feedback_abscissa(sys, [0.99 * k_c, 1.01 * k_c])
     assert below < 0 < above
     assert np.all(pv.feedback_abscissa(sys, np.logspace(-6, np.log10(0.99 * k_c), 50)) < 0)
     assert ch03.check_critical_gain(k_c).ok is True
     assert ch03.check_critical_gain(2 * k_c).ok is False
+    assert ch03.check_critical_gain(float(f"{k_c:.4g}")).ok is True      # 4 figures asked
+    res = ch03.check_critical_gain(first_order)
+    assert res.ok is False and "first-order estimate" in res.message
+    res = ch03.check_critical_gain(0.1)
+    assert res.ok is False and "given in the question" in res.message
 
 
 # --- the explorer ----------------------------------------------------------------------------
@@ -173,3 +193,94 @@ def test_explorer_at_the_tip_and_bad_values():
         fig.set_value("x_mm", float(x))
         times.append(fig.kernel_ms)
     assert np.median(times) < 15.0
+
+
+# --- every control over its whole range -------------------------------------------------------
+
+def _control_values(spec, rng, n_random):
+    """A control's minimum, maximum and seeded random values (log-uniform on a log slider)."""
+    kind = spec["kind"]
+    if kind in ("slider", "logslider"):
+        lo, hi = spec["min"], spec["max"]
+        if kind == "logslider":
+            draws = 10 ** rng.uniform(np.log10(lo), np.log10(hi), n_random)
+        else:
+            draws = rng.uniform(lo, hi, n_random)
+        return [lo, hi, *draws.tolist()]
+    if kind in ("toggle", "dropdown"):
+        options = [v for _, v in spec["options"]]
+        return options + [options[i] for i in rng.integers(0, len(options), n_random)]
+    if kind == "checkbox":
+        return [False, True]
+    return [1, 2]                                   # a button: two clicks
+
+
+def _undrawable(widget) -> list:
+    """Series with a NaN that is not a break of a line (NaN in one coordinate only), or a
+    value a log axis cannot draw (≤ 0)."""
+    panels = widget.figure["panels"]
+    bad = []
+    for key, s in widget.series.items():
+        axes = panels[s.get("panel", 0)]
+        coords = {name: s[name] for name in ("x", "y", "x2", "y2") if isinstance(s.get(name), list)}
+        lengths = {len(v) for v in coords.values()}
+        if len(coords) > 1 and len(lengths) == 1:
+            gaps = {name: tuple(i for i, v in enumerate(vals) if v is None)
+                    for name, vals in coords.items()}
+            if len(set(gaps.values())) > 1:
+                bad.append(f"{key}: NaN in one coordinate only")
+        elif any(v is None for vals in coords.values() for v in vals):
+            bad.append(f"{key}: NaN")
+        for name, vals in coords.items():
+            scale = axes[name[0]].get("scale", "linear")
+            if scale == "log" and any(v is not None and v <= 0 for v in vals):
+                bad.append(f"{key}: {name} ≤ 0 on a log axis")
+    return bad
+
+
+def _drive_every_control(widget, *, n_random=20, seed=0):
+    """Every control through its minimum, maximum and seeded random values, then random
+    combinations of all controls: no exception, and nothing undrawable without a status."""
+    rng = np.random.default_rng(seed)
+    seen = []
+    specs = [c for c in widget.controls]
+    for spec in specs:
+        for value in _control_values(spec, rng, n_random):
+            widget.set_value(spec["name"], value)
+            assert widget.last_error is None, (spec["name"], value, widget.last_error)
+            bad = _undrawable(widget)
+            assert not bad or widget.status, (spec["name"], value, bad)
+            seen.append(widget.status)
+    for _ in range(n_random):
+        changes = {}
+        for spec in specs:
+            if spec["kind"] == "button":
+                continue
+            values = _control_values(spec, rng, 1)
+            changes[spec["name"]] = values[-1]
+        widget.set_values(**changes)
+        assert widget.last_error is None, (changes, widget.last_error)
+        bad = _undrawable(widget)
+        assert not bad or widget.status, (changes, bad)
+        seen.append(widget.status)
+    return seen
+
+
+def test_every_control_over_its_whole_range():
+    """The gauge explorer: every control at its ends and at random, alone and together; at the
+    free tip (the position slider's maximum) the status says why there is no curve."""
+    e = GaugeExplorer(P, n_flex=5)
+    _drive_every_control(e.widget)
+    e.widget.set_value("x_mm", P.length * 1e3)
+    assert "reads nothing" in e.widget.status
+
+
+def test_curvature_panel_has_a_colour_key():
+    e = GaugeExplorer(P, n_flex=5)
+    s = e.widget.series
+    for i in range(1, 10):
+        key = s[f"key{i}"]
+        assert key["text"] == ([str(i)] if i <= 5 else [])
+        if i <= 5:
+            assert key["color"] == s[f"curv{i}"]["color"]
+    assert "x* ≈ 81.3 mm" in s["xstar_text"]["text"][0]        # 3 figures; Ex 3.2 asks 4
