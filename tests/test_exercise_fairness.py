@@ -100,7 +100,7 @@ def test_every_slip_of_the_unit_is_refused_and_named(label):
             r = _call(reg, parts, answers)
             assert r.ok is False, f"{label} {name or ''}: {slip.meaning} was accepted"
             assert r.hint, f"{label}: a wrong answer has no hint"
-            named = slip.meaning in r.message or any(m in r.message for m in mistakes) \
+            named = slip.meaning in r.message or any(m.rstrip(".") in r.message for m in mistakes) \
                 or "given in the question" in r.message
             assert named, f"{label} {name or ''}: {wrong!r} ({slip.meaning}) said {r.message!r}"
 
@@ -111,7 +111,7 @@ def test_too_few_digits_is_close_and_question_numbers_are_refused(label):
     parts = _parts(reg)
     for name, spec in _numeric(parts).items():
         if spec.kind == "number" and spec.rtol is None:
-            assert spec.sig_figs or spec.decimals, \
+            assert spec.sig_figs is not None or spec.decimals is not None, \
                 f"{label}: the question must state its precision (sig_figs or decimals)"
         e = float(spec.value)
         if spec.sig_figs and spec.sig_figs >= 2 and e != 0:
@@ -128,6 +128,7 @@ def test_too_few_digits_is_close_and_question_numbers_are_refused(label):
 
 # --- nothing above a check gives its answer away ---------------------------------------------
 _NUMBER = re.compile(r"(?<![\w.])[-−]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?(?![\w.]*\d)")
+_FIELD = re.compile(r"\{[^{}]*\}")
 _CALL = re.compile(r"\b(ch\d\d|capstone)\.(check_\w+)\(")
 
 
@@ -158,9 +159,16 @@ def _readable_numbers(text: str) -> list[tuple[float, str]]:
     return found
 
 
+#: A number printed with another prefix of the answer's unit gives it away too: the factor
+#: that turns the printed number into the answer's unit (mm printed, m asked: 1e-3).
+SCALES = {"m": (1.0, 1e-3, 1e-2), "mm": (1.0, 1e3, 10.0), "cm": (1.0, 1e2, 0.1),
+          "s": (1.0, 1e-3), "ms": (1.0, 1e3), "µε": (1.0, 1e6)}
+
+
 def _gives_away(token: str, value: float, spec: Expected) -> bool:
     e = float(spec.value)
-    if abs(abs(value) - abs(e)) > tolerance(spec):
+    if all(abs(abs(value * k) - abs(e)) > tolerance(spec)
+           for k in SCALES.get(spec.unit, (1.0,))):
         return False
     digits = rules._digits(value)
     if spec.sig_figs:
@@ -203,6 +211,8 @@ def test_no_answer_is_readable_above_its_check(name, index, reg):
         source = "".join(cell["source"])
         if j == index:
             source = source[:source.find(reg.check.__name__)]
+        if cell["cell_type"] == "code":      # f-string fields' formats are not numbers shown
+            source = _FIELD.sub("{}", source)
         above.append(("source", j, source))
         if j < index and cell["cell_type"] == "code" and not _has_solution(nb["cells"][j]):
             above.append(("output", j, _text_of_outputs(nb["cells"][j])))

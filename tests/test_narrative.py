@@ -116,51 +116,5 @@ def test_patterns_catch_the_old_typing():
     assert not _printed_to("2.5", "gets 2.6 times the power")
 
 
-# --- exercises are not given away above their checks -------------------------------------------
-
-CHECK_CALL = re.compile(r"\b(ch\d\d)\.(check_\w+)\(")
-EXPECTED = re.compile(r"✔ Exercise [\d.]+: (?:.*?\(expected ([-+\d.e]+)|([-+\d.e]+) is right)")
-SCALES = (1.0, 1e-3, 1e3, 1e-6, 1e6)            # a number in other units (mm for m, µε, ...)
-PERCENT = NUMBER + r"(?=\s*%)"
-
-
-def _exercises(name: str):
-    nb = _notebook(name)
-    for i, cell in enumerate(nb.cells):
-        if not _is_exercise(cell):
-            continue
-        call = CHECK_CALL.search(cell.source)
-        found = EXPECTED.search(_output_text(cell))
-        if call and found:
-            yield i, call.group(1), call.group(2), float(found.group(1) or found.group(2))
-
-
-EXERCISES = [(name, i, mod, fn, expected) for name in TYPED
-             for i, mod, fn, expected in _exercises(name)]
-
-
-def test_every_numeric_exercise_is_found():
-    counts = {name: sum(1 for e in EXERCISES if e[0] == name) for name in TYPED}
-    assert counts == {"01_testbed.ipynb": 5, "02_mode_shapes.ipynb": 4,
-                      "03_sensors_positive_realness.ipynb": 4, "04_identification.ipynb": 4}
-
-
-@pytest.mark.parametrize("name, index, module, check, expected", EXERCISES,
-                         ids=[f"{e[0][:2]}-{e[3]}" for e in EXERCISES])
-def test_exercise_answer_not_shown_above(name, index, module, check, expected):
-    nb = _notebook(name)
-    above = []
-    for cell in nb.cells[:index]:
-        if _is_solution(cell) or _is_exercise(cell):
-            continue
-        above.append(cell.source if cell.cell_type == "markdown" else _output_text(cell))
-    checker = getattr(importlib.import_module(f"beamlab.exercises.{module}"), check)
-    text = "\n".join(above)
-    shown = []
-    candidates = {(t, s) for t in re.findall(NUMBER, text) for s in SCALES}
-    candidates |= {(t, 1e-2) for t in re.findall(PERCENT, text)}     # "12.5 %" as 0.125
-    for token, scale in sorted(candidates):
-        candidate = float(token.replace("−", "-")) * scale
-        if expected and abs(candidate / expected - 1) < 0.01 and checker(candidate).ok:
-            shown.append(f"{token} (x {scale:g})")
-    assert not shown, f"{name}: {check}'s answer appears above it as {shown}"
+# Exercises not given away above their checks: tests/test_exercise_fairness.py, for every
+# registered check (it replaced the scan that lived here).

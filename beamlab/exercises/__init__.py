@@ -251,7 +251,7 @@ def judge_parts(exercise: str, answers, specs, *, hint: str = "") -> CheckResult
     """
     results = {name: judge(exercise, answers[name], spec) for name, spec in specs.items()}
     oks = [r.ok for r in results.values()]
-    text = "; ".join(f"{name}: {r.message}" for name, r in results.items())
+    text = "; ".join(f"{name}: {r.message.rstrip('.')}" for name, r in results.items()) + "."
     if all(ok is True for ok in oks):
         return CheckResult(exercise, True, text)
     if any(ok is False for ok in oks):

@@ -282,7 +282,8 @@ def answer_value(answer) -> tuple[float | None, str]:
 
 def _digits(value: float) -> int:
     """Significant digits in how the number was typed (its shortest repr): 2.1 → 2."""
-    mantissa = f"{abs(value):.15e}".split("e")[0].replace(".", "").rstrip("0")
+    text = repr(abs(float(value))).lower()
+    mantissa = text.split("e")[0].replace(".", "").lstrip("0").rstrip("0")
     return max(1, len(mantissa))
 
 
