@@ -2,18 +2,26 @@ r"""The beam's deflected shape during a slew, as an HTML5/JavaScript animation.
 
 :func:`slew_animation_html` draws two views of one or more simulated steps
 (:class:`beamlab.responses.TimeResponse`): the beam seen from above, turning through the step
-with its bending magnified, and the bending itself, :math:`w(x,t) - x\,\theta(t)` [mm]
-(:func:`beamlab.simulate.deflected_shape`), to scale. The output is a self-contained HTML
-block: the sampled shapes as numbers (≈ 100 kB, not images) and a few lines of JavaScript that
-draw them on a canvas, with play/pause and a time scrubber. It needs no kernel, so it plays in
-JupyterLab and in a static export of the notebook (``jupyter nbconvert --to html``) alike.
+with its bending magnified by a stated factor (×1 is said to be to scale), and the deflection
+from the hub's line, :math:`w(x,t) - x\,\theta(t)` [mm] (:func:`beamlab.simulate.deflected_shape`),
+whose vertical axis is stretched against the horizontal by a factor the figure states. The
+series differ in colour and dash and have a legend. The whole record is drawn (6 s for
+chapter 8) at frames 4 ms apart, with a playback speed down to 1/50 of real time and a scale
+that can follow the bending as it decays, so the residual ringing of modes 4–5 is visible.
+
+The output is a self-contained HTML block: the shapes as base64 float32 (each series'
+bending is stored as its few modal coefficients per frame times the mode shapes at the
+stations, ≈ 60 kB in all, not images) and a few lines of JavaScript that draw them on a
+canvas. It needs no kernel, so it plays in JupyterLab and in a static export of the notebook
+(``jupyter nbconvert --to html``) alike.
 
 Why not a widget: a widget's moving parts live in the kernel, and a saved or exported notebook
 keeps only its first state; the frames here are in the output itself. Why not matplotlib's
-``to_jshtml``: it embeds every frame as an image (1.7 MB and 6 s for this animation).
+``to_jshtml``: it embeds every frame as an image (1.7 MB and 6 s for a 3 s animation).
 """
 from __future__ import annotations
 
+import base64
 import hashlib
 import json
 import math
@@ -26,7 +34,8 @@ from .params import Testbed, check_value
 from .responses import TimeResponse
 from .simulate import deflected_shape
 
-__all__ = ["slew_frames", "SlewFrames", "slew_animation_data", "slew_animation_html"]
+__all__ = ["slew_frames", "SlewFrames", "slew_animation_data", "slew_animation_html",
+           "decode", "DASHES", "N_STATIONS"]
 
 N_STATIONS = 41
 
@@ -99,10 +108,29 @@ def _nice(x: float) -> float:
     return float(e * min((1, 2, 5, 10), key=lambda m: abs(x / e - m)))
 
 
-def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: float = 0.05,
-                        duration_s: float | None = 3.0, magnify: float | None = None,
-                        colours=None) -> dict:
-    """The numbers the animation draws (JSON-ready, rounded to 0.01 mm / 0.1 mm).
+def _b64(a) -> str:
+    """A float array as base64 of its little-endian float32 bytes (what the script decodes)."""
+    return base64.b64encode(np.ascontiguousarray(a, dtype="<f4").tobytes()).decode("ascii")
+
+
+def _factorised(bending_mm: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """bending (frames × stations) = coef (frames × r) @ shape (r × stations), exactly to float
+    precision: the bending is a sum of the true plant's modes, so its rank is at most their
+    number (a truncated SVD finds them without the caller naming them)."""
+    u, s, vt = np.linalg.svd(bending_mm, full_matrices=False)
+    r = max(1, int(np.sum(s > 1e-9 * max(s[0], 1e-300))))
+    return u[:, :r] * s[:r], vt[:r]
+
+
+#: Line dashes of the series, in order ([] solid): the second series (PD + SPR in chapter 8)
+#: solid, the first dashed, so they stay apart where they overlap.
+DASHES = ([7, 4], [], [2, 3], [9, 3, 2, 3])
+
+
+def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: float = 0.004,
+                        duration_s: float | None = None, magnify: float | None = None,
+                        colours=None, dashes=None) -> dict:
+    """The numbers the animation draws (JSON-ready; the arrays as base64 float32).
 
     Parameters
     ----------
@@ -112,27 +140,35 @@ def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: f
         ``{label: TimeResponse}`` with states (from :func:`beamlab.simulate.simulate_step` or
         :func:`~beamlab.simulate.simulate_continuous_step`), e.g. ``{"PD": r1, "PD + SPR": r2}``.
     frame_interval_s : float
-        Time between frames [s] (0.05 s: 61 frames for 3 s).
+        Time between frames [s] (0.004 s: 7 frames a cycle of mode 4 at 35 Hz, so the residual
+        ringing is drawn, not aliased; the player shows it in slow motion).
     duration_s : float or None
-        How much of the responses to animate [s]; ``None`` for all.
+        How much of the responses to animate [s]; ``None`` for all (the residual ringing of
+        chapter 8 lasts to the end of its 6 s).
     magnify : float or None
-        Factor on the bending in the plan view; default: the largest bending drawn as 12 % of
-        the beam length, rounded to 1-2-5 (the factor is shown in the figure).
+        Factor on the bending in the plan view for the "whole step" scale; default: the largest
+        bending drawn as 12 % of the beam length, rounded to 1-2-5 (1 means to scale; the
+        figure says which). The "follow the bending" scale magnifies further as it decays.
     colours : sequence of str, optional
         One colour per response, in order (default: the mode colours 1, 2, …); e.g.
         ``[CONTROLLER_COLOURS["pd"], CONTROLLER_COLOURS["pd+spr"]]`` to match chapter 8.
+    dashes : sequence of list of float, optional
+        One canvas dash pattern per response ([] solid); default :data:`DASHES`.
 
     Returns
     -------
     dict
-        ``t`` [s], ``x_mm``, ``length_mm``, ``step_deg``, ``magnify``, ``peak_mm`` (largest
-        bending drawn [mm]), ``interval_ms`` and one entry of ``series`` per response (plan
-        view ``X``, ``Y`` [mm], bending ``B`` [mm], ``hub_deg``), all JSON-ready.
+        ``dt_s`` (frame interval [s]), ``n_frames``, ``length_mm``, ``n_stations``,
+        ``step_deg``, ``magnify``, ``peak_mm`` (largest bending [mm]) and one entry of
+        ``series`` per response: ``label``, ``colour``, ``dash``, ``rank``, base64 float32
+        arrays ``hub_deg`` (frames), ``coef`` (frames × rank) and ``shape`` (rank × stations)
+        with bending [mm] = coef @ shape.
 
     Raises
     ------
     ValueError
-        If ``responses`` is not a non-empty dict or fewer ``colours`` than responses are given.
+        If ``responses`` is not a non-empty dict, or fewer ``colours`` or ``dashes`` than
+        responses are given.
     """
     if not isinstance(responses, dict) or not responses:
         raise ValueError("responses: give a dict {label: TimeResponse}, at least one")
@@ -146,27 +182,66 @@ def slew_animation_data(params: Testbed, responses: dict, *, frame_interval_s: f
     palette = list(colours) if colours is not None else list(MODE_COLOURS[1:])
     if len(palette) < len(frames):
         raise ValueError(f"colours: {len(palette)} given for {len(frames)} responses")
+    pattern = list(dashes) if dashes is not None else list(DASHES)
+    if len(pattern) < len(frames):
+        raise ValueError(f"dashes: {len(pattern)} given for {len(frames)} responses")
     series = []
-    for (label, f), c in zip(frames.items(), palette):
-        X, Y = f.plan_view(magnify)
-        series.append({"label": str(label), "colour": c,
-                       "X": np.round(X[:n] * 1e3, 1).tolist(),      # plan view, mm
-                       "Y": np.round(Y[:n] * 1e3, 1).tolist(),
-                       "B": np.round(f.bending_mm[:n], 2).tolist(),
-                       "hub_deg": np.round(f.hub_angle_deg[:n], 3).tolist()})
+    for (label, f), c, d in zip(frames.items(), palette, pattern):
+        coef, shape = _factorised(f.bending_mm[:n])
+        series.append({"label": str(label), "colour": c, "dash": [float(v) for v in d],
+                       "rank": int(shape.shape[0]), "hub_deg": _b64(f.hub_angle_deg[:n]),
+                       "coef": _b64(coef), "shape": _b64(shape)})
     first = next(iter(frames.values()))
-    return {"t": np.round(first.t_s[:n], 4).tolist(), "x_mm": np.round(first.x_m * 1e3, 2).tolist(),
-            "length_mm": round(params.length * 1e3, 2),
+    return {"dt_s": float(first.t_s[1] - first.t_s[0]) if n > 1 else float(frame_interval_s),
+            "n_frames": int(n), "length_mm": round(params.length * 1e3, 2),
+            "n_stations": int(first.x_m.size),
             "step_deg": float(next(iter(responses.values())).step_deg),
-            "magnify": magnify, "peak_mm": round(peak_mm, 2),
-            "interval_ms": round(1000 * frame_interval_s), "series": series}
+            "magnify": magnify, "peak_mm": round(peak_mm, 2), "series": series}
 
 
-def slew_animation_html(params: Testbed, responses: dict, *, frame_interval_s: float = 0.05,
-                        duration_s: float | None = 3.0, magnify: float | None = None,
-                        colours=None):
+def decode(data: dict, label: str) -> dict:
+    """A series of :func:`slew_animation_data` decoded as the script decodes it (for tests and
+    for reading the numbers back).
+
+    Parameters
+    ----------
+    data : dict
+        :func:`slew_animation_data`'s result.
+    label : str
+        The series' label.
+
+    Returns
+    -------
+    dict
+        ``t_s`` [s], ``x_mm`` [mm], ``hub_deg`` [deg] and ``bending_mm`` (frames × stations).
+
+    Raises
+    ------
+    ValueError
+        For a label that is not one of the series.
+    """
+    labels = [s["label"] for s in data["series"]]
+    if label not in labels:
+        raise ValueError(f"label = {label!r}: the series are {labels}")
+    s = data["series"][labels.index(label)]
+    n, r = data["n_frames"], s["rank"]
+
+    def arr(key):
+        return np.frombuffer(base64.b64decode(s[key]), dtype="<f4").astype(float)
+    coef = arr("coef").reshape(n, r)
+    shape = arr("shape").reshape(r, data["n_stations"])
+    return {"t_s": data["dt_s"] * np.arange(n),
+            "x_mm": np.linspace(0.0, data["length_mm"], data["n_stations"]),
+            "hub_deg": arr("hub_deg"), "bending_mm": coef @ shape}
+
+
+def slew_animation_html(params: Testbed, responses: dict, *, frame_interval_s: float = 0.004,
+                        duration_s: float | None = None, magnify: float | None = None,
+                        colours=None, dashes=None):
     """The animation of :func:`slew_animation_data` as an ``IPython.display.HTML`` block
-    (canvas + JavaScript, no kernel needed; see the module notes).
+    (canvas + JavaScript, no kernel needed; see the module notes): play/pause, a time scrubber,
+    a playback speed (real time down to 1/50, for the residual ringing of tens of Hz) and the
+    scale (the whole step, or following the bending as it decays).
 
     Parameters
     ----------
@@ -182,6 +257,8 @@ def slew_animation_html(params: Testbed, responses: dict, *, frame_interval_s: f
         Factor on the bending in the plan view; default as :func:`slew_animation_data`.
     colours : sequence of str, optional
         One colour per response.
+    dashes : sequence of list of float, optional
+        One dash pattern per response.
 
     Returns
     -------
@@ -190,7 +267,8 @@ def slew_animation_html(params: Testbed, responses: dict, *, frame_interval_s: f
     """
     from IPython.display import HTML
     data = slew_animation_data(params, responses, frame_interval_s=frame_interval_s,
-                               duration_s=duration_s, magnify=magnify, colours=colours)
+                               duration_s=duration_s, magnify=magnify, colours=colours,
+                               dashes=dashes)
     payload = json.dumps(data, separators=(",", ":"))
     # The id is a hash of the data, so re-running the cell gives the same output (nbval).
     uid = "beamlab-anim-" + hashlib.sha1(payload.encode()).hexdigest()[:12]
