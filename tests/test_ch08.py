@@ -63,7 +63,7 @@ def test_closeup_toggle_switches_signal(explorer):
     r = step_run(P, "ideal", quantise=False, friction=False, n_true=int(round(w.values["n_true"])), controller="pd")
     arc_mm = 1e3 * P.length * math.radians(45.0)
     assert _y(w, "close_pd")[-1] == pytest.approx(1e3 * (r.tip_mm[-1] - arc_mm), abs=1e-2)
-    assert "µm" in w.titles["3"]
+    assert "µm" in w.titles["4"]
     w.set_value("closeup", "gauge0")
 
 
@@ -208,6 +208,7 @@ def test_checks_accept_the_solutions_and_name_slips():
     assert r.t_s[k] == delay and 0 < delay - between < r.dt_s
     assert ch08.check_delay_time(between).ok is True
     assert ch08.check_delay_time(...).ok is None
+    assert "given in the question" in ch08.check_delay_time(22.5).message
     assert "0–90 %" in ch08.check_delay_time(m.rise_0_90_s).message
     tip = rise_time_s(r, "tip_mm", target=float(r.tip_mm[-1]), level=0.5)
     assert "tip" in ch08.check_delay_time(tip).message
@@ -216,16 +217,23 @@ def test_checks_accept_the_solutions_and_name_slips():
                        SettlingTimeThreshold=0.01)["SettlingTime"]
     assert one == settling_time_s(r, "hub_angle_deg", target=45.0, threshold=0.01)
     assert ch08.check_settling_time(one).ok is True
+    assert ch08.check_settling_time(round(one, 2)).ok is True          # the precision asked
+    assert "give more digits" in ch08.check_settling_time(round(one, 1)).message
     assert "typed in" in ch08.check_settling_time(1.8).message       # the thesis's value
     assert "2 %" in ch08.check_settling_time(m.settling_2pct_s).message
     assert "5 %" in ch08.check_settling_time(m.settling_5pct_s).message
     assert "rise time" in ch08.check_settling_time(m.rise_0_90_s).message
     # 8.3: the residual's frequency
     f = ch08.residual_frequency_hz(r)
-    ok = ch08.check_residual_frequency(f)
-    assert ok.ok is True and "mode 4" in ok.message and "0.0032" in ok.message
+    ok = ch08.check_residual_frequency(freq_hz=f, mode=4)
+    assert ok.ok is True and "Mode 4" in ok.message and "0.0032" in ok.message
     assert f == pytest.approx(P.measured_freq_hz[3], abs=0.5)
-    assert "mode 2" in ch08.check_residual_frequency(P.measured_freq_hz[1]).message
+    assert ch08.check_residual_frequency(freq_hz=f, mode=...).ok is None      # a part pending
+    near2 = ch08.check_residual_frequency(freq_hz=P.measured_freq_hz[1], mode=4)
+    assert near2.ok is False and "mode 2" in near2.message
+    wrong_mode = ch08.check_residual_frequency(freq_hz=f, mode=2)
+    assert wrong_mode.ok is False and "mode 2 is damped" in wrong_mode.message
+    assert "given in the question" in ch08.check_residual_frequency(freq_hz=4.0, mode=4).message
     # 8.4: when mode 4's envelope falls below half a count, solved on the envelope itself
     c4 = ch08.mode4_decay(P)
     t = np.linspace(c4.t_ref_s, 20.0, 190001)
@@ -335,3 +343,101 @@ def test_gauge0_attenuation_mode2_is_fitted_mode3_a_prediction(sec5_rows):
     assert a2.id not in INFERRED_FROM["hughes1992.spr_alpha0"]       # alpha_0 was not fitted to it
     assert a3.kind == "prediction" and a3.ok
     assert all(r.as_expected for r in sec5_rows.values())
+
+
+# --- the D/A command panel and every control over its whole range ---------------------------
+
+def test_da_command_panel_shows_u_within_the_converter_range(explorer):
+    """Default setting: u(t) is drawn as simulated (peak ≈ 1266 AD at t = 0), inside the
+    shaded ±2047 AD band; the status line is empty and the text gives the peak command."""
+    from beamlab.interactive.steps import DA_LIMITS_AD
+    w = explorer.widget
+    w.set_values(observer="ideal", quantise=False, friction=False, n_true=5)
+    base = w.base_series
+    assert base["da_range"]["kind"] == "hspan" and base["da_hi"]["y"] == [DA_LIMITS_AD[1]]
+    for c in ("pd", "pd+spr"):
+        u = _y(w, f"command_{c}")
+        peak = np.max(np.abs(explorer.view.responses[c].command_ad))
+        assert np.max(np.abs(u)) == pytest.approx(peak, rel=1e-5) and peak < DA_LIMITS_AD[1]
+        assert f"{peak:.0f}" in w.text
+    assert w.status == ""
+
+
+def test_a_command_beyond_the_converter_is_clipped_and_flagged(explorer):
+    """The LQE with five true modes diverges: the D/A command would reach far beyond ±2047
+    AD. It is drawn clipped at the panel's edge (never to 10⁵ AD) and the status says so; with
+    the 12-bit converters on, the D/A sits at its limit and the status says for how long."""
+    from beamlab.interactive.steps import DRAW_LIMIT_AD
+    w = explorer.widget
+    w.set_values(observer="lqe", n_true=5, quantise=False, friction=False)
+    for c in ("pd", "pd+spr"):
+        assert np.max(np.abs(explorer.view.responses[c].command_ad)) > 1e4
+        for name in (f"command_{c}", f"gauge_{c}"):
+            y = _y(w, name)
+            assert np.all(np.isfinite(y)) and np.max(np.abs(y)) <= DRAW_LIMIT_AD
+    assert "beyond the D/A's" in w.status and "drawn clipped" in w.status
+    w.set_values(quantise=True)
+    assert "D/A saturated at its limit for" in w.status
+    w.set_values(observer="ideal", quantise=False)
+    assert w.status == ""
+
+
+def _controls(widget):
+    return {c["name"]: c for c in widget.controls}
+
+
+def _choices(spec):
+    kind = spec.get("kind") or spec.get("type")
+    if kind == "checkbox":
+        return [False, True]
+    if "options" in spec:
+        return [o[1] if isinstance(o, (list, tuple)) else o for o in spec["options"]]
+    lo, hi, step = spec["min"], spec["max"], spec.get("step", 1)
+    return list(np.arange(lo, hi + step / 2, step))
+
+
+def _assert_honest(explorer, where):
+    """No exception; every drawn point finite (or the status says why); an unstable loop, a
+    saturated D/A or a command beyond its range is stated in the status line."""
+    from beamlab.interactive.steps import DA_LIMITS_AD, DRAW_LIMIT_AD
+    w = explorer.widget
+    assert w.last_error is None, (where, w.last_error)
+    for name, s in w.series.items():
+        for key in ("x", "y"):
+            if key in s and isinstance(s[key], (list, tuple, np.ndarray)):
+                v = np.asarray([np.nan if a is None else a for a in s[key]], float)
+                assert np.all(np.isfinite(v)) or w.status, (where, name, key)
+        if name.startswith(("command_", "gauge_")):
+            assert np.max(np.abs(_y(w, name))) <= DRAW_LIMIT_AD, (where, name)
+    v = explorer.view
+    if not v.stable:
+        assert "does NOT settle" in w.status, where
+    for c in ("pd", "pd+spr"):
+        u = np.asarray(v.responses[c].command_ad, float)
+        if v.quantise and np.any((u <= DA_LIMITS_AD[0]) | (u >= DA_LIMITS_AD[1])):
+            assert "saturated" in w.status, where
+        if not v.quantise and not np.max(np.abs(u)) <= DA_LIMITS_AD[1]:
+            assert "beyond the D/A's" in w.status, where
+
+
+def test_every_control_over_its_whole_range(explorer):
+    """Each control through its minimum, its maximum (every option of a choice), then 20
+    seeded random combinations of all of them."""
+    w = explorer.widget
+    specs = _controls(w)
+    assert set(specs) == {"observer", "quantise", "friction", "n_true", "closeup"}
+    for name, spec in specs.items():
+        choices = _choices(spec)
+        for value in (choices[0], choices[-1], *choices):
+            w.set_value(name, value)
+            _assert_honest(explorer, (name, value))
+    rng = np.random.default_rng(0)
+    for k in range(20):
+        combo = {name: _choices(spec)[rng.integers(len(_choices(spec)))]
+                 for name, spec in specs.items()}
+        combo = {n: (bool(v) if isinstance(v, (bool, np.bool_)) else
+                     float(v) if isinstance(v, np.floating) else v) for n, v in combo.items()}
+        w.set_values(**combo)
+        _assert_honest(explorer, combo)
+    w.set_values(observer="ideal", quantise=False, friction=False, n_true=5, closeup="gauge0")
+    assert w.status == ""

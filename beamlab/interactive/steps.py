@@ -36,20 +36,35 @@ from .. import live
 from ..figures import CONTROLLER_COLOURS
 from ..params import Testbed, testbed
 from ..responses import TimeResponse, step_metrics, steady_state
-from ..simulate import component_near, damped_components, half_count_time_s
+from ..simulate import AD_FULL_SCALE, component_near, damped_components, half_count_time_s
 from ..thesis import (CONTROLLERS, DEFAULT_N_TRUE, DURATION_S, FRICTION_NM, N_TRUE_RANGE,
-                      STEP_DEG, precompute_runs, step_run, step_settings)
+                      STATED_OBSERVERS, STEP_DEG, precompute_runs, step_run, step_settings)
 
 __all__ = ["OBSERVERS", "StepView", "is_settling", "CLOSEUP_FROM_S", "steps_view_data",
-           "StepExplorer"]
+           "StepExplorer", "DA_LIMITS_AD", "DRAW_LIMIT_AD", "converter_flags"]
+
+def _observer_label(name: str) -> str:
+    """The explorer's label of a step observer, read from the published-design module."""
+    if name == "ideal":
+        return "ideal observer (§5.1)"
+    d = STATED_OBSERVERS[name]
+    if d.kind == "lqe":
+        return f"LQE, noise ratio {d.noise_ratio:.0e}".replace("e-0", "e-")
+    what = {"reduced": "reduced order", "place": "pole placement"}[d.kind]
+    return f"{what}, poles {d.speed:g}×"
+
 
 #: The explorer's observer choices: value → label (:data:`beamlab.thesis.STEP_OBSERVERS`).
 #: "ideal" is §5.1's (the law reads the true design-mode states); the others are the stated
-#: designs of :data:`beamlab.thesis.STATED_DESIGNS` (the thesis prints none).
-OBSERVERS = {"ideal": "ideal observer (§5.1)",
-             "reduced": "reduced order, poles 0.5×",
-             "place": "pole placement, poles 1.5×",
-             "lqe": "LQE, noise ratio 1e-4"}
+#: designs of :data:`beamlab.thesis.STATED_OBSERVERS` (the thesis prints none), their speeds
+#: and noise ratio read from there.
+OBSERVERS = {name: _observer_label(name) for name in ("ideal", "reduced", "place", "lqe")}
+#: The 12-bit D/A's range [AD units]: −2048 … 2047 (eqs 3.63–3.66).
+DA_LIMITS_AD = (-AD_FULL_SCALE, AD_FULL_SCALE - 1)
+#: Where a drawn converter signal (the D/A command, gauge #0) is clipped [AD units]: a
+#: quarter beyond the converter's range, so a diverging loop stays readable and the range
+#: visible; the status line says when a signal was clipped.
+DRAW_LIMIT_AD = 1.25 * AD_FULL_SCALE
 #: The close-up starts where Fig. 5.3's does (its time axis begins at 3.8 s).
 CLOSEUP_FROM_S = 3.8
 
@@ -174,11 +189,62 @@ def steps_view_data(params: Testbed, observer: str = "ideal", *, quantise: bool 
                     half, final)
 
 
-def _finite(y, bound):
-    """NaN where the data are not finite or beyond ``bound`` (a diverging run stays drawable)."""
-    y = np.asarray(y, float).copy()
-    y[~np.isfinite(y) | (np.abs(y) > bound)] = np.nan
-    return y
+def _clipped(y, bound):
+    """``y`` clipped to ±``bound`` for drawing (non-finite values at the bound of their sign),
+    and whether anything was clipped."""
+    y = np.asarray(y, float)
+    bad = ~np.isfinite(y) | (np.abs(y) > bound)
+    if not bad.any():
+        return y, False
+    out = np.where(np.isnan(y), bound, y)
+    return np.clip(out, -bound, bound), True
+
+
+def converter_flags(view: "StepView") -> list[str]:
+    """What the D/A command and gauge #0 of a setting do against the 12-bit converters' range,
+    one sentence per controller that leaves it (empty when both stay inside).
+
+    Parameters
+    ----------
+    view : StepView
+        One setting (:func:`steps_view_data`).
+
+    Returns
+    -------
+    list of str
+        E.g. "PD + SPR: D/A command reaches 3.1e+05 AD, beyond the D/A's −2048…2047 (drawn
+        clipped)"; with the 12-bit converters on, how long the D/A sits at its limit.
+    """
+    lo, hi = DA_LIMITS_AD
+    flags = []
+    for c in CONTROLLERS:
+        r = view.responses[c]
+        u = np.asarray(r.command_ad, float)
+        g = np.asarray(r.gauge0_ad, float)
+        peak_u = float(np.nanmax(np.abs(np.where(np.isfinite(u), u, np.inf))))
+        peak_g = float(np.nanmax(np.abs(np.where(np.isfinite(g), g, np.inf))))
+        parts = []
+        if view.quantise:
+            at_limit = (u <= lo) | (u >= hi)
+            if at_limit.any():
+                parts.append(f"D/A saturated at its limit for {1e3 * at_limit.sum() * r.dt_s:.0f}"
+                             " ms")
+        elif peak_u > hi:
+            parts.append(f"D/A command reaches {_magnitude(peak_u)} AD, beyond the D/A's "
+                         f"{lo}…{hi} AD (a real converter would saturate)")
+        if not view.quantise and peak_g > hi:
+            parts.append(f"gauge #0 reaches {_magnitude(peak_g)} AD, beyond the A/D's range")
+        if parts:
+            flags.append(f"{_LABELS[c]}: " + "; ".join(parts))
+    return flags
+
+
+def _magnitude(x: float) -> str:
+    return "∞" if not math.isfinite(x) else (f"{x:.0f}" if x < 1e5 else f"{x:.1e}")
+
+
+def _time_ticks(lo: float, hi: float, step: float) -> list:
+    return [(t, f"{t:g}") for t in np.arange(lo, hi + 1e-9, step)]
 
 
 class StepExplorer:
@@ -186,12 +252,15 @@ class StepExplorer:
     friction and the number of true modes; a close-up of the residual from t = 3.8 s (as
     Fig. 5.3).
 
-    Panels: hub angle [deg], strain gauge #0 [AD], tip [mm] over 0–6 s, and the close-up
-    (gauge #0 or the tip's deviation from the rigid arc L·45°, in µm). The line under the
+    Panels: hub angle [deg] with the 90 % line, strain gauge #0 [AD], the tip's arc position
+    w(L, t) [mm] (the lateral displacement of eq. 3.13, L·θ plus the deflection from the hub's
+    line), the D/A command u(t) [AD] with the converter's range ±2047 AD, over 0–6 s, and the
+    close-up (gauge #0 or the tip's deviation from the rigid arc L·45°, in µm). A converter
+    signal beyond the range is drawn clipped (:data:`DRAW_LIMIT_AD`) and said in the status
+    line (:func:`converter_flags`), as is a loop that does not settle. The line under the
     controls gives the hub's 0–90 % rise and 2 % settling times, the envelope time constants
     of the flexible modes in gauge #0 (linear settings only), the time after which gauge #0
-    stays within half an A/D count, and the final hub angles; a loop that does not settle is
-    announced in the status banner.
+    stays within half an A/D count, the peak D/A command and the final hub angles.
     ``display(explorer.widget)``.
     """
 
@@ -203,22 +272,39 @@ class StepExplorer:
         # setting -> (figure changes, StepView): a setting seen once redraws from here.
         self._outputs: dict = {}
         self._warm()
+        lo, hi = DA_LIMITS_AD
         base = {"ref": live.hline(STEP_DEG, panel=0, color="#888888", dash=live.DOTTED,
-                                  label="reference 45°"),
+                                  label=f"reference {STEP_DEG:g}°"),
+                "ninety": live.hline(0.9 * STEP_DEG, panel=0, color="#aaaaaa", dash=live.DASHED,
+                                     width=0.8, label="90 % of the step"),
+                "da_range": live.hspan(lo, hi, panel=3, color="#2e8b57", alpha=0.08,
+                                       label=f"D/A range {lo}…{hi} AD"),
+                "da_hi": live.hline(hi, panel=3, color="#2e8b57", dash=live.DASHED, width=0.8),
+                "da_lo": live.hline(lo, panel=3, color="#2e8b57", dash=live.DASHED, width=0.8),
                 "from4": live.vline(CLOSEUP_FROM_S, panel=1, color="#bbbbbb",
                                     dash=live.DOTTED)}
-        gap = 0.06
+        gap, row = 0.07, 1 / 3
+        ticks = _time_ticks(0.0, DURATION_S, 0.5)
+        hub_ticks = [(v, f"{v:g}") for v in (0, 10, 20, 30, 40, 45, 50)]
+        da_ticks = [(v, f"{v:g}") for v in (-2048, -1024, 0, 1024, 2047)]
         panels = [
-            live.panel((0.0, 0.0, 0.5 - gap / 2, 0.5), title="hub angle", ylabel="angle (deg)",
-                       xlim=(0, DURATION_S), legend="lower right"),
-            live.panel((0.5 + gap / 2, 0.0, 1.0, 0.5), title="strain gauge #0",
-                       ylabel="gauge #0 (AD units)", xlim=(0, DURATION_S), legend="none"),
-            live.panel((0.0, 0.5, 0.5 - gap / 2, 1.0), title="tip displacement",
-                       xlabel="time (s)", ylabel="tip (mm)", xlim=(0, DURATION_S),
+            live.panel((0.0, 0.0, 0.5 - gap / 2, row - 0.02), title="hub angle",
+                       ylabel="angle (deg)", xlim=(0, DURATION_S), xticks=ticks,
+                       yticks=hub_ticks, legend="lower right"),
+            live.panel((0.5 + gap / 2, 0.0, 1.0, row - 0.02), title="strain gauge #0",
+                       ylabel="gauge #0 (AD units)", xlim=(0, DURATION_S), xticks=ticks,
                        legend="none"),
-            live.panel((0.5 + gap / 2, 0.5, 1.0, 1.0), title=f"close-up from t = {CLOSEUP_FROM_S:g} s",
+            live.panel((0.0, row, 0.5 - gap / 2, 2 * row - 0.02),
+                       title="tip arc position w(L, t) = L·θ + deflection",
+                       ylabel="w(L) (mm)", xlim=(0, DURATION_S), xticks=ticks, legend="none"),
+            live.panel((0.5 + gap / 2, row, 1.0, 2 * row - 0.02),
+                       title="D/A command u(t), the 12-bit range shaded",
+                       ylabel="u (AD units)", xlim=(0, DURATION_S), xticks=ticks,
+                       ylim=(-DRAW_LIMIT_AD, DRAW_LIMIT_AD), yticks=da_ticks,
+                       legend="lower right"),
+            live.panel((0.0, 2 * row, 1.0, 1.0), title=f"close-up from t = {CLOSEUP_FROM_S:g} s",
                        xlabel="time (s)", ylabel="", xlim=(CLOSEUP_FROM_S, DURATION_S),
-                       legend="none"),
+                       xticks=_time_ticks(4.0, DURATION_S, 0.25), legend="none"),
         ]
         controls = [
             live.dropdown("observer", "observer", [(v, k) for k, v in OBSERVERS.items()],
@@ -231,7 +317,7 @@ class StepExplorer:
                         "gauge0"),
         ]
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
-                                      width=840, height=640)
+                                      width=840, height=820)
 
     def _warm(self) -> None:
         """Simulate every setting at once (:func:`precompute_runs`, ≈ 1 s) and prepare its
@@ -254,7 +340,7 @@ class StepExplorer:
         base, self.view = self._outputs[key]
         out = dict(base)
         out["series"] = dict(base["series"], **self._closeup(values["closeup"]))
-        out["titles"] = {**base["titles"], 3: self._closeup_title(values["closeup"])}
+        out["titles"] = {**base["titles"], 4: self._closeup_title(values["closeup"])}
         return out
 
     def _closeup_title(self, which: str) -> str:
@@ -272,11 +358,12 @@ class StepExplorer:
             sel = r.t_s >= CLOSEUP_FROM_S
             t = r.t_s[sel][::_EVERY_CLOSE]
             if which == "gauge0":
-                y = _finite(r.gauge0_ad[sel][::_EVERY_CLOSE], 1e5)
+                y, _ = _clipped(r.gauge0_ad[sel][::_EVERY_CLOSE], DRAW_LIMIT_AD)
             else:
-                y = _finite(1e3 * (r.tip_mm[sel][::_EVERY_CLOSE] - self._arc_mm), 1e7)
-            out[f"close_{c}"] = live.line(t, y, panel=3, color=_COLOURS[c],
+                y, _ = _clipped(1e3 * (r.tip_mm[sel][::_EVERY_CLOSE] - self._arc_mm), 1e7)
+            out[f"close_{c}"] = live.line(t, y, panel=4, color=_COLOURS[c],
                                           width=1.6 if c == "pd+spr" else 1.2,
+                                          dash=None if c == "pd+spr" else live.DASHED,
                                           label=_LABELS[c])
         return out
 
@@ -305,20 +392,30 @@ class StepExplorer:
             return {"series": {}, "titles": {}, "status": f"cannot simulate: {err}", "text": ""}
         self.view = v
         series = {}
+        clipped = []
+        hub_bound = 4 * STEP_DEG
+        tip_bound = 1e3 * self.params.length * math.radians(hub_bound)
         for c in CONTROLLERS:
             r = v.responses[c]
             t, tg = r.t_s[::_EVERY_SMOOTH], r.t_s[::_EVERY_GAUGE]
-            kw = dict(color=_COLOURS[c], width=1.6 if c == "pd+spr" else 1.2, label=_LABELS[c])
-            series[f"hub_{c}"] = live.line(t, _finite(r.hub_angle_deg[::_EVERY_SMOOTH], 1e3),
-                                           panel=0, **kw)
-            series[f"gauge_{c}"] = live.line(tg, _finite(r.gauge0_ad[::_EVERY_GAUGE], 1e5),
-                                             panel=1, **kw)
-            series[f"tip_{c}"] = live.line(t, _finite(r.tip_mm[::_EVERY_SMOOTH], 1e4),
-                                           panel=2, **kw)
+            kw = dict(color=_COLOURS[c], width=1.6 if c == "pd+spr" else 1.2, label=_LABELS[c],
+                      dash=None if c == "pd+spr" else live.DASHED)
+            drawn = {}
+            for key, y, tt, bound, panel in (
+                    ("hub", r.hub_angle_deg[::_EVERY_SMOOTH], t, hub_bound, 0),
+                    ("gauge", r.gauge0_ad[::_EVERY_GAUGE], tg, DRAW_LIMIT_AD, 1),
+                    ("tip", r.tip_mm[::_EVERY_SMOOTH], t, tip_bound, 2),
+                    ("command", r.command_ad[::_EVERY_GAUGE], tg, DRAW_LIMIT_AD, 3)):
+                drawn[key], cut = _clipped(y, bound)
+                if cut:
+                    clipped.append(f"{_LABELS[c]} {key}")
+                series[f"{key}_{c}"] = live.line(tt, drawn[key], panel=panel, **kw)
         bad = [_LABELS[c] for c in CONTROLLERS if not v.settling[c]]
-        status = ("" if not bad else
-                  f"{' and '.join(bad)}: the sampled loop does NOT settle (it diverges or "
-                  "rings on in a limit cycle)")
+        notes = ([f"{' and '.join(bad)}: the sampled loop does NOT settle (it diverges or "
+                  "rings on in a limit cycle)"] if bad else []) + converter_flags(v)
+        if clipped:
+            notes.append("drawn clipped at the panels' edges: " + ", ".join(clipped))
+        status = " · ".join(notes)
 
         def num(x, fmt):
             return "—" if not math.isfinite(x) else format(x, fmt)
@@ -332,6 +429,10 @@ class StepExplorer:
                 return "—"
             return "/".join(num(x, '.2f') for x in v.decay_tau_s[c].values())
 
+        def peak_u(c):
+            u = np.asarray(v.responses[c].command_ad, float)
+            return _magnitude(float(np.max(np.abs(np.where(np.isfinite(u), u, np.inf)))))
+
         modes = f"modes 2–{n_true}" if n_true > 2 else "mode 2"
         setting = (f"{OBSERVERS[observer]}, {n_true} true modes"
                    + (", 12-bit converters" if quantise else "")
@@ -344,6 +445,8 @@ class StepExplorer:
                 f"PD+SPR {settle('pd+spr')} s · {decay} · gauge #0 within ½ count from PD "
                 f"{num(v.half_count_s['pd'], '.2f')} s, PD+SPR "
                 f"{num(v.half_count_s['pd+spr'], '.2f')} s · "
+                f"peak D/A command PD {peak_u('pd')}, PD+SPR {peak_u('pd+spr')} AD (range "
+                f"±{AD_FULL_SCALE - 1}) · "
                 f"final hub PD {num(v.final_hub_deg['pd'], '.2f')}°, PD+SPR "
                 f"{num(v.final_hub_deg['pd+spr'], '.2f')}°")
         return {"series": series, "status": status, "text": text,

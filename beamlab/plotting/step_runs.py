@@ -8,6 +8,7 @@ responses it computed, and returns its artists; none simulates or designs anythi
 from __future__ import annotations
 
 import numpy as np
+from matplotlib.ticker import FixedLocator, MultipleLocator, NullFormatter
 
 from ..figures import CONTROLLER_COLOURS, new_figure
 
@@ -24,22 +25,27 @@ def _style(c, *, colours, labels, lw_spr, lw_pd):
     return dict(color=colours[c], lw=lw_spr if c == "pd+spr" else lw_pd, label=labels[c])
 
 
-def step_response_plot(runs, axes=None, *, reference_deg=45.0, t_max_s=6.0,
+def step_response_plot(runs, axes=None, *, reference_deg=45.0, t_max_s=6.0, arc_mm=None,
                        colours=CONTROLLER_COLOURS, labels=CONTROLLER_LABELS,
                        title="45° hub step, ideal observer, 5 true modes, 500 Hz (cf. Fig. 5.2)"):
-    """Fig. 5.2 of the thesis: hub angle, strain gauge #0 and tip of a step, one line per controller.
+    """Fig. 5.2 of the thesis: hub angle, strain gauge #0 and the tip's arc position of a step,
+    one line per controller (PD dashed, PD + SPR solid), with the reference and its 90 % line
+    and ticks every 0.5 s (minor 0.1 s) to read a rise time.
 
     Parameters
     ----------
     runs : dict of str to TimeResponse
         Controller ("pd", "pd+spr") → run with ``t_s`` (s), ``hub_angle_deg`` (deg),
-        ``gauge0_ad`` (A/D units), ``tip_mm`` (mm).
+        ``gauge0_ad`` (A/D units), ``tip_mm`` (mm: the tip's arc position w(L, t), L·θ plus
+        the deflection from the hub's line).
     axes : three matplotlib Axes, optional
         Drawn on a new 1 × 3 figure (13.0 × 3.8 in) when None.
     reference_deg : float
         The commanded hub angle (deg), drawn with its 90 % line.
     t_max_s : float
         Right end of the time axis (s).
+    arc_mm : float, optional
+        The tip's rigid arc L·θ_ref (mm), drawn with its 90 % line in panel (c).
     colours, labels : dict of str to str
         Colour and legend label per controller.
     title : str
@@ -49,7 +55,7 @@ def step_response_plot(runs, axes=None, *, reference_deg=45.0, t_max_s=6.0,
     -------
     dict of str to list of Line2D
         ``"hub"``, ``"gauge0"``, ``"tip"``: one line per run (in the order of ``runs``);
-        ``"reference"``: the reference and 90 % lines.
+        ``"reference"``: the reference and 90 % lines (of the hub, then of the tip).
 
     Raises
     ------
@@ -60,20 +66,34 @@ def step_response_plot(runs, axes=None, *, reference_deg=45.0, t_max_s=6.0,
         _, axes = new_figure(1, 3, figsize=(13.0, 3.8))
     out = {"hub": [], "gauge0": [], "tip": []}
     for c, r in runs.items():
-        kw = _style(c, colours=colours, labels=labels, lw_spr=1.6, lw_pd=1.2)
+        kw = _style(c, colours=colours, labels=labels, lw_spr=1.6, lw_pd=1.3)
+        kw["ls"] = "-" if c == "pd+spr" else "--"
         out["hub"] += axes[0].plot(r.t_s, r.hub_angle_deg, **kw)
         out["gauge0"] += axes[1].plot(r.t_s, r.gauge0_ad, **kw)
         out["tip"] += axes[2].plot(r.t_s, r.tip_mm, **kw)
     out["reference"] = [axes[0].axhline(reference_deg, color="#888888", ls=":", lw=1.0,
-                                        label="reference"),
-                        axes[0].axhline(0.9 * reference_deg, color="#bbbbbb", ls="--", lw=0.8,
-                                        label="90 %")]
-    for ax, sub, unit in zip(axes, ("(a) hub angle", "(b) strain gauge #0", "(c) tip displacement"),
-                             ("angle (deg)", "gauge #0 (AD units)", "tip (mm)")):
+                                        label=f"reference {reference_deg:g}°"),
+                        axes[0].axhline(0.9 * reference_deg, color="#999999", ls="-.", lw=0.9,
+                                        label="90 % of the step")]
+    if arc_mm is not None:
+        out["reference"] += [axes[2].axhline(arc_mm, color="#888888", ls=":", lw=1.0,
+                                             label=f"rigid arc L·{reference_deg:g}°"),
+                             axes[2].axhline(0.9 * arc_mm, color="#999999", ls="-.", lw=0.9,
+                                             label="90 %")]
+        axes[2].legend(loc="lower right", fontsize=8)
+    axes[0].yaxis.set_major_locator(FixedLocator([0, 10, 20, 30, 0.9 * reference_deg,
+                                                  reference_deg]))
+    axes[0].yaxis.set_minor_locator(MultipleLocator(5))
+    for ax, sub, unit in zip(axes, ("(a) hub angle", "(b) strain gauge #0",
+                                    "(c) tip arc position w(L, t)"),
+                             ("angle (deg)", "gauge #0 (AD units)", "w(L) (mm)")):
         ax.set_title(sub)
         ax.set_xlabel("time (s)")
         ax.set_ylabel(unit)
         ax.set_xlim(0, t_max_s)
+        ax.xaxis.set_major_locator(MultipleLocator(0.5 if t_max_s <= 6 else 1.0))
+        ax.xaxis.set_minor_locator(MultipleLocator(0.1))
+        ax.grid(True, which="minor", axis="x", lw=0.3, alpha=0.4)
     axes[0].legend(loc="lower right")
     axes[1].legend(loc="upper right")
     axes[0].figure.suptitle(title)
@@ -349,6 +369,9 @@ def gauge0_frequency_plot(freq_hz, magnitude, axes=None, *, mode_freq_hz,
     colours, labels : dict of str to str
         Colour and legend label per controller (PD dotted, PD + SPR solid).
 
+    Frequency ticks at 1-2-5 values and each mode marked by a grey line with its number and
+    frequency.
+
     Returns
     -------
     dict of str to list of Line2D
@@ -373,12 +396,19 @@ def gauge0_frequency_plot(freq_hz, magnitude, axes=None, *, mode_freq_hz,
                                           label=labels[c])
         out["db"] += axes[1].semilogx(freq_hz, 20 * np.log10(m), ls, color=colours[c], lw=1.5,
                                       label=labels[c])
+    lo, hi = freq_hz[0], freq_hz[-1]
+    ticks = [f for f in (0.1, 0.2, 0.5, 1, 2, 5, 10, 20, 50, 100, 200, 500, 1000)
+             if lo <= f <= hi]
     for ax in axes:
-        for k, f in mode_freq_hz.items():
+        for j, (k, f) in enumerate(mode_freq_hz.items()):
             ax.axvline(f, color="#bbbbbb", lw=0.8)
-            ax.text(f * 1.03, 0.92, f"mode {k}", transform=ax.get_xaxis_transform(), fontsize=8)
+            ax.text(f * 1.03, 0.95 - 0.07 * (j % 2), f"mode {k}\n{f:.3g} Hz",
+                    transform=ax.get_xaxis_transform(), fontsize=8, va="top")
         ax.set_xlabel("frequency (Hz)")
-        ax.set_xlim(freq_hz[0], freq_hz[-1])
+        ax.set_xlim(lo, hi)
+        ax.xaxis.set_major_locator(FixedLocator(ticks))
+        ax.set_xticks(ticks, [f"{f:g}" for f in ticks])
+        ax.xaxis.set_minor_formatter(NullFormatter())
     axes[0].set_ylabel("|r → gauge #0| (AD/AD)")
     axes[1].set_ylabel("|r → gauge #0| (dB)")
     axes[0].set_title("(a) linear")
