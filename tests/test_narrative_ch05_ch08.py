@@ -147,8 +147,6 @@ def test_markdown_displays_are_checked_by_nbval(notebooks, chapter):
 COINCIDENCES = {
     ("check_mode2_peak_damping", "3"): "a count or a label ('modes 3–5', 'a factor of three')",
     ("check_mode2_peak_damping", "3.0"): "a deviation in per cent (§5.4's agreement)",
-    ("check_residual_frequency", "35"): "a sample rate of §8.4's sweep",
-    ("check_friction_error", "0.334"): "§8.4's hub-angle difference at 70 Hz",
 }
 CHECK_CALL = re.compile(r"\b(ch\d\d)\.(check_\w+)\(")
 
