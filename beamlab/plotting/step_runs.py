@@ -354,7 +354,9 @@ def friction_plot(runs_by_observer, dead_band_deg, axes=None, *, observer_names,
 
 def gauge0_frequency_plot(freq_hz, magnitude, axes=None, *, mode_freq_hz,
                           colours=CONTROLLER_COLOURS, labels=CONTROLLER_LABELS):
-    """Fig. 5.11 of the thesis: |r → gauge #0| of the closed loop, linear and in decibels.
+    """Fig. 5.11 of the thesis: |r → gauge #0| of the closed loop, linear and in decibels,
+    with frequency ticks at 1-2-5 values and each mode marked by a grey line with its number
+    and frequency.
 
     Parameters
     ----------
@@ -368,9 +370,6 @@ def gauge0_frequency_plot(freq_hz, magnitude, axes=None, *, mode_freq_hz,
         Mode number → frequency (Hz) marked by a grey line.
     colours, labels : dict of str to str
         Colour and legend label per controller (PD dotted, PD + SPR solid).
-
-    Frequency ticks at 1-2-5 values and each mode marked by a grey line with its number and
-    frequency.
 
     Returns
     -------
