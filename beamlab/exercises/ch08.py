@@ -295,9 +295,8 @@ def _residual_expected() -> dict:
     wrong_modes = tuple((k, f"mode {k} is damped by both loops long before t = 4 s; the "
                          "residual is the mode of Table 3.1 nearest the frequency you found.")
                         for k in range(1, 4))
-    # ±0.5 Hz, stated as the relative tolerance it is at this frequency (the rules say
-    # "within 1.4 %"; an absolute tolerance alone would read "within 0 %")
-    return {"freq_hz": Expected(f, unit="Hz", rtol=RESIDUAL_ATOL_HZ / f,
+    # ±0.5 Hz, an absolute tolerance (the messages say "within ±0.5 Hz")
+    return {"freq_hz": Expected(f, unit="Hz", rtol=0.0, atol=RESIDUAL_ATOL_HZ,
                                 given=(RESIDUAL_FROM_S, HIGHPASS_HZ), mistakes=near_modes),
             "mode": Expected(mode, unit="count", kind="count", mistakes=wrong_modes)}
 

@@ -245,9 +245,11 @@ def precision_text(spec: Expected) -> str:
     if spec.decimals is not None:
         d = spec.decimals
         return f"to {d} decimal place{'s' if d != 1 else ''}"
-    if spec.rtol is not None:
-        return f"within {spec.rtol:.2g} of the value" if spec.rtol >= 1 else \
-            f"within {spec.rtol * 100:.2g} %"
+    unit = "" if spec.unit in ("", "1", "count") else f" {spec.unit}"
+    if spec.rtol is not None and spec.rtol > 0:
+        return f"within {spec.rtol * 100:.2g} %"
+    if spec.atol > 0:
+        return f"within ±{spec.atol:.3g}{unit}"
     return ""
 
 
