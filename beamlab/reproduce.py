@@ -358,7 +358,7 @@ def _format(rows: list[Row]) -> str:
             "verdict")
     table = [head]
     for r in rows:
-        table.append((r.id, r.kind, r.source, f"{r.published:.6g}", f"{r.computed:.6g}",
+        table.append((r.id, r.kind, published.cite(r.source, short=True), f"{r.published:.6g}", f"{r.computed:.6g}",
                       f"{r.deviation:+.3g}", r.tolerance_text() + _range_text(r), r.verdict))
     widths = [max(len(row[j]) for row in table) for j in range(len(head))]
     lines = ["  ".join(c.ljust(w) for c, w in zip(row, widths)).rstrip() for row in table]

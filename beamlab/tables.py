@@ -8,6 +8,8 @@ import html
 from dataclasses import dataclass
 from typing import Any, Sequence
 
+from . import published
+
 __all__ = ["Table"]
 
 
@@ -92,7 +94,7 @@ def parameter_table(params, fields: Sequence[str] | None = None, caption: str = 
         text = ", ".join(f"{v:.6g}" for v in value) if isinstance(value, tuple) else (
             "—" if value is None else f"{value:.6g}")
         unit = SCHEMA[name].unit
-        source = params.source(name)
+        source = published.cite(params.source(name), short=True)
         if name in params.inferred:
             source = "inferred: " + params.inferred[name]
         rows.append((name, text, "" if unit == "1" else unit, source))

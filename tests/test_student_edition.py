@@ -55,20 +55,7 @@ GENERATED = {"student", ".venv", "test-output"}
 #: Hashed source names and missing folders that notebooks not edited here still show: each
 #: (edition, notebook) with where and the fix. Strict: once fixed, the test fails until the
 #: entry is removed.
-KNOWN = {
-    ("instructor", "01_testbed.ipynb"):
-        "cell 5's output, tables.parameter_table(p): the source column shows "
-        "Testbed.source() raw ('000_53b84f25f8cb6385.txt Table A.1 (l)'); beamlab/tables.py "
-        "should show published.cite(params.source(name), short=True), then re-execute",
-    ("instructor", "09_fibre_phase_compensation.ipynb"):
-        "cell 0 (markdown): '(NASA grant NAG-1-895, 1989; seed `001_be06fe2759450d1f.txt`, "
-        "\"the fibre report\" below)': drop the seed file name",
-    ("student", "09_fibre_phase_compensation.ipynb"): "as in the instructor's edition",
-    ("instructor", "10_pzt_lqr_drivetrain.ipynb"):
-        "cell 0 (markdown): '(seed `002_eccb25d21cd0a600.txt`, \"the drive-train paper\")': "
-        "drop the seed file name",
-    ("student", "10_pzt_lqr_drivetrain.ipynb"): "as in the instructor's edition",
-}
+KNOWN: dict = {}   # (edition, notebook) → why a known leak is still there: none now
 
 
 @pytest.fixture(scope="module")
@@ -343,8 +330,6 @@ def test_cite_turns_every_file_name_into_author_and_title():
 
 
 @pytest.mark.parametrize("testbed", sorted(published.SOURCES))
-@pytest.mark.xfail(strict=True, reason="beamlab/tables.py parameter_table shows params.source() "
-                   "raw; it should show published.cite(params.source(name), short=True)")
 def test_parameter_tables_cite_readably(testbed):
     from beamlab import tables, testbed as load
     table = tables.parameter_table(load(testbed))
@@ -352,9 +337,6 @@ def test_parameter_tables_cite_readably(testbed):
     assert not bad_paths(text, NOTEBOOKS), bad_paths(text, NOTEBOOKS)[:3]
 
 
-@pytest.mark.xfail(strict=True, reason="beamlab/reproduce.py's text form prints each row's "
-                   "source raw; it should print published.cite(row.source) (the JSON may keep "
-                   "the file name for machines)")
 def test_ledger_text_cites_readably():
     from beamlab import reproduce
     out = io.StringIO()
