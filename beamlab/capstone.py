@@ -61,14 +61,14 @@ import control as ct
 import numpy as np
 from scipy.optimize import linear_sum_assignment
 
-from .linsys import zoh
+from .linsys import discrete_step_response, tustin, zoh
 from .params import Testbed, testbed
 from .pd import pd_closed_loop, pd_family, rigid_body_design, rigid_body_plant
 from .plant import gain_chain, plant
 from .responses import TimeResponse, rise_time_s, settling_time_s, steady_state
-from .simulate import (AD_FULL_SCALE, LoopGains, SimulationOptions, StepCase,
-                       closed_loop_system, controller_state_space, discretise_controller,
-                       ideal_law_row, simulate_steps)
+from .simulate import (AD_FULL_SCALE, SENSORS, LoopGains, SimulationOptions, StepCase,
+                       closed_loop_system, controller_matrices, controller_state_space,
+                       discretise_controller, ideal_law_row, simulate_steps)
 from .spr import DESIGNS, feedback_gains, spr_design
 from .thesis import (DESIGN_FLEX, DURATION_S, FAST_PLACE_MAXITER, FRICTION_NM, NOISE_RANGE,
                      PLANT_FLEX, SPEED_RANGE, STATED_OBSERVERS, STEP_DEG, STEP_OBSERVERS,
@@ -79,7 +79,8 @@ __all__ = ["SPR_CHOICES", "OBSERVER_CHOICES", "COMMAND_LIMIT_AD", "N_TRUE", "SET
            "MIN_SHARE", "CapstoneDesign", "Specification", "SPEC", "thesis_design",
            "CapstoneLaw", "capstone_law", "hardware_options", "loop_transfer",
            "sampled_loop_matrix", "mode_poles", "settles", "CapstoneReport", "capstone_report",
-           "capstone_reports", "SpecItem", "assess", "meets", "verdict_text"]
+           "capstone_reports", "CapstonePreview", "capstone_preview", "cached_report", "assess_preview",
+           "SpecItem", "assess", "meets", "verdict_text"]
 
 #: The SPR loop's choices: Table 4.3's two syntheses, or none (the PD law alone).
 SPR_CHOICES = (*DESIGNS, "none")
@@ -376,20 +377,59 @@ def capstone_law(params: Testbed, design: CapstoneDesign, *,
     """
     if not isinstance(design, CapstoneDesign):
         raise ValueError(f"design = {type(design).__name__}: pass a CapstoneDesign(...)")
-    model = plant(params, DESIGN_FLEX, units="ad", normalisation="hub_angle")
-    fam = pd_family(rigid_body_plant(model), design.omega_r_rad_s, zeta_r=design.zeta_r)
-    kp, kd = float(fam.p[0]), float(fam.d[0])
-    K = feedback_gains(model, kp, kd)
-    C_spr = None
-    if design.spr != "none":
-        w = weights_from_relative([1.0, *design.relative], n_flex=DESIGN_FLEX,
-                                  alpha0=design.alpha0)
-        C_spr = np.asarray(spr_design(pd_closed_loop(model, kp, kd), w, design.spr).C, float)
-    observer = (None if design.observer == "ideal" else
-                thesis_observer(params, design.observer, speed=design.speed,
-                                noise_ratio=design.noise_ratio, place_maxiter=place_maxiter))
+    kp, kd, K = _pd_law(params, design.omega_r_hz, design.zeta_r)
+    C_spr = (None if design.spr == "none" else
+             _spr_row(params, kp, kd, design.spr, design.alpha0, design.relative))
+    observer = _observer(params, design, place_maxiter)
     return CapstoneLaw(design, kp, kd, LoopGains(kp=kp, kd=kd, C_spr=C_spr),
                        LoopGains(kp=kp, kd=kd), K, C_spr, observer)
+
+
+# Each part of the law is cached by its own arguments, so a new setting recomputes only the
+# parts it changes (the same calls, so the same numbers, as building the law afresh).
+
+def _read_only(a) -> np.ndarray:
+    a = np.array(a, dtype=float)
+    a.setflags(write=False)
+    return a
+
+
+@lru_cache(maxsize=8)
+def _design_model(params: Testbed) -> ct.StateSpace:
+    """The design model (modes 0–3, AD units, hub-angle normalisation): the PD and SPR rows'."""
+    return plant(params, DESIGN_FLEX, units="ad", normalisation="hub_angle")
+
+
+@lru_cache(maxsize=512)
+def _pd_law(params: Testbed, omega_r_hz: float, zeta_r: float) -> tuple:
+    """(p, d, K): chapter 5's rule on the design model's rigid-body plant, and the PD row."""
+    model = _design_model(params)
+    fam = pd_family(rigid_body_plant(model), 2 * math.pi * omega_r_hz, zeta_r=zeta_r)
+    kp, kd = float(fam.p[0]), float(fam.d[0])
+    return kp, kd, _read_only(feedback_gains(model, kp, kd))
+
+
+@lru_cache(maxsize=512)
+def _spr_row(params: Testbed, kp: float, kd: float, spr: str, alpha0: float,
+             relative: tuple) -> np.ndarray:
+    """The SPR row of chapter 6's synthesis around the design model closed by (p, d)."""
+    model = _design_model(params)
+    w = weights_from_relative([1.0, *relative], n_flex=DESIGN_FLEX, alpha0=alpha0)
+    return _read_only(spr_design(pd_closed_loop(model, kp, kd), w, spr).C)
+
+
+def _observer(params: Testbed, design: CapstoneDesign, place_maxiter: int):
+    """The design's observer (None: the ideal one), cached by what it depends on."""
+    if design.observer == "ideal":
+        return None
+    c = design.canonical()
+    return _cached_observer(params, c.observer, c.speed, c.noise_ratio, place_maxiter)
+
+
+@lru_cache(maxsize=256)
+def _cached_observer(params, kind, speed, noise_ratio, place_maxiter):
+    return thesis_observer(params, kind, speed=speed, noise_ratio=noise_ratio,
+                           place_maxiter=place_maxiter)
 
 
 def hardware_options() -> SimulationOptions:
@@ -796,9 +836,20 @@ def capstone_reports(params: Testbed, designs, *, n_true: int = N_TRUE,
                 for i, law in enumerate(laws)]
 
 
-@lru_cache(maxsize=64)
+_known_reports: dict = {}
+_KNOWN_MAX = 64
+
+
 def _cached_report(params: Testbed, design: CapstoneDesign) -> CapstoneReport:
-    return capstone_reports(params, [design])[0]
+    key = (params, design)
+    if key in _known_reports:
+        _known_reports[key] = _known_reports.pop(key)       # most recently used last
+        return _known_reports[key]
+    report = capstone_reports(params, [design])[0]
+    _known_reports[key] = report
+    while len(_known_reports) > _KNOWN_MAX:
+        _known_reports.pop(next(iter(_known_reports)))
+    return report
 
 
 def capstone_report(params: Testbed, design: CapstoneDesign) -> CapstoneReport:
@@ -824,6 +875,197 @@ def capstone_report(params: Testbed, design: CapstoneDesign) -> CapstoneReport:
     if not isinstance(design, CapstoneDesign):
         raise ValueError(f"design = {type(design).__name__}: pass a CapstoneDesign(...)")
     return _cached_report(params, design.canonical())
+
+
+# --- the linear preview ------------------------------------------------------------------------
+
+@dataclass(frozen=True, eq=False)
+class CapstonePreview:
+    """What a design does in the sampled loop *without* the hardware effects
+    (:func:`capstone_preview`): fast enough for every move of a slider.
+
+    ``response`` is the 45° step of the loop the report's ``linear_response`` runs (the
+    compensator in Tustin form at 500 Hz, the beam by zero-order hold, five true flexible
+    modes) with ideal converters and no friction, from the loop's matrices
+    (:func:`beamlab.linsys.discrete_step_response`): the same numbers to rounding. From it
+    ``rise_90_s``, ``settling_2pct_s``, ``final_hub_deg`` [s, s, deg] and
+    ``peak_command_ad`` [AD] the largest |command| the law *asks* for (``saturated``: more
+    than :data:`COMMAND_LIMIT_AD`, so the D/A would clip it). The modes and the stability of
+    the continuous and the sampled loop are those of :class:`CapstoneReport` (the same
+    matrices): ``mode_freq_hz``, ``mode_damping``, ``mode_tau_s``, ``pd_mode_damping``,
+    ``pd_mode_tau_s``, ``mode2_factor``, ``residual_tau_s``, ``continuous_max_real`` [1/s],
+    ``sampled_radius`` [1]. What only the hardware run can say — quantisation, friction,
+    the D/A's clipping, whether the 12-bit run settles — and the margins are in
+    :func:`capstone_report`.
+    """
+
+    design: CapstoneDesign
+    kp: float
+    kd: float
+    response: TimeResponse
+    rise_90_s: float
+    settling_2pct_s: float
+    final_hub_deg: float
+    peak_command_ad: float
+    saturated: bool
+    mode_freq_hz: dict
+    mode_damping: dict
+    mode_tau_s: dict
+    pd_mode_damping: dict
+    pd_mode_tau_s: dict
+    mode2_factor: float
+    residual_tau_s: float
+    continuous_max_real: float
+    sampled_radius: float
+
+    @property
+    def stable_continuous(self) -> bool:
+        """Every pole of the continuous loop in the open left half plane."""
+        return bool(self.continuous_max_real < 0)
+
+    @property
+    def stable_sampled(self) -> bool:
+        """Every pole of the sampled loop (500 Hz, Tustin) inside the unit circle."""
+        return bool(self.sampled_radius < 1)
+
+    @property
+    def stable(self) -> bool:
+        """Stable continuous and sampled (the hardware run is not part of a preview)."""
+        return self.stable_continuous and self.stable_sampled
+
+
+@lru_cache(maxsize=8)
+def _true_loop_parts(params: Testbed, n_true: int, fs: float) -> tuple:
+    """The true plant (outputs hub angle, hub rate, gauge #0, tip) and its ZOH at ``fs``."""
+    sys = plant(params, int(n_true), units="ad", normalisation="hub_angle",
+                outputs=["hub_angle", "hub_rate", "gauge0", "tip"])
+    A, B, C = (_read_only(m) for m in (sys.A, sys.B, sys.C))
+    Phi, Gam = (_read_only(m) for m in zoh(A, B, 1.0 / fs))
+    return sys, A, B, C, Phi, Gam
+
+
+@lru_cache(maxsize=512)
+def _pd_modes(params: Testbed, kp: float, kd: float, n_true: int) -> tuple:
+    """The modes of the PD law alone (ideal observer), as the report's."""
+    sys, A, B, *_ = _true_loop_parts(params, n_true, 500.0)
+    Kx = feedback_gains(sys, kp, kd)
+    return _mode_numbers(A - B @ Kx[None, :], n_true)
+
+
+def _linear_preview(params: Testbed, law: CapstoneLaw, n_true: int,
+                    duration_s: float, fs: float = 500.0) -> CapstonePreview:
+    sys, A, B, C, Phi, Gam = _true_loop_parts(params, n_true, fs)
+    n = A.shape[0]
+    chain = gain_chain(params)
+    step_ad = math.radians(STEP_DEG) * chain.angle_to_ad
+    Kx = feedback_gains(sys, law.kp, law.kd)
+    if law.C_spr is not None:
+        Kx = Kx + np.r_[law.C_spr, np.zeros(n - law.C_spr.size)]
+    r = float(Kx[0] * step_ad / C[0, 0])           # the "modal" reference of simulate_steps
+    gam = Gam[:, 0]
+    if law.observer is None:
+        A_cl = A - B @ Kx[None, :]
+        M = Phi - np.outer(gam, Kx)
+        g = gam * r
+        u_row, u_r = -Kx, r
+    else:
+        Ac, Bc, Cc, Dc, sensors = controller_matrices(law.observer, law.K, law.C_spr)
+        Cs = C[[SENSORS.index(x) * 2 for x in sensors]]     # rows 0 and 2: hub, gauge #0
+        A_cl = np.block([[A + B @ Dc[:, 1:] @ Cs, B @ Cc], [Bc[:, 1:] @ Cs, Ac]])
+        Ad, Bd, Cd, Dd = tustin(Ac, Bc, Cc, Dc, 1.0 / fs)
+        Dy, By = Dd[:, 1:], Bd[:, 1:]
+        M = np.block([[Phi + np.outer(gam, Dy @ Cs), np.outer(gam, Cd)], [By @ Cs, Ad]])
+        g = np.r_[gam * Dd[0, 0], Bd[:, 0]] * r
+        u_row, u_r = np.r_[(Dy @ Cs)[0], Cd[0]], float(Dd[0, 0]) * r
+    m = M.shape[0]
+    H = np.zeros((4, m))
+    H[:3, :n] = C[[0, 2, 3]]
+    H[3] = u_row
+    n_steps = int(round(duration_s * fs)) + 1
+    with np.errstate(over="ignore", invalid="ignore"):
+        y = discrete_step_response(M, g, H, n_steps)
+        y[:, 3] += u_r
+    t = np.arange(n_steps) / fs
+    to_deg = 180.0 / math.pi / chain.angle_to_ad
+    resp = TimeResponse(t, {"hub_angle_deg": y[:, 0] * to_deg, "gauge0_ad": y[:, 1],
+                            "tip_mm": y[:, 2] * 1e3, "command_ad": y[:, 3]},
+                        info={"step_deg": float(STEP_DEG), "n_true": int(n_true),
+                              "sample_rate_hz": float(fs)})
+    u = y[:, 3]
+    peak = float(np.max(np.abs(u))) if np.all(np.isfinite(u)) else math.inf
+    freq, zeta, tau = _mode_numbers(A_cl, n_true)
+    _, pd_zeta, pd_tau = _pd_modes(params, law.kp, law.kd, n_true)
+    factor = zeta[2] / pd_zeta[2] if math.isfinite(zeta[2]) and pd_zeta[2] > 0 else math.nan
+    finite_tau = [x for x in tau.values() if not math.isnan(x)]
+    hub = resp.hub_angle_deg
+    return CapstonePreview(
+        design=law.design, kp=law.kp, kd=law.kd, response=resp,
+        rise_90_s=_metric(rise_time_s, resp, target=STEP_DEG, level=0.9),
+        settling_2pct_s=_metric(settling_time_s, resp, target=STEP_DEG, threshold=0.02),
+        final_hub_deg=(steady_state(resp, "hub_angle_deg") if np.all(np.isfinite(hub))
+                       else math.nan),
+        peak_command_ad=peak, saturated=bool(peak > COMMAND_LIMIT_AD), mode_freq_hz=freq,
+        mode_damping=zeta, mode_tau_s=tau, pd_mode_damping=pd_zeta, pd_mode_tau_s=pd_tau,
+        mode2_factor=factor, residual_tau_s=max(finite_tau) if finite_tau else math.nan,
+        continuous_max_real=float(np.max(np.linalg.eigvals(A_cl).real)),
+        sampled_radius=float(np.max(np.abs(np.linalg.eigvals(M)))))
+
+
+@lru_cache(maxsize=256)
+def _cached_preview(params: Testbed, design: CapstoneDesign) -> CapstonePreview:
+    return _linear_preview(params, capstone_law(params, design), N_TRUE, DURATION_S)
+
+
+def capstone_preview(params: Testbed, design: CapstoneDesign) -> CapstonePreview:
+    """The linear preview of a design: the report's sampled loop without converters and
+    friction, its modes and its stability, in a few milliseconds (cached per law, as
+    :func:`capstone_report`; the parts of the law are cached by their own arguments, so a
+    move of one choice recomputes only what that choice changes).
+
+    The loop's state matrix (:func:`sampled_loop_matrix`'s, with the input column of the
+    reference and the output rows of hub angle, gauge #0, tip and command) gives the whole
+    6 s step by matrix powers (:func:`beamlab.linsys.discrete_step_response`) instead of a
+    loop over 3001 samples; the compensator is put in Tustin form by one linear solve
+    (:func:`beamlab.linsys.tustin`). The rise, the command the law asks for, the modes'
+    damping and the stability of the continuous and the sampled loop are therefore known at
+    once; the 12-bit converters, the friction, whether that run settles, and the margins
+    need :func:`capstone_report`.
+
+    Parameters
+    ----------
+    params : Testbed
+        The thesis testbed.
+    design : CapstoneDesign
+        The choices.
+
+    Returns
+    -------
+    CapstonePreview
+
+    Raises
+    ------
+    ValueError
+        As :func:`capstone_law`.
+    """
+    if not isinstance(design, CapstoneDesign):
+        raise ValueError(f"design = {type(design).__name__}: pass a CapstoneDesign(...)")
+    return _cached_preview(params, design.canonical())
+
+
+def cached_report(params: Testbed, design: CapstoneDesign) -> CapstoneReport | None:
+    """The report of ``design`` if :func:`capstone_report` has already judged it (the same
+    law), else None — without running anything.
+
+    Parameters
+    ----------
+    params : Testbed
+    design : CapstoneDesign
+
+    Returns
+    -------
+    CapstoneReport or None
+    """
+    return _known_reports.get((params, design.canonical()))
 
 
 # --- against the specification -----------------------------------------------------------------
@@ -886,6 +1128,61 @@ def assess(report: CapstoneReport, spec: Specification = SPEC) -> tuple[SpecItem
         if not r.settles_with_hardware:
             why.append("the run with the 12-bit converters and friction does not settle")
         text = ("stable: continuous, sampled at 500 Hz and with the hardware effects"
+                if not why else "; ".join(why))
+        items.append(SpecItem("stability", not why, text))
+    return tuple(items)
+
+
+def assess_preview(preview: CapstonePreview, spec: Specification = SPEC) -> tuple[SpecItem, ...]:
+    """The items of ``spec`` a linear preview can judge, with its numbers: the rise and the
+    command of the run without the converters and the friction (the hardware run's differ:
+    friction slows the hub, the D/A clips), mode 2 (the same as the report's) and the
+    stability of the continuous and the sampled loop. Whether the 12-bit run settles, and
+    so the verdict, needs :func:`capstone_report`.
+
+    Parameters
+    ----------
+    preview : CapstonePreview
+    spec : Specification
+        Default :data:`SPEC`.
+
+    Returns
+    -------
+    tuple of SpecItem
+        rise, command, mode 2 and (if asked) stability, in that order; each text says
+        "without the hardware" where the hardware run may differ.
+
+    Raises
+    ------
+    ValueError
+        If ``preview`` or ``spec`` is of the wrong type.
+    """
+    if not isinstance(preview, CapstonePreview):
+        raise ValueError(f"preview = {type(preview).__name__}: pass a CapstonePreview")
+    if not isinstance(spec, Specification):
+        raise ValueError(f"spec = {type(spec).__name__}: pass a Specification")
+    r = preview
+    rise_ok = math.isfinite(r.rise_90_s) and r.rise_90_s < spec.rise_90_max_s
+    rise = (f"0-90 % rise {r.rise_90_s:.3f} s without the hardware (limit "
+            f"{spec.rise_90_max_s:g} s)" if math.isfinite(r.rise_90_s) else
+            f"the hub never reaches 90 % of 45 deg within the run (limit {spec.rise_90_max_s:g} s)")
+    cmd_ok = r.peak_command_ad <= spec.command_limit_ad
+    cmd = (f"the law asks for a peak |D/A command| of {_ad(r.peak_command_ad)} (limit "
+           f"{spec.command_limit_ad:g} AD)")
+    z2, z2pd = r.mode_damping[2], r.pd_mode_damping[2]
+    m2_ok = math.isfinite(r.mode2_factor) and r.mode2_factor >= spec.mode2_factor_min
+    m2 = (f"mode 2 damping {z2:.4f} = {r.mode2_factor:.2f} x PD alone's {z2pd:.4f} "
+          f"(need {spec.mode2_factor_min:g} x)" if math.isfinite(r.mode2_factor) else
+          "mode 2's pole cannot be told apart (merged with observer poles or overdamped)")
+    items = [SpecItem("rise", bool(rise_ok), rise), SpecItem("command", bool(cmd_ok), cmd),
+             SpecItem("mode 2", bool(m2_ok), m2)]
+    if spec.stable:
+        why = []
+        if not r.stable_continuous:
+            why.append(f"continuous loop unstable (pole at Re {r.continuous_max_real:.3g} 1/s)")
+        if not r.stable_sampled:
+            why.append(f"sampled loop at 500 Hz unstable (spectral radius {r.sampled_radius:.4f})")
+        text = ("continuous and sampled loop stable (the 12-bit run with friction not yet run)"
                 if not why else "; ".join(why))
         items.append(SpecItem("stability", not why, text))
     return tuple(items)

@@ -11,6 +11,10 @@ at heart; the pieces of numerics that several modules need are written once here
   :func:`discrete_forced_response` — responses from one eigendecomposition
   :math:`A = V\Lambda V^{-1}`, with a plain fallback when :math:`V` is ill-conditioned
   (:data:`COND_MAX`: a nearly defective matrix, two poles about to meet);
+* :func:`tustin` — the bilinear (Tustin) discretisation by one linear solve (the
+  ``control.c2d(..., method="tustin")`` formulas, without building state-space objects), and
+  :func:`discrete_step_response` — a sampled loop's step response by matrix powers in blocks
+  (no time-step loop, no eigendecomposition: exact to rounding for any matrix);
 * :func:`pole_tolerance` and :func:`is_complex` — when an eigenvalue counts as complex (its
   imaginary part beyond the rounding of the largest eigenvalue);
 * :func:`track_branches` — the root-locus branches continued from gain to gain by an optimal
@@ -22,6 +26,7 @@ Only numpy, scipy and python-control are imported: every model module may use th
 """
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any, Mapping
@@ -31,8 +36,9 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 from scipy.signal import fftconvolve
 
-__all__ = ["COND_MAX", "COMPLEX_RTOL", "zoh", "modal_frequency_response", "modal_step_response",
-           "discrete_forced_response", "pole_tolerance", "is_complex", "track_branches",
+__all__ = ["COND_MAX", "COMPLEX_RTOL", "zoh", "tustin", "modal_frequency_response",
+           "modal_step_response", "discrete_forced_response", "discrete_step_response",
+           "pole_tolerance", "is_complex", "track_branches",
            "RootLocus"]
 
 #: Condition number of the eigenvector matrix V above which a modal (eigen-decomposition)
@@ -259,6 +265,120 @@ def discrete_forced_response(Phi, Gamma, C, u) -> np.ndarray:
         x = Phi @ x + gam * d[k]
         y[k + 1] = C @ x
     return y
+
+
+def tustin(A, B, C, D, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    r"""The bilinear (Tustin) discretisation of :math:`\dot x = Ax + Bu`, :math:`y = Cx + Du`.
+
+    With :math:`E = I - AT/2`: :math:`A_d = E^{-1}(I + AT/2)`, :math:`B_d = E^{-1}BT`,
+    :math:`C_d = CE^{-1}`, :math:`D_d = D + CB_d/2` — the formulas of
+    ``scipy.signal.cont2discrete(..., method="bilinear")``, which ``control.c2d(...,
+    method="tustin")`` calls, by ``numpy.linalg.solve`` on plain arrays (a fraction of a
+    millisecond; the same matrices to rounding).
+
+    Parameters
+    ----------
+    A : array_like, shape (n, n)
+    B : array_like, shape (n, m)
+    C : array_like, shape (p, n)
+    D : array_like, shape (p, m)
+    dt_s : float
+        The sample period T [s], positive.
+
+    Returns
+    -------
+    Ad, Bd, Cd, Dd : numpy.ndarray
+        The discrete matrices, shapes as the continuous ones.
+
+    Raises
+    ------
+    ValueError
+        If the shapes do not agree, ``dt_s`` is not positive, or I − AT/2 is singular (a pole
+        at s = 2/T).
+    """
+    A = _state_matrix(A)
+    n = A.shape[0]
+    B, C, D = (np.atleast_2d(np.asarray(m, dtype=float)) for m in (B, C, D))
+    if B.shape[0] != n or C.shape[1] != n or D.shape != (C.shape[0], B.shape[1]):
+        raise ValueError(f"B {B.shape}, C {C.shape}, D {D.shape}: need n = {n} rows of B, "
+                         "n columns of C and D of shape (rows of C, columns of B)")
+    if not (isinstance(dt_s, (int, float, np.floating)) and not isinstance(dt_s, bool)
+            and np.isfinite(dt_s) and dt_s > 0):
+        raise ValueError(f"dt_s = {dt_s!r} s: must be positive")
+    half = 0.5 * float(dt_s) * A
+    E = np.eye(n) - half
+    try:
+        sol = np.linalg.solve(E, np.hstack([np.eye(n) + half, float(dt_s) * B]))
+        Cd = np.linalg.solve(E.T, C.T).T
+    except np.linalg.LinAlgError:
+        raise ValueError(f"I - A T/2 is singular for T = {dt_s!r} s: a pole at s = 2/T, "
+                         "where the Tustin map is not defined") from None
+    Ad, Bd = sol[:, :n], sol[:, n:]
+    return Ad, Bd, Cd, D + 0.5 * (C @ Bd)
+
+
+def discrete_step_response(Phi, Gamma, C, n_steps: int) -> np.ndarray:
+    r"""The outputs :math:`y_k = Cx_k` of :math:`x_{k+1} = \Phi x_k + \Gamma` from rest (a
+    unit step on the input column), :math:`k = 0 \dots N-1`, by matrix powers in blocks.
+
+    With the input as a constant state, :math:`z = [x; 1]`, :math:`z_{k+1} = Tz_k`,
+    :math:`T = \begin{bmatrix}\Phi & \Gamma\\ 0 & 1\end{bmatrix}`, so with a block of
+    :math:`b \approx \sqrt N` samples :math:`y_{mb+j} = ([C\ 0]\,T^j)(T^{mb}e)`: the rows for
+    :math:`j < b` and the block starts for :math:`m < N/b` by repeated doubling (a dozen
+    batched products), the N outputs by one product — no loop over the samples and no
+    eigendecomposition, so it is exact to rounding for a defective or unstable
+    :math:`\Phi` as well (an unstable one overflows to inf and NaN).
+
+    Parameters
+    ----------
+    Phi : array_like, shape (n, n)
+        The discrete state matrix.
+    Gamma : array_like, shape (n,) or (n, 1)
+        The input column times the step's size.
+    C : array_like, shape (p, n)
+        The output rows.
+    n_steps : int
+        N ≥ 1 samples.
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, p)
+        The outputs at the N sample times (y_0 = 0).
+
+    Raises
+    ------
+    ValueError
+        If the shapes do not agree or ``n_steps`` is not a whole number ≥ 1.
+    """
+    Phi = _state_matrix(Phi, "Phi")
+    n = Phi.shape[0]
+    gam = np.asarray(Gamma, dtype=float).reshape(-1)
+    C = np.atleast_2d(np.asarray(C, dtype=float))
+    if gam.size != n or C.shape[1] != n:
+        raise ValueError(f"Gamma has {gam.size} entries and C {C.shape[1]} columns: need "
+                         f"n = {n} each (one input)")
+    if isinstance(n_steps, bool) or int(n_steps) != n_steps or n_steps < 1:
+        raise ValueError(f"n_steps = {n_steps!r}: need a whole number ≥ 1")
+    N = int(n_steps)
+    b = max(1, int(math.ceil(math.sqrt(N))))
+    nb = -(-N // b)
+    T = np.zeros((n + 1, n + 1))
+    T[:n, :n], T[:n, n], T[n, n] = Phi, gam, 1.0
+    with np.errstate(over="ignore", invalid="ignore"):
+        rows = np.hstack([C, np.zeros((C.shape[0], 1))])[None]     # [C 0] T^j, j < b
+        power = T
+        while rows.shape[0] < b:
+            rows = np.concatenate([rows, rows @ power])
+            power = power @ power
+        starts = np.zeros((1, n + 1))                              # T^(mb) e, m < N/b
+        starts[0, n] = 1.0
+        power = np.linalg.matrix_power(T, b)
+        while starts.shape[0] < nb:
+            starts = np.concatenate([starts, starts @ power.T])
+            power = power @ power
+        p = C.shape[0]
+        y = (rows[:b].reshape(b * p, n + 1) @ starts[:nb].T).reshape(b, p, nb)
+    return y.transpose(2, 0, 1).reshape(nb * b, p)[:N]
 
 
 def pole_tolerance(ev, *, rtol: float = COMPLEX_RTOL) -> float:

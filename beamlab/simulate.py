@@ -66,7 +66,7 @@ from .plant import gain_chain, plant
 from .responses import TimeResponse
 from .spr import feedback_gains
 
-__all__ = ["SimulationOptions", "LoopGains", "controller_state_space",
+__all__ = ["SimulationOptions", "LoopGains", "controller_state_space", "controller_matrices",
            "discretise_controller", "ideal_law_row", "simulate_step",
            "simulate_continuous_step", "closed_loop_system", "deflected_shape",
            "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "StepCase",
@@ -415,6 +415,37 @@ def controller_state_space(observer, K, C_spr=None) -> ct.StateSpace:
         For something that is not an observer of :mod:`beamlab.observers`, or rows of
         another length than the design model's states.
     """
+    A, B, C, D, sensors = controller_matrices(observer, K, C_spr)
+    return ct.ss(A, B, C, D, states=list(observer.sys.state_labels),
+                 inputs=["reference"] + sensors, outputs=["command"], name="compensator")
+
+
+def controller_matrices(observer, K, C_spr=None) -> tuple:
+    """The matrices of :func:`controller_state_space` as plain arrays, and the sensors it
+    reads (no state-space object: for a caller that rebuilds the compensator on every move of
+    a control).
+
+    Parameters
+    ----------
+    observer : FullStateObserver or ReducedOrderObserver
+        The observer (:mod:`beamlab.observers`) of the design model.
+    K : array_like
+        The PD row on the design model's states (AD units).
+    C_spr : array_like, optional
+        The SPR row on the design model's states (None: PD alone).
+
+    Returns
+    -------
+    A, B, C, D : numpy.ndarray
+        The compensator, inputs ``[reference, *sensors]``, output the command.
+    sensors : list of str
+        The observer's sensors, in the order of B's and D's columns after the first.
+
+    Raises
+    ------
+    ValueError
+        As :func:`controller_state_space`.
+    """
     _check_observer(observer)
     k = _gain_row(observer, K, C_spr)[None, :]
     o = observer.sys
@@ -427,9 +458,7 @@ def controller_state_space(observer, K, C_spr=None) -> ct.StateSpace:
     B = np.hstack([Bu, By - Bu @ k @ Dy])
     C = -k @ Co
     D = np.hstack([np.ones((1, 1)), -k @ Dy])
-    sensors = list(observer.design.output_labels)
-    return ct.ss(A, B, C, D, states=list(o.state_labels), inputs=["reference"] + sensors,
-                 outputs=["command"], name="compensator")
+    return A, B, C, D, list(observer.design.output_labels)
 
 
 def discretise_controller(observer, K, C_spr=None, *, fs: float) -> ct.StateSpace:

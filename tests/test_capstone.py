@@ -12,7 +12,7 @@ import pytest
 
 import beamlab
 from beamlab import capstone as cs
-from beamlab.exercises.capstone import check_design
+from beamlab.exercises.capstone import check_design, hint
 from beamlab.pd import pole_table
 from beamlab.simulate import (LoopGains, SimulationOptions, StepCase, closed_loop_system,
                               component_near, damped_components, simulate_steps)
@@ -221,6 +221,85 @@ def test_check_reports_a_law_that_cannot_be_built():
     assert res.ok is False and "cannot be built" in res.message
 
 
+# --- the linear preview ------------------------------------------------------------------------
+
+def test_preview_is_the_reports_linear_run(reports):
+    """The preview's step (matrix powers) is the report's run without the hardware effects
+    (the 3001-sample loop of simulate_steps), and its modes and stability are the report's."""
+    for name, rep in reports.items():
+        pv = cs.capstone_preview(P, rep.design)
+        lin = rep.linear_response
+        for sig in ("hub_angle_deg", "gauge0_ad", "tip_mm", "command_ad"):
+            a, b = np.asarray(pv.response[sig]), np.asarray(lin[sig])
+            assert np.max(np.abs(a - b)) <= 1e-9 * np.max(np.abs(b)), (name, sig)
+        assert pv.kp == rep.kp and pv.kd == rep.kd
+        assert pv.sampled_radius == pytest.approx(rep.sampled_radius, abs=1e-12), name
+        assert pv.continuous_max_real == pytest.approx(rep.continuous_max_real, abs=1e-9), name
+        for m in range(1, 6):
+            for a, b in ((pv.mode_damping[m], rep.mode_damping[m]),
+                         (pv.pd_mode_damping[m], rep.pd_mode_damping[m])):
+                assert (math.isnan(a) and math.isnan(b)) or a == pytest.approx(b, abs=1e-12)
+        assert pv.mode2_factor == pytest.approx(rep.mode2_factor, rel=1e-9, nan_ok=True)
+        peak = float(np.max(np.abs(lin.command_ad)))
+        assert pv.peak_command_ad == pytest.approx(peak, rel=1e-9)
+        assert pv.stable == (rep.stable_continuous and rep.stable_sampled)
+        items = {i.name: i for i in cs.assess_preview(pv)}
+        assert items["mode 2"].ok == {i.name: i for i in cs.assess(rep)}["mode 2"].ok
+    assert not cs.capstone_preview(P, reports["lqe"].design).stable_sampled
+    assert cs.capstone_preview(P, reports["fast"].design).saturated
+
+
+def test_cached_parts_give_the_same_law(thesis):
+    """The law built from the cached parts is the law built afresh."""
+    law = cs.capstone_law(P, thesis)
+    model = beamlab.plant(P, 3, units="ad", normalisation="hub_angle")
+    w = beamlab.thesis.weights_from_relative([1.0, *thesis.relative], n_flex=3,
+                                             alpha0=thesis.alpha0)
+    row = beamlab.spr.spr_design(beamlab.pd.pd_closed_loop(model, law.kp, law.kd), w,
+                                 "coupled").C
+    np.testing.assert_array_equal(law.C_spr, row)
+    obs = beamlab.thesis.thesis_observer(P, "reduced", speed=thesis.speed,
+                                         place_maxiter=beamlab.thesis.FAST_PLACE_MAXITER)
+    np.testing.assert_array_equal(np.asarray(law.observer.sys.A), np.asarray(obs.sys.A))
+    assert cs.cached_report(P, thesis) is None or cs.cached_report(P, thesis).design == \
+        thesis.canonical()
+
+
+def test_tustin_and_blocked_step_against_control_and_a_loop():
+    from beamlab.linsys import discrete_step_response, tustin
+    from beamlab.simulate import controller_matrices, controller_state_space
+    law = cs.capstone_law(P, SOLUTION)
+    comp = controller_state_space(law.observer, law.K, law.C_spr)
+    A, B, C, D, sensors = controller_matrices(law.observer, law.K, law.C_spr)
+    assert sensors == list(comp.input_labels[1:])
+    for a, b in zip((A, B, C, D), (comp.A, comp.B, comp.C, comp.D)):
+        np.testing.assert_array_equal(a, np.asarray(b))
+    ref = ct.c2d(comp, 1 / 500.0, method="tustin")
+    for a, b in zip(tustin(A, B, C, D, 1 / 500.0), (ref.A, ref.B, ref.C, ref.D)):
+        np.testing.assert_allclose(a, np.asarray(b), rtol=1e-12, atol=1e-12 * np.abs(b).max())
+    with pytest.raises(ValueError, match="dt_s"):
+        tustin(A, B, C, D, 0.0)
+    rng = np.random.default_rng(0)
+    Phi = np.asarray(ref.A)
+    g, H = rng.normal(size=Phi.shape[0]), rng.normal(size=(2, Phi.shape[0]))
+    for n in (1, 2, 7, 50, 1001):
+        x, want = np.zeros(Phi.shape[0]), []
+        for _ in range(n):
+            want.append(H @ x)
+            x = Phi @ x + g
+        got = discrete_step_response(Phi, g, H, n)
+        assert got.shape == (n, 2)
+        np.testing.assert_allclose(got, want, rtol=0, atol=1e-10 * max(1.0, np.abs(want).max()))
+    # a defective (Jordan) matrix, where an eigendecomposition fails: still exact
+    J = np.array([[0.99, 1.0], [0.0, 0.99]])
+    k = np.arange(5)
+    y = discrete_step_response(J, [0.0, 1.0], [[1.0, 0.0]], 5)[:, 0]
+    want = [sum(j * 0.99 ** (j - 1) for j in range(1, kk)) for kk in k]
+    np.testing.assert_allclose(y, want, rtol=1e-12, atol=1e-15)
+    with pytest.raises(ValueError, match="n_steps"):
+        discrete_step_response(J, [0.0, 1.0], [[1.0, 0.0]], 0)
+
+
 # --- the explorer ------------------------------------------------------------------------------
 
 @pytest.fixture(scope="module")
@@ -233,14 +312,41 @@ def _finite_series(widget):
     for key, s in widget.series.items():
         for k in ("x", "y"):
             v = np.asarray([np.nan if a is None else a for a in s.get(k, [])], float)
-            # NaN only as a break in a line, never the whole of a drawn curve
-            assert v.size == 0 or np.isfinite(v).any(), key
+            # NaN only as a break in a line, never the whole of a drawn curve (unless the
+            # status line says why)
+            assert v.size == 0 or np.isfinite(v).any() or \
+                (key == "zeta" and "no flexible mode can be told apart" in widget.status), key
 
 
 def test_explorer_starts_at_the_thesis_design(explorer):
     w = explorer.widget
     assert w.last_error is None and "meets the specification: yes" in w.text
+    assert w.text.startswith("<b>Run with the hardware effects")     # already judged
     assert w.status == ""
+
+
+def _check_view(explorer, where):
+    w = explorer.widget
+    assert w.last_error is None, (where, w.last_error)
+    assert "cannot show" not in w.status
+    v = explorer.view
+    rep = v.report if v.report is not None else v.preview
+    if rep is None:
+        assert w.status.startswith("cannot build this design"), where
+        return
+    _finite_series(w)
+    if v.hardware:
+        assert "meets the specification: " in w.text and "hardware effects" in w.titles["0"]
+    else:
+        assert "Linear preview" in w.text and "linear preview" in w.titles["0"]
+        assert "press “run with the hardware effects”" in w.text
+    if not rep.stable:
+        assert "UNSTABLE" in w.status, where
+    if rep.saturated:
+        assert "D/A SATURATED" in w.status, where
+    for key in ("cmd", "demand"):
+        y = np.asarray([np.nan if a is None else a for a in w.series[key]["y"]], float)
+        assert np.all(np.abs(y[np.isfinite(y)]) <= 1.5 * 2048 + 1e-6)
 
 
 def test_explorer_every_control_through_its_range(explorer):
@@ -254,34 +360,93 @@ def test_explorer_every_control_through_its_range(explorer):
             values = (w.values[name] + 1,)
         for v in values:
             w.set_value(name, v)
-            assert w.last_error is None, (name, v, w.last_error)
-            assert "cannot show" not in w.status
-            rep = explorer.view.report
-            if rep is None:
-                assert w.status.startswith("cannot build this design"), (name, v)
-                continue
-            assert "meets the specification: " in w.text
-            _finite_series(w)
-            if not rep.stable:
-                assert "UNSTABLE" in w.status, (name, v)
-            if rep.saturated:
-                assert "D/A SATURATED" in w.status, (name, v)
-            for key in ("cmd", "demand"):
-                y = np.asarray([np.nan if a is None else a for a in w.series[key]["y"]], float)
-                assert np.all(np.abs(y[np.isfinite(y)]) <= 1.5 * 2048 + 1e-6)
+            _check_view(explorer, (name, v))
         w.set_value("reset", w.values["reset"] + 1)
     assert "meets the specification: yes" in w.text
+
+
+def test_explorer_random_settings(explorer):
+    """A seeded random sample of settings of every control at once: previews, and now and
+    then the hardware run."""
+    w = explorer.widget
+    rng = np.random.default_rng(0)
+    for k in range(20):
+        changes = {}
+        for name, spec in w._specs.items():
+            if spec["kind"] == "slider":
+                changes[name] = rng.uniform(spec["min"], spec["max"])
+            elif spec["kind"] == "logslider":
+                lo, hi = math.log10(spec["min"]), math.log10(spec["max"])
+                changes[name] = 10 ** rng.uniform(lo, hi)
+            elif spec["kind"] == "dropdown":
+                opts = [v for _, v in spec["options"]]
+                changes[name] = opts[rng.integers(len(opts))]
+        if changes["observer"] == "place":          # keep the placements few (0.1-0.3 s each)
+            changes["speed"] = float(rng.choice([1.0, 1.5]))
+        w.set_values(**changes)
+        _check_view(explorer, changes)
+        if k % 7 == 3:
+            w.set_value("hardware", w.values["hardware"] + 1)
+            _check_view(explorer, ("hardware", changes))
+    w.set_value("reset", w.values["reset"] + 1)
 
 
 def test_explorer_states_saturation_and_instability(explorer):
     w = explorer.widget
     w.set_value("omega_r", w._specs["omega_r"]["max"])
     assert "D/A SATURATED" in w.status and "clipped in the drawing" in w.status
+    assert "linear preview" in w.status and "already fails: command" in w.text
     w.set_value("reset", w.values["reset"] + 1)
     w.set_value("observer", "lqe")
-    assert "UNSTABLE" in w.status and "no (" in w.text
+    assert "UNSTABLE: sampled loop at 500 Hz unstable" in w.status
+    assert "Linear preview" in w.text and "meets the specification" not in w.text
+    w.set_value("hardware", w.values["hardware"] + 1)        # judged: the hardware run
+    assert "UNSTABLE" in w.status and "meets the specification: no (" in w.text
+    assert explorer.view.hardware and w.titles["0"].endswith("run with the hardware effects")
+    w.set_value("observer", "reduced")                       # the thesis again: known
+    assert explorer.view.hardware and w.status == ""
     w.set_value("reset", w.values["reset"] + 1)
     assert w.status == ""
+
+
+def test_explorer_disables_what_the_choice_does_not_use(explorer):
+    w = explorer.widget
+    base = dict(w.values)
+    expect = {"ideal": (True, True), "reduced": (False, True), "place": (False, True),
+              "lqe": (True, False)}
+    for obs, (speed_off, noise_off) in expect.items():
+        out = explorer.update({**base, "observer": obs, "speed": 1.5})
+        assert out["disabled"]["speed"] is speed_off and out["disabled"]["noise_ratio"] is noise_off
+        assert ("observer speed" in out["text"].split("disabled")[-1]) is speed_off
+        assert ("LQE noise ratio" in out["text"].split("disabled")[-1]) is noise_off
+    out = explorer.update({**base, "spr": "none"})
+    assert all(out["disabled"][k] for k in ("alpha0", "rel1", "rel2", "rel3"))
+    assert "α₀" in out["text"].split("disabled")[-1]
+    out = explorer.update(base)
+    assert not any(out["disabled"][k] for k in ("alpha0", "rel1", "rel2", "rel3"))
+    # an unused control moved: the same law, so the same view
+    w.set_value("noise_ratio", w._specs["noise_ratio"]["min"])
+    assert explorer.view.hardware and "meets the specification: yes" in w.text
+    w.set_value("reset", w.values["reset"] + 1)
+
+
+def test_explorer_preview_is_fast(explorer):
+    """A move is a preview: a few milliseconds of the kernel (generous bound for a loaded
+    test machine; the benchmark measures the real figures)."""
+    w = explorer.widget
+    times = []
+    for v in np.linspace(0.4, 0.7, 9):
+        w.set_value("omega_r", float(v))
+        assert not explorer.view.hardware
+        times.append(w.kernel_ms)
+    w.set_value("reset", w.values["reset"] + 1)
+    assert np.median(times) < 150.0, times
+
+
+def test_hint_of_the_why_question():
+    assert "stability tests" in hint("Exercise 8b.2").body
+    with pytest.raises(KeyError):
+        hint("Exercise 8b.9")
 
 
 # --- the figures --------------------------------------------------------------------------------

@@ -13,12 +13,13 @@ import math
 
 from ..capstone import CapstoneDesign, Specification, SPEC, assess, capstone_report, thesis_design
 from ..params import testbed
-from . import CheckResult, not_done, pending
+from . import CheckResult, Expected, Reveal, exercise, not_done, pending
+from . import hint as _reveal
 
-__all__ = ["EXERCISE", "HINT", "check_design"]
+__all__ = ["EXERCISE", "HINT", "HINTS", "check_design", "hint"]
 
-#: The exercise's label.
-EXERCISE = "Capstone"
+#: The exercise's label (the notebook's "Exercise 8b.1 (the capstone)").
+EXERCISE = "Exercise 8b.1"
 
 #: The hint shown with a verdict that is not "correct".
 HINT = ("work one item at a time, as the notebook's 'How to approach it' says. Rise too slow: "
@@ -28,6 +29,47 @@ HINT = ("work one item at a time, as the notebook's 'How to approach it' says. R
         "relative[1]. Unstable: try the ideal observer first to tell the law from the observer, "
         "then a slower pole placement (speed 1-1.5) or a larger LQE noise ratio; with the "
         "reduced-order observer keep the speed near 0.5.")
+
+
+#: The folded hints of the capstone's exercises (8b.2 is asked in words).
+HINTS = {
+    EXERCISE: HINT,
+    "Exercise 8b.2": ("look at which of the three stability tests of §2 fails, at the frequency "
+                      "of the sampled loop's unstable pole (which mode is it, and does the "
+                      "controller know it?), and at what a zero-order hold and the sampling do "
+                      "to the phase at that frequency."),
+}
+
+
+def hint(label: str) -> Reveal:
+    """The folded hint to one of the capstone's exercises.
+
+    Parameters
+    ----------
+    label : str
+        The exercise's label, e.g. ``"Exercise 8b.2"``.
+
+    Returns
+    -------
+    beamlab.exercises.Reveal
+        Shown folded in the notebook.
+
+    Raises
+    ------
+    KeyError
+        If the capstone has no such exercise.
+    """
+    if label not in HINTS:
+        raise KeyError(f"{label!r}: the capstone's exercises are {', '.join(HINTS)}")
+    return _reveal(label, HINTS[label])
+
+
+def _example_design() -> Expected:
+    """A design that meets :data:`beamlab.capstone.SPEC` (the notebook's solution: the
+    registry's right answer; a test checks that it passes)."""
+    return Expected(CapstoneDesign(omega_r_hz=0.6, zeta_r=0.8, spr="coupled", alpha0=0.5,
+                                   relative=(20.0, 60.0, 80.0), observer="place", speed=1.5),
+                    kind="design")
 
 
 def _same_as(a: CapstoneDesign, b: CapstoneDesign, rtol: float = 1e-3) -> bool:
@@ -49,6 +91,7 @@ def _same_as(a: CapstoneDesign, b: CapstoneDesign, rtol: float = 1e-3) -> bool:
     return same
 
 
+@exercise(EXERCISE, expected=_example_design)
 def check_design(design, spec: Specification | None = None) -> CheckResult:
     """The capstone: does ``design`` meet ``spec`` on the thesis testbed, with the hardware?
 
