@@ -39,6 +39,14 @@ friction (what the law *asks* the D/A for). A :class:`CapstoneReport` holds the 
 * stability three ways: the continuous loop, the sampled loop (:func:`sampled_loop_matrix`,
   spectral radius < 1) and the hardware run (it settles; :func:`settles`).
 
+:func:`capstone_preview` is the fast half for an explorer: the same sampled loop without the
+converters and the friction (the report's ``linear_response``, to rounding) from the loop's
+matrices by matrix powers (:func:`beamlab.linsys.discrete_step_response`), with the modes and
+the continuous and sampled stability of the report, in a few milliseconds;
+:func:`assess_preview` judges what it can. The law's parts — the PD gains, the SPR row, the
+observer — are cached by their own arguments, so a new setting recomputes only the parts it
+changes.
+
 :class:`Specification` states what is asked (the issue's: 90 % rise under 1.5 s, no D/A
 saturation, mode 2's damping at least doubled against PD alone, stable with the hardware
 effects) and :func:`assess` says item by item whether a report meets it, with numbers and
@@ -982,15 +990,15 @@ def _linear_preview(params: Testbed, law: CapstoneLaw, n_true: int,
     H[:3, :n] = C[[0, 2, 3]]
     H[3] = u_row
     n_steps = int(round(duration_s * fs)) + 1
-    with np.errstate(over="ignore", invalid="ignore"):
-        y = discrete_step_response(M, g, H, n_steps)
-        y[:, 3] += u_r
     t = np.arange(n_steps) / fs
     to_deg = 180.0 / math.pi / chain.angle_to_ad
-    resp = TimeResponse(t, {"hub_angle_deg": y[:, 0] * to_deg, "gauge0_ad": y[:, 1],
-                            "tip_mm": y[:, 2] * 1e3, "command_ad": y[:, 3]},
-                        info={"step_deg": float(STEP_DEG), "n_true": int(n_true),
-                              "sample_rate_hz": float(fs)})
+    with np.errstate(over="ignore", invalid="ignore"):     # an unstable loop overflows
+        y = discrete_step_response(M, g, H, n_steps)
+        y[:, 3] += u_r
+        resp = TimeResponse(t, {"hub_angle_deg": y[:, 0] * to_deg, "gauge0_ad": y[:, 1],
+                                "tip_mm": y[:, 2] * 1e3, "command_ad": y[:, 3]},
+                            info={"step_deg": float(STEP_DEG), "n_true": int(n_true),
+                                  "sample_rate_hz": float(fs)})
     u = y[:, 3]
     peak = float(np.max(np.abs(u))) if np.all(np.isfinite(u)) else math.inf
     freq, zeta, tau = _mode_numbers(A_cl, n_true)

@@ -14,7 +14,7 @@ import beamlab
 from beamlab import capstone as cs
 from beamlab.exercises.capstone import check_design, hint
 from beamlab.pd import pole_table
-from beamlab.simulate import (LoopGains, SimulationOptions, StepCase, closed_loop_system,
+from beamlab.simulate import (SimulationOptions, StepCase, closed_loop_system,
                               component_near, damped_components, simulate_steps)
 from beamlab.thesis import step_gains, table4_1_gains
 

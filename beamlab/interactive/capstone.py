@@ -23,13 +23,12 @@ hardware run is a 3001-sample loop in Python, 0.3–1 s, so it runs only on the 
 from __future__ import annotations
 
 import math
-from collections import OrderedDict
 from dataclasses import dataclass
 
 import numpy as np
 
 from .. import live
-from ..capstone import (COMMAND_LIMIT_AD, OBSERVER_CHOICES, SPEC, SPR_CHOICES, CapstoneDesign,
+from ..capstone import (COMMAND_LIMIT_AD, OBSERVER_CHOICES, SPEC, CapstoneDesign,
                         CapstonePreview, CapstoneReport, assess, assess_preview, cached_report,
                         capstone_preview, capstone_report, thesis_design, verdict_text)
 from ..params import Testbed, testbed
