@@ -36,7 +36,7 @@ hub-angle row is :math:`B` shifted, eq. 3.23).
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import lru_cache
 
 import control as ct
@@ -72,10 +72,22 @@ class SPRWeights:
     l : sequence of 2×2 arrays, optional
         The per-mode weights l_i = l_iᵀ > 0 (how the two states of one mode are weighted);
         default I₂ for every mode, as in the thesis (§4.5.1).
+    alpha0 : float, optional, keyword-only
+        The absolute scale α_0 these weights already contain, when they were built from
+        relative weights (:meth:`from_relative`, ``beamlab.thesis.spr_weights``); None for
+        weights given absolutely. It guards :meth:`scaled` against applying α_0 twice and is
+        not part of the comparison of two weights (only ``alpha`` and ``l`` are).
+
+    Raises
+    ------
+    ValueError
+        If a weight is not positive and finite, an ``l_i`` is not a symmetric positive
+        definite 2×2 matrix, or ``alpha0`` is not positive and finite.
     """
 
     alpha: tuple[float, ...]
     l: tuple[tuple[tuple[float, float], tuple[float, float]], ...] | None = None
+    alpha0: float | None = field(default=None, compare=False, kw_only=True)
 
     def __post_init__(self) -> None:
         try:
@@ -91,6 +103,12 @@ class SPRWeights:
                                  "weight must be positive and finite, since L must be "
                                  "positive definite (eqs 4.9, 4.30)")
         object.__setattr__(self, "alpha", alpha)
+        if self.alpha0 is not None:
+            a0 = float(self.alpha0)
+            if not np.isfinite(a0) or a0 <= 0:
+                raise ValueError(f"alpha0 = {self.alpha0!r} (controller units): must be "
+                                 "positive and finite")
+            object.__setattr__(self, "alpha0", a0)
         if self.l is not None:
             blocks = []
             if len(self.l) != len(alpha):
@@ -140,19 +158,71 @@ class SPRWeights:
         return sla.block_diag(*[self.block(i) for i in range(self.n_modes)])
 
     def scaled(self, factor: float) -> "SPRWeights":
-        """Every α_i times ``factor``.
+        """Every α_i times ``factor``: the scale α_0 of unit-scale relative weights.
+
+        Weights built from relative ones carry the α_0 they contain. Scaling unit-scale
+        weights (``alpha0 = 1``, e.g. ``thesis.spr_weights("coupled", alpha0=1.0)``) sets
+        α_0 = ``factor``; scaling weights that already contain another α_0 is refused, since
+        ``from_relative(rel, alpha0=a).scaled(a)`` would apply α_0 twice. Set the scale of
+        such weights with :meth:`with_alpha0`.
 
         Parameters
         ----------
         factor : float
-            The common factor, positive.
+            The common factor, positive and finite.
 
         Returns
         -------
         SPRWeights
-            The same per-mode blocks l_i.
+            The same per-mode blocks l_i; ``alpha0`` is ``factor`` for unit-scale weights
+            and None for weights given absolutely.
+
+        Raises
+        ------
+        ValueError
+            If ``factor`` is not positive and finite, or the weights already contain an
+            α_0 other than 1.
         """
-        return SPRWeights(tuple(factor * a for a in self.alpha), self.l)
+        f = float(factor)
+        if not np.isfinite(f) or f <= 0:
+            raise ValueError(f"factor = {factor!r}: the common factor of the weights must be "
+                             "positive and finite")
+        if self.alpha0 is not None and self.alpha0 != 1.0:
+            raise ValueError(f"scaled({factor!r}): these weights already contain alpha0 = "
+                             f"{self.alpha0:.6g} (controller units, applied by from_relative "
+                             "or thesis.spr_weights), so the factor would apply on top of it "
+                             "(alpha0 twice if factor is alpha0). Use .with_alpha0(a) to set "
+                             "the scale alpha_0 = a, or start from unit weights "
+                             "(alpha0=1.0) and scale those.")
+        alpha0 = None if self.alpha0 is None else f
+        return SPRWeights(tuple(f * a for a in self.alpha), self.l, alpha0=alpha0)
+
+    def with_alpha0(self, alpha0: float) -> "SPRWeights":
+        """The same relative weights at the absolute scale ``alpha0``: α_i = α_0·relative[i].
+
+        Idempotent (``w.with_alpha0(a).with_alpha0(a)`` is ``w.with_alpha0(a)``), so α_0 can
+        never be applied twice.
+
+        Parameters
+        ----------
+        alpha0 : float
+            The absolute scale α_0 (controller units), positive and finite.
+
+        Returns
+        -------
+        SPRWeights
+            The same per-mode blocks l_i, with ``alpha[0] == alpha0``.
+
+        Raises
+        ------
+        ValueError
+            If ``alpha0`` is not positive and finite.
+        """
+        a0 = float(alpha0)
+        if not np.isfinite(a0) or a0 <= 0:
+            raise ValueError(f"alpha0 = {alpha0!r} (controller units): must be positive and "
+                             "finite")
+        return SPRWeights(tuple(a0 * r for r in self.relative), self.l, alpha0=a0)
 
     @classmethod
     def from_relative(cls, relative, *, alpha0: float) -> "SPRWeights":
@@ -168,6 +238,7 @@ class SPRWeights:
         Returns
         -------
         SPRWeights
+            Carrying ``alpha0``, so that :meth:`scaled` cannot apply it a second time.
 
         Raises
         ------
@@ -177,7 +248,7 @@ class SPRWeights:
         a0 = float(alpha0)
         if not np.isfinite(a0) or a0 <= 0:
             raise ValueError(f"alpha0 = {alpha0!r} (controller units): must be positive")
-        return cls(tuple(a0 * float(r) for r in np.atleast_1d(relative)))
+        return cls(tuple(a0 * float(r) for r in np.atleast_1d(relative)), alpha0=a0)
 
 
 # --- the real modal form of A_pd (eqs 4.31, 4.35) -------------------------------------------

@@ -57,6 +57,39 @@ def test_weights_from_relative_extend_by_the_extra_mode_rule():
         spr.SPRWeights.from_relative([1.0, 2.0], alpha0=-1.0)
 
 
+def test_alpha0_cannot_be_applied_twice():
+    """from_relative(rel, alpha0=a) already contains α_0: .scaled(a) on it is a clear error
+    (it used to give α_0² silently); unit weights scale as before, and with_alpha0 sets the
+    scale idempotently."""
+    a0 = thesis.alpha0_inferred()
+    w = spr.SPRWeights.from_relative([1.0, 20.0, 60.0, 80.0], alpha0=a0)
+    assert w.alpha0 == pytest.approx(a0) and w.alpha[0] == pytest.approx(a0)
+    with pytest.raises(ValueError, match="already contain alpha0 = 0.3349"):
+        w.scaled(a0)
+    with pytest.raises(ValueError, match="with_alpha0"):
+        thesis.spr_weights("coupled").scaled(a0)
+    unit = thesis.spr_weights("coupled", alpha0=1.0)
+    np.testing.assert_allclose(unit.scaled(a0).alpha, thesis.spr_weights("coupled").alpha,
+                               rtol=1e-15)
+    with pytest.raises(ValueError, match="already contain"):
+        unit.scaled(a0).scaled(a0)                 # the second application is refused too
+    once = w.with_alpha0(0.5)
+    np.testing.assert_allclose(once.alpha, [0.5, 10.0, 30.0, 40.0], rtol=1e-15)
+    assert once.with_alpha0(0.5) == once and once.with_alpha0(0.5).alpha0 == 0.5
+    np.testing.assert_allclose(w.with_alpha0(a0).alpha, w.alpha, rtol=1e-15)
+    # weights given absolutely carry no α_0 and scale freely; equality ignores the record
+    absolute = spr.SPRWeights(w.alpha)
+    assert absolute.alpha0 is None and absolute == w
+    np.testing.assert_allclose(absolute.scaled(2.0).alpha, 2 * np.asarray(w.alpha))
+    for bad in (0.0, -1.0, np.nan):
+        with pytest.raises(ValueError, match="factor"):
+            unit.scaled(bad)
+        with pytest.raises(ValueError, match="alpha0"):
+            w.with_alpha0(bad)
+    with pytest.raises(ValueError, match="alpha0"):
+        spr.SPRWeights((1.0, 2.0), alpha0=0.0)
+
+
 @pytest.mark.parametrize("spr_row", spr.DESIGNS)
 def test_controller_gains_and_thesis_spr_design_are_one_construction(spr_row):
     """The controller's rows are Table 4.1's PD row and the SPR row of thesis_spr_design on
