@@ -32,15 +32,25 @@ def test_check_alpha0_against_an_independent_root_find():
         return spr.mode_summary(spr.spr_closed_loop(d)).time_constant_s[0] - tau0
 
     a0 = 10 ** brentq(excess, -3, 0)
-    assert ch06.check_alpha0(a0).ok is True
-    assert ch06.check_alpha0(...).ok is None
-    slip = ch06.check_alpha0(a0 / 20)
+    assert ch06.check_alpha0(alpha0=a0, contradicts="no").ok is True
+    assert ch06.check_alpha0(alpha0=float(f"{a0:.3g}"), contradicts="No ").ok is True
+    assert ch06.check_alpha0().ok is None
+    slip = ch06.check_alpha0(alpha0=a0 / 20, contradicts="no")
     assert slip.ok is False and "relative" in slip.message
-    assert ch06.check_alpha0(2 * a0).ok is False
-    recorded = ch06.check_alpha0(thesis.alpha0_inferred())
+    assert ch06.check_alpha0(alpha0=2 * a0, contradicts="no").ok is False
+    recorded = ch06.check_alpha0(alpha0=thesis.alpha0_inferred(), contradicts="no")
     assert recorded.ok is False and "0.133" in recorded.message
-    # the two inferences differ by far more than the check's tolerance
+    short = ch06.check_alpha0(alpha0=round(a0, 2), contradicts="no")
+    assert short.ok is False and "give more digits" in short.message
+    copied = ch06.check_alpha0(alpha0=0.40, contradicts="no")       # τ0's 0.40 s, copied
+    assert copied.ok is False and "given in the question" in copied.message
+    yes = ch06.check_alpha0(alpha0=a0, contradicts="yes")
+    assert yes.ok is False and "band" in yes.message
+    # the two inferences differ by far more than the check's tolerance, yet both lie in the
+    # band τ0's printed rounding allows: hence "no"
     assert abs(a0 / thesis.alpha0_inferred() - 1) > 0.1
+    lo, hi = thesis.alpha0_rounding_range(mode=0, quantity="time_constant_s")
+    assert lo <= thesis.alpha0_inferred() <= hi and lo <= a0 <= hi
 
 
 def test_check_coupled_row_and_its_slips():
@@ -76,13 +86,26 @@ def test_check_spillover_phase():
     d = thesis.thesis_spr_design("decoupled")
     low = spr.spr_pr_test(d, "full").phase_min_deg
     assert low < -90
-    assert ch06.check_spillover_phase(low).ok is True
-    ideal = ch06.check_spillover_phase(spr.spr_pr_test(d, "design").phase_min_deg)
+    assert ch06.check_spillover_phase(phase_deg=low, mode=4).ok is True
+    assert ch06.check_spillover_phase(phase_deg=round(low, 1), mode=4).ok is True
+    wrong_mode = ch06.check_spillover_phase(phase_deg=low, mode=5)
+    assert wrong_mode.ok is False and "mode" in wrong_mode.message
+    ideal = ch06.check_spillover_phase(phase_deg=spr.spr_pr_test(d, "design").phase_min_deg,
+                                       mode=4)
     assert ideal.ok is False and "design model" in ideal.message
     coupled = spr.spr_pr_test(thesis.thesis_spr_design("coupled"), "full").phase_min_deg
     assert abs(coupled - low) > 1.0                  # not the number §6.5 prints
-    assert "coupled row" in ch06.check_spillover_phase(coupled).message
-    assert "radians" in ch06.check_spillover_phase(np.radians(low)).message
+    assert "coupled row" in ch06.check_spillover_phase(phase_deg=coupled, mode=4).message
+    assert "radians" in ch06.check_spillover_phase(phase_deg=np.radians(low), mode=4).message
+    assert ch06.check_spillover_phase().ok is None
+
+
+def test_hints_fold_for_every_exercise():
+    for i in range(1, 5):
+        r = ch06.hint(f"Exercise 6.{i}")
+        assert r.summary == f"Hint for Exercise 6.{i}" and r.body and "<details" in r._repr_html_()
+    with pytest.raises(KeyError, match="Exercise 6.9"):
+        ch06.hint("Exercise 6.9")
 
 
 # --- explorer -----------------------------------------------------------------------------
@@ -188,9 +211,8 @@ def test_view_data_refuses_bad_input_and_the_widget_shows_it(explorer):
 
 def test_checks_explain_the_expected_mistakes():
     """α_0 divided by 20 and the design model's phase are recognised and explained."""
-    from beamlab import spr
-    from beamlab.exercises import ch06
     e = thesis.infer_alpha0(mode=0, quantity="time_constant_s")
-    assert "divided by" in ch06.check_alpha0(e / 20).message
+    assert "divided by" in ch06.check_alpha0(alpha0=e / 20, contradicts="no").message
     ideal = spr.spr_pr_test(thesis.thesis_spr_design("decoupled"), "design").phase_min_deg
-    assert "design model's phase" in ch06.check_spillover_phase(ideal + 0.3).message
+    assert "design model's phase" in ch06.check_spillover_phase(phase_deg=ideal + 0.03,
+                                                                mode=4).message

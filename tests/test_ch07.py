@@ -95,30 +95,47 @@ def test_invalid_design_is_status_not_traceback(explorer):
 
 
 def test_checks():
-    # Exercise 7.1 asks for k1 = 5; the chapter's k1 = 3 observer (6 states) is printed above it
+    # Exercise 7.1 asks for k1 = 5 and three sensors; the chapter's k1 = 3, two-sensor
+    # observer (6 states) is printed above it
     n3 = thesis_observer(P, "reduced", speed=0.5).A_ro.shape[0]
-    n = n3 + 2 * (ch07.REDUCED_ORDER_K1 - DESIGN_FLEX)        # two states more per modelled mode
-    assert ch07.check_reduced_order_states(n).ok is True
+    n = n3 + 2 * (ch07.REDUCED_ORDER_K1 - DESIGN_FLEX) - 1    # two more per mode, one less
+    assert n == 9 and ch07.check_reduced_order_states(n).ok is True
     r = ch07.check_reduced_order_states(2 * (ch07.REDUCED_ORDER_K1 + 1))
     assert r.ok is False and "full-order" in r.message
-    assert "k₁ = 3" in ch07.check_reduced_order_states(n3).message
+    assert "chapter's own observer" in ch07.check_reduced_order_states(n3).message
+    assert "sensors" in ch07.check_reduced_order_states(n + 1).message
     assert ch07.check_reduced_order_states(...).ok is None
+    assert "whole number" in ch07.check_reduced_order_states(9.5).message
+    # the built observer has that many states
+    full5 = design_setup(P, 2)["full"]
+    sensors = full5[[list(full5.output_labels).index(s) for s in ch07.REDUCED_ORDER_SENSORS], :]
+    w = 2 * np.pi * np.asarray(P.measured_freq_hz[:5])
+    poles = [*beamlab.observers.pole_pairs(0.5 * w[:4], 0.7), -0.5 * w[4]]
+    assert beamlab.observers.reduced_order_observer(sensors, poles).A_ro.shape[0] == n
 
     d = observer_view_data(P, "place", speed=2.0, k2=2).distortion
     assert ch07.check_place_distortion(d).ok is True
+    assert ch07.check_place_distortion(float(f"{d:.3g}")).ok is True
     assert "percentage" in ch07.check_place_distortion(100 * d).message
     assert "zero" in ch07.check_place_distortion(0.0).message
+    assert "give more digits" in ch07.check_place_distortion(float(f"{d:.2g}")).message
 
     first = next(float(s) for s in speed_grid()
                  if not observer_view_data(P, "reduced", speed=float(s), k2=2).stable)
     assert ch07.check_spillover_speed(first).ok is True
-    assert ch07.check_spillover_speed(first / 1.1).ok is False
+    assert ch07.check_spillover_speed(float(f"{first:.3g}")).ok is True
+    grid = [float(s) for s in speed_grid()]
+    before = grid[grid.index(first) - 1]
+    assert "still stable" in ch07.check_spillover_speed(before).message
+    assert "past the first" in ch07.check_spillover_speed(grid[grid.index(first) + 3]).message
+    assert "stable closed loop" in ch07.check_spillover_speed(grid[0]).message
     assert ch07.check_spillover_speed(...).ok is None
 
     # Exercise 7.4: with k2 = 3 exactly one stated design is unstable; with k2 = 2 none is
     k2 = ch07.UNSTABLE_K2
-    stable = {k: observer_view_data(P, k, speed=sp, noise_ratio=1e-4, k2=k2).stable
-              for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5))}
+    views = {k: observer_view_data(P, k, speed=sp, noise_ratio=1e-4, k2=k2)
+             for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5))}
+    stable = {k: v.stable for k, v in views.items()}
     assert all(observer_view_data(P, k, speed=sp, noise_ratio=1e-4, k2=2).stable
                for k, sp in (("place", 1.5), ("lqe", 1.0), ("reduced", 0.5)))
     unstable = [k for k, ok in stable.items() if not ok]
@@ -130,13 +147,30 @@ def test_checks():
                                                   s3["C_spr"])
     poles = beamlab.observers.unmodelled_mode_poles(loop.A, (4, 5, 6))
     assert poles[6].real > 0 and poles[4].real < 0 and poles[5].real < 0
-    right = ch07.check_unstable_observer(unstable[0])
-    assert right.ok is True and "Re s = +" in right.message
+    sigma = views["lqe"].max_closed_loop_real
+    assert sigma == pytest.approx(poles[6].real, rel=1e-6)
+    t2 = np.log(2) / sigma
+    right = ch07.check_unstable_observer(kind=unstable[0], doubling_time_s=t2)
+    assert right.ok is True
+    assert ch07.check_unstable_observer(kind="LQE", doubling_time_s=float(f"{t2:.3g}")).ok
     other = next(k for k in stable if stable[k])
-    wrong = ch07.check_unstable_observer(other)
+    wrong = ch07.check_unstable_observer(kind=other, doubling_time_s=t2)
     assert wrong.ok is False and "stays stable" in wrong.message
-    assert ch07.check_unstable_observer("kalman").ok is False
-    assert ch07.check_unstable_observer(...).ok is None
+    assert "e-folding" in ch07.check_unstable_observer(kind="lqe", doubling_time_s=1 / sigma
+                                                       ).message \
+        or "grows by e" in ch07.check_unstable_observer(kind="lqe",
+                                                        doubling_time_s=1 / sigma).message
+    assert "not one of" in ch07.check_unstable_observer(kind="kalman",
+                                                        doubling_time_s=t2).message
+    assert ch07.check_unstable_observer().ok is None
+
+
+def test_hints_fold_for_every_exercise():
+    for i in range(1, 7):
+        r = ch07.hint(f"Exercise 7.{i}")
+        assert r.summary == f"Hint for Exercise 7.{i}" and r.body
+    with pytest.raises(KeyError):
+        ch07.hint("Exercise 6.1")
 
 
 @pytest.mark.parametrize("kind,speed", [("place", 1.5), ("lqe", 1.0), ("reduced", 0.5),
@@ -161,15 +195,17 @@ def test_fom_frequency_check():
                               s["K"], s["C_spr"], 2 * np.pi * FREQ_HZ)
     f = FREQ_HZ[np.argmin(r.actual.real)]
     assert f == pytest.approx(P.measured_freq_hz[3], rel=0.03)      # mode 4, 35.4 Hz
-    assert ch07.check_fom_frequency(f).ok is True
+    assert ch07.check_fom_frequency(freq_hz=f, mode=4).ok is True
+    assert ch07.check_fom_frequency(freq_hz=float(f"{f:.4g}"), mode=4).ok is True
+    assert ch07.check_fom_frequency(freq_hz=f, mode=5).ok is False
     # the question asks for the grid point: mode 4's printed 35.4 Hz (above the exercise) is close
-    printed = ch07.check_fom_frequency(P.measured_freq_hz[3])
+    printed = ch07.check_fom_frequency(freq_hz=P.measured_freq_hz[3], mode=4)
     assert printed.ok is False and "grid point" in printed.message
-    assert "rad/s" in ch07.check_fom_frequency(2 * np.pi * f).message
+    assert "rad/s" in ch07.check_fom_frequency(freq_hz=2 * np.pi * f, mode=4).message
     band = (FREQ_HZ >= 0.5) & (FREQ_HZ <= 20)
     assert "inside 0.5–20 Hz" in ch07.check_fom_frequency(
-        FREQ_HZ[band][np.argmin(r.actual.real[band])]).message
-    assert ch07.check_fom_frequency(...).ok is None
+        freq_hz=FREQ_HZ[band][np.argmin(r.actual.real[band])], mode=4).message
+    assert ch07.check_fom_frequency().ok is None
 
 
 def test_zeta4_with_observer_check():
@@ -178,10 +214,15 @@ def test_zeta4_with_observer_check():
     from beamlab import spr
     from beamlab.thesis import evaluate_design
     z = evaluate_design(P, "reduced", 0.5).spr_mode("damping", 4)
-    assert ch07.check_zeta4_with_observer(z).ok is True
-    assert ch07.check_zeta4_with_observer(z * 1.003).ok is True
-    assert ch07.check_zeta4_with_observer(z * 1.008).ok is False     # not to 0.5 %
     ideal = spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design())).damping_ratio[4]
-    assert "ideal-state" in ch07.check_zeta4_with_observer(ideal).message
-    assert "percentage" in ch07.check_zeta4_with_observer(100 * z).message
-    assert ch07.check_zeta4_with_observer(z * 1.05).ok is False
+    assert z > ideal
+    assert ch07.check_zeta4_with_observer(zeta4=z, vs_ideal="above").ok is True
+    assert ch07.check_zeta4_with_observer(zeta4=float(f"{z:.3g}"), vs_ideal="above").ok is True
+    assert ch07.check_zeta4_with_observer(zeta4=z * 1.003, vs_ideal="above").ok is False
+    assert "give more digits" in ch07.check_zeta4_with_observer(
+        zeta4=float(f"{z:.2g}"), vs_ideal="above").message
+    assert "ideal-state" in ch07.check_zeta4_with_observer(zeta4=ideal, vs_ideal="above").message
+    assert "percentage" in ch07.check_zeta4_with_observer(zeta4=100 * z,
+                                                          vs_ideal="above").message
+    assert ch07.check_zeta4_with_observer(zeta4=z, vs_ideal="below").ok is False
+    assert ch07.check_zeta4_with_observer(zeta4=z * 1.05, vs_ideal="above").ok is False
