@@ -216,3 +216,130 @@ def test_checks_explain_the_expected_mistakes():
     ideal = spr.spr_pr_test(thesis.thesis_spr_design("decoupled"), "design").phase_min_deg
     assert "design model's phase" in ch06.check_spillover_phase(phase_deg=ideal + 0.03,
                                                                 mode=4).message
+
+
+# --- issue 12: the D/A command, tracked mode labels, slider grids, every control ----------
+
+def test_command_panel_is_the_continuous_step_and_saturation_is_stated(explorer):
+    """u(t) of the 45° step with the Table 4.3 weights equals the simulation's continuous
+    loop (beamlab.simulate, ideal states); 100 × α₀ saturates the D/A: clipped and said."""
+    import beamlab
+    from beamlab.interactive.spr import DA_LIMIT_AD, STEP_TIME_S
+    from beamlab.simulate import simulate_continuous_step
+    w = explorer.widget
+    w.set_values(preset="coupled", model="thesis")
+    p = beamlab.testbed("hughes1992")
+    run = simulate_continuous_step(p, n_true=thesis.PLANT_FLEX, design_modes=thesis.DESIGN_FLEX,
+                                   gains=thesis.step_gains(p, "pd+spr"), duration_s=3.0,
+                                   sample_rate_hz=250.0)
+    u = np.asarray(w.series["command"]["y"], float)
+    sim = np.interp(STEP_TIME_S, run.t_s, run["command_ad"])
+    assert np.max(np.abs(u - sim)) < 1e-3 * np.max(np.abs(sim)) + 1e-6
+    assert np.max(np.abs(u)) < DA_LIMIT_AD and "SATURATED" not in w.status
+    assert w.base_series["da_band"]["y"] == [-DA_LIMIT_AD]
+    w.set_value("alpha0", 100 * thesis.alpha0_inferred())
+    u = np.asarray(w.series["command"]["y"], float)
+    assert "D/A SATURATED" in w.status and np.max(np.abs(u)) <= DA_LIMIT_AD
+    assert np.max(np.abs(explorer.command_ad)) > DA_LIMIT_AD
+    w.set_value("preset", "coupled")
+
+
+def test_mode_labels_follow_the_branches_across_a_sweep():
+    """Raising α₃/α₀ to 10⁴: mode 2 stays the ≈ 7 Hz, lightly damped pair (by frequency
+    alone it swaps with mode 3's heavily damped branch near α₃/α₀ ≈ 6000)."""
+    ctx = spr_context()
+    a0 = thesis.alpha0_inferred()
+    zeta2, freq2 = [], []
+    for r3 in np.geomspace(80, 1e4, 25):
+        m = spr_view_data(ctx, "coupled", "thesis", a0, (20, 60, r3)).modes
+        zeta2.append(m.damping_ratio[2])
+        freq2.append(m.freq_hz[2])
+    assert np.all(np.abs(np.diff(zeta2)) < 0.03) and max(zeta2) < 0.2
+    assert np.all((np.array(freq2) > 6.5) & (np.array(freq2) < 7.2))
+    untracked = spr.mode_summary(spr.spr_closed_loop(spr.coupled_spr(
+        thesis.thesis_pd_system(), thesis.weights_from_relative([1, 20, 60, 6170]))))
+    assert untracked.damping_ratio[2] > 0.5          # what the frequency order called mode 2
+    # at Table 4.3's weights the tracked and the frequency-ordered labels agree
+    v = spr_view_data(ctx, "decoupled", "full", a0, thesis.spr_weights("decoupled").relative[1:])
+    ref = spr.mode_summary(spr.spr_closed_loop(thesis.thesis_spr_design("decoupled",
+                                                                        n_design_flex=5)))
+    for i in range(1, 6):
+        assert v.modes.damping_ratio[i] == pytest.approx(ref.damping_ratio[i], rel=1e-6)
+
+
+def test_sliders_reach_the_published_weights_exactly(explorer):
+    """α₀ = 0.3349 (the inferred) and every Table 4.3 relative weight lie on their slider's
+    grid, log10(min) + k·step, as a browser range input steps."""
+    specs = {c["name"]: c for c in explorer.widget.controls} \
+        if hasattr(explorer.widget, "controls") else explorer.widget._specs
+    wanted = {"alpha0": [thesis.alpha0_inferred()],
+              **{f"r{i}": [thesis.spr_weights(d).relative[i] for d in spr.DESIGNS]
+                 for i in (1, 2, 3)}}
+    for name, values in wanted.items():
+        spec = specs[name]
+        lo, step = np.log10(spec["min"]), spec["step"]
+        for v in values:
+            k = (np.log10(v) - lo) / step
+            assert abs(k - round(k)) < 1e-9, (name, v, k)
+            assert spec["min"] <= v <= spec["max"]
+        assert 0.04 <= step <= 0.06
+
+
+def _finite_or_said(w):
+    for name, s in w.series.items():
+        for key in ("x", "y", "y2"):
+            vals = [v for v in s.get(key, []) if v is not None]
+            arr = np.asarray(vals, dtype=float) if vals and not isinstance(vals[0], str) \
+                else np.zeros(0)
+            if arr.size and not np.all(np.isfinite(arr)):
+                assert w.status, f"{name}.{key} has non-finite values and no status says why"
+
+
+def test_every_control_over_its_whole_range(explorer):
+    """Every control at its ends and at 20 seeded random combinations: no exception, nothing
+    non-finite drawn silently, a saturated command or an unstable loop stated."""
+    from beamlab.interactive.spr import DA_LIMIT_AD
+    w = explorer.widget
+    specs = w._specs
+    rng = np.random.default_rng(0)
+    settings = []
+    for name, spec in specs.items():
+        if spec["kind"] == "logslider":
+            settings += [{name: spec["min"]}, {name: spec["max"]}]
+        else:
+            settings += [{name: v} for _, v in spec["options"]]
+    for _ in range(20):
+        draw = {}
+        for name, spec in specs.items():
+            if spec["kind"] == "logslider":
+                draw[name] = float(10 ** rng.uniform(np.log10(spec["min"]),
+                                                     np.log10(spec["max"])))
+            else:
+                opts = [v for _, v in spec["options"]]
+                draw[name] = opts[rng.integers(len(opts))]
+        settings.append(draw)
+    for change in settings:
+        w.set_values(**change)
+        assert w.last_error is None, (change, w.last_error)
+        _finite_or_said(w)
+        if explorer.view is not None and not explorer.view.stable:
+            assert "unstable" in w.status.lower()
+        u = getattr(explorer, "command_ad", None)
+        if u is not None and np.max(np.abs(u)) > DA_LIMIT_AD:
+            assert "SATURATED" in w.status
+        if explorer.view is not None:
+            assert all(v is None or 0 < v <= 1.0 for v in w.series["zeta"]["y"])
+    w.set_values(preset="coupled", model="thesis")
+
+
+def test_weight_sweep_curves_are_distinguishable():
+    """The coupled design's ζ₂ and ζ₃ sweep curves nearly coincide: each mode has its own
+    dash and marker as well as its colour."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from beamlab.plotting import spr_weighting
+    f = np.logspace(-1, 1, 5)
+    same = np.linspace(0.5, 2.0, 5)
+    out = spr_weighting.weight_sensitivity_plot(f, {"coupled": {1: same, 2: same, 3: same}})
+    styles = {(ln.get_linestyle(), ln.get_marker()) for ln in out["coupled"]}
+    assert len(styles) == 3

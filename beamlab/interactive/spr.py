@@ -15,24 +15,82 @@ problem and a matrix–vector product.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import control as ct
 import numpy as np
 
 from .. import figures, live, passivity, published, spr
+from ..linsys import is_complex, modal_step_response, track_branches
 from ..params import Testbed, testbed
-from ..plant import plant
-from ..thesis import (DESIGN_FLEX, PLANT_FLEX, alpha0_inferred, spr_weights, table4_1_gains,
-                      thesis_pd_system, weights_from_relative)
+from ..plant import gain_chain, plant
+from ..simulate import AD_FULL_SCALE
+from ..thesis import (DESIGN_FLEX, PLANT_FLEX, STEP_DEG, alpha0_inferred, spr_weights,
+                      table4_1_gains, thesis_pd_system, weights_from_relative)
 
 __all__ = ["ALPHA0_RANGE", "RELATIVE_RANGE", "PRESETS", "SPRView", "SPRContext",
-           "spr_context", "spr_view_data", "SPRExplorer"]
+           "spr_context", "spr_view_data", "SPRExplorer", "log_grid_through",
+           "tracked_modes", "step_command", "DA_LIMIT_AD", "STEP_TIME_S", "TRACK_STEPS"]
 
-#: Range of the absolute scale α_0 [controller units] (the inferred 0.3349 in the middle).
+#: Nominal range of the absolute scale α_0 [controller units] (the inferred 0.3349 in the
+#: middle); the slider's ends are moved slightly so that 0.3349 lies on its grid.
 ALPHA0_RANGE = (1e-3, 1e2)
-#: Range of the relative weights α_i/α_0 of modes 1–3.
+#: Nominal range of the relative weights α_i/α_0 of modes 1–3 (the ends are moved slightly
+#: so that Table 4.3's values lie on each slider's grid).
 RELATIVE_RANGE = (1e-2, 1e4)
+#: The weight sliders' nominal step [decades].
+WEIGHT_STEP_DECADES = 0.05
+#: The largest D/A command [AD units]: the 12-bit converter writes −2048 … 2047.
+DA_LIMIT_AD = AD_FULL_SCALE - 1
+#: The 45° step's time axis of the command panel [s] (uniform, from 0).
+STEP_TIME_S = np.linspace(0.0, 3.0, 751)
+#: Points of the path (straight in log α) along which the closed-loop poles are followed from
+#: Table 4.3's design to the current weights (:func:`tracked_modes`).
+TRACK_STEPS = 24
+
+
+def log_grid_through(values, lo: float, hi: float, step_decades: float
+                     ) -> tuple[float, float, float]:
+    """A log slider's (min, max, step) whose grid passes through ``values`` exactly.
+
+    A browser range input reaches ``log10(min) + k·step`` only. With one value the grid is
+    anchored on it; with two the step is adjusted (to the nearest divisor of the decades
+    between them) so that both are grid points. The ends are the grid points nearest outside
+    ``lo`` and ``hi``.
+
+    Parameters
+    ----------
+    values : sequence of float
+        One or two positive values the grid must contain (e.g. the published weights).
+    lo, hi : float
+        The nominal range, positive, ``lo < hi``.
+    step_decades : float
+        The nominal step [decades], positive.
+
+    Returns
+    -------
+    (float, float, float)
+        ``min``, ``max`` and ``step`` [decades] for :func:`beamlab.live.logslider`.
+
+    Raises
+    ------
+    ValueError
+        For no value or more than two, a value that is not positive, or a bad range or step.
+    """
+    v = np.log10(np.asarray(values, dtype=float))
+    if not 1 <= v.size <= 2 or not np.all(np.isfinite(v)):
+        raise ValueError(f"values = {values!r}: give one or two positive values")
+    if not (0 < lo < hi and step_decades > 0):
+        raise ValueError(f"lo = {lo!r}, hi = {hi!r}, step_decades = {step_decades!r}: need "
+                         "0 < lo < hi and a positive step")
+    step = float(step_decades)
+    if v.size == 2 and v[0] != v[1]:
+        span = abs(v[1] - v[0])
+        step = span / max(1, round(span / step))
+    anchor = float(v.min())
+    k_lo = np.ceil((anchor - np.log10(lo)) / step - 1e-9)
+    k_hi = np.ceil((np.log10(hi) - anchor) / step - 1e-9)
+    return 10.0 ** (anchor - k_lo * step), 10.0 ** (anchor + k_hi * step), step
 #: The presets of the dropdown: value → label.
 PRESETS = {"coupled": "Table 4.3 coupled", "decoupled": "Table 4.3 decoupled",
            "pd": "PD only", "custom": "custom"}
@@ -63,6 +121,12 @@ class SPRContext:
     states_design: np.ndarray               # (8, N): the same on the four-mode design model
     thesis_zeta: dict
     thesis_tau0_s: float
+    k_pd: np.ndarray                        # (n,): the PD law's row on the plant states
+    x_ref: np.ndarray                       # (n,): the modal state of the hub at rest at 45°
+    start_poles: np.ndarray                 # (n,): Σ_pd's poles
+    start_modes: np.ndarray                 # (n,): each pole's mode (0 the rigid body)
+    alpha0: float                           # the inferred α_0 (Table 4.3's designs)
+    cache: dict = field(default_factory=dict)   # (design, model) → unit rows, reference
 
 
 def spr_context(params: Testbed | None = None, *, n_flex: int = PLANT_FLEX
@@ -96,11 +160,158 @@ def spr_context(params: Testbed | None = None, *, n_flex: int = PLANT_FLEX
     states_design = np.array(ct.frequency_response(design_model, grid).complex[:, 0, :],
                              dtype=complex)
     t = published.load("hughes1992_table4_2")
+    open_loop = plant(p, n_flex, units="ad", normalisation="hub_angle")
+    k_pd = np.asarray(spr.feedback_gains(open_loop, *table4_1_gains()), dtype=float).ravel()
+    # The thesis's "modal" reference (beamlab.simulate): the rigid-body amplitude that makes
+    # the hub read the 45° step, every rate and flexible amplitude zero.
+    c_hub = np.asarray(open_loop.C)[list(open_loop.output_labels).index("hub_angle")]
+    step_ad = np.radians(STEP_DEG) * gain_chain(p).angle_to_ad
+    x_ref = np.zeros(A.shape[0])
+    x_ref[0] = step_ad / c_hub[0]
+    start, modes = _labelled_poles(A, n_flex)
     return SPRContext(
         sys_pd=sys_pd, n_flex=n_flex, pd_modes=spr.mode_summary(sys_pd, n_flex=n_flex),
         omega_rad_s=grid, states_full=states_full, states_design=states_design,
         thesis_zeta={i: t.value("mode", i, "zeta_spr") for i in range(1, 6)},
-        thesis_tau0_s=t.value("mode", 0, "tau_spr_s"))
+        thesis_tau0_s=t.value("mode", 0, "tau_spr_s"), k_pd=k_pd, x_ref=x_ref,
+        start_poles=start, start_modes=modes, alpha0=alpha0_inferred(p))
+
+
+def _labelled_poles(A, n_flex: int) -> tuple[np.ndarray, np.ndarray]:
+    """A's poles and each one's mode as :func:`beamlab.pd.pole_table` numbers them (0 for
+    the rigid body's real poles)."""
+    ev = np.linalg.eigvals(A)
+    rows = spr.mode_summary(A, n_flex=n_flex).poles
+    modes = np.zeros(ev.size, dtype=int)
+    for j, s_ in enumerate(ev):
+        near = min(rows, key=lambda r: min(abs(r.pole - s_), abs(np.conj(r.pole) - s_)))
+        modes[j] = int(near.mode) if near.mode.isdigit() else 0
+    return ev, modes
+
+
+def _path_data(ctx: SPRContext, design: str, model: str) -> dict:
+    """The rows C_i of unit weight on each mode (C_spr is linear in the α_i: C = Σ α_i C_i)
+    and Table 4.3's design of ``design`` with its labelled poles, computed once."""
+    key = (design, model)
+    if key not in ctx.cache:
+        ref = _weights(model, ctx.alpha0, spr_weights(design).relative[1:])
+        n_modes = ref.n_modes
+        ones = np.ones(n_modes)
+        base = spr.spr_design(ctx.sys_pd, spr.SPRWeights(tuple(ones)), design).C
+        rows = np.array([spr.spr_design(ctx.sys_pd, spr.SPRWeights(tuple(ones + np.eye(n_modes)[i])),
+                                        design).C - base for i in range(n_modes)])
+        A, b = np.asarray(ctx.sys_pd.A), np.asarray(ctx.sys_pd.B)[:, 0]
+        poles, modes = _labelled_poles(A - np.outer(b, np.asarray(ref.alpha) @ rows),
+                                       ctx.n_flex)
+        ctx.cache[key] = {"rows": rows, "ref_log_alpha": np.log(np.asarray(ref.alpha)),
+                          "poles": poles, "modes": modes}
+    return ctx.cache[key]
+
+
+def tracked_modes(ctx: SPRContext, design: str, model: str, alpha) -> spr.ModeSummary:
+    """The closed loop's modes, each followed along its branch from Table 4.3's design.
+
+    :func:`beamlab.spr.mode_summary` numbers the pole pairs by frequency; at large weights a
+    heavily damped mode falls below the next one's frequency and the numbers swap (at
+    α₃/α₀ ≈ 6000 "mode 2" becomes mode 3's branch). Here the poles are followed from
+    Table 4.3's design of ``design`` (where the modes are well apart) to ``alpha`` along the
+    straight line in log α, on :data:`TRACK_STEPS` points
+    (:func:`beamlab.linsys.track_branches`), so a mode keeps its number across a sweep of
+    any one slider. ``C_spr`` is linear in the weights, so each point costs one 12 × 12
+    eigenvalue problem.
+
+    Parameters
+    ----------
+    ctx : SPRContext
+        From :func:`spr_context`.
+    design : {"coupled", "decoupled"}
+        The synthesis.
+    model : {"thesis", "full"}
+        The design model.
+    alpha : sequence of float
+        The absolute weights α_0, α_1, … (one per mode of the design model).
+
+    Returns
+    -------
+    ModeSummary
+        As :func:`beamlab.spr.mode_summary`'s, the modes numbered by branch: a mode whose two
+        poles are real is in ``missing``; mode 0's time constant is the slowest of the rigid
+        body's real poles; ``poles`` (frequency-ordered labels) and ``stable`` are the closed
+        loop's.
+
+    Raises
+    ------
+    ValueError
+        If ``alpha`` has not one weight per mode of the design model.
+    """
+    data = _path_data(ctx, design, model)
+    log_alpha = np.log(np.asarray(alpha, dtype=float).ravel())
+    if log_alpha.size != data["ref_log_alpha"].size:
+        raise ValueError(f"alpha has {log_alpha.size} weights; the {model!r} design model "
+                         f"has {data['ref_log_alpha'].size} modes")
+    A, b = np.asarray(ctx.sys_pd.A), np.asarray(ctx.sys_pd.B)[:, 0]
+    C = np.exp(log_alpha) @ data["rows"]
+    A_cl = A - np.outer(b, C)
+    if np.allclose(log_alpha, data["ref_log_alpha"], rtol=0, atol=1e-12):
+        final, labels = data["poles"], data["modes"]
+    else:
+        path = [np.exp((1 - t) * data["ref_log_alpha"] + t * log_alpha) @ data["rows"]
+                for t in np.linspace(0.0, 1.0, TRACK_STEPS + 1)[1:]]
+        ev = np.array([np.linalg.eigvals(A - np.outer(b, c)) for c in path])
+        final, labels = track_branches(ev, data["poles"])[-1], data["modes"]
+    f, z, tau = {}, {}, {}
+    cplx = is_complex(final)
+    for m in range(ctx.n_flex + 1):
+        own, pair = final[labels == m], cplx[labels == m]
+        if own.size == 0:
+            continue
+        if m == 0:
+            slowest = own[np.argmin(np.abs(own.real))]
+            tau[0] = float(-1.0 / slowest.real) if slowest.real != 0 else np.inf
+        elif pair.all():
+            s_ = own[np.argmax(own.imag)]
+            f[m] = float(abs(s_) / (2 * np.pi))
+            z[m] = float(-s_.real / abs(s_))
+            tau[m] = float(-1.0 / s_.real) if s_.real != 0 else np.inf
+    rows = tuple(spr.mode_summary(A_cl, n_flex=ctx.n_flex).poles)
+    return spr.ModeSummary(f, z, tau, rows, bool(np.all(final.real < 0)),
+                           tuple(m for m in range(1, ctx.n_flex + 1) if m not in f))
+
+
+def step_command(ctx: SPRContext, c_spr, t_s=STEP_TIME_S) -> np.ndarray:
+    """The D/A command u(t) [AD units] of the 45° step under PD + SPR with ideal states.
+
+    The law u = K(x_ref − x), K = K_pd + C_spr, with the thesis's modal reference x_ref
+    (the rigid body displaced to the step, as :mod:`beamlab.simulate` does), from rest; the
+    linear loop, without the converter's limit (the caller clips and says so).
+
+    Parameters
+    ----------
+    ctx : SPRContext
+        From :func:`spr_context`.
+    c_spr : array_like, shape (n,)
+        The synthesized row on Σ_pd's states (zeros for PD alone).
+    t_s : array_like, optional
+        Uniform times from 0 [s] (default :data:`STEP_TIME_S`).
+
+    Returns
+    -------
+    numpy.ndarray
+        u at ``t_s`` [AD units].
+
+    Raises
+    ------
+    ValueError
+        If ``c_spr`` does not have one entry per state of Σ_pd, or ``t_s`` is not a uniform
+        grid from 0.
+    """
+    C = np.asarray(c_spr, dtype=float).ravel()
+    A, b = np.asarray(ctx.sys_pd.A), np.asarray(ctx.sys_pd.B)[:, 0]
+    if C.size != A.shape[0]:
+        raise ValueError(f"c_spr has {C.size} entries for {A.shape[0]} states of Σ_pd")
+    K = ctx.k_pd + C
+    r = float(K @ ctx.x_ref)
+    return r + modal_step_response(A - np.outer(b, C), b * r, -K, t_s)
 
 
 @dataclass(frozen=True, eq=False)
@@ -189,8 +400,7 @@ def spr_view_data(ctx: SPRContext, design: str, model: str, alpha0: float, relat
                        np.zeros(n))
     weights = _weights(model, alpha0, relative)
     d = spr.spr_design(ctx.sys_pd, weights, design)
-    A_cl = np.asarray(ctx.sys_pd.A) - np.outer(np.asarray(ctx.sys_pd.B)[:, 0], d.C)
-    modes = spr.mode_summary(A_cl, n_flex=ctx.n_flex)
+    modes = tracked_modes(ctx, design, model, weights.alpha)
     h_full = _row_times(d.C, ctx.states_full)
     h_design = (_row_times(d.C[:ctx.states_design.shape[0]], ctx.states_design)
                 if model == "thesis" else h_full)
@@ -246,8 +456,14 @@ class SPRExplorer:
                                      markerfill="white", label="PD law (eq. 4.25)",
                                      z=3),
         }
-        W, H = 840, 520
-        top = 0.56
+        base["da_band"] = live.hspan(-DA_LIMIT_AD, DA_LIMIT_AD, panel=3, color=_BAND_COLOUR,
+                                     alpha=0.10, label=f"D/A range ±{DA_LIMIT_AD} AD")
+        base["da_hi"] = live.hline(DA_LIMIT_AD, panel=3, color=_NEG_COLOUR, dash=live.DASHED,
+                                   width=1.0)
+        base["da_lo"] = live.hline(-DA_LIMIT_AD, panel=3, color=_NEG_COLOUR, dash=live.DASHED,
+                                   width=1.0)
+        W, H = 860, 600
+        top = 0.52
         panels = [
             live.panel((0.0, 0.0, 0.46, top), title="damping ratio per mode",
                        ylabel="damping ratio ζ", yscale="log", ylim=ZETA_AXIS,
@@ -260,12 +476,26 @@ class SPRExplorer:
                        yticks=[(v, f"{v:g}") for v in (-180, -90, 0, 90, 180)],
                        xticks=[(v, f"{v:g}") for v in (0.1, 1, 10, 100, 1000)],
                        legend="lower left"),
-            live.panel((0.0, top, 1.0, 1.0), title="gain row C_spr per state",
+            live.panel((0.0, top, 0.56, 1.0), title="gain row C_spr per state",
                        ylabel="|gain|", yscale="log", ylim=GAIN_AXIS,
                        xlim=(-0.6, n_states - 0.4), xticks=_state_ticks(n_states),
                        yticks=[(v, f"{v:g}") for v in (0.001, 0.01, 0.1, 1, 10, 100, 1000)],
                        legend="upper right", margin={"top": 34, "bottom": 28}),
+            live.panel((0.56, top, 1.0, 1.0), title="D/A command of the 45° step",
+                       xlabel="time (s)", ylabel="u (AD units)",
+                       xlim=(float(STEP_TIME_S[0]), float(STEP_TIME_S[-1])),
+                       ylim=(-1.25 * DA_LIMIT_AD, 1.25 * DA_LIMIT_AD),
+                       xticks=[(v, f"{v:g}") for v in (0, 0.5, 1, 1.5, 2, 2.5, 3)],
+                       yticks=[(v, f"{v:g}") for v in (-2047, -1000, 0, 1000, 2047)],
+                       legend="lower right", margin={"top": 34, "bottom": 40}),
         ]
+        a0_min, a0_max, a0_step = log_grid_through([self.alpha0], *ALPHA0_RANGE,
+                                                   WEIGHT_STEP_DECADES)
+        self.slider_grids = {"alpha0": (a0_min, a0_max, a0_step)}
+        for i in (1, 2, 3):
+            published_values = [float(self.table[k][i - 1]) for k in spr.DESIGNS]
+            self.slider_grids[f"r{i}"] = log_grid_through(published_values, *RELATIVE_RANGE,
+                                                          WEIGHT_STEP_DECADES)
         controls = [
             live.dropdown("preset", "preset", [(lbl, key) for key, lbl in PRESETS.items()],
                           "coupled"),
@@ -274,9 +504,10 @@ class SPRExplorer:
                         "coupled"),
             live.toggle("model", "design model", [("modes 0–3 (thesis)", "thesis"),
                                                   ("modes 0–5", "full")], "thesis"),
-            live.logslider("alpha0", "α₀", *ALPHA0_RANGE, self.alpha0, step_decades=0.05),
-            *[live.logslider(f"r{i}", f"α{'₁₂₃'[i - 1]}/α₀", *RELATIVE_RANGE,
-                             float(self.table["coupled"][i - 1]), step_decades=0.05)
+            live.logslider("alpha0", "α₀", a0_min, a0_max, self.alpha0, step_decades=a0_step),
+            *[live.logslider(f"r{i}", f"α{'₁₂₃'[i - 1]}/α₀", *self.slider_grids[f"r{i}"][:2],
+                             float(self.table["coupled"][i - 1]),
+                             step_decades=self.slider_grids[f"r{i}"][2])
               for i in (1, 2, 3)],
         ]
         self._previous: dict | None = None
@@ -343,7 +574,8 @@ class SPRExplorer:
             self.view = None
             return {"series": self._hidden(), "status": f"cannot synthesize this design: {exc}",
                     "titles": {0: "damping ratio per mode", 1: "phase of r → C_spr x",
-                               2: "gain row C_spr per state"},
+                               2: "gain row C_spr per state",
+                               3: "D/A command of the 45° step"},
                     "text": f'<span style="color:#b3261e">cannot synthesize this design: '
                             f"{exc}</span>"}
         self.view = view
@@ -372,8 +604,34 @@ class SPRExplorer:
             series["zeta_bars"] = live.rect([], [], [], [])
         series.update(self._phase_series(view))
         series.update(self._gain_series(view))
+        command, saturation = self._command_series(view)
+        series.update(command)
         titles, text, status = self._captions(view)
+        if saturation:
+            status = f"{status}; {saturation}" if status else saturation
+            text = f"{text} · {saturation}"
         return {"series": series, "titles": titles, "text": text, "status": status}
+
+    def _command_series(self, view: SPRView) -> tuple[dict, str]:
+        """u(t) of the 45° step with these weights (PD alone without a design), clipped to
+        the D/A range, and what the status line says if it saturates."""
+        c = np.zeros(self.ctx.sys_pd.nstates) if view.design is None else view.design.C
+        u = step_command(self.ctx, c)
+        self.command_ad = u
+        peak = float(np.max(np.abs(u)))
+        note = ""
+        if not np.isfinite(peak):
+            note = "the D/A command is not finite (unstable loop): not drawn"
+            u = np.full(u.shape, np.nan)
+        elif peak > DA_LIMIT_AD:
+            note = (f"D/A SATURATED: the 45° step asks for |u| up to {peak:,.0f} AD, beyond "
+                    f"±{DA_LIMIT_AD} AD (drawn clipped at the limit)")
+        shown = np.clip(u, -DA_LIMIT_AD, DA_LIMIT_AD)
+        label = ("u(t), PD only" if view.design is None else
+                 f"u(t), peak {min(peak, 99999):,.0f} AD" if np.isfinite(peak) else "u(t)")
+        colour = _NEG_COLOUR if note else _INK
+        return {"command": live.line(STEP_TIME_S, shown, panel=3, color=colour, width=1.4,
+                                     label=label)}, note
 
     def _phase_series(self, view: SPRView) -> dict:
         if view.design is None:
@@ -453,4 +711,5 @@ class SPRExplorer:
             "gains_pos": live.rect([], [], [], [], panel=2),
             "gains_neg": live.rect([], [], [], [], panel=2),
             "gains_zero": live.text([], [], [], panel=2),
+            "command": live.line([], [], panel=3),
         }

@@ -139,6 +139,11 @@ def spr_output_phase_plot(freq_hz, phase_design_deg, phase_full_deg, axes=None, 
     return out
 
 
+#: Line style and marker per mode in :func:`weight_sensitivity_plot` (curves that coincide stay
+#: distinguishable).
+_SWEEP_STYLE = {1: ("-", "o"), 2: ("--", "s"), 3: (":", "D"), 4: ("-.", "^"), 5: ("-", "v")}
+
+
 def weight_sensitivity_plot(factors, ratios, axes=None):
     """Damping ratio of each design mode, relative to Table 4.3's design, as its weight is scaled.
 
@@ -175,7 +180,12 @@ def weight_sensitivity_plot(factors, ratios, axes=None):
             if np.shape(ratio) != factors.shape:
                 raise ValueError(f"ratios[{design!r}][{i}] has shape {np.shape(ratio)}, "
                                  f"factors {factors.shape} (dimensionless)")
-            out[design] += ax.plot(factors, ratio, color=MODE_COLOURS[i],
+            # ζ₂ and ζ₃ of the coupled design lie on top of each other (both elasticities
+            # ≈ 0.5): a dash and a marker of their own keep every mode's curve readable.
+            dash, marker = _SWEEP_STYLE.get(i, ("-", None))
+            out[design] += ax.plot(factors, ratio, color=MODE_COLOURS[i], linestyle=dash,
+                                   marker=marker, markevery=(i % 3, 3), markersize=4.5,
+                                   markerfacecolor="white", linewidth=1.6,
                                    label=f"ζ{i} when α{i} is scaled")
         ax.set_xscale("log"); ax.set_yscale("log")
         ax.set_yticks([0.5, 1, 2, 5], ["0.5", "1", "2", "5"], minor=False)
