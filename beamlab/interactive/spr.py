@@ -311,7 +311,17 @@ def step_command(ctx: SPRContext, c_spr, t_s=STEP_TIME_S) -> np.ndarray:
         raise ValueError(f"c_spr has {C.size} entries for {A.shape[0]} states of Σ_pd")
     K = ctx.k_pd + C
     r = float(K @ ctx.x_ref)
-    return r + modal_step_response(A - np.outer(b, C), b * r, -K, t_s)
+    A_cl = A - np.outer(b, C)
+    t = np.asarray(t_s, dtype=float)
+    lam, V = np.linalg.eig(A_cl)
+    if np.all(np.abs(lam) > 1e-12) and np.linalg.cond(V) < 1e8 and t.size > 1 and t[0] == 0 \
+            and np.allclose(np.diff(t), t[1] - t[0]):
+        # modal_step_response's sum, as a broadcast (not ``@``: on a busy two-core machine
+        # OpenBLAS's second thread costs 5–20 ms for this size, the broadcast 0.3 ms)
+        weights = (-K @ V) * np.linalg.solve(V, (b * r).astype(complex))
+        phi = np.expm1(t[:, None] * lam[None, :]) / lam[None, :]
+        return r + (phi * weights[None, :]).sum(axis=1).real
+    return r + modal_step_response(A_cl, b * r, -K, t)
 
 
 @dataclass(frozen=True, eq=False)
