@@ -226,3 +226,74 @@ def test_zeta4_with_observer_check():
                                                           vs_ideal="above").message
     assert ch07.check_zeta4_with_observer(zeta4=z, vs_ideal="below").ok is False
     assert ch07.check_zeta4_with_observer(zeta4=z * 1.05, vs_ideal="above").ok is False
+
+
+# --- issue 12: a control that does not apply is disabled; the slider's grid; every control --
+
+def test_noise_ratio_is_disabled_under_pole_placement(explorer):
+    """The on_change result disables the noise slider for place and reduced, the speed
+    slider for the LQE, and the text line says so (until LiveFigure shows "disabled")."""
+    w = explorer.widget
+    for kind, noise_off, speed_off in (("place", True, False), ("reduced", True, False),
+                                       ("lqe", False, True)):
+        out = explorer._on_change({**w.values, "kind": kind})
+        assert out["disabled"] == {"noise": noise_off, "speed": speed_off}
+        again = explorer._on_change({**w.values, "kind": kind})     # the cached path too
+        assert again["disabled"] == out["disabled"]
+        w.set_value("kind", kind)
+        assert ("applies to the LQE only" in w.text) is noise_off
+        assert ("does not apply to the LQE" in w.text) is speed_off
+    w.set_value("kind", "place")
+
+
+def test_speed_slider_reaches_1_5_and_2_exactly(explorer):
+    from beamlab.interactive.observers import speed_slider_grid
+    lo, hi, step = speed_slider_grid()
+    spec = explorer.widget._specs["speed"]
+    assert (spec["min"], spec["max"], spec["step"]) == (lo, hi, step)
+    for v in (1.5, 2.0):
+        k = (np.log10(v) - np.log10(lo)) / step
+        assert abs(k - round(k)) < 1e-9, (v, k)
+    assert lo <= thesis.SPEED_RANGE[0] and hi >= thesis.SPEED_RANGE[1]
+    assert abs(step - thesis.SPEED_STEP_DECADES) < 0.005
+    with pytest.raises(ValueError, match="marks"):
+        speed_slider_grid((1.5, 1.5))
+
+
+def test_every_control_over_its_whole_range(explorer):
+    """Every control at its ends and 20 seeded random combinations: no exception, nothing
+    non-finite drawn silently, an unstable loop or a design that cannot be built stated."""
+    w = explorer.widget
+    rng = np.random.default_rng(0)
+    specs = w._specs
+    settings = []
+    for name, spec in specs.items():
+        if spec["kind"] in ("logslider", "slider"):
+            settings += [{name: spec["min"]}, {name: spec["max"]}]
+        else:
+            settings += [{name: v} for _, v in spec["options"]]
+    for _ in range(20):
+        draw = {}
+        for name, spec in specs.items():
+            if spec["kind"] == "logslider":
+                draw[name] = float(10 ** rng.uniform(np.log10(spec["min"]),
+                                                     np.log10(spec["max"])))
+            elif spec["kind"] == "slider":
+                draw[name] = float(rng.integers(spec["min"], spec["max"] + 1))
+            else:
+                opts = [v for _, v in spec["options"]]
+                draw[name] = opts[rng.integers(len(opts))]
+        settings.append(draw)
+    for change in settings:
+        w.set_values(**change)
+        assert w.last_error is None, (change, w.last_error)
+        for name, s in w.series.items():
+            y = np.asarray([v for v in s.get("y", []) if v is not None], dtype=float)
+            if y.size and not np.all(np.isfinite(y)):
+                assert w.status, f"{name}: non-finite values drawn and no status says why"
+        v = explorer.view
+        if v is None:
+            assert "no observer" in w.status
+        elif not v.stable:
+            assert "UNSTABLE" in w.status
+    w.set_values(kind="place", speed=1.5, k2=2)

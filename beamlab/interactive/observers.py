@@ -23,19 +23,63 @@ the verdicts agree).
 """
 from __future__ import annotations
 
+import numpy as np
+
 from .. import live
 from ..observers import OBSERVER_KINDS
 from ..params import Testbed, testbed
 from ..thesis import (DESIGN_FLEX, DISTORTION_BAND_HZ, FAST_PLACE_MAXITER, FREQ_HZ, NOISE_RANGE,
                       OBSERVER_ZETA, SPEED_RANGE, SPEED_STEP_DECADES, design_setup,
-                      observer_view_data, speed_grid, thesis_observer)
+                      observer_view_data, thesis_observer)
 
-__all__ = ["ObserverExplorer"]
+__all__ = ["ObserverExplorer", "SPEED_MARKS", "speed_slider_grid", "NOISE_STEP_DECADES"]
 
 #: The noise slider's step [decades].
 NOISE_STEP_DECADES = 0.05
+#: Speeds the speed slider must reach exactly [× the design modes' frequencies]: the stated
+#: pole placement (1.5×) and Exercise 7.2's 2×.
+SPEED_MARKS = (1.5, 2.0)
+
+
+def speed_slider_grid(marks=SPEED_MARKS) -> tuple[float, float, float]:
+    """The speed slider's (min, max, step): a log grid through both ``marks``, with a step
+    near :data:`beamlab.thesis.SPEED_STEP_DECADES` and ends just outside
+    :data:`beamlab.thesis.SPEED_RANGE`.
+
+    A browser range input reaches ``log10(min) + k·step`` only; the step is the divisor of
+    the decades between the marks nearest the thesis grid's, so both are grid points.
+
+    Parameters
+    ----------
+    marks : (float, float)
+        Two speeds the grid must contain, positive and different.
+
+    Returns
+    -------
+    (float, float, float)
+        ``min``, ``max`` and ``step`` [decades].
+
+    Raises
+    ------
+    ValueError
+        If the marks are not two different positive numbers.
+    """
+    lo_m, hi_m = sorted(float(m) for m in marks)
+    if not 0 < lo_m < hi_m:
+        raise ValueError(f"marks = {marks!r}: give two different positive speeds")
+    span = np.log10(hi_m / lo_m)
+    step = span / max(1, round(span / SPEED_STEP_DECADES))
+    anchor = np.log10(lo_m)
+    k_lo = np.ceil((anchor - np.log10(SPEED_RANGE[0])) / step - 1e-9)
+    k_hi = np.ceil((np.log10(SPEED_RANGE[1]) - anchor) / step - 1e-9)
+    return 10.0 ** (anchor - k_lo * step), 10.0 ** (anchor + k_hi * step), float(step)
 
 _NAMES = {"place": "pole placement", "lqe": "LQE (Kalman)", "reduced": "reduced order"}
+
+
+def _applies(kind: str) -> str:
+    return ("the poles × slider does not apply to the LQE" if kind == "lqe" else
+            "the noise-ratio slider applies to the LQE only")
 
 
 class ObserverExplorer:
@@ -48,7 +92,9 @@ class ObserverExplorer:
 
     def __init__(self, params: Testbed | None = None):
         self.params = testbed("hughes1992") if params is None else params
-        for speed in speed_grid():        # ≈ 0.6 s once, so that no slider move pays for place
+        lo, hi, step = speed_slider_grid()
+        grid = 10 ** (np.log10(lo) + step * np.arange(round(np.log10(hi / lo) / step) + 1))
+        for speed in grid:                # ≈ 0.6 s once, so that no slider move pays for place
             try:
                 thesis_observer(self.params, "place", speed=float(speed),
                                 place_maxiter=FAST_PLACE_MAXITER)
@@ -75,8 +121,8 @@ class ObserverExplorer:
         ]
         controls = [
             live.toggle("kind", "observer", [(_NAMES[k], k) for k in OBSERVER_KINDS], "place"),
-            live.logslider("speed", "poles ×", SPEED_RANGE[0], SPEED_RANGE[1], 1.5,
-                           step_decades=SPEED_STEP_DECADES, unit="× mode freq."),
+            live.logslider("speed", "poles ×", *speed_slider_grid()[:2], 1.5,
+                           step_decades=speed_slider_grid()[2], unit="× mode freq."),
             live.logslider("noise", "LQE noise ratio", NOISE_RANGE[0], NOISE_RANGE[1], 1e-4,
                            step_decades=NOISE_STEP_DECADES),
             live.slider("k2", "unmodelled modes k₂", 0, 4, 2, step=1, digits=1),
@@ -87,15 +133,17 @@ class ObserverExplorer:
 
     def _on_change(self, values: dict) -> dict:
         kind, k2 = values["kind"], int(round(float(values["k2"])))
-        # The LQE ignores the speed slider and the others the noise slider: moving the
-        # control that does not apply redraws nothing (and costs no kernel time).
+        # The LQE ignores the speed slider and the others the noise slider: the one that does
+        # not apply is disabled, and moving it redraws nothing (and costs no kernel time).
+        disabled = {"noise": kind != "lqe", "speed": kind == "lqe"}
         key = (kind, k2, values["noise"] if kind == "lqe" else values["speed"])
         if key == getattr(self, "_last_key", None) and self._last_out is not None:
-            return {"text": self._last_out["text"], "status": self._last_out["status"]}
+            return {"text": self._last_out["text"], "status": self._last_out["status"],
+                    "disabled": disabled}
         self._last_key = key
         self._last_out = self.update(kind, speed=values["speed"], noise_ratio=values["noise"],
                                      k2=k2)
-        return self._last_out
+        return {**self._last_out, "disabled": disabled}
 
     def update(self, kind: str, *, speed: float, noise_ratio: float, k2) -> dict:
         """The figure's data for one observer (fast placement), as ``LiveFigure`` draws it.
@@ -123,7 +171,7 @@ class ObserverExplorer:
         except ValueError as err:          # e.g. a pole placement the design cannot reach
             self.view = None
             return {"series": {}, "status": f"no observer for this choice: {err}",
-                    "text": ""}
+                    "text": _applies(kind)}
         self.view = v
         colour = "#1f5fa8" if v.stable else "#c0392b"
         setting = (f"sensor/process noise ratio {noise_ratio:.3g}" if kind == "lqe"
@@ -151,6 +199,6 @@ class ObserverExplorer:
             "titles": {0: f"{_NAMES[kind]}: r → synthesized output, k₁ = {DESIGN_FLEX}, k₂ = {k2}"},
             "text": (f"closed loop {'stable' if v.stable else 'UNSTABLE'} · max distortion "
                      f"0.5–20 Hz = {100 * v.distortion:.1f} % · {_NAMES[kind]}, {setting}; "
-                     f"dotted: the 0.5–20 Hz band{note}"),
+                     f"dotted: the 0.5–20 Hz band{note} · {_applies(kind)}"),
             "status": status,
         }
