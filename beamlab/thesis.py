@@ -1579,11 +1579,10 @@ def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, *, obser
 
 
 # --- chapter 7's repeated designs, computed once per process ----------------------------------
-# The chapter's scan (observer_scan on chapter 7's grids), the ledger's coarser scan
-# (ledger_scan: every fifth speed), the stated designs and Exercise 7.6 evaluate many of the
-# same observers; each design is the same every time, so it is computed once. The setting is
-# rounded to 12 significant figures for the key, so that the ledger's speeds 10^(log10 0.3 +
-# 0.1 k) meet the chapter's 10^(log10 0.3 + 0.02·5k), which differ in the last bit.
+# The chapter's scan, the ledger's scan (ledger_scan), the stated designs, the exercise checks
+# and the figures evaluate many of the same observers; each design is the same every time, so
+# it is computed once per process (keyed by the exact setting: the ledger's speeds and the
+# chapter's differ in the last bit and are kept apart, so no value changes).
 _evaluate_design_uncached = evaluate_design
 
 
@@ -1596,7 +1595,7 @@ def _evaluate_design_cached(params: Testbed, kind: str, setting: float, k2: int,
 def evaluate_design(params: Testbed, kind: str, setting: float, *, k2: int = SCAN_K2,
                     place_maxiter: int = PLACE_MAXITER) -> ObserverDesign:
     """The numbers of :class:`ObserverDesign` for one observer (cached: a design is computed
-    once per process; see the uncached original's notes, eqs 4.53, 4.62, 4.66, 4.42).
+    once per process; eqs 4.53, 4.62, 4.66, 4.42 as in the uncached original above).
 
     Parameters
     ----------
@@ -1604,7 +1603,7 @@ def evaluate_design(params: Testbed, kind: str, setting: float, *, k2: int = SCA
     kind : {"place", "lqe", "reduced"}
     setting : float
         The observer's speed [× the design modes' frequencies] or, for the LQE, its
-        sensor-to-process noise ratio [1] (rounded to 12 significant figures).
+        sensor-to-process noise ratio [1].
     k2 : int, keyword-only
         Unmodelled modes in the true plant (default :data:`SCAN_K2`).
     place_maxiter : int, keyword-only
@@ -1621,7 +1620,7 @@ def evaluate_design(params: Testbed, kind: str, setting: float, *, k2: int = SCA
         Where :func:`thesis_observer` cannot build the observer, or for a bad ``k2``.
     """
     try:
-        key = float(f"{float(setting):.12g}")
-    except (TypeError, ValueError):
-        key = setting                 # the uncached function says what is wrong with it
-    return _evaluate_design_cached(params, kind, key, k2, place_maxiter)
+        return _evaluate_design_cached(params, kind, setting, k2, place_maxiter)
+    except TypeError:                 # an unhashable argument: the original says what is wrong
+        return _evaluate_design_uncached(params, kind, setting, k2=k2,
+                                         place_maxiter=place_maxiter)

@@ -25,6 +25,7 @@ from beamlab import thesis
 from beamlab import observers as ob
 from beamlab import published, spr
 from beamlab.exercises import ch07
+from beamlab.simulate import AD_FULL_SCALE
 from beamlab.thesis import NOISE_RANGE, SPEED_RANGE, observer_view_data, speed_grid
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -99,11 +100,13 @@ def _printed_by_the_thesis() -> set[float]:
 #: Exercise 7.2's speed, chapter 6's gain scan (0.01 to 10^4) and the explorer's factor 100.
 CHOICES = {thesis.OBSERVER_ZETA, thesis.RIGID_REFERENCE_HZ, *thesis.DISTORTION_BAND_HZ, *SPEED_RANGE,
            *NOISE_RANGE, *(d[2] for d in thesis.STATED_DESIGNS), *(d[3] for d in thesis.STATED_DESIGNS),
-           2.0, 0.01, 100.0}
+           2.0, 0.01, 100.0,
+           # the D/A converter's limit (12 bits) and the scan's speed step, which the text names
+           AD_FULL_SCALE - 1, thesis.SPEED_STEP_DECADES}
 #: Percentages a question states: Exercise 6.3's "within 10 %", Exercise 7.6's precision.
 PERCENT_CHOICES = {CH06: {10.0}, CH07: {0.5}}
-#: Angles: the positive-real band and the −180° of a root-locus phase.
-ANGLES = {90.0, 180.0}
+#: Angles: the positive-real band, the −180° of a root-locus phase and the 45° step (§5.1).
+ANGLES = {90.0, 180.0, thesis.STEP_DEG}
 
 
 def _allowed(value: float, unit: str, name: str, printed: set[float]) -> bool:
