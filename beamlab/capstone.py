@@ -74,8 +74,8 @@ from .params import Testbed, testbed
 from .pd import pd_closed_loop, pd_family, rigid_body_design, rigid_body_plant
 from .plant import gain_chain, plant
 from .responses import TimeResponse, rise_time_s, settling_time_s, steady_state
-from .simulate import (AD_FULL_SCALE, SENSORS, LoopGains, SimulationOptions, StepCase,
-                       closed_loop_system, controller_matrices, controller_state_space,
+from .simulate import (AD_FULL_SCALE, DA_LIMIT_AD, SENSORS, LoopGains, SimulationOptions,
+                       StepCase, closed_loop_system, controller_matrices, controller_state_space,
                        discretise_controller, ideal_law_row, simulate_steps)
 from .spr import DESIGNS, feedback_gains, spr_design
 from .thesis import (DESIGN_FLEX, DURATION_S, FAST_PLACE_MAXITER, FRICTION_NM, NOISE_RANGE,
@@ -95,9 +95,9 @@ SPR_CHOICES = (*DESIGNS, "none")
 #: The observer's choices (:data:`beamlab.thesis.STEP_OBSERVERS`): the ideal one of §5.1, the
 #: reduced-order observer, pole placement, the LQE.
 OBSERVER_CHOICES = STEP_OBSERVERS
-#: The largest command magnitude the 12-bit D/A writes without clipping [AD units]: its range
-#: is −2048 … 2047 (eqs 3.63–3.66), so |u| ≤ 2047 is inside it on both sides.
-COMMAND_LIMIT_AD = AD_FULL_SCALE - 1
+#: The largest command magnitude the 12-bit D/A writes without clipping [AD units]
+#: (:data:`beamlab.simulate.DA_LIMIT_AD`, eqs 3.63–3.66).
+COMMAND_LIMIT_AD = DA_LIMIT_AD
 #: Flexible modes of the true plant the design is judged on (Table 4.2's modes 1–5).
 N_TRUE = PLANT_FLEX
 #: A run "settles" if gauge #0 over its last second swings less than this fraction of its

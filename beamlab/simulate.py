@@ -66,7 +66,8 @@ from .plant import gain_chain, plant
 from .responses import TimeResponse
 from .spr import feedback_gains
 
-__all__ = ["SimulationOptions", "LoopGains", "controller_state_space", "controller_matrices",
+__all__ = ["AD_FULL_SCALE", "DA_LIMIT_AD", "SimulationOptions", "LoopGains",
+           "controller_state_space", "controller_matrices",
            "discretise_controller", "ideal_law_row", "simulate_step",
            "simulate_continuous_step", "closed_loop_system", "deflected_shape",
            "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "StepCase",
@@ -77,6 +78,9 @@ __all__ = ["SimulationOptions", "LoopGains", "controller_state_space", "controll
 #: Half the 12-bit range: the A/D and D/A read and write integers in [−2048, 2047] (eqs 3.63–3.66,
 #: 2048 AD units per 10 V).
 AD_FULL_SCALE = 2048
+#: The largest command magnitude the D/A writes without clipping [AD units]: its range is
+#: −2048 … 2047, so |u| ≤ 2047 is inside it on both sides.
+DA_LIMIT_AD = AD_FULL_SCALE - 1
 #: The conditioner's second-order low pass, ζ = 1 at 100 Hz (eq. 3.61, §3.4.5).
 CONDITIONER_FREQ_HZ = 100.0
 CONDITIONER_DAMPING = 1.0

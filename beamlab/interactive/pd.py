@@ -25,7 +25,7 @@ from ..params import Testbed
 from ..pd import (ModePole, minimum_omega_r, pd_family, pd_gains, pd_matrices, pd_root_locus,
                   pd_step_response, pole_table, rigid_body_design, rigid_body_plant)
 from ..plant import gain_chain, plant
-from ..simulate import AD_FULL_SCALE
+from ..simulate import DA_LIMIT_AD
 from ..responses import TimeResponse, rise_time_s, settling_time_s
 from ..plotting.hub_pd import mode_polyline
 from ..thesis import DURATION_S, PLANT_FLEX, STEP_DEG, table4_1_gains
@@ -48,8 +48,6 @@ WIDE_VIEW = ((-40.0, 1.0), (-50.0, 50.0))
 T_S = np.linspace(0.0, DURATION_S, 601)
 #: The locus's smoothness: largest relative pole move between drawn points.
 LOCUS_MAX_STEP = 0.05
-#: The D/A converter's largest command [AD units]: 12 bits, [−2048, 2047] (eqs 3.63–3.66).
-DA_LIMIT_AD = AD_FULL_SCALE - 1
 #: The command panel's half range [AD units]: a command beyond it is drawn clipped there.
 COMMAND_SHOWN_AD = 3000.0
 

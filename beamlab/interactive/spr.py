@@ -24,7 +24,7 @@ from .. import figures, live, passivity, published, spr
 from ..linsys import is_complex, modal_step_response, track_branches
 from ..params import Testbed, testbed
 from ..plant import gain_chain, plant
-from ..simulate import AD_FULL_SCALE
+from ..simulate import DA_LIMIT_AD
 from ..thesis import (DESIGN_FLEX, PLANT_FLEX, STEP_DEG, alpha0_inferred, spr_weights,
                       table4_1_gains, thesis_pd_system, weights_from_relative)
 
@@ -40,8 +40,6 @@ ALPHA0_RANGE = (1e-3, 1e2)
 RELATIVE_RANGE = (1e-2, 1e4)
 #: The weight sliders' nominal step [decades].
 WEIGHT_STEP_DECADES = 0.05
-#: The largest D/A command [AD units]: the 12-bit converter writes −2048 … 2047.
-DA_LIMIT_AD = AD_FULL_SCALE - 1
 #: The 45° step's time axis of the command panel [s] (uniform, from 0).
 STEP_TIME_S = np.linspace(0.0, 3.0, 751)
 #: Points of the path (straight in log α) along which the closed-loop poles are followed from
