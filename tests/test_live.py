@@ -80,3 +80,130 @@ def test_update_message_carries_only_changed_series_in_one_buffer(monkeypatch):
     assert set(msg["series"]) == {"moving"} and msg["ack"] is None
     assert unpacked_series(msg["series"], buffers)["moving"]["y"] == [0.0, 1.5, 0.0]
     assert fig.series["moving"]["y"] == [0.0, 1.5, 0.0]      # the kernel keeps plain lists
+
+
+# --- typed values, disabled controls -------------------------------------------------------
+
+def _figure(monkeypatch=None, on_change=None, controls=None):
+    controls = controls or [live.logslider("ratio", "ratio", 0.1, 10.0, 1.0, unit="kg m²"),
+                            live.slider("gain", "gain", 0.0, 2.0, 1.0, step=0.5),
+                            live.toggle("mode", "mode", [("A", "a"), ("B", "b")], "a"),
+                            live.dropdown("menu", "menu", [("one", 1), ("two", 2)], 1),
+                            live.checkbox("box", "box"), live.button("go", "go")]
+    fig = LiveFigure([live.panel()], controls, on_change or (lambda values: {}))
+    sent = []
+    if monkeypatch is not None:
+        monkeypatch.setattr(fig, "send", lambda msg, buffers=None: sent.append(msg))
+    return fig, sent
+
+
+@pytest.mark.parametrize("typed, expected", [
+    (0.3349, 0.3349), ("0.3349", 0.3349), (" 60 ", 10.0), ("1.5", 1.5), (2, 2.0),
+    (1e-9, 0.1), ("-3", 0.1), (80.0, 10.0)])
+def test_typed_slider_values_are_kept_exactly_or_clamped_to_the_range(typed, expected):
+    """A typed published value reaches the callback exactly (no snapping to the slider's
+    step or to a log position); outside the range it is clamped."""
+    seen = []
+    fig, _ = _figure(on_change=lambda values: seen.append(values["ratio"]) or {})
+    fig.set_value("ratio", typed)
+    assert fig.values["ratio"] == expected and seen[-1] == expected
+    assert isinstance(fig.values["ratio"], float)
+
+
+def test_a_linear_slider_keeps_a_typed_value_between_its_steps():
+    fig, _ = _figure()
+    fig.set_value("gain", "0.3349")
+    assert fig.values["gain"] == 0.3349
+    fig.set_values(gain=7, ratio="60")
+    assert fig.values["gain"] == 2.0 and fig.values["ratio"] == 10.0
+
+
+@pytest.mark.parametrize("bad", ["abc", "", "1,5", None, True, [1.0]])
+def test_a_slider_refuses_what_is_not_a_number_naming_control_value_and_range(bad):
+    fig, _ = _figure()
+    with pytest.raises(ValueError) as err:
+        fig.set_value("ratio", bad)
+    message = str(err.value)
+    assert "ratio" in message and repr(bad) in message and "not a number" in message
+    assert "0.1 to 10 kg m²" in message
+    assert fig.values["ratio"] == 1.0 and fig.seq == 0          # nothing was applied
+
+
+@pytest.mark.parametrize("bad", [float("nan"), "inf", float("-inf")])
+def test_a_slider_refuses_non_finite_values(bad):
+    fig, _ = _figure()
+    with pytest.raises(ValueError, match="ratio = .*not a finite number"):
+        fig.set_value("ratio", bad)
+
+
+def test_other_controls_coerce_as_before():
+    fig, _ = _figure()
+    fig.set_values(mode="b", menu=2, box=1, go=3)
+    assert fig.values == {"ratio": 1.0, "gain": 1.0, "mode": "b", "menu": 2, "box": True, "go": 3}
+    with pytest.raises(ValueError, match="mode = 'c': not one of"):
+        fig.set_value("mode", "c")
+    with pytest.raises(ValueError, match="no control named 'nope'"):
+        fig.set_value("nope", 1)
+
+
+def test_every_control_takes_a_keyword_only_disabled_option():
+    specs = [live.slider("a", "a", 0, 1, 0.5, disabled=True),
+             live.logslider("b", "b", 1, 10, 2, disabled=True),
+             live.toggle("c", "c", [("x", 1)], 1, disabled=True),
+             live.dropdown("d", "d", [("x", 1)], 1, disabled=True),
+             live.checkbox("e", "e", disabled=True), live.button("f", "f", disabled=True)]
+    assert all(s["disabled"] is True for s in specs)
+    assert live.slider("a", "a", 0, 1, 0.5)["disabled"] is False
+    assert live.logslider("b", "b", 1, 10, 2, digits=4)["digits"] == 4
+    fig = LiveFigure([live.panel()], specs, lambda values: {})
+    assert fig.disabled == {k: True for k in "abcdef"}
+
+
+def test_set_disabled_sends_the_state_in_an_update_without_recomputing(monkeypatch):
+    calls = []
+    fig, sent = _figure(monkeypatch, on_change=lambda values: calls.append(1) or {})
+    assert fig.disabled == {"ratio": False, "gain": False, "mode": False, "menu": False,
+                            "box": False, "go": False}
+    n_calls, seq = len(calls), fig.seq
+    fig.set_disabled("ratio", True)
+    assert fig.disabled["ratio"] is True and len(calls) == n_calls
+    msg = sent[-1]
+    assert msg["type"] == "update" and msg["disabled"]["ratio"] is True and msg["series"] == {}
+    assert msg["seq"] == seq + 1 and msg["ack"] is None
+    fig.set_disabled("ratio", True)              # no change: nothing sent
+    assert len(sent) == 1
+    fig.set_disabled("ratio", False)
+    assert sent[-1]["disabled"]["ratio"] is False
+    with pytest.raises(ValueError, match="no control named 'nope'"):
+        fig.set_disabled("nope")
+
+
+def test_a_callback_disables_controls_in_the_same_update(monkeypatch):
+    """The mode toggle greys out the slider that does nothing in mode b, in the one update
+    message that answers the toggle; names not returned keep their state."""
+    def on_change(values):
+        return {"series": {"s": live.line([0, 1], [0, values["gain"]])},
+                "disabled": {"gain": values["mode"] == "b"}}
+    fig, sent = _figure(monkeypatch, on_change=on_change)
+    fig.set_disabled("box", True)
+    fig.set_value("mode", "b", ack=7)
+    msg = sent[-1]
+    assert msg["ack"] == 7 and msg["disabled"]["gain"] is True and msg["disabled"]["box"] is True
+    fig.set_value("mode", "a")
+    assert sent[-1]["disabled"]["gain"] is False and fig.disabled["box"] is True
+    # a disabled control still takes a value set from code (a test driving every control)
+    fig.set_value("mode", "b")
+    fig.set_value("gain", 0.5)
+    assert fig.values["gain"] == 0.5 and fig.last_error is None
+
+
+def test_a_callback_disabling_an_unknown_control_is_reported_in_the_status():
+    fig, _ = _figure(on_change=lambda values: {"disabled": {"nope": True}})
+    assert fig.status.startswith("cannot show this setting") and "nope" in fig.status
+    assert "nope" not in fig.disabled
+
+
+def test_the_figure_title_names_the_png_and_defaults_to_empty():
+    fig = LiveFigure([live.panel(title="p")], [], lambda values: {}, title="Mode shapes")
+    assert fig.figure["title"] == "Mode shapes"
+    assert LiveFigure([live.panel()], [], lambda values: {}).figure["title"] == ""

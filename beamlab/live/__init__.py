@@ -13,7 +13,14 @@ to the kernel; the widget calls its ``on_change(values)`` function, which return
 changed (series, panel titles, a text line, a status banner), and sends that back in one
 message. At most one request is in flight: values that arrive meanwhile replace each other,
 so dragging never queues up stale work. Static parts of the figure (``base_series``) are
-sent once.
+sent once. A control that does nothing in the current mode can be disabled (greyed, not
+focusable): ``disabled=True`` in its spec, :meth:`LiveFigure.set_disabled`, or a ``disabled``
+key in an ``on_change`` result; the state travels in the same update message.
+
+The figure's own interactions cost the kernel nothing: a cursor read-out of the nearest
+curve point (with the axis units), drag-to-zoom on a panel (double-click or "reset"
+restores it; the zoom survives updates), and a "PNG" button that downloads the view. Sliders
+have a typed value box, so that a published value (0.3349, 60, 1.5) can be entered exactly.
 
 Explorers are written as: a pure ``*_data`` function; a constructor that builds the
 LiveFigure with its static series; an ``update(**values)`` that turns data into series.
@@ -461,8 +468,10 @@ def panel(rect=(0.0, 0.0, 1.0, 1.0), *, title: str = "", xlabel: str = "", ylabe
 # --- controls -------------------------------------------------------------------------------
 
 def slider(name: str, label: str, min: float, max: float, value: float, *,
-           step: float | None = None, unit: str = "", digits: int = 3) -> dict:
-    """A linear slider (arrow keys move it by ``step``).
+           step: float | None = None, unit: str = "", digits: int = 3,
+           disabled: bool = False) -> dict:
+    """A linear slider (arrow keys move it by ``step``), with a box to type its value in
+    exactly (clamped to the range).
 
     Parameters
     ----------
@@ -475,11 +484,13 @@ def slider(name: str, label: str, min: float, max: float, value: float, *,
     value : float
         Starting value, in [min, max].
     step : float, optional
-        Arrow-key step; None: any value.
+        Arrow-key step; None: any value. A typed value need not be on a step.
     unit : str
         Unit shown after the value.
     digits : int
-        Significant digits of the value shown.
+        Significant digits of the value shown (a typed value is shown as typed).
+    disabled : bool
+        Start greyed out and not focusable (see :meth:`LiveFigure.set_disabled`).
 
     Returns
     -------
@@ -496,12 +507,14 @@ def slider(name: str, label: str, min: float, max: float, value: float, *,
                          f"{min!r}, {max!r}, {value!r}")
     return {"name": name, "kind": "slider", "label": label, "min": float(min), "max": float(max),
             "value": float(value), "step": "any" if step is None else float(step), "unit": unit,
-            "digits": digits}
+            "digits": digits, "disabled": bool(disabled)}
 
 
 def logslider(name: str, label: str, min: float, max: float, value: float, *,
-              step_decades: float = 0.02, unit: str = "") -> dict:
-    """A slider on a log scale (``step_decades`` per arrow key).
+              step_decades: float = 0.02, unit: str = "", digits: int = 3,
+              disabled: bool = False) -> dict:
+    """A slider on a log scale (``step_decades`` per arrow key), with a box to type its value
+    in exactly (clamped to the range).
 
     Parameters
     ----------
@@ -514,9 +527,13 @@ def logslider(name: str, label: str, min: float, max: float, value: float, *,
     value : float
         Starting value, in [min, max].
     step_decades : float
-        Arrow-key step [decades].
+        Arrow-key step [decades]. A typed value need not be on a step.
     unit : str
         Unit shown after the value.
+    digits : int
+        Significant digits of the value shown (a typed value is shown as typed).
+    disabled : bool
+        Start greyed out and not focusable (see :meth:`LiveFigure.set_disabled`).
 
     Returns
     -------
@@ -532,10 +549,11 @@ def logslider(name: str, label: str, min: float, max: float, value: float, *,
         raise ValueError(f"logslider {name!r}: need 0 < min < max and min ≤ value ≤ max, got "
                          f"{min!r}, {max!r}, {value!r}")
     return {"name": name, "kind": "logslider", "label": label, "min": float(min),
-            "max": float(max), "value": float(value), "step": float(step_decades), "unit": unit}
+            "max": float(max), "value": float(value), "step": float(step_decades), "unit": unit,
+            "digits": digits, "disabled": bool(disabled)}
 
 
-def toggle(name: str, label: str, options, value) -> dict:
+def toggle(name: str, label: str, options, value, *, disabled: bool = False) -> dict:
     """Toggle buttons, one pressed: ``options`` = [(label, value), …].
 
     Parameters
@@ -548,6 +566,8 @@ def toggle(name: str, label: str, options, value) -> dict:
         (button label, value) pairs.
     value : object
         The value pressed at the start, one of the options' values.
+    disabled : bool
+        Start greyed out and not focusable (see :meth:`LiveFigure.set_disabled`).
 
     Returns
     -------
@@ -562,10 +582,11 @@ def toggle(name: str, label: str, options, value) -> dict:
     options = [[str(lbl), v] for lbl, v in options]
     if value not in [v for _, v in options]:
         raise ValueError(f"toggle {name!r}: value {value!r} is not among the options")
-    return {"name": name, "kind": "toggle", "label": label, "options": options, "value": value}
+    return {"name": name, "kind": "toggle", "label": label, "options": options, "value": value,
+            "disabled": bool(disabled)}
 
 
-def dropdown(name: str, label: str, options, value) -> dict:
+def dropdown(name: str, label: str, options, value, *, disabled: bool = False) -> dict:
     """A dropdown: ``options`` = [(label, value), …].
 
     Parameters
@@ -578,18 +599,25 @@ def dropdown(name: str, label: str, options, value) -> dict:
         (entry label, value) pairs.
     value : object
         The value chosen at the start, one of the options' values.
+    disabled : bool
+        Start greyed out and not focusable (see :meth:`LiveFigure.set_disabled`).
 
     Returns
     -------
     dict
         The control.
+
+    Raises
+    ------
+    ValueError
+        If ``value`` is not among the options.
     """
-    spec = toggle(name, label, options, value)
+    spec = toggle(name, label, options, value, disabled=disabled)
     spec["kind"] = "dropdown"
     return spec
 
 
-def checkbox(name: str, label: str, *, value: bool = False) -> dict:
+def checkbox(name: str, label: str, *, value: bool = False, disabled: bool = False) -> dict:
     """A check box.
 
     Parameters
@@ -600,16 +628,19 @@ def checkbox(name: str, label: str, *, value: bool = False) -> dict:
         Text shown beside it.
     value : bool
         Checked at the start.
+    disabled : bool
+        Start greyed out and not focusable (see :meth:`LiveFigure.set_disabled`).
 
     Returns
     -------
     dict
         The control.
     """
-    return {"name": name, "kind": "checkbox", "label": label, "value": bool(value)}
+    return {"name": name, "kind": "checkbox", "label": label, "value": bool(value),
+            "disabled": bool(disabled)}
 
 
-def button(name: str, text: str) -> dict:
+def button(name: str, text: str, *, disabled: bool = False) -> dict:
     """A push button: its value counts the clicks.
 
     Parameters
@@ -618,13 +649,16 @@ def button(name: str, text: str) -> dict:
         The key of its click count in ``on_change(values)``.
     text : str
         The button's caption.
+    disabled : bool
+        Start greyed out and not focusable (see :meth:`LiveFigure.set_disabled`).
 
     Returns
     -------
     dict
         The control.
     """
-    return {"name": name, "kind": "button", "label": "", "text": text, "value": 0}
+    return {"name": name, "kind": "button", "label": "", "text": text, "value": 0,
+            "disabled": bool(disabled)}
 
 
 class LiveFigure(anywidget.AnyWidget):
@@ -642,11 +676,20 @@ class LiveFigure(anywidget.AnyWidget):
         (panel index → str), ``text`` (an HTML line under the controls), ``status`` (a red
         banner over the figure; ``""`` for none) and ``values`` (control name → new value, for
         a callback that moves controls itself, e.g. a reset button; the browser's controls
-        follow). Called once at construction.
+        follow) and ``disabled`` (control name → bool, for a control that does nothing in the
+        new mode; names not given keep their state). Called once at construction.
     base_series : dict, optional
         Static series (id → series dict), sent once.
     width, height : int
         Figure size in CSS pixels.
+    title : str
+        Name of the figure, for the file its "PNG" button saves (``<title>.png``); default the
+        first panel's title, else ``figure``.
+
+    Raises
+    ------
+    ValueError
+        If two controls share a name.
     """
 
     _esm = _HERE / "live.js"
@@ -661,15 +704,17 @@ class LiveFigure(anywidget.AnyWidget):
     def __init__(self, panels: list, controls: list,
                  on_change: Callable[[dict], Mapping[str, Any]],
                  base_series: Mapping[str, dict] | None = None, width: int = 760,
-                 height: int = 320, **kwargs):
+                 height: int = 320, *, title: str = "", **kwargs):
         names = [c["name"] for c in controls]
         if len(set(names)) != len(names):
             raise ValueError(f"control names must be unique, got {names}")
         super().__init__(figure={"panels": list(panels), "width": int(width),
-                                 "height": int(height)},
+                                 "height": int(height), "title": str(title)},
                          controls=list(controls), base_series=dict(base_series or {}), **kwargs)
         #: The current state, as the browser shows it.
         self.values: dict = {c["name"]: c["value"] for c in controls}
+        #: Control name → True if greyed out (it does nothing in the current mode).
+        self.disabled: dict = {c["name"]: bool(c.get("disabled", False)) for c in controls}
         self.series: dict = {}
         self.titles: dict = {}
         self.text = ""
@@ -697,18 +742,31 @@ class LiveFigure(anywidget.AnyWidget):
         sent, buffers = packed_series(series)
         self.send({"type": "update", "full": full, "series": sent, "titles": self.titles,
                    "text": self.text, "status": self.status, "values": self.values,
-                   "seq": self.seq, "ack": ack, "kernel_ms": self.kernel_ms}, buffers=buffers)
+                   "disabled": self.disabled, "seq": self.seq, "ack": ack,
+                   "kernel_ms": self.kernel_ms}, buffers=buffers)
 
-    def _coerce(self, name: str, value):
+    def _spec(self, name: str) -> dict:
         spec = self._specs.get(name)
         if spec is None:
             raise ValueError(f"no control named {name!r}; controls: {', '.join(self._specs)}")
+        return spec
+
+    def _coerce(self, name: str, value):
+        spec = self._spec(name)
         kind = spec["kind"]
         if kind in ("slider", "logslider"):
-            value = float(value)
-            if not math.isfinite(value):
+            # A typed value arrives as typed: a number, or its text ("0.3349", " 60 ").
+            unit = f" {spec['unit']}" if spec["unit"] else ""
+            try:
+                if isinstance(value, bool):
+                    raise TypeError
+                number = float(value.strip() if isinstance(value, str) else value)
+            except (TypeError, ValueError):
+                raise ValueError(f"{name} = {value!r}: not a number (the slider takes "
+                                 f"{spec['min']:g} to {spec['max']:g}{unit})") from None
+            if not math.isfinite(number):
                 raise ValueError(f"{name} = {value!r}: not a finite number")
-            return min(max(value, spec["min"]), spec["max"])
+            return min(max(number, spec["min"]), spec["max"])
         if kind in ("toggle", "dropdown"):
             options = [v for _, v in spec["options"]]
             if value not in options:
@@ -726,9 +784,16 @@ class LiveFigure(anywidget.AnyWidget):
         name : str
             The control's name.
         value : object
-            Its new value (a slider's is clipped to its range).
+            Its new value: a slider's a number or its text (``"0.3349"``, as typed), clamped
+            to the range; a toggle's or dropdown's one of its options.
         ack : int, optional
             The browser request this answers (sent back with the update).
+
+        Raises
+        ------
+        ValueError
+            If there is no such control, or the value is not a number (slider) or not an
+            option (toggle, dropdown).
         """
         values = dict(self.values)
         values[name] = self._coerce(name, value)
@@ -741,19 +806,55 @@ class LiveFigure(anywidget.AnyWidget):
         ----------
         **changes
             Control name → new value.
+
+        Raises
+        ------
+        ValueError
+            As :meth:`set_value`.
         """
         values = dict(self.values)
         for name, value in changes.items():
             values[name] = self._coerce(name, value)
         self._apply(values, seq=self.seq + 1)
 
+    def set_disabled(self, name: str, disabled: bool = True) -> None:
+        """Grey out a control (not focusable, its value kept), or enable it again.
+
+        For a control that does nothing in the current mode (e.g. a noise ratio under pole
+        placement). An explorer whose mode is itself a control returns ``disabled`` from its
+        ``on_change`` instead, so that the state travels with that update.
+
+        Parameters
+        ----------
+        name : str
+            The control's name.
+        disabled : bool
+            True to disable, False to enable.
+
+        Raises
+        ------
+        ValueError
+            If there is no such control.
+        """
+        self._spec(name)
+        if self.disabled[name] != bool(disabled):
+            self.disabled = {**self.disabled, name: bool(disabled)}
+            self.seq += 1
+            self._send_state({})
+
     def _apply(self, values: dict, seq: int, ack=None) -> None:
         t0 = time.perf_counter()
+        disabled = self.disabled
         try:
             result = dict(self._on_change(values) or {})
             if "values" in result:      # the callback moves controls itself (e.g. a reset)
                 values = {**values, **{name: self._coerce(name, value)
                                        for name, value in result["values"].items()}}
+            if "disabled" in result:    # controls that do nothing in the new mode
+                disabled = dict(disabled)
+                for name, flag in result["disabled"].items():
+                    self._spec(name)            # an unknown name is an error
+                    disabled[name] = bool(flag)
             self.last_error = None
         except Exception as exc:  # noqa: BLE001 - a control must never break the figure
             self.last_error = traceback.format_exc()
@@ -761,6 +862,7 @@ class LiveFigure(anywidget.AnyWidget):
         changed = {k: v for k, v in result.get("series", {}).items() if self.series.get(k) != v}
         self.series = {**self.series, **changed}
         self.values = values
+        self.disabled = disabled
         if "titles" in result:
             self.titles = {str(k): v for k, v in result["titles"].items()}
         if "text" in result:

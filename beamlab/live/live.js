@@ -1,11 +1,22 @@
 // beamlab LiveFigure: controls and a canvas figure drawn in the browser.
 //
-// The kernel computes; this file only draws. A control sends its new value to the kernel
-// and at most one request is in flight: values arriving meanwhile replace each other, so
+// The kernel computes; this file only draws. The protocol (beamlab/live/__init__.py):
+//   browser -> kernel  {type: "control", name, value, seq}   one control's new value
+//                      {type: "sync"}                        a new view asks for everything
+//   kernel -> browser  {type: "update", full, series, titles, text, status, values,
+//                       disabled, seq, ack, kernel_ms} + one float32 buffer of the series'
+//                       numbers; `series` holds only the series that changed (all if full),
+//                       `ack` the browser seq it answers (null if the kernel moved by itself).
+// At most one control request is in flight: values arriving meanwhile replace each other, so
 // rapid dragging never queues up stale work (the latest value is sent when the kernel
-// acknowledges the previous one by bumping `seq`). Every redraw is coalesced into one
-// animation frame; after drawing, the root element's data-frame attribute is incremented
-// (tests and the benchmark watch it).
+// acknowledges the previous one). The redraw after an update runs in a microtask, once per
+// message; after drawing, the root element's data-frame attribute is incremented (tests and
+// the benchmark watch it).
+//
+// The figure's own interactions never reach the kernel: the cursor read-out (hit-tested
+// once per animation frame, only while the pointer moves over the figure, and drawn on an
+// overlay canvas, so the figure itself is not redrawn), drag-to-zoom (a per-panel override
+// of the limits, kept across updates until a double-click or "reset"), and the PNG export.
 
 const FONT = '"DejaVu Serif", "Bitstream Vera Serif", Georgia, "Times New Roman", serif';
 const SUPERSCRIPT = { "-": "\u207b", "0": "\u2070", "1": "\u00b9", "2": "\u00b2", "3": "\u00b3",
@@ -26,9 +37,13 @@ function fmtTick(v, step) {
   return v.toFixed(Math.min(decimals, 6)).replace("-", "\u2212");
 }
 
-function ticksFor(axis, lo, hi, px) {
-  if (axis.ticks) return axis.ticks.map(([v, label]) => ({ v, label }));
-  if (axis.scale === "log") {
+function ticksFor(axis, lo, hi, px, zoomed) {
+  if (axis.ticks) {
+    const given = axis.ticks.map(([v, label]) => ({ v, label }));
+    // Zoomed in between the given ticks: automatic ones instead, so the axis stays readable.
+    if (!zoomed || given.filter(t => t.v >= lo && t.v <= hi).length >= 2) return given;
+  }
+  if (axis.scale === "log" && Math.log10(hi / lo) >= 0.3) {
     const out = [];
     const a = Math.floor(Math.log10(lo)), b = Math.ceil(Math.log10(hi));
     const decades = Math.log10(hi / lo);
@@ -61,6 +76,15 @@ function scaler(axis, lo, hi, p0, p1) {
     return v => p0 + (Math.log10(v) - l0) / (l1 - l0) * (p1 - p0);
   }
   return v => p0 + (v - lo) / (hi - lo) * (p1 - p0);
+}
+
+// The inverse of scaler: pixel -> data value (for the zoom rectangle).
+function unscaler(axis, lo, hi, p0, p1) {
+  if (axis.scale === "log") {
+    const l0 = Math.log10(lo), l1 = Math.log10(hi);
+    return p => Math.pow(10, l0 + (p - p0) / (p1 - p0) * (l1 - l0));
+  }
+  return p => lo + (p - p0) / (p1 - p0) * (hi - lo);
 }
 
 function dataRange(series, key, scale) {
@@ -201,6 +225,8 @@ function drawSeries(ctx, s, sx, sy, box, axes) {
   ctx.restore();
 }
 
+// Draws one panel; returns its view (box, limits, scales, series) for the pointer's use.
+// panel.zoom, if set, holds the user's limits {x: [lo, hi], y: [lo, hi]}.
 function drawPanel(ctx, panel, series, W, H) {
   const [fx0, fy0, fx1, fy1] = panel.rect || [0, 0, 1, 1];
   const m = Object.assign({ left: 62, right: 14, top: 30, bottom: 44 }, panel.margin || {});
@@ -208,15 +234,16 @@ function drawPanel(ctx, panel, series, W, H) {
   const axes = { x: panel.x || {}, y: panel.y || {} };
   const own = series.filter(s => (s.panel ?? 0) === panel.index);
   const scaled = own.filter(s => s.kind !== "vline" && s.kind !== "text" && s.kind !== "hspan" && !s.nolimits);
-  const [xlo, xhi] = axes.x.lim || dataRange(scaled.filter(s => s.kind !== "hline"), "x", axes.x.scale);
-  const [ylo, yhi] = axes.y.lim || dataRange(scaled, "y", axes.y.scale);
+  const zoom = panel.zoom;
+  const [xlo, xhi] = zoom ? zoom.x : axes.x.lim || dataRange(scaled.filter(s => s.kind !== "hline"), "x", axes.x.scale);
+  const [ylo, yhi] = zoom ? zoom.y : axes.y.lim || dataRange(scaled, "y", axes.y.scale);
   const sx = scaler(axes.x, xlo, xhi, box.x0, box.x1);
   const sy = scaler(axes.y, ylo, yhi, box.y1, box.y0);
   ctx.font = `11px ${FONT}`;
   ctx.fillStyle = "#222"; ctx.strokeStyle = "#222"; ctx.lineWidth = 1;
   // grid and ticks
-  const xt = ticksFor(axes.x, xlo, xhi, box.x1 - box.x0);
-  const yt = ticksFor(axes.y, ylo, yhi, box.y1 - box.y0);
+  const xt = ticksFor(axes.x, xlo, xhi, box.x1 - box.x0, !!zoom);
+  const yt = ticksFor(axes.y, ylo, yhi, box.y1 - box.y0, !!zoom);
   ctx.save(); ctx.strokeStyle = "rgba(0,0,0,0.12)";
   for (const t of xt) { const X = sx(t.v); if (X < box.x0 - 0.5 || X > box.x1 + 0.5) continue; if (panel.grid !== false) { ctx.beginPath(); ctx.moveTo(X, box.y0); ctx.lineTo(X, box.y1); ctx.stroke(); } }
   for (const t of yt) { const Y = sy(t.v); if (Y < box.y0 - 0.5 || Y > box.y1 + 0.5) continue; if (panel.grid !== false) { ctx.beginPath(); ctx.moveTo(box.x0, Y); ctx.lineTo(box.x1, Y); ctx.stroke(); } }
@@ -256,6 +283,56 @@ function drawPanel(ctx, panel, series, W, H) {
       ctx.fillStyle = "#222"; ctx.textAlign = "left"; ctx.textBaseline = "middle"; ctx.fillText(s.label, lx + 29, y);
     });
   }
+  const shown = (ticks, at, p0, p1) => ticks.filter(t => at(t.v) >= p0 - 0.5 && at(t.v) <= p1 + 0.5).map(t => t.label);
+  return {
+    index: panel.index, box, axes, own, sx, sy, xlim: [xlo, xhi], ylim: [ylo, yhi],
+    fromX: unscaler(axes.x, xlo, xhi, box.x0, box.x1), fromY: unscaler(axes.y, ylo, yhi, box.y1, box.y0),
+    xticks: shown(xt, sx, box.x0, box.x1), yticks: shown(yt, sy, box.y0, box.y1),
+  };
+}
+
+// --- the cursor read-out ------------------------------------------------------------------
+
+// "hub angle (deg)" -> {name: "hub angle", unit: "deg"}; a label without a trailing
+// parenthesised unit (after a space: "φᵢ(x) / φᵢ(L)" has none) is all name.
+function splitLabel(label, fallback) {
+  const m = /^(.*\S)\s+\(([^()]+)\)$/.exec(label || "");
+  return m ? { name: m[1], unit: m[2] } : { name: label || fallback, unit: "" };
+}
+
+// About 4 significant digits, no trailing zeros, a true minus sign.
+function fmtValue(v) {
+  let t = Number(v).toPrecision(4);
+  if (t.includes("e")) t = t.replace(/\.?0+e/, "e").replace("e+", "e");
+  else if (t.includes(".")) t = t.replace(/\.?0+$/, "");
+  return t.replace("-", "\u2212");
+}
+
+// The point of a line or scatter series nearest (in pixels) to (px, py), among those
+// inside the panel's axes; null if none.
+function nearestPoint(view, px, py) {
+  const { box, sx, sy } = view;
+  const logx = view.axes.x.scale === "log", logy = view.axes.y.scale === "log";
+  let best = null, bestD = Infinity;
+  for (const s of view.own) {
+    if (s.kind !== "line" && s.kind !== "scatter") continue;
+    const xs = s.x || [], ys = s.y || [];
+    for (let i = 0; i < xs.length; i++) {
+      const x = xs[i], y = ys[i];
+      if (!Number.isFinite(x) || !Number.isFinite(y) || (logx && x <= 0) || (logy && y <= 0)) continue;
+      const X = sx(x), Y = sy(y);
+      if (X < box.x0 - 1 || X > box.x1 + 1 || Y < box.y0 - 1 || Y > box.y1 + 1) continue;
+      const d = (X - px) * (X - px) + (Y - py) * (Y - py);
+      if (d < bestD) { bestD = d; best = { s, x, y, X, Y }; }
+    }
+  }
+  return best;
+}
+
+function readoutText(view, hit) {
+  const xl = splitLabel(view.axes.x.label, "x"), yl = splitLabel(view.axes.y.label, "y");
+  const part = (l, v) => `${l.name} = ${fmtValue(v)}${l.unit ? " " + l.unit : ""}`;
+  return (hit.s.label ? hit.s.label + ": " : "") + part(xl, hit.x) + ", " + part(yl, hit.y);
 }
 
 // An update's number lists arrive as one float32 buffer (beamlab.live.packed_series): each
@@ -273,6 +350,18 @@ function unpack(series, buffers) {
   }
 }
 
+// A slider's typed value: the number in the box, or why it cannot be one. Returns
+// {value} (clamped to [min, max]) and a message ("" if the text was a number in range).
+function parseTyped(text, spec) {
+  const t = text.trim().replace(/\u2212/g, "-").replace(",", ".");
+  const v = t === "" ? NaN : Number(t);
+  const unit = spec.unit ? " " + spec.unit : "";
+  const range = `${fmtValue(spec.min)} to ${fmtValue(spec.max)}${unit}`;
+  if (!Number.isFinite(v)) return { value: null, message: `\u201c${text.trim()}\u201d is not a number (${range})` };
+  const value = Math.min(Math.max(v, spec.min), spec.max);
+  return { value, message: value === v ? "" : `${fmtValue(v)} is outside ${range}: set to ${fmtValue(value)}` };
+}
+
 function makeControl(spec, onValue) {
   const wrap = document.createElement("label");
   wrap.className = "beamlab-control";
@@ -282,11 +371,10 @@ function makeControl(spec, onValue) {
   name.className = "beamlab-control-label";
   name.textContent = spec.label ?? spec.name;
   wrap.appendChild(name);
-  let input, readout = null;
-  const fmt = v => {
-    if (spec.kind === "logslider") return Number(v).toPrecision(3);
-    return spec.format === "int" ? String(Math.round(v)) : Number(v).toPrecision(Math.min(21, Math.max(1, spec.digits ?? 3)));
-  };
+  let input;
+  const extras = [];
+  const fmt = v => spec.format === "int" ? String(Math.round(v))
+    : Number(v).toPrecision(Math.min(21, Math.max(1, spec.digits ?? 3)));
   if (spec.kind === "slider" || spec.kind === "logslider") {
     input = document.createElement("input");
     input.type = "range";
@@ -295,15 +383,44 @@ function makeControl(spec, onValue) {
     const fromPos = p => log ? Math.pow(10, p) : p;
     input.min = toPos(spec.min); input.max = toPos(spec.max); input.step = spec.step ?? "any";
     input.value = toPos(spec.value);
-    readout = document.createElement("span");
-    readout.className = "beamlab-readout";
-    readout.textContent = fmt(spec.value) + (spec.unit ? " " + spec.unit : "");
+    // The value box: shows the value, and takes a typed one (Enter or leaving the box sets
+    // it), so that a published value is reached exactly, not only to the slider's step.
+    const box = document.createElement("input");
+    box.type = "text"; box.className = "beamlab-value"; box.inputMode = "decimal";
+    box.setAttribute("aria-label", (spec.label || spec.name) + (spec.unit ? ` (${spec.unit})` : ""));
+    const unit = document.createElement("span");
+    unit.className = "beamlab-unit"; unit.textContent = spec.unit || "";
+    const note = document.createElement("span");
+    note.className = "beamlab-value-note"; note.setAttribute("role", "status");
+    extras.push(box, unit, note);
+    let typed = null, shown = "";        // the last typed value (shown as typed); the box's text
+    const show = v => { shown = box.value = v === typed ? String(v) : fmt(v); };
+    show(spec.value);
+    const commit = () => {
+      if (box.value === shown) return;                    // nothing typed
+      const { value, message } = parseTyped(box.value, spec);
+      note.textContent = message;
+      if (value === null) { box.value = shown; return; }
+      typed = value;
+      input.value = toPos(value);
+      show(value);
+      onValue(spec.name, value);
+    };
+    box.addEventListener("keydown", e => {
+      if (e.key === "Enter") { e.preventDefault(); commit(); }
+      else if (e.key === "Escape") { box.value = shown; note.textContent = ""; }
+    });
+    box.addEventListener("blur", commit);
     input.addEventListener("input", () => {
       const v = fromPos(Number(input.value));
-      readout.textContent = fmt(v) + (spec.unit ? " " + spec.unit : "");
+      typed = null; note.textContent = "";
+      show(v);
       onValue(spec.name, v);
     });
-    input._set = v => { input.value = toPos(v); readout.textContent = fmt(v) + (spec.unit ? " " + spec.unit : ""); };
+    input._set = v => {
+      input.value = toPos(v);
+      if (document.activeElement !== box) show(v);
+    };
   } else if (spec.kind === "dropdown") {
     input = document.createElement("select");
     for (const [label, value] of spec.options) {
@@ -339,29 +456,63 @@ function makeControl(spec, onValue) {
     input._set = () => {};
   }
   input.classList.add("beamlab-input");
-  wrap.appendChild(input);
-  if (readout) wrap.appendChild(readout);
-  return { wrap, input };
+  wrap.append(input, ...extras);
+  // Disabled: greyed, and every element of it out of the tab order and deaf to the pointer.
+  const setDisabled = flag => {
+    wrap.classList.toggle("beamlab-disabled", flag);
+    wrap.setAttribute("aria-disabled", String(flag));
+    for (const c of wrap.querySelectorAll("input, select, button")) c.disabled = flag;
+  };
+  setDisabled(!!spec.disabled);
+  return { wrap, input, setDisabled };
+}
+
+// The file name a PNG export gets: the figure's title (else its first panel's), without
+// the characters file systems refuse.
+function fileName(title) {
+  const t = (title || "").replace(/[\\/:*?"<>|\u0000-\u001f]+/g, "-").replace(/\s+/g, " ").trim();
+  return (t || "figure") + ".png";
 }
 
 function render({ model, el }) {
   el.classList.add("beamlab-live");
   const controlsBox = document.createElement("div");
   controlsBox.className = "beamlab-controls";
-  const readout = document.createElement("div");
-  readout.className = "beamlab-text";
+  const textLine = document.createElement("div");
+  textLine.className = "beamlab-text";
+  // The figure: the drawn canvas, an overlay canvas for the pointer's marks (zoom rectangle,
+  // the read-out's point), the read-out box and the tool buttons.
+  const figureBox = document.createElement("div");
+  figureBox.className = "beamlab-figure";
   const canvas = document.createElement("canvas");
   canvas.className = "beamlab-canvas";
-  el.append(controlsBox, readout, canvas);
+  const overlay = document.createElement("canvas");
+  overlay.className = "beamlab-overlay";
+  const cursorBox = document.createElement("div");
+  cursorBox.className = "beamlab-cursor";
+  cursorBox.hidden = true;
+  const tools = document.createElement("div");
+  tools.className = "beamlab-tools";
+  const tool = (text, title) => {
+    const b = document.createElement("button");
+    b.type = "button"; b.textContent = text; b.title = title;
+    tools.appendChild(b);
+    return b;
+  };
+  const resetButton = tool("reset", "back to the panels' own limits (or double-click a panel)");
+  const pngButton = tool("PNG", "download the figure as shown, as a PNG image");
+  resetButton.disabled = true;
+  figureBox.append(canvas, overlay, cursorBox, tools);
+  el.append(controlsBox, textLine, figureBox);
   // Keys pressed on a control belong to the control, not to JupyterLab's shortcuts
   // (arrow keys would otherwise move between cells instead of moving the slider).
   el.dataset.lmSuppressShortcuts = "true";
   controlsBox.addEventListener("keydown", e => e.stopPropagation());
-  const ctx = canvas.getContext("2d");
+  const ctx = canvas.getContext("2d"), octx = overlay.getContext("2d");
 
   let frame = 0, scheduled = false, shownText = null;
   // The changing state arrives in "update" messages (only the series that changed).
-  const state = { series: {}, titles: {}, text: "", status: "", values: {}, seq: 0, kernel_ms: 0 };
+  const state = { series: {}, titles: {}, text: "", status: "", values: {}, disabled: {}, seq: 0, kernel_ms: 0 };
   let inFlight = false, pending = null, sentAt = 0, seqSent = 0;
 
   function send(name, value) {
@@ -373,15 +524,22 @@ function render({ model, el }) {
     if (inFlight && performance.now() - sentAt < 3000) { pending = { name, value }; return; }
     send(name, value);
   }
-  const inputs = {};
+  const inputs = {}, setDisabled = {}, shownDisabled = {};
   function buildControls() {
     controlsBox.replaceChildren();
     for (const spec of model.get("controls")) {
-      const { wrap, input } = makeControl(spec, onValue);
-      inputs[spec.name] = input;
-      controlsBox.appendChild(wrap);
+      const control = makeControl(spec, onValue);
+      inputs[spec.name] = control.input;
+      setDisabled[spec.name] = control.setDisabled;
+      shownDisabled[spec.name] = !!spec.disabled;
+      controlsBox.appendChild(control.wrap);
     }
   }
+
+  // Per panel: the user's zoom ({x: [lo, hi], y: [lo, hi]}), absent if none.
+  const zoom = {};
+  // What the last draw showed, per panel (box, limits, scales, series): the pointer's map.
+  let views = [];
 
   function draw() {
     scheduled = false;
@@ -390,17 +548,18 @@ function render({ model, el }) {
     const W = spec.width || 760, H = spec.height || 320;
     const dpr = window.devicePixelRatio || 1;
     if (canvas.width !== Math.round(W * dpr) || canvas.height !== Math.round(H * dpr)) {
-      canvas.width = Math.round(W * dpr); canvas.height = Math.round(H * dpr);
-      canvas.style.width = W + "px"; canvas.style.height = H + "px";
+      for (const c of [canvas, overlay]) {
+        c.width = Math.round(W * dpr); c.height = Math.round(H * dpr);
+        c.style.width = W + "px"; c.style.height = H + "px";
+      }
     }
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     ctx.fillStyle = "#fff"; ctx.fillRect(0, 0, W, H);
     const base = model.get("base_series"), live = state.series;
     const all = Object.values(base).concat(Object.values(live));
     const titles = state.titles || {};
-    (spec.panels || []).forEach((panel, index) => {
-      drawPanel(ctx, Object.assign({}, panel, { index, title: titles[index] ?? panel.title }), all, W, H);
-    });
+    views = (spec.panels || []).map((panel, index) => drawPanel(ctx,
+      Object.assign({}, panel, { index, title: titles[index] ?? panel.title, zoom: zoom[index] }), all, W, H));
     const status = state.status;
     if (status) {
       ctx.font = `bold 13px ${FONT}`;
@@ -410,28 +569,127 @@ function render({ model, el }) {
       ctx.fillStyle = "#fff"; ctx.textAlign = "center"; ctx.textBaseline = "middle";
       ctx.fillText(status, W / 2, 18);
     }
-    if (shownText !== state.text) { readout.innerHTML = state.text; shownText = state.text; }   // else no re-parse
+    if (shownText !== state.text) { textLine.innerHTML = state.text; shownText = state.text; }   // else no re-parse
     frame += 1;
+    // For tests: what each panel shows (limits, tick labels, zoomed or not).
+    el.beamlabView = views.map(v => ({ xlim: v.xlim, ylim: v.ylim, xticks: v.xticks, yticks: v.yticks, zoomed: !!zoom[v.index] }));
     el.dataset.drawMs = (performance.now() - t0).toFixed(2);
     el.dataset.frame = String(frame);
     el.dataset.seq = String(state.seq);
     el.dataset.status = status || "";
     el.dataset.values = JSON.stringify(state.values);
     el.dataset.kernelMs = String(state.kernel_ms);
+    if (pointer) queueHover();            // new data under a resting pointer: new read-out
   }
   // All trait changes of one kernel message arrive in one task: draw once, right after them
   // (a microtask, not the next animation frame, which would add up to a frame of latency).
   function schedule() { if (!scheduled) { scheduled = true; queueMicrotask(draw); } }
 
+  // --- pointer: read-out, zoom ------------------------------------------------------------
+  let pointer = null, dragging = null, hoverQueued = false;
+  const at = e => {
+    const r = overlay.getBoundingClientRect(), spec = model.get("figure");
+    return { x: (e.clientX - r.left) * (spec.width || 760) / r.width, y: (e.clientY - r.top) * (spec.height || 320) / r.height };
+  };
+  const panelAt = p => views.find(v => p.x >= v.box.x0 && p.x <= v.box.x1 && p.y >= v.box.y0 && p.y <= v.box.y1);
+  function queueHover() { if (!hoverQueued) { hoverQueued = true; requestAnimationFrame(hover); } }
+  // Once per frame at most: find the nearest point, place the read-out, mark the point.
+  function hover() {
+    hoverQueued = false;
+    const view = pointer && !dragging ? panelAt(pointer) : null;
+    const hit = view ? nearestPoint(view, pointer.x, pointer.y) : null;
+    if (hit) {
+      cursorBox.textContent = readoutText(view, hit);
+      cursorBox.hidden = false;
+      const W = figureBox.clientWidth, w = cursorBox.offsetWidth, h = cursorBox.offsetHeight;
+      const left = hit.X + 12 + w > W ? hit.X - 12 - w : hit.X + 12;
+      cursorBox.style.left = Math.max(0, left) + "px";
+      cursorBox.style.top = Math.max(0, hit.Y - h - 8) + "px";
+    } else {
+      cursorBox.hidden = true;
+    }
+    drawOverlay(hit);
+  }
+  function drawOverlay(hit) {
+    const dpr = overlay.width / (model.get("figure").width || 760);
+    octx.setTransform(1, 0, 0, 1, 0, 0);
+    octx.clearRect(0, 0, overlay.width, overlay.height);
+    octx.setTransform(dpr, 0, 0, dpr, 0, 0);
+    if (dragging) {
+      const { x0, y0, x1, y1 } = dragging;
+      octx.fillStyle = "rgba(31, 95, 168, 0.10)"; octx.strokeStyle = "#1f5fa8"; octx.lineWidth = 1;
+      octx.setLineDash([4, 3]);
+      octx.fillRect(Math.min(x0, x1), Math.min(y0, y1), Math.abs(x1 - x0), Math.abs(y1 - y0));
+      octx.strokeRect(Math.min(x0, x1), Math.min(y0, y1), Math.abs(x1 - x0), Math.abs(y1 - y0));
+    } else if (hit) {
+      octx.strokeStyle = hit.s.color || "#222"; octx.lineWidth = 1.5;
+      octx.beginPath(); octx.arc(hit.X, hit.Y, 5, 0, 2 * Math.PI); octx.stroke();
+    }
+  }
+  const clampTo = (box, p) => ({ x: Math.min(Math.max(p.x, box.x0), box.x1), y: Math.min(Math.max(p.y, box.y0), box.y1) });
+  overlay.addEventListener("pointerdown", e => {
+    const p = at(e), view = panelAt(p);
+    if (e.button !== 0 || !view) return;
+    e.preventDefault();                   // no text selection, no JupyterLab cell drag
+    overlay.setPointerCapture(e.pointerId);
+    dragging = { view, x0: p.x, y0: p.y, x1: p.x, y1: p.y };
+    cursorBox.hidden = true;
+  });
+  overlay.addEventListener("pointermove", e => {
+    pointer = at(e);
+    if (dragging) { const q = clampTo(dragging.view.box, pointer); dragging.x1 = q.x; dragging.y1 = q.y; }
+    queueHover();
+  });
+  overlay.addEventListener("pointerup", () => {
+    if (!dragging) return;
+    const { view, x0, y0, x1, y1 } = dragging;
+    dragging = null;
+    // A drag under 5 px along an axis keeps that axis (a flat rectangle zooms x only).
+    const wide = Math.abs(x1 - x0) >= 5, tall = Math.abs(y1 - y0) >= 5;
+    if (wide || tall) {
+      const span = (from, a, b) => [from(a), from(b)].sort((u, v) => u - v);
+      zoom[view.index] = { x: wide ? span(view.fromX, x0, x1) : view.xlim, y: tall ? span(view.fromY, y0, y1) : view.ylim };
+      resetButton.disabled = false;
+      schedule();
+    }
+    queueHover();
+  });
+  overlay.addEventListener("pointercancel", () => { dragging = null; queueHover(); });
+  overlay.addEventListener("pointerleave", () => { pointer = null; if (!dragging) queueHover(); });
+  overlay.addEventListener("dblclick", e => {
+    const view = panelAt(at(e));
+    if (view && zoom[view.index]) { delete zoom[view.index]; resetButton.disabled = !Object.keys(zoom).length; schedule(); }
+  });
+  resetButton.addEventListener("click", () => {
+    for (const k of Object.keys(zoom)) delete zoom[k];
+    resetButton.disabled = true;
+    schedule();
+  });
+  // The PNG: the drawn canvas as it is (all panels, white background, device pixels).
+  pngButton.addEventListener("click", () => {
+    const spec = model.get("figure"), panels = spec.panels || [];
+    const title = spec.title || (state.titles || {})[0] || (panels[0] && panels[0].title);
+    canvas.toBlob(blob => {
+      const a = document.createElement("a");
+      a.href = URL.createObjectURL(blob);
+      a.download = fileName(title);
+      document.body.appendChild(a); a.click(); a.remove();
+      setTimeout(() => URL.revokeObjectURL(a.href), 60000);
+    }, "image/png");
+  });
+
   model.on("msg:custom", (msg, buffers) => {
     if (!msg || msg.type !== "update") return;
     unpack(msg.series, buffers);
     state.series = msg.full ? msg.series : Object.assign({}, state.series, msg.series);
-    for (const key of ["titles", "text", "status", "values", "kernel_ms"]) state[key] = msg[key];
+    for (const key of ["titles", "text", "status", "values", "disabled", "kernel_ms"]) state[key] = msg[key];
     const acknowledged = msg.ack !== null && msg.ack === seqSent;
     state.seq = msg.seq;
     for (const [k, v] of Object.entries(state.values || {})) {
       if (inputs[k] && document.activeElement !== inputs[k]) inputs[k]._set(v);
+    }
+    for (const [k, flag] of Object.entries(state.disabled || {})) {
+      if (setDisabled[k] && shownDisabled[k] !== !!flag) { setDisabled[k](!!flag); shownDisabled[k] = !!flag; }
     }
     if (acknowledged && inFlight) {
       el.dataset.roundTripMs = (performance.now() - sentAt).toFixed(1);
