@@ -1,16 +1,22 @@
 """Slider latency of every interactive control in the workbook, in a real JupyterLab.
 
     .venv/bin/python benchmarks/sliders.py [--json] [--moves 20] [--quick] [--skip-scaling]
+                                           [--only 05] [--interactions]
 
 Starts JupyterLab on 127.0.0.1 with a token (as ``workbook.py open`` does, TCP_NODELAY
 included), opens each chapter in headless Chromium through Playwright (Debian's
 ``/usr/bin/chromium``), runs all cells, and moves each control of each live figure ``--moves``
-times, timing each move from the event that changes the control (a key press, a click or a
+times (a control disabled in the figure's current mode is skipped: it does nothing), timing
+each move from the event that changes the control (a key press, a click or a
 selection, captured on the document before any handler) to the first paint after the figure has
 redrawn (awaited, not polled, so that the harness adds no work to the page). For each figure it also builds, in a scratch
 folder, the usual ``ipywidgets.interact`` + inline-matplotlib version of the same figure (the
 same explorer computing the same view, drawn by :func:`beamlab.live.static.to_matplotlib`) and
 times its first slider the same way in the same run: the baseline ratio.
+
+With ``--interactions``, also the figure's own interactions of each live figure (browser only):
+the cursor read-out's work per frame over 20 pointer positions per panel, and a drag-zoom of
+each panel, from the button's release to the zoomed figure's paint.
 
 Then the kernel-side cost against model size and the kernel's memory after running every
 chapter (``benchmarks/scaling.py``). Prints tables, or one JSON object with ``--json``.
@@ -34,6 +40,9 @@ sys.path.insert(0, str(HERE))
 
 import labdriver as ld  # noqa: E402
 import scaling  # noqa: E402
+
+#: Targets (issue 12): every control's latency median and p95, and the kernel work's median.
+TARGET_MEDIAN_MS, TARGET_P95_MS, TARGET_KERNEL_MS = 35.0, 60.0, 15.0
 
 #: The live figures of each chapter and how to build the same explorer for the baseline:
 #: "module:Class", or "module:Class@testbed" for an explorer of another testbed.
@@ -118,14 +127,33 @@ def _summary(values: list[float]) -> dict:
             "max": values[-1], "n": len(values)}
 
 
-def measure_live(page, lab, name: str, moves: int) -> list[dict]:
-    """Time every control of every live figure in one notebook."""
+def measure_interactions(name: str, k: int, widget, moves: int) -> list[dict]:
+    """The cursor read-out's work per frame and a drag-zoom's latency, per panel."""
+    rows = []
+    for panel in range(len(ld.figure_view(widget))):
+        hover = [ld.timed_hover(widget, panel, 0.05 + 0.9 * i / max(moves - 1, 1),
+                                0.2 + 0.6 * (i % 5) / 4) for i in range(moves)]
+        widget.page.mouse.move(1, 1)
+        zoom = ld.timed_zoom(widget, panel, (0.3, 0.3), (0.6, 0.6))
+        ld.reset_zoom(widget, panel)
+        rows.append({"chapter": name, "figure": k, "panel": panel,
+                     "hover_ms": _summary([v for v in hover if v == v]),
+                     "zoom_latency_ms": zoom["latency_ms"], "zoom_draw_ms": zoom["draw_ms"]})
+    widget.page.mouse.move(1, 1)        # off the figures: the next figure's controls timed alone
+    return rows
+
+
+def measure_live(page, lab, name: str, moves: int, interactions: list | None = None) -> list[dict]:
+    """Time every control of every live figure in one notebook (and, given a list, append the
+    figure interactions' timings to it)."""
     ld.open_and_run(page, lab, name)
     rows = []
     for k, widget in enumerate(ld.live_widgets(page)):
         widget.scroll_into_view_if_needed()
         page.wait_for_timeout(300)
         for control in ld.controls(widget):
+            if ld.is_disabled(widget, control["name"]):
+                continue                               # does nothing in this mode
             ld.timed_move(widget, control, 0)          # warm-up, not counted
             samples = [ld.timed_move(widget, control, i + 1) for i in range(moves)]
             rows.append({
@@ -136,6 +164,8 @@ def measure_live(page, lab, name: str, moves: int) -> list[dict]:
                 "round_trip_ms": _summary([s["round_trip_ms"] for s in samples]),
                 "draw_ms": _summary([s["draw_ms"] for s in samples]),
             })
+        if interactions is not None:
+            interactions += measure_interactions(name, k, widget, moves)
     return rows
 
 
@@ -174,7 +204,7 @@ def measure_baseline(page, lab, target: str, moves: int) -> dict:
     return {"target": target, "latency_ms": _summary(samples)}
 
 
-def run(moves: int = 20, only: str = "") -> dict:
+def run(moves: int = 20, only: str = "", interactions: bool = False) -> dict:
     """Every chapter's controls and each figure's baseline, in one JupyterLab session."""
     scratch = Path(tempfile.mkdtemp(prefix="beamlab-bench-"))
     for nb in ld.NOTEBOOKS.glob("*.ipynb"):
@@ -184,12 +214,15 @@ def run(moves: int = 20, only: str = "") -> dict:
         raise SystemExit("no Chromium: install Debian's chromium package (apt-get install "
                          "chromium)")
     result = {"controls": [], "baselines": []}
+    if interactions:
+        result["interactions"] = []
     try:
         with ld.running_lab(scratch) as lab, ld.browser(chromium) as ctx:
             lab.root = scratch
             page = ctx.new_page()
             for name in sorted(n for n in FIGURES if n.startswith(only)):
-                result["controls"] += measure_live(page, lab, name, moves)
+                result["controls"] += measure_live(page, lab, name, moves,
+                                                   result.get("interactions"))
                 for target in FIGURES[name]:
                     result["baselines"].append({"chapter": name,
                                                 **measure_baseline(page, lab, target, moves)})
@@ -210,8 +243,9 @@ def format_controls(result: dict) -> str:
             "draw ms", "target")
     rows = [head]
     for r in result["controls"]:
-        ok = r["latency_ms"]["median"] <= 60 and r["latency_ms"]["p95"] <= 100 \
-            and r["kernel_ms"]["median"] <= 15
+        ok = r["latency_ms"]["median"] <= TARGET_MEDIAN_MS \
+            and r["latency_ms"]["p95"] <= TARGET_P95_MS \
+            and r["kernel_ms"]["median"] <= TARGET_KERNEL_MS
         rows.append((r["chapter"], r["control"], r["kind"], f"{r['latency_ms']['median']:.1f}",
                      f"{r['latency_ms']['p95']:.1f}", f"{r['kernel_ms']['median']:.2f}",
                      f"{r['round_trip_ms']['median']:.1f}", f"{r['draw_ms']['median']:.1f}",
@@ -226,6 +260,14 @@ def format_controls(result: dict) -> str:
         lines.append(f"  {b['chapter']}: median {b['latency_ms']['median']:.0f} ms, p95 "
                      f"{b['latency_ms']['p95']:.0f} ms; live '{b.get('live_control')}' is "
                      f"{b.get('ratio', float('nan')):.1f}x faster")
+    if result.get("interactions"):
+        lines += ["", "Figure interactions (browser only): read-out work per frame, drag-zoom "
+                  "release to paint:"]
+        for r in result["interactions"]:
+            lines.append(f"  {r['chapter']} figure {r['figure']} panel {r['panel']}: read-out "
+                         f"median {r['hover_ms']['median']:.2f} ms (max "
+                         f"{r['hover_ms']['max']:.2f}); zoom {r['zoom_latency_ms']:.1f} ms "
+                         f"(draw {r['zoom_draw_ms']:.1f} ms)")
     return "\n".join(lines)
 
 
@@ -238,10 +280,12 @@ def main(argv=None) -> int:
     parser.add_argument("--only", default="", help="only chapters whose file starts so")
     parser.add_argument("--skip-scaling", action="store_true",
                         help="only the slider latencies")
+    parser.add_argument("--interactions", action="store_true",
+                        help="also time the cursor read-out and drag-zoom of each figure")
     args = parser.parse_args(argv)
     t0 = time.monotonic()
     out = {"date": time.strftime("%Y-%m-%d"), "machine": scaling.machine_info()}
-    out["sliders"] = run(args.moves, args.only)
+    out["sliders"] = run(args.moves, args.only, args.interactions)
     if not args.skip_scaling:
         out["scaling"] = scaling.run_scaling(repeats=3 if args.quick else 7)
         out["memory"] = scaling.chapter_memory()

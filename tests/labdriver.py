@@ -265,12 +265,21 @@ def controls(widget) -> list[dict]:
                            ".map(c => ({name: c.dataset.control, kind: c.dataset.kind}))")
 
 
+def is_disabled(widget, name: str) -> bool:
+    """Whether a control is disabled now (greyed, and every element of it disabled)."""
+    return widget.evaluate("""(el, name) => {
+      const c = el.querySelector(`[data-control='${name}']`);
+      const parts = Array.from(c.querySelectorAll('input, select, button'));
+      return c.getAttribute('aria-disabled') === 'true' && parts.every(p => p.disabled);
+    }""", name)
+
+
 def move(widget, control: dict, i: int = 0) -> None:
     """Move one control once (the i-th move: sliders go right 10 times, then left)."""
     c = widget.locator(f"[data-control='{control['name']}']")
     kind = control["kind"]
     if kind in ("slider", "logslider"):
-        slider = c.locator("input")
+        slider = c.locator("input[type=range]")
         value, lo, hi = slider.evaluate("s => [Number(s.value), Number(s.min), Number(s.max)]")
         right = (i // 10) % 2 == 0
         if value >= hi:          # at an end, a key towards it would change nothing
@@ -332,7 +341,7 @@ def drag(widget, name: str, n: int = 20) -> dict:
     """Send ``n`` slider input events in one burst (a fast drag); report what the kernel did."""
     seq0 = int(widget.get_attribute("data-seq") or 0)
     last = widget.evaluate("""(el, args) => {
-      const input = el.querySelector(`[data-control='${args.name}'] input`);
+      const input = el.querySelector(`[data-control='${args.name}'] input[type=range]`);
       const lo = Number(input.min), hi = Number(input.max);
       let v = lo;
       for (let k = 1; k <= args.n; k++) {
@@ -346,3 +355,105 @@ def drag(widget, name: str, n: int = 20) -> dict:
     values = json.loads(widget.get_attribute("data-values") or "{}")
     return {"events": n, "updates": int(widget.get_attribute("data-seq") or 0) - seq0,
             "last_position": last, "kernel_value": values.get(name)}
+
+
+# --- the figure's own interactions (cursor read-out, zoom, export) ---------------------------
+
+def current_notebook(page) -> str | None:
+    """The path of the notebook JupyterLab shows, or None."""
+    return page.evaluate("() => { const w = window.jupyterapp && window.jupyterapp.shell.currentWidget;"
+                         " return w && w.context ? w.context.path : null; }")
+
+
+def run_in_kernel(page, code: str) -> None:
+    """Execute ``code`` silently in the current notebook's kernel and wait until it is done."""
+    page.evaluate("""async (code) => {
+      const k = window.jupyterapp.shell.currentWidget.sessionContext.session.kernel;
+      await k.requestExecute({code, silent: true, store_history: false}).done;
+    }""", code)
+
+
+def figure_view(widget) -> list[dict]:
+    """What each panel of a LiveFigure view shows after its last draw: ``box`` (CSS px in the
+    canvas), ``xlim``, ``ylim``, the tick labels ``xticks``, ``yticks`` and ``zoomed``."""
+    return widget.evaluate("el => el.beamlabView")
+
+
+def panel_point(widget, panel: int, fx: float, fy: float) -> tuple[float, float]:
+    """Page coordinates of the point at fractions (fx, fy) of a panel's axes box, from its
+    top left corner."""
+    bb = widget.locator("canvas.beamlab-overlay").bounding_box()
+    box = figure_view(widget)[panel]["box"]
+    return (bb["x"] + box["x0"] + fx * (box["x1"] - box["x0"]),
+            bb["y"] + box["y0"] + fy * (box["y1"] - box["y0"]))
+
+
+def hover(widget, panel: int, fx: float = 0.5, fy: float = 0.5) -> str:
+    """Move the pointer over a panel; return the cursor read-out's text once it shows."""
+    widget.page.mouse.move(*panel_point(widget, panel, fx, fy), steps=3)
+    readout = widget.locator(".beamlab-cursor")
+    readout.wait_for(state="visible", timeout=5000)
+    return readout.inner_text()
+
+
+def _await_view(widget, panel: int, zoomed: bool) -> None:
+    widget.page.wait_for_function("([el, i, z]) => el.beamlabView && el.beamlabView[i].zoomed === z",
+                                  arg=[widget.element_handle(), panel, zoomed], timeout=5000)
+
+
+def drag_zoom(widget, panel: int, start: tuple, end: tuple) -> list[dict]:
+    """Drag a rectangle on a panel (corners as fractions of its axes box); return the view
+    once the panel has redrawn zoomed."""
+    mouse = widget.page.mouse
+    mouse.move(*panel_point(widget, panel, *start))
+    mouse.down()
+    mouse.move(*panel_point(widget, panel, *end), steps=6)
+    mouse.up()
+    _await_view(widget, panel, True)
+    return figure_view(widget)
+
+
+def double_click(widget, panel: int) -> list[dict]:
+    """Double-click a zoomed panel; return the view once it has redrawn unzoomed."""
+    widget.page.mouse.dblclick(*panel_point(widget, panel, 0.5, 0.5))
+    _await_view(widget, panel, False)
+    return figure_view(widget)
+
+
+def reset_zoom(widget, panel: int) -> list[dict]:
+    """Press the figure's "reset" button; return the view once ``panel`` is unzoomed."""
+    widget.locator(".beamlab-tools button", has_text="reset").click()
+    _await_view(widget, panel, False)
+    return figure_view(widget)
+
+
+def timed_hover(widget, panel: int, fx: float, fy: float) -> float:
+    """Move the pointer to a point of a panel; return the read-out's work in that frame
+    (hit test, read-out box and overlay) [ms], read after the frame."""
+    page = widget.page
+    page.mouse.move(*panel_point(widget, panel, fx, fy))
+    page.evaluate("() => new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+    return float(widget.get_attribute("data-hover-ms") or "nan")
+
+
+def timed_zoom(widget, panel: int, start: tuple, end: tuple) -> dict:
+    """Drag-zoom a panel as :func:`drag_zoom`, timed from the button's release to the next
+    paint of the zoomed figure; returns ``latency_ms`` and the redraw's ``draw_ms``."""
+    page = widget.page
+    page.evaluate(_WATCH_JS, widget.element_handle())
+    page.evaluate("() => document.addEventListener('pointerup', () => { window.__t0 = "
+                  "performance.now(); }, {capture: true, once: true})")
+    drag_zoom(widget, panel, start, end)
+    if not page.evaluate(AWAIT_PAINT_JS, 10000):
+        raise AssertionError(f"zooming panel {panel} did not redraw its figure")
+    return {"latency_ms": page.evaluate("() => window.__t1 - window.__t0"),
+            "draw_ms": float(widget.get_attribute("data-draw-ms") or "nan")}
+
+
+def type_value(widget, name: str, text: str) -> str:
+    """Type ``text`` into a slider's value box and press Enter; return the box's note (why a
+    value was refused or clamped; empty if it was taken as typed)."""
+    box = widget.locator(f"[data-control='{name}'] input.beamlab-value")
+    box.fill(text)
+    box.press("Enter")
+    return widget.locator(f"[data-control='{name}'] .beamlab-value-note").inner_text()

@@ -18,6 +18,8 @@ missing and must run. Elsewhere (a student's laptop without Chromium) it skips, 
 import json
 import math
 import os
+import re
+import struct
 from pathlib import Path
 
 import pytest
@@ -114,6 +116,8 @@ def test_notebook_in_jupyterlab(page, name):
         page.wait_for_timeout(300)
         assert int(widget.get_attribute("data-frame") or 0) >= 1, f"{name}: figure {k} not drawn"
         for i, control in enumerate(ld.controls(widget)):
+            if ld.is_disabled(widget, control["name"]):   # it does nothing in this mode
+                continue
             result = ld.timed_move(widget, control, i)
             assert result["seq_after"] > result["seq_before"], (
                 f"{name}: moving {control['name']} did not reach the kernel")
@@ -140,3 +144,84 @@ def test_dragging_coalesces_to_the_latest_value(page):
     result = ld.drag(widget, "hub_inertia", n=20)
     assert 1 <= result["updates"] < result["events"], result
     assert math.isclose(result["kernel_value"], 10 ** result["last_position"], rel_tol=1e-9)
+
+
+def test_figure_interactions(page):
+    """Chapter 2's live figure, as a student uses it: the cursor read-out names the nearest
+    curve point with its units; a drag zooms one panel (its tick labels change) and the zoom
+    survives a slider move; a double-click and the reset button restore the panel's own
+    limits; the PNG button downloads the view; a typed value is set exactly, or clamped, or
+    refused with a message; a control the kernel disables greys out."""
+    name = "02_mode_shapes.ipynb"
+    if ld.current_notebook(page) != name:          # the test above leaves it open
+        ld.open_and_run(page, page.lab, name)
+    before = len(page.problems)
+    widget = ld.live_widgets(page)[0]
+    widget.scroll_into_view_if_needed()
+
+    # Cursor read-out over the frequency panel (log-log), with the axes' units.
+    text = ld.hover(widget, panel=1, fx=0.15, fy=0.6)      # away from the slider's dot
+    assert re.fullmatch(r"mode \d: hub inertia Iₕ = [\d.]+(e\u2212?\d+)? kg m², "
+                        r"natural frequency = [\d.]+ Hz", text), text
+    widget.screenshot(path=str(OUT / "02_mode_shapes-readout.png"))
+    page.mouse.move(1, 1)
+    widget.locator(".beamlab-cursor").wait_for(state="hidden", timeout=5000)
+
+    # Drag-to-zoom on the log-log panel; the other panel keeps its limits.
+    view0 = ld.figure_view(widget)
+    view1 = ld.drag_zoom(widget, 1, (0.2, 0.2), (0.6, 0.7))
+    (lo, hi), (zlo, zhi) = view0[1]["xlim"], view1[1]["xlim"]
+    assert lo < zlo < zhi < hi and view1[1]["ylim"] != view0[1]["ylim"], view1[1]
+    assert view1[1]["xticks"] != view0[1]["xticks"] and view1[1]["yticks"] != view0[1]["yticks"]
+    assert view1[0]["xlim"] == view0[0]["xlim"] and not view1[0]["zoomed"]
+    # The zoom survives an update from a slider move.
+    result = ld.timed_move(widget, {"name": "hub_inertia", "kind": "logslider"})
+    assert result["seq_after"] > result["seq_before"]
+    assert ld.figure_view(widget)[1]["xlim"] == view1[1]["xlim"]
+    # A double-click restores the panel's own limits.
+    restored = ld.double_click(widget, 1)[1]
+    assert restored["xlim"] == view0[1]["xlim"] and restored["xticks"] == view0[1]["xticks"]
+    # A zoom of the linear panel, undone by the reset button.
+    assert ld.drag_zoom(widget, 0, (0.1, 0.1), (0.5, 0.5))[0]["xlim"] != view0[0]["xlim"]
+    assert ld.reset_zoom(widget, 0)[0]["xlim"] == view0[0]["xlim"]
+
+    # PNG export: a download of the whole canvas at the device pixel ratio.
+    with page.expect_download(timeout=10000) as download:
+        widget.locator(".beamlab-tools button", has_text="PNG").click()
+    data = Path(download.value.path()).read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n" and len(data) > 5000, len(data)
+    width, height = struct.unpack(">II", data[16:24])
+    dpr, css = page.evaluate("() => window.devicePixelRatio"), widget.locator("canvas.beamlab-canvas")
+    assert (width, height) == tuple(round(dpr * v) for v in
+                                    css.evaluate("c => [c.clientWidth, c.clientHeight]"))
+    assert download.value.suggested_filename.endswith(".png")
+
+    # Typed values: exact, clamped with a message, or refused with one.
+    values = lambda: json.loads(widget.get_attribute("data-values"))  # noqa: E731
+    seq = int(widget.get_attribute("data-seq"))
+    assert ld.type_value(widget, "hub_inertia", "0.5") == ""
+    page.wait_for_function("([el, s]) => Number(el.dataset.seq) > s",
+                           arg=[widget.element_handle(), seq], timeout=10000)
+    assert values()["hub_inertia"] == 0.5
+    assert "not a number" in ld.type_value(widget, "hub_inertia", "half")
+    note = ld.type_value(widget, "hub_inertia", "1e9")
+    assert "is outside" in note and "kg m²" in note, note
+    page.wait_for_function("el => JSON.parse(el.dataset.values).hub_inertia !== 0.5",
+                           arg=widget.element_handle(), timeout=10000)
+    top = widget.locator("[data-control='hub_inertia'] input[type=range]").evaluate(
+        "s => 10 ** Number(s.max)")
+    assert math.isclose(values()["hub_inertia"], top, rel_tol=1e-9)
+
+    # A control disabled from the kernel (LiveFigure.set_disabled) greys out, and back.
+    code = ("import gc\nfrom beamlab.live import LiveFigure\n"
+            "[f.set_disabled('mode', {flag}) for f in gc.get_objects()"
+            " if isinstance(f, LiveFigure) and 'hub_inertia' in f.values]")
+    ld.run_in_kernel(page, code.format(flag=True))
+    page.wait_for_function("el => el.querySelector(\"[data-control='mode'] button\").disabled",
+                           arg=widget.element_handle(), timeout=10000)
+    assert ld.is_disabled(widget, "mode") and not ld.is_disabled(widget, "hub_inertia")
+    ld.run_in_kernel(page, code.format(flag=False))
+    page.wait_for_function("el => !el.querySelector(\"[data-control='mode'] button\").disabled",
+                           arg=widget.element_handle(), timeout=10000)
+    widget.screenshot(path=str(OUT / "02_mode_shapes-interactions.png"))
+    assert page.problems[before:] == [], "\n".join(page.problems[before:])

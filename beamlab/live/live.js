@@ -11,7 +11,8 @@
 // rapid dragging never queues up stale work (the latest value is sent when the kernel
 // acknowledges the previous one). The redraw after an update runs in a microtask, once per
 // message; after drawing, the root element's data-frame attribute is incremented (tests and
-// the benchmark watch it).
+// the benchmark watch it; data-draw-ms and data-hover-ms say what a draw and a read-out's
+// frame cost).
 //
 // The figure's own interactions never reach the kernel: the cursor read-out (hit-tested
 // once per animation frame, only while the pointer moves over the figure, and drawn on an
@@ -300,12 +301,13 @@ function splitLabel(label, fallback) {
   return m ? { name: m[1], unit: m[2] } : { name: label || fallback, unit: "" };
 }
 
-// About 4 significant digits, no trailing zeros, a true minus sign.
+// 4 significant digits, without trailing zeros; powers of ten below 1e-3 and from 1e5 on;
+// true minus signs: 0.02500 -> "0.025", 2.239e-5 -> "2.239e−5".
 function fmtValue(v) {
-  let t = Number(v).toPrecision(4);
-  if (t.includes("e")) t = t.replace(/\.?0+e/, "e").replace("e+", "e");
-  else if (t.includes(".")) t = t.replace(/\.?0+$/, "");
-  return t.replace("-", "\u2212");
+  const a = Math.abs(v);
+  let t = a !== 0 && (a < 1e-3 || a >= 1e5) ? v.toExponential(3) : v.toPrecision(4);
+  t = t.includes("e") ? t.replace(/\.?0+e/, "e").replace("e+", "e") : t.includes(".") ? t.replace(/\.?0+$/, "") : t;
+  return t.replace(/-/g, "\u2212");
 }
 
 // The point of a line or scatter series nearest (in pixels) to (px, py), among those
@@ -470,7 +472,7 @@ function makeControl(spec, onValue) {
 // The file name a PNG export gets: the figure's title (else its first panel's), without
 // the characters file systems refuse.
 function fileName(title) {
-  const t = (title || "").replace(/[\\/:*?"<>|\u0000-\u001f]+/g, "-").replace(/\s+/g, " ").trim();
+  const t = (title || "").replace(/[\\/:*?"<>|\u0000-\u001f]+/g, " ").replace(/\s+/g, " ").trim();
   return (t || "figure") + ".png";
 }
 
@@ -572,14 +574,16 @@ function render({ model, el }) {
     if (shownText !== state.text) { textLine.innerHTML = state.text; shownText = state.text; }   // else no re-parse
     frame += 1;
     // For tests: what each panel shows (limits, tick labels, zoomed or not).
-    el.beamlabView = views.map(v => ({ xlim: v.xlim, ylim: v.ylim, xticks: v.xticks, yticks: v.yticks, zoomed: !!zoom[v.index] }));
+    el.beamlabView = views.map(v => ({ box: v.box, xlim: v.xlim, ylim: v.ylim, xticks: v.xticks, yticks: v.yticks, zoomed: !!zoom[v.index] }));
     el.dataset.drawMs = (performance.now() - t0).toFixed(2);
     el.dataset.frame = String(frame);
     el.dataset.seq = String(state.seq);
     el.dataset.status = status || "";
     el.dataset.values = JSON.stringify(state.values);
     el.dataset.kernelMs = String(state.kernel_ms);
-    if (pointer) queueHover();            // new data under a resting pointer: new read-out
+    // New data under a resting pointer: a new read-out, a frame later, so that it never
+    // sits between an update and its paint.
+    if (pointer) requestAnimationFrame(queueHover);
   }
   // All trait changes of one kernel message arrive in one task: draw once, right after them
   // (a microtask, not the next animation frame, which would add up to a frame of latency).
@@ -596,6 +600,7 @@ function render({ model, el }) {
   // Once per frame at most: find the nearest point, place the read-out, mark the point.
   function hover() {
     hoverQueued = false;
+    const t0 = performance.now();
     const view = pointer && !dragging ? panelAt(pointer) : null;
     const hit = view ? nearestPoint(view, pointer.x, pointer.y) : null;
     if (hit) {
@@ -609,6 +614,7 @@ function render({ model, el }) {
       cursorBox.hidden = true;
     }
     drawOverlay(hit);
+    el.dataset.hoverMs = (performance.now() - t0).toFixed(2);
   }
   function drawOverlay(hit) {
     const dpr = overlay.width / (model.get("figure").width || 760);
