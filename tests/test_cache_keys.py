@@ -93,6 +93,10 @@ CALLS = {
     "beamlab.interactive.sensors.gauge_model": ("hughes1992", (5,)),
     "beamlab.thesis._observer_problem": ("hughes1992", (2, "coupled")),
     "beamlab.thesis.step_gains": ("hughes1992", ("pd+spr",)),
+    "beamlab.capstone._design_model": ("hughes1992", ()),
+    "beamlab.capstone._pd_law": ("hughes1992", (0.6, 0.8)),
+    "beamlab.capstone._pd_modes": ("hughes1992", (1.0, 0.5, 5)),
+    "beamlab.capstone._true_loop_parts": ("hughes1992", (5, 500.0)),
     "beamlab.drivetrain.simulate": ("rpi_pzt1994", (beamlab.drivetrain.DriveTrainOptions(
         n_modes=2, duration_s=0.1),)),
 }
@@ -107,6 +111,8 @@ LISTED_ONLY = {
     "beamlab.thesis.stated_designs",
     "beamlab.fibre_report.slew_grid",
     "beamlab.pzt_paper.gear_scan",
+    "beamlab.capstone._cached_observer", "beamlab.capstone._cached_preview",
+    "beamlab.capstone._spr_row", "beamlab.thesis._evaluate_design_cached",
 }
 
 
