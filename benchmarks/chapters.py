@@ -63,7 +63,7 @@ def time_chapter(page, name: str, *, timeout_s: float = 120.0) -> dict:
     t0 = time.monotonic()
     page.evaluate(_OPEN_JS, name)
     page.wait_for_function(_CURRENT_IS_JS, arg=name, timeout=timeout_s * 1000)
-    page.wait_for_function(ld._KERNEL_IDLE_JS, timeout=timeout_s * 1000, polling=100)
+    page.wait_for_function(ld.KERNEL_IDLE_JS, timeout=timeout_s * 1000, polling=100)
     kernel_s = time.monotonic() - t0
     page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
     live = page.locator(".jp-NotebookPanel:not(.lm-mod-hidden) .jp-OutputArea-output .beamlab-live")
@@ -81,7 +81,7 @@ def time_chapter(page, name: str, *, timeout_s: float = 120.0) -> dict:
         ld.timed_move(widget, control, 0, timeout_ms=timeout_s * 1000)
         out["interactive_s"] = round(time.monotonic() - t0, 2)
         out["control"] = control["name"]
-    page.wait_for_function(ld._ALL_DONE_JS, timeout=timeout_s * 1000, polling=250)
+    page.wait_for_function(ld.ALL_DONE_JS, timeout=timeout_s * 1000, polling=250)
     out["all_done_s"] = round(time.monotonic() - t0, 2)
     page.evaluate(_CLOSE_JS)
     page.wait_for_timeout(500)

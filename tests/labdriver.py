@@ -174,7 +174,7 @@ class NotebookRun:
     seconds: float = 0.0
 
 
-_KERNEL_IDLE_JS = """() => {
+KERNEL_IDLE_JS = """() => {
   const app = window.jupyterapp; if (!app) return false;
   const w = app.shell.currentWidget;
   if (!w || !w.sessionContext || !w.sessionContext.session) return false;
@@ -182,7 +182,7 @@ _KERNEL_IDLE_JS = """() => {
   return !!k && k.status === 'idle' && !w.sessionContext.pendingInput;
 }"""
 
-_ALL_DONE_JS = """() => {
+ALL_DONE_JS = """() => {
   const w = window.jupyterapp.shell.currentWidget;
   const cells = w.content.widgets.filter(c => c.model.type === 'code');
   const busy = cells.some(c => { const p = c.node.querySelector('.jp-InputPrompt');
@@ -197,10 +197,10 @@ def open_and_run(page, lab: Lab, name: str, timeout_s: float = 180.0) -> Noteboo
     run = NotebookRun(name)
     t0 = time.monotonic()
     page.goto(lab.notebook_url(name))
-    page.wait_for_function(_KERNEL_IDLE_JS, timeout=timeout_s * 1000, polling=200)
+    page.wait_for_function(KERNEL_IDLE_JS, timeout=timeout_s * 1000, polling=200)
     page.evaluate("() => window.jupyterapp.commands.execute('notebook:run-all-cells')")
     page.wait_for_timeout(500)
-    page.wait_for_function(_ALL_DONE_JS, timeout=timeout_s * 1000, polling=250)
+    page.wait_for_function(ALL_DONE_JS, timeout=timeout_s * 1000, polling=250)
     page.wait_for_timeout(1500)        # widget views render after the kernel goes idle
     run.seconds = time.monotonic() - t0
     run.errors += page.eval_on_selector_all(
