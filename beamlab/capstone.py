@@ -76,7 +76,7 @@ from .plant import gain_chain, plant
 from .responses import TimeResponse, rise_time_s, settling_time_s, steady_state
 from .simulate import (AD_FULL_SCALE, DA_LIMIT_AD, SENSORS, LoopGains, SimulationOptions,
                        StepCase, closed_loop_system, controller_matrices, controller_state_space,
-                       discretise_controller, ideal_law_row, simulate_steps)
+                       discretise_controller, ideal_law_row, settles, simulate_steps)
 from .spr import DESIGNS, feedback_gains, spr_design
 from .thesis import (DESIGN_FLEX, DURATION_S, FAST_PLACE_MAXITER, FRICTION_NM, NOISE_RANGE,
                      PLANT_FLEX, SPEED_RANGE, STATED_OBSERVERS, STEP_DEG, STEP_OBSERVERS,
@@ -585,28 +585,6 @@ def mode_poles(A_cl, n_flex: int) -> dict:
     return out
 
 
-def settles(response: TimeResponse) -> bool:
-    """Whether a step run settles: finite, and gauge #0 over the last second swings less than
-    :data:`SETTLE_SWING` of its largest swing in the first 2 s (no divergence, no large limit
-    cycle; chapter 8's rule).
-
-    Parameters
-    ----------
-    response : TimeResponse
-        A simulated step (signals ``gauge0_ad``, ``hub_angle_deg``).
-
-    Returns
-    -------
-    bool
-    """
-    g, h, t = response.gauge0_ad, response.hub_angle_deg, response.t_s
-    if not (np.all(np.isfinite(g)) and np.all(np.isfinite(h))):
-        return False
-    early = float(np.max(np.abs(g[t <= 2.0])))
-    late = float(np.max(np.abs(g[t >= t[-1] - 1.0])))
-    return bool(late <= SETTLE_SWING * early)
-
-
 # --- the report --------------------------------------------------------------------------------
 
 @dataclass(frozen=True, eq=False)
@@ -798,7 +776,7 @@ def _report(params, law, hw, lin, n_true) -> CapstoneReport:
         residual_tau_s=residual, gain_margin=gm,
         phase_margin_deg=pm, stability_margin=sm, phase_crossover_hz=fpc,
         gain_crossover_hz=fgc, continuous_max_real=float(np.max(np.linalg.eigvals(A_cl).real)),
-        sampled_radius=radius, settles_with_hardware=settles(hw))
+        sampled_radius=radius, settles_with_hardware=settles(hw, swing=SETTLE_SWING))
 
 
 def capstone_reports(params: Testbed, designs, *, n_true: int = N_TRUE,

@@ -73,7 +73,7 @@ __all__ = ["AD_FULL_SCALE", "DA_LIMIT_AD", "SimulationOptions", "LoopGains",
            "sample_rate_sweep", "gauge0_frequency_response", "mode_peaks", "StepCase",
            "simulate_steps", "AD_FULL_SCALE", "CONDITIONER_FREQ_HZ",
            "CONDITIONER_DAMPING", "DampedComponent", "damped_components", "component_near",
-           "DECAY_FROM_S", "half_count_time_s"]
+           "DECAY_FROM_S", "half_count_time_s", "settles"]
 
 #: Half the 12-bit range: the A/D and D/A read and write integers in [−2048, 2047] (eqs 3.63–3.66,
 #: 2048 AD units per 10 V).
@@ -342,6 +342,31 @@ def component_near(components, freq_hz: float, *, rel_tol: float = 0.1) -> Dampe
         return None
     best = min(osc, key=lambda c: abs(c.freq_hz - freq_hz))
     return best if abs(best.freq_hz - freq_hz) <= rel_tol * freq_hz else None
+
+
+def settles(response: TimeResponse, *, swing: float = 0.5) -> bool:
+    """Whether a sampled step run settles: finite, and gauge #0 over the last second swings
+    less than ``swing`` of its largest swing during the manoeuvre (the first 2 s) — no
+    divergence, no sustained limit cycle. A stable loop's residual is a few AD units against
+    a peak of about 1000 (chapter 8's rule).
+
+    Parameters
+    ----------
+    response : TimeResponse
+        A simulated step (signals ``gauge0_ad``, ``hub_angle_deg``).
+    swing : float, keyword-only
+        The largest late swing accepted, as a fraction of the early one.
+
+    Returns
+    -------
+    bool
+    """
+    g, h, t = response.gauge0_ad, response.hub_angle_deg, response.t_s
+    if not (np.all(np.isfinite(g)) and np.all(np.isfinite(h))):
+        return False
+    early = float(np.max(np.abs(g[t <= 2.0])))
+    late = float(np.max(np.abs(g[t >= t[-1] - 1.0])))
+    return bool(late <= swing * early)
 
 
 def half_count_time_s(response: TimeResponse) -> float:

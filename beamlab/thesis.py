@@ -788,32 +788,10 @@ class ObserverDesign:
         raise ValueError(f"quantity = {quantity!r}: choose 'freq_hz', 'damping' or 'tau_s'")
 
 
-def evaluate_design(params: Testbed, kind: str, setting: float, *, k2: int = SCAN_K2,
-                    place_maxiter: int = PLACE_MAXITER) -> ObserverDesign:
-    """The numbers of :class:`ObserverDesign` for one observer, on the plant with ``k2``
-    unmodelled modes (eqs 4.53, 4.62, 4.66; the PD + SPR loop of eq. 4.42 on the estimate).
-
-    Parameters
-    ----------
-    params : Testbed
-    kind : {"place", "lqe", "reduced"}
-    setting : float
-        The observer's speed [× the design modes' frequencies] or, for the LQE, its
-        sensor-to-process noise ratio [1].
-    k2 : int, keyword-only
-        Unmodelled modes in the true plant (default :data:`SCAN_K2`).
-    place_maxiter : int, keyword-only
-        As for :func:`thesis_observer`.
-
-    Returns
-    -------
-    ObserverDesign
-
-    Raises
-    ------
-    ValueError
-        Where :func:`thesis_observer` cannot build the observer, or for a bad ``k2``.
-    """
+def _evaluate_design_uncached(params: Testbed, kind: str, setting: float, *, k2: int,
+                              place_maxiter: int) -> ObserverDesign:
+    # What :func:`evaluate_design` computes (its docstring says what), without its cache:
+    # eqs 4.53, 4.62, 4.66; the PD + SPR loop of eq. 4.42 on the estimate.
     o = (thesis_observer(params, "lqe", noise_ratio=setting) if kind == "lqe"
          else thesis_observer(params, kind, speed=setting, place_maxiter=place_maxiter))
     sc = design_setup(params, k2, spr="coupled")
@@ -1583,7 +1561,6 @@ def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, *, obser
 # and the figures evaluate many of the same observers; each design is the same every time, so
 # it is computed once per process (keyed by the exact setting: the ledger's speeds and the
 # chapter's differ in the last bit and are kept apart, so no value changes).
-_evaluate_design_uncached = evaluate_design
 
 
 @lru_cache(maxsize=2048)
@@ -1594,8 +1571,9 @@ def _evaluate_design_cached(params: Testbed, kind: str, setting: float, k2: int,
 
 def evaluate_design(params: Testbed, kind: str, setting: float, *, k2: int = SCAN_K2,
                     place_maxiter: int = PLACE_MAXITER) -> ObserverDesign:
-    """The numbers of :class:`ObserverDesign` for one observer (cached: a design is computed
-    once per process; eqs 4.53, 4.62, 4.66, 4.42 as in the uncached original above).
+    """The numbers of :class:`ObserverDesign` for one observer, on the plant with ``k2``
+    unmodelled modes (eqs 4.53, 4.62, 4.66; the PD + SPR loop of eq. 4.42 on the estimate);
+    cached: a design is computed once per process.
 
     Parameters
     ----------

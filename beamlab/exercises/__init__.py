@@ -18,13 +18,14 @@ from __future__ import annotations
 import importlib
 import pkgutil
 from dataclasses import dataclass
+from collections.abc import Mapping
 from typing import Callable
 
 import numpy as np
 
 from .rules import Expected, answer_value, judge_number, precision_text, slips, tolerance
 
-__all__ = ["CheckResult", "Expected", "Registered", "Reveal", "check_number", "check_array",
+__all__ = ["CheckResult", "Expected", "Hints", "Registered", "Reveal", "check_number", "check_array",
            "check_choice", "check_text", "judge", "judge_parts", "not_done", "pending", "near",
            "exercise", "registered", "hint", "model_answer", "precision_text", "slips",
            "tolerance"]
@@ -438,6 +439,55 @@ def model_answer(exercise: str, text: str) -> Reveal:
         Shown folded in a notebook output.
     """
     return Reveal(f"Model answer to {exercise} (try it first)", text)
+
+
+class Hints(Mapping):
+    """A chapter's hints: a mapping exercise label → hint text that, called with a label,
+    returns the folded hint (``ch03.hint("Exercise 3.5")`` in a notebook).
+
+    Parameters
+    ----------
+    chapter : str
+        The chapter's name for messages, e.g. ``"chapter 3"``.
+    texts : mapping
+        Exercise label → hint text.
+    """
+
+    def __init__(self, chapter: str, texts: Mapping):
+        self.chapter = chapter
+        self._texts = dict(texts)
+
+    def __getitem__(self, label: str) -> str:
+        return self._texts[label]
+
+    def __iter__(self):
+        return iter(self._texts)
+
+    def __len__(self) -> int:
+        return len(self._texts)
+
+    def __call__(self, label: str) -> Reveal:
+        """The hint of exercise ``label``, folded until the student opens it.
+
+        Parameters
+        ----------
+        label : str
+            The exercise's label, e.g. ``"Exercise 3.5"``.
+
+        Returns
+        -------
+        Reveal
+            Shown folded in a notebook output.
+
+        Raises
+        ------
+        KeyError
+            If the chapter has no hint for ``label`` (the message lists those it has).
+        """
+        if label not in self._texts:
+            raise KeyError(f"label = {label!r}: {self.chapter} has hints for "
+                           f"{', '.join(self._texts)}")
+        return hint(label, self._texts[label])
 
 
 # --- the registry of every check, for the tests that feed each one its unit's slips ---------

@@ -13,8 +13,7 @@ import math
 
 from ..capstone import CapstoneDesign, Specification, SPEC, assess, capstone_report, thesis_design
 from ..params import testbed
-from . import CheckResult, Expected, Reveal, exercise, not_done, pending
-from . import hint as _reveal
+from . import CheckResult, Expected, Hints, exercise, not_done, pending
 
 __all__ = ["EXERCISE", "HINT", "HINTS", "check_design", "hint"]
 
@@ -41,27 +40,8 @@ HINTS = {
 }
 
 
-def hint(label: str) -> Reveal:
-    """The folded hint to one of the capstone's exercises.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 8b.2"``.
-
-    Returns
-    -------
-    beamlab.exercises.Reveal
-        Shown folded in the notebook.
-
-    Raises
-    ------
-    KeyError
-        If the capstone has no such exercise.
-    """
-    if label not in HINTS:
-        raise KeyError(f"{label!r}: the capstone's exercises are {', '.join(HINTS)}")
-    return _reveal(label, HINTS[label])
+#: ``hint("Exercise N.M")``: the folded hint of one of the capstone's exercises.
+hint = Hints("the capstone", HINTS)
 
 
 def _example_design() -> Expected:

@@ -13,8 +13,7 @@ from .. import materials as mat
 from ..beam import modes
 from ..params import testbed
 from ..plant import gain_chain
-from . import CheckResult, Expected, Reveal, exercise, judge, judge_parts
-from . import hint as _reveal_hint
+from . import CheckResult, Expected, Hints, exercise, judge, judge_parts
 
 __all__ = ["check_corner_frequency", "check_strain_resolution", "check_mass_ratio",
            "check_lightest_material", "check_fourth_frequency", "check_thickness_for_50hz",
@@ -47,27 +46,8 @@ HINTS = {
 }
 
 
-def hint(label: str) -> Reveal:
-    """The hint of one of this chapter's exercises, folded until the student opens it.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 1.5"``.
-
-    Returns
-    -------
-    Reveal
-        Shown folded in a notebook output.
-
-    Raises
-    ------
-    KeyError
-        If the chapter has no exercise ``label``.
-    """
-    if label not in HINTS:
-        raise KeyError(f"label = {label!r}: chapter 1's exercises are {', '.join(HINTS)}")
-    return _reveal_hint(label, HINTS[label])
+#: ``hint("Exercise N.M")``: the folded hint of one of chapter 1's exercises.
+hint = Hints("chapter 1", HINTS)
 
 
 def _thesis():

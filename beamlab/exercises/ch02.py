@@ -10,8 +10,7 @@ from scipy.optimize import brentq
 
 from ..beam import modes
 from ..params import testbed
-from . import CheckResult, Expected, Reveal, exercise, judge, not_done, pending
-from . import hint as _reveal_hint
+from . import CheckResult, Expected, Hints, exercise, judge, not_done, pending
 
 __all__ = ["check_clamped_root", "check_heavier_hub", "check_node_position",
            "check_plain_inner_product", "HINTS", "hint"]
@@ -33,27 +32,8 @@ HINTS = {
 }
 
 
-def hint(label: str) -> Reveal:
-    """The hint of one of this chapter's exercises, folded until the student opens it.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 2.3"``.
-
-    Returns
-    -------
-    Reveal
-        Shown folded in a notebook output.
-
-    Raises
-    ------
-    KeyError
-        If the chapter has no exercise ``label``.
-    """
-    if label not in HINTS:
-        raise KeyError(f"label = {label!r}: chapter 2's exercises are {', '.join(HINTS)}")
-    return _reveal_hint(label, HINTS[label])
+#: ``hint("Exercise N.M")``: the folded hint of one of chapter 2's exercises.
+hint = Hints("chapter 2", HINTS)
 
 
 def _thesis():

@@ -15,8 +15,7 @@ from ..params import testbed
 from ..passivity import drop_hub_angle_state, feedback_abscissa
 from ..plant import plant
 from ..sensors import linear_strain_relative_error, positive_real_limit
-from . import CheckResult, Expected, Reveal, exercise, judge, judge_parts
-from . import hint as _reveal_hint
+from . import CheckResult, Expected, Hints, exercise, judge, judge_parts
 
 __all__ = ["check_one_percent_slope", "check_limit_three_modes", "check_gauge0_mode_count",
            "check_critical_gain", "CRITICAL_GAIN_GAUGE_M", "HINTS", "hint"]
@@ -42,27 +41,8 @@ HINTS = {
 }
 
 
-def hint(label: str) -> Reveal:
-    """The hint of one of this chapter's exercises, folded until the student opens it.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 3.2"``.
-
-    Returns
-    -------
-    Reveal
-        Shown folded in a notebook output.
-
-    Raises
-    ------
-    KeyError
-        If the chapter has no exercise ``label``.
-    """
-    if label not in HINTS:
-        raise KeyError(f"label = {label!r}: chapter 3's exercises are {', '.join(HINTS)}")
-    return _reveal_hint(label, HINTS[label])
+#: ``hint("Exercise N.M")``: the folded hint of one of chapter 3's exercises.
+hint = Hints("chapter 3", HINTS)
 
 
 def _thesis():

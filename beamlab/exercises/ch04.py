@@ -9,8 +9,7 @@ import numpy as np
 
 from .. import identification as ident
 from .. import labdata, published
-from . import CheckResult, Expected, Reveal, exercise, judge
-from . import hint as _reveal
+from . import CheckResult, Expected, Hints, exercise, judge
 
 __all__ = ["check_crest_factor", "check_decay_time_constant", "check_mode2_damping",
            "check_mode5_offset", "schroeder_period", "hint", "HINTS"]
@@ -46,27 +45,8 @@ WHY_HINTS = {
 }
 
 
-def hint(label: str) -> Reveal:
-    """The folded hint to the question an exercise asks in words.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 4.1"``.
-
-    Returns
-    -------
-    beamlab.exercises.Reveal
-        Shown folded in the notebook.
-
-    Raises
-    ------
-    KeyError
-        If chapter 4 has no such exercise.
-    """
-    if label not in HINTS:
-        raise KeyError(f"{label!r}: chapter 4's exercises are {', '.join(HINTS)}")
-    return _reveal(label, WHY_HINTS.get(label, HINTS[label]))
+#: ``hint("Exercise N.M")``: the folded hint of one of chapter 4's exercises.
+hint = Hints("chapter 4", {**HINTS, **WHY_HINTS})
 
 
 @lru_cache(maxsize=1)

@@ -12,8 +12,7 @@ from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pole_table, rigid_
                   rigid_body_plant)
 from ..plant import plant
 from ..thesis import PLANT_FLEX, table4_1_gains
-from . import CheckResult, Expected, Reveal, exercise, judge
-from . import hint as _reveal
+from . import CheckResult, Expected, Hints, exercise, judge
 
 __all__ = ["check_minimum_omega_r", "check_design_omega_r", "check_faster_design_time_constant",
            "faster_design_poles", "FASTER_DESIGN_HZ",
@@ -52,27 +51,8 @@ WHY_HINTS = {
 }
 
 
-def hint(label: str) -> Reveal:
-    """The folded hint to the question an exercise asks in words.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 5.1"``.
-
-    Returns
-    -------
-    beamlab.exercises.Reveal
-        Shown folded in the notebook.
-
-    Raises
-    ------
-    KeyError
-        If chapter 5 has no such exercise.
-    """
-    if label not in HINTS:
-        raise KeyError(f"{label!r}: chapter 5's exercises are {', '.join(HINTS)}")
-    return _reveal(label, WHY_HINTS.get(label, HINTS[label]))
+#: ``hint("Exercise N.M")``: the folded hint of one of chapter 5's exercises.
+hint = Hints("chapter 5", {**HINTS, **WHY_HINTS})
 
 #: Flexible modes of the plant (:data:`beamlab.thesis.PLANT_FLEX`).
 N_FLEX = PLANT_FLEX

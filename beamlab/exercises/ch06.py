@@ -8,9 +8,8 @@ import numpy as np
 import scipy.linalg as sla
 
 from .. import published, spr, thesis
-from . import (CheckResult, Expected, Reveal, check_array, exercise, judge_parts,
+from . import (CheckResult, Expected, Hints, check_array, exercise, judge_parts,
                not_done, pending)
-from . import hint as _reveal
 
 __all__ = ["check_alpha0", "check_coupled_row", "check_mode3_doubling",
            "check_spillover_phase", "hint", "HINTS"]
@@ -44,27 +43,8 @@ HINTS = {
 }
 
 
-def hint(label: str) -> Reveal:
-    """The folded hint of one of chapter 6's exercises.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 6.1"``.
-
-    Returns
-    -------
-    Reveal
-        Shown folded in a notebook output.
-
-    Raises
-    ------
-    KeyError
-        For a label that is not one of chapter 6's exercises.
-    """
-    if label not in HINTS:
-        raise KeyError(f"label = {label!r}: chapter 6's exercises are {sorted(HINTS)}")
-    return _reveal(label, HINTS[label])
+#: ``hint("Exercise N.M")``: the folded hint of one of chapter 6's exercises.
+hint = Hints("chapter 6", HINTS)
 
 
 # --- Exercise 6.1 ----------------------------------------------------------------------------

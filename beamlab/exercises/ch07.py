@@ -15,8 +15,7 @@ from ..spr import mode_summary, spr_closed_loop
 from ..thesis import (DESIGN_FLEX, DISTORTION_BAND_HZ, FREQ_HZ, SENSORS, STATED_OBSERVERS,
                       design_setup, evaluate_design, observer_view_data, speed_grid,
                       thesis_observer, thesis_pd_system, thesis_spr_design)
-from . import CheckResult, Expected, Reveal, exercise, judge, judge_parts, not_done
-from . import hint as _reveal
+from . import CheckResult, Expected, Hints, exercise, judge, judge_parts, not_done
 
 __all__ = ["check_reduced_order_states", "check_place_distortion", "check_spillover_speed",
            "check_unstable_observer", "check_fom_frequency", "check_zeta4_with_observer",
@@ -65,27 +64,8 @@ HINTS = {
 }
 
 
-def hint(label: str) -> Reveal:
-    """The folded hint of one of chapter 7's exercises.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 7.5"``.
-
-    Returns
-    -------
-    Reveal
-        Shown folded in a notebook output.
-
-    Raises
-    ------
-    KeyError
-        For a label that is not one of chapter 7's exercises.
-    """
-    if label not in HINTS:
-        raise KeyError(f"label = {label!r}: chapter 7's exercises are {sorted(HINTS)}")
-    return _reveal(label, HINTS[label])
+#: ``hint("Exercise N.M")``: the folded hint of one of chapter 7's exercises.
+hint = Hints("chapter 7", HINTS)
 
 
 # --- Exercise 7.1 ----------------------------------------------------------------------------

@@ -16,8 +16,7 @@ from ..responses import rise_time_s, settling_time_s, steady_state, step_metrics
 from ..simulate import closed_loop_system, component_near, damped_components, half_count_time_s
 from ..thesis import (DESIGN_FLEX, FRICTION_NM, STEP_DEG, friction_dead_band_deg, step_gains,
                       step_observer, step_run)
-from . import CheckResult, Expected, exercise, judge, judge_parts, near, not_done
-from . import hint as _reveal_hint
+from . import CheckResult, Expected, Hints, exercise, judge, judge_parts, near, not_done
 
 __all__ = ["check_delay_time", "check_settling_time", "check_residual_frequency",
            "check_half_count_time", "check_friction_error", "residual_frequency_hz",
@@ -80,28 +79,8 @@ WHY_HINTS = {
 }
 
 
-def hint(label: str):
-    """The folded hint of a question of chapter 8 answered in words.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 8.2"``.
-
-    Returns
-    -------
-    beamlab.exercises.Reveal
-        Shown folded in a notebook output.
-
-    Raises
-    ------
-    ValueError
-        If the exercise has no such hint.
-    """
-    if label not in WHY_HINTS:
-        raise ValueError(f"label = {label!r}: chapter 8's questions in words are "
-                         f"{', '.join(WHY_HINTS)}")
-    return _reveal_hint(label, WHY_HINTS[label])
+#: ``hint("Exercise N.M")``: the folded hint of one of chapter 8's exercises.
+hint = Hints("chapter 8", WHY_HINTS)
 
 
 def _thesis():

@@ -10,8 +10,7 @@ from ..fibre_report import (LINEAR_RANGE_ERROR, SLEWING_BEAM_READING, compensato
                             report_design, report_factors, report_tf)
 from ..params import testbed
 from ..phase_compensation import compensator_phase, departure_angles, required_phase, wrap_deg
-from . import CheckResult, Expected, Reveal, exercise, judge
-from . import hint as _reveal_hint
+from . import CheckResult, Expected, Hints, exercise, judge
 
 __all__ = ["check_linear_range", "check_lag_phase", "check_cofs_departure",
            "check_first_pole_compensator_phase", "check_slewing_departure", "hint", "HINTS"]
@@ -41,27 +40,8 @@ HINTS = {
 }
 
 
-def hint(label: str) -> Reveal:
-    """The hint to the part of an exercise that is answered in words, folded until opened.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 9.5"``.
-
-    Returns
-    -------
-    Reveal
-        Shown folded in a notebook output.
-
-    Raises
-    ------
-    KeyError
-        If the chapter has no such hint (the message lists those it has).
-    """
-    if label not in HINTS:
-        raise KeyError(f"no hint for {label!r}; chapter 9 has hints for {', '.join(HINTS)}")
-    return _reveal_hint(label, HINTS[label])
+#: ``hint("Exercise N.M")``: the folded hint of one of chapter 9's exercises.
+hint = Hints("chapter 9", HINTS)
 
 
 def _linear_range_expected() -> Expected:

@@ -10,8 +10,7 @@ from ..params import testbed
 from .. import published
 from ..pzt import clamped_free_modes, clamped_free_roots, placement
 from ..pzt_paper import PLACEMENT_MODES, breakaway_gear_ratio, model, rotor_spring_hz
-from . import CheckResult, Expected, Reveal, exercise, judge
-from . import hint as _reveal_hint
+from . import CheckResult, Expected, Hints, exercise, judge
 
 __all__ = ["check_five_mode_site", "check_table_b_slip", "check_breakaway_gear_ratio",
            "check_torsional_frequency", "EXERCISE_MODES", "hint", "HINTS"]
@@ -42,27 +41,8 @@ HINTS = {
 }
 
 
-def hint(label: str) -> Reveal:
-    """The hint to the part of an exercise that is answered in words, folded until opened.
-
-    Parameters
-    ----------
-    label : str
-        The exercise's label, e.g. ``"Exercise 10.4"``.
-
-    Returns
-    -------
-    Reveal
-        Shown folded in a notebook output.
-
-    Raises
-    ------
-    KeyError
-        If the chapter has no such hint (the message lists those it has).
-    """
-    if label not in HINTS:
-        raise KeyError(f"no hint for {label!r}; chapter 10 has hints for {', '.join(HINTS)}")
-    return _reveal_hint(label, HINTS[label])
+#: ``hint("Exercise N.M")``: the folded hint of one of chapter 10's exercises.
+hint = Hints("chapter 10", HINTS)
 
 
 def _p():

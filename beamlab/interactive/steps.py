@@ -36,7 +36,8 @@ from .. import live
 from ..figures import CONTROLLER_COLOURS
 from ..params import Testbed, testbed
 from ..responses import TimeResponse, step_metrics, steady_state
-from ..simulate import AD_FULL_SCALE, component_near, damped_components, half_count_time_s
+from ..simulate import (AD_FULL_SCALE, component_near, damped_components, half_count_time_s,
+                        settles)
 from ..thesis import (CONTROLLERS, DEFAULT_N_TRUE, DURATION_S, FRICTION_NM, N_TRUE_RANGE,
                       STATED_OBSERVERS, STEP_DEG, precompute_runs, step_run, step_settings)
 
@@ -75,27 +76,8 @@ _LABELS = {"pd": "PD", "pd+spr": "PD + SPR"}
 # (250 Hz: mode 4, 35 Hz, gets 7). A move then sends ~3500 points (~55 kB) instead of 18000.
 _EVERY_GAUGE, _EVERY_SMOOTH, _EVERY_CLOSE = 6, 10, 2
 
-def is_settling(response: TimeResponse) -> bool:
-    """False if the sampled loop diverges or sustains a limit cycle: gauge #0 over the last
-    second swings more than half its peak during the manoeuvre (first 2 s). A stable loop's
-    residual is a few AD units against a peak of about 1000.
-
-    Parameters
-    ----------
-    response : TimeResponse
-        A simulated step (signals ``gauge0_ad``, ``hub_angle_deg``).
-
-    Returns
-    -------
-    bool
-    """
-    g = response.gauge0_ad
-    if not np.all(np.isfinite(g)) or not np.all(np.isfinite(response.hub_angle_deg)):
-        return False
-    t = response.t_s
-    early = np.max(np.abs(g[t <= 2.0]))
-    late = np.max(np.abs(g[t >= t[-1] - 1.0]))
-    return bool(late <= 0.5 * early)
+#: Whether a sampled step run settles (:func:`beamlab.simulate.settles`, chapter 8's rule).
+is_settling = settles
 
 
 @dataclass(frozen=True, eq=False)
