@@ -55,6 +55,7 @@ FIGURES = {
     "04_identification.ipynb": ["beamlab.interactive.identification:IdentificationExplorer"],
     "07_observers.ipynb": ["beamlab.interactive.observers:ObserverExplorer"],
     "08_step_responses.ipynb": ["beamlab.interactive.steps:StepExplorer"],
+    "08b_capstone_design.ipynb": ["beamlab.interactive.capstone:CapstoneExplorer"],
     "09_fibre_phase_compensation.ipynb": ["beamlab.interactive.fibre:SlewExplorer@vt_fiber1989"],
     # The slew explorer has no slider (one menu), so only the LQR figure gets a baseline;
     # both figures' controls are measured live.
@@ -143,6 +144,25 @@ def measure_interactions(name: str, k: int, widget, moves: int) -> list[dict]:
     return rows
 
 
+def _off(widget, name: str) -> bool:
+    """Whether the control's first input or button is disabled now."""
+    return widget.locator(f"[data-control='{name}']").locator("input, select, button") \
+        .first.is_disabled()
+
+
+def _reenable(widget, control: dict, i: int) -> bool:
+    """Move another slider (untimed) until a control its own move disabled (the capstone's
+    "run with the hardware effects" button, once that run is shown) applies again; False if
+    no slider does it in three moves."""
+    others = [c for c in ld.controls(widget) if c["kind"] in ("slider", "logslider")
+              and not _off(widget, c["name"])]
+    for k in range(3 if others else 0):
+        ld.timed_move(widget, others[0], i + k)
+        if not _off(widget, control["name"]):
+            return True
+    return False
+
+
 def measure_live(page, lab, name: str, moves: int, interactions: list | None = None) -> list[dict]:
     """Time every control of every live figure in one notebook (and, given a list, append the
     figure interactions' timings to it)."""
@@ -154,8 +174,15 @@ def measure_live(page, lab, name: str, moves: int, interactions: list | None = N
         for control in ld.controls(widget):
             if ld.is_disabled(widget, control["name"]):
                 continue                               # does nothing in this mode
-            ld.timed_move(widget, control, 0)          # warm-up, not counted
-            samples = [ld.timed_move(widget, control, i + 1) for i in range(moves)]
+            samples = []
+            for i in range(moves + 1):
+                if _off(widget, control["name"]) and not _reenable(widget, control, i):
+                    break                 # a control its own move disables, nothing to undo it
+                sample = ld.timed_move(widget, control, i)
+                if i:                                  # the first move is a warm-up
+                    samples.append(sample)
+            if not samples:
+                continue
             rows.append({
                 "chapter": name, "figure": k, "control": control["name"],
                 "kind": control["kind"],
@@ -185,17 +212,22 @@ def measure_baseline(page, lab, target: str, moves: int) -> dict:
     out = page.locator(".jp-OutputArea-output .widget-output").first
     out.scroll_into_view_if_needed()
     page.evaluate(ld.ARM_JS)
-    # Start away from the nearer end, so that no key press is lost at a slider's limit
-    # (an integer slider of a few steps, e.g. chapter 4's record length, may start at its
-    # maximum); then back and forth in runs of up to ten.
-    value, lo, hi = (float(handle.get_attribute(a) or "nan")
-                     for a in ("aria-valuenow", "aria-valuemin", "aria-valuemax"))
-    first_right = not (value - lo > hi - value)
+    # Back and forth in runs of ten, turning at either end so that no key press is lost at a
+    # slider's limit (a slider of a few steps, e.g. chapter 4's record length, or chapter 9's
+    # slew of 14 steps starting at 10).
+    lo, hi = (float(handle.get_attribute(a) or "nan") for a in ("aria-valuemin", "aria-valuemax"))
+    right = True
     samples = []
     for i in range(moves + 1):
+        value = float(handle.get_attribute("aria-valuenow") or "nan")
+        if i and i % 10 == 0:
+            right = not right
+        if value >= hi:
+            right = False
+        elif value <= lo:
+            right = True
         page.evaluate(_WATCH_IMG_JS, out.element_handle())
         handle.focus()
-        right = first_right == ((i // 10) % 2 == 0) if hi - lo >= 10 else first_right == (i % 2 == 0)
         page.keyboard.press("ArrowRight" if right else "ArrowLeft")
         if not page.evaluate(ld.AWAIT_PAINT_JS, 20000):
             raise AssertionError(f"the baseline figure of {target} did not redraw within 20 s")
@@ -221,14 +253,23 @@ def run(moves: int = 20, only: str = "", interactions: bool = False) -> dict:
             lab.root = scratch
             page = ctx.new_page()
             for name in sorted(n for n in FIGURES if n.startswith(only)):
-                result["controls"] += measure_live(page, lab, name, moves,
-                                                   result.get("interactions"))
+                try:                         # a chapter that fails costs its rows, not the run
+                    result["controls"] += measure_live(page, lab, name, moves,
+                                                       result.get("interactions"))
+                except Exception as exc:  # noqa: BLE001 - reported in the result
+                    result.setdefault("errors", []).append(f"{name}: {exc}"[:500])
+                    continue
                 for target in FIGURES[name]:
-                    result["baselines"].append({"chapter": name,
-                                                **measure_baseline(page, lab, target, moves)})
+                    try:                     # a baseline that fails costs its row, not the run
+                        row = measure_baseline(page, lab, target, moves)
+                    except AssertionError as exc:
+                        row = {"target": target, "error": str(exc)}
+                    result["baselines"].append({"chapter": name, **row})
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
     for b in result["baselines"]:
+        if "error" in b:
+            continue
         live_rows = [r for r in result["controls"] if r["chapter"] == b["chapter"]
                      and r["kind"] in ("slider", "logslider")]
         if live_rows:
@@ -257,9 +298,14 @@ def format_controls(result: dict) -> str:
     lines.append("")
     lines.append("Baseline (ipywidgets.interact + inline matplotlib, same figure, same run):")
     for b in result["baselines"]:
+        if "error" in b:
+            lines.append(f"  {b['chapter']}: not measured ({b['error']})")
+            continue
         lines.append(f"  {b['chapter']}: median {b['latency_ms']['median']:.0f} ms, p95 "
                      f"{b['latency_ms']['p95']:.0f} ms; live '{b.get('live_control')}' is "
                      f"{b.get('ratio', float('nan')):.1f}x faster")
+    for error in result.get("errors", []):
+        lines.append(f"  not measured: {error}")
     if result.get("interactions"):
         lines += ["", "Figure interactions (browser only): read-out work per frame, drag-zoom "
                   "release to paint:"]
