@@ -15,6 +15,8 @@ from beamlab.exercises import ch03
 from beamlab.interactive.sensors import (MAX_MODES, GaugeExplorer, explorer_damping,
                                          gauge_model, gauge_view_data)
 
+from control_sweep import drive_every_control
+
 P = beamlab.testbed("hughes1992")
 
 
@@ -197,80 +199,12 @@ def test_explorer_at_the_tip_and_bad_values():
 
 # --- every control over its whole range -------------------------------------------------------
 
-def _control_values(spec, rng, n_random):
-    """A control's minimum, maximum and seeded random values (log-uniform on a log slider)."""
-    kind = spec["kind"]
-    if kind in ("slider", "logslider"):
-        lo, hi = spec["min"], spec["max"]
-        if kind == "logslider":
-            draws = 10 ** rng.uniform(np.log10(lo), np.log10(hi), n_random)
-        else:
-            draws = rng.uniform(lo, hi, n_random)
-        return [lo, hi, *draws.tolist()]
-    if kind in ("toggle", "dropdown"):
-        options = [v for _, v in spec["options"]]
-        return options + [options[i] for i in rng.integers(0, len(options), n_random)]
-    if kind == "checkbox":
-        return [False, True]
-    return [1, 2]                                   # a button: two clicks
-
-
-def _undrawable(widget) -> list:
-    """Series with a NaN that is not a break of a line (NaN in one coordinate only), or a
-    value a log axis cannot draw (≤ 0)."""
-    panels = widget.figure["panels"]
-    bad = []
-    for key, s in widget.series.items():
-        axes = panels[s.get("panel", 0)]
-        coords = {name: s[name] for name in ("x", "y", "x2", "y2") if isinstance(s.get(name), list)}
-        lengths = {len(v) for v in coords.values()}
-        if len(coords) > 1 and len(lengths) == 1:
-            gaps = {name: tuple(i for i, v in enumerate(vals) if v is None)
-                    for name, vals in coords.items()}
-            if len(set(gaps.values())) > 1:
-                bad.append(f"{key}: NaN in one coordinate only")
-        elif any(v is None for vals in coords.values() for v in vals):
-            bad.append(f"{key}: NaN")
-        for name, vals in coords.items():
-            scale = axes[name[0]].get("scale", "linear")
-            if scale == "log" and any(v is not None and v <= 0 for v in vals):
-                bad.append(f"{key}: {name} ≤ 0 on a log axis")
-    return bad
-
-
-def _drive_every_control(widget, *, n_random=20, seed=0):
-    """Every control through its minimum, maximum and seeded random values, then random
-    combinations of all controls: no exception, and nothing undrawable without a status."""
-    rng = np.random.default_rng(seed)
-    seen = []
-    specs = [c for c in widget.controls]
-    for spec in specs:
-        for value in _control_values(spec, rng, n_random):
-            widget.set_value(spec["name"], value)
-            assert widget.last_error is None, (spec["name"], value, widget.last_error)
-            bad = _undrawable(widget)
-            assert not bad or widget.status, (spec["name"], value, bad)
-            seen.append(widget.status)
-    for _ in range(n_random):
-        changes = {}
-        for spec in specs:
-            if spec["kind"] == "button":
-                continue
-            values = _control_values(spec, rng, 1)
-            changes[spec["name"]] = values[-1]
-        widget.set_values(**changes)
-        assert widget.last_error is None, (changes, widget.last_error)
-        bad = _undrawable(widget)
-        assert not bad or widget.status, (changes, bad)
-        seen.append(widget.status)
-    return seen
-
 
 def test_every_control_over_its_whole_range():
     """The gauge explorer: every control at its ends and at random, alone and together; at the
     free tip (the position slider's maximum) the status says why there is no curve."""
     e = GaugeExplorer(P, n_flex=5)
-    _drive_every_control(e.widget)
+    drive_every_control(e.widget)
     e.widget.set_value("x_mm", P.length * 1e3)
     assert "reads nothing" in e.widget.status
 
