@@ -169,7 +169,8 @@ function beamlabSlew(id, d) {
   function stop() { running = false; play.textContent = "▶ play"; }
   function tick(now) {
     if (!running) return;
-    tSim += (now - last) / 1000 * parseFloat(speed.value); last = now;
+    // a frame may be stamped before the click that started it: never run backwards
+    tSim += Math.max(0, now - last) / 1000 * parseFloat(speed.value); last = Math.max(last, now);
     k = Math.min(n - 1, Math.round(tSim / d.dt_s));
     scrub.value = k; frame(k);
     if (k >= n - 1) { stop(); return; }

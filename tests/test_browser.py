@@ -130,7 +130,11 @@ def test_notebook_in_jupyterlab(page, name):
         assert anim.query_selector("canvas"), f"{name}: animation {k} did not draw (no canvas)"
         start = anim.get_attribute("data-frame")
         anim.query_selector("button.beamlab-anim-play").click()
-        page.wait_for_timeout(400)
+        try:                # a few frames at its slow-motion default; a loaded machine is slow
+            page.wait_for_function("([el, start]) => el.dataset.frame !== start",
+                                   arg=[anim, start], timeout=5000)
+        except Exception:  # noqa: BLE001 - said as the assertion below
+            pass
         assert anim.get_attribute("data-frame") != start, f"{name}: animation {k} does not play"
         anim.screenshot(path=str(OUT / f"{stem}-animation{k}.png"))
     assert page.problems[before:] == [], "\n".join(page.problems[before:])
