@@ -74,3 +74,46 @@ def drive_every_control(widget, *, n_random=20, seed=0):
         seen.append(widget.status)
     return seen
 
+
+
+def sweep_settings(controls, *, n_random=20, seed=0) -> list[dict]:
+    """Settings that sweep a figure's controls: each slider at its minimum and maximum and each
+    option of a menu alone, then ``n_random`` seeded random combinations of all of them
+    (log-uniform on a log slider, whole numbers on a plain slider, whose steps are whole
+    here); buttons and check boxes are left out.
+
+    Parameters
+    ----------
+    controls : list of dict
+        ``LiveFigure.controls``.
+    n_random : int
+        Random combinations.
+    seed : int
+        For ``numpy.random.default_rng``.
+
+    Returns
+    -------
+    list of dict
+        Control name → value, for ``LiveFigure.set_values(**setting)``.
+    """
+    rng = np.random.default_rng(seed)
+    specs = [c for c in controls if c["kind"] in ("slider", "logslider", "toggle", "dropdown")]
+    settings = []
+    for spec in specs:
+        if spec["kind"] in ("slider", "logslider"):
+            settings += [{spec["name"]: spec["min"]}, {spec["name"]: spec["max"]}]
+        else:
+            settings += [{spec["name"]: v} for _, v in spec["options"]]
+    for _ in range(n_random):
+        draw = {}
+        for spec in specs:
+            if spec["kind"] == "logslider":
+                draw[spec["name"]] = float(10 ** rng.uniform(np.log10(spec["min"]),
+                                                             np.log10(spec["max"])))
+            elif spec["kind"] == "slider":
+                draw[spec["name"]] = float(rng.integers(spec["min"], spec["max"] + 1))
+            else:
+                opts = [v for _, v in spec["options"]]
+                draw[spec["name"]] = opts[rng.integers(len(opts))]
+        settings.append(draw)
+    return settings

@@ -13,6 +13,8 @@ from beamlab.exercises import ch06
 from beamlab.interactive.spr import (ALPHA0_RANGE, RELATIVE_RANGE, SPRExplorer, spr_context,
                                      spr_view_data)
 
+from control_sweep import sweep_settings
+
 
 @pytest.fixture(scope="module")
 def explorer():
@@ -300,24 +302,7 @@ def test_every_control_over_its_whole_range(explorer):
     non-finite drawn silently, a saturated command or an unstable loop stated."""
     from beamlab.interactive.spr import DA_LIMIT_AD
     w = explorer.widget
-    specs = w._specs
-    rng = np.random.default_rng(0)
-    settings = []
-    for name, spec in specs.items():
-        if spec["kind"] == "logslider":
-            settings += [{name: spec["min"]}, {name: spec["max"]}]
-        else:
-            settings += [{name: v} for _, v in spec["options"]]
-    for _ in range(20):
-        draw = {}
-        for name, spec in specs.items():
-            if spec["kind"] == "logslider":
-                draw[name] = float(10 ** rng.uniform(np.log10(spec["min"]),
-                                                     np.log10(spec["max"])))
-            else:
-                opts = [v for _, v in spec["options"]]
-                draw[name] = opts[rng.integers(len(opts))]
-        settings.append(draw)
+    settings = sweep_settings(w.controls)
     for change in settings:
         w.set_values(**change)
         assert w.last_error is None, (change, w.last_error)

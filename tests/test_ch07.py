@@ -16,6 +16,8 @@ from beamlab.observers import max_relative_distortion, synthesized_output_tf
 from beamlab.thesis import (DESIGN_FLEX, FAST_PLACE_MAXITER, FREQ_HZ, design_setup,
                             observer_view_data, speed_grid, thesis_observer)
 
+from control_sweep import sweep_settings
+
 P = beamlab.testbed("hughes1992")
 
 
@@ -264,26 +266,7 @@ def test_every_control_over_its_whole_range(explorer):
     """Every control at its ends and 20 seeded random combinations: no exception, nothing
     non-finite drawn silently, an unstable loop or a design that cannot be built stated."""
     w = explorer.widget
-    rng = np.random.default_rng(0)
-    specs = w._specs
-    settings = []
-    for name, spec in specs.items():
-        if spec["kind"] in ("logslider", "slider"):
-            settings += [{name: spec["min"]}, {name: spec["max"]}]
-        else:
-            settings += [{name: v} for _, v in spec["options"]]
-    for _ in range(20):
-        draw = {}
-        for name, spec in specs.items():
-            if spec["kind"] == "logslider":
-                draw[name] = float(10 ** rng.uniform(np.log10(spec["min"]),
-                                                     np.log10(spec["max"])))
-            elif spec["kind"] == "slider":
-                draw[name] = float(rng.integers(spec["min"], spec["max"] + 1))
-            else:
-                opts = [v for _, v in spec["options"]]
-                draw[name] = opts[rng.integers(len(opts))]
-        settings.append(draw)
+    settings = sweep_settings(w.controls)
     for change in settings:
         w.set_values(**change)
         assert w.last_error is None, (change, w.last_error)
