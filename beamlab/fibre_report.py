@@ -43,6 +43,7 @@ from functools import lru_cache
 import control as ct
 import numpy as np
 
+from .cache import persistent
 from . import phase_compensation, published
 from .fibre import linear_range, simulate_slews
 from .params import Testbed, check_value
@@ -799,6 +800,7 @@ def report_slews(params: Testbed, slew_rad, *, closed=True, deadband_v=0.0, satu
 
 
 @lru_cache(maxsize=4)
+@persistent
 def slew_grid(params: Testbed) -> TimeResponse:
     """Every slider position of chapter 9's explorer simulated at once (about 1 s): axes
     slew (:data:`SLEW_DEG`) × open/closed × deadband (:data:`DEADBAND_V`) × saturation

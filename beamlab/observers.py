@@ -42,6 +42,7 @@ import numpy as np
 import scipy.linalg as sla
 from scipy.signal import place_poles
 
+from .cache import persistent
 from .linsys import modal_frequency_response, pole_tolerance
 from .params import check_count
 
@@ -202,6 +203,14 @@ class ReducedOrderObserver:
     poles: np.ndarray
 
 
+@persistent
+def _yt_gain(A: np.ndarray, C: np.ndarray, poles: np.ndarray, maxiter: int) -> np.ndarray:
+    """L of the dual placement, ``place_poles(Aᵀ, Cᵀ, poles, method="YT").gain_matrix.T``:
+    stored on disk (:func:`beamlab.cache.persistent`), the YT sweeps being the slow part of
+    chapter 7's scans (some 30–90 ms a design)."""
+    return place_poles(A.T, C.T, poles, method="YT", maxiter=maxiter).gain_matrix.T
+
+
 def place_observer(design: ct.StateSpace, poles, *,
                    maxiter: int = PLACE_MAXITER) -> FullStateObserver:
     """Full-state observer by pole placement (eqs 4.49–4.50): L from the dual problem,
@@ -240,7 +249,7 @@ def place_observer(design: ct.StateSpace, poles, *,
         # place's YT iteration may warn that its *robustness* objective did not converge;
         # the poles themselves are checked below.
         warnings.filterwarnings("ignore", message="Convergence was not reached")
-        L = place_poles(A.T, C.T, ev, method="YT", maxiter=int(maxiter)).gain_matrix.T
+        L = _yt_gain(A, C, np.asarray(ev), int(maxiter))
     A_o = A - L @ C
     got = np.linalg.eigvals(A_o)
     far = max(np.min(np.abs(got - s)) / max(1.0, abs(s)) for s in ev)

@@ -34,6 +34,7 @@ from types import MappingProxyType
 
 import numpy as np
 
+from .cache import persistent
 from .drivetrain import (DriveTrainOptions, friction_breakaway_gear_ratio, gear_ratio_scan,
                          residual_strain_rms, rotor_spring_frequency_hz, simulate,
                          slew_completed_fraction)
@@ -370,6 +371,7 @@ def case_options(params: Testbed, case: str, *, use_pzt: bool, **kw) -> DriveTra
     return DriveTrainOptions(**options)
 
 
+@persistent
 def slew(params: Testbed, case: str, *, use_pzt: bool, **kw) -> TimeResponse:
     """One of the paper's slews, simulated (:func:`case_options`,
     :func:`beamlab.drivetrain.simulate`).
@@ -485,6 +487,7 @@ class GearScan:
 
 
 @lru_cache(maxsize=4)
+@persistent
 def gear_scan(params: Testbed, *, n: int = GEAR_SCAN_N,
               duration_s: float = SLEW_DURATION_S) -> GearScan:
     """Simulate the friction and compliance cases of Figs 13–14 and 17–18 over ``n`` gear
@@ -516,11 +519,11 @@ def gear_scan(params: Testbed, *, n: int = GEAR_SCAN_N,
     for N in ratios:
         kw = {"duration_s": duration_s, "gear_ratio": float(N)}
         out["friction"].append(slew_completed_fraction(
-            slew(params, "stiction", use_pzt=False, **kw)))
-        out["none"].append(residual_strain_rms(slew(params, "none", use_pzt=False, **kw)))
-        out["comp"].append(residual_strain_rms(slew(params, "compliance", use_pzt=False, **kw)))
+            slew.uncached(params, "stiction", use_pzt=False, **kw)))
+        out["none"].append(residual_strain_rms(slew.uncached(params, "none", use_pzt=False, **kw)))
+        out["comp"].append(residual_strain_rms(slew.uncached(params, "compliance", use_pzt=False, **kw)))
         out["comp_pzt"].append(residual_strain_rms(
-            slew(params, "compliance", use_pzt=True, **kw)))
+            slew.uncached(params, "compliance", use_pzt=True, **kw)))
     arrays = {k: np.array(v) for k, v in out.items()}
     for a in (ratios, *arrays.values()):
         a.setflags(write=False)

@@ -59,6 +59,7 @@ from dataclasses import dataclass
 import control as ct
 import numpy as np
 
+from .cache import persistent
 from .linsys import is_complex, zoh
 from .observers import FullStateObserver, ReducedOrderObserver
 from .params import Testbed, check_count, check_value
@@ -213,6 +214,7 @@ class DampedComponent:
         return self.amplitude * np.exp(-self.decay_rate_1_s * (t - self.t_ref_s))
 
 
+@persistent
 def damped_components(response: TimeResponse, signal: str = "gauge0_ad", *,
                       t_from_s: float = DECAY_FROM_S, t_to_s: float | None = None,
                       every: int = 2, rel_tol: float = 1e-10) -> tuple[DampedComponent, ...]:

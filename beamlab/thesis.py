@@ -44,6 +44,7 @@ import control as ct
 import numpy as np
 from scipy.optimize import brentq
 
+from .cache import persistent
 from . import published
 from .observers import (OBSERVER_KINDS, PLACE_MAXITER, FullStateObserver, SynthesizedResponse,
                         ideal_output_system, lqe_observer, max_relative_distortion,
@@ -1427,6 +1428,7 @@ def step_settings() -> list[tuple]:
 
 
 @lru_cache(maxsize=4)
+@persistent
 def precompute_runs(params: Testbed) -> Mapping:
     """Every step setting × controller, read-only ``{(observer, quantise, friction, n_true,
     controller): TimeResponse}``, from one :func:`beamlab.simulate.simulate_steps` call (≈ 1 s:
@@ -1453,6 +1455,7 @@ def precompute_runs(params: Testbed) -> Mapping:
 
 
 @lru_cache(maxsize=256)
+@persistent
 def step_run(params: Testbed, observer: str = "ideal", *, quantise: bool = False,
              friction: bool = False, n_true: int = DEFAULT_N_TRUE,
              controller: str = "pd") -> TimeResponse:
@@ -1564,6 +1567,7 @@ def friction_dead_band_deg(params: Testbed, coulomb_friction_nm: float, *, obser
 
 
 @lru_cache(maxsize=2048)
+@persistent
 def _evaluate_design_cached(params: Testbed, kind: str, setting: float, k2: int,
                             place_maxiter: int) -> ObserverDesign:
     return _evaluate_design_uncached(params, kind, setting, k2=k2, place_maxiter=place_maxiter)

@@ -18,6 +18,7 @@ import pytest
 import beamlab
 import beamlab.drivetrain
 import beamlab.pzt_paper
+from beamlab.cache import fingerprint
 from beamlab.params import SCHEMA
 
 TESTBEDS = ("hughes1992", "vt_fiber1989", "rpi_pzt1994")
@@ -37,13 +38,17 @@ def _bumped(value):
 
 @pytest.mark.parametrize("name", TESTBEDS)
 def test_every_other_value_changes_equality_and_hash(name):
-    """Changing any single ``[other]`` value gives an unequal set with another hash."""
+    """Changing any single ``[other]`` value gives an unequal set with another hash and another
+    persistent-cache key (:func:`beamlab.cache.fingerprint`)."""
     p = beamlab.testbed(name)
+    key = fingerprint(p)
+    assert key == fingerprint(beamlab.testbed(name))
     assert p == beamlab.testbed(name) and hash(p) == hash(beamlab.testbed(name))
     for key, q in p.other.items():
         changed = p.with_other(**{key: _bumped(q.value)})
         assert changed != p, key
         assert hash(changed) != hash(p), key
+        assert fingerprint(changed) != key, key
         assert changed.other[key].unit == q.unit
 
 
@@ -56,6 +61,7 @@ def test_every_schema_value_changes_equality_and_hash(name):
             continue
         changed = dataclasses.replace(p, **{field: _bumped(value)})
         assert changed != p and hash(changed) != hash(p), field
+        assert fingerprint(changed) != fingerprint(p), field
 
 
 def test_with_other_rejects_an_unknown_key():
