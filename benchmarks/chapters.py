@@ -23,8 +23,10 @@ from __future__ import annotations
 
 import argparse
 import json
+import shutil
 import statistics
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -88,35 +90,53 @@ def time_chapter(page, name: str, *, timeout_s: float = 120.0) -> dict:
     return out
 
 
-def run(names, *, repeat: int = 1) -> list[dict]:
-    """Time every chapter ``repeat`` times; the median of each figure."""
+def run(names, *, repeat: int = 1, cache: str = "both") -> list[dict]:
+    """Time every chapter ``repeat`` times; the median of each figure.
+
+    ``cache`` (:mod:`beamlab.cache`, in a fresh folder of its own): ``"cold"`` times each chapter
+    with nothing stored (a first open), ``"warm"`` after one untimed run of every chapter
+    (every later open), ``"both"`` the cold pass, then the warm one; ``"off"`` with the cache
+    turned off.
+    """
     rows = []
-    with ld.running_lab() as lab, ld.browser() as ctx:
-        page = ctx.new_page()
-        page.goto(f"{lab.url}lab?reset&token={lab.token}")
-        page.wait_for_function("() => !!window.jupyterapp && window.jupyterapp.shell",
-                               timeout=60000)
-        page.wait_for_timeout(1500)
-        for name in names:
-            runs = [time_chapter(page, name) for _ in range(repeat)]
-            row = {"chapter": name, "control": runs[0].get("control", "")}
-            for key in ("kernel_s", "figure_s", "interactive_s", "all_done_s"):
-                values = [r[key] for r in runs if key in r]
-                if values:
-                    row[key] = round(statistics.median(values), 2)
-            rows.append(row)
-            print(f"  {name}: {row}", file=sys.stderr, flush=True)
+    folder = tempfile.mkdtemp(prefix="beamlab-bench-cache-")
+    env = {"BEAMLAB_CACHE_DIR": "off" if cache == "off" else folder}
+    passes = {"cold": ["cold"], "warm": ["fill", "warm"], "both": ["cold", "warm"],
+              "off": ["off"]}[cache]
+    try:
+        with ld.running_lab(extra_env=env) as lab, ld.browser() as ctx:
+            page = ctx.new_page()
+            page.goto(f"{lab.url}lab?reset&token={lab.token}")
+            page.wait_for_function("() => !!window.jupyterapp && window.jupyterapp.shell",
+                                   timeout=60000)
+            page.wait_for_timeout(1500)
+            for label in passes:
+                for name in names:
+                    runs = [time_chapter(page, name) for _ in range(1 if label == "fill"
+                                                                    else repeat)]
+                    if label == "fill":
+                        continue
+                    row = {"chapter": name, "cache": label,
+                           "control": runs[0].get("control", "")}
+                    for key in ("kernel_s", "figure_s", "interactive_s", "all_done_s"):
+                        values = [r[key] for r in runs if key in r]
+                        if values:
+                            row[key] = round(statistics.median(values), 2)
+                    rows.append(row)
+                    print(f"  {name}: {row}", file=sys.stderr, flush=True)
+    finally:
+        shutil.rmtree(folder, ignore_errors=True)
     return rows
 
 
 def table(rows) -> str:
     """The rows as a Markdown table."""
-    lines = ["| chapter | kernel idle (s) | first figure (s) | interactive (s) | all cells (s) "
-             f"| ≤ {TARGET_S:g} s |", "|---|---:|---:|---:|---:|:-:|"]
+    lines = ["| chapter | cache | kernel idle (s) | first figure (s) | interactive (s) "
+             f"| all cells (s) | ≤ {TARGET_S:g} s |", "|---|---|---:|---:|---:|---:|:-:|"]
     for r in rows:
         inter = r.get("interactive_s")
         ok = "—" if inter is None else ("yes" if inter <= TARGET_S else "no")
-        lines.append(f"| {r['chapter']} | {r['kernel_s']:.1f} | {r.get('figure_s', float('nan')):.1f}"
+        lines.append(f"| {r['chapter']} | {r.get('cache', '')} | {r['kernel_s']:.1f} | {r.get('figure_s', float('nan')):.1f}"
                      f" | {inter if inter is not None else float('nan'):.1f} | "
                      f"{r['all_done_s']:.1f} | {ok} |")
     return "\n".join(lines)
@@ -126,12 +146,16 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--only", help="chapters whose file name starts with this, e.g. 05")
     parser.add_argument("--repeat", type=int, default=1, help="runs per chapter (median)")
+    parser.add_argument("--cache", choices=("both", "cold", "warm", "off"), default="both",
+                        help="the persistent cache (beamlab.cache) in a fresh folder: a cold "
+                             "pass, a warm one (after every chapter ran once), both (default) "
+                             "or off")
     parser.add_argument("--json", action="store_true", help="print JSON instead of a table")
     args = parser.parse_args(argv)
     if ld.find_chromium() is None:
         print("needs Chromium (/usr/bin/chromium, Debian's chromium package)", file=sys.stderr)
         return 2
-    rows = run(chapter_names(args.only), repeat=args.repeat)
+    rows = run(chapter_names(args.only), repeat=args.repeat, cache=args.cache)
     print(json.dumps(rows, indent=1) if args.json else table(rows))
     return 0
 

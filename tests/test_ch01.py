@@ -302,7 +302,7 @@ def _solutions(hughes):
     return {
         ch01.check_strain_resolution: 1e6 * hughes.gauge_half_depth / abs(chain.curvature_to_ad),
         ch01.check_mass_ratio: (8028 / 2713) * (5041.3 / 4937.3),
-        ch01.check_lightest_material: "aluminium_6061",
+        ch01.check_carbon_fibre_mass_ratio: (1600 / 2713) * (5041.3 / (135e9 / 1600) ** 0.5),
         ch01.check_fourth_frequency: beamlab.modes(hughes, 4).freq_hz[4],
         ch01.check_thickness_for_50hz: 1e3 * w50,
     }
@@ -387,9 +387,11 @@ def _corner_only(freq_hz):
     (ch01.check_strain_resolution, 0.3522 * 0.79375 / 0.8438, ["surface", "eq. 3.30"]),
     (ch01.check_mass_ratio, 8028 / 2713, ["density ratio alone"]),
     (ch01.check_mass_ratio, 1 / 3.0214, ["aluminium over steel"]),
-    (ch01.check_lightest_material, "plexiglas", ["least dense", "heavier"]),
-    (ch01.check_lightest_material, " Plexiglas ", ["least dense", "heavier"]),
-    (ch01.check_lightest_material, "wood", ["not one of"]),
+    (ch01.check_carbon_fibre_mass_ratio, 1600 / 2713, ["density ratio alone"]),
+    (ch01.check_carbon_fibre_mass_ratio, 5041.3 / 9185.6, ["thickness ratio", "alone"]),
+    (ch01.check_carbon_fibre_mass_ratio, 2713 / 1600 * 9185.6 / 5041.3, ["aluminium over"]),
+    (ch01.check_carbon_fibre_mass_ratio, 1600 / 2713 * 9185.6 / 5041.3, ["upside down"]),
+    (ch01.check_carbon_fibre_mass_ratio, 135.0, ["question"]),
     (ch01.check_fourth_frequency, 36.8735, ["clamped-free limit"]),
     (ch01.check_fourth_frequency, 54.370, ["pinned-free limit"]),
     (ch01.check_fourth_frequency, 35.4, ["measured", "Table 3.1"]),

@@ -16,7 +16,7 @@ from ..plant import gain_chain
 from . import CheckResult, Expected, Hints, exercise, judge, judge_parts
 
 __all__ = ["check_corner_frequency", "check_strain_resolution", "check_mass_ratio",
-           "check_lightest_material", "check_fourth_frequency", "check_thickness_for_50hz",
+           "check_carbon_fibre_mass_ratio", "check_fourth_frequency", "check_thickness_for_50hz",
            "HINTS", "hint", "LAG_FREQ_HZ"]
 
 _ALUMINIUM = "aluminium_6061"
@@ -35,8 +35,9 @@ HINTS = {
     "Exercise 1.3": "eq. 1.1: equal frequencies need w·√(E/ρ) equal, so "
                     "w_steel/w_al = c_al/c_steel; the mass goes as density × w.",
     "Exercise 1.4": "for fixed frequencies eq. 1.1 fixes w·√(E/ρ), so the mass per unit length "
-                    "goes as density/√(E/ρ); compare it across Table 1.1 (answer with one of "
-                    "the keys, e.g. 'steel_302').",
+                    "goes as density/√(E/ρ): the ratio is (ρ_cf/ρ_al)·(c_al/c_cf), with "
+                    "c = √(E/ρ) (materials.wave_speed_m_s; aluminium is "
+                    "materials.material('aluminium_6061')).",
     "Exercise 1.5": "beamlab.modes(p, 4).freq_hz holds the rigid mode at index 0, then "
                     "flexible modes 1–4. For the comparison: where in its band (clamped-free at "
                     "the bottom, pinned-free at the top) does the value sit, and where would "
@@ -172,46 +173,50 @@ def check_mass_ratio(ratio) -> CheckResult:
 
 
 # --- Exercise 1.4 ---------------------------------------------------------------------------
-@lru_cache(maxsize=1)
-def _masses() -> dict:
+#: The question's material, which Table 1.1 does not list: a unidirectional carbon-fibre
+#: laminate with its fibres along the beam (typical values, given in the question, not a
+#: published result): E = 135 GPa, ρ = 1600 kg/m³.
+CARBON_FIBRE = mat.Material("carbon_fibre_ud", "carbon-fibre laminate, fibres along the beam "
+                            "(typical values)", 1600.0, 135e9,
+                            mat.wave_speed_m_s(135e9, 1600.0))
+
+
+def _carbon_ratio_expected() -> Expected:
     p = _thesis()
-    return {k: mat.mass_for_frequency_kg(k, p.length, p.depth, 1, 1.0)
-            for k in mat.material_keys()}
+    cf, alu = CARBON_FIBRE, mat.material(_ALUMINIUM)
+    ratio = (mat.mass_for_frequency_kg(cf, p.length, p.depth, 1, 1.0)
+             / mat.mass_for_frequency_kg(alu, p.length, p.depth, 1, 1.0))
+    thickness = alu.wave_speed_m_s / cf.wave_speed_m_s
+    density = cf.density / alu.density
+    return Expected(ratio, unit="", sig_figs=2, given=(135.0, 135e9, 1600.0), mistakes=[
+        (density, "that is the density ratio alone; the stiffer fibre also lets the beam be "
+                  "thinner for the same frequencies, by the ratio of √(E/ρ) (eq. 1.1)."),
+        (thickness, "that is the thickness ratio w_cf/w_al alone; the mass also goes with "
+                    "the density."),
+        (density / thickness, "the thickness ratio is upside down: a material with a higher "
+                              "√(E/ρ) needs a thinner beam, w_cf/w_al = c_al/c_cf."),
+        (1.0 / ratio, "that is aluminium over carbon fibre: the question asks for carbon "
+                      "fibre over aluminium."),
+    ])
 
 
-def _lightest_expected() -> Expected:
-    mass = _masses()
-    expected = min(mass, key=mass.get)
-    return Expected(expected, kind="choice", options=tuple(mat.material_keys()))
-
-
-@exercise("Exercise 1.4", expected=_lightest_expected)
-def check_lightest_material(key) -> CheckResult:
-    """Exercise 1.4: which Table 1.1 material gives the lightest beam for given frequencies.
+@exercise("Exercise 1.4", expected=_carbon_ratio_expected)
+def check_carbon_fibre_mass_ratio(ratio) -> CheckResult:
+    """Exercise 1.4: mass of a carbon-fibre beam (E = 135 GPa, ρ = 1600 kg/m³, not in Table
+    1.1) over the aluminium one with the same frequencies (eq. 1.1), to 2 significant figures.
 
     Parameters
     ----------
-    key : str
-        The answer, a key of Table 1.1 (e.g. "steel_302"). ``...`` or None: not done yet.
+    ratio : float
+        The answer, mass of carbon fibre over mass of aluminium [1]. ``...`` or None: not
+        done yet.
 
     Returns
     -------
     CheckResult
         The verdict, with what a wrong answer looks like.
     """
-    spec = _lightest_expected()
-    res = judge("Exercise 1.4", key, spec, hint=HINTS["Exercise 1.4"])
-    mass, expected = _masses(), spec.value
-    least_dense = min(mass, key=lambda k: mat.material(k).density)
-    if res.ok is False and isinstance(key, str) and key.strip().casefold() == least_dense \
-            and least_dense != expected:
-        ratio = mass[least_dense] / mass[expected]
-        thicker = mat.material(expected).wave_speed_m_s / mat.material(least_dense).wave_speed_m_s
-        return CheckResult(res.exercise, False,
-                           f"{key!r} is the least dense, but its low √(E/ρ) forces a beam "
-                           f"{thicker:.1f} times thicker, which ends up {ratio:.2f} times "
-                           "heavier.", res.hint)
-    return res
+    return judge("Exercise 1.4", ratio, _carbon_ratio_expected(), hint=HINTS["Exercise 1.4"])
 
 
 # --- Exercise 1.5 ---------------------------------------------------------------------------
