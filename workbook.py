@@ -4,14 +4,17 @@
 Needs only Python 3.11 or newer; everything else is installed into a virtual
 environment, ``.venv/`` beside this file, the first time a command needs it.
 
-    python3 workbook.py open [--student] [--no-browser] [--port N]
+    python3 workbook.py open [--student] [--no-browser] [--port N] [--no-warmup]
         Create or update .venv, then start JupyterLab on notebooks/00_index.ipynb
         (the instructor's edition). With --student, first make or update the student
         edition in student/ (as `workbook.py student` does: a notebook you edited there
         is left alone, and named), then start JupyterLab on student/00_index.ipynb.
         The server listens on 127.0.0.1 only and asks for a random token, which
         is part of the URL printed (and opened in the browser unless --no-browser).
-        Stop it with Ctrl-C.
+        Stop it with Ctrl-C. Unless --no-warmup, the first open of a new version also
+        runs every chapter once in the background, at the lowest priority, so that
+        their slow computations are stored (beamlab.cache, beamlab.warmup) before the
+        student reaches them.
 
     python3 workbook.py test [pytest arguments...]
         Create or update .venv, then run pytest on tests/ and, under nbval
@@ -267,7 +270,35 @@ def cmd_open(args):
     say("starting JupyterLab on %s (%s) at 127.0.0.1:%d (stop it with Ctrl-C). Open:"
         % (edition, folder, port))
     print("\n    %s\n" % url, flush=True)
+    if not args.no_warmup:
+        start_warmup(env)
     launch(lab_command(port, args.no_browser, folder), env, folder)
+
+
+def warmup_command():
+    """`python -m beamlab.warmup --if-cold` on every chapter of the instructor's edition."""
+    chapters = sorted(p for p in NOTEBOOKS.glob("[0-9][0-9]*.ipynb")
+                      if p.name != INDEX_NOTEBOOK)
+    return [str(venv_bin("python")), "-m", "beamlab.warmup", "--if-cold",
+            *[str(p) for p in chapters]]
+
+
+def start_warmup(env):
+    """Fill the persistent cache in the background, at the lowest priority (beamlab.warmup):
+    it does nothing when the cache is already filled, and it outlives this launcher."""
+    env = {k: v for k, v in env.items() if k != "JUPYTER_TOKEN"}
+    kwargs = dict(env=env, cwd=NOTEBOOKS, stdin=subprocess.DEVNULL,
+                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    if os.name == "nt":
+        kwargs["creationflags"] = getattr(subprocess, "IDLE_PRIORITY_CLASS", 0)
+    else:
+        kwargs["start_new_session"] = True
+        kwargs["preexec_fn"] = lambda: os.nice(19)
+    try:
+        subprocess.Popen(warmup_command(), **kwargs)
+    except OSError as err:
+        say("note: the background warm-up of the cache did not start (%s); chapters "
+            "compute on their first opening instead" % err)
 
 
 def launch(cmd, env, folder):
@@ -448,6 +479,8 @@ def parse_args(argv):
     open_.add_argument("--no-browser", action="store_true", help="do not open a browser")
     open_.add_argument("--port", type=int, default=8888,
                        help="first port to try on 127.0.0.1 (default 8888)")
+    open_.add_argument("--no-warmup", action="store_true",
+                       help="do not fill the cache in the background (beamlab.warmup)")
     open_.set_defaults(func=cmd_open)
 
     # Listed for the help text only: main() passes everything after `test` to pytest.

@@ -25,7 +25,8 @@ PACKAGE = Path(__file__).resolve().parents[1] / "beamlab"
 
 DESIGN = {"beamlab.thesis", "beamlab.fibre_report", "beamlab.pzt_paper", "beamlab.capstone"}
 CONSUMERS = ("beamlab.interactive", "beamlab.exercises", "beamlab.ledger")
-TOOLS = {"beamlab", "beamlab.reproduce", "beamlab.student", "beamlab.labserver"}
+TOOLS = {"beamlab", "beamlab.reproduce", "beamlab.student", "beamlab.labserver",
+         "beamlab.warmup"}
 RANK = {"core": 0, "design": 1, "consumer": 2, "tool": 3}
 
 

@@ -6,6 +6,7 @@ import copy
 import datetime
 import importlib.util
 import json
+import os
 import sys
 import types
 from pathlib import Path
@@ -338,6 +339,8 @@ def opened(dirs, monkeypatch):
     monkeypatch.setattr(wb, "NOTEBOOKS", src)
     monkeypatch.setattr(wb, "STUDENT", dest)
     monkeypatch.setattr(wb, "launch", lambda cmd, env, folder: launched.append((cmd, env, folder)))
+    wb.warmups = []                    # the background warm-ups open would have started
+    monkeypatch.setattr(wb, "start_warmup", lambda env: wb.warmups.append(env))
     return wb, launched
 
 
@@ -417,3 +420,35 @@ def test_open_without_student_opens_the_instructor_edition(opened, dirs):
     assert folder == src and _option(cmd, "--ServerApp.root_dir") == str(src)
     assert not dest.exists()
     assert "--no-browser" in cmd and env["JUPYTER_TOKEN"]
+
+
+def test_open_starts_the_background_warmup_unless_asked_not_to(opened, dirs):
+    """open fills the persistent cache in the background (beamlab.warmup --if-cold on every
+    chapter, not the index), without the server's token; --no-warmup does not."""
+    wb, launched = opened
+    src, _ = dirs
+    for name in ("00_index.ipynb", "01_first.ipynb", "02_second.ipynb"):
+        (src / name).write_text(json.dumps(_notebook(_code("x = 0\n"))), encoding="utf-8")
+    wb.main(["open", "--no-browser"])
+    (env,) = wb.warmups
+    assert "JUPYTER_TOKEN" in launched[0][1]
+    cmd = wb.warmup_command()
+    assert cmd[1:4] == ["-m", "beamlab.warmup", "--if-cold"]
+    assert [Path(c).name for c in cmd[4:]] == ["01_first.ipynb", "02_second.ipynb"]
+    wb.main(["open", "--no-browser", "--no-warmup"])
+    assert len(wb.warmups) == 1 and len(launched) == 2
+
+
+def test_start_warmup_runs_detached_at_low_priority_without_the_token(monkeypatch):
+    """The warm-up outlives the launcher (its own session), runs at nice 19 and never sees
+    the server's token."""
+    wb = _workbook()
+    started = []
+    monkeypatch.setattr(wb, "venv_bin", lambda name: Path(sys.executable))
+    monkeypatch.setattr(wb.subprocess, "Popen", lambda cmd, **kw: started.append((cmd, kw)))
+    wb.start_warmup({"JUPYTER_TOKEN": "secret", "PATH": os.environ.get("PATH", "")})
+    (cmd, kw), = started
+    assert cmd[1:4] == ["-m", "beamlab.warmup", "--if-cold"]
+    assert "JUPYTER_TOKEN" not in kw["env"] and "PATH" in kw["env"]
+    if os.name != "nt":
+        assert kw["start_new_session"] is True and callable(kw["preexec_fn"])
