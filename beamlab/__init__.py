@@ -42,7 +42,9 @@ Core models and algorithms
     * :mod:`~beamlab.pzt` and :mod:`~beamlab.drivetrain` — the drive-train paper's PZT beam
       and its drive-train non-linearities;
     * :mod:`~beamlab.animation` — the slew's deflected shape as an HTML animation;
-    * :mod:`~beamlab.tables`, :mod:`~beamlab.progress` — HTML/text tables, a progress bar.
+    * :mod:`~beamlab.tables`, :mod:`~beamlab.progress` — HTML/text tables, a progress bar;
+    * :mod:`~beamlab.cache` — the persistent store of the results that are the same every
+      run (``@persistent``), keyed on the arguments and on a digest of the package's sources.
 
 Shared numerics
     :mod:`~beamlab.linsys` (zero-order hold, modal responses, pole classification, branch
@@ -73,7 +75,8 @@ Consumers
 Tools
     On top of everything, imported by nothing below: :mod:`~beamlab.reproduce` (the ledger
     program), :mod:`~beamlab.student` (the student edition), :mod:`~beamlab.labserver` (the
-    JupyterLab websocket setting ``workbook.py open`` uses) and this package's own exports.
+    JupyterLab websocket setting ``workbook.py open`` uses), :mod:`~beamlab.warmup` (every
+    chapter run once in the background to fill the cache) and this package's own exports.
 """
 from .beam import Modes, hub_inertia_sweep, modes
 from .params import DataFileError, Testbed, testbed
