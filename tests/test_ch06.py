@@ -328,3 +328,29 @@ def test_weight_sweep_curves_are_distinguishable():
     out = spr_weighting.weight_sensitivity_plot(f, {"coupled": {1: same, 2: same, 3: same}})
     styles = {(ln.get_linestyle(), ln.get_marker()) for ln in out["coupled"]}
     assert len(styles) == 3
+
+
+def test_a_setting_shown_again_is_the_same_figure_at_no_cost():
+    """The explorer keeps the updates of settings it has shown: pressing a toggle back (or
+    returning a slider) gives what a fresh explorer computes for that setting, view and
+    command included, and costs next to nothing."""
+    ex, fresh = SPRExplorer(), SPRExplorer()
+    w = ex.widget
+    w.set_value("r2", 150.0)
+    first = dict(w.series), w.text, w.titles, w.status
+    w.set_value("design", "decoupled")
+    w.set_value("model", "full")
+    w.set_value("model", "thesis")
+    w.set_value("design", "coupled")                 # back to the first setting: known
+    assert (dict(w.series), w.text, w.titles, w.status) == first
+    assert w.kernel_ms < 2.0
+    for design, model in (("decoupled", "thesis"), ("coupled", "full"), ("coupled", "thesis")):
+        w.set_values(design=design, model=model)
+        want = fresh.update(design, model, ex.alpha0, (float(ex.table["coupled"][0]), 150.0,
+                                                       float(ex.table["coupled"][2])))
+        assert {k: w.series[k] for k in want["series"]} == want["series"]
+        assert (w.text, w.status) == (want["text"], want["status"])
+        assert ex.view.design.design == fresh.view.design.design == design
+        np.testing.assert_array_equal(ex.command_ad, fresh.command_ad)
+    # the phase curves share the grid's x list: packed once in a message
+    assert w.series["phase_full"]["x"] is w.series["phase_design"]["x"]

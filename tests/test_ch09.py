@@ -225,3 +225,19 @@ def test_root_locus_plot_says_rad_s_and_shows_hz():
     assert tuple(sec.yaxis.get_view_interval()) == pytest.approx((0.0, 45 / (2 * math.pi)))
     import matplotlib.pyplot as plt
     plt.close(out["figure"])
+
+
+def test_a_setting_shown_again_is_the_same_figure():
+    """A setting shown before (the amplifier toggle pressed back) is the figure a fresh
+    explorer draws for it, and its curves share one time axis (packed once a message)."""
+    ex, fresh = SlewExplorer(P), SlewExplorer(P)
+    fig = ex.widget
+    fig.set_values(slew=12.0, deadband=0.1, saturation="3")
+    fig.set_value("saturation", "none")
+    fig.set_value("saturation", "3")
+    want = fresh.update(12.0, 0.1, 3.0)
+    assert {k: fig.series[k] for k in want["series"]} == want["series"]
+    assert (fig.text, fig.status) == (want["text"], want["status"])
+    assert ex.view.saturation_v == fresh.view.saturation_v == 3.0
+    xs = [fig.series[k]["x"] for k in ("fib_open", "tip_closed", "motor")]
+    assert xs[0] is xs[1] is xs[2]

@@ -62,6 +62,25 @@ def test_packing_round_trips_to_float32_precision():
     assert back["b"]["y2"] == [1.0, 2.0] and back["t"]["x"] == [0.5]
 
 
+def test_a_list_shared_by_series_is_packed_once():
+    """Series holding one x list (templates through with_y) reference one place in the
+    buffer; equal lists that are not the same object are packed each, and both unpack to
+    what was given."""
+    t = live.line(np.linspace(0, 1, 50), np.zeros(50))
+    shared = {"a": live.with_y(t, np.arange(50.0)), "b": live.with_y(t, -np.arange(50.0)),
+              "c": live.line(np.linspace(0, 1, 50), np.ones(50))}
+    assert shared["a"]["x"] is shared["b"]["x"] and shared["c"]["x"] == shared["a"]["x"]
+    sent, buffers = packed_series(shared)
+    assert len(buffers[0]) == 4 * 50 * 5            # x once for a and b, once for c; 3 y
+    assert sent["a"]["x"] == sent["b"]["x"] != sent["c"]["x"]
+    back = unpacked_series(sent, buffers)
+    for key in shared:
+        np.testing.assert_allclose(back[key]["x"], shared[key]["x"], rtol=1e-7)
+        np.testing.assert_allclose(back[key]["y"], shared[key]["y"], rtol=1e-7)
+    sent["a"]["x"]["f32"][0] = -1                   # each reference is its own list
+    assert sent["b"]["x"]["f32"][0] != -1
+
+
 def test_packing_without_numbers_sends_no_buffer():
     sent, buffers = packed_series({"t": live.text([], [], [])})
     assert buffers == [] and sent == {"t": live.text([], [], [])}

@@ -29,6 +29,8 @@ DEFAULT_SLEW_DEG = 10.0
 DEFAULT_SATURATION = "3"
 
 _GREY, _BLUE, _LIMIT = "#7f7f7f", "#1f5fa8", "#b3261e"
+#: Settings whose figure update the explorer keeps (of the 405 on the grid).
+_SHOWN_MAX = 64
 
 
 class SlewExplorer:
@@ -49,8 +51,15 @@ class SlewExplorer:
 
     def __init__(self, params: Testbed | None = None):
         self.params = testbed("vt_fiber1989") if params is None else params
-        slew_grid(self.params)
+        grid = slew_grid(self.params)
         x5 = linear_range(LINEAR_RANGE_ERROR)
+        self._x5 = x5
+        # The time axis every curve shares, formatted once and sent once a message (the
+        # curves hold the same list: beamlab.live.packed_series packs it once).
+        self._t_s = grid.t_s
+        self._t = live.line(grid.t_s, grid.t_s)["x"]
+        # Setting → (figure update, view): a setting shown before costs nothing again.
+        self._shown: dict = {}
         base = {
             "bounds": live.hline([-1.0, 1.0], panel=0, color="#999999", dash=live.DOTTED),
             "zero": live.hline(0.0, panel=0, color="#cccccc", width=0.8),
@@ -109,11 +118,30 @@ class SlewExplorer:
         """
         s = float(SLEW_DEG[int(np.argmin(np.abs(SLEW_DEG - slew_deg)))])
         d = float(DEADBAND_V[int(np.argmin(np.abs(DEADBAND_V - deadband_v)))])
+        key = (s, d, float(saturation_v))
+        known = self._shown.get(key)
+        if known is not None:
+            self._shown[key] = self._shown.pop(key)          # most recently used last
+            out, self.view = known
+            return dict(out)
         v = slew_view_data(self.params, s, d, saturation_v)
+        out = self._update(v, s, d, saturation_v)
         self.view = v
+        self._shown[key] = (dict(out), v)
+        while len(self._shown) > _SHOWN_MAX:
+            self._shown.pop(next(iter(self._shown)))
+        return out
+
+    def _line(self, t_s, y, **style) -> dict:
+        """``live.line(t_s, y, **style)``, with the shared time axis when it is the grid's."""
+        if t_s is not self._t_s:
+            return live.line(t_s, y, **style)
+        return live.with_y({**live.line([], [], **style), "x": self._t}, y)
+
+    def _update(self, v, s: float, d: float, saturation_v: float) -> dict:
         ring_o, ring_c = v.ringing_m()
         peak = v.peak_phase_rad
-        x5 = linear_range(LINEAR_RANGE_ERROR)
+        x5 = self._x5
         where = (f"inside the {100 * LINEAR_RANGE_ERROR:g} % linear range" if peak <= x5 else
                  "beyond the linear range" if peak <= np.pi / 2 else
                  "past the fringe's turning point: the signal folds back")
@@ -138,20 +166,20 @@ class SlewExplorer:
         lim_y = [-saturation_v, saturation_v] if limited else []
         return {
             "series": {
-                "fib_open": live.line(v.t_s, v.fibre_open, color=_GREY, width=1.4,
+                "fib_open": self._line(v.t_s, v.fibre_open, color=_GREY, width=1.4,
                                       dash=live.DASHED, label="open loop (pot + tach)"),
-                "fib_closed": live.line(v.t_s, v.fibre_closed, color=_BLUE, width=1.8,
+                "fib_closed": self._line(v.t_s, v.fibre_closed, color=_BLUE, width=1.8,
                                         label="closed loop (+ fibre)"),
-                "tip_open": live.line(v.t_s, 1e3 * v.tip_open_m, panel=1, color=_GREY,
+                "tip_open": self._line(v.t_s, 1e3 * v.tip_open_m, panel=1, color=_GREY,
                                       width=1.4, dash=live.DASHED, label="open loop"),
-                "tip_closed": live.line(v.t_s, 1e3 * v.tip_closed_m, panel=1,
+                "tip_closed": self._line(v.t_s, 1e3 * v.tip_closed_m, panel=1,
                                         color=_BLUE, width=1.8, label="closed loop"),
                 "target": live.hline(1e3 * v.tip_target_m, panel=1, color="#222222",
                                      dash=live.DOTTED, nolimits=False, label="rigid target"),
-                "command": live.line(v.t_s, v.command_closed_v, panel=2, color=_GREY,
+                "command": self._line(v.t_s, v.command_closed_v, panel=2, color=_GREY,
                                      width=1.2, dash=live.DASHED,
                                      label="command (before limit)"),
-                "motor": live.line(v.t_s, v.motor_closed_v, panel=2, color=_BLUE, width=1.8,
+                "motor": self._line(v.t_s, v.motor_closed_v, panel=2, color=_BLUE, width=1.8,
                                    label="motor voltage"),
                 "limit": live.hline(lim_y, panel=2, color=_LIMIT, width=1.2, dash=live.DOTTED,
                                     label=f"limit ±{saturation_v:g} V" if limited else None),

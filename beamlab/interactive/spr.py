@@ -100,6 +100,8 @@ ZETA_AXIS = (1e-3, 1.6)
 GAIN_AXIS = (1e-3, 1e3)
 
 _INK = "#222222"
+#: Settings whose figure update the explorer keeps (a toggle pressed back costs nothing).
+_SHOWN_MAX = 64
 _PD_COLOUR = "#7f7f7f"
 _NEG_COLOUR = "#c0392b"
 _POS_COLOUR = "#1f5fa8"
@@ -253,9 +255,11 @@ def tracked_modes(ctx: SPRContext, design: str, model: str, alpha) -> spr.ModeSu
     if np.allclose(log_alpha, data["ref_log_alpha"], rtol=0, atol=1e-12):
         final, labels = data["poles"], data["modes"]
     else:
-        path = [np.exp((1 - t) * data["ref_log_alpha"] + t * log_alpha) @ data["rows"]
-                for t in np.linspace(0.0, 1.0, TRACK_STEPS + 1)[1:]]
-        ev = np.array([np.linalg.eigvals(A - np.outer(b, c)) for c in path])
+        path = np.array([np.exp((1 - t) * data["ref_log_alpha"] + t * log_alpha) @ data["rows"]
+                         for t in np.linspace(0.0, 1.0, TRACK_STEPS + 1)[1:]])
+        # One stacked eigvals call for the whole path (the same LAPACK call per matrix, so
+        # the same numbers as one call each; 0.7 ms against 1.3 ms).
+        ev = np.linalg.eigvals(A[None, :, :] - b[None, :, None] * path[:, None, :])
         final, labels = track_branches(ev, data["poles"])[-1], data["modes"]
     f, z, tau = {}, {}, {}
     cplx = is_complex(final)
@@ -317,9 +321,22 @@ def step_command(ctx: SPRContext, c_spr, t_s=STEP_TIME_S) -> np.ndarray:
         # modal_step_response's sum, as a broadcast (not ``@``: on a busy two-core machine
         # OpenBLAS's second thread costs 5–20 ms for this size, the broadcast 0.3 ms)
         weights = (-K @ V) * np.linalg.solve(V, (b * r).astype(complex))
-        phi = np.expm1(t[:, None] * lam[None, :]) / lam[None, :]
+        phi = _expm1_complex(t[:, None] * lam.real[None, :], t[:, None] * lam.imag[None, :]
+                             ) / lam[None, :]
         return r + (phi * weights[None, :]).sum(axis=1).real
     return r + modal_step_response(A_cl, b * r, -K, t)
+
+
+def _expm1_complex(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """exp(a + jb) − 1, accurate near 0, from real functions: numpy's own formula for the
+    complex ``expm1`` (expm1(a)·cos b − 2 sin²(b/2) + j·e^a·sin b), whose complex loop costs
+    four times as much as these real ones (0.9 ms against 0.2 ms for the 751 × 12 of
+    :func:`step_command`)."""
+    half = np.sin(0.5 * b)
+    out = np.empty(a.shape, dtype=complex)
+    out.real = np.expm1(a) * np.cos(b) - 2.0 * half * half
+    out.imag = np.exp(a) * np.sin(b)
+    return out
 
 
 @dataclass(frozen=True, eq=False)
@@ -519,6 +536,22 @@ class SPRExplorer:
               for i in (1, 2, 3)],
         ]
         self._previous: dict | None = None
+        # Setting → (figure update, view, command): a setting shown before (a toggle pressed
+        # back, a slider returned to) is shown again without computing (the same numbers).
+        self._shown: dict = {}
+        # The series whose x never changes, their x formatted once (live.with_y).
+        f_hz = ctx.omega_rad_s / (2 * np.pi)
+        # The two phase curves hold one x list (beamlab.live.packed_series sends it once).
+        phase_full = live.line(f_hz, f_hz, panel=1, color=_INK, width=1.6,
+                               label=f"on the {n}-mode Σ_pd")
+        self._templates = {
+            "phase_full": phase_full,
+            "phase_design": {**live.line([], [], panel=1, color="#1f5fa8", width=1.3,
+                                         dash=live.DASHED,
+                                         label="on the design model (modes 0–3)"),
+                             "x": phase_full["x"]},
+            "command": live.line(STEP_TIME_S, STEP_TIME_S, panel=3, color=_INK, width=1.4),
+        }
         for design in spr.DESIGNS:          # decompose A_pd for the decoupled design now, once
             for model in ("thesis", "full"):
                 spr_view_data(self.ctx, design, model, self.alpha0, self.table[design])
@@ -576,6 +609,23 @@ class SPRExplorer:
         dict
             The changes for :class:`beamlab.live.LiveFigure` (see :func:`spr_view_data`).
         """
+        try:
+            key = (design, model, float(alpha0), tuple(float(r) for r in relative), bool(loop))
+        except (TypeError, ValueError):
+            key = None                              # not a setting: _update says why
+        known = self._shown.get(key)
+        if known is not None:
+            self._shown[key] = self._shown.pop(key)          # most recently used last
+            out, self.view, self.command_ad = known
+            return dict(out)
+        out = self._update(design, model, alpha0, relative, loop=loop)
+        if self.view is not None and key is not None:
+            self._shown[key] = (dict(out), self.view, self.command_ad)
+            while len(self._shown) > _SHOWN_MAX:
+                self._shown.pop(next(iter(self._shown)))
+        return out
+
+    def _update(self, design: str, model: str, alpha0: float, relative, *, loop: bool) -> dict:
         try:
             view = spr_view_data(self.ctx, design, model, alpha0, relative, loop=loop)
         except (ValueError, np.linalg.LinAlgError) as exc:
@@ -638,8 +688,8 @@ class SPRExplorer:
         label = ("u(t), PD only" if view.design is None else
                  f"u(t), peak {min(peak, 99999):,.0f} AD" if np.isfinite(peak) else "u(t)")
         colour = _NEG_COLOUR if note else _INK
-        return {"command": live.line(STEP_TIME_S, shown, panel=3, color=colour, width=1.4,
-                                     label=label)}, note
+        return {"command": {**live.with_y(self._templates["command"], shown), "color": colour,
+                            "label": label}}, note
 
     def _phase_series(self, view: SPRView) -> dict:
         if view.design is None:
@@ -647,13 +697,11 @@ class SPRExplorer:
                     "phase_design": live.line([], [], panel=1)}
         thesis_model = view.design.n_design_flex < self.ctx.n_flex
         return {
-            "phase_full": live.line(view.freq_hz, view.phase_full_deg, panel=1, color=_INK,
-                                    width=1.6, label=f"on the {self.ctx.n_flex}-mode Σ_pd"),
-            "phase_design": live.line(view.freq_hz if thesis_model else [],
-                                      view.phase_design_deg if thesis_model else [], panel=1,
-                                      color="#1f5fa8", width=1.3, dash=live.DASHED,
-                                      label="on the design model (modes 0–3)"
-                                      if thesis_model else None),
+            "phase_full": live.with_y(self._templates["phase_full"], view.phase_full_deg),
+            "phase_design": (live.with_y(self._templates["phase_design"], view.phase_design_deg)
+                             if thesis_model else
+                             live.line([], [], panel=1, color="#1f5fa8", width=1.3,
+                                       dash=live.DASHED)),
         }
 
     def _gain_series(self, view: SPRView) -> dict:

@@ -91,7 +91,9 @@ def packed_series(series: Mapping[str, dict]) -> tuple[dict, list]:
     JSON text of a few thousand numbers cost more than the figure's computing (formatting and
     parsing them took 12 ms for chapter 5's locus); float32 keeps 7 significant digits, more
     than the 6 the series are rounded to. Each list becomes ``{"f32": [offset, length]}`` into
-    the buffer; None (a break in a line) becomes NaN.
+    the buffer; None (a break in a line) becomes NaN. A list that several series hold (the
+    same object: e.g. one time axis, from :func:`with_y` on templates sharing it) is packed
+    once and referenced by each.
 
     Parameters
     ----------
@@ -106,14 +108,18 @@ def packed_series(series: Mapping[str, dict]) -> tuple[dict, list]:
         One buffer (none if no series has numbers).
     """
     chunks, offset, out = [], 0, {}
+    packed: dict = {}                      # id of a list already in the buffer → its place
     for key, s in series.items():
         s = dict(s)
         for name in _ARRAY_KEYS:
             values = s.get(name)
             if isinstance(values, list) and values:
-                chunks.append(np.array(values, dtype=np.float32))  # None → NaN
-                s[name] = {"f32": [offset, len(values)]}
-                offset += len(values)
+                place = packed.get(id(values))
+                if place is None:
+                    chunks.append(np.array(values, dtype=np.float32))  # None → NaN
+                    place = packed[id(values)] = [offset, len(values)]
+                    offset += len(values)
+                s[name] = {"f32": list(place)}
         out[key] = s
     return out, ([np.concatenate(chunks).tobytes()] if chunks else [])
 
