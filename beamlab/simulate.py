@@ -755,18 +755,27 @@ def simulate_step(params: Testbed, *, n_true: int, design_modes: int, gains: Loo
 
 
 def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s: float = 6.0,
-                   reference: str = "modal", keep_states: bool = False) -> list[TimeResponse]:
+                   reference: str = "modal", keep_states: bool = False,
+                   fused: bool = False) -> list[TimeResponse]:
     """The sampled loop of :func:`simulate_step` for many cases in lockstep: one pass over
     the samples for all of them.
 
     A sampled loop with quantisation or friction has to be stepped sample by sample in
     Python — the rounding and the stick rule act between samples, so no linear solver
     (``control.forced_response`` of the discrete loop) does it — and one 6 s step at 500 Hz
-    costs 20–180 ms that way, too slow for an explorer that shows any of 64 settings. Here
-    every case's plant, compensator and nonlinearity parameters are padded to common sizes
-    and stacked, so each sample is a handful of batched ``numpy.matmul`` calls for all
-    cases: 128 cases cost about as much as a few single runs. This loop is the only one:
-    :func:`simulate_step` is its case of one, and the linear cases ride along in it.
+    costs 20–180 ms that way with numpy calls on its scalars, too slow for an explorer that
+    shows any of 64 settings. Here every case's plant, compensator and nonlinearity
+    parameters are padded to common sizes and stacked, so each sample is a handful of batched
+    ``numpy.matmul`` calls for all cases: 128 cases cost about as much as a few single runs.
+    A case of one (:func:`simulate_step`) drops the batch axis and does the rounding and the
+    stick rule on Python floats (the same operations, so the same numbers bit for bit).
+
+    ``fused=True`` instead runs each case with plant and compensator in one state vector, two
+    small products a sample (one for a linear case): about 15 ms and 4 ms for a 6 s step at
+    500 Hz, against 60–200 ms. The sums are grouped otherwise, so the numbers agree with the
+    default's to round-off (≈ 1e-14 of each signal's range; ``tests/test_simulate.py``
+    compares both with a plain transcription of the rules), not bit for bit: the default
+    keeps the grouping every chapter and the ledger were computed with.
 
     Parameters
     ----------
@@ -782,6 +791,9 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
     keep_states : bool, keyword-only
         Keep each case's modal states (for :func:`deflected_shape`; 3001 × 2(n_true + 1)
         numbers a case at 500 Hz for 6 s).
+    fused : bool, keyword-only
+        Run each case with the fused loop (see above): faster for a few cases, the same
+        numbers to round-off.
 
     Returns
     -------
@@ -822,7 +834,7 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
                     Kx=np.r_[Kx, np.zeros(A.shape[0] - Kx.size)], ideal=c.observer is None,
                     u_c=c.options.coulomb_friction_nm / chain.command_to_torque,
                     b0=abs(B[1, 0]), quant=c.options.quantise, noise=c.options.sensor_noise,
-                    seed=c.options.seed, nx_plant=sys.nstates)
+                    seed=c.options.seed, nx_plant=sys.nstates, dt=dt)
         if c.observer is not None:
             Ad, Bd, Cd, Dd, sensors = _sampled_controller(c.observer, K, C_spr, fs)
             # Inputs reordered to [r, hub_angle, gauge0]; a sensor it does not read gets zeros.
@@ -833,6 +845,17 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
         parts.append(part)
 
     nb = len(parts)
+    t = np.arange(n_steps) * dt
+    if fused or nb == 1:
+        out = []
+        run = _run_fused if fused else _run_single
+        for c, p in zip(cases, parts):
+            with np.errstate(over="ignore", invalid="ignore"):   # an unstable case overflows
+                hub, gauge, tip, command, states = run(p, n_steps, keep_states)
+            out.append(_step_response(t, hub, gauge, tip, command, chain=chain,
+                                      step_deg=step_deg, n_true=c.n_true, sample_rate_hz=fs,
+                                      states=states))
+        return out
     nx = max(p["Phi"].shape[0] for p in parts)
     nw = max([p["Ad"].shape[0] for p in parts if "Ad" in p] or [1])
     Phi = np.zeros((nb, nx, nx))
@@ -865,24 +888,11 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
     any_noise, any_quant, any_friction = bool(noise.any()), bool(quant.any()), bool(np.any(u_c > 0))
     any_ideal, any_observer = bool(ideal.any()), not bool(ideal.all())
     all_quant, all_friction = bool(quant.all()), bool(np.all(u_c > 0))
-    if nb == 1:
-        # A case of one (simulate_step) drops the batch axis: plain matrix-vector products
-        # cost a third of the batched ones a sample.
-        Phi, gam, Kx, Cm, Ad, Bd, Cd, Dd, r, ideal, quant, u_c, dw, noise, x, w = (
-            a[0] for a in (Phi, gam, Kx, Cm, Ad, Bd, Cd, Dd, r, ideal, quant, u_c, dw, noise,
-                           x, w))
+    def mv(M, v):
+        return np.matmul(M, v[:, :, None])[:, :, 0]
 
-        def mv(M, v):
-            return M @ v
-
-        def dot(a, b):
-            return a @ b
-    else:
-        def mv(M, v):
-            return np.matmul(M, v[:, :, None])[:, :, 0]
-
-        def dot(a, b):
-            return np.einsum("bi,bi->b", a, b)
+    def dot(a, b):
+        return np.einsum("bi,bi->b", a, b)
     with np.errstate(over="ignore", invalid="ignore"):     # an unstable case may overflow
         for k in range(n_steps):
             y = mv(Cm, x)
@@ -918,12 +928,212 @@ def simulate_steps(params: Testbed, cases, *, step_deg: float = 45.0, duration_s
                 x[..., 1] = np.where(stick, 0.0, rate)
             x = mv(Phi, x) + gam * u_eff[..., None]
 
-    t = np.arange(n_steps) * dt
     return [_step_response(t, out[:, b, 0], read[:, b, 1], out[:, b, 3], cmd[:, b], chain=chain,
                            step_deg=step_deg, n_true=cases[b].n_true, sample_rate_hz=fs,
                            states=None if states is None
                            else states[:, b, :parts[b]["nx_plant"]])
             for b in range(nb)]
+
+
+def _quantised(v: float, lo: float, hi: float) -> float:
+    """``np.clip(np.round(v), lo, hi)`` on a Python float (rounding half to even, as numpy;
+    NaN stays NaN)."""
+    if v >= hi:
+        return hi
+    if v <= lo:
+        return lo
+    return v if v != v else float(round(v))
+
+
+def _run_single(p: dict, n_steps: int, keep_states: bool) -> tuple:
+    """A case of one of :func:`simulate_steps`'s loop: the batched loop's operations on
+    one case, in the same order (the same matrix–vector products, so the same numbers bit
+    for bit), with its rounding, clipping and stick rule on Python floats instead of numpy
+    calls on 0-d arrays (a third of the time).
+
+    Returns
+    -------
+    tuple
+        As :func:`_run_fused`.
+    """
+    # C-contiguous copies, as the batched loop's padded stacks (the same BLAS kernels)
+    Phi, gam, Cm, Kx = (np.array(p[k], dtype=float, order="C") for k in ("Phi", "gam", "C", "Kx"))
+    ideal = bool(p["ideal"])
+    r = float(p["r"])
+    quant = bool(p["quant"])
+    u_c = float(p["u_c"])
+    dw = float(p["b0"]) * u_c * p["dt"]
+    lo, hi = float(-AD_FULL_SCALE), float(AD_FULL_SCALE - 1)
+    noise = (np.random.default_rng(p["seed"]).normal(0.0, p["noise"], (n_steps, 2)).tolist()
+             if p["noise"] else None)
+    if not ideal:
+        Ad, Bd, Cd, Dd = (np.array(p[k], dtype=float, order="C") for k in ("Ad", "Bd", "Cd", "Dd"))
+        w = np.zeros(Ad.shape[0])
+    x = np.zeros(Phi.shape[0])
+    ys, xs, reads, cmds = [], [], [], []
+    friction = u_c > 0
+    for k in range(n_steps):
+        y = Cm @ x
+        ys.append(y)
+        xs.append(x)
+        m_hub, _, m_gauge, _ = y.tolist()
+        if noise is not None:
+            m_hub += noise[k][0]
+            m_gauge += noise[k][1]
+        if quant:
+            m_hub, m_gauge = _quantised(m_hub, lo, hi), _quantised(m_gauge, lo, hi)
+        reads.append(m_gauge)
+        if ideal:
+            u = r - float(Kx @ x)
+        else:
+            yin = np.array((r, m_hub, m_gauge))
+            u = float(Cd @ w) + float(Dd @ yin)
+            w = Ad @ w + Bd @ yin
+        if quant:
+            u = _quantised(u, lo, hi)
+        cmds.append(u)
+        u_eff = u
+        if friction:
+            rate = float(x[1])
+            if abs(rate) <= dw and abs(u) <= u_c:
+                u_eff = 0.0
+                x = x.copy()                        # the state as read stays in the record
+                x[1] = 0.0
+            else:
+                v = rate if rate != 0 else u
+                u_eff = u - u_c * (1.0 if v > 0 else -1.0 if v < 0 else v)
+        x = Phi @ x + gam * u_eff
+    y = np.array(ys)
+    states = np.array(xs)[:, :p["nx_plant"]] if keep_states else None
+    return y[:, 0], np.array(reads), y[:, 3], np.array(cmds), states
+
+
+def _run_fused(p: dict, n_steps: int, keep_states: bool) -> tuple:
+    """One case of :func:`simulate_steps`'s loop (``p`` one of its ``parts``), the same
+    sample by sample rules with the state of plant and compensator in one vector z.
+
+    Each sample reads what the nonlinear steps need with one product, ``P @ z`` (the four
+    outputs, the law's linear part, the rigid-body rate), does the rounding, clipping and the
+    stick rule on Python floats, and advances with one more, ``z' = F [z; 1; m_hub; m_gauge;
+    u_eff]`` (F holds Φ, Γ, the compensator's A_d and B_d, and B_d's reference column
+    times r). A case without a nonlinearity (no rounding, friction or noise) folds the
+    measurements and the law into F: one product a sample. The numbers are those of the
+    default loop to round-off (the sums are grouped otherwise); ``tests/test_simulate.py``
+    compares both with a plain transcription of the rules.
+
+    Returns
+    -------
+    tuple
+        hub [AD], gauge #0 as read [AD], tip [m], command [AD] (arrays, one value a
+        sample) and the plant's states (rows, or None unless ``keep_states``).
+    """
+    Phi, gam, Cm, Kx = p["Phi"], p["gam"], p["C"], p["Kx"]
+    nx = Phi.shape[0]
+    ideal = bool(p["ideal"])
+    nw = 0 if ideal else p["Ad"].shape[0]
+    nz = nx + nw
+    r = float(p["r"])
+    quant = bool(p["quant"])
+    u_c = float(p["u_c"])
+    dw = float(p["b0"]) * u_c * p["dt"]
+    noise_sd = float(p["noise"])
+    lo, hi = float(-AD_FULL_SCALE), float(AD_FULL_SCALE - 1)
+    # P: rows hub, hub rate, gauge #0, tip (the plant's outputs), the law's linear part
+    # (K_x·x for the ideal law, C_d·w for a compensator), the rigid-body rate q̇_0.
+    P = np.zeros((6, nz + 4))
+    P[:4, :nx] = Cm
+    if ideal:
+        P[4, :nx] = Kx
+    else:
+        P[4, nx:nz] = p["Cd"]
+        dd_r, dd_hub, dd_gauge = (float(v) for v in p["Dd"])
+        dd_r *= r
+    P[5, 1] = 1.0
+    # F: z' from [z; 1; m_hub; m_gauge; u_eff].
+    F = np.zeros((nz, nz + 4))
+    F[:nx, :nx] = Phi
+    F[:nx, nz + 3] = gam
+    if not ideal:
+        Bd = p["Bd"]
+        F[nx:, nx:nz] = p["Ad"]
+        F[nx:, nz] = Bd[:, 0] * r
+        F[nx:, nz + 1] = Bd[:, 1]
+        F[nx:, nz + 2] = Bd[:, 2]
+    Z = np.zeros((n_steps + 1, nz + 4))
+    Z[:, nz] = 1.0
+    if not (quant or u_c > 0 or noise_sd):
+        # Linear: m = (P_hub, P_gauge) z, u = r − P_law z or P_law z + D_d [r, m]; so
+        # z' = M [z; 1] with M = F ∘ (z, 1, m, u), and the outputs follow after the loop.
+        Lin = np.zeros((nz + 4, nz + 4))
+        Lin[:nz, :nz] = np.eye(nz)
+        Lin[nz, nz] = 1.0
+        Lin[nz + 1], Lin[nz + 2] = P[0], P[2]
+        if ideal:
+            Lin[nz + 3] = -P[4]
+            Lin[nz + 3, nz] = r
+        else:
+            Lin[nz + 3] = P[4] + dd_hub * P[0] + dd_gauge * P[2]
+            Lin[nz + 3, nz] = dd_r
+        M = np.zeros((nz + 1, nz + 1))
+        M[:nz] = (F @ Lin)[:, :nz + 1]
+        M[nz, nz] = 1.0
+        Za = Z[:, :nz + 1]
+        Za = np.ascontiguousarray(Za)
+        dot = np.dot
+        for k in range(n_steps - 1):
+            dot(M, Za[k], out=Za[k + 1])
+        Za = Za[:n_steps]
+        y = Za @ P[:4, :nz + 1].T
+        u = Za @ Lin[nz + 3, :nz + 1]
+        states = np.array(Za[:, :p["nx_plant"]]) if keep_states else None
+        return y[:, 0], y[:, 2], y[:, 3], u, states
+    noise = (np.random.default_rng(p["seed"]).normal(0.0, noise_sd, (n_steps, 2)).tolist()
+             if noise_sd else None)
+    rows, reads, cmds = [], [], []
+    append_row, append_read, append_cmd = rows.append, reads.append, cmds.append
+    dot = np.dot
+    i_hub, i_gauge, i_u = nz + 1, nz + 2, nz + 3
+    friction = u_c > 0
+    for k in range(n_steps):
+        zk = Z[k]
+        s = dot(P, zk).tolist()
+        append_row(s)
+        m_hub, m_gauge = s[0], s[2]
+        if noise is not None:
+            m_hub += noise[k][0]
+            m_gauge += noise[k][1]
+        if quant:
+            m_hub, m_gauge = _quantised(m_hub, lo, hi), _quantised(m_gauge, lo, hi)
+        append_read(m_gauge)
+        if ideal:
+            u = r - s[4]
+        else:
+            u = s[4] + (dd_r + dd_hub * m_hub + dd_gauge * m_gauge)
+        if quant:
+            u = _quantised(u, lo, hi)
+        append_cmd(u)
+        u_eff = u
+        stuck = False
+        if friction:
+            rate = s[5]
+            if abs(rate) <= dw and abs(u) <= u_c:
+                stuck, u_eff = True, 0.0
+            else:
+                v = rate if rate != 0 else u
+                sign = 1.0 if v > 0 else -1.0 if v < 0 else v
+                u_eff = u - u_c * sign
+        zk[i_hub] = m_hub
+        zk[i_gauge] = m_gauge
+        zk[i_u] = u_eff
+        if stuck:
+            zk[1] = 0.0
+            dot(F, zk, out=Z[k + 1, :nz])
+            zk[1] = rate                    # the state as read, for the record
+        else:
+            dot(F, zk, out=Z[k + 1, :nz])
+    y = np.array(rows)
+    states = np.array(Z[:n_steps, :p["nx_plant"]]) if keep_states else None
+    return y[:, 0], np.array(reads), y[:, 3], np.array(cmds), states
 
 
 def closed_loop_system(params: Testbed, *, n_true: int, design_modes: int, gains: LoopGains,

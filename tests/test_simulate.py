@@ -419,3 +419,117 @@ def test_damped_components_are_window_independent_and_the_sampled_loops_poles(se
         sm.damped_components(r, every=0)
     with pytest.raises(ValueError, match="freq_hz"):
         sm.component_near(fits[0], -1.0)
+
+
+# --- the loop's two implementations against a plain transcription of the rules ------------
+
+def _transcribed_step(p, case, duration_s, step_deg=45.0):
+    """The sampled loop of simulate_step's Notes, written out plainly, one numpy call per
+    rule (no conditioner, no noise): the reference the fast loops must reproduce. Returns
+    hub [AD], gauge #0 as read [AD], tip [m], command [AD] and the states as read."""
+    o = case.options
+    fs = o.sample_rate_hz
+    dt = 1.0 / fs
+    n_steps = int(round(duration_s * fs)) + 1
+    true = plant(p, case.n_true, units="ad", normalisation="hub_angle",
+                 outputs=["hub_angle", "hub_rate", "gauge0", "tip"])
+    A, B, C = (np.asarray(m, float) for m in (true.A, true.B, true.C))
+    Phi, Gam = linsys.zoh(A, B, dt)
+    chain = gain_chain(p)
+    Kx = sm.ideal_law_row(p, n_true=case.n_true, design_modes=case.design_modes, gains=case.gains)
+    r = Kx[0] * math.radians(step_deg) * chain.angle_to_ad / C[0, 0]
+    if case.observer is not None:
+        model = plant(p, case.design_modes, units="ad", normalisation="hub_angle")
+        K = beamlab.spr.feedback_gains(model, case.gains.kp, case.gains.kd)
+        ctrl = sm.discretise_controller(case.observer, K, case.gains.C_spr, fs=fs)
+        Ad, Bd, Cd, Dd = (np.asarray(m, float) for m in (ctrl.A, ctrl.B, ctrl.C, ctrl.D))
+        sensors = list(ctrl.input_labels[1:])
+        w = np.zeros(Ad.shape[0])
+    u_c = o.coulomb_friction_nm / chain.command_to_torque
+    dw = abs(B[1, 0]) * u_c * dt
+    x = np.zeros(A.shape[0])
+    hub, gauge, tip, cmd = (np.empty(n_steps) for _ in range(4))
+    states = np.empty((n_steps, x.size))
+    for k in range(n_steps):
+        states[k] = x
+        y = C @ x
+        meas = {"hub_angle": y[0], "gauge0": y[2]}
+        if o.quantise:
+            meas = {s: np.clip(np.round(v), -2048, 2047) for s, v in meas.items()}
+        hub[k], gauge[k], tip[k] = y[0], meas["gauge0"], y[3]
+        if case.observer is None:
+            u = r - Kx @ x
+        else:
+            yin = np.array([r] + [meas[s] for s in sensors])
+            u = (Cd @ w + Dd @ yin)[0]
+            w = Ad @ w + Bd @ yin
+        if o.quantise:
+            u = np.clip(np.round(u), -2048, 2047)
+        cmd[k] = u
+        u_eff = u
+        if u_c > 0:
+            rate = x[1]
+            if abs(rate) <= dw and abs(u) <= u_c:           # sticks
+                u_eff, x[1] = 0.0, 0.0
+                _transcribed_step.stuck += 1
+            else:
+                u_eff = u - u_c * (np.sign(rate) if rate != 0 else np.sign(u))
+        x = Phi @ x + Gam[:, 0] * u_eff
+    return hub, gauge, tip, cmd, states
+
+
+_transcribed_step.stuck = 0
+
+
+def test_loops_are_the_transcribed_rules(setup):
+    """The three ways through simulate_steps' loop (a case alone, bit for bit the batched
+    loop's operations; cases side by side; fused=True, plant and compensator in one state
+    vector) give the numbers of a plain transcription of the rules to 1e-12 of each signal's
+    range — ideal and estimated states, with and without the converters and the friction,
+    through the hub sticking — and the converters' integers exactly."""
+    p, obs, G = setup["p"], setup["obs"], setup["gains"]
+    T = 5.0                                  # long enough for the hub to stick (≈ 3.6 s)
+    hw = sm.SimulationOptions(quantise=True, coulomb_friction_nm=0.005)
+    cases = [sm.StepCase(n_true=N_TRUE, design_modes=K1, gains=G["pd+spr"], observer=obs,
+                         options=hw),
+             sm.StepCase(n_true=N_TRUE, design_modes=K1, gains=G["pd+spr"], observer=obs),
+             sm.StepCase(n_true=4, design_modes=K1, gains=G["pd"], options=hw),
+             sm.StepCase(n_true=6, design_modes=K1, gains=G["pd+spr"]),
+             sm.StepCase(n_true=N_TRUE, design_modes=K1, gains=G["pd"], observer=obs,
+                         options=sm.SimulationOptions(coulomb_friction_nm=0.02)),
+             sm.StepCase(n_true=N_TRUE, design_modes=K1, gains=G["pd"],
+                         options=sm.SimulationOptions(quantise=True))]
+    filtered = sm.StepCase(n_true=N_TRUE, design_modes=K1, gains=G["pd"], observer=obs,
+                           options=sm.SimulationOptions(sensor_noise=1.5, seed=3, quantise=True,
+                                                        conditioner_filter=True))
+    to_deg = 180 / math.pi / gain_chain(p).angle_to_ad
+    batch = sm.simulate_steps(p, cases + [filtered], duration_s=T)
+    fused = sm.simulate_steps(p, cases + [filtered], duration_s=T, fused=True)
+    alone = sm.simulate_step(p, n_true=N_TRUE, design_modes=K1, gains=G["pd"], observer=obs,
+                             options=filtered.options, duration_s=T)
+    for name in ("hub_angle_deg", "gauge0_ad", "tip_mm", "command_ad"):    # noise, filter
+        for run in (batch[-1], fused[-1]):
+            np.testing.assert_allclose(run[name], alone[name], rtol=1e-12,
+                                       atol=1e-12 * np.abs(alone[name]).max(), err_msg=name)
+    _transcribed_step.stuck = 0
+    for c, b, f in zip(cases, batch, fused):
+        one = sm.simulate_step(p, n_true=c.n_true, design_modes=c.design_modes, gains=c.gains,
+                               observer=c.observer, options=c.options, duration_s=T)
+        *signals, want_states = _transcribed_step(p, c, T)
+        want = dict(zip(("hub_angle_deg", "gauge0_ad", "tip_mm", "command_ad"), signals))
+        want["hub_angle_deg"] = want["hub_angle_deg"] * to_deg
+        want["tip_mm"] = want["tip_mm"] * 1e3
+        for name, ref in want.items():
+            for run in (one, b, f):
+                np.testing.assert_allclose(run[name], ref, rtol=1e-12,
+                                           atol=1e-12 * np.abs(ref).max(), err_msg=f"{c}: {name}")
+            if c.options.quantise:
+                np.testing.assert_array_equal(f.command_ad, want["command_ad"])
+                np.testing.assert_array_equal(one.command_ad, want["command_ad"])
+        # the states as read at each sample (before the stick rule sets the rate to zero)
+        np.testing.assert_allclose(one.states, want_states, rtol=1e-12,
+                                   atol=1e-12 * np.abs(want_states).max(), err_msg=f"{c}")
+        fused_states = sm.simulate_steps(p, [c], duration_s=T, fused=True, keep_states=True)[0]
+        np.testing.assert_allclose(fused_states.states, want_states, rtol=1e-12,
+                                   atol=1e-12 * np.abs(want_states).max(), err_msg=f"{c}")
+    assert _transcribed_step.stuck > 0          # the stick rule was exercised
