@@ -453,8 +453,16 @@ def hardware_options() -> SimulationOptions:
 
 
 def _sensor_plant(params: Testbed, n_true: int, sensors) -> ct.StateSpace:
-    return plant(params, int(n_true), units="ad", normalisation="hub_angle",
-                 outputs=list(sensors))
+    return _cached_sensor_plant(params, int(n_true), tuple(sensors))
+
+
+@lru_cache(maxsize=32)
+def _cached_sensor_plant(params: Testbed, n_true: int, sensors: tuple) -> ct.StateSpace:
+    """The true plant to ``sensors``, built once (its matrices read-only)."""
+    sys = plant(params, n_true, units="ad", normalisation="hub_angle", outputs=list(sensors))
+    for m in (sys.A, sys.B, sys.C, sys.D):
+        m.setflags(write=False)
+    return sys
 
 
 def loop_transfer(params: Testbed, law: CapstoneLaw, *, n_true: int = N_TRUE) -> ct.StateSpace:
@@ -781,9 +789,9 @@ def _report(params, law, hw, lin, n_true) -> CapstoneReport:
 
 def capstone_reports(params: Testbed, designs, *, n_true: int = N_TRUE,
                      duration_s: float = DURATION_S) -> list[CapstoneReport]:
-    """:func:`capstone_report` for several designs, their steps in one pass of
-    :func:`beamlab.simulate.simulate_steps` (every design's hardware and linear run side by
-    side: a batch costs about as much as one run).
+    """:func:`capstone_report` for several designs, their steps in one call of
+    :func:`beamlab.simulate.simulate_steps` (a few designs each run alone in its fused loop,
+    about 25 ms a design; many side by side, where a batch costs about as much as one run).
 
     Parameters
     ----------
@@ -817,10 +825,18 @@ def capstone_reports(params: Testbed, designs, *, n_true: int = N_TRUE,
                   StepCase(n_true=n_true, design_modes=DESIGN_FLEX, gains=law.gains,
                            observer=law.observer, options=SimulationOptions())]
     with np.errstate(over="ignore", invalid="ignore"):     # an unstable loop may overflow
-        runs = simulate_steps(params, cases, step_deg=STEP_DEG, duration_s=duration_s)
+        # A few designs (the explorer's button judges one): the fused loop, 25 ms for a
+        # design's two runs against 200 ms side by side; many: side by side is cheaper.
+        runs = simulate_steps(params, cases, step_deg=STEP_DEG, duration_s=duration_s,
+                              fused=len(cases) < _FUSED_BELOW)
         return [_report(params, law, runs[2 * i], runs[2 * i + 1], n_true)
                 for i, law in enumerate(laws)]
 
+
+#: Below this many runs (two a design), :func:`capstone_reports` steps each run alone with
+#: :func:`beamlab.simulate.simulate_steps`'s fused loop (5 µs a sample with the converters,
+#: 1.5 µs without); from it on, side by side (about 60 µs a sample plus 2 µs a run).
+_FUSED_BELOW = 48
 
 _known_reports: dict = {}
 _KNOWN_MAX = 64

@@ -55,6 +55,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 
 import control as ct
 import numpy as np
@@ -569,8 +570,7 @@ def _ideal_row(params, n_true, design_modes, gains) -> np.ndarray:
     _check_modes(n_true, design_modes)
     _check_gains(gains)
     n1, n = 2 * (design_modes + 1), 2 * (int(n_true) + 1)
-    row = feedback_gains(plant(params, int(n_true), units="ad", normalisation="hub_angle"),
-                         gains.kp, gains.kd)
+    row = feedback_gains(_ad_plant(params, int(n_true)), gains.kp, gains.kd)
     if gains.C_spr is not None:
         c = gains.C_spr
         if c.size not in (n1, n):
@@ -581,12 +581,24 @@ def _ideal_row(params, n_true, design_modes, gains) -> np.ndarray:
     return row
 
 
+@lru_cache(maxsize=64)
+def _ad_plant(params: Testbed, n: int, outputs: tuple | None = None) -> ct.StateSpace:
+    """``plant(params, n, units="ad", normalisation="hub_angle"[, outputs])``, built once
+    (a plant costs about 1 ms, most of it python-control's signal names; a judged design
+    built eight); its matrices read-only."""
+    kw = {} if outputs is None else {"outputs": list(outputs)}
+    sys = plant(params, n, units="ad", normalisation="hub_angle", **kw)
+    for m in (sys.A, sys.B, sys.C, sys.D):
+        m.setflags(write=False)
+    return sys
+
+
 def _law(params, n_true, design_modes, gains):
     """(K, C_spr, K_x): the design model's PD row and SPR row, which an observer's
     compensator uses, and the ideal-observer row on the true plant's states
     (:func:`ideal_law_row`)."""
     Kx = _ideal_row(params, n_true, design_modes, gains)
-    model = plant(params, int(design_modes), units="ad", normalisation="hub_angle")
+    model = _ad_plant(params, int(design_modes))
     return feedback_gains(model, gains.kp, gains.kd), gains.C_spr, Kx
 
 
@@ -625,8 +637,7 @@ def _check_step(step_deg, duration_s) -> None:
 
 def _true_plant(params, n_true, design_modes, conditioner: bool):
     _check_modes(n_true, design_modes)
-    sys = plant(params, int(n_true), units="ad", normalisation="hub_angle",
-                outputs=["hub_angle", "hub_rate", "gauge0", "tip"])
+    sys = _ad_plant(params, int(n_true), ("hub_angle", "hub_rate", "gauge0", "tip"))
     A, B, C = (np.asarray(m, float) for m in (sys.A, sys.B, sys.C))
     if conditioner:
         # Two filter states driven by the gauge row: f'' + 2ζω f' + ω² f = ω² gauge.
