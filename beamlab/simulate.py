@@ -1023,12 +1023,12 @@ def _run_fused(p: dict, n_steps: int, keep_states: bool) -> tuple:
     """One case of :func:`simulate_steps`'s loop (``p`` one of its ``parts``), the same
     sample by sample rules with the state of plant and compensator in one vector z.
 
-    Each sample reads what the nonlinear steps need with one product, ``P @ z`` (the four
-    outputs, the law's linear part, the rigid-body rate), does the rounding, clipping and the
-    stick rule on Python floats, and advances with one more, ``z' = F [z; 1; m_hub; m_gauge;
-    u_eff]`` (F holds Φ, Γ, the compensator's A_d and B_d, and B_d's reference column
-    times r). A case without a nonlinearity (no rounding, friction or noise) folds the
-    measurements and the law into F: one product a sample. The numbers are those of the
+    What a sample reads is s = P z (the four outputs, the law's linear part, the rigid-body
+    rate); the rounding, clipping and the stick rule act on Python floats; the next state is
+    ``z' = F [z; 1; m_hub; m_gauge; u_eff]`` (F holds Φ, Γ, the compensator's A_d and B_d,
+    and B_d's reference column times r). One product a sample, with [F; P F], gives the next
+    z and its s at once. A case without a nonlinearity (no rounding, friction or noise) folds
+    the measurements and the law into F: z' = M [z; 1]. The numbers are those of the
     default loop to round-off (the sums are grouped otherwise); ``tests/test_simulate.py``
     compares both with a plain transcription of the rules.
 
@@ -1070,8 +1070,6 @@ def _run_fused(p: dict, n_steps: int, keep_states: bool) -> tuple:
         F[nx:, nz] = Bd[:, 0] * r
         F[nx:, nz + 1] = Bd[:, 1]
         F[nx:, nz + 2] = Bd[:, 2]
-    Z = np.zeros((n_steps + 1, nz + 4))
-    Z[:, nz] = 1.0
     if not (quant or u_c > 0 or noise_sd):
         # Linear: m = (P_hub, P_gauge) z, u = r − P_law z or P_law z + D_d [r, m]; so
         # z' = M [z; 1] with M = F ∘ (z, 1, m, u), and the outputs follow after the loop.
@@ -1088,40 +1086,51 @@ def _run_fused(p: dict, n_steps: int, keep_states: bool) -> tuple:
         M = np.zeros((nz + 1, nz + 1))
         M[:nz] = (F @ Lin)[:, :nz + 1]
         M[nz, nz] = 1.0
-        Za = Z[:, :nz + 1]
-        Za = np.ascontiguousarray(Za)
+        Za = np.zeros((n_steps, nz + 1))
+        Za[:, nz] = 1.0
         dot = np.dot
         for k in range(n_steps - 1):
             dot(M, Za[k], out=Za[k + 1])
-        Za = Za[:n_steps]
         y = Za @ P[:4, :nz + 1].T
         u = Za @ Lin[nz + 3, :nz + 1]
         states = np.array(Za[:, :p["nx_plant"]]) if keep_states else None
         return y[:, 0], y[:, 2], y[:, 3], u, states
     noise = (np.random.default_rng(p["seed"]).normal(0.0, noise_sd, (n_steps, 2)).tolist()
              if noise_sd else None)
+    # Each row of W: [z, s, 1, m_hub, m_gauge, u_eff], s = P z what the sample reads. One
+    # product G row gives the next row's z and s at once (G = [F; P F] on [z, 1, m, u]).
+    ns = P.shape[0]
+    G = np.zeros((nz + ns, nz + ns + 4))
+    G[:nz, :nz], G[:nz, nz + ns:] = F[:, :nz], F[:, nz:]
+    PF = P[:, :nz] @ F
+    G[nz:, :nz], G[nz:, nz + ns:] = PF[:, :nz], PF[:, nz:]
+    W = np.zeros((n_steps + 1, nz + ns + 4))
+    W[:, nz + ns] = 1.0
     rows, reads, cmds = [], [], []
     append_row, append_read, append_cmd = rows.append, reads.append, cmds.append
     dot = np.dot
-    i_hub, i_gauge, i_u = nz + 1, nz + 2, nz + 3
+    i_hub, i_gauge, i_u = nz + ns + 1, nz + ns + 2, nz + ns + 3
     friction = u_c > 0
     for k in range(n_steps):
-        zk = Z[k]
-        s = dot(P, zk).tolist()
+        row = W[k]
+        s = row[nz:nz + ns].tolist()
         append_row(s)
         m_hub, m_gauge = s[0], s[2]
         if noise is not None:
             m_hub += noise[k][0]
             m_gauge += noise[k][1]
-        if quant:
-            m_hub, m_gauge = _quantised(m_hub, lo, hi), _quantised(m_gauge, lo, hi)
+        if quant:       # np.clip(np.round(m), lo, hi), on floats (half to even; NaN stays)
+            m_hub = hi if m_hub >= hi else lo if m_hub <= lo else (
+                float(round(m_hub)) if m_hub == m_hub else m_hub)
+            m_gauge = hi if m_gauge >= hi else lo if m_gauge <= lo else (
+                float(round(m_gauge)) if m_gauge == m_gauge else m_gauge)
         append_read(m_gauge)
         if ideal:
             u = r - s[4]
         else:
             u = s[4] + (dd_r + dd_hub * m_hub + dd_gauge * m_gauge)
         if quant:
-            u = _quantised(u, lo, hi)
+            u = hi if u >= hi else lo if u <= lo else (float(round(u)) if u == u else u)
         append_cmd(u)
         u_eff = u
         stuck = False
@@ -1131,19 +1140,18 @@ def _run_fused(p: dict, n_steps: int, keep_states: bool) -> tuple:
                 stuck, u_eff = True, 0.0
             else:
                 v = rate if rate != 0 else u
-                sign = 1.0 if v > 0 else -1.0 if v < 0 else v
-                u_eff = u - u_c * sign
-        zk[i_hub] = m_hub
-        zk[i_gauge] = m_gauge
-        zk[i_u] = u_eff
+                u_eff = u - u_c * (1.0 if v > 0 else -1.0 if v < 0 else v)
+        row[i_hub] = m_hub
+        row[i_gauge] = m_gauge
+        row[i_u] = u_eff
         if stuck:
-            zk[1] = 0.0
-            dot(F, zk, out=Z[k + 1, :nz])
-            zk[1] = rate                    # the state as read, for the record
+            row[1] = 0.0
+            dot(G, row, out=W[k + 1, :nz + ns])
+            row[1] = rate                   # the state as read, for the record
         else:
-            dot(F, zk, out=Z[k + 1, :nz])
+            dot(G, row, out=W[k + 1, :nz + ns])
     y = np.array(rows)
-    states = np.array(Z[:n_steps, :p["nx_plant"]]) if keep_states else None
+    states = np.array(W[:n_steps, :p["nx_plant"]]) if keep_states else None
     return y[:, 0], np.array(reads), y[:, 3], np.array(cmds), states
 
 
