@@ -466,3 +466,39 @@ def test_plots_draw(reports):
     out = capstone_damping_plot(reports["solution"], reference=reports["thesis"])
     assert len(out["design"][0].get_ydata()) == 5
     assert out["design"][0].axes.get_yscale() == "log"
+
+
+def test_a_judged_design_is_the_default_loops_run(reports):
+    """capstone_reports runs a few designs in simulate_steps' fused loop: the hardware and
+    the linear run are the default loop's to 1e-12 of each signal's range, the converters'
+    integers exactly."""
+    from beamlab.simulate import SimulationOptions, simulate_step
+    for name in ("thesis", "ideal", "solution"):
+        rep = reports[name]
+        law = rep.law
+        for run, options in ((rep.response, cs.hardware_options()),
+                             (rep.linear_response, SimulationOptions())):
+            ref = simulate_step(P, n_true=cs.N_TRUE, design_modes=3, gains=law.gains,
+                                observer=law.observer, options=options, step_deg=45.0,
+                                duration_s=cs.DURATION_S)
+            for sig in ("hub_angle_deg", "gauge0_ad", "tip_mm", "command_ad"):
+                np.testing.assert_allclose(run[sig], ref[sig], rtol=1e-12,
+                                           atol=1e-12 * np.abs(ref[sig]).max(),
+                                           err_msg=f"{name}: {sig}")
+            if options.quantise:
+                np.testing.assert_array_equal(run.command_ad, ref.command_ad)
+
+
+def test_explorer_curves_of_one_time_axis_share_it(explorer):
+    """The gauge, command and demand curves hold one formatted time axis (sent once a
+    message), the same numbers live.line gives."""
+    from beamlab import live
+    from beamlab.interactive.capstone import DEMAND_SPAN_AD
+    w = explorer.widget
+    w.set_value("hardware", w.values["hardware"] + 1)
+    s = w.series
+    assert s["gauge"]["x"] is s["cmd"]["x"]
+    r = explorer.view.report.response
+    assert s["cmd"] == live.line(r.t_s[::3], np.clip(r.command_ad[::3], -DEMAND_SPAN_AD, DEMAND_SPAN_AD), panel=2,
+                                 color=s["cmd"]["color"], width=1.2, label=s["cmd"]["label"])
+    w.set_value("reset", w.values["reset"] + 1)

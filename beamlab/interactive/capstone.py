@@ -223,6 +223,7 @@ class CapstoneExplorer:
                               "observer": t.observer, "speed": t.speed,
                               "noise_ratio": t.noise_ratio}
         self._clicks = {"reset": 0, "hardware": 0}
+        self._axes: dict = {}                  # a time axis's bytes → its formatted x list
         controls = [
             live.logslider("omega_r", "ω_r", w_lo, w_hi, t.omega_r_hz,
                            step_decades=_STEP_DECADES, unit="Hz"),
@@ -283,6 +284,19 @@ class CapstoneExplorer:
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
                                       width=860, height=640)
 
+    def _line(self, t_s, y, **style) -> dict:
+        """``live.line(t_s, y, **style)`` with the time axis formatted once per distinct axis
+        (the runs share a few): the curves of one axis hold one list, which
+        :func:`beamlab.live.packed_series` sends once a message."""
+        t = np.ascontiguousarray(t_s, dtype=float)
+        key = (t.size, t.tobytes())
+        x = self._axes.get(key)
+        if x is None:
+            if len(self._axes) >= 8:
+                self._axes.clear()
+            x = self._axes[key] = live.line(t, t)["x"]
+        return live.with_y({**live.line([], [], **style), "x": x}, y)
+
     def _clicked(self, values: dict, name: str) -> bool:
         count = values.get(name, 0)
         if count == self._clicks[name]:
@@ -341,7 +355,7 @@ class CapstoneExplorer:
             u = np.asarray(rep.linear_response.command_ad, float)
             demand_out = bool(np.any(~np.isfinite(u) | (np.abs(u) > COMMAND_LIMIT_AD)))
             demand, demand_cut = _clip(u[::_EVERY_FAST], -DEMAND_SPAN_AD, DEMAND_SPAN_AD)
-            demand_series = (live.line(tf, demand, panel=2, color=_DEMAND, width=1.0,
+            demand_series = (self._line(tf, demand, panel=2, color=_DEMAND, width=1.0,
                                        dash=live.DASHED, label="asked for (no converters)")
                              if demand_out else live.line([], [], panel=2))
         else:
@@ -349,10 +363,10 @@ class CapstoneExplorer:
         modes = np.arange(1, 6, dtype=float)
         series = {
             "thesis_hub": self._thesis_hub["hardware" if hw else "preview"],
-            "hub": live.line(r.t_s[::_EVERY_HUB], hub, panel=0, color=_YOURS, width=1.7,
+            "hub": self._line(r.t_s[::_EVERY_HUB], hub, panel=0, color=_YOURS, width=1.7,
                              label="your design" + ("" if hw else " (linear preview)")),
-            "gauge": live.line(tf, gauge, panel=1, color=_YOURS, width=1.2),
-            "cmd": live.line(tf, cmd, panel=2, color=_YOURS, width=1.2,
+            "gauge": self._line(tf, gauge, panel=1, color=_YOURS, width=1.2),
+            "cmd": self._line(tf, cmd, panel=2, color=_YOURS, width=1.2,
                              label=("D/A command (12-bit)" if hw
                                     else "asked for (linear preview)")),
             "demand": demand_series,
