@@ -17,8 +17,10 @@ line say which run is drawn.
 
 Cost: a preview takes a few milliseconds (each part of the law — the PD gains, the SPR
 row's Lyapunov solve, the observer — is cached by its own arguments, so a move recomputes
-only what it changes; a new pole-placement speed is one YT placement, 0.1–0.3 s). The
-hardware run is a 3001-sample loop in Python, 0.3–1 s, so it runs only on the button.
+only what it changes; a new pole-placement speed is one YT placement, 5–30 ms). The
+hardware run is two 3001-sample loops in Python (simulate_steps' fused loop) and the
+report's margins and modes, 20–40 ms on a two-core machine; it runs only on the button, so
+that a move always shows the preview at once.
 """
 from __future__ import annotations
 
@@ -157,7 +159,7 @@ def capstone_view_data(params: Testbed, values: dict, *, hardware: bool = False)
         The control values (:func:`design_from_values`).
     hardware : bool, keyword-only
         Run the design with the hardware effects (:func:`beamlab.capstone.capstone_report`,
-        0.3–1 s) if it has not been run yet.
+        20–40 ms) if it has not been run yet.
 
     Returns
     -------
