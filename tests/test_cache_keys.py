@@ -103,6 +103,9 @@ CALLS = {
     "beamlab.capstone._pd_law": ("hughes1992", (0.6, 0.8)),
     "beamlab.capstone._pd_modes": ("hughes1992", (1.0, 0.5, 5)),
     "beamlab.capstone._true_loop_parts": ("hughes1992", (5, 500.0)),
+    "beamlab.capstone._cached_sensor_plant": ("hughes1992", (5, ("hub_angle", "gauge0"))),
+    "beamlab.simulate._ad_plant": ("hughes1992", (5, ("hub_angle", "hub_rate", "gauge0",
+                                                      "tip"))),
     "beamlab.drivetrain.simulate": ("rpi_pzt1994", (beamlab.drivetrain.DriveTrainOptions(
         n_modes=2, duration_s=0.1),)),
 }
