@@ -502,3 +502,25 @@ def test_explorer_curves_of_one_time_axis_share_it(explorer):
     assert s["cmd"] == live.line(r.t_s[::3], np.clip(r.command_ad[::3], -DEMAND_SPAN_AD, DEMAND_SPAN_AD), panel=2,
                                  color=s["cmd"]["color"], width=1.2, label=s["cmd"]["label"])
     w.set_value("reset", w.values["reset"] + 1)
+
+
+def test_hardware_button_says_at_once_that_the_run_has_started(explorer, monkeypatch):
+    """A design not judged yet: the button's first message is the status 'running the
+    hardware loop …' (no series, answering no request), the report follows; a design already
+    judged shows its report at once, without the banner."""
+    from beamlab.interactive.capstone import RUNNING_STATUS
+    w = explorer.widget
+    sent = []
+    monkeypatch.setattr(w, "send", lambda msg, buffers=None: sent.append(msg))
+    w.set_value("omega_r", 0.55)
+    sent.clear()
+    w.set_value("hardware", w.values["hardware"] + 1)
+    assert [m["status"] for m in sent[:1]] == [RUNNING_STATUS] and sent[0]["series"] == {}
+    assert len(sent) == 2 and RUNNING_STATUS not in sent[1]["status"]
+    assert explorer.view.hardware and sent[1]["seq"] > sent[0]["seq"]
+    w.set_value("omega_r", 0.56)
+    w.set_value("omega_r", 0.55)                     # judged before: shown at once
+    sent.clear()
+    w.set_value("hardware", w.values["hardware"] + 1)
+    assert len(sent) == 1 and RUNNING_STATUS not in sent[0]["status"]
+    w.set_value("reset", w.values["reset"] + 1)

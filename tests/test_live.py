@@ -226,3 +226,27 @@ def test_the_figure_title_names_the_png_and_defaults_to_empty():
     fig = LiveFigure([live.panel(title="p")], [], lambda values: {}, title="Mode shapes")
     assert fig.figure["title"] == "Mode shapes"
     assert LiveFigure([live.panel()], [], lambda values: {}).figure["title"] == ""
+
+
+def test_show_status_is_sent_at_once_and_replaced_by_the_update(monkeypatch):
+    """A long callback's banner: show_status sends the current state with the status,
+    answering no request (no series), before the callback's own update, which follows with a
+    later seq and its own status."""
+    sent = []
+
+    def on_change(values):
+        if values["k"] > 1:
+            fig.show_status("running …")
+            assert sent[-1][0]["status"] == "running …"        # sent before the work ends
+        return {"series": {"a": live.line([0, 1], [0, values["k"]])}, "status": ""}
+
+    fig = LiveFigure([live.panel()], [live.slider("k", "k", 0.0, 2.0, 1.0)], on_change)
+    monkeypatch.setattr(fig, "send", lambda msg, buffers=None: sent.append((msg, buffers)))
+    fig._handle_message(fig, {"type": "control", "name": "k", "value": 1.5, "seq": 7}, [])
+    (note, note_buffers), (update, _) = sent
+    assert note["status"] == "running …" and note["series"] == {} and note_buffers == []
+    assert note["ack"] is None and note["full"] is False
+    assert update["ack"] == 7 and update["status"] == "" and set(update["series"]) == {"a"}
+    assert update["seq"] > note["seq"] and fig.status == ""
+    fig.set_value("k", 0.5)                          # no banner: one message
+    assert len(sent) == 3 and sent[-1][0]["seq"] == update["seq"] + 1

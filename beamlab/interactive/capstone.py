@@ -38,7 +38,7 @@ from ..plotting.capstone import COMMAND_RANGE_AD, HUB_RANGE_DEG
 from ..thesis import DURATION_S, NOISE_RANGE, SPEED_RANGE, STEP_DEG
 
 __all__ = ["OBSERVER_LABELS", "SPR_LABELS", "OMEGA_R_RANGE_HZ", "ZETA_R_RANGE",
-           "ALPHA0_RANGE", "RELATIVE_RANGE", "DEMAND_SPAN_AD", "CapstoneView",
+           "ALPHA0_RANGE", "RELATIVE_RANGE", "DEMAND_SPAN_AD", "RUNNING_STATUS", "CapstoneView",
            "design_from_values", "unused_controls", "capstone_view_data", "CapstoneExplorer"]
 
 #: The observer dropdown: value → label.
@@ -63,6 +63,9 @@ DEMAND_SPAN_AD = 1.5 * (COMMAND_LIMIT_AD + 1)
 _STEP_DECADES = 0.005
 _EVERY_HUB, _EVERY_FAST = 5, 3
 _YOURS, _THESIS, _PD, _DEMAND, _BAND = "#1f5fa8", "#9a9a9a", "#d98c1f", "#c0392b", "#2e8b57"
+#: The status banner while the hardware run is computed (replaced by its result).
+RUNNING_STATUS = ("running the hardware loop (12-bit converters, friction, 500 Hz, 3001 samples)"
+                  "…")
 #: What each kind of view is, said in the titles and the text line.
 _PREVIEW_NAME = "linear preview (Tustin 500 Hz, ideal converters, no friction)"
 _HARDWARE_NAME = "run with the hardware effects (12-bit converters, friction, 500 Hz Tustin)"
@@ -311,7 +314,23 @@ class CapstoneExplorer:
             out = self.update(dict(self.thesis_values))
             out["values"] = dict(self.thesis_values)
             return out
-        return self.update(values, hardware=self._clicked(values, "hardware"))
+        hardware = self._clicked(values, "hardware")
+        if hardware:
+            self._announce_run(values)
+        return self.update(values, hardware=hardware)
+
+    def _announce_run(self, values: dict) -> None:
+        """Say in the figure at once that the hardware run has started (it takes tens of
+        milliseconds; a design already judged is shown at once and needs no word)."""
+        widget = getattr(self, "widget", None)
+        if widget is None:
+            return
+        try:
+            design = design_from_values(values)
+        except ValueError:
+            return                          # update() says why it cannot be built
+        if cached_report(self.params, design) is None:
+            widget.show_status(RUNNING_STATUS)
 
     def update(self, values: dict, *, hardware: bool = False) -> dict:
         """Show one setting: its hardware run if asked for (or already run), else its

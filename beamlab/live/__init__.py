@@ -13,8 +13,9 @@ to the kernel; the widget calls its ``on_change(values)`` function, which return
 changed (series, panel titles, a text line, a status banner), and sends that back in one
 message. At most one request is in flight: values that arrive meanwhile replace each other,
 so dragging never queues up stale work. Static parts of the figure (``base_series``) are
-sent once. A control that does nothing in the current mode can be disabled (greyed, not
-focusable): ``disabled=True`` in its spec, :meth:`LiveFigure.set_disabled`, or a ``disabled``
+sent once. A callback that takes long can show a status banner at once
+(:meth:`LiveFigure.show_status`) before its update follows. A control that does nothing in
+the current mode can be disabled (greyed, not focusable): ``disabled=True`` in its spec, :meth:`LiveFigure.set_disabled`, or a ``disabled``
 key in an ``on_change`` result; the state travels in the same update message.
 
 The figure's own interactions cost the kernel nothing: a cursor read-out of the nearest
@@ -731,6 +732,7 @@ class LiveFigure(anywidget.AnyWidget):
         self._specs = {c["name"]: c for c in controls}
         self.last_error: str | None = None
         self.n_updates = 0
+        self._notes = 0
         self.on_msg(self._handle_message)
         self._apply(dict(self.values), seq=0)
 
@@ -848,8 +850,28 @@ class LiveFigure(anywidget.AnyWidget):
             self.seq += 1
             self._send_state({})
 
+    def show_status(self, status: str) -> None:
+        """Show ``status`` in the figure at once, while the kernel is still computing.
+
+        For a callback that takes long (e.g. a simulation run on a button): call it from
+        ``on_change`` before the work; the browser draws the banner as soon as the message
+        arrives, and the update that follows replaces it. The message is an ordinary update
+        answering no request (as :meth:`set_disabled`'s), with no series, so the browser keeps
+        waiting for the answer to its control.
+
+        Parameters
+        ----------
+        status : str
+            The banner's text (``""`` for none).
+        """
+        self.status = str(status)
+        self.seq += 1
+        self._notes += 1
+        self._send_state({})
+
     def _apply(self, values: dict, seq: int, ack=None) -> None:
         t0 = time.perf_counter()
+        self._notes = 0                       # show_status messages sent during this update
         disabled = self.disabled
         try:
             result = dict(self._on_change(values) or {})
@@ -875,6 +897,6 @@ class LiveFigure(anywidget.AnyWidget):
             self.text = result["text"]
         self.status = result.get("status", "")
         self.kernel_ms = round((time.perf_counter() - t0) * 1e3, 3)
-        self.seq = seq
+        self.seq = seq + self._notes          # after any show_status of this update
         self._send_state(changed, ack=ack)
         self.n_updates += 1
