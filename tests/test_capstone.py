@@ -499,8 +499,9 @@ def test_explorer_curves_of_one_time_axis_share_it(explorer):
     s = w.series
     assert s["gauge"]["x"] is s["cmd"]["x"]
     r = explorer.view.report.response
-    assert s["cmd"] == live.line(r.t_s[::3], np.clip(r.command_ad[::3], -DEMAND_SPAN_AD, DEMAND_SPAN_AD), panel=2,
-                                 color=s["cmd"]["color"], width=1.2, label=s["cmd"]["label"])
+    cmd = np.clip(r.command_ad[::3], -DEMAND_SPAN_AD, DEMAND_SPAN_AD)
+    assert s["cmd"] == live.line(r.t_s[::3], cmd, panel=2, color=s["cmd"]["color"], width=1.2,
+                                 label=s["cmd"]["label"])
     w.set_value("reset", w.values["reset"] + 1)
 
 

@@ -377,7 +377,7 @@ class CapstoneExplorer:
             demand_out = bool(np.any(~np.isfinite(u) | (np.abs(u) > COMMAND_LIMIT_AD)))
             demand, demand_cut = _clip(u[::_EVERY_FAST], -DEMAND_SPAN_AD, DEMAND_SPAN_AD)
             demand_series = (self._line(tf, demand, panel=2, color=_DEMAND, width=1.0,
-                                       dash=live.DASHED, label="asked for (no converters)")
+                                        dash=live.DASHED, label="asked for (no converters)")
                              if demand_out else live.line([], [], panel=2))
         else:
             demand_cut, demand_series = cmd_cut, live.line([], [], panel=2)
@@ -385,11 +385,11 @@ class CapstoneExplorer:
         series = {
             "thesis_hub": self._thesis_hub["hardware" if hw else "preview"],
             "hub": self._line(r.t_s[::_EVERY_HUB], hub, panel=0, color=_YOURS, width=1.7,
-                             label="your design" + ("" if hw else " (linear preview)")),
+                              label="your design" + ("" if hw else " (linear preview)")),
             "gauge": self._line(tf, gauge, panel=1, color=_YOURS, width=1.2),
             "cmd": self._line(tf, cmd, panel=2, color=_YOURS, width=1.2,
-                             label=("D/A command (12-bit)" if hw
-                                    else "asked for (linear preview)")),
+                              label=("D/A command (12-bit)" if hw
+                                     else "asked for (linear preview)")),
             "demand": demand_series,
             "pd_zeta": live.scatter(modes - 0.15, [rep.pd_mode_damping[m] for m in range(1, 6)],
                                     panel=3, color=_PD, marker="s", size=5,

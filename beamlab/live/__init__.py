@@ -15,8 +15,9 @@ message. At most one request is in flight: values that arrive meanwhile replace 
 so dragging never queues up stale work. Static parts of the figure (``base_series``) are
 sent once. A callback that takes long can show a status banner at once
 (:meth:`LiveFigure.show_status`) before its update follows. A control that does nothing in
-the current mode can be disabled (greyed, not focusable): ``disabled=True`` in its spec, :meth:`LiveFigure.set_disabled`, or a ``disabled``
-key in an ``on_change`` result; the state travels in the same update message.
+the current mode can be disabled (greyed, not focusable): ``disabled=True`` in its spec,
+:meth:`LiveFigure.set_disabled`, or a ``disabled`` key in an ``on_change`` result; the state
+travels in the same update message.
 
 The figure's own interactions cost the kernel nothing: a cursor read-out of the nearest
 curve point (with the axis units), drag-to-zoom on a panel (double-click or "reset"
