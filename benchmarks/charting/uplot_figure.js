@@ -190,12 +190,19 @@ function render({ model, el }) {
   figureBox.style.width = W + "px"; figureBox.style.height = H + "px";
   const panels = spec.panels || [];
   const charts = [];          // per panel: {u, ids, extras, wrap}
+  el.chartingCharts = charts; // for profiling from the page
   let waiting = new Set(), tMsg = 0;
 
   function allSeries() { return Object.assign({}, model.get("base_series"), state.series); }
 
+  // Converted once per series object (an update replaces only the series that changed).
+  const columns = new WeakMap();
   function panelData(ids, series) {
-    return [null, ...ids.map(id => [column(series[id].x), column(series[id].y)])];
+    return [null, ...ids.map(id => {
+      const s = series[id];
+      if (!columns.has(s)) columns.set(s, [column(s.x), column(s.y)]);
+      return columns.get(s);
+    })];
   }
 
   function nearest(u, ids, series) {
