@@ -9,8 +9,8 @@
 // Each panel of the figure is its own uPlot chart in "mode 2" (each series its own x and y:
 // an s-plane locus is not ordered in x), so an update redraws only the panels whose series
 // changed. uPlot draws ordered lines itself; what it lacks is drawn here on its canvas, from
-// `paths` functions (marker kinds: its points are circles only, and are not drawn per series
-// in mode 2; lines broken by gaps whose x is not in order) and from its hooks (the
+// `paths` functions (marker kinds: its points are circles only; lines broken by gaps whose
+// x is not in order) and from its hooks (the
 // horizontal/vertical lines, the stripes (hspan) and the text at data points). The read-out is
 // a nearest-point search in uPlot's setCursor hook (mode 2 has no live legend), the zoom is
 // uPlot's own drag-select (double-click restores).
