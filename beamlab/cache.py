@@ -42,6 +42,7 @@ import tempfile
 from pathlib import Path
 from types import MappingProxyType
 
+import control as ct
 import numpy as np
 
 __all__ = ["KEEP_FOLDERS", "cache_folder", "clear", "fingerprint", "persistent"]
@@ -146,6 +147,12 @@ def _walk(obj, h) -> None:
             a = np.ascontiguousarray(obj)
             h.update(f"array:{a.dtype.str}{a.shape};".encode())
             h.update(a.tobytes())
+    elif isinstance(obj, ct.StateSpace):
+        h.update(b"statespace(")
+        for part in (obj.A, obj.B, obj.C, obj.D, obj.dt, tuple(obj.input_labels),
+                     tuple(obj.output_labels), tuple(obj.state_labels)):
+            _walk(np.asarray(part) if not isinstance(part, tuple) else part, h)
+        h.update(b")")
     elif dataclasses.is_dataclass(obj) and not isinstance(obj, type):
         h.update(f"dc:{type(obj).__module__}.{type(obj).__qualname__}(".encode())
         for f in dataclasses.fields(obj):
@@ -177,7 +184,7 @@ def fingerprint(obj) -> str:
     obj : object
         ``None``, bool, int, float, complex, str, bytes, NumPy scalars and arrays, dataclass
         instances (field by field), dicts and read-only mappings, tuples, lists and sets of
-        these.
+        these, and ``control.StateSpace`` systems (matrices, sample time, signal names).
 
     Returns
     -------

@@ -35,6 +35,7 @@ import control as ct
 import numpy as np
 import scipy.linalg as sla
 
+from .cache import persistent
 from .params import check_count
 
 __all__ = ["PRFrequencyResult", "PRSynthesis", "LureResult", "frequency_grid",
@@ -193,6 +194,7 @@ def _siso(sys, input=None, output=None):
     return sys if (sys.ninputs, sys.noutputs) == (1, 1) else sys[o, i]
 
 
+@persistent
 def pr_frequency_test(sys, omega_rad_s=None, input=None, output=None, *,
                       rtol: float = 1e-9) -> PRFrequencyResult:
     """Is T(s) positive real? Re T(jω) ≥ 0 on a frequency grid (Theorem 2b, eq. 4.11).

@@ -28,6 +28,7 @@ import numpy as np
 from scipy.optimize import brentq
 from scipy.special import binom
 
+from .cache import persistent
 from .beam import Modes
 from .params import Testbed, check_count, check_value
 
@@ -388,6 +389,7 @@ class GaugeLimit:
     first_zero_m: np.ndarray
 
 
+@persistent
 def positive_real_limit(m: Modes, n_flex: int) -> GaugeLimit:
     """x*: the gauge position beyond which the sign pattern fails (thesis §3.7, item 5).
 

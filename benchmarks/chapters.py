@@ -94,7 +94,7 @@ def run(names, *, repeat: int = 1, cache: str = "both") -> list[dict]:
     """Time every chapter ``repeat`` times; the median of each figure.
 
     ``cache`` (:mod:`beamlab.cache`, in a fresh folder of its own): ``"cold"`` times each chapter
-    with nothing stored (a first open), ``"warm"`` after one untimed run of every chapter
+    with nothing stored (a first open; the folder is emptied before each cold run), ``"warm"`` after one untimed run of every chapter
     (every later open), ``"both"`` the cold pass, then the warm one; ``"off"`` with the cache
     turned off.
     """
@@ -112,8 +112,11 @@ def run(names, *, repeat: int = 1, cache: str = "both") -> list[dict]:
             page.wait_for_timeout(1500)
             for label in passes:
                 for name in names:
-                    runs = [time_chapter(page, name) for _ in range(1 if label == "fill"
-                                                                    else repeat)]
+                    runs = []
+                    for _ in range(1 if label == "fill" else repeat):
+                        if label == "cold":       # every cold run starts from nothing stored
+                            _empty(folder)
+                        runs.append(time_chapter(page, name))
                     if label == "fill":
                         continue
                     row = {"chapter": name, "cache": label,
@@ -127,6 +130,15 @@ def run(names, *, repeat: int = 1, cache: str = "both") -> list[dict]:
     finally:
         shutil.rmtree(folder, ignore_errors=True)
     return rows
+
+
+def _empty(folder: str) -> None:
+    """Remove everything stored under the cache folder (the lab's kernels keep using it)."""
+    for child in Path(folder).iterdir():
+        if child.is_dir():
+            shutil.rmtree(child, ignore_errors=True)
+        else:
+            child.unlink(missing_ok=True)
 
 
 def table(rows) -> str:

@@ -130,3 +130,20 @@ def test_a_stored_slew_equals_the_computed_one(folder):
         for name in computed.signals:
             np.testing.assert_array_equal(run.signals[name], computed.signals[name])
             assert run.signals[name].flags.writeable == computed.signals[name].flags.writeable
+
+
+def test_a_state_space_is_keyed_on_its_matrices_sample_time_and_signal_names():
+    import control as ct
+    a = ct.ss([[0.0, 1.0], [-4.0, -0.4]], [[0.0], [1.0]], [[1.0, 0.0]], [[0.0]],
+              inputs=["u"], outputs=["y"], states=["q", "qdot"])
+    key = cache.fingerprint(a)
+    assert key == cache.fingerprint(ct.ss(a.A, a.B, a.C, a.D, inputs=["u"], outputs=["y"],
+                                          states=["q", "qdot"]))
+    bumped = np.array(a.A)
+    bumped[1, 1] *= 1 + 1e-15 * 8
+    assert cache.fingerprint(ct.ss(bumped, a.B, a.C, a.D, inputs=["u"], outputs=["y"],
+                                   states=["q", "qdot"])) != key
+    assert cache.fingerprint(ct.ss(a.A, a.B, a.C, a.D, inputs=["u"], outputs=["z"],
+                                   states=["q", "qdot"])) != key
+    assert cache.fingerprint(ct.ss(a.A, a.B, a.C, a.D, 0.002, inputs=["u"], outputs=["y"],
+                                   states=["q", "qdot"])) != key

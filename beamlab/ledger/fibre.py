@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..cache import persistent
 from .. import published
 from ..fibre_report import (CHECK_MODES, COFS_TOLERANCE_DEG, DESIGN_MODES,
                             SLEWING_BEAM_READING, cofs_actuator_scan, cofs_departures,
@@ -353,6 +354,7 @@ def _damping_rows(p) -> list[Row]:
     return out
 
 
+@persistent
 def rows() -> list[Row]:
     """Appendix A (eqs 5–10) and sec. 4.1 (eq. 50) of the fibre report.
 

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from functools import lru_cache
 
+from ..cache import persistent
 from .. import identification as ident
 from .. import labdata, published
 from ..params import testbed
@@ -54,6 +55,7 @@ def frictionless_mode1_plain_fit() -> ident.DecayFit:
                                 float(rec.meta["dwell_freq_hz"]), bandpass=True)
 
 
+@persistent
 def rows() -> list[Row]:
     """Table 3.1's measured f_i and ζ_i recovered from ``data/lab`` (§3.8), all self-tests.
 

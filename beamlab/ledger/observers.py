@@ -14,6 +14,7 @@ are read from ``data/published/hughes1992_text.csv`` (``observer_distortion_rank
 """
 from __future__ import annotations
 
+from ..cache import persistent
 from .. import published
 from ..observers import OBSERVER_KINDS
 from ..params import testbed
@@ -142,6 +143,7 @@ def _rhp_rows(t, src) -> list[Row]:
     return out
 
 
+@persistent
 def rows() -> list[Row]:
     """The §5.2 rows: the distortion rank of each observer and the right-half-plane zeros of
     both SPR rows (Fig. 5.8), all ``undetermined``.

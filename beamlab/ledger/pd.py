@@ -23,6 +23,7 @@ import control as ct
 import numpy as np
 from scipy.optimize import brentq
 
+from ..cache import persistent
 from .. import published
 from ..params import testbed
 from ..pd import (minimum_omega_r, pd_closed_loop, pd_family, pd_step_response, pole_table,
@@ -253,6 +254,7 @@ def _peak(f, lo: float, hi: float) -> tuple[float, float]:
     return float(grid[k]), float(values[k])
 
 
+@persistent
 def rows() -> list[Row]:
     """Table 4.2's PD column, and the text's claims present in the published file.
 

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..cache import persistent
 from .. import published
 from ..params import testbed
 from ..pzt import clamped_free_roots, placement, table_b_readings
@@ -218,6 +219,7 @@ def _gear_ratio_rows() -> list[Row]:
     return out
 
 
+@persistent
 def rows() -> list[Row]:
     """Every ledger row of the drive-train paper's chapter (10).
 

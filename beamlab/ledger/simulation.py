@@ -21,6 +21,7 @@ import math
 
 import numpy as np
 
+from ..cache import persistent
 from .. import published
 from ..params import testbed
 from . import Row
@@ -289,6 +290,7 @@ def simulated_runs(params=None) -> dict:
             for c in _CONTROLLERS for n in N_TRUE_SCANNED}
 
 
+@persistent
 def rows() -> list[Row]:
     """The step-response simulations' rows of the ledger (§§5.1, 5.3).
 

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..cache import persistent
 from .. import published
 from ..observers import OBSERVER_KINDS
 from ..params import testbed
@@ -158,6 +159,7 @@ def _unmodelled_rows(t) -> list[Row]:
     return out
 
 
+@persistent
 def rows() -> list[Row]:
     """Table 4.2's PD + SPR column recomputed from the coupled design (eqs 4.30, 4.40–4.41).
 
