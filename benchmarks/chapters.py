@@ -4,8 +4,8 @@ interactive figure answering a control.
     .venv/bin/python benchmarks/chapters.py [--json] [--only 05] [--repeat 1]
 
 Starts JupyterLab as the browser test does (127.0.0.1, a token, TCP_NODELAY, the launcher's
-settings) and loads it once in headless Chromium. For each chapter it then does what a student
-does: opens the notebook from the already loaded JupyterLab (the ``docmanager:open`` command, as
+settings) in headless Chromium. For each run it loads a fresh JupyterLab page, then does what
+a student does: opens the notebook from the loaded JupyterLab (the ``docmanager:open`` command, as
 a double-click in the file browser: a new kernel starts), runs all cells, and moves the first
 control of the first live figure as soon as that figure is on the page. A kernel runs cells in
 order, so the move is answered only when every cell above and below it has run. Measured, from
@@ -16,8 +16,12 @@ the open command:
 * ``interactive_s``: that figure has redrawn in answer to the move (time to interactive);
 * ``all_done_s``: every cell has run.
 
-The notebook is then closed and its kernel shut down, so chapters do not compete. Nothing here
-is asserted: timings are measured, never tested.
+The notebook is then closed and its kernel shut down, so chapters do not compete. With the
+persistent cache (``beamlab.cache``, in a fresh folder of the benchmark's own), each chapter
+is timed ``cold`` (nothing stored: a first opening; the folder is emptied before each such
+run) and then ``warm`` (what the runs before it stored: every later opening, and the first one
+once ``workbook.py open``'s background warm-up has run). Nothing here is asserted: timings
+are measured, never tested.
 """
 from __future__ import annotations
 
@@ -106,19 +110,27 @@ def run(names, *, repeat: int = 1, cache: str = "both") -> list[dict]:
     try:
         with ld.running_lab(extra_env=env) as lab, ld.browser() as ctx:
             page = ctx.new_page()
-            page.goto(f"{lab.url}lab?reset&token={lab.token}")
-            page.wait_for_function("() => !!window.jupyterapp && window.jupyterapp.shell",
-                                   timeout=60000)
-            page.wait_for_timeout(1500)
-            for label in passes:
+
+            def fresh_page():
+                # a fresh JupyterLab page for every run: the page's state after dozens of
+                # opened and closed notebooks is not a student's
+                page.goto(f"{lab.url}lab?reset&token={lab.token}")
+                page.wait_for_function("() => !!window.jupyterapp && window.jupyterapp.shell",
+                                       timeout=60000)
+                page.wait_for_timeout(1500)
+
+            if "fill" in passes:
                 for name in names:
+                    fresh_page()
+                    time_chapter(page, name)
+            for name in names:           # each chapter cold, then warm: the same machine state
+                for label in (p for p in passes if p != "fill"):
                     runs = []
-                    for _ in range(1 if label == "fill" else repeat):
+                    for _ in range(repeat):
                         if label == "cold":       # every cold run starts from nothing stored
                             _empty(folder)
+                        fresh_page()
                         runs.append(time_chapter(page, name))
-                    if label == "fill":
-                        continue
                     row = {"chapter": name, "cache": label,
                            "control": runs[0].get("control", "")}
                     for key in ("kernel_s", "figure_s", "interactive_s", "all_done_s"):

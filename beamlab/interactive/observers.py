@@ -82,6 +82,10 @@ def _applies(kind: str) -> str:
             "the noise-ratio slider applies to the LQE only")
 
 
+#: Settings whose figure update the explorer keeps (a toggle pressed back costs nothing).
+_SHOWN_MAX = 64
+
+
 class ObserverExplorer:
     """Chapter 7: observer type, speed (or LQE noise ratio) and k_2; ideal vs actual Bode.
 
@@ -128,6 +132,7 @@ class ObserverExplorer:
             live.slider("k2", "unmodelled modes k₂", 0, 4, 2, step=1, digits=1),
         ]
         self._last_key, self._last_out = None, None
+        self._shown: dict = {}         # setting -> its figure update (a toggle pressed back)
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
                                       width=840, height=460)
 
@@ -141,8 +146,14 @@ class ObserverExplorer:
             return {"text": self._last_out["text"], "status": self._last_out["status"],
                     "disabled": disabled}
         self._last_key = key
-        self._last_out = self.update(kind, speed=values["speed"], noise_ratio=values["noise"],
-                                     k2=k2)
+        known = self._shown.pop(key, None)
+        if known is None:              # a setting seen before is redrawn from memory
+            out = self.update(kind, speed=values["speed"], noise_ratio=values["noise"], k2=k2)
+            known = (out, self.view)
+        self._shown[key] = known       # most recently used last
+        while len(self._shown) > _SHOWN_MAX:
+            self._shown.pop(next(iter(self._shown)))
+        self._last_out, self.view = known
         return {**self._last_out, "disabled": disabled}
 
     def update(self, kind: str, *, speed: float, noise_ratio: float, k2) -> dict:
