@@ -17,6 +17,7 @@ import numbers
 import tomllib
 import types
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -531,4 +532,16 @@ def testbed(name: str = "hughes1992") -> Testbed:
     """
     if name not in TESTBEDS:
         raise ValueError(f"unknown testbed {name!r}; choose one of {', '.join(TESTBEDS)}")
-    return load_testbed_file(DATA_DIR / f"{name}.toml")
+    path = DATA_DIR / f"{name}.toml"
+    try:
+        stat = path.stat()
+    except OSError:
+        return load_testbed_file(path)               # says what is missing
+    # Read once per version of the file (its size and modification time): a set is frozen,
+    # so the designs that ask for it hundreds of times share one; an edited file is read anew.
+    return _testbed_of_file(str(path), stat.st_mtime_ns, stat.st_size)
+
+
+@lru_cache(maxsize=16)
+def _testbed_of_file(path: str, mtime_ns: int, size: int) -> Testbed:
+    return load_testbed_file(Path(path))
