@@ -10,7 +10,8 @@ student opens afterwards find their results stored.
     python -m beamlab.warmup [--if-cold] NOTEBOOK...
 
 ``--if-cold`` does nothing when the cache folder says it is filled (:data:`MARKER`) or when
-another warm-up is running (:data:`LOCK`, younger than :data:`STALE_LOCK_S`). The cache
+another warm-up is running (:data:`LOCK`, whose process still exists, younger than
+:data:`STALE_LOCK_S`; a killed warm-up's lock is taken over). The cache
 only saves time: a chapter opened while the warm-up still runs simply computes what is not
 stored yet. A notebook that fails is logged and skipped; the marker is written only when all
 ran.
@@ -47,11 +48,30 @@ def is_warm() -> bool:
     return folder is not None and (folder / MARKER).exists()
 
 
+def _holder_gone(lock: Path) -> bool:
+    """Whether the process that wrote ``lock`` has ended (or the lock is too old to trust)."""
+    try:
+        if time.time() - lock.stat().st_mtime > STALE_LOCK_S:
+            return True
+        pid = int(lock.read_text().split()[0])
+    except (OSError, ValueError, IndexError):
+        return False
+    if pid == os.getpid():
+        return False
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return True
+    except OSError:                  # it exists, owned by someone else
+        return False
+    return False
+
+
 def _take_lock(folder: Path) -> bool:
     lock = folder / LOCK
     try:
-        if lock.exists() and time.time() - lock.stat().st_mtime > STALE_LOCK_S:
-            lock.unlink()
+        if lock.exists() and _holder_gone(lock):     # a warm-up that was killed
+            lock.unlink(missing_ok=True)
         fd = os.open(lock, os.O_CREAT | os.O_EXCL | os.O_WRONLY)
     except FileExistsError:
         return False

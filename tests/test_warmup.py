@@ -2,6 +2,10 @@
 cache or a running warm-up makes ``--if-cold`` do nothing; a failing chapter leaves no marker."""
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
+
 import nbformat
 import pytest
 
@@ -48,10 +52,19 @@ def test_a_failing_chapter_is_logged_and_leaves_no_marker(folder, tmp_path):
 
 def test_a_running_warmup_is_not_doubled(folder, tmp_path):
     nb = _notebook(tmp_path / "ch.ipynb", "x = 1")
-    (folder / warmup.LOCK).write_text("12345\n")
+    (folder / warmup.LOCK).write_text(f"{os.getppid()}\n")     # a process that exists
     assert warmup.main(["--if-cold", str(nb)]) == 0      # another one is running: nothing
     assert not warmup.is_warm()
     assert warmup.main([str(nb)]) == 1                   # asked explicitly: says so
+
+
+def test_a_killed_warmups_lock_is_taken_over(folder, tmp_path):
+    nb = _notebook(tmp_path / "ch.ipynb", "x = 1")
+    dead = subprocess.Popen([sys.executable, "-c", "pass"])
+    dead.wait()
+    (folder / warmup.LOCK).write_text(f"{dead.pid}\n")
+    assert warmup.main(["--if-cold", str(nb)]) == 0
+    assert warmup.is_warm() and not (folder / warmup.LOCK).exists()
 
 
 def test_off_and_missing_notebooks(tmp_path, monkeypatch):
