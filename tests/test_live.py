@@ -250,3 +250,16 @@ def test_show_status_is_sent_at_once_and_replaced_by_the_update(monkeypatch):
     assert update["seq"] > note["seq"] and fig.status == ""
     fig.set_value("k", 0.5)                          # no banner: one message
     assert len(sent) == 3 and sent[-1][0]["seq"] == update["seq"] + 1
+
+
+def test_recent_settings_keep_the_most_recent_and_forget_the_least_recent():
+    from beamlab.live import RecentSettings
+    kept = RecentSettings(max_size=2)
+    kept.put("a", 1)
+    kept.put("b", 2)
+    assert kept.get("a") == 1              # "a" is now the most recent
+    kept.put("c", 3)                       # "b" goes
+    assert kept.get("b") is None and kept.get("a") == 1 and kept.get("c") == 3
+    assert len(kept) == 2
+    with pytest.raises(ValueError, match="max_size"):
+        RecentSettings(max_size=0)

@@ -59,7 +59,7 @@ class SlewExplorer:
         self._t_s = grid.t_s
         self._t = live.line(grid.t_s, grid.t_s)["x"]
         # Setting → (figure update, view): a setting shown before costs nothing again.
-        self._shown: dict = {}
+        self._shown = live.RecentSettings(max_size=_SHOWN_MAX)
         base = {
             "bounds": live.hline([-1.0, 1.0], panel=0, color="#999999", dash=live.DOTTED),
             "zero": live.hline(0.0, panel=0, color="#cccccc", width=0.8),
@@ -121,15 +121,12 @@ class SlewExplorer:
         key = (s, d, float(saturation_v))
         known = self._shown.get(key)
         if known is not None:
-            self._shown[key] = self._shown.pop(key)          # most recently used last
             out, self.view = known
             return dict(out)
         v = slew_view_data(self.params, s, d, saturation_v)
         out = self._update(v, s, d, saturation_v)
         self.view = v
-        self._shown[key] = (dict(out), v)
-        while len(self._shown) > _SHOWN_MAX:
-            self._shown.pop(next(iter(self._shown)))
+        self._shown.put(key, (dict(out), v))
         return out
 
     def _line(self, t_s, y, **style) -> dict:

@@ -132,7 +132,7 @@ class ObserverExplorer:
             live.slider("k2", "unmodelled modes k₂", 0, 4, 2, step=1, digits=1),
         ]
         self._last_key, self._last_out = None, None
-        self._shown: dict = {}         # setting -> its figure update (a toggle pressed back)
+        self._shown = live.RecentSettings(max_size=_SHOWN_MAX)   # setting -> (update, view)
         self.widget = live.LiveFigure(panels, controls, self._on_change, base_series=base,
                                       width=840, height=460)
 
@@ -146,13 +146,11 @@ class ObserverExplorer:
             return {"text": self._last_out["text"], "status": self._last_out["status"],
                     "disabled": disabled}
         self._last_key = key
-        known = self._shown.pop(key, None)
+        known = self._shown.get(key)
         if known is None:              # a setting seen before is redrawn from memory
             out = self.update(kind, speed=values["speed"], noise_ratio=values["noise"], k2=k2)
             known = (out, self.view)
-        self._shown[key] = known       # most recently used last
-        while len(self._shown) > _SHOWN_MAX:
-            self._shown.pop(next(iter(self._shown)))
+            self._shown.put(key, known)
         self._last_out, self.view = known
         return {**self._last_out, "disabled": disabled}
 

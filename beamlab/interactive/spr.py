@@ -538,7 +538,7 @@ class SPRExplorer:
         self._previous: dict | None = None
         # Setting → (figure update, view, command): a setting shown before (a toggle pressed
         # back, a slider returned to) is shown again without computing (the same numbers).
-        self._shown: dict = {}
+        self._shown = live.RecentSettings(max_size=_SHOWN_MAX)
         # The series whose x never changes, their x formatted once (live.with_y).
         f_hz = ctx.omega_rad_s / (2 * np.pi)
         # The two phase curves hold one x list (beamlab.live.packed_series sends it once).
@@ -613,16 +613,13 @@ class SPRExplorer:
             key = (design, model, float(alpha0), tuple(float(r) for r in relative), bool(loop))
         except (TypeError, ValueError):
             key = None                              # not a setting: _update says why
-        known = self._shown.get(key)
+        known = None if key is None else self._shown.get(key)
         if known is not None:
-            self._shown[key] = self._shown.pop(key)          # most recently used last
             out, self.view, self.command_ad = known
             return dict(out)
         out = self._update(design, model, alpha0, relative, loop=loop)
         if self.view is not None and key is not None:
-            self._shown[key] = (dict(out), self.view, self.command_ad)
-            while len(self._shown) > _SHOWN_MAX:
-                self._shown.pop(next(iter(self._shown)))
+            self._shown.put(key, (dict(out), self.view, self.command_ad))
         return out
 
     def _update(self, design: str, model: str, alpha0: float, relative, *, loop: bool) -> dict:

@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 import time
 import traceback
+from collections import OrderedDict
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
@@ -42,10 +43,66 @@ import traitlets
 
 __all__ = ["LiveFigure", "packed_series", "panel", "line", "scatter", "vline", "hline", "band", "hspan",
            "rect", "text", "slider", "logslider", "toggle", "dropdown", "checkbox", "button",
-           "with_y", "DASHED", "DOTTED", "DASHDOT"]
+           "with_y", "RecentSettings", "DASHED", "DOTTED", "DASHDOT"]
 
 _HERE = Path(__file__).resolve().parent
 DASHED, DOTTED, DASHDOT = [6, 4], [1.5, 3], [7, 3, 1.5, 3]
+
+
+class RecentSettings:
+    """What an explorer showed for its most recent settings, so that a setting shown before
+    (a toggle pressed back, a slider returned) is redrawn from memory at no kernel cost.
+
+    Parameters
+    ----------
+    max_size : int, keyword-only
+        How many settings are kept; the least recently used goes first.
+    """
+
+    def __init__(self, *, max_size: int = 64):
+        if isinstance(max_size, bool) or not isinstance(max_size, int) or max_size < 1:
+            raise ValueError(f"max_size = {max_size!r}: a whole number of settings ≥ 1")
+        self.max_size = max_size
+        self._items: OrderedDict = OrderedDict()
+
+    def get(self, key):
+        """What was kept for ``key`` (now the most recent), or None.
+
+        Parameters
+        ----------
+        key : hashable
+            The setting.
+
+        Returns
+        -------
+        object or None
+        """
+        if key not in self._items:
+            return None
+        self._items.move_to_end(key)
+        return self._items[key]
+
+    def put(self, key, value) -> None:
+        """Keep ``value`` for ``key``, forgetting the least recent setting beyond ``max_size``.
+
+        Parameters
+        ----------
+        key : hashable
+            The setting.
+        value : object
+            What was shown for it.
+
+        Returns
+        -------
+        None
+        """
+        self._items[key] = value
+        self._items.move_to_end(key)
+        while len(self._items) > self.max_size:
+            self._items.popitem(last=False)
+
+    def __len__(self) -> int:
+        return len(self._items)
 
 
 #: Exact powers of ten (10**22 is the largest a float holds exactly).
