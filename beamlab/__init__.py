@@ -55,8 +55,9 @@ Plotting
     At the core's level (they draw what they are given and import no design):
     :mod:`~beamlab.figures` (the common style and colours), :mod:`beamlab.plotting` (the
     chapters' static figures, ``*_plot(data, ax=None, ...)`` returning the artists, one
-    module per topic) and :mod:`beamlab.live` (browser-drawn interactive figures, with
-    :mod:`beamlab.live.static` for a matplotlib snapshot).
+    module per topic), :mod:`~beamlab.figure_cache` (the PNG of such a figure stored and
+    served again while it is unchanged) and :mod:`beamlab.live` (browser-drawn interactive
+    figures, with :mod:`beamlab.live.static` for a matplotlib snapshot).
 
 Published designs
     One module per testbed's document, built on the core, holding what the document chose

@@ -45,7 +45,8 @@ from types import MappingProxyType
 import control as ct
 import numpy as np
 
-__all__ = ["KEEP_FOLDERS", "cache_folder", "clear", "fingerprint", "persistent"]
+__all__ = ["KEEP_FOLDERS", "cache_folder", "clear", "fingerprint", "persistent",
+           "write_atomic"]
 
 _LOG = logging.getLogger(__name__)
 
@@ -280,17 +281,38 @@ class _Pickler(pickle.Pickler):
     dispatch_table[np.ndarray] = _reduce_array
 
 
+def write_atomic(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically (a temporary file, then a rename); on failure
+    nothing is written (an unwritable cache only costs time).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file, in the cache folder; its folder is created if needed.
+    data : bytes
+        The content.
+
+    Returns
+    -------
+    None
+    """
+    _write(path, lambda fh: fh.write(data))
+
+
 def _store(path: Path, result) -> None:
-    """Write ``result`` to ``path`` atomically (a temporary file, then a rename)."""
+    """Pickle ``result`` to ``path`` atomically."""
+    _write(path, lambda fh: _Pickler(fh, protocol=pickle.HIGHEST_PROTOCOL).dump(result))
+
+
+def _write(path: Path, write) -> None:
     tmp = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
         with os.fdopen(fd, "wb") as fh:
-            _Pickler(fh, protocol=pickle.HIGHEST_PROTOCOL).dump(result)
+            write(fh)
         os.replace(tmp, path)
     except Exception as err:  # noqa: BLE001 - an unwritable cache only costs time
         _LOG.info("beamlab cache: not stored %s (%s)", path, err)
         if tmp is not None and os.path.exists(tmp):
             os.unlink(tmp)
-

@@ -14,6 +14,8 @@ from contextlib import contextmanager
 import matplotlib as mpl
 from matplotlib.figure import Figure
 
+from .figure_cache import StoredCanvas
+
 __all__ = ["STYLE", "use_style", "style", "new_figure", "figure_to_png",
            "MODE_COLOURS", "CONTROLLER_COLOURS"]
 
@@ -77,12 +79,15 @@ def new_figure(nrows: int = 1, ncols: int = 1, *, figsize=(6.4, 3.6), **kwargs):
     Returns
     -------
     fig : matplotlib.figure.Figure
-        The figure, constrained layout, drawn in :data:`STYLE`.
+        The figure, constrained layout, drawn in :data:`STYLE`, on a
+        :class:`beamlab.figure_cache.StoredCanvas` (so that a plotting function decorated
+        with :func:`~beamlab.figure_cache.stored_figure` has its PNG stored).
     axes : matplotlib.axes.Axes or numpy.ndarray of Axes
         As ``Figure.subplots`` returns them.
     """
     with mpl.rc_context(STYLE):
         fig = Figure(figsize=figsize, layout="constrained")
+        StoredCanvas(fig)
         axes = fig.subplots(nrows, ncols, **kwargs)
     return fig, axes
 

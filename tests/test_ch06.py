@@ -326,7 +326,7 @@ def test_weight_sweep_curves_are_distinguishable():
     f = np.logspace(-1, 1, 5)
     same = np.linspace(0.5, 2.0, 5)
     out = spr_weighting.weight_sensitivity_plot(f, {"coupled": {1: same, 2: same, 3: same}})
-    styles = {(ln.get_linestyle(), ln.get_marker()) for ln in out["coupled"]}
+    styles = {(ln.get_linestyle(), ln.get_marker()) for ln in out["lines"]["coupled"]}
     assert len(styles) == 3
 
 

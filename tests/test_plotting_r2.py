@@ -84,13 +84,13 @@ def test_weight_sensitivity_plot_draws_one_line_per_mode_and_design():
     factors = np.logspace(-1, 1, 5)
     ratios = {d: {i: factors ** (0.1 * i) for i in (1, 2, 3)} for d in spr.DESIGNS}
     out = spr_weighting.weight_sensitivity_plot(factors, ratios)
-    assert set(out) == set(spr.DESIGNS)
+    assert set(out["lines"]) == set(spr.DESIGNS) and out["figure"].canvas.key
     for d in spr.DESIGNS:
-        assert [type(x) for x in out[d]] == [Line2D] * 3
-        assert np.array_equal(out[d][2].get_ydata(), ratios[d][3])
+        assert [type(x) for x in out["lines"][d]] == [Line2D] * 3
+        assert np.array_equal(out["lines"][d][2].get_ydata(), ratios[d][3])
     with pytest.raises(ValueError, match="ratios"):
         spr_weighting.weight_sensitivity_plot(factors[:-1], ratios)
-    _close(out[spr.DESIGNS[0]][0])
+    _close(out["lines"][spr.DESIGNS[0]][0])
 
 
 # ---- chapter 8 -------------------------------------------------------------------------------

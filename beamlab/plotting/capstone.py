@@ -15,6 +15,7 @@ import math
 import numpy as np
 
 from . import figure_and_axes
+from ..figure_cache import stored_figure
 
 __all__ = ["COMMAND_RANGE_AD", "HUB_RANGE_DEG", "GAUGE_RANGE_AD", "capstone_plot",
            "capstone_damping_plot"]
@@ -37,6 +38,7 @@ def _clipped(y, lo, hi):
     return out, bool(beyond.any())
 
 
+@stored_figure
 def capstone_plot(report, axes=None, *, reference=None, label="your design",
                   reference_label="thesis design", title=None):
     """A design's 45° step with the hardware effects: hub angle, strain gauge #0 and the D/A
@@ -116,6 +118,7 @@ def capstone_plot(report, axes=None, *, reference=None, label="your design",
     return out
 
 
+@stored_figure
 def capstone_damping_plot(report, ax=None, *, reference=None, label="your design",
                           reference_label="thesis design"):
     """Closed-loop damping ratio of flexible modes 1–5 (log axis): the design's, the same PD

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..figures import MODE_COLOURS, new_figure
 from ..responses import TimeResponse
+from ..figure_cache import stored_figure
 
 __all__ = ["drivetrain_slew_plot", "gear_scan_plot"]
 
@@ -25,6 +26,7 @@ _SCAN_FIELDS = ("gear_ratio", "friction_fraction", "residual_none", "residual_co
                 "residual_compliance_pzt", "duration_s")
 
 
+@stored_figure
 def drivetrain_slew_plot(runs, cases, titles, axes=None, *, every: int = 4, suptitle=None,
                          figsize=(8.4, 9.0)) -> dict:
     """End-tip error and strain at the first gauge for each case, with and without the PZT
@@ -110,6 +112,7 @@ def drivetrain_slew_plot(runs, cases, titles, axes=None, *, every: int = 4, supt
     return out
 
 
+@stored_figure
 def gear_scan_plot(scan, axes=None, *, rotor_spring_hz, breakaway_gear_ratio,
                    beam_modes_hz, nyquist_hz, suptitle=None, figsize=(9.6, 3.3)) -> dict:
     """The drive-train verdicts over the gear ratio N (direct drive = 1): the friction case's

@@ -15,9 +15,10 @@ from . import axes_of_shape
 from ..figures import new_figure
 from ..linsys import RootLocus
 from ..phase_compensation import DAMPING_READINGS, DampingScan
+from ..figure_cache import stored_figure
 
-__all__ = ["FibreResponse", "Locus", "fibre_response_plot", "root_locus_plot",
-           "damping_scan_plot", "slew_plot"]
+__all__ = ["FibreResponse", "Locus", "LocusPanel", "fibre_response_plot", "root_locus_plot",
+           "root_locus_panels_plot", "damping_scan_plot", "slew_plot"]
 
 BLUE, RED, GREY, GREEN, BLACK = "#1f5fa8", "#c0392b", "#7f7f7f", "#2e8b57", "#222222"
 AXIS_GREY = "#999999"
@@ -44,6 +45,7 @@ class FibreResponse:
     linear_range_rad: float
 
 
+@stored_figure
 def fibre_response_plot(data: FibreResponse, axes=None, *, figsize=(10.0, 3.4)) -> dict:
     """Eq. 6 (intensity at a lobe peak against the optical phase) and eq. 12 (output at
     quadrature, DC removed, with its linear approximation and the 5 % linear range).
@@ -109,6 +111,7 @@ class Locus:
     label: str = "k > 0"
 
 
+@stored_figure
 def root_locus_plot(loci, ax=None, *, zeros=None, marked_poles=None, marked_label=None,
                     xlim=None, ylim=None, title=None,
                     open_loop_label: str = "open-loop poles", hz_axis: bool = True,
@@ -203,8 +206,70 @@ def root_locus_plot(loci, ax=None, *, zeros=None, marked_poles=None, marked_labe
     return out
 
 
+@dataclass(frozen=True, eq=False)
+class LocusPanel:
+    """One panel of a row of root loci: :func:`root_locus_plot`'s data and options.
+
+    ``loci`` are the :class:`Locus` drawn; ``zeros`` and ``marked_poles`` (1/s) are marked
+    with ``marked_label``; ``xlim`` (1/s), ``ylim`` (rad/s) and ``title`` as in
+    :func:`root_locus_plot`."""
+
+    loci: tuple
+    title: str | None = None
+    xlim: tuple | None = None
+    ylim: tuple | None = None
+    zeros: np.ndarray | None = None
+    marked_poles: np.ndarray | None = None
+    marked_label: str | None = None
+
+
+@stored_figure
+def root_locus_panels_plot(panels, axes=None, *, figsize=None) -> dict:
+    """Root loci side by side, one :class:`LocusPanel` per panel (App. A Figs 3, 6, 8, 10).
+
+    Parameters
+    ----------
+    panels : sequence of LocusPanel
+        The panels, left to right.
+    axes : array of matplotlib Axes, optional
+        One per panel; a new figure 4.2 in high when None (5.5 in wide per panel for one or
+        two panels, 14 in for three, 14/3 in per panel for more).
+    figsize : tuple of float, keyword-only, optional
+        Size [in] of a new figure, instead of the default.
+
+    Returns
+    -------
+    dict
+        ``{"figure", "axes", "panels": [root_locus_plot's dict per panel]}``.
+
+    Raises
+    ------
+    TypeError
+        If an element of ``panels`` is not a :class:`LocusPanel`.
+    ValueError
+        If ``panels`` is empty, or ``axes`` does not hold one Axes per panel.
+    """
+    panels = list(panels)
+    if not panels:
+        raise ValueError("panels is empty: give at least one LocusPanel")
+    for pn in panels:
+        if not isinstance(pn, LocusPanel):
+            raise TypeError(f"panels must hold LocusPanel objects, got {type(pn).__name__}")
+    given = axes_of_shape(axes, (len(panels),))
+    if given is None:
+        width = 5.5 * len(panels) if len(panels) < 3 else 14.0 / 3 * len(panels)
+        _, given = new_figure(1, len(panels), figsize=figsize or (width, 4.2))
+        given = np.atleast_1d(given)
+    out = {"figure": given[0].figure, "axes": given, "panels": []}
+    for ax, pn in zip(given, panels):
+        out["panels"].append(root_locus_plot(
+            pn.loci, ax, zeros=pn.zeros, marked_poles=pn.marked_poles,
+            marked_label=pn.marked_label, xlim=pn.xlim, ylim=pn.ylim, title=pn.title))
+    return out
+
 # --- damping increases (App. A: "16 % and 28 %") -------------------------------------------------
 
+@stored_figure
 def damping_scan_plot(scans, axes=None, *, printed, ratio_band, readings=DAMPING_READINGS,
                       figsize=(14.0, 7.0)) -> dict:
     """Each mode's damping change and the ratio of the increases along the stable gains,
@@ -295,6 +360,7 @@ def damping_scan_plot(scans, axes=None, *, printed, ratio_band, readings=DAMPING
 
 # --- slews (App. A Figs 11-15) -------------------------------------------------------------------
 
+@stored_figure
 def slew_plot(views, titles, axes=None, *, fibre_band, figsize=(13.0, 5.8)) -> dict:
     """Open- and closed-loop slews: the fibre signal (top row) and the tip position (bottom
     row), one column per slew (after App. A Figs 11–15).

@@ -15,6 +15,7 @@ from .. import figures
 from . import figure_and_axes
 from ..linsys import RootLocus
 from ..pd import PDFamily
+from ..figure_cache import stored_figure
 
 __all__ = ["pd_family_plot", "mode_polyline", "pd_root_locus_plot", "pd_root_loci_plot",
            "PDFamilyTrends", "pd_family_trends_plot"]
@@ -22,6 +23,7 @@ __all__ = ["pd_family_plot", "mode_polyline", "pd_root_locus_plot", "pd_root_loc
 _BAND_GREY = "0.85"
 
 
+@stored_figure
 def pd_family_plot(family: PDFamily, axes=None, *, printed_p: float, printed_d: float,
                    printed_omega_r_hz: float, omega_r1_rad_s: float,
                    band_hz: tuple[float, float]) -> dict:
@@ -118,6 +120,7 @@ def mode_polyline(locus: RootLocus, mode: int) -> tuple[np.ndarray, np.ndarray]:
     return np.concatenate(xs), np.concatenate(ys)
 
 
+@stored_figure
 def pd_root_locus_plot(locus: RootLocus, ax=None, *, modes=None, xlim=None, ylim=None,
                        markers=None, open_loop: bool = True, marker_size: float = 2.2) -> dict:
     """One panel of thesis Fig. 4.4: the PD root locus along the design family.
@@ -185,6 +188,7 @@ def pd_root_locus_plot(locus: RootLocus, ax=None, *, modes=None, xlim=None, ylim
     return out
 
 
+@stored_figure
 def pd_root_loci_plot(locus: RootLocus, axes=None, *, views, design_poles, markers=None,
                       modes=range(3), annotations=()) -> dict:
     """Thesis Fig. 4.4: the PD root locus in a close-up and a wider view, with a design's poles.
@@ -272,6 +276,7 @@ class PDFamilyTrends:
     design_omega_r_hz: float
 
 
+@stored_figure
 def pd_family_trends_plot(trends: PDFamilyTrends, axes=None) -> dict:
     """Four panels against ω_r: rigid-body speed, ζ₁, mode 1's pole speed, mode 2's damping.
 

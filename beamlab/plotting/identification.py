@@ -14,6 +14,7 @@ import numpy as np
 from .. import figures
 from . import figure_and_axes
 from ..identification import DecayFit, FrequencyResponseEstimate
+from ..figure_cache import stored_figure
 
 __all__ = ["ExcitationPanel", "excitation_plot", "FRFZoom", "frf_estimates_plot",
            "decay_fit_plot", "band_pass_decay_plot", "ESTIMATE_COLOURS",
@@ -63,6 +64,7 @@ class ExcitationPanel:
     power: np.ndarray
 
 
+@stored_figure
 def excitation_plot(panels, axes=None, *, band_hz: tuple[float, float],
                     figsize=(11.0, 5.0)) -> dict:
     """Excitation signals (a stretch of one period) above their spectra.
@@ -138,6 +140,7 @@ class FRFZoom:
     true_magnitude: np.ndarray
 
 
+@stored_figure
 def frf_estimates_plot(estimates: dict, *, true_magnitude, zooms, duration_s: float,
                        figure=None) -> dict:
     """Bode magnitude of the FRF estimates against the true plant, with zooms on resonances.
@@ -209,6 +212,7 @@ def frf_estimates_plot(estimates: dict, *, true_magnitude, zooms, duration_s: fl
     return out
 
 
+@stored_figure
 def decay_fit_plot(fit: DecayFit, coulomb_fit: DecayFit, quiet_fit: DecayFit, axes=None, *,
                    zeta_lab: float) -> dict:
     """A dwell record's free decay and its eq. 3.75 fits, with and without hub friction.
@@ -273,6 +277,7 @@ def decay_fit_plot(fit: DecayFit, coulomb_fit: DecayFit, quiet_fit: DecayFit, ax
     return out
 
 
+@stored_figure
 def band_pass_decay_plot(cases, axes=None, *, title: str, figsize=(11.0, 3.2)) -> dict:
     """Decay-envelope fits (eq. 3.75) of one signal under several band passes, side by side.
 

@@ -12,6 +12,7 @@ import numpy as np
 
 from .. import figures
 from ..beam import Modes
+from ..figure_cache import stored_figure
 
 __all__ = ["CharacteristicCurves", "characteristic_plot", "mode_nodes_m", "mode_shape_grid_plot",
            "modal_curvature_plot", "NEAR_HUB_FRACTION"]
@@ -45,6 +46,7 @@ class CharacteristicCurves:
     hub_inertia_kg_m2: float
 
 
+@stored_figure
 def characteristic_plot(curves: CharacteristicCurves, ax=None, *,
                         title: str = "Characteristic equation 3.7 and its roots",
                         figure_legend: bool = True) -> dict:
@@ -135,6 +137,7 @@ def mode_nodes_m(modes: Modes, mode: int, *, n_points: int = 20001) -> np.ndarra
     return x[i] - phi[i] * (x[i + 1] - x[i]) / (phi[i + 1] - phi[i])
 
 
+@stored_figure
 def mode_shape_grid_plot(modes: Modes, axes=None, *, shown=(0, 1, 2, 3)) -> dict:
     """Thesis Fig. 3.3: one panel per normal mode, scaled to unit modal mass.
 
@@ -194,6 +197,7 @@ def mode_shape_grid_plot(modes: Modes, axes=None, *, shown=(0, 1, 2, 3)) -> dict
     return {"figure": fig, "lines": lines, "nodes": markers, "notes": notes}
 
 
+@stored_figure
 def modal_curvature_plot(modes: Modes, ax=None, *, gauge_x_m: float,
                          shown=(1, 2, 3, 4)) -> dict:
     """Modal curvatures φ_i''(x) along the beam, with a strain gauge's position (eq. 3.56).

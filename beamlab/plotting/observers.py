@@ -20,6 +20,7 @@ from matplotlib.ticker import NullFormatter
 
 from ..figures import MODE_COLOURS
 from . import figure_and_axes
+from ..figure_cache import stored_figure
 
 __all__ = ["KIND_TITLES", "ORDER_LABELS", "synthesized_output_plot",
            "observer_comparison_plot", "spr_rows_comparison_plot", "observer_scan_plot",
@@ -45,6 +46,7 @@ def _band_text(band_hz) -> str:
     return f"{lo:g}–{hi:g} Hz"
 
 
+@stored_figure
 def synthesized_output_plot(view, axes=None, *, colour=BLUE, label=None, lw=1.8, ideal=True,
                             ideal_label="ideal (eq. 4.53)", pr_band=True) -> dict:
     """Ideal (eq. 4.53, dashed) and actual (eq. 4.62) r → ŷ_spr of one observer: magnitude
@@ -102,6 +104,7 @@ def _phase_axis(ax) -> None:
     ax.set_ylim(-400, 200)
 
 
+@stored_figure
 def observer_comparison_plot(views, axes=None, *, band_hz, k1: int,
                              figsize=(13.0, 5.4)) -> dict:
     """Figs 5.4–5.6 side by side: one column per observer, ideal vs actual r → ŷ_spr
@@ -162,6 +165,7 @@ def observer_comparison_plot(views, axes=None, *, band_hz, k1: int,
     return out
 
 
+@stored_figure
 def spr_rows_comparison_plot(views_by_row, axes=None, *, band_hz, k1: int,
                              colours=(BLUE, ORANGE, GREEN), figsize=(11.0, 5.4)) -> dict:
     """Cf. Fig. 5.8: the coupled and the decoupled synthesized output (one column each) with
@@ -260,6 +264,7 @@ def _check_series(series) -> None:
                              "at least two are needed")
 
 
+@stored_figure
 def observer_scan_plot(series, stated, axes=None, *, order_holds, band_hz, k1: int, k2: int,
                        order_labels=ORDER_LABELS, titles=KIND_TITLES,
                        figsize=(13.0, 6.4)) -> dict:
@@ -354,6 +359,7 @@ def observer_scan_plot(series, stated, axes=None, *, order_holds, band_hz, k1: i
     return out
 
 
+@stored_figure
 def unmodelled_damping_plot(series, axes=None, *, printed, ideal, open_loop, k2: int,
                             titles=KIND_TITLES, figsize=(13.0, 5.8)) -> dict:
     """The damping ratio of each unmodelled mode (one row per mode) under PD + SPR closed on

@@ -15,6 +15,7 @@ import numpy as np
 from .. import figures
 from . import figure_and_axes
 from ..passivity import PRFrequencyResult
+from ..figure_cache import stored_figure
 
 __all__ = ["strain_law_error_plot", "pr_bode_plot", "NyquistPanel", "pr_nyquist_plot",
            "curvature_sign_plot", "feedback_abscissa_plot"]
@@ -23,6 +24,7 @@ __all__ = ["strain_law_error_plot", "pr_bode_plot", "NyquistPanel", "pr_nyquist_
 NOT_PR_COLOUR = "#b3261e"
 
 
+@stored_figure
 def strain_law_error_plot(slope_rad, linear_error, series_error: dict, ax=None) -> dict:
     """Relative error of the strain laws against eq. 3.47, against the slope w'.
 
@@ -78,6 +80,7 @@ def strain_law_error_plot(slope_rad, linear_error, series_error: dict, ax=None) 
     return out
 
 
+@stored_figure
 def pr_bode_plot(tests, axes=None, *, f_lim_hz=(0.1, 100.0), mode_freq_hz=None) -> dict:
     """Thesis Fig. 3.7: Bode plots of D/A command → velocity outputs, PR ones in green.
 
@@ -183,6 +186,7 @@ class NyquistPanel:
     mode_diameters: np.ndarray
 
 
+@stored_figure
 def pr_nyquist_plot(panels, axes=None) -> dict:
     """Nyquist plots of velocity outputs with each mode's circle diameter marked (eq. 4.11).
 
@@ -231,6 +235,7 @@ def pr_nyquist_plot(panels, axes=None) -> dict:
     return out
 
 
+@stored_figure
 def curvature_sign_plot(x_m, curvature_ratio, ax=None, *, limit_x_m: float,
                         gauge_x_m: float) -> dict:
     """The sign of c_i b_i along the beam: φ_i''(x)/φ_i''(0) of each mode (eq. 3.56).
@@ -284,6 +289,7 @@ def curvature_sign_plot(x_m, curvature_ratio, ax=None, *, limit_x_m: float,
     return out
 
 
+@stored_figure
 def feedback_abscissa_plot(gains, curves, ax=None) -> dict:
     """Static rate feedback u = −k y: the closed loop's spectral abscissa against k.
 

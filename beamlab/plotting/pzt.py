@@ -13,6 +13,7 @@ import numpy as np
 
 from . import axes_of_shape
 from ..figures import MODE_COLOURS, new_figure
+from ..figure_cache import stored_figure
 
 __all__ = ["ModalStrain", "modal_strain_plot", "lqr_disturbance_plot"]
 
@@ -39,6 +40,7 @@ class ModalStrain:
         return int(np.shape(self.modal_strain)[0])
 
 
+@stored_figure
 def modal_strain_plot(panels, axes=None, *, actual_x_m=(), figsize=(8.4, 3.2)) -> dict:
     """Superposed modal strain with the optimal (Table 1) and actual (Table 2) PZT sites, one
     panel per number of modes (cf. Figs 7–8 of Choi et al.).
@@ -99,6 +101,7 @@ def modal_strain_plot(panels, axes=None, *, actual_x_m=(), figsize=(8.4, 3.2)) -
     return out
 
 
+@stored_figure
 def lqr_disturbance_plot(views, titles, axes=None, *, suptitle=None,
                          figsize=(8.4, 5.0)) -> dict:
     """Tip deflection with and without the PZT loop under tip-force disturbances (the LQR of

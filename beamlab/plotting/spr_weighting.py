@@ -9,6 +9,7 @@ import numpy as np
 from matplotlib.ticker import NullFormatter
 
 from ..figures import MODE_COLOURS, new_figure
+from ..figure_cache import stored_figure
 
 __all__ = ["DAMPING_BAR_COLOURS", "table4_2_damping_plot", "spr_output_phase_plot",
            "weight_sensitivity_plot"]
@@ -22,6 +23,7 @@ def _check_same_length(name, values, n, unit="1"):
         raise ValueError(f"{name} has {len(values)} values ({unit}), one per mode ({n}) expected")
 
 
+@stored_figure
 def table4_2_damping_plot(damping, published_pd, published_spr, ax=None, *, modes=(1, 2, 3, 4, 5),
                           colours=DAMPING_BAR_COLOURS, design_modes=3):
     """Bars of the computed damping ratios per mode against Table 4.2's printed ones.
@@ -47,6 +49,7 @@ def table4_2_damping_plot(damping, published_pd, published_spr, ax=None, *, mode
     Returns
     -------
     dict
+        ``"figure"``: the Figure drawn on;
         ``"bars"``: the BarContainers (one per entry of ``damping``), ``"published"``: the two
         Line2D of Table 4.2's values, ``"legend"``: the figure legend.
 
@@ -81,9 +84,10 @@ def table4_2_damping_plot(damping, published_pd, published_spr, ax=None, *, mode
     ax.set_ylabel("damping ratio ζ")
     ax.set_title("The SPR loop doubles the damping of modes 2 and 3 (Table 4.2)")
     legend = ax.figure.legend(loc="outside lower center", ncols=3, fontsize=8)
-    return {"bars": bars, "published": published, "legend": legend}
+    return {"figure": ax.figure, "bars": bars, "published": published, "legend": legend}
 
 
+@stored_figure
 def spr_output_phase_plot(freq_hz, phase_design_deg, phase_full_deg, axes=None, *,
                           close_up_hz=(34.0, 37.0), close_up_deg=(-97, -78),
                           close_up_title="close-up at mode 4 (35.4 Hz)"):
@@ -108,6 +112,7 @@ def spr_output_phase_plot(freq_hz, phase_design_deg, phase_full_deg, axes=None, 
     Returns
     -------
     dict
+        ``"figure"``: the Figure drawn on;
         ``"full"``, ``"design"``: the Line2D per panel (left, right), ``"band"``: the two
         shaded ±90° spans.
 
@@ -122,7 +127,7 @@ def spr_output_phase_plot(freq_hz, phase_design_deg, phase_full_deg, axes=None, 
             raise ValueError(f"{name} has shape {np.shape(ph)} (deg), freq_hz {freq_hz.shape} (Hz)")
     if axes is None:
         _, axes = new_figure(1, 2, figsize=(8.0, 3.2), width_ratios=(2.2, 1))
-    out = {"full": [], "design": [], "band": []}
+    out = {"figure": np.ravel(axes)[0].figure, "full": [], "design": [], "band": []}
     for ax, xlim, ylim, ticks in zip(axes, ((0.1, 1000.0), close_up_hz), ((-120, 120), close_up_deg),
                                      ([-90, 0, 90], [-95, -90, -85, -80])):
         out["band"].append(ax.axhspan(-90, 90, color="#2e8b57", alpha=0.12,
@@ -144,6 +149,7 @@ def spr_output_phase_plot(freq_hz, phase_design_deg, phase_full_deg, axes=None, 
 _SWEEP_STYLE = {1: ("-", "o"), 2: ("--", "s"), 3: (":", "D"), 4: ("-.", "^"), 5: ("-", "v")}
 
 
+@stored_figure
 def weight_sensitivity_plot(factors, ratios, axes=None):
     """Damping ratio of each design mode, relative to Table 4.3's design, as its weight is scaled.
 
@@ -159,8 +165,8 @@ def weight_sensitivity_plot(factors, ratios, axes=None):
 
     Returns
     -------
-    dict of str to list of Line2D
-        Design name → one line per mode.
+    dict
+        ``"figure"``: the Figure drawn on; ``"lines"``: design name → one Line2D per mode.
 
     Raises
     ------
@@ -173,9 +179,9 @@ def weight_sensitivity_plot(factors, ratios, axes=None):
     axes = np.ravel(axes)
     if len(axes) < len(ratios):
         raise ValueError(f"{len(ratios)} designs need as many axes, got {len(axes)}")
-    out = {}
+    out = {"figure": axes[0].figure, "lines": {}}
     for ax, (design, per_mode) in zip(axes, ratios.items()):
-        out[design] = []
+        lines = out["lines"][design] = []
         for i, ratio in per_mode.items():
             if np.shape(ratio) != factors.shape:
                 raise ValueError(f"ratios[{design!r}][{i}] has shape {np.shape(ratio)}, "
@@ -183,10 +189,10 @@ def weight_sensitivity_plot(factors, ratios, axes=None):
             # ζ₂ and ζ₃ of the coupled design lie on top of each other (both elasticities
             # ≈ 0.5): a dash and a marker of their own keep every mode's curve readable.
             dash, marker = _SWEEP_STYLE.get(i, ("-", None))
-            out[design] += ax.plot(factors, ratio, color=MODE_COLOURS[i], linestyle=dash,
-                                   marker=marker, markevery=(i % 3, 3), markersize=4.5,
-                                   markerfacecolor="white", linewidth=1.6,
-                                   label=f"ζ{i} when α{i} is scaled")
+            lines += ax.plot(factors, ratio, color=MODE_COLOURS[i], linestyle=dash,
+                             marker=marker, markevery=(i % 3, 3), markersize=4.5,
+                             markerfacecolor="white", linewidth=1.6,
+                             label=f"ζ{i} when α{i} is scaled")
         ax.set_xscale("log"); ax.set_yscale("log")
         ax.set_yticks([0.5, 1, 2, 5], ["0.5", "1", "2", "5"], minor=False)
         ax.yaxis.set_minor_formatter(NullFormatter())

@@ -11,6 +11,7 @@ import numpy as np
 from matplotlib.ticker import FixedLocator, MultipleLocator, NullFormatter
 
 from ..figures import CONTROLLER_COLOURS, new_figure
+from ..figure_cache import stored_figure
 
 __all__ = ["CONTROLLER_LABELS", "step_response_plot", "step_close_up_plot", "envelope_plot",
            "sample_rate_plot", "friction_plot", "gauge0_frequency_plot"]
@@ -25,6 +26,7 @@ def _style(c, *, colours, labels, lw_spr, lw_pd):
     return dict(color=colours[c], lw=lw_spr if c == "pd+spr" else lw_pd, label=labels[c])
 
 
+@stored_figure
 def step_response_plot(runs, axes=None, *, reference_deg=45.0, t_max_s=6.0, arc_mm=None,
                        colours=CONTROLLER_COLOURS, labels=CONTROLLER_LABELS,
                        title="45° hub step, ideal observer, 5 true modes, 500 Hz (cf. Fig. 5.2)"):
@@ -53,7 +55,8 @@ def step_response_plot(runs, axes=None, *, reference_deg=45.0, t_max_s=6.0, arc_
 
     Returns
     -------
-    dict of str to list of Line2D
+    dict
+        ``"figure"``: the Figure drawn on;
         ``"hub"``, ``"gauge0"``, ``"tip"``: one line per run (in the order of ``runs``);
         ``"reference"``: the reference and 90 % lines (of the hub, then of the tip).
 
@@ -64,7 +67,7 @@ def step_response_plot(runs, axes=None, *, reference_deg=45.0, t_max_s=6.0, arc_
     """
     if axes is None:
         _, axes = new_figure(1, 3, figsize=(13.0, 3.8))
-    out = {"hub": [], "gauge0": [], "tip": []}
+    out = {"figure": np.ravel(axes)[0].figure, "hub": [], "gauge0": [], "tip": []}
     for c, r in runs.items():
         kw = _style(c, colours=colours, labels=labels, lw_spr=1.6, lw_pd=1.3)
         kw["ls"] = "-" if c == "pd+spr" else "--"
@@ -100,6 +103,7 @@ def step_response_plot(runs, axes=None, *, reference_deg=45.0, t_max_s=6.0, arc_
     return out
 
 
+@stored_figure
 def step_close_up_plot(runs_by_modes, axes=None, *, window_s, arc_mm, fig_axis_ad,
                        colours=CONTROLLER_COLOURS, labels=CONTROLLER_LABELS):
     """Fig. 5.3 of the thesis: gauge #0 and the tip's departure from the rigid arc, close up.
@@ -123,6 +127,7 @@ def step_close_up_plot(runs_by_modes, axes=None, *, window_s, arc_mm, fig_axis_a
     Returns
     -------
     dict
+        ``"figure"``: the Figure drawn on;
         ``"gauge0"``, ``"tip"``: dict number of modes → list of Line2D (one per controller; the
         tip's in µm); ``"axis"``: the dotted lines of Fig. 5.3's axis range.
 
@@ -136,7 +141,7 @@ def step_close_up_plot(runs_by_modes, axes=None, *, window_s, arc_mm, fig_axis_a
         raise ValueError(f"window_s = {window_s} s is empty")
     if axes is None:
         _, axes = new_figure(2, len(runs_by_modes), figsize=(12.0, 6.2), sharex=True)
-    out = {"gauge0": {}, "tip": {}, "axis": []}
+    out = {"figure": np.ravel(axes)[0].figure, "gauge0": {}, "tip": {}, "axis": []}
     for j, (n, runs) in enumerate(runs_by_modes.items()):
         out["gauge0"][n], out["tip"][n] = [], []
         for c, r in runs.items():
@@ -158,6 +163,7 @@ def step_close_up_plot(runs_by_modes, axes=None, *, window_s, arc_mm, fig_axis_a
     return out
 
 
+@stored_figure
 def envelope_plot(runs_by_modes, envelopes, axes=None, *, t_env_s, window_s, t_from_s=1.0,
                   half_count_ad=0.5, colours=CONTROLLER_COLOURS, labels=CONTROLLER_LABELS):
     """|gauge #0| on a log scale with the fitted decay envelope of each mode (eq. 3.75's form).
@@ -185,6 +191,7 @@ def envelope_plot(runs_by_modes, envelopes, axes=None, *, t_env_s, window_s, t_f
     Returns
     -------
     dict
+        ``"figure"``: the Figure drawn on;
         ``"signal"``, ``"envelopes"``: dict number of modes → list of Line2D.
 
     Raises
@@ -196,7 +203,7 @@ def envelope_plot(runs_by_modes, envelopes, axes=None, *, t_env_s, window_s, t_f
     if axes is None:
         _, axes = new_figure(1, len(runs_by_modes), figsize=(12.0, 3.9), sharey=True)
     axes = np.ravel(axes)
-    out = {"signal": {}, "envelopes": {}}
+    out = {"figure": axes[0].figure, "signal": {}, "envelopes": {}}
     for ax, (n, runs) in zip(axes, runs_by_modes.items()):
         out["signal"][n], out["envelopes"][n] = [], []
         for c, r in runs.items():
@@ -224,6 +231,7 @@ def envelope_plot(runs_by_modes, envelopes, axes=None, *, t_env_s, window_s, t_f
     return out
 
 
+@stored_figure
 def sample_rate_plot(t_s, hub_difference_deg, max_difference, axes=None, *, unstable_hz=(),
                      colours=None):
     """The sampled (Tustin) loop against the continuous one, over the sample rate.
@@ -247,6 +255,7 @@ def sample_rate_plot(t_s, hub_difference_deg, max_difference, axes=None, *, unst
     Returns
     -------
     dict
+        ``"figure"``: the Figure drawn on;
         ``"difference"``: the Line2D per rate of panel (a); ``"hub"``, ``"gauge0"``: the two
         Line2D of panel (b) (the gauge's divided by 100); ``"unstable"``: the spans.
 
@@ -261,7 +270,7 @@ def sample_rate_plot(t_s, hub_difference_deg, max_difference, axes=None, *, unst
     if axes is None:
         _, axes = new_figure(1, 2, figsize=(12.0, 3.9))
     colours = colours or {}
-    out = {"difference": []}
+    out = {"figure": np.ravel(axes)[0].figure, "difference": []}
     for f in t_s:
         out["difference"] += axes[0].plot(t_s[f], hub_difference_deg[f], color=colours.get(f),
                                           lw=1.2, label=f"{f:.0f} Hz")
@@ -289,6 +298,7 @@ def sample_rate_plot(t_s, hub_difference_deg, max_difference, axes=None, *, unst
     return out
 
 
+@stored_figure
 def friction_plot(runs_by_observer, dead_band_deg, axes=None, *, observer_names, friction_nm,
                   reference_deg=45.0, t_from_s=1.5, colours=CONTROLLER_COLOURS,
                   labels=CONTROLLER_LABELS):
@@ -317,6 +327,7 @@ def friction_plot(runs_by_observer, dead_band_deg, axes=None, *, observer_names,
     Returns
     -------
     dict
+        ``"figure"``: the Figure drawn on;
         ``"hub"``: observer → list of Line2D (one per controller); ``"band"``: observer → the
         dotted band edges.
 
@@ -328,7 +339,7 @@ def friction_plot(runs_by_observer, dead_band_deg, axes=None, *, observer_names,
     if axes is None:
         _, axes = new_figure(1, len(runs_by_observer), figsize=(12.0, 3.9), sharey=True)
     axes = np.ravel(axes)
-    out = {"hub": {}, "band": {}}
+    out = {"figure": axes[0].figure, "hub": {}, "band": {}}
     for ax, (obs, runs) in zip(axes, runs_by_observer.items()):
         out["hub"][obs], out["band"][obs] = [], []
         for c, r in runs.items():
@@ -352,6 +363,7 @@ def friction_plot(runs_by_observer, dead_band_deg, axes=None, *, observer_names,
     return out
 
 
+@stored_figure
 def gauge0_frequency_plot(freq_hz, magnitude, axes=None, *, mode_freq_hz,
                           colours=CONTROLLER_COLOURS, labels=CONTROLLER_LABELS):
     """Fig. 5.11 of the thesis: |r → gauge #0| of the closed loop, linear and in decibels,
@@ -373,7 +385,8 @@ def gauge0_frequency_plot(freq_hz, magnitude, axes=None, *, mode_freq_hz,
 
     Returns
     -------
-    dict of str to list of Line2D
+    dict
+        ``"figure"``: the Figure drawn on;
         ``"linear"``, ``"db"``: one line per controller.
 
     Raises
@@ -388,7 +401,7 @@ def gauge0_frequency_plot(freq_hz, magnitude, axes=None, *, mode_freq_hz,
                              f"({freq_hz.shape} Hz); got shape {np.shape(m)}")
     if axes is None:
         _, axes = new_figure(1, 2, figsize=(12.0, 4.0))
-    out = {"linear": [], "db": []}
+    out = {"figure": np.ravel(axes)[0].figure, "linear": [], "db": []}
     for c, m in magnitude.items():
         ls = "-" if c == "pd+spr" else ":"
         out["linear"] += axes[0].semilogx(freq_hz, m, ls, color=colours[c], lw=1.5,

@@ -11,6 +11,7 @@ from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
 from ..figures import new_figure
 from ..params import Testbed
 from ..plant import gain_chain
+from ..figure_cache import stored_figure
 
 __all__ = ["testbed_diagram_plot"]
 
@@ -18,6 +19,7 @@ __all__ = ["testbed_diagram_plot"]
 DIAGRAM_TITLE = "The testbed's signal loop (after thesis Fig. 3.2)"
 
 
+@stored_figure
 def testbed_diagram_plot(params: Testbed, ax=None, *, title: str = DIAGRAM_TITLE,
                          figsize=(9.0, 4.1)) -> dict:
     """Block diagram of the testbed's signal loop (after thesis Fig. 3.2).
