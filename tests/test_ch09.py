@@ -227,6 +227,38 @@ def test_root_locus_plot_says_rad_s_and_shows_hz():
     plt.close(out["figure"])
 
 
+def test_root_locus_panels_plot_draws_each_panel_as_root_locus_plot_does():
+    """Chapter 9's rows of loci: one panel per LocusPanel, each with its limits, title and
+    marks; a figure of its own (so its PNG is stored), or the caller's axes."""
+    import matplotlib
+    matplotlib.use("Agg")
+    from beamlab import figures
+    from beamlab import phase_compensation as pc
+    from beamlab.fibre_report import locus_gains, report_tf, SLEWING_BEAM_READING
+    from beamlab.plotting import fibre as fplot
+    rl = pc.root_locus(report_tf(9, reading=SLEWING_BEAM_READING), locus_gains("slewing_beam"))
+    marked = np.array([-1.0 + 5.0j])
+    panels = [fplot.LocusPanel((fplot.Locus(rl),), "left", xlim=(-6, 3), ylim=(0, 45)),
+              fplot.LocusPanel((fplot.Locus(rl, "#c0392b", "k < 0"),), "right", xlim=(-25, 3),
+                               ylim=(0, 40), marked_poles=marked, marked_label="chosen")]
+    out = fplot.root_locus_panels_plot(panels)
+    assert [p["ax"].get_title() for p in out["panels"]] == ["left", "right"]
+    assert out["panels"][1]["ax"].get_xlim() == (-25, 3)
+    assert out["panels"][1]["marked"].get_label() == "chosen"
+    assert out["panels"][0]["marked"] is None
+    assert tuple(out["figure"].get_size_inches()) == (11.0, 4.2)
+    assert out["figure"].canvas.key                        # its own figure: stored
+    fig, axes = figures.new_figure(1, 2)
+    mine = fplot.root_locus_panels_plot(panels, axes)
+    assert mine["figure"] is fig and fig.canvas.key is None
+    with pytest.raises(ValueError, match="panels is empty"):
+        fplot.root_locus_panels_plot([])
+    with pytest.raises(TypeError, match="LocusPanel"):
+        fplot.root_locus_panels_plot([fplot.Locus(rl)])
+    with pytest.raises(ValueError, match="axes"):
+        fplot.root_locus_panels_plot(panels, axes[:1])
+
+
 def test_a_setting_shown_again_is_the_same_figure():
     """A setting shown before (the amplifier toggle pressed back) is the figure a fresh
     explorer draws for it, and its curves share one time axis (packed once a message)."""

@@ -111,6 +111,17 @@ class Locus:
     label: str = "k > 0"
 
 
+def _items_of(items, cls, name: str) -> list:
+    """``items`` as a list, checked: not empty, every element a ``cls``."""
+    items = list(items)
+    if not items:
+        raise ValueError(f"{name} is empty: give at least one {cls.__name__}")
+    for item in items:
+        if not isinstance(item, cls):
+            raise TypeError(f"{name} must hold {cls.__name__} objects, got {type(item).__name__}")
+    return items
+
+
 @stored_figure
 def root_locus_plot(loci, ax=None, *, zeros=None, marked_poles=None, marked_label=None,
                     xlim=None, ylim=None, title=None,
@@ -160,12 +171,7 @@ def root_locus_plot(loci, ax=None, *, zeros=None, marked_poles=None, marked_labe
     ValueError
         If ``loci`` is empty.
     """
-    loci = list(loci)
-    if not loci:
-        raise ValueError("loci is empty: give at least one Locus")
-    for lc in loci:
-        if not isinstance(lc, Locus):
-            raise TypeError(f"loci must hold Locus objects, got {type(lc).__name__}")
+    loci = _items_of(loci, Locus, "loci")
     if ax is None:
         _, ax = new_figure(figsize=figsize)
     out = {"figure": ax.figure, "ax": ax, "branches": [], "open_loop": [], "zeros": None,
@@ -249,12 +255,7 @@ def root_locus_panels_plot(panels, axes=None, *, figsize=None) -> dict:
     ValueError
         If ``panels`` is empty, or ``axes`` does not hold one Axes per panel.
     """
-    panels = list(panels)
-    if not panels:
-        raise ValueError("panels is empty: give at least one LocusPanel")
-    for pn in panels:
-        if not isinstance(pn, LocusPanel):
-            raise TypeError(f"panels must hold LocusPanel objects, got {type(pn).__name__}")
+    panels = _items_of(panels, LocusPanel, "panels")
     given = axes_of_shape(axes, (len(panels),))
     if given is None:
         width = 5.5 * len(panels) if len(panels) < 3 else 14.0 / 3 * len(panels)
