@@ -155,7 +155,8 @@ def test_figure_interactions(page):
     curve point with its units; a drag zooms one panel (its tick labels change) and the zoom
     survives a slider move; a double-click and the reset button restore the panel's own
     limits; the PNG button downloads the view; a typed value is set exactly, or clamped, or
-    refused with a message; a control the kernel disables greys out."""
+    refused with a message; a control the kernel disables greys out; a long status wraps
+    inside the figure."""
     name = "02_mode_shapes.ipynb"
     if ld.current_notebook(page) != name:          # the test above leaves it open
         ld.open_and_run(page, page.lab, name)
@@ -226,6 +227,26 @@ def test_figure_interactions(page):
     assert ld.is_disabled(widget, "mode") and not ld.is_disabled(widget, "hub_inertia")
     ld.run_in_kernel(page, code.format(flag=False))
     page.wait_for_function("el => !el.querySelector(\"[data-control='mode'] button\").disabled",
+                           arg=widget.element_handle(), timeout=10000)
+    # A long status (chapter 8's diverging LQE design says what happened to each controller)
+    # is wrapped inside the figure, not cut off at its edges; a short one stays one line.
+    status = ("PD and PD + SPR: the sampled loop does NOT settle (it diverges or rings on in a "
+              "limit cycle) · " * 4).strip()
+    code = ("import gc\nfrom beamlab.live import LiveFigure\n"
+            "[f.show_status({text!r}) for f in gc.get_objects()"
+            " if isinstance(f, LiveFigure) and 'hub_inertia' in f.values]")
+    ld.run_in_kernel(page, code.format(text=status))
+    page.wait_for_function("el => Number(el.dataset.statusLines) > 1",
+                           arg=widget.element_handle(), timeout=10000)
+    figure_px = css.evaluate("c => c.clientWidth")
+    assert 1 < int(widget.get_attribute("data-status-lines")) <= 6
+    assert int(widget.get_attribute("data-status-width")) <= figure_px
+    widget.screenshot(path=str(OUT / "02_mode_shapes-status.png"))
+    ld.run_in_kernel(page, code.format(text="amplifier saturated"))
+    page.wait_for_function("el => el.dataset.statusLines === '1'",
+                           arg=widget.element_handle(), timeout=10000)
+    ld.run_in_kernel(page, code.format(text=""))
+    page.wait_for_function("el => el.dataset.statusLines === '0'",
                            arg=widget.element_handle(), timeout=10000)
     widget.screenshot(path=str(OUT / "02_mode_shapes-interactions.png"))
     assert page.problems[before:] == [], "\n".join(page.problems[before:])

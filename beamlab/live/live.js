@@ -296,6 +296,28 @@ function drawPanel(ctx, panel, series, W, H) {
 
 // "hub angle (deg)" -> {name: "hub angle", unit: "deg"}; a label without a trailing
 // parenthesised unit (after a space: "φᵢ(x) / φᵢ(L)" has none) is all name.
+// A status banner's lines: words filled greedily into maxWidth px; the last line ends with
+// "…" if the text needs more than maxLines.
+const STATUS_LINES = 6;
+function wrapLines(ctx, text, maxWidth, maxLines) {
+  const lines = [];
+  let line = "";
+  for (const word of String(text).split(/\s+/).filter(Boolean)) {
+    const next = line ? line + " " + word : word;
+    if (line && ctx.measureText(next).width > maxWidth) { lines.push(line); line = word; }
+    else line = next;
+  }
+  if (line) lines.push(line);
+  if (lines.length > maxLines) {
+    const kept = lines.slice(0, maxLines);
+    let last = kept[maxLines - 1] + " …";
+    while (last.length > 2 && ctx.measureText(last).width > maxWidth) last = last.slice(0, -3) + " …";
+    kept[maxLines - 1] = last;
+    return kept;
+  }
+  return lines;
+}
+
 function splitLabel(label, fallback) {
   const m = /^(.*\S)\s+\(([^()]+)\)$/.exec(label || "");
   return m ? { name: m[1], unit: m[2] } : { name: label || fallback, unit: "" };
@@ -564,12 +586,19 @@ function render({ model, el }) {
       Object.assign({}, panel, { index, title: titles[index] ?? panel.title, zoom: zoom[index] }), all, W, H));
     const status = state.status;
     if (status) {
+      // Wrapped to the figure's width (a status can be a long sentence: chapter 8's diverging
+      // LQE design says what happened to each controller), at most STATUS_LINES lines.
       ctx.font = `bold 13px ${FONT}`;
-      const w = ctx.measureText(status).width + 24;
+      const lines = wrapLines(ctx, status, W - 48, STATUS_LINES);
+      const w = Math.max(...lines.map(l => ctx.measureText(l).width)) + 24;
       ctx.fillStyle = "rgba(179, 38, 30, 0.92)";
-      ctx.fillRect((W - w) / 2, 6, w, 24);
+      ctx.fillRect((W - w) / 2, 6, w, 8 + 16 * lines.length);
       ctx.fillStyle = "#fff"; ctx.textAlign = "center"; ctx.textBaseline = "middle";
-      ctx.fillText(status, W / 2, 18);
+      lines.forEach((line, i) => ctx.fillText(line, W / 2, 18 + 16 * i));
+      el.dataset.statusLines = String(lines.length);
+      el.dataset.statusWidth = w.toFixed(0);
+    } else {
+      el.dataset.statusLines = "0";
     }
     if (shownText !== state.text) { textLine.innerHTML = state.text; shownText = state.text; }   // else no re-parse
     frame += 1;
