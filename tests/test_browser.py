@@ -217,36 +217,28 @@ def test_figure_interactions(page):
         "s => 10 ** Number(s.max)")
     assert math.isclose(values()["hub_inertia"], top, rel_tol=1e-9)
 
+    def from_kernel(call: str, until_js: str) -> None:
+        """Call ``call`` on this figure's LiveFigure in the kernel; wait for ``until_js``."""
+        ld.run_in_kernel(page, "import gc\nfrom beamlab.live import LiveFigure\n"
+                               f"[f.{call} for f in gc.get_objects()"
+                               " if isinstance(f, LiveFigure) and 'hub_inertia' in f.values]")
+        page.wait_for_function(until_js, arg=widget.element_handle(), timeout=10000)
+
     # A control disabled from the kernel (LiveFigure.set_disabled) greys out, and back.
-    code = ("import gc\nfrom beamlab.live import LiveFigure\n"
-            "[f.set_disabled('mode', {flag}) for f in gc.get_objects()"
-            " if isinstance(f, LiveFigure) and 'hub_inertia' in f.values]")
-    ld.run_in_kernel(page, code.format(flag=True))
-    page.wait_for_function("el => el.querySelector(\"[data-control='mode'] button\").disabled",
-                           arg=widget.element_handle(), timeout=10000)
+    from_kernel("set_disabled('mode', True)",
+                "el => el.querySelector(\"[data-control='mode'] button\").disabled")
     assert ld.is_disabled(widget, "mode") and not ld.is_disabled(widget, "hub_inertia")
-    ld.run_in_kernel(page, code.format(flag=False))
-    page.wait_for_function("el => !el.querySelector(\"[data-control='mode'] button\").disabled",
-                           arg=widget.element_handle(), timeout=10000)
+    from_kernel("set_disabled('mode', False)",
+                "el => !el.querySelector(\"[data-control='mode'] button\").disabled")
     # A long status (chapter 8's diverging LQE design says what happened to each controller)
     # is wrapped inside the figure, not cut off at its edges; a short one stays one line.
     status = ("PD and PD + SPR: the sampled loop does NOT settle (it diverges or rings on in a "
               "limit cycle) · " * 4).strip()
-    code = ("import gc\nfrom beamlab.live import LiveFigure\n"
-            "[f.show_status({text!r}) for f in gc.get_objects()"
-            " if isinstance(f, LiveFigure) and 'hub_inertia' in f.values]")
-    ld.run_in_kernel(page, code.format(text=status))
-    page.wait_for_function("el => Number(el.dataset.statusLines) > 1",
-                           arg=widget.element_handle(), timeout=10000)
-    figure_px = css.evaluate("c => c.clientWidth")
+    from_kernel(f"show_status({status!r})", "el => Number(el.dataset.statusLines) > 1")
     assert 1 < int(widget.get_attribute("data-status-lines")) <= 6
-    assert int(widget.get_attribute("data-status-width")) <= figure_px
+    assert int(widget.get_attribute("data-status-width")) <= css.evaluate("c => c.clientWidth")
     widget.screenshot(path=str(OUT / "02_mode_shapes-status.png"))
-    ld.run_in_kernel(page, code.format(text="amplifier saturated"))
-    page.wait_for_function("el => el.dataset.statusLines === '1'",
-                           arg=widget.element_handle(), timeout=10000)
-    ld.run_in_kernel(page, code.format(text=""))
-    page.wait_for_function("el => el.dataset.statusLines === '0'",
-                           arg=widget.element_handle(), timeout=10000)
+    from_kernel("show_status('amplifier saturated')", "el => el.dataset.statusLines === '1'")
+    from_kernel("show_status('')", "el => el.dataset.statusLines === '0'")
     widget.screenshot(path=str(OUT / "02_mode_shapes-interactions.png"))
     assert page.problems[before:] == [], "\n".join(page.problems[before:])
