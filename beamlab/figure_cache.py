@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import inspect
 from collections.abc import Mapping
 from io import BytesIO
 
@@ -192,6 +193,7 @@ def stored_figure(plot):
         :class:`StoredCanvas` is marked so that its PNG is stored and served again.
     """
     name = f"{plot.__module__}.{plot.__qualname__}"
+    signature = inspect.signature(plot)
 
     @functools.wraps(plot)
     def wrapper(*args, **kwargs):
@@ -199,8 +201,12 @@ def stored_figure(plot):
         fig = out.get("figure") if isinstance(out, Mapping) else out
         canvas = getattr(fig, "canvas", None)
         if isinstance(canvas, StoredCanvas) and canvas.key is None:
+            # the arguments bound by name, defaults included (as beamlab.cache.persistent's
+            # keys): a call by keyword and the same call by position share their image
+            bound = signature.bind(*args, **kwargs)
+            bound.apply_defaults()
             try:
-                key = cache.fingerprint((name, args, kwargs))
+                key = cache.fingerprint((name, dict(bound.arguments)))
             except TypeError:        # e.g. the caller's axes: not a figure of its own
                 return out
             canvas.mark(key)

@@ -64,6 +64,12 @@ def test_a_figure_is_drawn_once_then_served_as_drawn(store):
                         dpi=second.dpi, bbox_inches="tight")
 
 
+def test_the_same_call_by_keyword_or_with_its_defaults_spelled_out_is_served(store):
+    png = print_figure(fplot.fibre_response_plot(response())["figure"], "png")
+    same = fplot.fibre_response_plot(data=response(), axes=None, figsize=(10.0, 3.4))["figure"]
+    assert print_figure(same, "png") == png and same.canvas.served == 1
+
+
 def test_a_changed_figure_is_drawn_not_served(store):
     png = print_figure(fplot.fibre_response_plot(response())["figure"], "png")
     out = fplot.fibre_response_plot(response())
